@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(qpath VERSION 0.1.0 LANGUAGES CXX)
+
+# qpath: path generation, feasibility checks and closed-loop simulation for multirotors.
+# All dependencies come from Debian 12 packages (see share/setup/install-deps.sh).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(QPATH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(QPATH_BUILD_TESTS "Build the Catch2 tests" ON)
+option(QPATH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(QPATH_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+
+if(QPATH_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,22 @@
+# The qpath library: all of the logic. Pure computation (path, feasibility, dynamics) and I/O
+# (YAML, CSV, MCAP) live in separate files; the apps are thin mains over this.
+add_library(qpath
+  src/source_location.cpp
+  src/script.cpp
+  src/curvature_filter.cpp
+  src/path.cpp
+  src/path_generator.cpp
+  src/path_summary.cpp
+  src/io/script_yaml.cpp
+  src/io/output_file.cpp
+  src/io/path_csv.cpp
+)
+target_include_directories(qpath PUBLIC include)
+target_link_libraries(qpath
+  PUBLIC Eigen3::Eigen fmt::fmt
+  PRIVATE yaml-cpp Ceres::ceres ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
+
+# Each module lists its own sources (one file per module, so that work on modules stays apart).
+include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)

@@ -1,0 +1,51 @@
+#pragma once
+// The critically damped curvature filter of eq 11, k'' + 2 w k' + w^2 k = w^2 k_d, solved exactly.
+// Curvature is handled as one complex number k = k1 + i k2: the filter is real and linear, so it
+// acts on both components at once.
+
+#include <complex>
+
+namespace qpath {
+
+using Complex = std::complex<double>;
+
+//! Desired curvature on one segment as a function of the segment-local arclength s [m]:
+//! k_d(s) = offset + slope * s + phasor * exp(i * rate * s). Straights and turns use offset,
+//! clothoid ramps add slope, helices use the rotating phasor.
+struct DesiredCurvature {
+  Complex offset{0.0, 0.0};  //!< [1/m]
+  Complex slope{0.0, 0.0};   //!< [1/m^2]
+  Complex phasor{0.0, 0.0};  //!< [1/m]
+  double rate_1pm = 0.0;     //!< rotation rate of the phasor [rad/m]
+
+  //! k_d(s) [1/m]
+  Complex at(double s_m) const;
+};
+
+//! Filter state: curvature and its derivative with respect to arclength.
+struct CurvatureState {
+  Complex k{0.0, 0.0};   //!< [1/m]
+  Complex dk{0.0, 0.0};  //!< [1/m^2]
+};
+
+//! Steady-state gain of the filter for an input rotating at rate [rad/m]: w^2 / (w + i rate)^2.
+Complex filter_gain(double omega_n_1pm, double rate_1pm);
+
+//! k'' from eq 11 for a state and the desired curvature at the same place [1/m^3].
+Complex curvature_second_derivative(const CurvatureState& x, Complex k_desired, double omega_n_1pm);
+
+//! An exact step of the filter over a fixed arclength ds, precomputed for repeated use.
+class FilterStep {
+ public:
+  FilterStep(double omega_n_1pm, double ds_m);
+  //! The state at segment-local s0 + ds, given the state at s0 (exact for the input kd).
+  CurvatureState advance(const CurvatureState& x, const DesiredCurvature& kd, double s0_m) const;
+  double ds_m() const { return ds_; }
+  double omega_n_1pm() const { return omega_; }
+
+ private:
+  double omega_, ds_;
+  double phi_[2][2];  // state transition of the homogeneous solution over ds
+};
+
+}  // namespace qpath

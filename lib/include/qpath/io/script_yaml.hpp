@@ -1,0 +1,24 @@
+#pragma once
+// Reading and writing path scripts as YAML (format: README, "Script format").
+
+#include <string>
+
+#include "qpath/script.hpp"
+
+namespace qpath {
+
+//! Parse a script from YAML text; file_name is used in messages. Throws InputError naming
+//! file:line:column and what was expected for every malformed, unknown or out-of-range entry.
+Script parse_script(const std::string& yaml_text, const std::string& file_name);
+
+//! Read and parse a script file; "-" reads standard input.
+Script load_script(const std::string& path);
+
+//! The script as YAML that parse_script reads back to an identical Script (numbers are written
+//! in their shortest exact form).
+std::string format_script(const Script& script);
+
+//! The whole content of a file, or of standard input for "-". Throws InputError if unreadable.
+std::string read_text_file(const std::string& path);
+
+}  // namespace qpath

@@ -1,0 +1,330 @@
+#include "qpath/io/script_yaml.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace qpath {
+
+namespace {
+
+// The checked view of one YAML mapping: every key must be known, and values are converted with
+// errors that point at the offending node.
+class Fields {
+ public:
+  Fields(const YAML::Node& node, const std::string& file, const std::string& what,
+         std::set<std::string> allowed)
+      : node_(node), file_(file), what_(what) {
+    if (!node.IsMap()) fail(node, fmt::format("expected a mapping for {}", what));
+    std::set<std::string> seen;
+    for (const auto& entry : node) {
+      const std::string key = entry.first.Scalar();
+      if (!allowed.count(key)) {
+        fail(entry.first, fmt::format("unknown key '{}' in {}; expected one of: {}", key, what,
+                                      fmt::join(allowed, ", ")));
+      }
+      if (!seen.insert(key).second) fail(entry.first, fmt::format("duplicate key '{}'", key));
+    }
+  }
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  YAML::Node get(const std::string& key) const { return node_[key]; }
+  SourceLocation where() const { return location(node_); }
+
+  // A finite number.
+  double number(const std::string& key) const {
+    const YAML::Node value = node_[key];
+    if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
+    return to_number(value, key);
+  }
+  std::optional<double> optional_number(const std::string& key) const {
+    if (!has(key)) return std::nullopt;
+    return number(key);
+  }
+  double positive(const std::string& key) const {
+    const double value = number(key);
+    if (!(value > 0.0)) fail(node_[key], fmt::format("expected {} > 0, got {}", key, value));
+    return value;
+  }
+  std::optional<double> optional_positive(const std::string& key) const {
+    if (!has(key)) return std::nullopt;
+    return positive(key);
+  }
+  double nonzero(const std::string& key) const {
+    const double value = number(key);
+    if (value == 0.0) fail(node_[key], fmt::format("expected a nonzero {}", key));
+    return value;
+  }
+  bool boolean(const std::string& key, bool fallback) const {
+    const YAML::Node value = node_[key];
+    if (!value) return fallback;
+    bool result = false;
+    if (!value.IsScalar() || !YAML::convert<bool>::decode(value, result)) {
+      fail(value, fmt::format("expected true or false for {}", key));
+    }
+    return result;
+  }
+  std::string text(const std::string& key) const {
+    const YAML::Node value = node_[key];
+    if (!value) return {};
+    if (!value.IsScalar()) fail(value, fmt::format("expected a string for {}", key));
+    return value.Scalar();
+  }
+  // Three finite numbers [x, y, z].
+  Eigen::Vector3d vector(const std::string& key) const {
+    const YAML::Node value = node_[key];
+    if (!value.IsSequence() || value.size() != 3) {
+      fail(value, fmt::format("expected a list of three numbers [x, y, z] for {}", key));
+    }
+    return {to_number(value[0], key), to_number(value[1], key), to_number(value[2], key)};
+  }
+  // A direction: three numbers, not all zero.
+  Eigen::Vector3d direction(const std::string& key) const {
+    const Eigen::Vector3d v = vector(key);
+    if (v.norm() < 1e-12) fail(node_[key], fmt::format("expected a nonzero vector for {}", key));
+    return v;
+  }
+  // At most one of the keys may be given.
+  void exclusive(const std::string& a, const std::string& b) const {
+    if (has(a) && has(b)) fail(node_[b], fmt::format("give either {} or {}, not both", a, b));
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
+    throw InputError(location(at.IsDefined() ? at : node_), message);
+  }
+
+ private:
+  SourceLocation location(const YAML::Node& at) const {
+    const YAML::Mark mark = at.Mark();
+    if (mark.is_null()) return {file_, 0, 0};
+    return {file_, mark.line + 1, mark.column + 1};
+  }
+  double to_number(const YAML::Node& value, const std::string& key) const {
+    double result = 0.0;
+    if (!value.IsScalar() || !YAML::convert<double>::decode(value, result)) {
+      fail(value, fmt::format("expected a number for {}{}", key,
+                              value.IsScalar() ? fmt::format(", got '{}'", value.Scalar()) : ""));
+    }
+    if (!std::isfinite(result)) {
+      fail(value, fmt::format("expected a finite number for {}, got '{}'", key, value.Scalar()));
+    }
+    return result;
+  }
+
+  YAML::Node node_;
+  std::string file_;
+  std::string what_;
+};
+
+const std::set<std::string> kTurnSettings = {"kmax_1pm", "radius_m", "omega_n_1pm", "ramp_m"};
+
+std::set<std::string> with_settings(std::set<std::string> keys,
+                                    const std::set<std::string>& settings = kTurnSettings) {
+  keys.insert(settings.begin(), settings.end());
+  return keys;
+}
+
+// kmax_1pm or radius_m (= 1 / kmax), if either is given.
+std::optional<double> curvature_limit(const Fields& f) {
+  f.exclusive("kmax_1pm", "radius_m");
+  if (f.has("radius_m")) return 1.0 / f.positive("radius_m");
+  return f.optional_positive("kmax_1pm");
+}
+
+CommandOverrides parse_overrides(const Fields& f) {
+  CommandOverrides o;
+  o.kmax_1pm = curvature_limit(f);
+  o.omega_n_1pm = f.optional_positive("omega_n_1pm");
+  if (f.has("ramp_m")) {
+    const double ramp = f.number("ramp_m");
+    if (ramp < 0.0) f.fail(f.get("ramp_m"), fmt::format("expected ramp_m >= 0, got {}", ramp));
+    o.ramp_m = ramp;
+  }
+  return o;
+}
+
+Command parse_command(const YAML::Node& item, const std::string& file) {
+  const Fields outer(item, file, "a command", {"straight", "turn", "climb", "helix"});
+  if (item.size() != 1) {
+    outer.fail(item, "expected exactly one command per list entry, e.g. '- straight: {length_m: 10}'");
+  }
+  const std::string name = item.begin()->first.Scalar();
+  const YAML::Node body = item.begin()->second;
+  Command command;
+  command.where = outer.where();
+  if (name == "straight") {
+    const Fields f(body, file, "straight", {"length_m", "omega_n_1pm"});
+    command.kind = Straight{f.positive("length_m")};
+    command.overrides.omega_n_1pm = f.optional_positive("omega_n_1pm");
+  } else if (name == "turn") {
+    const Fields f(body, file, "turn", with_settings({"angle_deg", "axis"}));
+    Turn turn;
+    turn.angle_deg = f.nonzero("angle_deg");
+    if (f.has("axis")) turn.axis_N = f.direction("axis");
+    command.kind = turn;
+    command.overrides = parse_overrides(f);
+  } else if (name == "climb") {
+    const Fields f(body, file, "climb", with_settings({"by_deg", "to_deg"}));
+    f.exclusive("by_deg", "to_deg");
+    Climb climb;
+    if (f.has("by_deg")) {
+      climb.by_deg = f.nonzero("by_deg");
+    } else if (f.has("to_deg")) {
+      climb.to_deg = f.number("to_deg");
+      if (std::abs(*climb.to_deg) >= 90.0) {
+        f.fail(f.get("to_deg"), "expected to_deg strictly between -90 and 90");
+      }
+    } else {
+      f.fail(body, "missing key 'by_deg' or 'to_deg' in climb");
+    }
+    command.kind = climb;
+    command.overrides = parse_overrides(f);
+  } else {
+    const Fields f(body, file, "helix", {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
+    Helix helix;
+    helix.angle_deg = f.nonzero("angle_deg");
+    helix.cylinder_radius_m = f.positive("cylinder_radius_m");
+    if (f.has("axis")) helix.axis_N = f.direction("axis");
+    command.kind = helix;
+    command.overrides.omega_n_1pm = f.optional_positive("omega_n_1pm");
+  }
+  return command;
+}
+
+StartPose parse_start(const Fields& f) {
+  StartPose start;
+  if (f.has("position_m")) start.position_m = f.vector("position_m");
+  f.exclusive("heading_deg", "direction");
+  f.exclusive("climb_deg", "direction");
+  if (f.has("direction")) {
+    const Eigen::Vector3d d = f.direction("direction").normalized();
+    start.heading_deg = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
+    start.climb_deg = std::asin(-d.z()) * 180.0 / M_PI;
+  }
+  if (f.has("heading_deg")) start.heading_deg = f.number("heading_deg");
+  if (f.has("climb_deg")) {
+    start.climb_deg = f.number("climb_deg");
+    if (std::abs(start.climb_deg) > 90.0) {
+      f.fail(f.get("climb_deg"), "expected climb_deg between -90 and 90");
+    }
+  }
+  return start;
+}
+
+Defaults parse_defaults(const Fields& f) {
+  Defaults d;
+  if (const auto k = curvature_limit(f)) d.kmax_1pm = *k;
+  if (const auto w = f.optional_positive("omega_n_1pm")) d.omega_n_1pm = *w;
+  if (const auto s = f.optional_positive("step_m")) d.step_m = *s;
+  if (f.has("ramp_m")) {
+    d.ramp_m = f.number("ramp_m");
+    if (d.ramp_m < 0.0) f.fail(f.get("ramp_m"), "expected ramp_m >= 0");
+  }
+  return d;
+}
+
+}  // namespace
+
+Script parse_script(const std::string& yaml_text, const std::string& file_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
+                     fmt::format("invalid YAML: {}", e.msg));
+  }
+  if (!root.IsMap()) {
+    throw InputError({file_name, 1, 1}, "expected a mapping with at least 'commands'");
+  }
+  const Fields top(root, file_name, "the script",
+                   {"name", "closed", "start", "defaults", "commands"});
+  Script script;
+  script.where = {file_name, 0, 0};
+  script.name = top.text("name");
+  script.closed = top.boolean("closed", false);
+  if (top.has("start")) {
+    script.start = parse_start(
+        Fields(root["start"], file_name, "start",
+               {"position_m", "heading_deg", "climb_deg", "direction"}));
+  }
+  if (top.has("defaults")) {
+    script.defaults = parse_defaults(Fields(root["defaults"], file_name, "defaults",
+                                            with_settings({"step_m"})));
+  }
+  const YAML::Node commands = root["commands"];
+  if (!commands) top.fail(root, "missing key 'commands' (a list of path commands)");
+  if (!commands.IsSequence() || commands.size() == 0) {
+    top.fail(commands, "expected a non-empty list of commands for 'commands'");
+  }
+  for (const YAML::Node& item : commands) script.commands.push_back(parse_command(item, file_name));
+  return script;
+}
+
+std::string read_text_file(const std::string& path) {
+  if (path == "-") {
+    return std::string(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open file for reading", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(fmt::format("{}: read error", path));
+  return text.str();
+}
+
+Script load_script(const std::string& path) {
+  return parse_script(read_text_file(path), path == "-" ? "<stdin>" : path);
+}
+
+namespace {
+
+void append_settings(std::string& out, const CommandOverrides& o) {
+  if (o.kmax_1pm) out += fmt::format(", kmax_1pm: {}", *o.kmax_1pm);
+  if (o.omega_n_1pm) out += fmt::format(", omega_n_1pm: {}", *o.omega_n_1pm);
+  if (o.ramp_m) out += fmt::format(", ramp_m: {}", *o.ramp_m);
+}
+
+std::string vector_text(const Eigen::Vector3d& v) {
+  return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z());
+}
+
+}  // namespace
+
+std::string format_script(const Script& script) {
+  std::string out;
+  if (!script.name.empty()) out += fmt::format("name: \"{}\"\n", script.name);
+  out += fmt::format("closed: {}\n", script.closed ? "true" : "false");
+  out += fmt::format("start:\n  position_m: {}\n  heading_deg: {}\n  climb_deg: {}\n",
+                     vector_text(script.start.position_m), script.start.heading_deg,
+                     script.start.climb_deg);
+  const Defaults& d = script.defaults;
+  out += fmt::format("defaults:\n  kmax_1pm: {}\n  omega_n_1pm: {}\n  ramp_m: {}\n  step_m: {}\n",
+                     d.kmax_1pm, d.omega_n_1pm, d.ramp_m, d.step_m);
+  out += "commands:\n";
+  for (const Command& command : script.commands) {
+    std::string line;
+    if (const auto* s = std::get_if<Straight>(&command.kind)) {
+      line = fmt::format("straight: {{length_m: {}", s->length_m);
+    } else if (const auto* t = std::get_if<Turn>(&command.kind)) {
+      line = fmt::format("turn: {{angle_deg: {}, axis: {}", t->angle_deg, vector_text(t->axis_N));
+    } else if (const auto* c = std::get_if<Climb>(&command.kind)) {
+      line = c->by_deg ? fmt::format("climb: {{by_deg: {}", *c->by_deg)
+                       : fmt::format("climb: {{to_deg: {}", *c->to_deg);
+    } else {
+      const Helix& h = std::get<Helix>(command.kind);
+      line = fmt::format("helix: {{angle_deg: {}, cylinder_radius_m: {}, axis: {}", h.angle_deg,
+                         h.cylinder_radius_m, vector_text(h.axis_N));
+    }
+    append_settings(line, command.overrides);
+    out += "  - " + line + "}\n";
+  }
+  return out;
+}
+
+}  // namespace qpath

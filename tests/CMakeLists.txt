@@ -1,0 +1,29 @@
+# Catch2 v2 tests, registered with ctest one test case at a time.
+include(Catch)
+
+add_library(qpath_catch_main OBJECT catch_main.cpp)
+target_link_libraries(qpath_catch_main PUBLIC Catch2::Catch2)
+
+# qpath_test(NAME SOURCES...): a test program linked against the library.
+function(qpath_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE qpath qpath_catch_main Catch2::Catch2)
+  target_compile_definitions(${name} PRIVATE
+    QPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QPATH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+qpath_test(test_curvature_filter test_curvature_filter.cpp)
+qpath_test(test_path_generator test_path_generator.cpp)
+qpath_test(test_script_yaml test_script_yaml.cpp)
+qpath_test(test_path_csv test_path_csv.cpp)
+qpath_test(test_pathc_cli test_pathc_cli.cpp)
+
+# Each module's own tests (one file per module, so that work on modules stays apart).
+include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)
+
+if(QPATH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

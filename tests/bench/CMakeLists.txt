@@ -1,0 +1,12 @@
+# Google Benchmark programs: speed targets live here, never in timed unit tests.
+find_package(benchmark REQUIRED)
+
+function(qpath_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE qpath benchmark::benchmark)
+endfunction()
+
+qpath_benchmark(bench_path bench_path.cpp)
+include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)

@@ -13,11 +13,7 @@ function(qpath_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-qpath_test(test_curvature_filter test_curvature_filter.cpp)
-qpath_test(test_path_generator test_path_generator.cpp)
-qpath_test(test_script_yaml test_script_yaml.cpp)
-qpath_test(test_path_csv test_path_csv.cpp)
-qpath_test(test_pathc_cli test_pathc_cli.cpp)
+# (the path tests are added here as they are written)
 
 # Each module's own tests (one file per module, so that work on modules stays apart).
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)

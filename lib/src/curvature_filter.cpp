@@ -4,11 +4,9 @@
 
 namespace qpath {
 
-namespace {
-
 // A particular solution of eq 11 for the input kd, and its derivative, at local arclength s.
 // For offset + slope s: k_p = offset + slope (s - 2/w). For a rotating phasor: gain * phasor e^{i r s}.
-CurvatureState particular(const DesiredCurvature& kd, double omega, double s) {
+CurvatureState steady_response(const DesiredCurvature& kd, double omega, double s) {
   CurvatureState p;
   p.k = kd.offset + kd.slope * (s - 2.0 / omega);
   p.dk = kd.slope;
@@ -20,8 +18,6 @@ CurvatureState particular(const DesiredCurvature& kd, double omega, double s) {
   }
   return p;
 }
-
-}  // namespace
 
 Complex DesiredCurvature::at(double s_m) const {
   Complex k = offset + slope * s_m;
@@ -50,8 +46,8 @@ FilterStep::FilterStep(double omega_n_1pm, double ds_m) : omega_(omega_n_1pm), d
 
 CurvatureState FilterStep::advance(const CurvatureState& x, const DesiredCurvature& kd,
                                    double s0_m) const {
-  const CurvatureState p0 = particular(kd, omega_, s0_m);
-  const CurvatureState p1 = particular(kd, omega_, s0_m + ds_);
+  const CurvatureState p0 = steady_response(kd, omega_, s0_m);
+  const CurvatureState p1 = steady_response(kd, omega_, s0_m + ds_);
   const Complex e = x.k - p0.k;
   const Complex de = x.dk - p0.dk;
   return {p1.k + phi_[0][0] * e + phi_[0][1] * de, p1.dk + phi_[1][0] * e + phi_[1][1] * de};

@@ -160,7 +160,7 @@ Quaterniond start_frame(const StartPose& start) {
 Quaterniond frame_rate(const Quaterniond& q, Complex k) {
   const double wy = -k.imag(), wz = k.real();
   return Quaterniond(0.5 * (-q.y() * wy - q.z() * wz), 0.5 * (q.y() * wz - q.z() * wy),
-                     0.5 * (q.w() * wy + q.x() * wz), 0.5 * (q.w() * wz - q.x() * wy));
+                     0.5 * (q.w() * wy - q.x() * wz), 0.5 * (q.w() * wz + q.x() * wy));
 }
 
 // dr/dl = q o (0,1,0,0) o q* (eq 9), written for a not necessarily unit q as in the paper.
@@ -228,6 +228,10 @@ class Integrator {
       : cursor_(start), step_(step_m), out_(out) {}
 
   const Cursor& cursor() const { return cursor_; }
+  // Puts the curvature filter in its settled state for a segment about to start.
+  void settle_on(const Segment& segment, double omega) {
+    cursor_.k = steady_response(segment.kd, omega, 0.0);
+  }
 
   void run(const Segment& segment, double omega, int command) {
     const FilterStep half_step(omega, 0.5 * step_);
@@ -323,6 +327,9 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
     }
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
                              resolved.omega_n_1pm, command.where});
+    if (i == 0 && script.start.settled && !resolved.segments.empty()) {
+      integrator.settle_on(resolved.segments.front(), resolved.omega_n_1pm);
+    }
     for (const Segment& segment : resolved.segments) {
       integrator.run(segment, resolved.omega_n_1pm, static_cast<int>(i));
     }

@@ -31,6 +31,10 @@ struct CurvatureState {
 //! Steady-state gain of the filter for an input rotating at rate [rad/m]: w^2 / (w + i rate)^2.
 Complex filter_gain(double omega_n_1pm, double rate_1pm);
 
+//! The filter's settled (particular) response to kd at segment-local s: what the state converges
+//! to once the transient from earlier inputs has died out.
+CurvatureState steady_response(const DesiredCurvature& kd, double omega_n_1pm, double s_m);
+
 //! k'' from eq 11 for a state and the desired curvature at the same place [1/m^3].
 Complex curvature_second_derivative(const CurvatureState& x, Complex k_desired, double omega_n_1pm);
 

@@ -19,6 +19,9 @@ struct StartPose {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  //!< r(0) in N (NED) [m]
   double heading_deg = 0.0;  //!< direction of T(0) from north, clockwise seen from above [deg]
   double climb_deg = 0.0;    //!< angle of T(0) above the horizontal plane [deg]
+  //! Start with the curvature filter settled on the first command (a path that begins inside a
+  //! steady turn or helix, e.g. a circle that closes exactly); otherwise it starts at zero.
+  bool settled = false;
 };
 
 //! Values used by every command unless the command overrides them.

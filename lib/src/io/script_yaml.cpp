@@ -200,6 +200,7 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
 StartPose parse_start(const Fields& f) {
   StartPose start;
   if (f.has("position_m")) start.position_m = f.vector("position_m");
+  start.settled = f.boolean("settled", false);
   f.exclusive("heading_deg", "direction");
   f.exclusive("climb_deg", "direction");
   if (f.has("direction")) {
@@ -251,7 +252,7 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
   if (top.has("start")) {
     script.start = parse_start(
         Fields(root["start"], file_name, "start",
-               {"position_m", "heading_deg", "climb_deg", "direction"}));
+               {"position_m", "heading_deg", "climb_deg", "direction", "settled"}));
   }
   if (top.has("defaults")) {
     script.defaults = parse_defaults(Fields(root["defaults"], file_name, "defaults",
@@ -300,9 +301,9 @@ std::string format_script(const Script& script) {
   std::string out;
   if (!script.name.empty()) out += fmt::format("name: \"{}\"\n", script.name);
   out += fmt::format("closed: {}\n", script.closed ? "true" : "false");
-  out += fmt::format("start:\n  position_m: {}\n  heading_deg: {}\n  climb_deg: {}\n",
+  out += fmt::format("start:\n  position_m: {}\n  heading_deg: {}\n  climb_deg: {}\n  settled: {}\n",
                      vector_text(script.start.position_m), script.start.heading_deg,
-                     script.start.climb_deg);
+                     script.start.climb_deg, script.start.settled ? "true" : "false");
   const Defaults& d = script.defaults;
   out += fmt::format("defaults:\n  kmax_1pm: {}\n  omega_n_1pm: {}\n  ramp_m: {}\n  step_m: {}\n",
                      d.kmax_1pm, d.omega_n_1pm, d.ramp_m, d.step_m);

@@ -1,0 +1,132 @@
+#pragma once
+// A streaming MCAP writer (https://mcap.dev/spec, written from the specification): header,
+// schemas and channels in the data section, messages in chunks (none, zstd or lz4 frame
+// compression) each followed by its message indexes, then data end, a summary section (schemas,
+// channels, statistics, chunk indexes), summary offsets and the footer, with every CRC. Memory
+// stays bounded by the chunk size (plus one chunk index per written chunk) however many messages
+// are written. The same calls give the same bytes.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "qpath/io/output_file.hpp"
+
+namespace qpath {
+
+//! How the records inside each chunk are compressed.
+enum class McapCompression {
+  none,  //!< stored as they are (compression "")
+  zstd,  //!< Zstandard (compression "zstd")
+  lz4,   //!< LZ4 frame format (compression "lz4")
+};
+
+//! The command-line name of a compression: "none", "zstd" or "lz4".
+std::string_view mcap_compression_name(McapCompression compression);
+
+//! The compression named by "none", "zstd" or "lz4"; nullopt for any other name.
+std::optional<McapCompression> parse_mcap_compression(std::string_view name);
+
+//! Settings of an MCAP file.
+struct McapOptions {
+  //! Compression of the chunks.
+  McapCompression compression = McapCompression::zstd;
+  //! A chunk is closed and written once its uncompressed records reach this size [bytes]; at
+  //! least 1. A message larger than this gets a chunk of its own.
+  std::size_t chunk_size_bytes = 1024 * 1024;
+  //! Zstandard compression level (1 fast ... 19 small); used only with zstd.
+  int zstd_level = 3;
+  //! The Header's profile ("" = no well-known profile).
+  std::string profile;
+  //! The Header's library field: who wrote the file.
+  std::string library = "qpath 0.1";
+};
+
+//! What has been written so far (the content of the Statistics record).
+struct McapStatistics {
+  std::uint64_t message_count = 0;
+  std::uint16_t schema_count = 0;
+  std::uint32_t channel_count = 0;
+  std::uint32_t chunk_count = 0;
+  std::uint64_t message_start_time_ns = 0;  //!< earliest log time, 0 without messages [ns]
+  std::uint64_t message_end_time_ns = 0;    //!< latest log time, 0 without messages [ns]
+  std::vector<std::uint64_t> channel_message_counts;  //!< indexed by channel id - 1
+};
+
+//! Writes one MCAP file to an OutputFile. Construct (writes magic and Header), add schemas and
+//! channels, write messages, then finish() (writes the summary and footer); commit the
+//! OutputFile afterwards. A writer destroyed without finish() leaves an incomplete stream (the
+//! OutputFile then removes its temporary file unless committed). Errors throw InputError.
+class McapWriter {
+ public:
+  //! Starts the file: writes the magic and the Header. Throws InputError for invalid options.
+  McapWriter(OutputFile& out, McapOptions options = {});
+  //! Frees the compressors; does not finish the file.
+  ~McapWriter();
+  McapWriter(const McapWriter&) = delete;
+  McapWriter& operator=(const McapWriter&) = delete;
+
+  //! Adds a schema (written at once to the data section); returns its id (1, 2, ...).
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding,
+                           std::string_view data);
+  //! Adds a channel on a schema added before (0 = no schema); returns its id (1, 2, ...).
+  std::uint16_t add_channel(
+      std::uint16_t schema_id, std::string_view topic, std::string_view message_encoding,
+      const std::vector<std::pair<std::string, std::string>>& metadata = {});
+  //! Appends a message to the current chunk; sequence is the channel's message count so far and
+  //! publish time equals log time. Log times need not increase.
+  void write_message(std::uint16_t channel_id, std::uint64_t log_time_ns, std::string_view data);
+  //! Writes the last chunk, DataEnd, the summary, the summary offsets, the footer and the magic.
+  //! Call once; nothing may be added afterwards.
+  void finish();
+
+  //! Counts so far (chunk_count counts chunks already written).
+  const McapStatistics& statistics() const { return stats_; }
+  //! Bytes written to the output so far.
+  std::uint64_t bytes_written() const { return offset_; }
+
+ private:
+  struct IndexEntry {
+    std::uint64_t log_time_ns;
+    std::uint64_t offset;  // into the uncompressed chunk records
+  };
+  struct ChunkIndex {
+    std::uint64_t start_ns, end_ns, chunk_offset, chunk_length, message_index_length;
+    std::uint64_t compressed_size, uncompressed_size;
+    std::vector<std::pair<std::uint16_t, std::uint64_t>> message_index_offsets;
+  };
+
+  void put(std::string_view bytes);
+  void put_record(std::uint8_t opcode, std::string_view content);
+  void flush_chunk();
+  void check_open(const char* what) const;
+
+  struct Compressors;  // zstd and lz4 contexts, created on first use
+
+  OutputFile& out_;
+  McapOptions options_;
+  std::uint64_t offset_ = 0;      // bytes written to out_
+  std::uint32_t data_crc_ = 0;    // running CRC-32 of everything written (data section)
+  bool finished_ = false;
+  McapStatistics stats_;
+  std::vector<std::string> schema_records_;   // content of each Schema record, by id - 1
+  std::vector<std::string> channel_records_;  // content of each Channel record, by id - 1
+  std::vector<std::uint32_t> sequence_;       // next sequence number per channel
+
+  // The open chunk: uncompressed records, time range, per-channel index entries.
+  std::string chunk_;
+  std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
+  std::vector<std::vector<IndexEntry>> chunk_index_entries_;  // by channel id - 1
+  std::vector<std::uint16_t> chunk_channels_;                 // channels with messages in chunk
+  std::unique_ptr<Compressors> compressors_;
+  std::string compressed_;                                     // reused compression buffer
+  std::string scratch_;                                        // reused record buffer
+  std::vector<ChunkIndex> chunk_indexes_;
+};
+
+}  // namespace qpath

@@ -13,7 +13,8 @@ function(qpath_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-# (the path tests are added here as they are written)
+qpath_test(test_curvature_filter test_curvature_filter.cpp)
+qpath_test(test_path_generator test_path_generator.cpp)
 
 # Each module's own tests (one file per module, so that work on modules stays apart).
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)

@@ -177,6 +177,7 @@ Quaterniond plus(const Quaterniond& a, const Quaterniond& b, double scale) {
 struct Cursor {
   double l_m = 0.0;
   Vector3d r_N = Vector3d::Zero();
+  Vector3d r_rounding = Vector3d::Zero();  // what the compensated sum of r has not added yet
   Quaterniond q_NF = Quaterniond::Identity();
   CurvatureState k;
 };
@@ -200,7 +201,11 @@ void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
                                         (dq1.coeffs() + 2.0 * dq2.coeffs() + 2.0 * dq3.coeffs() +
                                          dq4.coeffs()))
                .normalized();
-  c.r_N += ds / 6.0 * (dr1 + 2.0 * dr2 + 2.0 * dr3 + dr4);
+  // Compensated (Kahan) summation keeps the rounding of long paths at the level of one step.
+  const Vector3d increment = ds / 6.0 * (dr1 + 2.0 * dr2 + 2.0 * dr3 + dr4) - c.r_rounding;
+  const Vector3d sum = c.r_N + increment;
+  c.r_rounding = (sum - c.r_N) - increment;
+  c.r_N = sum;
 }
 
 PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega,

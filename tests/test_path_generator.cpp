@@ -1,0 +1,225 @@
+// Path generation (eq 9-11) against what is known exactly.
+#include <catch2/catch.hpp>
+
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "path_test_support.hpp"
+#include "qpath/io/script_yaml.hpp"
+
+using namespace qpath;
+using qpath::test::compile;
+using std::numbers::pi;
+
+namespace {
+
+const char* kMixed3d = R"(
+start: {position_m: [1, 2, -3], heading_deg: 20, climb_deg: 5}
+defaults: {radius_m: 12, omega_n_1pm: 1.5, ramp_m: 3}
+commands:
+  - straight: {length_m: 10}
+  - turn: {angle_deg: 70, axis: [0.3, 1, 0.2]}
+  - helix: {angle_deg: -200, cylinder_radius_m: 15}
+  - turn: {angle_deg: 120, axis: [1, -0.5, 1], radius_m: 9}
+  - climb: {to_deg: 0, ramp_m: 0}
+  - straight: {length_m: 5}
+)";
+
+}  // namespace
+
+TEST_CASE("generate_path: unit quaternions, unit speed, T is the rotated x axis") {
+  const Path path = compile(kMixed3d);
+  REQUIRE(path.samples.size() > 1000);
+  double worst_norm = 0.0, worst_speed = 0.0, worst_tangent = 0.0;
+  for (std::size_t i = 1; i + 2 < path.samples.size(); ++i) {  // the last step may be short
+    const PathSample& s = path.samples[i];
+    worst_norm = std::max(worst_norm, std::abs(s.q_NF.norm() - 1.0));
+    // Central difference of position over the step: |dr/dl| = 1 and dr/dl = T up to O(h^2 k^2).
+    const Eigen::Vector3d dr =
+        (path.samples[i + 1].r_N - path.samples[i - 1].r_N) / (2.0 * path.step_m);
+    worst_speed = std::max(worst_speed, std::abs(dr.norm() - 1.0));
+    worst_tangent = std::max(worst_tangent, (dr - s.T()).norm());
+  }
+  CHECK(worst_norm < 1e-12);
+  CHECK(worst_speed < 1e-6);
+  CHECK(worst_tangent < 2e-6);  // central difference: h^2/6 |T''| = 1.2e-6 here; a wrong r gives k h = 1e-3
+}
+
+TEST_CASE("generate_path: samples every step from 0 to the exact end") {
+  const Path path = compile(kMixed3d, 0.05);
+  for (std::size_t i = 0; i + 1 < path.samples.size(); ++i) {
+    REQUIRE(path.samples[i].l_m == Approx(i * 0.05).margin(1e-9));
+  }
+  CHECK(path.length_m() == Approx(path.commands.back().l_end_m).margin(1e-12));
+  CHECK(path.samples.back().l_m - path.samples[path.samples.size() - 2].l_m <= 0.05 + 1e-12);
+}
+
+TEST_CASE("generate_path: a commanded 90 deg turn turns 90 deg once settled") {
+  for (double angle : {90.0, -90.0}) {
+    const Path path = compile(fmt::format(R"(
+defaults: {{radius_m: 10, omega_n_1pm: 1.0}}
+commands:
+  - straight: {{length_m: 5}}
+  - turn: {{angle_deg: {}}}
+  - straight: {{length_m: 40}}
+)",
+                                          angle));
+    CHECK(std::abs(test::heading_rad(path.samples.back()) - angle * pi / 180.0) < 1e-6);
+    CHECK(std::abs(test::climb_rad(path.samples.back())) < 1e-12);
+  }
+}
+
+TEST_CASE("generate_path: a vertical 90 deg turn and a climb reach their angles") {
+  const Path up = compile(R"(
+commands:
+  - turn: {angle_deg: 90, axis: [0, 1, 0], radius_m: 10}
+  - straight: {length_m: 40}
+)");
+  CHECK(up.samples.back().T().z() == Approx(-1.0).margin(1e-12));  // straight up in NED
+  const Path climb = compile(R"(
+start: {heading_deg: 135}
+commands:
+  - climb: {by_deg: 12}
+  - straight: {length_m: 40}
+  - climb: {to_deg: -7}
+  - straight: {length_m: 40}
+)");
+  CHECK(test::climb_rad(climb.samples.back()) == Approx(-7.0 * pi / 180.0).margin(1e-9));
+  CHECK(test::heading_rad(climb.samples.back()) == Approx(135.0 * pi / 180.0).margin(1e-9));
+}
+
+TEST_CASE("generate_path: a full circle closes and the race track closes") {
+  const Path circle = compile(R"(
+closed: true
+start: {settled: true}
+defaults: {radius_m: 20}
+commands:
+  - turn: {angle_deg: 360}
+)");
+  CHECK(circle.length_m() == Approx(40.0 * pi).epsilon(1e-12));
+  for (const PathSample& s : circle.samples) {
+    REQUIRE(std::abs((s.r_N - Eigen::Vector3d(0, 20, 0)).norm() - 20.0) < 1e-9);
+  }
+  const ClosureError c = closure_error(circle);
+  CHECK(c.position_m < 1e-6 * circle.length_m() / 1000.0);
+  CHECK(c.direction_rad < 1e-9);
+
+  for (const char* name : {"paths/race_track.yaml", "paths/figure_eight.yaml",
+                           "paths/circle.yaml"}) {
+    const Path path = generate_path(load_script(test::source_path(name)));
+    INFO(name);
+    CHECK(path.closed);
+    CHECK(closure_error(path).position_m < 1e-6 * path.length_m() / 1000.0);
+    CHECK(closure_error(path).direction_rad < 1e-9);
+  }
+}
+
+TEST_CASE("generate_path: curvature and its derivative are continuous at command boundaries") {
+  const Path path = compile(kMixed3d);
+  double max_dk = 0.0, max_ddk = 0.0;
+  for (const PathSample& s : path.samples) {
+    max_dk = std::max(max_dk, std::hypot(s.dk1, s.dk2));
+    max_ddk = std::max(max_ddk, std::hypot(s.ddk1, s.ddk2));
+  }
+  // Between neighbouring samples k changes by about max|k'| h and k' by about max|k''| h (the
+  // maxima between samples can be a little higher); a jump would be of the order of k itself.
+  for (std::size_t i = 0; i + 1 < path.samples.size(); ++i) {
+    const PathSample& a = path.samples[i];
+    const PathSample& b = path.samples[i + 1];
+    const double h = b.l_m - a.l_m;
+    REQUIRE(std::hypot(b.k1 - a.k1, b.k2 - a.k2) <= max_dk * h * 1.1);
+    REQUIRE(std::hypot(b.dk1 - a.dk1, b.dk2 - a.dk2) <= max_ddk * h * 1.1);
+  }
+  CHECK(path.commands.size() == 6);
+}
+
+TEST_CASE("generate_path: a straight line is exact") {
+  const Path path = compile(R"(
+start: {position_m: [10, -4, -30], heading_deg: 30, climb_deg: 10}
+commands:
+  - straight: {length_m: 1000}
+)");
+  const Eigen::Vector3d d(std::cos(pi / 18) * std::cos(pi / 6), std::cos(pi / 18) * std::sin(pi / 6),
+                          -std::sin(pi / 18));
+  for (const PathSample& s : path.samples) {
+    REQUIRE((s.r_N - (Eigen::Vector3d(10, -4, -30) + s.l_m * d)).norm() < 1e-9);  // rounding only
+    REQUIRE(s.k1 == 0.0);
+    REQUIRE(s.k2 == 0.0);
+  }
+  CHECK(path.samples.size() == 100001);
+}
+
+TEST_CASE("generate_path: a settled helix keeps its climb angle and cylinder") {
+  const Path path = compile(R"(
+start: {heading_deg: 90, climb_deg: 10, settled: true}
+commands:
+  - helix: {angle_deg: 720, cylinder_radius_m: 20}
+)");
+  const double climb = 10.0 * pi / 180.0;
+  const Eigen::Vector3d axis_point(-20.0, 0.0, 0.0);  // right of east is south
+  for (const PathSample& s : path.samples) {
+    REQUIRE(test::climb_rad(s) == Approx(climb).margin(1e-10));
+    REQUIRE(std::hypot(s.r_N.x() - axis_point.x(), s.r_N.y() - axis_point.y()) ==
+            Approx(20.0).margin(1e-8));
+    REQUIRE(s.curvature() == Approx(std::pow(std::cos(climb), 2) / 20.0).epsilon(1e-12));
+  }
+  // Two turns: back above the start, 2 * 2 pi * 20 * tan(10 deg) higher.
+  const Eigen::Vector3d end = path.samples.back().r_N;
+  CHECK(std::hypot(end.x(), end.y()) < 1e-8);
+  CHECK(-end.z() == Approx(4.0 * pi * 20.0 * std::tan(climb)).epsilon(1e-10));
+}
+
+TEST_CASE("generate_path: the integrator converges at fourth order") {
+  // End position against a fine reference; halving the step divides the error by about 16.
+  const Eigen::Vector3d reference = compile(kMixed3d, 0.005).samples.back().r_N;
+  double previous = 0.0;
+  for (double step : {0.1, 0.05, 0.025}) {
+    const double error = (compile(kMixed3d, step).samples.back().r_N - reference).norm();
+    INFO("step " << step << " error " << error);
+    if (previous > 0.0) {
+      const double order = std::log2(previous / error);
+      CHECK(order > 3.7);
+      CHECK(order < 4.3);
+    }
+    previous = error;
+  }
+  // At the default step the error is far below 1e-9 m per km.
+  const Path fine = compile(kMixed3d, 0.01);
+  const double error = (fine.samples.back().r_N - reference).norm();
+  CHECK(error < 1e-9 * fine.length_m() / 1000.0);
+}
+
+TEST_CASE("Path::at interpolates the samples to high order") {
+  const Path coarse = compile(kMixed3d, 0.05);
+  const Path fine = compile(kMixed3d, 0.01);
+  for (std::size_t i = 3; i < fine.samples.size(); i += 37) {
+    const PathSample& truth = fine.samples[i];
+    const PathSample guess = coarse.at(truth.l_m);
+    REQUIRE((guess.r_N - truth.r_N).norm() < 1e-7);
+    REQUIRE(guess.q_NF.angularDistance(truth.q_NF) < 1e-7);
+    REQUIRE(std::hypot(guess.k1 - truth.k1, guess.k2 - truth.k2) < 1e-5);
+  }
+  CHECK(coarse.at(-1.0).l_m == 0.0);
+  CHECK(coarse.at(1e9).l_m == coarse.length_m());
+}
+
+TEST_CASE("generate_path: every example in paths/ compiles") {
+  for (const char* name : {"paths/race_track.yaml", "paths/figure_eight.yaml",
+                           "paths/vertical_loop.yaml", "paths/helix.yaml", "paths/circle.yaml",
+                           "paths/mixed_3d.yaml"}) {
+    INFO(name);
+    const Path path = generate_path(load_script(test::source_path(name)));
+    CHECK(path.samples.size() > 100);
+  }
+}
+
+TEST_CASE("generate_path: the same script gives bit-identical samples") {
+  const Path a = compile(kMixed3d);
+  const Path b = compile(kMixed3d);
+  REQUIRE(a.samples.size() == b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    REQUIRE(a.samples[i].r_N == b.samples[i].r_N);
+    REQUIRE(a.samples[i].q_NF.coeffs() == b.samples[i].q_NF.coeffs());
+  }
+}

@@ -1,0 +1,6 @@
+# Feasibility module (issue 3): vehicle files, pathcheck's checks, design velocity, speed
+# profile and the curvature fit.
+target_sources(qpath PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/yaml_fields.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/vehicle_yaml.cpp
+)

@@ -1,0 +1,1 @@
+# Benchmarks of the feasibility module (issue 3).

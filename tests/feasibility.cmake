@@ -1,0 +1,2 @@
+# Tests of the feasibility module (issue 3).
+qpath_test(test_vehicle_yaml test_vehicle_yaml.cpp)

@@ -1,0 +1,101 @@
+// Vehicle files: parse, defaults, round trip and file:line:column errors.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "qpath/io/vehicle_yaml.hpp"
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    qpath::parse_vehicle(text, "v.yaml");
+  } catch (const qpath::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("load_vehicle: hummingbird.yaml holds the documented defaults", "[vehicle]") {
+  const qpath::Vehicle v = qpath::load_vehicle(QPATH_SOURCE_DIR "/share/vehicles/hummingbird.yaml");
+  const qpath::Vehicle d;
+  CHECK(v.name == d.name);
+  CHECK(v.a_z_mps2 == -22.0);
+  CHECK(v.delta_T_min == 0.2);
+  CHECK(v.delta_T_max == 1.0);
+  CHECK(v.c_d_1ps == 2.0);
+  CHECK(v.rate_loop_omega_radps == 40.0);
+  CHECK(v.poles.omega_radps == 1.7);
+  CHECK(v.poles.zeta == 0.7);
+  CHECK(v.poles.real_radps == 1.6);
+  CHECK(v.rpm_min == 3000.0);
+  CHECK(v.rpm_max == 6000.0);
+  // Every field equals the struct default.
+  CHECK(qpath::format_vehicle(v) == qpath::format_vehicle(d));
+}
+
+TEST_CASE("load_vehicle: racer.yaml has lower drag", "[vehicle]") {
+  const qpath::Vehicle v = qpath::load_vehicle(QPATH_SOURCE_DIR "/share/vehicles/racer.yaml");
+  CHECK(v.name == "racer");
+  CHECK(v.c_d_1ps >= 0.3);
+  CHECK(v.c_d_1ps <= 0.5);
+}
+
+TEST_CASE("format_vehicle: YAML -> struct -> identical YAML", "[vehicle]") {
+  qpath::Vehicle v;
+  v.name = "odd";
+  v.c_d_1ps = 0.1 + 0.2;  // not exactly representable in short decimal form
+  v.poles.zeta = 0.9;
+  const std::string text = qpath::format_vehicle(v);
+  const qpath::Vehicle back = qpath::parse_vehicle(text, "x.yaml");
+  CHECK(back.c_d_1ps == v.c_d_1ps);
+  CHECK(back.poles.zeta == 0.9);
+  CHECK(qpath::format_vehicle(back) == text);
+}
+
+TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
+  const std::string good = qpath::format_vehicle(qpath::Vehicle{});
+  CHECK(error_of(good) == "no error");
+
+  SECTION("unknown key") {
+    CHECK_THAT(error_of(good + "wings: 2\n"),
+               Catch::StartsWith("v.yaml:18:1: unknown key 'wings' in the vehicle"));
+  }
+  SECTION("missing key") {
+    CHECK_THAT(error_of(replace(good, "c_d_1ps: 2\n", "")),
+               Catch::Contains("missing key c_d_1ps in the vehicle"));
+  }
+  SECTION("not a number") {
+    CHECK_THAT(error_of(replace(good, "c_d_1ps: 2", "c_d_1ps: lots")),
+               Catch::StartsWith("v.yaml:5:10: expected a number for c_d_1ps, got 'lots'"));
+  }
+  SECTION("out of range") {
+    CHECK_THAT(error_of(replace(good, "a_z_mps2: -22", "a_z_mps2: 22")),
+               Catch::StartsWith("v.yaml:2:11: expected a_z_mps2 in"));
+    CHECK_THAT(error_of(replace(good, "delta_T_max: 1", "delta_T_max: 0.1")),
+               Catch::StartsWith("v.yaml:4:14: expected delta_T_max > delta_T_min"));
+  }
+  SECTION("cannot hover") {
+    CHECK_THAT(error_of(replace(good, "a_z_mps2: -22", "a_z_mps2: -9")),
+               Catch::Contains("cannot hover"));
+  }
+  SECTION("pole missing or bad") {
+    CHECK_THAT(error_of(replace(good, "  zeta: 0.7\n", "")),
+               Catch::Contains("missing key zeta in poles"));
+    CHECK_THAT(error_of(replace(good, "  zeta: 0.7", "  zeta: -1")), Catch::StartsWith("v.yaml:"));
+  }
+  SECTION("invalid YAML") {
+    CHECK_THAT(error_of("name: [a\n"), Catch::StartsWith("v.yaml:"));
+  }
+  SECTION("not a mapping") {
+    CHECK_THAT(error_of("- 1\n"), Catch::StartsWith("v.yaml:1:1"));
+  }
+}

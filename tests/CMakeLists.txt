@@ -15,6 +15,9 @@ endfunction()
 
 qpath_test(test_curvature_filter test_curvature_filter.cpp)
 qpath_test(test_path_generator test_path_generator.cpp)
+qpath_test(test_script_yaml test_script_yaml.cpp)
+qpath_test(test_path_csv test_path_csv.cpp)
+qpath_test(test_pathc_cli test_pathc_cli.cpp)
 
 # Each module's own tests (one file per module, so that work on modules stays apart).
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)

@@ -1,0 +1,81 @@
+// The path CSV: written exactly, read back exactly, malformed input rejected with a location.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "path_test_support.hpp"
+#include "qpath/io/path_csv.hpp"
+
+using namespace qpath;
+
+namespace {
+
+std::string csv_of(const Path& path) {
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "qpath_test_path_csv.csv").string();
+  {
+    OutputFile out(file);
+    write_path_csv(path, out);
+    out.commit();
+  }
+  std::string text = read_text_file(file);
+  std::filesystem::remove(file);
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("write_path_csv: header and one row per sample") {
+  const Path path = test::compile("commands:\n  - straight: {length_m: 1}\n");
+  const std::string text = csv_of(path);
+  CHECK(text.substr(0, text.find('\n')) == path_csv_header());
+  CHECK(std::count(text.begin(), text.end(), '\n') == 102);
+  CHECK(text.find("\n0.5,0.5,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n") != std::string::npos);
+}
+
+TEST_CASE("parse_path_csv: reads back exactly what was written") {
+  const Path path = generate_path(load_script(test::source_path("paths/race_track.yaml")));
+  const Path back = parse_path_csv(csv_of(path), "race.csv");
+  REQUIRE(back.samples.size() == path.samples.size());
+  for (std::size_t i = 0; i < path.samples.size(); ++i) {
+    const PathSample& a = path.samples[i];
+    const PathSample& b = back.samples[i];
+    REQUIRE(a.l_m == b.l_m);
+    REQUIRE(a.r_N == b.r_N);
+    REQUIRE(a.q_NF.coeffs() == b.q_NF.coeffs());
+    REQUIRE(a.ddk1 == b.ddk1);
+    REQUIRE(a.command == b.command);
+  }
+  CHECK(back.closed);
+  CHECK(back.step_m == Approx(0.01).epsilon(1e-12));
+  CHECK(back.commands.size() == 5);
+  CHECK(back.commands[1].l_start_m == Approx(path.commands[1].l_start_m).margin(0.01));
+}
+
+TEST_CASE("parse_path_csv: an open path is not taken for closed") {
+  const Path path = test::compile("commands:\n  - turn: {angle_deg: 90}\n");
+  CHECK_FALSE(parse_path_csv(csv_of(path), "open.csv").closed);
+}
+
+TEST_CASE("parse_path_csv: malformed input names line and column") {
+  const std::string header = path_csv_header() + "\n";
+  const std::string row = "0,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n";
+  const std::string row2 = "0.01,0.01,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n";
+  CHECK_THROWS_WITH(parse_path_csv("", "p.csv"), "p.csv:1:1: empty file; expected a path CSV");
+  CHECK_THROWS_WITH(parse_path_csv("l_m,x_m\n", "p.csv"),
+                    Catch::StartsWith("p.csv:1:1: missing column 'y_m'"));
+  CHECK_THROWS_WITH(parse_path_csv(header + row + "0.01,abc,0\n", "p.csv"),
+                    "p.csv:3:1: expected 24 fields, got 3");
+  CHECK_THROWS_WITH(
+      parse_path_csv(header + row + "0.01,x,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n", "p.csv"),
+      "p.csv:3:6: expected a finite number in column x_m, got 'x'");
+  CHECK_THROWS_WITH(parse_path_csv(header + row + row, "p.csv"),
+                    "p.csv:3:1: expected l_m to increase from row to row");
+  CHECK_THROWS_WITH(
+      parse_path_csv(header + row + "0.01,0,0,0,2,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n", "p.csv"),
+      "p.csv:3:12: expected a unit quaternion in qw, qx, qy, qz");
+  CHECK_THROWS_WITH(parse_path_csv(header + row, "p.csv"),
+                    "p.csv:2:1: expected at least two samples");
+  CHECK_NOTHROW(parse_path_csv(header + row + row2, "p.csv"));
+}

@@ -1,0 +1,80 @@
+// pathc as a user runs it: exit codes, messages, stdin, and no half-written files.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "path_test_support.hpp"
+#include "tool_runner.hpp"
+
+using namespace qpath::test;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("qpath_pathc_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+}  // namespace
+
+TEST_CASE("pathc: compiles an example to CSV with a summary on stderr") {
+  const fs::path out = scratch("race.csv");
+  const ToolResult r = run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") +
+                                " -o " + out.string());
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.empty());
+  CHECK(r.err.find("race_track: 5 commands, length 214.248 m, 21426 samples") != std::string::npos);
+  CHECK(r.err.find("closed path: closure error") != std::string::npos);
+  CHECK(fs::file_size(out) > 1'000'000);
+  // Nothing temporary left next to the output.
+  for (const auto& entry : fs::directory_iterator(out.parent_path())) {
+    CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
+  }
+}
+
+TEST_CASE("pathc: reads the script from stdin and writes CSV to stdout") {
+  const ToolResult r = run_tool(tool("pathc") + " - --step 0.5 -q",
+                                "commands:\n  - straight: {length_m: 2}\n");
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.empty());
+  CHECK(r.out.substr(0, 8) == "l_m,x_m,");
+  CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 6);  // header + l = 0, 0.5, ..., 2
+}
+
+TEST_CASE("pathc: a bad script is exit code 2 with file:line:column, and the old output stays") {
+  const fs::path script = scratch("bad.yaml");
+  const fs::path out = scratch("keep.csv");
+  write(script, "commands:\n  - straight: {length_m: -1}\n");
+  write(out, "previous content\n");
+  const ToolResult r = run_tool(tool("pathc") + " " + script.string() + " -o " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK(r.err == "pathc: error: " + script.string() + ":2:26: expected length_m > 0, got -1\n");
+  CHECK(qpath::read_text_file(out.string()) == "previous content\n");
+}
+
+TEST_CASE("pathc: usage errors are exit code 2; --help teaches and exits 0") {
+  CHECK(run_tool(tool("pathc")).exit_code == 2);
+  CHECK(run_tool(tool("pathc") + " x.yaml --step -1").exit_code == 2);
+  CHECK(run_tool(tool("pathc") + " x.yaml --bogus").exit_code == 2);
+  const ToolResult missing = run_tool(tool("pathc") + " /nonexistent.yaml");
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.err == "pathc: error: /nonexistent.yaml: cannot open file for reading\n");
+  const ToolResult help = run_tool(tool("pathc") + " --help");
+  CHECK(help.exit_code == 0);
+  CHECK(help.out.find("[m]") != std::string::npos);
+  CHECK(help.out.find("Exit codes") != std::string::npos);
+}
+
+TEST_CASE("pathc: an unwritable output is exit code 2 and leaves nothing behind") {
+  const ToolResult r = run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") +
+                                " -o /nonexistent-dir/x.csv");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("/nonexistent-dir/x.csv: cannot create output file") != std::string::npos);
+}
+
+TEST_CASE("pathc: the same script gives byte-identical output") {
+  const std::string command = tool("pathc") + " -q " + source_path("paths/mixed_3d.yaml");
+  CHECK(run_tool(command).out == run_tool(command).out);
+}

@@ -1,0 +1,156 @@
+// Reading scripts: every malformed input gets one clear error naming file:line:column.
+#include <catch2/catch.hpp>
+
+#include <fmt/format.h>
+
+#include "path_test_support.hpp"
+
+using namespace qpath;
+
+namespace {
+
+// The message of the InputError that parsing and compiling the script throws ("" if none).
+std::string error_of(const std::string& yaml, std::size_t max_samples = 50'000'000) {
+  try {
+    GenerateOptions options;
+    options.max_samples = max_samples;
+    generate_path(parse_script(yaml, "bad.yaml"), options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("parse_script: reads every documented key") {
+  const Script s = parse_script(R"(
+name: demo
+closed: true
+start: {position_m: [1, 2, -3], heading_deg: 45, climb_deg: 5, settled: true}
+defaults: {radius_m: 20, omega_n_1pm: 2, ramp_m: 1.5, step_m: 0.02}
+commands:
+  - straight: {length_m: 10}
+  - turn: {angle_deg: -90, axis: [0, 1, 0], kmax_1pm: 0.25, omega_n_1pm: 3, ramp_m: 0}
+  - climb: {by_deg: 10}
+  - climb: {to_deg: 0, radius_m: 40}
+  - helix: {angle_deg: 360, cylinder_radius_m: 12, axis: [0, 0, -1]}
+)",
+                                "demo.yaml");
+  CHECK(s.name == "demo");
+  CHECK(s.closed);
+  CHECK(s.start.position_m == Eigen::Vector3d(1, 2, -3));
+  CHECK(s.start.heading_deg == 45.0);
+  CHECK(s.start.settled);
+  CHECK(s.defaults.kmax_1pm == 1.0 / 20.0);
+  CHECK(s.defaults.step_m == 0.02);
+  REQUIRE(s.commands.size() == 5);
+  const auto& turn = std::get<Turn>(s.commands[1].kind);
+  CHECK(turn.angle_deg == -90.0);
+  CHECK(turn.axis_N == Eigen::Vector3d(0, 1, 0));
+  CHECK(*s.commands[1].overrides.kmax_1pm == 0.25);
+  CHECK(*s.commands[1].overrides.ramp_m == 0.0);
+  CHECK(s.commands[1].where.line == 8);
+  CHECK(s.commands[1].where.column == 5);
+  CHECK(*std::get<Climb>(s.commands[3].kind).to_deg == 0.0);
+  CHECK(*s.commands[3].overrides.kmax_1pm == 1.0 / 40.0);
+  CHECK(std::get<Helix>(s.commands[4].kind).cylinder_radius_m == 12.0);
+}
+
+TEST_CASE("parse_script: the defaults are the documented ones") {
+  const Script s = parse_script("commands:\n  - straight: {length_m: 1}\n", "d.yaml");
+  CHECK(s.defaults.kmax_1pm == 0.1);
+  CHECK(s.defaults.omega_n_1pm == 1.0);
+  CHECK(s.defaults.ramp_m == 0.0);
+  CHECK(s.defaults.step_m == 0.01);
+  CHECK(s.start.position_m == Eigen::Vector3d::Zero());
+  CHECK_FALSE(s.closed);
+}
+
+TEST_CASE("format_script: writes a script that compiles to the identical path") {
+  const Script original = load_script(test::source_path("paths/mixed_3d.yaml"));
+  const std::string text = format_script(original);
+  const Script again = parse_script(text, "again.yaml");
+  CHECK(format_script(again) == text);
+  const Path a = generate_path(original);
+  const Path b = generate_path(again);
+  REQUIRE(a.samples.size() == b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    REQUIRE(a.samples[i].r_N == b.samples[i].r_N);
+    REQUIRE(a.samples[i].k1 == b.samples[i].k1);
+  }
+}
+
+TEST_CASE("parse_script: bad input names file:line:column and what was expected") {
+  struct Case {
+    const char* what;
+    std::string yaml;
+    std::string expected;  // the start of the message
+  };
+  const std::string head = "commands:\n";
+  const std::vector<Case> cases = {
+      {"unknown key", head + "  - straight: {length_m: 10, lenght_m: 3}\n",
+       "bad.yaml:2:30: unknown key 'lenght_m' in straight; expected one of: length_m"},
+      {"unknown command", head + "  - jump: {height_m: 3}\n",
+       "bad.yaml:2:5: unknown key 'jump' in a command; expected one of: climb, helix, straight"},
+      {"unknown top-level key", "comands:\n  - straight: {length_m: 1}\n",
+       "bad.yaml:1:1: unknown key 'comands' in the script"},
+      {"wrong type", head + "  - straight: {length_m: ten}\n",
+       "bad.yaml:2:26: expected a number for length_m, got 'ten'"},
+      {"wrong type (list)", head + "  - straight: {length_m: [1, 2]}\n",
+       "bad.yaml:2:26: expected a number for length_m"},
+      {"missing value", head + "  - turn: {axis: [0, 0, 1]}\n",
+       "bad.yaml:2:11: missing key 'angle_deg' in turn"},
+      {"missing commands", "name: x\n", "bad.yaml:1:1: missing key 'commands'"},
+      {"empty command list", "commands: []\n",
+       "bad.yaml:1:11: expected a non-empty list of commands"},
+      {"negative length", head + "  - straight: {length_m: -5}\n",
+       "bad.yaml:2:26: expected length_m > 0, got -5"},
+      {"zero length", head + "  - straight: {length_m: 0}\n",
+       "bad.yaml:2:26: expected length_m > 0, got 0"},
+      {"zero curvature", head + "  - turn: {angle_deg: 90, kmax_1pm: 0}\n",
+       "bad.yaml:2:37: expected kmax_1pm > 0, got 0"},
+      {"negative radius", "defaults: {radius_m: -3}\n" + head + "  - straight: {length_m: 1}\n",
+       "bad.yaml:1:22: expected radius_m > 0, got -3"},
+      {"zero angle", head + "  - turn: {angle_deg: 0}\n",
+       "bad.yaml:2:23: expected a nonzero angle_deg"},
+      {"NaN", head + "  - straight: {length_m: .nan}\n",
+       "bad.yaml:2:26: expected a finite number for length_m, got '.nan'"},
+      {"infinity", head + "  - turn: {angle_deg: .inf}\n",
+       "bad.yaml:2:23: expected a finite number for angle_deg, got '.inf'"},
+      {"zero axis", head + "  - turn: {angle_deg: 90, axis: [0, 0, 0]}\n",
+       "bad.yaml:2:33: expected a nonzero vector for axis"},
+      {"short axis", head + "  - turn: {angle_deg: 90, axis: [0, 1]}\n",
+       "bad.yaml:2:33: expected a list of three numbers [x, y, z] for axis"},
+      {"axis parallel to the tangent", head + "  - turn: {angle_deg: 90, axis: [2, 0, 0]}\n",
+       "bad.yaml:2:5: turn axis is parallel to the direction of flight at l = 0.000 m"},
+      {"helix axis parallel", "start: {climb_deg: 90}\n" + head +
+                                  "  - helix: {angle_deg: 90, cylinder_radius_m: 5}\n",
+       "bad.yaml:3:5: helix axis is parallel to the direction of flight"},
+      {"both radius and kmax", head + "  - turn: {angle_deg: 9, radius_m: 5, kmax_1pm: 0.2}\n",
+       "bad.yaml:2:36: give either kmax_1pm or radius_m, not both"},
+      {"duplicate key", head + "  - straight: {length_m: 1, length_m: 2}\n",
+       "bad.yaml:2:29: duplicate key 'length_m'"},
+      {"two commands in one entry", head + "  - {straight: {length_m: 1}, turn: {angle_deg: 9}}\n",
+       "bad.yaml:2:5: expected exactly one command per list entry"},
+      {"ramps longer than the turn", head + "  - turn: {angle_deg: 10, radius_m: 10, ramp_m: 5}\n",
+       "bad.yaml:2:5: turn of 10 deg is too short for clothoid ramps of 5 m"},
+      {"climb past vertical", head + "  - climb: {by_deg: 100}\n",
+       "bad.yaml:2:5: climb would reach 100 deg"},
+      {"invalid YAML", head + "  - straight: {length_m: 1\n", "bad.yaml:3:1: invalid YAML"},
+      {"not a mapping", "- 1\n- 2\n", "bad.yaml:1:1: expected a mapping with at least"},
+      {"too many samples", head + "  - straight: {length_m: 1000}\n  - straight: {length_m: 1e9}\n",
+       "bad.yaml:3:5: the path would need 1e+11 samples at step 0.01 m, more than the limit"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what << "\n" << c.yaml);
+    const std::string message = error_of(c.yaml);
+    CHECK(message.substr(0, c.expected.size()) == c.expected);
+    CHECK(message.find('\n') == std::string::npos);  // one line
+  }
+}
+
+TEST_CASE("load_script: a missing file is an input error naming the file") {
+  CHECK_THROWS_WITH(load_script("/nonexistent/x.yaml"),
+                    "/nonexistent/x.yaml: cannot open file for reading");
+}

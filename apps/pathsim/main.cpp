@@ -1,0 +1,253 @@
+// pathsim: fly a path in closed-loop simulation (NDI trajectory control, path reference model with
+// pseudo control hedging) and write a CSV log and a summary.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../common/tool_main.hpp"
+#include "qpath/io/output_file.hpp"
+#include "qpath/io/path_csv.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/sim/simulator.hpp"
+#include "qpath/vehicle.hpp"
+#if __has_include("qpath/io/vehicle_yaml.hpp")
+#include "qpath/io/vehicle_yaml.hpp"
+#define QPATH_HAVE_VEHICLE_YAML 1
+#endif
+
+namespace {
+
+struct Options {
+  std::string path;
+  std::string vehicle;
+  std::optional<double> speed_mps;
+  std::string schedule;
+  std::string speed_steps;
+  std::string pch = "on";
+  bool compare = false;
+  std::string wind;
+  std::vector<std::string> gusts;
+  std::string turbulence;
+  std::uint64_t seed = 1;
+  int laps = 1;
+  std::string yaw = "zero";
+  std::string output;
+  std::string output_off;
+  double log_rate_hz = qpath::sim::SimConfig{}.log_rate_hz;
+  double plant_rate_hz = qpath::sim::SimConfig{}.plant_rate_hz;
+  double control_rate_hz = qpath::sim::SimConfig{}.control_rate_hz;
+  double omega_v_radps = qpath::sim::ReferenceModelConfig{}.omega_v_radps;
+  std::optional<double> duration_s;
+  bool limit_thrust_rate = false;
+  bool quiet = false;
+};
+
+void setup(CLI::App& app, Options& o) {
+  app.description(
+      "Fly a path in closed-loop simulation: path reference model (eq 18) with pseudo control\n"
+      "hedging (eq 19) -> NDI trajectory controller (eq 13-17) -> rate loop -> multirotor with\n"
+      "drag, motor lag and thrust saturation, in optional wind. Writes a CSV log (columns: see\n"
+      "qpath/io/sim_log_csv.hpp) and a summary on stderr.\n\n"
+      "Examples:\n"
+      "  pathsim paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 12 "
+      "--compare\n"
+      "  pathsim track.csv --vehicle v.yaml --speed-steps 0:5,20:12 -o log.csv\n"
+      "  pathsim paths/race_track.yaml --vehicle v.yaml --speed 8 --gust 5:2:0,5,0 --laps 2\n\n"
+      "Exit codes: 0 ok, 2 usage or input error, 3 internal error.");
+  app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin")
+      ->required();
+  app.add_option("--vehicle", o.vehicle,
+                 "Vehicle file (YAML); without it the paper's vehicle (Hummingbird defaults)");
+  auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")
+                    ->check(CLI::NonNegativeNumber);
+  auto* schedule = app.add_option("--schedule", o.schedule,
+                                  "Speed-versus-arclength profile CSV (columns l_m, speed_mps)")
+                       ->check(CLI::ExistingFile);
+  auto* steps =
+      app.add_option("--speed-steps", o.speed_steps,
+                     "Speed steps in time \"t:v,t:v,...\" [s:m/s]; zero before the first");
+  speed->excludes(schedule)->excludes(steps);
+  schedule->excludes(steps);
+  app.add_option("--pch", o.pch, "Pseudo control hedging")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_flag("--compare", o.compare,
+               "Fly with and without PCH and print both summaries side by side");
+  app.add_option("--wind", o.wind, "Constant wind \"N,E,D\" [m/s] (air velocity in NED)");
+  app.add_option("--gust", o.gusts,
+                 "Discrete 1-cos gust \"t0:duration:N,E,D\" [s:s:m/s] (peak air velocity); "
+                 "repeatable");
+  app.add_option("--turbulence", o.turbulence,
+                 "Dryden-like turbulence \"SIGMA[:L]\" [m/s, m] (default L = 50 m)");
+  app.add_option("--seed", o.seed, "Seed of the turbulence generator")->capture_default_str();
+  app.add_option("--laps", o.laps, "Laps of a closed path")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--yaw", o.yaw, "Yaw mode: zero (zero yaw rate) or align (body x with path)")
+      ->check(CLI::IsMember({"zero", "align"}))
+      ->capture_default_str();
+  app.add_option("-o,--output", o.output,
+                 "Write the log CSV here ('-' = stdout); with --compare: the PCH-on run");
+  app.add_option("--output-off", o.output_off, "With --compare: write the PCH-off log here");
+  app.add_option("--log-rate", o.log_rate_hz, "Log rows per second; divides the plant rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--plant-rate", o.plant_rate_hz, "Plant (RK4) rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--control-rate", o.control_rate_hz,
+                 "Controller rate; divides the plant rate [Hz]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--omega-v", o.omega_v_radps, "Reference model bandwidth w_v (eq 18) [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s,
+                 "Fly this long [s] (default: until the end of the path or last lap + 1 s)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--limit-thrust-rate", o.limit_thrust_rate,
+               "The thrust model also limits |d delta_T/dt| to the vehicle's thrust-rate limit");
+  app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
+}
+
+std::vector<double> parse_numbers(const std::string& text, char sep, const std::string& what) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find(sep, start);
+    const std::string part = text.substr(start, end == std::string::npos ? end : end - start);
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stod(part, &used));
+      if (used != part.size() || !std::isfinite(out.back())) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw qpath::InputError(
+          fmt::format("{}: expected a number, got '{}' in '{}'", what, part, text));
+    }
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+Eigen::Vector3d parse_vector(const std::string& text, const std::string& what) {
+  const std::vector<double> v = parse_numbers(text, ',', what);
+  if (v.size() != 3) {
+    throw qpath::InputError(fmt::format("{}: expected \"N,E,D\", got '{}'", what, text));
+  }
+  return {v[0], v[1], v[2]};
+}
+
+qpath::sim::Gust parse_gust(const std::string& text) {
+  const std::size_t a = text.find(':');
+  const std::size_t b = a == std::string::npos ? a : text.find(':', a + 1);
+  if (b == std::string::npos) {
+    throw qpath::InputError(fmt::format("--gust: expected \"t0:duration:N,E,D\", got '{}'", text));
+  }
+  qpath::sim::Gust g;
+  g.start_s = parse_numbers(text.substr(0, a), ',', "--gust start").at(0);
+  g.duration_s = parse_numbers(text.substr(a + 1, b - a - 1), ',', "--gust duration").at(0);
+  g.amplitude_N_mps = parse_vector(text.substr(b + 1), "--gust amplitude");
+  if (!(g.duration_s > 0.0)) throw qpath::InputError("--gust: duration must be > 0 s");
+  return g;
+}
+
+qpath::Path load_path(const std::string& file) {
+  const std::string text = qpath::read_text_file(file);
+  const std::string name = file == "-" ? "<stdin>" : file;
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text.compare(first, 4, "l_m,") == 0) {
+    return qpath::parse_path_csv(text, name);
+  }
+  return qpath::generate_path(qpath::parse_script(text, name));
+}
+
+qpath::Vehicle load_vehicle_file(const std::string& file) {
+  if (file.empty()) return qpath::Vehicle{};
+#ifdef QPATH_HAVE_VEHICLE_YAML
+  return qpath::load_vehicle(file);
+#else
+  throw qpath::InputError(
+      "--vehicle: this build has no vehicle file reader yet; omit --vehicle "
+      "to fly the paper's vehicle");
+#endif
+}
+
+qpath::sim::SimConfig make_config(const Options& o) {
+  qpath::sim::SimConfig c;
+  if (o.speed_mps) c.speed = qpath::sim::ConstantSpeed{*o.speed_mps};
+  if (!o.schedule.empty()) {
+    c.speed = qpath::sim::parse_speed_profile_csv(qpath::read_text_file(o.schedule), o.schedule);
+  }
+  if (!o.speed_steps.empty()) c.speed = qpath::sim::parse_speed_steps(o.speed_steps);
+  c.pch = o.pch == "on";
+  if (!o.wind.empty()) c.wind.constant_N_mps = parse_vector(o.wind, "--wind");
+  for (const std::string& g : o.gusts) c.wind.gusts.push_back(parse_gust(g));
+  if (!o.turbulence.empty()) {
+    const std::vector<double> t = parse_numbers(o.turbulence, ':', "--turbulence");
+    if (t.size() > 2 || t[0] < 0.0 || (t.size() == 2 && !(t[1] > 0.0))) {
+      throw qpath::InputError(fmt::format(
+          "--turbulence: expected \"SIGMA[:L]\" with SIGMA >= 0 m/s and L > 0 m, got '{}'",
+          o.turbulence));
+    }
+    qpath::sim::Turbulence turbulence;
+    turbulence.sigma_mps = t[0];
+    if (t.size() == 2) turbulence.length_scale_m = t[1];
+    turbulence.seed = o.seed;
+    c.wind.turbulence = turbulence;
+  }
+  c.laps = o.laps;
+  c.yaw.mode = *qpath::sim::parse_yaw_mode(o.yaw);
+  c.log_rate_hz = o.log_rate_hz;
+  c.plant_rate_hz = o.plant_rate_hz;
+  c.control_rate_hz = o.control_rate_hz;
+  c.reference.omega_v_radps = o.omega_v_radps;
+  c.duration_s = o.duration_s;
+  c.limit_thrust_rate = o.limit_thrust_rate;
+  return c;
+}
+
+qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicle,
+                           const qpath::sim::SimConfig& config, const std::string& output) {
+  if (output.empty()) return qpath::sim::simulate(path, vehicle, config);
+  qpath::OutputFile out(output);
+  qpath::SimLogCsvWriter log(out);
+  const auto summary = qpath::sim::simulate(path, vehicle, config,
+                                            [&](const qpath::sim::SimSample& s) { log.write(s); });
+  log.finish();
+  out.commit();
+  return summary;
+}
+
+int run(const Options& o) {
+  if (!o.output_off.empty() && !o.compare) {
+    throw qpath::InputError("--output-off is only meaningful with --compare");
+  }
+  const qpath::Path path = load_path(o.path);
+  const qpath::Vehicle vehicle = load_vehicle_file(o.vehicle);
+  qpath::sim::SimConfig config = make_config(o);
+  qpath::sim::check_config(config, vehicle, path);
+  const std::string name = path.name.empty() ? o.path : path.name;
+  if (o.compare) {
+    config.pch = true;
+    const auto on = fly(path, vehicle, config, o.output);
+    config.pch = false;
+    const auto off = fly(path, vehicle, config, o.output_off);
+    if (!o.quiet) fmt::print(stderr, "{}", qpath::sim::format_sim_comparison(on, off, name));
+    return qpath::apps::kOk;
+  }
+  const auto summary = fly(path, vehicle, config, o.output);
+  if (!o.quiet) fmt::print(stderr, "{}", qpath::sim::format_sim_summary(summary, name));
+  return qpath::apps::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"", "pathsim"};
+  Options options;
+  setup(app, options);
+  return qpath::apps::tool_main(app, argc, argv, [&] { return run(options); });
+}

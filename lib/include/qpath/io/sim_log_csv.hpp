@@ -1,0 +1,54 @@
+#pragma once
+// The pathsim log as CSV: one header row, then one row per logged sample. Numbers are written in
+// their shortest exact form, so equal runs give byte-identical files. Columns (units in names):
+//
+//   t_s                         time
+//   lap                         lap of the reference (from 0)
+//   l_m, ldot_mps, lddot_mps2, ldddot_mps3   reference progression on the path (l wrapped), eq 18
+//   p_h_mps3                    hedging signal used in eq 18 at this step (eq 19)
+//   speed_cmd_mps               commanded path speed l_dot_des
+//   x_ref_m ... z_ref_m         reference position r(l)
+//   vx_ref_mps ... vz_ref_mps   reference velocity (eq 3)
+//   ax_ref_mps2 ... az_ref_mps2 reference acceleration (eq 5)
+//   x_m ... z_m, vx_mps ... vz_mps, ax_mps2 ... az_mps2   actual position, velocity, acceleration
+//   cross_track_m               distance to the closest path point
+//   along_track_m               l_ref - l_closest (wrapped on closed paths)
+//   l_closest_m                 arclength of the closest path point
+//   delta_T_cmd, delta_T        thrust commanded (dynamic extension) and produced (after the lag)
+//   delta_T_dot_cmd_1ps         thrust rate from eq 14
+//   delta_T_dot_est_1ps         thrust rate the thrust model delivers (PCH estimate)
+//   saturated                   1 while the thrust model cut the requested rate
+//   p_cmd_radps, q_cmd_radps, r_cmd_radps   body rates commanded (after the limits)
+//   p_radps, q_radps, r_radps   body rates
+//   qw, qx, qy, qz              attitude q_NB (Hamilton, scalar first)
+//   rpm                         rpm_max sqrt(delta_T)
+//   wind_x_mps ... wind_z_mps   air velocity in N
+// All vectors are in N (NED), body rates in B.
+
+#include <string>
+
+#include <fmt/format.h>
+
+#include "qpath/io/output_file.hpp"
+#include "qpath/sim/simulator.hpp"
+
+namespace qpath {
+
+//! The header row of the log (without the line end).
+std::string sim_log_csv_header();
+
+//! Writes the header on construction and one row per write(); buffered, flushed by finish().
+class SimLogCsvWriter {
+ public:
+  explicit SimLogCsvWriter(OutputFile& out);
+  //! Appends one row.
+  void write(const sim::SimSample& sample);
+  //! Writes what is buffered (call before committing the file).
+  void finish();
+
+ private:
+  OutputFile& out_;
+  fmt::memory_buffer buffer_;
+};
+
+}  // namespace qpath

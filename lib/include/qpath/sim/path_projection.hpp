@@ -1,0 +1,36 @@
+#pragma once
+// Cross-track error: the distance from the vehicle to the closest point of the sampled path,
+// found by a local descent along the samples from a hint (the previous closest point and the
+// reference's arclength), then refined on the neighbouring chords. Cheap per call: the descent
+// moves a few samples per step in normal flight.
+
+#include <cstddef>
+
+#include <Eigen/Core>
+
+#include "qpath/path.hpp"
+
+namespace qpath::sim {
+
+struct Projection {
+  double l_m = 0.0;         //!< arclength of the closest point [m]
+  double distance_m = 0.0;  //!< cross-track error [m]
+};
+
+class PathProjector {
+ public:
+  //! Keeps a reference to path (which must outlive the projector).
+  explicit PathProjector(const Path& path);
+  //! Closest path point to r_N near the previous answer and near l_hint (both searched locally).
+  Projection project(const Eigen::Vector3d& r_N, double l_hint_m);
+
+ private:
+  std::size_t descend(const Eigen::Vector3d& r_N, std::size_t start) const;
+  Projection refine(const Eigen::Vector3d& r_N, std::size_t i) const;
+  std::size_t index_of(double l_m) const;
+  const Path& path_;
+  std::size_t count_;  // distinct samples (closed paths: the last one repeats the first)
+  std::size_t last_ = 0;
+};
+
+}  // namespace qpath::sim

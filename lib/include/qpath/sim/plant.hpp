@@ -1,0 +1,65 @@
+#pragma once
+// The simulated multirotor (DESIGN.md, "Closed loop"): translational dynamics with wind-relative
+// linear drag (eq 12, 15), attitude quaternion driven by the body rates, the body rates driven by
+// the angular acceleration the inner rate loop asks for (the linearized rate dynamics), and the
+// normalized thrust behind a first-order motor lag with saturation.
+//
+// Like Drake's plants, Plant holds parameters only: it evaluates derivatives of a given state for
+// a given input; the simulator integrates them.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "qpath/vehicle.hpp"
+
+namespace qpath::sim {
+
+//! Continuous state of the vehicle.
+struct PlantState {
+  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();             //!< position of R in N (NED) [m]
+  Eigen::Vector3d v_N = Eigen::Vector3d::Zero();             //!< velocity relative to N, in N [m/s]
+  Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();  //!< attitude, B -> N, unit
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();         //!< body rates (p, q, r) [rad/s]
+  double delta_T = 0.0;  //!< normalized thrust actually produced [-]
+};
+
+//! Time derivative of PlantState; q_dot is in Eigen's coeffs() order (x, y, z, w).
+struct PlantDerivative {
+  Eigen::Vector3d r_dot = Eigen::Vector3d::Zero();      //!< [m/s]
+  Eigen::Vector3d v_dot = Eigen::Vector3d::Zero();      //!< [m/s^2]
+  Eigen::Vector4d q_dot = Eigen::Vector4d::Zero();      //!< [1/s]
+  Eigen::Vector3d omega_dot = Eigen::Vector3d::Zero();  //!< [rad/s^2]
+  double delta_T_dot = 0.0;                             //!< [1/s]
+};
+
+//! Inputs of the plant at one instant.
+struct PlantInput {
+  Eigen::Vector3d omega_dot_B = Eigen::Vector3d::Zero();  //!< from the rate loop [rad/s^2]
+  double delta_T_cmd = 0.0;  //!< thrust command into the motor lag; clamped to the limits [-]
+  Eigen::Vector3d wind_N = Eigen::Vector3d::Zero();  //!< air velocity relative to N, in N [m/s]
+};
+
+class Plant {
+ public:
+  //! Takes a_z, c_d, g, the thrust limits, the motor time constant and rpm_max from vehicle.
+  explicit Plant(const Vehicle& vehicle);
+
+  //! Inertial acceleration, eq 12 with drag eq 15: R_NB (0,0,delta_T a_z) - c_d (v - w) + g.
+  Eigen::Vector3d acceleration(const PlantState& x, const Eigen::Vector3d& wind_N) const;
+  //! All state derivatives: eq 12/15, q_dot = 1/2 q o (0, omega), omega_dot = input, and
+  //! delta_T_dot = (clamp(cmd) - delta_T) / tau (first-order motor lag with saturation).
+  PlantDerivative derivative(const PlantState& x, const PlantInput& u) const;
+  //! x + h dx, with the quaternion renormalized.
+  static PlantState add(const PlantState& x, const PlantDerivative& dx, double h);
+  //! Rotor speed shown for a thrust: rpm_max sqrt(delta_T) [rpm].
+  double rpm(double delta_T) const;
+  //! Hovering at r_N with body x along heading_rad (from north) and delta_T = g / |a_z|.
+  PlantState hover(const Eigen::Vector3d& r_N, double heading_rad) const;
+  //! delta_T clamped to [delta_T_min, delta_T_max].
+  double clamp_thrust(double delta_T) const;
+
+ private:
+  double a_z_, c_d_, g_, delta_min_, delta_max_, tau_, rpm_max_;
+};
+
+}  // namespace qpath::sim

@@ -1,0 +1,76 @@
+#pragma once
+// The nonlinear path reference model (paper, section 3.2): the path progression l(t) follows the
+// commanded speed through the second-order filter of eq 18, slowed by the hedging signal p_h
+// (eq 19); the path state at l turns (l_dot, l_ddot, l_dddot) into the inertial reference
+// trajectory xi_R = [r, v, a] and the pseudo-control nu_R = j (eq 3, 5, 8).
+//
+// The progression is counted over the whole flight (lap after lap on a closed path); the path is
+// looked up at l modulo its length. At the end of the flight (the end of an open path, or of the
+// last lap) the reference stops: once the remaining arclength is no more than the distance the
+// filter needs to stop (2 l_dot / w_v + l_ddot / w_v^2), the commanded speed becomes zero.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "qpath/path.hpp"
+
+namespace qpath::sim {
+
+//! Settings of eq 18.
+struct ReferenceModelConfig {
+  double omega_v_radps = 1.0;  //!< w_v, bandwidth of the speed response (critically damped) [rad/s]
+};
+
+//! State of the progression.
+struct ReferenceState {
+  double l_m = 0.0;          //!< progression since the start (not wrapped) [m]
+  double l_dot_mps = 0.0;    //!< [m/s]
+  double l_ddot_mps2 = 0.0;  //!< [m/s^2]
+  bool stopping = false;     //!< the commanded speed is overridden by zero to stop at the end
+  bool arrived = false;      //!< the reference has reached the end (within 1 cm)
+};
+
+class PathReferenceModel {
+ public:
+  //! end_m: total progression of the flight (path length times laps) [m].
+  PathReferenceModel(const ReferenceModelConfig& config, double end_m);
+
+  //! eq 18: l_dddot = w_v^2 (l_dot_des - l_dot) - 2 w_v l_ddot - p_h, with the stop rule applied.
+  double jerk(double l_dot_des_mps, double p_h_mps3) const;
+  //! Advances the state by dt (RK4, l_dot_des and p_h held), applying the stop rule.
+  void step(double l_dot_des_mps, double p_h_mps3, double dt_s);
+  const ReferenceState& state() const { return state_; }
+  double end_m() const { return end_m_; }
+
+ private:
+  double effective_speed(double l_dot_des_mps) const;
+  ReferenceModelConfig config_;
+  double end_m_;
+  ReferenceState state_;
+};
+
+//! The reference at one instant.
+struct TrajectoryPoint {
+  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();   //!< reference position r(l) [m]
+  Eigen::Vector3d v_N = Eigen::Vector3d::Zero();   //!< eq 3 in N [m/s]
+  Eigen::Vector3d a_N = Eigen::Vector3d::Zero();   //!< eq 5 in N [m/s^2]
+  Eigen::Vector3d j_N = Eigen::Vector3d::Zero();   //!< eq 8 in N, = nu_R [m/s^3]
+  Eigen::Vector3d T_N = Eigen::Vector3d::UnitX();  //!< path tangent at l [-]
+};
+
+//! Path kinematics at arclength l (in [0, length]) for the given progression derivatives:
+//! v = R_NF (l_dot, 0, 0) (eq 3), a = R_NF (l_ddot, k1 l_dot^2, k2 l_dot^2) (eq 5),
+//! j = R_NF (l_dddot - l_dot^3 |k|^2, k1' l_dot^3 + 3 k1 l_dot l_ddot, ...) (eq 8).
+TrajectoryPoint path_reference(const Path& path, double l_m, double l_dot_mps, double l_ddot_mps2,
+                               double l_dddot_mps3);
+
+//! Arclength on the path for a progression: modulo the length on a closed path, clamped on an
+//! open one [m].
+double wrap_arclength(const Path& path, double progression_m);
+
+//! Pseudo control hedging, eq 19: p_h = R_FB,13 (delta_T_dot_cmd - delta_T_dot_est) a_z, with
+//! R_FB,13 = T . z_B (the thrust-rate deficit's effect along the path tangent) [m/s^3].
+double hedging_signal(const Eigen::Vector3d& T_N, const Eigen::Quaterniond& q_NB,
+                      double delta_T_dot_cmd_1ps, double delta_T_dot_est_1ps, double a_z_mps2);
+
+}  // namespace qpath::sim

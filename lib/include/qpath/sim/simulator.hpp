@@ -1,0 +1,113 @@
+#pragma once
+// The closed loop of Fig. 2, wired in one place: speed schedule -> path reference model (eq 18,
+// hedged by eq 19) -> NDI trajectory controller (eq 13-17) -> rate loop -> plant (eq 12, 15),
+// with wind. Fixed steps: the plant (with the rate loop and motor lag) is integrated with RK4 at
+// plant_rate_hz; the controller, the reference model and the hedging run every
+// plant_rate_hz / control_rate_hz plant steps; the controller's thrust ramp and rate command are
+// held in between. Deterministic: the same path, vehicle and config give the same samples, bit
+// for bit.
+//
+// Start: hovering at r(0) (plus initial_offset_N) with body x along the path's initial heading,
+// l = l_dot = l_ddot = 0. End: duration_s if set, else settle_s after the reference has reached
+// the end of the flight (the end of an open path, or of the last lap of a closed one).
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "qpath/path.hpp"
+#include "qpath/sim/reference_model.hpp"
+#include "qpath/sim/speed_schedule.hpp"
+#include "qpath/sim/wind.hpp"
+#include "qpath/sim/yaw.hpp"
+#include "qpath/vehicle.hpp"
+
+namespace qpath::sim {
+
+//! Simulation-only settings (the vehicle's parameters come from qpath::Vehicle).
+struct SimConfig {
+  double plant_rate_hz = 1000.0;   //!< RK4 step of plant, rate loop and motor [Hz]
+  double control_rate_hz = 500.0;  //!< controller and reference model; divides plant rate [Hz]
+  double log_rate_hz = 100.0;      //!< samples passed to the sink; divides plant rate [Hz]
+  bool pch = true;                 //!< pseudo control hedging (eq 19) on
+  SpeedSchedule speed = ConstantSpeed{5.0};  //!< commanded path speed
+  ReferenceModelConfig reference;            //!< eq 18
+  YawConfig yaw;                             //!< yaw mode and its gains
+  WindConfig wind;                           //!< still air by default
+  int laps = 1;                              //!< laps of a closed path (open paths: 1)
+  bool limit_thrust_rate = false;    //!< the thrust model also limits |delta_T_dot| (vehicle)
+  std::optional<double> duration_s;  //!< fixed duration; unset: until the end + settle_s [s]
+  double settle_s = 1.0;             //!< time flown after the reference reached the end [s]
+  double max_duration_s = 3600.0;    //!< stop here in any case [s]
+  Eigen::Vector3d initial_offset_N = Eigen::Vector3d::Zero();  //!< start off r(0) by this [m]
+};
+
+//! Throws InputError naming the first setting that is out of range (also for vehicle values the
+//! simulation cannot use, e.g. a_z >= 0 or a motor time constant <= 0).
+void check_config(const SimConfig& config, const Vehicle& vehicle, const Path& path);
+
+//! Everything logged at one instant (columns: io/sim_log_csv.hpp).
+struct SimSample {
+  double t_s = 0.0;
+  int lap = 0;                 //!< lap of the reference, from 0
+  double l_m = 0.0;            //!< reference arclength on the path (wrapped) [m]
+  double l_dot_mps = 0.0;      //!< [m/s]
+  double l_ddot_mps2 = 0.0;    //!< [m/s^2]
+  double l_dddot_mps3 = 0.0;   //!< eq 18 [m/s^3]
+  double p_h_mps3 = 0.0;       //!< hedging signal used in this step (previous step's eq 19)
+  double speed_cmd_mps = 0.0;  //!< l_dot_des from the schedule [m/s]
+  TrajectoryPoint reference;   //!< r, v, a, j of the reference
+  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();  //!< [m]
+  Eigen::Vector3d v_N = Eigen::Vector3d::Zero();  //!< [m/s]
+  Eigen::Vector3d a_N = Eigen::Vector3d::Zero();  //!< [m/s^2]
+  double cross_track_m = 0.0;                     //!< distance to the closest path point [m]
+  double along_track_m = 0.0;        //!< l_ref - l_closest (wrapped on closed paths) [m]
+  double l_closest_m = 0.0;          //!< arclength of the closest path point [m]
+  double delta_T_cmd = 0.0;          //!< the extension's commanded thrust [-]
+  double delta_T = 0.0;              //!< thrust after the motor lag [-]
+  double delta_T_dot_cmd_1ps = 0.0;  //!< eq 14 [1/s]
+  double delta_T_dot_est_1ps = 0.0;  //!< delivered by the thrust model [1/s]
+  Eigen::Vector3d omega_cmd_B = Eigen::Vector3d::Zero();  //!< after the limits [rad/s]
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();      //!< [rad/s]
+  Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();
+  double rpm = 0.0;                                  //!< rpm_max sqrt(delta_T) [rpm]
+  Eigen::Vector3d wind_N = Eigen::Vector3d::Zero();  //!< [m/s]
+  bool saturated = false;                            //!< thrust extension cut the request
+};
+
+using SampleSink = std::function<void(const SimSample&)>;
+
+//! Figures of one flight (statistics over every plant step).
+struct SimSummary {
+  bool pch = true;
+  bool reached_end = false;       //!< the reference reached the end of the flight
+  double time_of_flight_s = 0.0;  //!< time the reference reached the end (or the run's end)
+  double duration_s = 0.0;        //!< simulated time [s]
+  double distance_m = 0.0;        //!< progression of the reference [m]
+  double max_cross_track_m = 0.0;
+  double rms_cross_track_m = 0.0;
+  double max_along_track_m = 0.0;        //!< max |along-track error| [m]
+  double mean_speed_mps = 0.0;           //!< mean |v| over the time of flight [m/s]
+  double max_speed_mps = 0.0;            //!< max |v| [m/s]
+  double max_reference_speed_mps = 0.0;  //!< max l_dot [m/s]
+  double saturated_share = 0.0;          //!< share of control steps with the thrust saturated [-]
+  double rate_limited_share = 0.0;       //!< share of control steps with the body rates limited [-]
+  double max_tilt_deg = 0.0;             //!< max angle between z_B and down [deg]
+  std::size_t plant_steps = 0;
+};
+
+//! Flies path with vehicle; calls sink (if any) with a sample every 1 / log_rate_hz.
+SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& config,
+                    const SampleSink& sink = {});
+
+//! The summary as human-readable lines.
+std::string format_sim_summary(const SimSummary& summary, const std::string& name);
+//! Two summaries side by side (PCH on, PCH off), one figure per line.
+std::string format_sim_comparison(const SimSummary& with_pch, const SimSummary& without_pch,
+                                  const std::string& name);
+
+}  // namespace qpath::sim

@@ -1,0 +1,13 @@
+# Closed-loop simulation (pathsim): plant, rate loop, wind, NDI controller, reference model, PCH.
+target_sources(qpath PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/plant.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/rate_loop.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/wind.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/speed_schedule.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/reference_model.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/ndi_controller.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/yaw.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/path_projection.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/simulator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/sim_log_csv.cpp
+)

@@ -1,0 +1,108 @@
+#include "qpath/io/sim_log_csv.hpp"
+
+#include <array>
+#include <iterator>
+
+namespace qpath {
+
+namespace {
+
+constexpr std::array<const char*, 48> kColumns = {"t_s",
+                                                  "lap",
+                                                  "l_m",
+                                                  "ldot_mps",
+                                                  "lddot_mps2",
+                                                  "ldddot_mps3",
+                                                  "p_h_mps3",
+                                                  "speed_cmd_mps",
+                                                  "x_ref_m",
+                                                  "y_ref_m",
+                                                  "z_ref_m",
+                                                  "vx_ref_mps",
+                                                  "vy_ref_mps",
+                                                  "vz_ref_mps",
+                                                  "ax_ref_mps2",
+                                                  "ay_ref_mps2",
+                                                  "az_ref_mps2",
+                                                  "x_m",
+                                                  "y_m",
+                                                  "z_m",
+                                                  "vx_mps",
+                                                  "vy_mps",
+                                                  "vz_mps",
+                                                  "ax_mps2",
+                                                  "ay_mps2",
+                                                  "az_mps2",
+                                                  "cross_track_m",
+                                                  "along_track_m",
+                                                  "l_closest_m",
+                                                  "delta_T_cmd",
+                                                  "delta_T",
+                                                  "delta_T_dot_cmd_1ps",
+                                                  "delta_T_dot_est_1ps",
+                                                  "saturated",
+                                                  "p_cmd_radps",
+                                                  "q_cmd_radps",
+                                                  "r_cmd_radps",
+                                                  "p_radps",
+                                                  "q_radps",
+                                                  "r_radps",
+                                                  "qw",
+                                                  "qx",
+                                                  "qy",
+                                                  "qz",
+                                                  "rpm",
+                                                  "wind_x_mps",
+                                                  "wind_y_mps",
+                                                  "wind_z_mps"};
+constexpr std::size_t kFlushBytes = 1 << 20;
+
+}  // namespace
+
+std::string sim_log_csv_header() {
+  std::string out;
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    if (i) out += ',';
+    out += kColumns[i];
+  }
+  return out;
+}
+
+SimLogCsvWriter::SimLogCsvWriter(OutputFile& out) : out_(out) {
+  buffer_.reserve(kFlushBytes + 4096);
+  fmt::format_to(std::back_inserter(buffer_), "{}\n", sim_log_csv_header());
+}
+
+void SimLogCsvWriter::write(const sim::SimSample& s) {
+  auto it = std::back_inserter(buffer_);
+  const auto vec = [&](const Eigen::Vector3d& v) {
+    fmt::format_to(it, ",{},{},{}", v.x(), v.y(), v.z());
+  };
+  fmt::format_to(it, "{},{},{},{},{},{},{},{}", s.t_s, s.lap, s.l_m, s.l_dot_mps, s.l_ddot_mps2,
+                 s.l_dddot_mps3, s.p_h_mps3, s.speed_cmd_mps);
+  vec(s.reference.r_N);
+  vec(s.reference.v_N);
+  vec(s.reference.a_N);
+  vec(s.r_N);
+  vec(s.v_N);
+  vec(s.a_N);
+  fmt::format_to(it, ",{},{},{},{},{},{},{},{}", s.cross_track_m, s.along_track_m, s.l_closest_m,
+                 s.delta_T_cmd, s.delta_T, s.delta_T_dot_cmd_1ps, s.delta_T_dot_est_1ps,
+                 s.saturated ? 1 : 0);
+  vec(s.omega_cmd_B);
+  vec(s.omega_B);
+  fmt::format_to(it, ",{},{},{},{},{}", s.q_NB.w(), s.q_NB.x(), s.q_NB.y(), s.q_NB.z(), s.rpm);
+  vec(s.wind_N);
+  buffer_.push_back('\n');
+  if (buffer_.size() >= kFlushBytes) {
+    out_.write({buffer_.data(), buffer_.size()});
+    buffer_.clear();
+  }
+}
+
+void SimLogCsvWriter::finish() {
+  out_.write({buffer_.data(), buffer_.size()});
+  buffer_.clear();
+}
+
+}  // namespace qpath

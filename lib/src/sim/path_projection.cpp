@@ -1,0 +1,77 @@
+#include "qpath/sim/path_projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qpath::sim {
+
+PathProjector::PathProjector(const Path& path)
+    : path_(path),
+      count_(path.closed && path.samples.size() > 1 ? path.samples.size() - 1
+                                                    : path.samples.size()) {}
+
+std::size_t PathProjector::index_of(double l_m) const {
+  if (count_ == 0) return 0;
+  const auto i = static_cast<std::size_t>(std::max(0.0, std::round(l_m / path_.step_m)));
+  return path_.closed ? i % count_ : std::min(i, count_ - 1);
+}
+
+std::size_t PathProjector::descend(const Eigen::Vector3d& r_N, std::size_t i) const {
+  const auto& s = path_.samples;
+  const auto next = [&](std::size_t j, int dir) -> std::size_t {
+    if (path_.closed) return dir > 0 ? (j + 1) % count_ : (j + count_ - 1) % count_;
+    if (dir > 0) return j + 1 < count_ ? j + 1 : j;
+    return j > 0 ? j - 1 : j;
+  };
+  double best = (s[i].r_N - r_N).squaredNorm();
+  for (int dir : {1, -1}) {
+    bool moved = false;
+    for (std::size_t n = 0; n < count_; ++n) {
+      const std::size_t j = next(i, dir);
+      const double d = (s[j].r_N - r_N).squaredNorm();
+      if (j == i || d >= best) break;
+      best = d;
+      i = j;
+      moved = true;
+    }
+    if (moved) break;
+  }
+  return i;
+}
+
+Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) const {
+  const auto& s = path_.samples;
+  Projection best{s[i].l_m, (s[i].r_N - r_N).norm()};
+  // Chords to both neighbours (on a closed path the chord after the last distinct sample ends in
+  // the repeated first sample, which sits at l = length).
+  const auto chord = [&](std::size_t a, std::size_t b) {
+    const Eigen::Vector3d ab = s[b].r_N - s[a].r_N;
+    const double len2 = ab.squaredNorm();
+    if (len2 <= 0.0) return;
+    const double u = std::clamp((r_N - s[a].r_N).dot(ab) / len2, 0.0, 1.0);
+    const double d = (s[a].r_N + u * ab - r_N).norm();
+    if (d < best.distance_m) best = {s[a].l_m + u * (s[b].l_m - s[a].l_m), d};
+  };
+  if (i + 1 < s.size()) chord(i, i + 1);
+  if (i > 0)
+    chord(i - 1, i);
+  else if (path_.closed && count_ > 1)
+    chord(count_ - 1, count_);
+  if (path_.closed && best.l_m >= path_.length_m()) best.l_m -= path_.length_m();
+  return best;
+}
+
+Projection PathProjector::project(const Eigen::Vector3d& r_N, double l_hint_m) {
+  if (count_ == 0) return {};
+  const std::size_t a = descend(r_N, std::min(last_, count_ - 1));
+  const std::size_t b = descend(r_N, index_of(l_hint_m));
+  const Projection pa = refine(r_N, a), pb = refine(r_N, b);
+  if (pb.distance_m < pa.distance_m) {
+    last_ = b;
+    return pb;
+  }
+  last_ = a;
+  return pa;
+}
+
+}  // namespace qpath::sim

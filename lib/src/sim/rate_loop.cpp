@@ -1,0 +1,45 @@
+#include "qpath/sim/rate_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qpath::sim {
+
+RateLoop::RateLoop(const Vehicle& vehicle, double yaw_rate_max_radps)
+    : kp_(2.0 * vehicle.rate_loop_zeta * vehicle.rate_loop_omega_radps),
+      ki_(vehicle.rate_loop_omega_radps * vehicle.rate_loop_omega_radps),
+      tilt_rate_max_(vehicle.body_rate_max_radps),
+      yaw_rate_max_(yaw_rate_max_radps) {}
+
+Eigen::Vector3d RateLoop::limit(const Eigen::Vector3d& omega_cmd_B) const {
+  Eigen::Vector3d out = omega_cmd_B;
+  const double tilt = std::hypot(out.x(), out.y());
+  if (tilt > tilt_rate_max_) {
+    out.x() *= tilt_rate_max_ / tilt;
+    out.y() *= tilt_rate_max_ / tilt;
+  }
+  out.z() = std::clamp(out.z(), -yaw_rate_max_, yaw_rate_max_);
+  return out;
+}
+
+bool RateLoop::limited(const Eigen::Vector3d& omega_cmd_B) const {
+  return std::hypot(omega_cmd_B.x(), omega_cmd_B.y()) > tilt_rate_max_ ||
+         std::abs(omega_cmd_B.z()) > yaw_rate_max_;
+}
+
+Eigen::Vector3d RateLoop::angular_acceleration(const RateLoopState& x,
+                                               const Eigen::Vector3d& omega_cmd_B,
+                                               const Eigen::Vector3d& omega_B) const {
+  return kp_ * (omega_cmd_B - omega_B) + ki_ * x.integral;
+}
+
+RateLoopState RateLoop::derivative(const Eigen::Vector3d& omega_cmd_B,
+                                   const Eigen::Vector3d& omega_B) {
+  return {omega_cmd_B - omega_B};
+}
+
+RateLoopState RateLoop::add(const RateLoopState& x, const RateLoopState& dx, double h) {
+  return {x.integral + h * dx.integral};
+}
+
+}  // namespace qpath::sim

@@ -1,0 +1,80 @@
+#include "qpath/sim/reference_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qpath::sim {
+
+PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, double end_m)
+    : config_(config), end_m_(end_m) {}
+
+double PathReferenceModel::effective_speed(double l_dot_des_mps) const {
+  return state_.stopping ? 0.0 : l_dot_des_mps;
+}
+
+double PathReferenceModel::jerk(double l_dot_des_mps, double p_h_mps3) const {
+  const double w = config_.omega_v_radps;
+  return w * w * (effective_speed(l_dot_des_mps) - state_.l_dot_mps) -
+         2.0 * w * state_.l_ddot_mps2 - p_h_mps3;
+}
+
+void PathReferenceModel::step(double l_dot_des_mps, double p_h_mps3, double dt_s) {
+  const double w = config_.omega_v_radps;
+  const double u = effective_speed(l_dot_des_mps);
+  // (l, l_dot, l_ddot) with l_dddot from eq 18: linear, so RK4 with held inputs.
+  const auto f = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d(x[1], x[2], w * w * (u - x[1]) - 2.0 * w * x[2] - p_h_mps3);
+  };
+  const Eigen::Vector3d x(state_.l_m, state_.l_dot_mps, state_.l_ddot_mps2);
+  const Eigen::Vector3d k1 = f(x);
+  const Eigen::Vector3d k2 = f(x + 0.5 * dt_s * k1);
+  const Eigen::Vector3d k3 = f(x + 0.5 * dt_s * k2);
+  const Eigen::Vector3d k4 = f(x + dt_s * k3);
+  const Eigen::Vector3d y = x + dt_s / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  state_.l_m = y[0];
+  state_.l_dot_mps = y[1];
+  state_.l_ddot_mps2 = y[2];
+  if (state_.l_m >= end_m_) {
+    state_.l_m = end_m_;
+    state_.l_dot_mps = std::min(state_.l_dot_mps, 0.0);
+    state_.l_ddot_mps2 = std::min(state_.l_ddot_mps2, 0.0);
+    state_.stopping = true;
+  }
+  if (!state_.stopping && state_.l_dot_mps > 0.0) {
+    const double stop_distance = 2.0 * state_.l_dot_mps / w + state_.l_ddot_mps2 / (w * w);
+    if (end_m_ - state_.l_m <= stop_distance) state_.stopping = true;
+  }
+  if (state_.stopping && end_m_ - state_.l_m < 0.01) state_.arrived = true;
+}
+
+double wrap_arclength(const Path& path, double progression_m) {
+  const double length = path.length_m();
+  if (!path.closed || length <= 0.0) return std::clamp(progression_m, 0.0, length);
+  double l = std::fmod(progression_m, length);
+  if (l < 0.0) l += length;
+  return l;
+}
+
+TrajectoryPoint path_reference(const Path& path, double l_m, double l_dot, double l_ddot,
+                               double l_dddot) {
+  const PathSample s = path.at(l_m);
+  const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();
+  const double l_dot2 = l_dot * l_dot, l_dot3 = l_dot2 * l_dot;
+  TrajectoryPoint p;
+  p.r_N = s.r_N;
+  p.T_N = R_NF.col(0);
+  p.v_N = p.T_N * l_dot;                                                          // eq 3
+  p.a_N = R_NF * Eigen::Vector3d(l_ddot, s.k1 * l_dot2, s.k2 * l_dot2);           // eq 5
+  p.j_N = R_NF * Eigen::Vector3d(l_dddot - l_dot3 * (s.k1 * s.k1 + s.k2 * s.k2),  // eq 8
+                                 s.dk1 * l_dot3 + 3.0 * s.k1 * l_dot * l_ddot,
+                                 s.dk2 * l_dot3 + 3.0 * s.k2 * l_dot * l_ddot);
+  return p;
+}
+
+double hedging_signal(const Eigen::Vector3d& T_N, const Eigen::Quaterniond& q_NB,
+                      double delta_T_dot_cmd_1ps, double delta_T_dot_est_1ps, double a_z_mps2) {
+  const Eigen::Vector3d z_B_N = q_NB * Eigen::Vector3d::UnitZ();
+  return T_N.dot(z_B_N) * (delta_T_dot_cmd_1ps - delta_T_dot_est_1ps) * a_z_mps2;
+}
+
+}  // namespace qpath::sim

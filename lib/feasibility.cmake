@@ -3,4 +3,6 @@
 target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/io/yaml_fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/vehicle_yaml.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/feasibility.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/design_velocity.cpp
 )

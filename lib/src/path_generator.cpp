@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <sys/mman.h>
+
 #include <fmt/format.h>
 
 #include "qpath/curvature_filter.hpp"
@@ -247,13 +249,16 @@ class Integrator {
       // A grid point on the boundary belongs to the next segment (or to finish()).
       const bool at_end = cursor_.l_m >= l_end - 1e-9 * step_;
       if (at_end) break;
-      if (static_cast<double>(grid_index_) * step_ <= cursor_.l_m + 1e-9 * step_) {
+      const bool on_grid = static_cast<double>(grid_index_) * step_ <= cursor_.l_m + 1e-9 * step_;
+      if (on_grid) {
         out_.push_back(make_sample(cursor_, segment.kd, s, omega, command));
         ++grid_index_;
       }
-      const double next_l = std::min(static_cast<double>(grid_index_) * step_, l_end);
+      const double grid_l = static_cast<double>(grid_index_) * step_;
+      const double next_l = std::min(grid_l, l_end);
       const double ds = next_l - cursor_.l_m;
-      const bool regular = std::abs(ds - step_) < 1e-12 * step_;
+      // From one grid point to the next: the precomputed step (up to rounding, ds = step).
+      const bool regular = on_grid && next_l == grid_l;
       const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * ds);
       const CurvatureState middle = half.advance(cursor_.k, segment.kd, s);
       const CurvatureState end = half.advance(middle, segment.kd, s + 0.5 * ds);
@@ -285,6 +290,21 @@ class Integrator {
   Last last_;
 };
 
+// Asks the kernel to back a large, not yet touched buffer with huge pages and to map it at once:
+// on virtual machines a page fault per 4 KiB can cost more than generating the samples in it.
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::uintptr_t kHugePage = 2u << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHugePage - 1);
+  if (end <= begin) return;
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#ifdef MADV_POPULATE_WRITE
+  // Fault the pages in with one call instead of one fault per page (Linux >= 5.14; a no-op
+  // failure elsewhere).
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#endif
+}
+
 // Arclength that can be known before integrating (straights and turns), for reserving memory.
 double known_length_m(const Script& script) {
   double length = 0.0;
@@ -292,7 +312,7 @@ double known_length_m(const Script& script) {
     const Settings settings = settings_for(command, script.defaults);
     if (const auto* straight = std::get_if<Straight>(&command.kind)) length += straight->length_m;
     if (const auto* turn = std::get_if<Turn>(&command.kind)) {
-      length += std::abs(turn->angle_deg) * kDegToRad / settings.kmax_1pm;
+      length += std::abs(turn->angle_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
     }
   }
   return length;
@@ -312,6 +332,7 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
   const double known_samples = known_length_m(script) / step_m + 2.0;
   if (known_samples <= static_cast<double>(options.max_samples)) {
     path.samples.reserve(static_cast<std::size_t>(known_samples));
+    advise_huge_pages(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
   }
 
   Cursor start;

@@ -6,6 +6,8 @@ function(qpath_benchmark name)
   target_link_libraries(${name} PRIVATE qpath benchmark::benchmark)
 endfunction()
 
+qpath_benchmark(bench_path bench_path.cpp)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)

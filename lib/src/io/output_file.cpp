@@ -49,6 +49,7 @@ void OutputFile::write(std::string_view bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), stream_) != bytes.size()) {
     throw InputError(system_error("write error", path_));
   }
+  bytes_written_ += bytes.size();
 }
 
 void OutputFile::commit() {

@@ -50,6 +50,7 @@ struct McapOptions {
 //! What has been written so far (the content of the Statistics record).
 struct McapStatistics {
   std::uint64_t message_count = 0;
+  std::uint64_t message_data_bytes = 0;  //!< sum of the messages' data sizes [bytes]
   std::uint16_t schema_count = 0;
   std::uint32_t channel_count = 0;
   std::uint32_t chunk_count = 0;
@@ -128,5 +129,9 @@ class McapWriter {
   std::string scratch_;                                        // reused record buffer
   std::vector<ChunkIndex> chunk_indexes_;
 };
+
+//! Adds a "jsonschema" schema and a "json" channel on it for topic; returns the channel id.
+std::uint16_t add_json_channel(McapWriter& writer, std::string_view topic,
+                               std::string_view schema_name, std::string_view schema_json);
 
 }  // namespace qpath

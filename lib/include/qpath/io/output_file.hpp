@@ -24,6 +24,8 @@ class OutputFile {
   //! Flushes, closes and renames the temporary file to the target. Throws InputError on failure.
   void commit();
   const std::string& path() const { return path_; }
+  //! Bytes written so far.
+  std::size_t bytes_written() const { return bytes_written_; }
 
  private:
   std::string path_;
@@ -31,6 +33,7 @@ class OutputFile {
   std::vector<char> buffer_;  // stdio buffer of the temporary file
   std::FILE* stream_ = nullptr;
   bool committed_ = false;
+  std::size_t bytes_written_ = 0;
 };
 
 }  // namespace qpath

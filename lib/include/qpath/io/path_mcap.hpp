@@ -1,0 +1,52 @@
+#pragma once
+// The path as MCAP (share/doc/mcap.md), for Foxglove and PlotJuggler:
+//   /path/samples  qpath.PathSample (jsonschema): one message per sample, the same columns and
+//                  numbers as the path CSV (write_path_csv);
+//   /path/pose     foxglove.PoseInFrame: the frame F (position r, orientation q_NF) in "ned",
+//                  every path_pose_stride(path) samples and at the last one;
+//   /path/scene    foxglove.SceneUpdate: the whole path as one LINE_STRIP in "ned" (same points
+//                  as /path/pose), at log time 0;
+//   /tf            foxglove.FrameTransform: "ned" in "enu" (fixed), at log time 0.
+// Time: a path has no time, so arclength stands for it: 1 m of arclength = 1 s of log time,
+// log_time_ns = round(l_m * 1e9) (path_log_time_ns).
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "qpath/io/foxglove.hpp"
+#include "qpath/io/json_message.hpp"
+#include "qpath/io/mcap_writer.hpp"
+#include "qpath/io/output_file.hpp"
+#include "qpath/path.hpp"
+
+namespace qpath {
+
+inline constexpr std::string_view kPathSamplesTopic = "/path/samples";  //!< topic
+inline constexpr std::string_view kPathPoseTopic = "/path/pose";        //!< topic
+inline constexpr std::string_view kPathSceneTopic = "/path/scene";      //!< topic
+inline constexpr std::string_view kTransformTopic = "/tf";              //!< topic
+inline constexpr std::string_view kPathSampleSchema = "qpath.PathSample";  //!< schema name
+
+//! Log time standing for arclength l: 1 m = 1 s, round(l_m * 1e9) [ns]; l_m < 0 gives 0.
+std::uint64_t path_log_time_ns(double l_m);
+
+//! Every how many samples /path/pose and the scene's line take a point: about every 0.1 m,
+//! round(0.1 m / step_m), at least 1.
+std::size_t path_pose_stride(const Path& path);
+
+//! The jsonschema of qpath.PathSample: the path CSV columns, all numbers (command an integer).
+std::string path_sample_schema();
+
+//! Writes one sample as a qpath.PathSample JSON object (same numbers as its CSV row).
+void write_path_sample_json(JsonWriter& w, const PathSample& s);
+
+//! The path as a scene entity: a line strip through its positions in "ned", at log time 0.
+foxglove::SceneEntity path_scene_entity(const Path& path, std::string id = "path",
+                                        foxglove::Color color = {0.1, 0.6, 1.0, 1.0});
+
+//! Writes the path as a complete MCAP file (topics above) to out and returns what was written;
+//! the caller commits out. Throws InputError on write errors.
+McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options = {});
+
+}  // namespace qpath

@@ -1,0 +1,132 @@
+#include "qpath/io/path_mcap.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "qpath/io/path_csv.hpp"
+
+namespace qpath {
+
+namespace {
+
+// The path CSV's columns (lib/src/io/path_csv.cpp), in its order; test_mcap_writer checks that
+// they equal path_csv_header().
+constexpr std::array<const char*, 24> kFields = {
+    "l_m",     "x_m",     "y_m",       "z_m",       "qw",        "qx",        "qy",     "qz",
+    "tx",      "ty",      "tz",        "n1x",       "n1y",       "n1z",       "n2x",    "n2y",
+    "n2z",     "k1_1pm",  "k2_1pm",    "dk1_1pm2",  "dk2_1pm2",  "ddk1_1pm3", "ddk2_1pm3",
+    "command"};
+
+constexpr std::array<const char*, 24> kDescriptions = {
+    "arclength [m]",
+    "position north [m]",
+    "position east [m]",
+    "position down [m]",
+    "q_NF w",
+    "q_NF x",
+    "q_NF y",
+    "q_NF z",
+    "tangent T, north",
+    "tangent T, east",
+    "tangent T, down",
+    "normal N1, north",
+    "normal N1, east",
+    "normal N1, down",
+    "normal N2, north",
+    "normal N2, east",
+    "normal N2, down",
+    "curvature along N1 [1/m]",
+    "curvature along N2 [1/m]",
+    "dk1/dl [1/m^2]",
+    "dk2/dl [1/m^2]",
+    "d2k1/dl2 [1/m^3]",
+    "d2k2/dl2 [1/m^3]",
+    "index of the script command (from 0)"};
+
+}  // namespace
+
+std::uint64_t path_log_time_ns(double l_m) {
+  if (!(l_m > 0.0)) return 0;
+  return static_cast<std::uint64_t>(std::llround(l_m * 1e9));
+}
+
+std::size_t path_pose_stride(const Path& path) {
+  if (!(path.step_m > 0.0)) return 1;
+  const double stride = std::round(0.1 / path.step_m);
+  return stride < 1.0 ? 1 : static_cast<std::size_t>(stride);
+}
+
+std::string path_sample_schema() {
+  std::vector<JsonSchemaField> fields;
+  for (std::size_t i = 0; i < kFields.size(); ++i) {
+    fields.push_back({kFields[i], i + 1 == kFields.size() ? JsonType::integer : JsonType::number,
+                      kDescriptions[i]});
+  }
+  return flat_record_schema(kPathSampleSchema, fields);
+}
+
+void write_path_sample_json(JsonWriter& w, const PathSample& s) {
+  const Eigen::Vector3d T = s.T(), N1 = s.N1(), N2 = s.N2();
+  const std::array<double, 23> v = {
+      s.l_m,     s.r_N.x(),  s.r_N.y(),  s.r_N.z(), s.q_NF.w(), s.q_NF.x(), s.q_NF.y(), s.q_NF.z(),
+      T.x(),     T.y(),      T.z(),      N1.x(),    N1.y(),     N1.z(),     N2.x(),     N2.y(),
+      N2.z(),    s.k1,       s.k2,       s.dk1,     s.dk2,      s.ddk1,     s.ddk2};
+  w.begin_object();
+  for (std::size_t i = 0; i < v.size(); ++i) w.number(kFields[i], v[i]);
+  w.integer(kFields[23], s.command);
+  w.end_object();
+}
+
+foxglove::SceneEntity path_scene_entity(const Path& path, std::string id, foxglove::Color color) {
+  foxglove::SceneEntity entity;
+  entity.id = std::move(id);
+  entity.frame_id = std::string(foxglove::kNedFrame);
+  foxglove::Line line;
+  line.color = color;
+  const std::size_t stride = path_pose_stride(path);
+  for (std::size_t i = 0; i < path.samples.size(); i += stride) {
+    line.points.push_back(path.samples[i].r_N);
+  }
+  if (!path.samples.empty() && (path.samples.size() - 1) % stride != 0) {
+    line.points.push_back(path.samples.back().r_N);
+  }
+  entity.lines.push_back(std::move(line));
+  return entity;
+}
+
+McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options) {
+  McapWriter mcap(out, options);
+  const std::uint16_t samples =
+      add_json_channel(mcap, kPathSamplesTopic, kPathSampleSchema, path_sample_schema());
+  const std::uint16_t pose = add_json_channel(mcap, kPathPoseTopic, foxglove::kPoseInFrame,
+                                              foxglove::pose_in_frame_schema());
+  const std::uint16_t scene = add_json_channel(mcap, kPathSceneTopic, foxglove::kSceneUpdate,
+                                               foxglove::scene_update_schema());
+  const std::uint16_t tf = add_json_channel(mcap, kTransformTopic, foxglove::kFrameTransform,
+                                            foxglove::frame_transform_schema());
+
+  JsonWriter json;
+  foxglove::write_ned_in_enu(json, 0);
+  mcap.write_message(tf, 0, json.view());
+  json.clear();
+  foxglove::write_scene_update(json, {path_scene_entity(path)});
+  mcap.write_message(scene, 0, json.view());
+
+  const std::size_t stride = path_pose_stride(path);
+  for (std::size_t i = 0; i < path.samples.size(); ++i) {
+    const PathSample& s = path.samples[i];
+    const std::uint64_t t = path_log_time_ns(s.l_m);
+    json.clear();
+    write_path_sample_json(json, s);
+    mcap.write_message(samples, t, json.view());
+    if (i % stride == 0 || i + 1 == path.samples.size()) {
+      json.clear();
+      foxglove::write_pose_in_frame(json, t, foxglove::kNedFrame, s.r_N, s.q_NF);
+      mcap.write_message(pose, t, json.view());
+    }
+  }
+  mcap.finish();
+  return mcap.statistics();
+}
+
+}  // namespace qpath

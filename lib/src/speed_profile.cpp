@@ -1,0 +1,139 @@
+#include "qpath/speed_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qpath {
+
+double SpeedProfile::speed_at(double l) const {
+  if (l_m.empty()) return 0.0;
+  if (l <= l_m.front()) return speed_mps.front();
+  if (l >= l_m.back()) return speed_mps.back();
+  const auto it = std::upper_bound(l_m.begin(), l_m.end(), l);
+  const std::size_t i = static_cast<std::size_t>(it - l_m.begin());
+  const double s = (l - l_m[i - 1]) / (l_m[i] - l_m[i - 1]);
+  return speed_mps[i - 1] + s * (speed_mps[i] - speed_mps[i - 1]);
+}
+
+namespace {
+
+using Eigen::Vector3d;
+
+// Worst margin and limit of one sample at constant speed.
+std::pair<double, Limit> worst_at(const SampleGeometry& g, double V, const Vehicle& v) {
+  const Requirement r = requirement_at(g, {V, 0.0, 0.0}, v);
+  return {r.worst_margin(), r.worst_limit()};
+}
+
+// Top of the lowest feasible speed interval of one sample: step up from hover, then bisect.
+std::pair<double, Limit> pointwise_limit(const SampleGeometry& g, const Vehicle& v,
+                                         const SpeedProfileOptions& o) {
+  if (worst_at(g, 0.0, v).first < o.margin) return {0.0, worst_at(g, 0.0, v).second};
+  double ok = 0.0;
+  double bad = -1.0;
+  for (double V = o.scan_step_mps; V < o.speed_max_mps + o.scan_step_mps; V += o.scan_step_mps) {
+    const double speed = std::min(V, o.speed_max_mps);
+    if (worst_at(g, speed, v).first < o.margin) {
+      bad = speed;
+      break;
+    }
+    ok = speed;
+    if (speed >= o.speed_max_mps) break;
+  }
+  if (bad < 0.0) return {o.speed_max_mps, Limit::kThrustMax};
+  for (int i = 0; i < 40 && bad - ok > 1e-6; ++i) {
+    const double mid = 0.5 * (ok + bad);
+    (worst_at(g, mid, v).first >= o.margin ? ok : bad) = mid;
+  }
+  return {ok, worst_at(g, bad, v).second};
+}
+
+// Largest forward acceleration and largest deceleration (both >= 0) at speed V that keep the
+// thrust within its maximum: |t0 + a T| <= R, with t0 the thrust at constant speed.
+std::pair<double, double> thrust_accel_bounds(const SampleGeometry& g, double V, const Vehicle& v,
+                                              double margin) {
+  const Vector3d gravity(0.0, 0.0, v.gravity_mps2);
+  const Vector3d t0 = V * V * g.kappa_N + v.c_d_1ps * V * g.T_N - gravity;
+  const double R = (1.0 - margin) * v.delta_T_max * std::abs(v.a_z_mps2);
+  const double b = t0.dot(g.T_N);
+  const double disc = b * b - t0.squaredNorm() + R * R;
+  if (disc < 0.0) return {0.0, 0.0};
+  const double root = std::sqrt(disc);
+  return {std::max(0.0, -b + root), std::max(0.0, b + root)};
+}
+
+}  // namespace
+
+SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
+                                 const SpeedProfileOptions& o) {
+  SpeedProfileResult result;
+  const std::vector<SampleGeometry> geometry = sample_geometry(path);
+  const std::size_t n = geometry.size();
+  result.limit_speed_mps.resize(n);
+  result.limit.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [speed, limit] = pointwise_limit(geometry[i], vehicle, o);
+    result.limit_speed_mps[i] = speed;
+    result.limit[i] = limit;
+  }
+  std::vector<double> v = result.limit_speed_mps;
+  if (n == 0) return result;
+  if (o.start_speed_mps) v.front() = std::min(v.front(), *o.start_speed_mps);
+  if (o.end_speed_mps) v.back() = std::min(v.back(), *o.end_speed_mps);
+  const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
+  const auto accel = [&](std::size_t i, double V) {
+    return std::min(o.accel_max_mps2, thrust_accel_bounds(geometry[i], V, vehicle, o.margin).first);
+  };
+  const auto decel = [&](std::size_t i, double V) {
+    return std::min(o.accel_max_mps2, thrust_accel_bounds(geometry[i], V, vehicle, o.margin).second);
+  };
+  // Two laps of each pass settle the wrap-around of a closed path.
+  const int laps = periodic ? 2 : 1;
+  for (int lap = 0; lap < laps; ++lap) {
+    if (periodic) v.front() = std::min(v.front(), v.back());
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double ds = geometry[i + 1].l_m - geometry[i].l_m;
+      v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds));
+    }
+  }
+  for (int lap = 0; lap < laps; ++lap) {
+    if (periodic) v.back() = std::min(v.back(), v.front());
+    for (std::size_t i = n - 1; i > 0; --i) {
+      const double ds = geometry[i].l_m - geometry[i - 1].l_m;
+      v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds));
+    }
+  }
+  result.profile.l_m.resize(n);
+  for (std::size_t i = 0; i < n; ++i) result.profile.l_m[i] = geometry[i].l_m;
+  result.profile.speed_mps = v;
+  result.min_speed_mps = *std::min_element(v.begin(), v.end());
+  double time = 0.0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double mean = 0.5 * (v[i] + v[i + 1]);
+    time += mean > 0.0 ? (geometry[i + 1].l_m - geometry[i].l_m) / mean : INFINITY;
+  }
+  result.lap_time_s = time;
+  return result;
+}
+
+std::vector<Progression> progression_along(const Path& path, const SpeedProfile& profile) {
+  const std::size_t n = path.samples.size();
+  std::vector<Progression> out(n);
+  std::vector<double> half_v2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].speed_mps = profile.speed_at(path.samples[i].l_m);
+    half_v2[i] = 0.5 * out[i].speed_mps * out[i].speed_mps;
+  }
+  if (n < 3) return out;
+  const auto derivative = [&](const std::vector<double>& f, std::size_t i) {
+    const std::size_t a = i == 0 ? 0 : i - 1;
+    const std::size_t b = i + 1 == n ? n - 1 : i + 1;
+    return (f[b] - f[a]) / (path.samples[b].l_m - path.samples[a].l_m);
+  };
+  std::vector<double> accel(n);
+  for (std::size_t i = 0; i < n; ++i) accel[i] = out[i].accel_mps2 = derivative(half_v2, i);
+  for (std::size_t i = 0; i < n; ++i) out[i].jerk_mps3 = out[i].speed_mps * derivative(accel, i);
+  return out;
+}
+
+}  // namespace qpath

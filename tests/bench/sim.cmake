@@ -1,0 +1,2 @@
+# Real-time factor of pathsim: one race-track lap at 1 kHz, with and without the CSV log.
+qpath_benchmark(bench_sim ${CMAKE_CURRENT_LIST_DIR}/bench_sim.cpp)

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what qpath needs on Debian 12, only what is missing: the compiler, CMake and the
+# -dev packages of Eigen, CLI11, yaml-cpp, fmt, Catch2 v2, Ceres, Google Benchmark, zlib, zstd and
+# lz4, gnuplot for plots, and Node.js with the MCAP reader used by the tests.
+# Uses sudo for apt-get when not run as root.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+
+packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev libfmt-dev catch2
+          libceres-dev libbenchmark-dev zlib1g-dev libzstd-dev liblz4-dev gnuplot-nox)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+
+if ((${#missing[@]})); then
+  echo "qpath setup: installing ${missing[*]}" >&2
+  as_root apt-get update -qq
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+if [ -x "$here/install-node-deps.sh" ]; then
+  "$here/install-node-deps.sh"
+fi

@@ -10,117 +10,11 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "qpath/io/yaml_fields.hpp"
+
 namespace qpath {
 
 namespace {
-
-// The checked view of one YAML mapping: every key must be known, and values are converted with
-// errors that point at the offending node.
-class Fields {
- public:
-  Fields(const YAML::Node& node, const std::string& file, const std::string& what,
-         std::set<std::string> allowed)
-      : node_(node), file_(file), what_(what) {
-    if (!node.IsMap()) fail(node, fmt::format("expected a mapping for {}", what));
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      const std::string key = entry.first.Scalar();
-      if (!allowed.count(key)) {
-        fail(entry.first, fmt::format("unknown key '{}' in {}; expected one of: {}", key, what,
-                                      fmt::join(allowed, ", ")));
-      }
-      if (!seen.insert(key).second) fail(entry.first, fmt::format("duplicate key '{}'", key));
-    }
-  }
-
-  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
-  YAML::Node get(const std::string& key) const { return node_[key]; }
-  SourceLocation where() const { return location(node_); }
-
-  // A finite number.
-  double number(const std::string& key) const {
-    const YAML::Node value = node_[key];
-    if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
-    return to_number(value, key);
-  }
-  std::optional<double> optional_number(const std::string& key) const {
-    if (!has(key)) return std::nullopt;
-    return number(key);
-  }
-  double positive(const std::string& key) const {
-    const double value = number(key);
-    if (!(value > 0.0)) fail(node_[key], fmt::format("expected {} > 0, got {}", key, value));
-    return value;
-  }
-  std::optional<double> optional_positive(const std::string& key) const {
-    if (!has(key)) return std::nullopt;
-    return positive(key);
-  }
-  double nonzero(const std::string& key) const {
-    const double value = number(key);
-    if (value == 0.0) fail(node_[key], fmt::format("expected a nonzero {}", key));
-    return value;
-  }
-  bool boolean(const std::string& key, bool fallback) const {
-    const YAML::Node value = node_[key];
-    if (!value) return fallback;
-    bool result = false;
-    if (!value.IsScalar() || !YAML::convert<bool>::decode(value, result)) {
-      fail(value, fmt::format("expected true or false for {}", key));
-    }
-    return result;
-  }
-  std::string text(const std::string& key) const {
-    const YAML::Node value = node_[key];
-    if (!value) return {};
-    if (!value.IsScalar()) fail(value, fmt::format("expected a string for {}", key));
-    return value.Scalar();
-  }
-  // Three finite numbers [x, y, z].
-  Eigen::Vector3d vector(const std::string& key) const {
-    const YAML::Node value = node_[key];
-    if (!value.IsSequence() || value.size() != 3) {
-      fail(value, fmt::format("expected a list of three numbers [x, y, z] for {}", key));
-    }
-    return {to_number(value[0], key), to_number(value[1], key), to_number(value[2], key)};
-  }
-  // A direction: three numbers, not all zero.
-  Eigen::Vector3d direction(const std::string& key) const {
-    const Eigen::Vector3d v = vector(key);
-    if (v.norm() < 1e-12) fail(node_[key], fmt::format("expected a nonzero vector for {}", key));
-    return v;
-  }
-  // At most one of the keys may be given.
-  void exclusive(const std::string& a, const std::string& b) const {
-    if (has(a) && has(b)) fail(node_[b], fmt::format("give either {} or {}, not both", a, b));
-  }
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
-    throw InputError(location(at.IsDefined() ? at : node_), message);
-  }
-
- private:
-  SourceLocation location(const YAML::Node& at) const {
-    const YAML::Mark mark = at.Mark();
-    if (mark.is_null()) return {file_, 0, 0};
-    return {file_, mark.line + 1, mark.column + 1};
-  }
-  double to_number(const YAML::Node& value, const std::string& key) const {
-    double result = 0.0;
-    if (!value.IsScalar() || !YAML::convert<double>::decode(value, result)) {
-      fail(value, fmt::format("expected a number for {}{}", key,
-                              value.IsScalar() ? fmt::format(", got '{}'", value.Scalar()) : ""));
-    }
-    if (!std::isfinite(result)) {
-      fail(value, fmt::format("expected a finite number for {}, got '{}'", key, value.Scalar()));
-    }
-    return result;
-  }
-
-  YAML::Node node_;
-  std::string file_;
-  std::string what_;
-};
 
 const std::set<std::string> kTurnSettings = {"kmax_1pm", "radius_m", "omega_n_1pm", "ramp_m"};
 
@@ -131,13 +25,13 @@ std::set<std::string> with_settings(std::set<std::string> keys,
 }
 
 // kmax_1pm or radius_m (= 1 / kmax), if either is given.
-std::optional<double> curvature_limit(const Fields& f) {
+std::optional<double> curvature_limit(const YamlFields& f) {
   f.exclusive("kmax_1pm", "radius_m");
   if (f.has("radius_m")) return 1.0 / f.positive("radius_m");
   return f.optional_positive("kmax_1pm");
 }
 
-CommandOverrides parse_overrides(const Fields& f) {
+CommandOverrides parse_overrides(const YamlFields& f) {
   CommandOverrides o;
   o.kmax_1pm = curvature_limit(f);
   o.omega_n_1pm = f.optional_positive("omega_n_1pm");
@@ -150,7 +44,7 @@ CommandOverrides parse_overrides(const Fields& f) {
 }
 
 Command parse_command(const YAML::Node& item, const std::string& file) {
-  const Fields outer(item, file, "a command", {"straight", "turn", "climb", "helix"});
+  const YamlFields outer(item, file, "a command", {"straight", "turn", "climb", "helix"});
   if (item.size() != 1) {
     outer.fail(item, "expected exactly one command per list entry, e.g. '- straight: {length_m: 10}'");
   }
@@ -159,18 +53,18 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   Command command;
   command.where = outer.where();
   if (name == "straight") {
-    const Fields f(body, file, "straight", {"length_m", "omega_n_1pm"});
+    const YamlFields f(body, file, "straight", {"length_m", "omega_n_1pm"});
     command.kind = Straight{f.positive("length_m")};
     command.overrides.omega_n_1pm = f.optional_positive("omega_n_1pm");
   } else if (name == "turn") {
-    const Fields f(body, file, "turn", with_settings({"angle_deg", "axis"}));
+    const YamlFields f(body, file, "turn", with_settings({"angle_deg", "axis"}));
     Turn turn;
     turn.angle_deg = f.nonzero("angle_deg");
     if (f.has("axis")) turn.axis_N = f.direction("axis");
     command.kind = turn;
     command.overrides = parse_overrides(f);
   } else if (name == "climb") {
-    const Fields f(body, file, "climb", with_settings({"by_deg", "to_deg"}));
+    const YamlFields f(body, file, "climb", with_settings({"by_deg", "to_deg"}));
     f.exclusive("by_deg", "to_deg");
     Climb climb;
     if (f.has("by_deg")) {
@@ -186,7 +80,7 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
     command.kind = climb;
     command.overrides = parse_overrides(f);
   } else {
-    const Fields f(body, file, "helix", {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
+    const YamlFields f(body, file, "helix", {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
     Helix helix;
     helix.angle_deg = f.nonzero("angle_deg");
     helix.cylinder_radius_m = f.positive("cylinder_radius_m");
@@ -197,7 +91,7 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   return command;
 }
 
-StartPose parse_start(const Fields& f) {
+StartPose parse_start(const YamlFields& f) {
   StartPose start;
   if (f.has("position_m")) start.position_m = f.vector("position_m");
   start.settled = f.boolean("settled", false);
@@ -218,7 +112,7 @@ StartPose parse_start(const Fields& f) {
   return start;
 }
 
-Defaults parse_defaults(const Fields& f) {
+Defaults parse_defaults(const YamlFields& f) {
   Defaults d;
   if (const auto k = curvature_limit(f)) d.kmax_1pm = *k;
   if (const auto w = f.optional_positive("omega_n_1pm")) d.omega_n_1pm = *w;
@@ -233,29 +127,23 @@ Defaults parse_defaults(const Fields& f) {
 }  // namespace
 
 Script parse_script(const std::string& yaml_text, const std::string& file_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
-                     fmt::format("invalid YAML: {}", e.msg));
-  }
+  const YAML::Node root = parse_yaml(yaml_text, file_name);
   if (!root.IsMap()) {
     throw InputError({file_name, 1, 1}, "expected a mapping with at least 'commands'");
   }
-  const Fields top(root, file_name, "the script",
+  const YamlFields top(root, file_name, "the script",
                    {"name", "closed", "start", "defaults", "commands"});
   Script script;
   script.where = {file_name, 0, 0};
-  script.name = top.text("name");
+  if (top.has("name")) script.name = top.text("name");
   script.closed = top.boolean("closed", false);
   if (top.has("start")) {
     script.start = parse_start(
-        Fields(root["start"], file_name, "start",
+        YamlFields(root["start"], file_name, "start",
                {"position_m", "heading_deg", "climb_deg", "direction", "settled"}));
   }
   if (top.has("defaults")) {
-    script.defaults = parse_defaults(Fields(root["defaults"], file_name, "defaults",
+    script.defaults = parse_defaults(YamlFields(root["defaults"], file_name, "defaults",
                                             with_settings({"step_m"})));
   }
   const YAML::Node commands = root["commands"];

@@ -86,6 +86,27 @@ double YamlFields::positive(const std::string& key) const {
   return value;
 }
 
+std::optional<double> YamlFields::optional_positive(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return positive(key);
+}
+
+double YamlFields::nonzero(const std::string& key) const {
+  const double value = number(key);
+  if (value == 0.0) fail_at(key, fmt::format("expected a nonzero {}", key));
+  return value;
+}
+
+Eigen::Vector3d YamlFields::direction(const std::string& key) const {
+  const Eigen::Vector3d v = vector(key);
+  if (v.norm() < 1e-12) fail_at(key, fmt::format("expected a nonzero vector for {}", key));
+  return v;
+}
+
+void YamlFields::exclusive(const std::string& a, const std::string& b) const {
+  if (has(a) && has(b)) fail_at(b, fmt::format("give either {} or {}, not both", a, b));
+}
+
 std::string YamlFields::text(const std::string& key) const {
   const YAML::Node value = node_[key];
   if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));

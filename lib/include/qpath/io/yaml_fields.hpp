@@ -41,6 +41,14 @@ class YamlFields {
                    bool open_hi = false) const;
   //! A required number > 0.
   double positive(const std::string& key) const;
+  //! A number > 0, or nullopt when the key is absent.
+  std::optional<double> optional_positive(const std::string& key) const;
+  //! A required finite number other than 0.
+  double nonzero(const std::string& key) const;
+  //! Three finite numbers [x, y, z], not all zero.
+  Eigen::Vector3d direction(const std::string& key) const;
+  //! Throws InputError if both keys are given.
+  void exclusive(const std::string& a, const std::string& b) const;
   //! A required string scalar.
   std::string text(const std::string& key) const;
   //! An optional boolean (true/false), `fallback` when absent.

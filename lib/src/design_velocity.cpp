@@ -295,16 +295,6 @@ std::string format_intervals(const std::vector<SpeedInterval>& intervals) {
 
 namespace {
 
-std::string command_label(const Path& path, int command) {
-  if (command < 0 || command >= static_cast<int>(path.commands.size())) {
-    return fmt::format("command {}", command);
-  }
-  const CommandSpan& span = path.commands[command];
-  const std::string where = span.where.str();
-  return where.empty() ? fmt::format("command {} ({})", command, span.name)
-                       : fmt::format("command {} ({}, {})", command, span.name, where);
-}
-
 std::string bound_text(const Path& path, const SpeedBound& b) {
   return fmt::format("{} at l = {:.2f} m in {}", limit_name(b.place.limit), b.place.l_m,
                      command_label(path, b.place.command));

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <utility>
+
+#include <fmt/format.h>
 
 namespace qpath {
 
@@ -215,6 +218,95 @@ WorstMargin worst_margin_at_speed(const std::vector<SampleGeometry>& geometry, s
     }
   }
   return worst;
+}
+
+std::string command_label(const Path& path, int command) {
+  if (command < 0 || command >= static_cast<int>(path.commands.size())) {
+    return fmt::format("command {}", command);
+  }
+  const CommandSpan& span = path.commands[command];
+  const std::string where = span.where.str();
+  return where.empty() ? fmt::format("command {} ({})", command, span.name)
+                       : fmt::format("command {} ({}, {})", command, span.name, where);
+}
+
+namespace {
+
+const char* unit_of(Limit limit) {
+  switch (limit) {
+    case Limit::kThrustMax:
+    case Limit::kThrustMin:
+      return "";
+    case Limit::kTiltRate:
+      return " rad/s";
+    case Limit::kThrustRate:
+      return " 1/s";
+  }
+  return "";
+}
+
+std::string what_of(Limit limit) {
+  switch (limit) {
+    case Limit::kThrustMax:
+    case Limit::kThrustMin:
+      return "delta_T";
+    case Limit::kTiltRate:
+      return "tilt rate";
+    case Limit::kThrustRate:
+      return "thrust rate";
+  }
+  return "";
+}
+
+std::string place_text(const WorstPlace& p, const Path& path, double required) {
+  const bool lower = p.limit == Limit::kThrustMin;
+  const double excess = lower ? 1.0 - p.value / p.bound : p.value / p.bound - 1.0;
+  std::string verdict;
+  if (p.margin < 0.0) {
+    verdict = fmt::format("{} by {:.2f} %", lower ? "below" : "over", 100.0 * excess);
+  } else if (p.margin < required) {
+    verdict = fmt::format("within the limit but margin {:.2f} % < {:.2f} %", 100.0 * p.margin,
+                          100.0 * required);
+  } else {
+    verdict = fmt::format("margin {:.2f} %", 100.0 * p.margin);
+  }
+  return fmt::format("{:<11} l = {:9.2f} m  {}: {} {:.4g}{} {} {:.4g}{} at {:.3g} m/s, {}",
+                     limit_name(p.limit), p.l_m, command_label(path, p.command), what_of(p.limit),
+                     p.value, unit_of(p.limit), lower ? "vs min" : "vs max", p.bound,
+                     unit_of(p.limit), p.speed_mps, verdict);
+}
+
+}  // namespace
+
+std::string format_check_report(const CheckReport& r, const Path& path, std::size_t max_places) {
+  std::string out;
+  if (r.feasible) {
+    out += fmt::format(
+        "  FEASIBLE: every limit holds with margin >= {:.3g} % (worst margin "
+        "{:.2f} %)\n",
+        100.0 * r.required_margin, 100.0 * r.worst_margin);
+  } else {
+    std::set<int> commands;
+    for (const WorstPlace& p : r.violations) commands.insert(p.command);
+    out += fmt::format(
+        "  INFEASIBLE: {} limit{} short in {} command{} (required margin {:.3g} %, "
+        "worst margin {:.2f} %)\n",
+        r.violations.size(), r.violations.size() == 1 ? "" : "s", commands.size(),
+        commands.size() == 1 ? "" : "s", 100.0 * r.required_margin, 100.0 * r.worst_margin);
+    out += "  worst places (per command and limit, worst first):\n";
+    for (std::size_t i = 0; i < r.violations.size() && i < max_places; ++i) {
+      out += "    " + place_text(r.violations[i], path, r.required_margin) + "\n";
+    }
+    if (r.violations.size() > max_places) {
+      out += fmt::format("    ... and {} more\n", r.violations.size() - max_places);
+    }
+  }
+  out += "  per limit, whole path:\n";
+  for (const auto& w : r.worst) {
+    if (w && std::isfinite(w->margin))
+      out += "    " + place_text(*w, path, r.required_margin) + "\n";
+  }
+  return out;
 }
 
 }  // namespace qpath

@@ -19,6 +19,10 @@ namespace {
 
 using Eigen::Vector3d;
 
+// The profile stays this much (relative) inside every limit, so that checking it, with
+// l_ddot and l_dddot from finite differences, passes.
+constexpr double kSlack = 1e-5;
+
 // Worst margin and limit of one sample at constant speed.
 std::pair<double, Limit> worst_at(const SampleGeometry& g, double V, const Vehicle& v) {
   const Requirement r = requirement_at(g, {V, 0.0, 0.0}, v);
@@ -65,7 +69,9 @@ std::pair<double, double> thrust_accel_bounds(const SampleGeometry& g, double V,
 }  // namespace
 
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
-                                 const SpeedProfileOptions& o) {
+                                 const SpeedProfileOptions& options) {
+  SpeedProfileOptions o = options;
+  o.margin += kSlack;
   SpeedProfileResult result;
   const std::vector<SampleGeometry> geometry = sample_geometry(path);
   const std::size_t n = geometry.size();
@@ -85,7 +91,8 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
     return std::min(o.accel_max_mps2, thrust_accel_bounds(geometry[i], V, vehicle, o.margin).first);
   };
   const auto decel = [&](std::size_t i, double V) {
-    return std::min(o.accel_max_mps2, thrust_accel_bounds(geometry[i], V, vehicle, o.margin).second);
+    return std::min(o.accel_max_mps2,
+                    thrust_accel_bounds(geometry[i], V, vehicle, o.margin).second);
   };
   // Two laps of each pass settle the wrap-around of a closed path.
   const int laps = periodic ? 2 : 1;
@@ -93,14 +100,19 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
     if (periodic) v.front() = std::min(v.front(), v.back());
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const double ds = geometry[i + 1].l_m - geometry[i].l_m;
-      v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds));
+      // The step's acceleration must suit both of its ends.
+      const double reach = std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds);
+      const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
+      v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
     }
   }
   for (int lap = 0; lap < laps; ++lap) {
     if (periodic) v.back() = std::min(v.back(), v.front());
     for (std::size_t i = n - 1; i > 0; --i) {
       const double ds = geometry[i].l_m - geometry[i - 1].l_m;
-      v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds));
+      const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
+      const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
+      v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
     }
   }
   result.profile.l_m.resize(n);

@@ -134,6 +134,15 @@ struct WorstMargin {
 WorstMargin worst_margin_at_speed(const std::vector<SampleGeometry>& geometry, std::size_t begin,
                                   std::size_t end, double speed_mps, const Vehicle& vehicle);
 
+//! A human-readable report of a check: verdict, the worst places that fall short (at most
+//! max_places, each with arclength, command index, name and script line, limit, value against
+//! bound and by how much) and the worst margin per limit. Lines end in '\n'.
+std::string format_check_report(const CheckReport& report, const Path& path,
+                                std::size_t max_places = 10);
+
+//! "command 3 (turn, file:12:5)" (without the location when unknown).
+std::string command_label(const Path& path, int command);
+
 //! The value and bound of a limit in a requirement (for messages).
 double requirement_value(const Requirement& r, Limit limit);
 double limit_bound(const Vehicle& vehicle, Limit limit);

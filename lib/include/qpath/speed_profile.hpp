@@ -39,11 +39,11 @@ struct SpeedProfile {
 
 //! The result of speed_profile: the profile and the pointwise limits it stays under.
 struct SpeedProfileResult {
-  SpeedProfile profile;                //!< at every path sample
-  std::vector<double> limit_speed_mps; //!< pointwise constant-speed limit per sample [m/s]
-  std::vector<Limit> limit;            //!< which limit sets it (kThrustMax if only the cap)
-  double lap_time_s = 0.0;             //!< time to fly the profile [s] (inf if it stops)
-  double min_speed_mps = 0.0;          //!< [m/s]
+  SpeedProfile profile;                 //!< at every path sample
+  std::vector<double> limit_speed_mps;  //!< pointwise constant-speed limit per sample [m/s]
+  std::vector<Limit> limit;             //!< which limit sets it (kThrustMax if only the cap)
+  double lap_time_s = 0.0;              //!< time to fly the profile [s] (inf if it stops)
+  double min_speed_mps = 0.0;           //!< [m/s]
 };
 
 //! Maximum speed vs arclength under the vehicle limits and an acceleration limit.

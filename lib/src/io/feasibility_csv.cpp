@@ -32,7 +32,9 @@ void write_requirements_csv(const CheckReport& report, OutputFile& out) {
   out.write({buffer.data(), buffer.size()});
 }
 
-std::string speed_profile_csv_header() { return "l_m,speed_mps"; }
+std::string speed_profile_csv_header() {
+  return "l_m,speed_mps";
+}
 
 void write_speed_profile_csv(const SpeedProfile& profile, OutputFile& out) {
   fmt::memory_buffer buffer;
@@ -83,9 +85,9 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
         if (fields[c] == "speed_mps") v_column = static_cast<int>(c);
       }
       if (l_column < 0 || v_column < 0) {
-        throw InputError({file, line_number, 1},
-                         fmt::format("expected a speed profile CSV with header {}",
-                                     speed_profile_csv_header()));
+        throw InputError(
+            {file, line_number, 1},
+            fmt::format("expected a speed profile CSV with header {}", speed_profile_csv_header()));
       }
       continue;
     }

@@ -1,0 +1,194 @@
+// pathcheck: can a vehicle fly a path? Requirements (thrust, tilt rate, thrust rate) along the
+// path at a constant speed or a speed profile, the maximum design velocity (feasible speed
+// intervals) and a flyable maximum-speed profile.
+#include <optional>
+#include <string>
+
+#include "../common/tool_main.hpp"
+#include "qpath/design_velocity.hpp"
+#include "qpath/feasibility.hpp"
+#include "qpath/io/feasibility_csv.hpp"
+#include "qpath/io/path_csv.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/speed_profile.hpp"
+
+namespace {
+
+struct Options {
+  std::string input = "-";
+  std::string vehicle;
+  std::optional<double> speed_mps;
+  std::string profile_in;
+  bool vmax = false;
+  std::string profile_out;
+  double accel_max_mps2 = qpath::SpeedProfileOptions{}.accel_max_mps2;
+  std::optional<double> start_speed_mps;
+  std::string output;
+  double margin = 0.0;
+  double speed_max_mps = qpath::DesignVelocityOptions{}.speed_max_mps;
+  std::optional<double> step_m;
+  std::size_t worst = 10;
+  bool verbose = false;
+};
+
+void setup(CLI::App& app, Options& o) {
+  app.description(
+      "Check a path against a vehicle's limits: the thrust delta_T, the tilt rate and the\n"
+      "thrust rate that flying it needs (DESIGN.md, Feasibility; paper eq 5, 8, 12-15).\n"
+      "The input is a path script (YAML, compiled on the fly) or a path CSV from pathc.\n\n"
+      "Examples:\n"
+      "  pathcheck paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
+      "  pathcheck race_track.csv --vehicle share/vehicles/racer.yaml --vmax\n"
+      "  pathcheck paths/race_track.yaml --vehicle V.yaml --profile prof.csv --accel-max 3\n"
+      "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n\n"
+      "Exit codes: 0 feasible, 1 infeasible, 2 usage or input error, 3 internal error.");
+  app.add_option("path", o.input,
+                 "Path script (.yaml) or path CSV (.csv, or detected by its header); '-' reads "
+                 "standard input")
+      ->required();
+  app.add_option("--vehicle", o.vehicle, "Vehicle file (YAML, see share/vehicles/)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* speed = app.add_option("--speed", o.speed_mps, "Check at this constant speed [m/s]")
+                    ->check(CLI::NonNegativeNumber);
+  auto* profile_in =
+      app.add_option("--profile-in", o.profile_in,
+                     "Check with this speed profile (CSV with columns l_m,speed_mps)")
+          ->check(CLI::ExistingFile);
+  speed->excludes(profile_in);
+  app.add_flag("--vmax", o.vmax,
+               "Maximum design velocity: feasible constant-speed intervals of the path and of "
+               "each command, with the limit that binds");
+  app.add_option("--profile", o.profile_out,
+                 "Write the maximum speed vs arclength (CSV l_m,speed_mps; '-' = stdout), "
+                 "with the tangential acceleration limit --accel-max");
+  app.add_option("--accel-max", o.accel_max_mps2,
+                 "Tangential acceleration limit of --profile [m/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--start-speed", o.start_speed_mps,
+                 "Speed at l = 0 for --profile (e.g. 0 from hover) [m/s]; default free")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("-o,--output", o.output,
+                 "Write per-sample requirements and margins (CSV) of the speed or profile "
+                 "checked ('-' = stdout)");
+  app.add_option("--margin", o.margin, "Required relative margin on every limit, e.g. 0.1")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  app.add_option("--speed-max", o.speed_max_mps,
+                 "Largest speed searched by --vmax and --profile [m/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--step", o.step_m, "Sample spacing when compiling a script [m]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--worst", o.worst, "Number of worst places to list")->capture_default_str();
+  app.add_flag("-v,--verbose", o.verbose, "Print the Ceres solver's report on stderr");
+}
+
+bool looks_like_csv(const std::string& name, const std::string& text) {
+  if (name.size() >= 4 && name.compare(name.size() - 4, 4, ".csv") == 0) return true;
+  return text.rfind("l_m,", 0) == 0;
+}
+
+qpath::Path load_path(const Options& o) {
+  const std::string text = qpath::read_text_file(o.input);
+  const std::string name = o.input == "-" ? "<stdin>" : o.input;
+  if (looks_like_csv(o.input, text)) return qpath::parse_path_csv(text, name);
+  qpath::GenerateOptions generate;
+  generate.step_m = o.step_m;
+  qpath::Script script = qpath::parse_script(text, name);
+  qpath::Path path = qpath::generate_path(script, generate);
+  if (path.name.empty()) path.name = name;
+  return path;
+}
+
+int run(const Options& o) {
+  if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
+    throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile");
+  }
+  if (!o.output.empty() && !o.speed_mps && o.profile_in.empty() && o.profile_out.empty()) {
+    throw qpath::InputError("-o needs a motion to check: --speed, --profile-in or --profile");
+  }
+  const qpath::Vehicle vehicle = qpath::load_vehicle(o.vehicle);
+  const qpath::Path path = load_path(o);
+  fmt::print(stderr, "pathcheck: {} ({:.2f} m, {} commands), vehicle {}\n", path.name,
+             path.length_m(), path.commands.size(), vehicle.name);
+  int code = qpath::apps::kOk;
+
+  if (o.vmax) {
+    qpath::DesignVelocityOptions options;
+    options.margin = o.margin;
+    options.speed_max_mps = o.speed_max_mps;
+    const qpath::DesignVelocityReport report = qpath::design_velocity(path, vehicle, options);
+    fmt::print(stderr, "{}", qpath::format_design_velocity(report, path));
+    if (o.verbose) {
+      fmt::print(
+          stderr, "  ceres: {} interval ends, {} iterations, {} bisection fallbacks\n  {}",
+          report.solver.parameters, report.solver.iterations, report.solver.fallbacks,
+          report.solver.brief_report.empty() ? "(no solve needed)\n" : report.solver.brief_report);
+    }
+    if (report.intervals.empty()) code = qpath::apps::kInfeasible;
+  }
+
+  std::optional<qpath::SpeedProfile> profile;
+  std::string motion;
+  if (!o.profile_out.empty()) {
+    qpath::SpeedProfileOptions options;
+    options.accel_max_mps2 = o.accel_max_mps2;
+    options.margin = o.margin;
+    options.speed_max_mps = o.speed_max_mps;
+    options.start_speed_mps = o.start_speed_mps;
+    const qpath::SpeedProfileResult result = qpath::speed_profile(path, vehicle, options);
+    qpath::OutputFile out(o.profile_out);
+    qpath::write_speed_profile_csv(result.profile, out);
+    out.commit();
+    fmt::print(stderr,
+               "speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
+               "time {:.3f} s; written to {}\n",
+               o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s,
+               o.profile_out);
+    if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
+    if (!o.speed_mps && o.profile_in.empty()) {
+      profile = result.profile;
+      motion = "the speed profile above";
+    }
+  }
+  if (!o.profile_in.empty()) {
+    profile = qpath::parse_speed_profile_csv(qpath::read_text_file(o.profile_in), o.profile_in);
+    motion = fmt::format("speed profile {}", o.profile_in);
+  }
+
+  if (o.speed_mps || !o.profile_in.empty() || (!o.output.empty() && profile)) {
+    qpath::CheckOptions options;
+    options.margin = o.margin;
+    options.keep_samples = !o.output.empty();
+    qpath::CheckReport report;
+    if (o.speed_mps) {
+      report = qpath::check_constant_speed(path, vehicle, *o.speed_mps, options);
+      motion = fmt::format("constant speed {} m/s", *o.speed_mps);
+    } else {
+      report = qpath::check_progression(path, vehicle, qpath::progression_along(path, *profile),
+                                        options);
+    }
+    fmt::print(stderr, "check at {}:\n{}", motion,
+               qpath::format_check_report(report, path, o.worst));
+    if (!o.output.empty()) {
+      qpath::OutputFile out(o.output);
+      qpath::write_requirements_csv(report, out);
+      out.commit();
+    }
+    if (!report.feasible) code = qpath::apps::kInfeasible;
+  }
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"", "pathcheck"};
+  Options options;
+  setup(app, options);
+  return qpath::apps::tool_main(app, argc, argv, [&] { return run(options); });
+}

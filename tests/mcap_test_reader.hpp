@@ -91,7 +91,8 @@ class McapCursor {
   std::uint64_t le(std::size_t n) {
     const std::string_view b = take(n);
     std::uint64_t v = 0;
-    for (std::size_t i = 0; i < n; ++i) v |= std::uint64_t(static_cast<unsigned char>(b[i])) << 8 * i;
+    for (std::size_t i = 0; i < n; ++i)
+      v |= std::uint64_t(static_cast<unsigned char>(b[i])) << 8 * i;
     return v;
   }
   std::uint8_t u8() { return static_cast<std::uint8_t>(le(1)); }
@@ -133,8 +134,8 @@ inline std::string decompress(std::string_view data, const std::string& compress
     LZ4F_dctx* ctx = nullptr;
     expect(!LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)), "lz4 context");
     std::size_t out_size = out.size(), in_size = data.size();
-    const std::size_t rc = LZ4F_decompress(ctx, out.data(), &out_size, data.data(), &in_size,
-                                           nullptr);
+    const std::size_t rc =
+        LZ4F_decompress(ctx, out.data(), &out_size, data.data(), &in_size, nullptr);
     LZ4F_freeDecompressionContext(ctx);
     expect(!LZ4F_isError(rc) && rc == 0 && out_size == size && in_size == data.size(),
            "lz4 chunk is not one complete LZ4 frame of uncompressed_size bytes");
@@ -229,8 +230,7 @@ inline McapFile read_mcap(const std::string& file) {
       const std::string_view compressed = k.take(k.u64());
       expect(k.done(), "Chunk has extra bytes");
       info.compressed_size = compressed.size();
-      const std::string records =
-          decompress(compressed, info.compression, info.uncompressed_size);
+      const std::string records = decompress(compressed, info.compression, info.uncompressed_size);
       expect(info.crc == test_crc32(records), "chunk CRC");
       // The chunk's records: messages only (qpath writes schemas and channels outside).
       std::map<std::uint64_t, std::size_t> message_at;  // offset in chunk -> message index

@@ -112,8 +112,8 @@ void line_primitive_schema(JsonWriter& w) {
   w.begin_object("items").string("type", "integer").integer("minimum", 0).end_object();
   w.end_object();
   w.end_object();  // properties
-  required(w, {"type", "pose", "thickness", "scale_invariant", "points", "color", "colors",
-               "indices"});
+  required(
+      w, {"type", "pose", "thickness", "scale_invariant", "points", "color", "colors", "indices"});
   w.end_object();
 }
 

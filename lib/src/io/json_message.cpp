@@ -18,13 +18,27 @@ void JsonWriter::write_string(std::string_view s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': text_.append("\\\""); break;
-      case '\\': text_.append("\\\\"); break;
-      case '\n': text_.append("\\n"); break;
-      case '\r': text_.append("\\r"); break;
-      case '\t': text_.append("\\t"); break;
-      case '\b': text_.append("\\b"); break;
-      case '\f': text_.append("\\f"); break;
+      case '"':
+        text_.append("\\\"");
+        break;
+      case '\\':
+        text_.append("\\\\");
+        break;
+      case '\n':
+        text_.append("\\n");
+        break;
+      case '\r':
+        text_.append("\\r");
+        break;
+      case '\t':
+        text_.append("\\t");
+        break;
+      case '\b':
+        text_.append("\\b");
+        break;
+      case '\f':
+        text_.append("\\f");
+        break;
       default:
         if (c < 0x20) {
           fmt::format_to(std::back_inserter(text_), "\\u{:04x}", c);
@@ -142,10 +156,14 @@ JsonWriter& JsonWriter::raw(std::string_view key, std::string_view json) {
 namespace {
 std::string_view type_name(JsonType type) {
   switch (type) {
-    case JsonType::number: return "number";
-    case JsonType::integer: return "integer";
-    case JsonType::boolean: return "boolean";
-    case JsonType::string: return "string";
+    case JsonType::number:
+      return "number";
+    case JsonType::integer:
+      return "integer";
+    case JsonType::boolean:
+      return "boolean";
+    case JsonType::string:
+      return "string";
   }
   return "number";
 }

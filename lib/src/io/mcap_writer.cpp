@@ -22,7 +22,9 @@ constexpr std::uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel 
 constexpr std::string_view kMagic("\x89MCAP0\r\n", 8);
 
 // Little-endian serialization into a byte string.
-void put_u8(std::string& s, std::uint8_t v) { s.push_back(static_cast<char>(v)); }
+void put_u8(std::string& s, std::uint8_t v) {
+  s.push_back(static_cast<char>(v));
+}
 template <typename T>
 void put_le(std::string& s, T v) {
   char bytes[sizeof(T)];
@@ -31,9 +33,15 @@ void put_le(std::string& s, T v) {
   }
   s.append(bytes, sizeof(T));
 }
-void put_u16(std::string& s, std::uint16_t v) { put_le(s, v); }
-void put_u32(std::string& s, std::uint32_t v) { put_le(s, v); }
-void put_u64(std::string& s, std::uint64_t v) { put_le(s, v); }
+void put_u16(std::string& s, std::uint16_t v) {
+  put_le(s, v);
+}
+void put_u32(std::string& s, std::uint32_t v) {
+  put_le(s, v);
+}
+void put_u64(std::string& s, std::uint64_t v) {
+  put_le(s, v);
+}
 
 std::uint32_t checked_u32(std::size_t n, const char* what) {
   if (n > std::numeric_limits<std::uint32_t>::max()) {
@@ -55,9 +63,12 @@ std::uint32_t crc32_of(std::uint32_t crc, std::string_view bytes) {
 // The Chunk record's compression field.
 std::string_view chunk_compression_field(McapCompression c) {
   switch (c) {
-    case McapCompression::none: return "";
-    case McapCompression::zstd: return "zstd";
-    case McapCompression::lz4: return "lz4";
+    case McapCompression::none:
+      return "";
+    case McapCompression::zstd:
+      return "zstd";
+    case McapCompression::lz4:
+      return "lz4";
   }
   return "";
 }
@@ -66,9 +77,12 @@ std::string_view chunk_compression_field(McapCompression c) {
 
 std::string_view mcap_compression_name(McapCompression compression) {
   switch (compression) {
-    case McapCompression::none: return "none";
-    case McapCompression::zstd: return "zstd";
-    case McapCompression::lz4: return "lz4";
+    case McapCompression::none:
+      return "none";
+    case McapCompression::zstd:
+      return "zstd";
+    case McapCompression::lz4:
+      return "lz4";
   }
   return "none";
 }
@@ -149,8 +163,8 @@ std::uint16_t McapWriter::add_channel(
     const std::vector<std::pair<std::string, std::string>>& metadata) {
   check_open("add_channel");
   if (schema_id > schema_records_.size()) {
-    throw InputError(fmt::format("MCAP: channel '{}' refers to unknown schema id {}", topic,
-                                 schema_id));
+    throw InputError(
+        fmt::format("MCAP: channel '{}' refers to unknown schema id {}", topic, schema_id));
   }
   if (channel_records_.size() >= std::numeric_limits<std::uint16_t>::max()) {
     throw InputError("MCAP: too many channels (at most 65535)");
@@ -230,7 +244,8 @@ void McapWriter::flush_chunk() {
 
   std::string_view records = chunk_;
   switch (options_.compression) {
-    case McapCompression::none: break;
+    case McapCompression::none:
+      break;
     case McapCompression::zstd: {
       if (!compressors_->zstd) compressors_->zstd = ZSTD_createCCtx();
       if (!compressors_->zstd) throw InputError("MCAP: cannot create a zstd context");

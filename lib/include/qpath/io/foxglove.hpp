@@ -20,11 +20,11 @@
 
 namespace qpath::foxglove {
 
-inline constexpr std::string_view kPoseInFrame = "foxglove.PoseInFrame";      //!< schema name
+inline constexpr std::string_view kPoseInFrame = "foxglove.PoseInFrame";        //!< schema name
 inline constexpr std::string_view kFrameTransform = "foxglove.FrameTransform";  //!< schema name
-inline constexpr std::string_view kSceneUpdate = "foxglove.SceneUpdate";      //!< schema name
+inline constexpr std::string_view kSceneUpdate = "foxglove.SceneUpdate";        //!< schema name
 inline constexpr std::string_view kSchemaEncoding = "jsonschema";  //!< encoding of the schemas
-inline constexpr std::string_view kNedFrame = "ned";  //!< N: north, east, down [m]
+inline constexpr std::string_view kNedFrame = "ned";               //!< N: north, east, down [m]
 inline constexpr std::string_view kEnuFrame = "enu";  //!< east, north, up [m]; parent of "ned"
 
 //! The jsonschema of foxglove.PoseInFrame.

@@ -73,12 +73,11 @@ class McapWriter {
   McapWriter& operator=(const McapWriter&) = delete;
 
   //! Adds a schema (written at once to the data section); returns its id (1, 2, ...).
-  std::uint16_t add_schema(std::string_view name, std::string_view encoding,
-                           std::string_view data);
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view data);
   //! Adds a channel on a schema added before (0 = no schema); returns its id (1, 2, ...).
-  std::uint16_t add_channel(
-      std::uint16_t schema_id, std::string_view topic, std::string_view message_encoding,
-      const std::vector<std::pair<std::string, std::string>>& metadata = {});
+  std::uint16_t add_channel(std::uint16_t schema_id, std::string_view topic,
+                            std::string_view message_encoding,
+                            const std::vector<std::pair<std::string, std::string>>& metadata = {});
   //! Appends a message to the current chunk; sequence is the channel's message count so far and
   //! publish time equals log time. Log times need not increase.
   void write_message(std::uint16_t channel_id, std::uint64_t log_time_ns, std::string_view data);
@@ -111,8 +110,8 @@ class McapWriter {
 
   OutputFile& out_;
   McapOptions options_;
-  std::uint64_t offset_ = 0;      // bytes written to out_
-  std::uint32_t data_crc_ = 0;    // running CRC-32 of everything written (data section)
+  std::uint64_t offset_ = 0;    // bytes written to out_
+  std::uint32_t data_crc_ = 0;  // running CRC-32 of everything written (data section)
   bool finished_ = false;
   McapStatistics stats_;
   std::vector<std::string> schema_records_;   // content of each Schema record, by id - 1
@@ -125,8 +124,8 @@ class McapWriter {
   std::vector<std::vector<IndexEntry>> chunk_index_entries_;  // by channel id - 1
   std::vector<std::uint16_t> chunk_channels_;                 // channels with messages in chunk
   std::unique_ptr<Compressors> compressors_;
-  std::string compressed_;                                     // reused compression buffer
-  std::string scratch_;                                        // reused record buffer
+  std::string compressed_;  // reused compression buffer
+  std::string scratch_;     // reused record buffer
   std::vector<ChunkIndex> chunk_indexes_;
 };
 

@@ -22,10 +22,10 @@
 
 namespace qpath {
 
-inline constexpr std::string_view kPathSamplesTopic = "/path/samples";  //!< topic
-inline constexpr std::string_view kPathPoseTopic = "/path/pose";        //!< topic
-inline constexpr std::string_view kPathSceneTopic = "/path/scene";      //!< topic
-inline constexpr std::string_view kTransformTopic = "/tf";              //!< topic
+inline constexpr std::string_view kPathSamplesTopic = "/path/samples";     //!< topic
+inline constexpr std::string_view kPathPoseTopic = "/path/pose";           //!< topic
+inline constexpr std::string_view kPathSceneTopic = "/path/scene";         //!< topic
+inline constexpr std::string_view kTransformTopic = "/tf";                 //!< topic
 inline constexpr std::string_view kPathSampleSchema = "qpath.PathSample";  //!< schema name
 
 //! Log time standing for arclength l: 1 m = 1 s, round(l_m * 1e9) [ns]; l_m < 0 gives 0.

@@ -1,0 +1,222 @@
+// Writes the MCAP files that tests/mcap_check/check_mcap.mjs reads with the official TypeScript
+// reader, each with NAME.expect.json saying what the reader must find (channels, schemas, counts,
+// time range, chunk compression, some values). Usage: mcap_fixtures OUTPUT_DIR
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "qpath/io/foxglove.hpp"
+#include "qpath/io/json_message.hpp"
+#include "qpath/io/mcap_writer.hpp"
+#include "qpath/io/path_mcap.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/path_generator.hpp"
+
+using namespace qpath;
+
+namespace {
+
+struct ExpectedChannel {
+  std::string topic, schema;
+  std::uint64_t count = 0;
+};
+
+// One value the reader must find: field (dotted path; ".length" of an array) of the index-th
+// message (in log time order) on topic.
+struct ExpectedValue {
+  std::string topic;
+  std::uint64_t index = 0;
+  std::string field;
+  std::string json;  // the expected value as JSON text
+};
+
+struct Expectation {
+  std::string file;
+  McapCompression compression = McapCompression::zstd;
+  std::uint64_t message_count = 0, start_ns = 0, end_ns = 0;
+  std::size_t min_chunks = 0;
+  std::vector<ExpectedChannel> channels;
+  std::vector<ExpectedValue> values;
+};
+
+void write_text(const std::string& path, std::string_view text) {
+  OutputFile out(path);
+  out.write(text);
+  out.commit();
+}
+
+void write_expectation(const std::string& dir, const Expectation& e) {
+  JsonWriter w;
+  w.begin_object().string("file", e.file);
+  w.string("compression", e.compression == McapCompression::none
+                              ? ""
+                              : std::string(mcap_compression_name(e.compression)));
+  w.string("library", McapOptions{}.library);
+  w.string("message_count", fmt::format("{}", e.message_count));
+  w.string("start_ns", fmt::format("{}", e.start_ns)).string("end_ns", fmt::format("{}", e.end_ns));
+  w.integer("min_chunks", static_cast<std::int64_t>(e.min_chunks));
+  w.begin_array("channels");
+  for (const ExpectedChannel& c : e.channels) {
+    w.begin_object().string("topic", c.topic).string("schema", c.schema);
+    w.string("schema_encoding", "jsonschema").string("message_encoding", "json");
+    w.string("count", fmt::format("{}", c.count)).end_object();
+  }
+  w.end_array().begin_array("values");
+  for (const ExpectedValue& v : e.values) {
+    w.begin_object().string("topic", v.topic).integer("index", static_cast<std::int64_t>(v.index));
+    w.string("field", v.field).raw("value", v.json).end_object();
+  }
+  w.end_array().end_object();
+  std::string text(w.view());
+  text += '\n';
+  write_text(dir + "/" + e.file.substr(0, e.file.size() - 5) + ".expect.json", text);
+}
+
+std::string number_json(double v) {
+  JsonWriter w;
+  w.begin_array().number(v).end_array();
+  const std::string_view s = w.view();
+  return std::string(s.substr(1, s.size() - 2));
+}
+
+// A synthetic log: /a and /b with flat numeric records, /unused without messages; small
+// chunks so that there are many.
+void synthetic(const std::string& dir, McapCompression compression) {
+  Expectation e;
+  e.file = fmt::format("synthetic_{}.mcap", mcap_compression_name(compression));
+  e.compression = compression;
+  McapOptions options;
+  options.compression = compression;
+  options.chunk_size_bytes = 16 * 1024;
+  const int count = 20000;
+  {
+    OutputFile out(dir + "/" + e.file);
+    McapWriter mcap(out, options);
+    const std::uint16_t a =
+        add_json_channel(mcap, "/a", "test.A", flat_number_schema("test.A", {"i", "x"}));
+    const std::uint16_t b =
+        add_json_channel(mcap, "/b", "test.B", flat_number_schema("test.B", {"y"}));
+    add_json_channel(mcap, "/unused", "test.B", flat_number_schema("test.B", {"y"}));
+    JsonWriter json;
+    std::uint64_t na = 0, nb = 0;
+    for (int i = 0; i < count; ++i) {
+      const std::uint64_t t = 1'000'000'000ull + 10'000'000ull * static_cast<std::uint64_t>(i);
+      json.clear();
+      if (i % 4 == 3) {
+        json.begin_object().number("y", std::sin(0.01 * i)).end_object();
+        mcap.write_message(b, t, json.view());
+        if (nb == 100) e.values.push_back({"/b", nb, "y", number_json(std::sin(0.01 * i))});
+        ++nb;
+      } else {
+        json.begin_object().integer("i", i).number("x", 0.5 * i).end_object();
+        mcap.write_message(a, t, json.view());
+        if (na == 7) e.values.push_back({"/a", na, "x", number_json(0.5 * i)});
+        ++na;
+      }
+    }
+    mcap.finish();
+    out.commit();
+    e.channels = {{"/a", "test.A", na}, {"/b", "test.B", nb}, {"/unused", "test.B", 0}};
+    e.message_count = static_cast<std::uint64_t>(count);
+    e.start_ns = 1'000'000'000ull;
+    e.end_ns = 1'000'000'000ull + 10'000'000ull * (count - 1);
+    e.min_chunks = mcap.statistics().chunk_count;
+  }
+  e.values.push_back({"/a", 0, "i", "0"});
+  write_expectation(dir, e);
+}
+
+// Empty logs: no channels at all, and channels without messages.
+void empty(const std::string& dir, McapCompression compression, bool with_channels) {
+  Expectation e;
+  e.file = fmt::format("empty{}_{}.mcap", with_channels ? "_channels" : "",
+                       mcap_compression_name(compression));
+  e.compression = compression;
+  McapOptions options;
+  options.compression = compression;
+  OutputFile out(dir + "/" + e.file);
+  McapWriter mcap(out, options);
+  if (with_channels) {
+    add_json_channel(mcap, "/a", "test.A", flat_number_schema("test.A", {"x"}));
+    add_json_channel(mcap, kPathSceneTopic, foxglove::kSceneUpdate,
+                     foxglove::scene_update_schema());
+    e.channels = {{"/a", "test.A", 0},
+                  {std::string(kPathSceneTopic), std::string(foxglove::kSceneUpdate), 0}};
+  }
+  mcap.finish();
+  out.commit();
+  write_expectation(dir, e);
+}
+
+void race_track(const std::string& dir, const Path& path, McapCompression compression) {
+  Expectation e;
+  e.file = fmt::format("race_track_{}.mcap", mcap_compression_name(compression));
+  e.compression = compression;
+  McapOptions options;
+  options.compression = compression;
+  options.chunk_size_bytes = 256 * 1024;
+  {
+    OutputFile out(dir + "/" + e.file);
+    write_path_mcap(path, out, options);
+    out.commit();
+  }
+  const std::size_t n = path.samples.size(), stride = path_pose_stride(path);
+  const std::size_t poses = (n - 1) / stride + 1 + ((n - 1) % stride != 0 ? 1 : 0);
+  e.channels = {{std::string(kPathSamplesTopic), std::string(kPathSampleSchema), n},
+                {std::string(kPathPoseTopic), std::string(foxglove::kPoseInFrame), poses},
+                {std::string(kPathSceneTopic), std::string(foxglove::kSceneUpdate), 1},
+                {std::string(kTransformTopic), std::string(foxglove::kFrameTransform), 1}};
+  e.message_count = n + poses + 2;
+  e.start_ns = 0;
+  e.end_ns = path_log_time_ns(path.length_m());
+  e.min_chunks = 2;
+  const PathSample& mid = path.samples[n / 2];
+  const std::string samples(kPathSamplesTopic);
+  e.values = {{samples, 0, "z_m", number_json(path.samples[0].r_N.z())},
+              {samples, n / 2, "l_m", number_json(mid.l_m)},
+              {samples, n / 2, "x_m", number_json(mid.r_N.x())},
+              {samples, n / 2, "y_m", number_json(mid.r_N.y())},
+              {samples, n / 2, "k1_1pm", number_json(mid.k1)},
+              {samples, n / 2, "command", fmt::format("{}", mid.command)},
+              {samples, n - 1, "l_m", number_json(path.samples.back().l_m)},
+              {std::string(kPathSceneTopic), 0, "entities.0.frame_id", "\"ned\""},
+              {std::string(kPathSceneTopic), 0, "entities.0.lines.0.type", "0"},
+              {std::string(kPathSceneTopic), 0, "entities.0.lines.0.points.length",
+               fmt::format("{}", poses)},
+              {std::string(kPathPoseTopic), 1, "pose.position.x",
+               number_json(path.samples[stride].r_N.x())},
+              {std::string(kTransformTopic), 0, "child_frame_id", "\"ned\""},
+              {std::string(kTransformTopic), 0, "parent_frame_id", "\"enu\""}};
+  write_expectation(dir, e);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: mcap_fixtures OUTPUT_DIR\n");
+    return 2;
+  }
+  try {
+    const std::string dir = argv[1];
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const Path path =
+        generate_path(load_script(std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml"));
+    for (McapCompression c : {McapCompression::none, McapCompression::zstd, McapCompression::lz4}) {
+      synthetic(dir, c);
+      empty(dir, c, false);
+      empty(dir, c, true);
+      race_track(dir, path, c);
+    }
+    std::printf("mcap_fixtures: wrote 12 files and their expectations to %s\n", dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mcap_fixtures: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

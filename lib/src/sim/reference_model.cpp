@@ -9,7 +9,11 @@ PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, doubl
     : config_(config), end_m_(end_m) {}
 
 double PathReferenceModel::effective_speed(double l_dot_des_mps) const {
-  return state_.stopping ? 0.0 : l_dot_des_mps;
+  if (!state_.stopping) return l_dot_des_mps;
+  // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
+  // late or early, so a few centimetres may be left).
+  if (std::abs(state_.l_dot_mps) > 0.2) return 0.0;
+  return 0.25 * config_.omega_v_radps * (end_m_ - state_.l_m);
 }
 
 double PathReferenceModel::jerk(double l_dot_des_mps, double p_h_mps3) const {
@@ -44,7 +48,9 @@ void PathReferenceModel::step(double l_dot_des_mps, double p_h_mps3, double dt_s
     const double stop_distance = 2.0 * state_.l_dot_mps / w + state_.l_ddot_mps2 / (w * w);
     if (end_m_ - state_.l_m <= stop_distance) state_.stopping = true;
   }
-  if (state_.stopping && end_m_ - state_.l_m < 0.01) state_.arrived = true;
+  if (state_.stopping && end_m_ - state_.l_m < 0.01 && std::abs(state_.l_dot_mps) < 0.05) {
+    state_.arrived = true;
+  }
 }
 
 double wrap_arclength(const Path& path, double progression_m) {

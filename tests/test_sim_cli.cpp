@@ -1,0 +1,89 @@
+// pathsim command line: summaries, --compare, logs (byte-identical for equal inputs and seed),
+// path CSV on stdin, exit code 2 with a message on bad input.
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <catch2/catch.hpp>
+
+#include "qpath/io/sim_log_csv.hpp"
+#include "tool_runner.hpp"
+
+using qpath::test::run_tool;
+using qpath::test::tool;
+
+namespace {
+
+std::string src(const std::string& relative) {
+  return std::string(QPATH_SOURCE_DIR) + "/" + relative;
+}
+
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("qpath_sim_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+}  // namespace
+
+TEST_CASE("pathsim: --compare prints both summaries side by side", "[sim]") {
+  const auto r =
+      run_tool(tool("pathsim") + " " + src("paths/race_track.yaml") + " --speed 12 --compare");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("PCH on") != std::string::npos);
+  CHECK(r.err.find("PCH off") != std::string::npos);
+  CHECK(r.err.find("max cross-track") != std::string::npos);
+  CHECK(r.err.find("thrust saturated") != std::string::npos);
+}
+
+TEST_CASE("pathsim: the log has the documented header and is byte-identical per seed", "[sim]") {
+  const std::string a = temp("a.csv"), b = temp("b.csv"), c = temp("c.csv");
+  const std::string args = fmt::format(" {}", src("paths/race_track.yaml")) +
+                           " --speed 9 --turbulence 1:40 --gust 3:2:0,5,0 --duration 8 -q -o ";
+  REQUIRE(run_tool(tool("pathsim") + args + a + " --seed 3").exit_code == 0);
+  REQUIRE(run_tool(tool("pathsim") + args + b + " --seed 3").exit_code == 0);
+  REQUIRE(run_tool(tool("pathsim") + args + c + " --seed 4").exit_code == 0);
+  const std::string ta = qpath::read_text_file(a), tb = qpath::read_text_file(b);
+  CHECK(ta == tb);
+  CHECK(ta != qpath::read_text_file(c));
+  CHECK(ta.substr(0, ta.find('\n')) == qpath::sim_log_csv_header());
+  CHECK(ta.rfind("t_s,lap,l_m,ldot_mps,", 0) == 0);
+  // 8 s at the default 100 Hz log rate: 801 rows plus the header.
+  CHECK(std::count(ta.begin(), ta.end(), '\n') == 802);
+  for (const auto& f : {a, b, c}) std::filesystem::remove(f);
+}
+
+TEST_CASE("pathsim: a path CSV from pathc on standard input", "[sim]") {
+  const std::string csv = temp("track.csv");
+  REQUIRE(run_tool(fmt::format("{} {} -q -o {}", tool("pathc"), src("paths/race_track.yaml"), csv))
+              .exit_code == 0);
+  const auto r = run_tool(tool("pathsim") + " - --speed 8 --laps 2", qpath::read_text_file(csv));
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("reached the end") != std::string::npos);
+  std::filesystem::remove(csv);
+}
+
+TEST_CASE("pathsim: bad input exits 2 with a message", "[sim]") {
+  const std::string track = fmt::format(" {}", src("paths/race_track.yaml"));
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c :
+       {Case{track + " --wind 1,2", "--wind"}, Case{track + " --gust 1:0:0,5,0", "duration"},
+        Case{track + " --speed-steps 5:1,2:3", "times must increase"},
+        Case{track + " --control-rate 300", "control rate"},
+        Case{fmt::format(" {} --laps 2", src("tests/data/sim_short_straight.yaml")), "closed path"},
+        Case{track + " --pch maybe", "pch"},
+        Case{track + " --speed 5 --speed-steps 0:3", "excludes"},
+        Case{" /nonexistent/path.yaml", "nonexistent"}}) {
+    const auto r = run_tool(tool("pathsim") + c.args + " -q");
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.message) != std::string::npos);
+  }
+}

@@ -1,0 +1,244 @@
+// pathsim components one at a time: gains from poles, thrust model and hedging (eq 19), plant
+// derivatives (eq 12, 15), rate loop, wind, speed schedules, reference model (eq 18) and path
+// kinematics (eq 3, 5, 8), cross-track projection.
+#include <cmath>
+#include <numbers>
+
+#include <catch2/catch.hpp>
+
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/sim/ndi_controller.hpp"
+#include "qpath/sim/path_projection.hpp"
+#include "qpath/sim/plant.hpp"
+#include "qpath/sim/rate_loop.hpp"
+#include "qpath/sim/reference_model.hpp"
+#include "qpath/sim/speed_schedule.hpp"
+#include "qpath/sim/wind.hpp"
+#include "qpath/sim/yaw.hpp"
+
+using namespace qpath::sim;
+
+namespace {
+
+qpath::Path race_track() {
+  return qpath::generate_path(
+      qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml"));
+}
+
+}  // namespace
+
+TEST_CASE("error_gains: the polynomial has the designed roots", "[sim]") {
+  const qpath::ErrorPoles poles;  // 1.7, 0.7, 1.6
+  const ErrorGains g = error_gains(poles);
+  const auto poly = [&](std::complex<double> s) {
+    return s * s * s + g.c2 * s * s + g.c1 * s + g.c0;
+  };
+  const double wd = 1.7 * std::sqrt(1.0 - 0.49);
+  CHECK(std::abs(poly(-1.6)) < 1e-12);
+  CHECK(std::abs(poly({-0.7 * 1.7, wd})) < 1e-12);
+  CHECK(g.c2 == Approx(1.6 + 2 * 0.7 * 1.7));
+  CHECK(g.c0 == Approx(1.6 * 1.7 * 1.7));
+}
+
+TEST_CASE("ThrustModel: the extension saturates and reports what it delivers", "[sim]") {
+  const qpath::Vehicle v;  // 0.2 .. 1
+  ThrustModel thrust(v, 0.99, false);
+  ThrustStep s = thrust.step(0.5, 0.01);  // 0.99 + 0.005 inside
+  CHECK(!s.saturated);
+  CHECK(s.delta_T_dot_est_1ps == 0.5);  // exactly: no hedging without saturation
+  s = thrust.step(2.0, 0.01);           // would reach 1.015
+  CHECK(s.saturated);
+  CHECK(s.delta_T_end == 1.0);
+  CHECK(s.delta_T_dot_est_1ps == Approx(0.5));
+  s = thrust.step(2.0, 0.01);  // sitting at the limit: delivers nothing
+  CHECK(s.saturated);
+  CHECK(s.delta_T_dot_est_1ps == 0.0);
+  s = thrust.step(-1.0, 0.01);  // away from the limit again
+  CHECK(!s.saturated);
+  ThrustModel low(v, 0.2, false);
+  CHECK(low.step(-1.0, 0.01).delta_T_dot_est_1ps == 0.0);
+  ThrustModel limited(v, 0.5, true);  // thrust_rate_max 5 /s
+  s = limited.step(10.0, 0.01);
+  CHECK(s.saturated);
+  CHECK(s.delta_T_dot_est_1ps == Approx(5.0));
+}
+
+TEST_CASE("hedging_signal: eq 19 acts along the path tangent", "[sim]") {
+  const Eigen::Quaterniond level = Eigen::Quaterniond::Identity();
+  // Level body, horizontal tangent: a thrust deficit does not act along the path.
+  CHECK(hedging_signal(Eigen::Vector3d::UnitX(), level, 2.0, 0.0, -22.0) == 0.0);
+  // Pitched forward 30 deg (nose down): z_B has a component -sin(30) along north... thrust
+  // (along -z_B) then pushes north, so a deficit slows the progression: p_h > 0.
+  const Eigen::Quaterniond pitched(
+      Eigen::AngleAxisd(-30.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitY()));
+  const double p_h = hedging_signal(Eigen::Vector3d::UnitX(), pitched, 2.0, 0.0, -22.0);
+  CHECK(p_h == Approx(0.5 * 2.0 * 22.0));
+  CHECK(hedging_signal(Eigen::Vector3d::UnitX(), pitched, 2.0, 2.0, -22.0) == 0.0);
+}
+
+TEST_CASE("Plant: eq 12 and 15 with wind-relative drag, motor lag, rpm", "[sim]") {
+  qpath::Vehicle v;
+  const Plant plant(v);
+  PlantState x = plant.hover({0, 0, -10}, 0.0);
+  CHECK(plant.acceleration(x, Eigen::Vector3d::Zero()).norm() < 1e-12);
+  x.v_N = {3.0, 0.0, 0.0};
+  const Eigen::Vector3d wind(1.0, 2.0, 0.0);
+  const Eigen::Vector3d a = plant.acceleration(x, wind);
+  CHECK(a.x() == Approx(-2.0 * 2.0));
+  CHECK(a.y() == Approx(2.0 * 2.0));
+  PlantInput u;
+  u.delta_T_cmd = 1.5;  // beyond the limit: the lag drives towards 1
+  const PlantDerivative d = plant.derivative(x, u);
+  CHECK(d.delta_T_dot == Approx((1.0 - x.delta_T) / 0.02));
+  CHECK(plant.rpm(0.25) == Approx(3000.0));
+  x.omega_B = {0.0, 0.0, 1.0};  // yaw: q_dot = 1/2 q o (0, omega)
+  const PlantDerivative dq = plant.derivative(x, u);
+  CHECK(dq.q_dot[2] == Approx(0.5));  // z component of coeffs (x, y, z, w)
+}
+
+TEST_CASE("RateLoop: PI gains from 40 rad/s and the body-rate limit", "[sim]") {
+  const qpath::Vehicle v;  // 40 rad/s, zeta 1, limit 3.5 rad/s
+  const RateLoop loop(v, 1.5);
+  CHECK(loop.kp_1ps() == Approx(80.0));
+  CHECK(loop.ki_1ps2() == Approx(1600.0));
+  const Eigen::Vector3d limited = loop.limit({3.0, 4.0, 2.0});
+  CHECK(std::hypot(limited.x(), limited.y()) == Approx(3.5));
+  CHECK(limited.x() / limited.y() == Approx(0.75));
+  CHECK(limited.z() == Approx(1.5));
+  CHECK(loop.limited({3.0, 4.0, 0.0}));
+  CHECK(!loop.limited({1.0, 1.0, 0.0}));
+  // Step response of the closed linear loop settles on the command.
+  RateLoopState s;
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d cmd(1.0, -0.5, 0.2);
+  for (int i = 0; i < 5000; ++i) {  // 0.5 s, Euler at 0.1 ms is plenty here
+    const Eigen::Vector3d u = loop.angular_acceleration(s, cmd, w);
+    s = RateLoop::add(s, RateLoop::derivative(cmd, w), 1e-4);
+    w += 1e-4 * u;
+  }
+  CHECK((w - cmd).norm() < 1e-3);
+}
+
+TEST_CASE("WindModel: constant, 1-cos gusts and seeded turbulence", "[sim]") {
+  WindConfig c;
+  c.constant_N_mps = {1.0, 0.0, 0.0};
+  c.gusts.push_back({2.0, 4.0, {0.0, 5.0, 0.0}});
+  WindModel w(c);
+  CHECK(w.at(1.0) == Eigen::Vector3d(1.0, 0.0, 0.0));
+  CHECK(w.at(4.0).y() == Approx(5.0));  // peak in the middle
+  CHECK(w.at(3.0).y() == Approx(2.5));
+  CHECK(w.at(6.5).y() == 0.0);
+  c.gusts.clear();
+  c.constant_N_mps.setZero();
+  c.turbulence = Turbulence{};
+  c.turbulence->sigma_mps = 2.0;
+  WindModel a(c), b(c);
+  double sum2 = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    a.advance(0.01);
+    b.advance(0.01);
+    REQUIRE(a.at(0.0) == b.at(0.0));
+    sum2 += a.at(0.0).squaredNorm();
+  }
+  // Stationary standard deviation sigma per axis (2000 s against a 5 s correlation time).
+  CHECK(std::sqrt(sum2 / (3.0 * n)) == Approx(2.0).epsilon(0.1));
+  RandomGenerator r1(42), r2(42), r3(43);
+  CHECK(r1.uniform() == r2.uniform());
+  CHECK(r1.uniform() != r3.uniform());
+}
+
+TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[sim]") {
+  CHECK(commanded_speed(ConstantSpeed{7.0}, 3.0, 10.0) == 7.0);
+  const SpeedSteps steps = parse_speed_steps("2:5, 10:12,20:0");
+  CHECK(commanded_speed(steps, 1.0, 0.0) == 0.0);
+  CHECK(commanded_speed(steps, 2.0, 0.0) == 5.0);
+  CHECK(commanded_speed(steps, 15.0, 0.0) == 12.0);
+  CHECK(commanded_speed(steps, 25.0, 0.0) == 0.0);
+  CHECK_THROWS_AS(parse_speed_steps("2:5,1:3"), qpath::InputError);
+  CHECK_THROWS_AS(parse_speed_steps("2:-5"), qpath::InputError);
+  CHECK_THROWS_AS(parse_speed_steps("abc"), qpath::InputError);
+  const SpeedProfile p = parse_speed_profile_csv("x,l_m,speed_mps\n0,0,5\n0,10,9\n0,20,9\n", "p");
+  CHECK(commanded_speed(p, 0.0, 5.0) == Approx(7.0));
+  CHECK(commanded_speed(p, 0.0, 50.0) == 9.0);
+  CHECK(commanded_speed(p, 0.0, -1.0) == 5.0);
+  try {
+    parse_speed_profile_csv("l_m,speed_mps\n0,5\n0,6\n", "prof.csv");
+    FAIL("expected an error");
+  } catch (const qpath::InputError& e) {
+    CHECK(std::string(e.what()).find("prof.csv:3") != std::string::npos);
+  }
+  CHECK_THROWS_AS(parse_speed_profile_csv("l,v\n0,5\n", "p"), qpath::InputError);
+}
+
+TEST_CASE("PathReferenceModel: eq 18 settles on the commanded speed and stops at the end",
+          "[sim]") {
+  PathReferenceModel model({1.0}, 1000.0);
+  CHECK(model.jerk(10.0, 0.0) == Approx(10.0));
+  CHECK(model.jerk(10.0, 4.0) == Approx(6.0));  // p_h slows the progression
+  for (int i = 0; i < 2000; ++i) model.step(10.0, 0.0, 0.01);
+  CHECK(model.state().l_dot_mps == Approx(10.0).margin(1e-4));
+  PathReferenceModel stop({1.0}, 50.0);
+  for (int i = 0; i < 3000; ++i) stop.step(5.0, 0.0, 0.01);
+  CHECK(stop.state().arrived);
+  CHECK(stop.state().l_m <= 50.0);
+  CHECK(stop.state().l_m == Approx(50.0).margin(0.05));
+  CHECK(stop.state().l_dot_mps < 0.05);
+}
+
+TEST_CASE("path_reference: eq 3, 5, 8 in a steady turn", "[sim]") {
+  const qpath::Path path = race_track();
+  const double l = 30.0 + 47.12 / 2.0;  // middle of the first turn: k1 = 1/15 settled
+  const TrajectoryPoint p = path_reference(path, l, 10.0, 0.0, 0.0);
+  CHECK(p.v_N.norm() == Approx(10.0));
+  CHECK(p.a_N.norm() == Approx(100.0 / 15.0).epsilon(1e-3));
+  CHECK(p.a_N.dot(p.v_N) == Approx(0.0).margin(1e-9));
+  // Steady circle: j = -|k|^2 l_dot^3 T.
+  CHECK(p.j_N.dot(p.T_N) == Approx(-1000.0 / 225.0).epsilon(1e-3));
+  CHECK(wrap_arclength(path, path.length_m() + 3.0) == Approx(3.0));
+}
+
+TEST_CASE("PathProjector: distance to the closest path point", "[sim]") {
+  const qpath::Path path = race_track();
+  PathProjector projector(path);
+  // Start of the track: r(0) = (0, 0, -10), heading north; 1 m east of it (inside of a right
+  // turn is east, so the closest point stays at l = 0).
+  Projection p = projector.project({0.0, 1.0, -10.0}, 0.0);
+  CHECK(p.distance_m == Approx(1.0).margin(1e-9));
+  CHECK(p.l_m == Approx(0.0).margin(1e-6));
+  // Following along: 10 m up the straight, 0.5 m above.
+  p = projector.project({10.0, 0.0, -10.5}, 9.0);
+  CHECK(p.distance_m == Approx(0.5).margin(1e-9));
+  CHECK(p.l_m == Approx(10.0).margin(1e-6));
+  // Across the wrap of the closed path: 1 m before the end of the lap.
+  p = projector.project({-1.0, 0.3, -10.0}, path.length_m() - 1.0);
+  CHECK(p.distance_m == Approx(0.3).margin(1e-6));
+  CHECK(p.l_m == Approx(path.length_m() - 1.0).margin(1e-3));
+  // Against brute force at points well off the path, with a hint near them (the search is local:
+  // it follows the vehicle, it does not look across the whole track).
+  const std::pair<Eigen::Vector3d, double> cases[] = {{{35.0, 10.0, -12.0}, 60.0},
+                                                      {{-5.0, 25.0, -9.0}, 100.0}};
+  for (const auto& [r, hint] : cases) {
+    double best = 1e9;
+    for (const auto& s : path.samples) best = std::min(best, (s.r_N - r).norm());
+    PathProjector fresh(path);
+    const Projection q = fresh.project(r, hint);
+    CHECK(q.distance_m <= best + 1e-9);
+    CHECK(q.distance_m > best - 1e-3);
+  }
+}
+
+TEST_CASE("yaw modes: zero rate, or align body x with the path", "[sim]") {
+  CHECK(parse_yaw_mode("align") == YawMode::kAlignWithPath);
+  CHECK(!parse_yaw_mode("north"));
+  CHECK(yaw_mode_name(YawMode::kZeroRate) == "zero");
+  YawConfig c;
+  CHECK(yaw_rate_command(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::UnitY()) == 0.0);
+  c.mode = YawMode::kAlignWithPath;
+  const double r = yaw_rate_command(c, Eigen::Quaterniond::Identity(), {1.0, 0.1, 0.0});
+  CHECK(r == Approx(2.0 * std::atan(0.1)));
+  CHECK(yaw_rate_command(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::UnitY()) ==
+        Approx(1.5));  // limited
+  CHECK(yaw_rate_command(c, Eigen::Quaterniond::Identity(), Eigen::Vector3d::UnitZ()) == 0.0);
+}

@@ -7,6 +7,7 @@ add_library(qpath
   src/path.cpp
   src/path_generator.cpp
   src/path_summary.cpp
+  src/design_session.cpp
   src/io/script_yaml.cpp
   src/io/output_file.cpp
   src/io/path_csv.cpp

@@ -19,7 +19,11 @@ inline std::string source_path(const std::string& relative) {
   return std::string(QPATH_SOURCE_DIR) + "/" + relative;
 }
 
-inline double heading_rad(const PathSample& s) { return std::atan2(s.T().y(), s.T().x()); }
-inline double climb_rad(const PathSample& s) { return std::asin(-s.T().z()); }
+inline double heading_rad(const PathSample& s) {
+  return std::atan2(s.T().y(), s.T().x());
+}
+inline double climb_rad(const PathSample& s) {
+  return std::asin(-s.T().z());
+}
 
 }  // namespace qpath::test

@@ -68,12 +68,14 @@ TEST_CASE("parse_path_csv: malformed input names line and column") {
   CHECK_THROWS_WITH(parse_path_csv(header + row + "0.01,abc,0\n", "p.csv"),
                     "p.csv:3:1: expected 24 fields, got 3");
   CHECK_THROWS_WITH(
-      parse_path_csv(header + row + "0.01,x,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n", "p.csv"),
+      parse_path_csv(header + row + "0.01,x,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
+                     "p.csv"),
       "p.csv:3:6: expected a finite number in column x_m, got 'x'");
   CHECK_THROWS_WITH(parse_path_csv(header + row + row, "p.csv"),
                     "p.csv:3:1: expected l_m to increase from row to row");
   CHECK_THROWS_WITH(
-      parse_path_csv(header + row + "0.01,0,0,0,2,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n", "p.csv"),
+      parse_path_csv(header + row + "0.01,0,0,0,2,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
+                     "p.csv"),
       "p.csv:3:12: expected a unit quaternion in qw, qx, qy, qz");
   CHECK_THROWS_WITH(parse_path_csv(header + row, "p.csv"),
                     "p.csv:2:1: expected at least two samples");

@@ -43,7 +43,8 @@ TEST_CASE("generate_path: unit quaternions, unit speed, T is the rotated x axis"
   }
   CHECK(worst_norm < 1e-12);
   CHECK(worst_speed < 1e-6);
-  CHECK(worst_tangent < 2e-6);  // central difference: h^2/6 |T''| = 1.2e-6 here; a wrong r gives k h = 1e-3
+  CHECK(worst_tangent <
+        2e-6);  // central difference: h^2/6 |T''| = 1.2e-6 here; a wrong r gives k h = 1e-3
 }
 
 TEST_CASE("generate_path: samples every step from 0 to the exact end") {
@@ -105,8 +106,8 @@ commands:
   CHECK(c.position_m < 1e-6 * circle.length_m() / 1000.0);
   CHECK(c.direction_rad < 1e-9);
 
-  for (const char* name : {"paths/race_track.yaml", "paths/figure_eight.yaml",
-                           "paths/circle.yaml"}) {
+  for (const char* name :
+       {"paths/race_track.yaml", "paths/figure_eight.yaml", "paths/circle.yaml"}) {
     const Path path = generate_path(load_script(test::source_path(name)));
     INFO(name);
     CHECK(path.closed);
@@ -140,8 +141,8 @@ start: {position_m: [10, -4, -30], heading_deg: 30, climb_deg: 10}
 commands:
   - straight: {length_m: 1000}
 )");
-  const Eigen::Vector3d d(std::cos(pi / 18) * std::cos(pi / 6), std::cos(pi / 18) * std::sin(pi / 6),
-                          -std::sin(pi / 18));
+  const Eigen::Vector3d d(std::cos(pi / 18) * std::cos(pi / 6),
+                          std::cos(pi / 18) * std::sin(pi / 6), -std::sin(pi / 18));
   for (const PathSample& s : path.samples) {
     REQUIRE((s.r_N - (Eigen::Vector3d(10, -4, -30) + s.l_m * d)).norm() < 1e-9);  // rounding only
     REQUIRE(s.k1 == 0.0);
@@ -205,9 +206,9 @@ TEST_CASE("Path::at interpolates the samples to high order") {
 }
 
 TEST_CASE("generate_path: every example in paths/ compiles") {
-  for (const char* name : {"paths/race_track.yaml", "paths/figure_eight.yaml",
-                           "paths/vertical_loop.yaml", "paths/helix.yaml", "paths/circle.yaml",
-                           "paths/mixed_3d.yaml"}) {
+  for (const char* name :
+       {"paths/race_track.yaml", "paths/figure_eight.yaml", "paths/vertical_loop.yaml",
+        "paths/helix.yaml", "paths/circle.yaml", "paths/mixed_3d.yaml"}) {
     INFO(name);
     const Path path = generate_path(load_script(test::source_path(name)));
     CHECK(path.samples.size() > 100);

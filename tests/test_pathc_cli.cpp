@@ -12,17 +12,20 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("qpath_pathc_cli_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("qpath_pathc_cli_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir / name;
 }
-void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+void write(const fs::path& file, const std::string& text) {
+  std::ofstream(file) << text;
+}
 }  // namespace
 
 TEST_CASE("pathc: compiles an example to CSV with a summary on stderr") {
   const fs::path out = scratch("race.csv");
-  const ToolResult r = run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") +
-                                " -o " + out.string());
+  const ToolResult r =
+      run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") + " -o " + out.string());
   CHECK(r.exit_code == 0);
   CHECK(r.out.empty());
   CHECK(r.err.find("race_track: 5 commands, length 214.248 m, 21426 samples") != std::string::npos);
@@ -35,8 +38,8 @@ TEST_CASE("pathc: compiles an example to CSV with a summary on stderr") {
 }
 
 TEST_CASE("pathc: reads the script from stdin and writes CSV to stdout") {
-  const ToolResult r = run_tool(tool("pathc") + " - --step 0.5 -q",
-                                "commands:\n  - straight: {length_m: 2}\n");
+  const ToolResult r =
+      run_tool(tool("pathc") + " - --step 0.5 -q", "commands:\n  - straight: {length_m: 2}\n");
   CHECK(r.exit_code == 0);
   CHECK(r.err.empty());
   CHECK(r.out.substr(0, 8) == "l_m,x_m,");

@@ -124,8 +124,8 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:2:33: expected a list of three numbers [x, y, z] for axis"},
       {"axis parallel to the tangent", head + "  - turn: {angle_deg: 90, axis: [2, 0, 0]}\n",
        "bad.yaml:2:5: turn axis is parallel to the direction of flight at l = 0.000 m"},
-      {"helix axis parallel", "start: {climb_deg: 90}\n" + head +
-                                  "  - helix: {angle_deg: 90, cylinder_radius_m: 5}\n",
+      {"helix axis parallel",
+       "start: {climb_deg: 90}\n" + head + "  - helix: {angle_deg: 90, cylinder_radius_m: 5}\n",
        "bad.yaml:3:5: helix axis is parallel to the direction of flight"},
       {"both radius and kmax", head + "  - turn: {angle_deg: 9, radius_m: 5, kmax_1pm: 0.2}\n",
        "bad.yaml:2:36: give either kmax_1pm or radius_m, not both"},

@@ -1,10 +1,10 @@
 #pragma once
 // Runs one of the built command-line tools in a shell and captures its exit code and output.
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 
 #include "qpath/io/script_yaml.hpp"
 
@@ -20,8 +20,8 @@ struct ToolResult {
 inline ToolResult run_tool(const std::string& command, const std::string& stdin_text = "") {
   namespace fs = std::filesystem;
   static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() /
-                       ("qpath_tool_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const fs::path dir = fs::temp_directory_path() / ("qpath_tool_" + std::to_string(::getpid()) +
+                                                    "_" + std::to_string(counter++));
   fs::create_directories(dir);
   const fs::path in = dir / "in", out = dir / "out", err = dir / "err";
   {
@@ -29,7 +29,8 @@ inline ToolResult run_tool(const std::string& command, const std::string& stdin_
     std::fwrite(stdin_text.data(), 1, stdin_text.size(), f);
     std::fclose(f);
   }
-  const std::string line = command + " <" + in.string() + " >" + out.string() + " 2>" + err.string();
+  const std::string line =
+      command + " <" + in.string() + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(line.c_str());
   ToolResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

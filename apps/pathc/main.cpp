@@ -1,22 +1,36 @@
-// pathc: compile a path script into a sampled, arclength-parameterized C3 path (CSV).
+// pathc: compile a path script into a sampled, arclength-parameterized C3 path (CSV), interactively
+// or every time the script is saved.
+#include <filesystem>
 #include <optional>
 #include <string>
 
+#include "../common/plot.hpp"
 #include "../common/tool_main.hpp"
+#include "interactive.hpp"
+#include "qpath/design_session.hpp"
+#include "qpath/design_velocity.hpp"
+#include "qpath/feasibility.hpp"
 #include "qpath/io/path_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/vehicle_yaml.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/path_summary.hpp"
+#include "watch.hpp"
 
 namespace {
 
 struct Options {
-  std::string script = "-";
+  std::string script;
   std::string output = "-";
   std::optional<double> step_m;
   std::size_t max_samples = qpath::GenerateOptions{}.max_samples;
   bool quiet = false;
   bool no_output = false;
+  bool interactive = false;
+  bool watch = false;
+  std::string vehicle;
+  std::optional<double> speed_mps;
+  std::string plot_dir;
 };
 
 void setup(CLI::App& app, Options& o) {
@@ -24,43 +38,116 @@ void setup(CLI::App& app, Options& o) {
       "Compile a path script (YAML turn commands) into a sampled path: desired curvature ->\n"
       "critically damped filter -> parallel-transport frame -> position. Writes one CSV row\n"
       "per sample (l_m, position, q_NF, T, N1, N2, curvatures and their derivatives) and a\n"
-      "summary on stderr.\n\n"
+      "summary on stderr. The script format is in README.md (\"Script format\").\n\n"
       "Examples:\n"
       "  pathc paths/race_track.yaml -o race_track.csv\n"
       "  pathc paths/helix.yaml --step 0.05 | head\n"
-      "  cat my.yaml | pathc - > my.csv\n\n"
+      "  cat my.yaml | pathc - > my.csv\n"
+      "  pathc paths/race_track.yaml --plot plots -o plots/race_track.csv\n"
+      "  pathc --interactive --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
+      "  pathc --watch my.yaml --plot plots      (recompile and replot on every save)\n\n"
       "Exit codes: 0 ok, 2 usage or input error (message names file:line:column), "
       "3 internal error.");
-  app.add_option("script", o.script, "Path script (YAML); '-' reads standard input")
-      ->required();
+  app.add_option("script", o.script,
+                 "Path script (YAML); '-' reads standard input. With --interactive: the script "
+                 "to start from (optional)");
   app.add_option("-o,--output", o.output,
                  "Write the path CSV here ('-' = standard output, the default). The file is "
                  "written under a temporary name and renamed when complete.");
-  app.add_option("--step", o.step_m, "Sample spacing in arclength [m] (default: script's step_m, "
-                                     "else 0.01)")
+  app.add_option("--step", o.step_m,
+                 "Sample spacing in arclength [m] (default: script's step_m, "
+                 "else 0.01)")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-samples", o.max_samples,
                  "Refuse paths with more samples than this (about 120 bytes each in memory)")
       ->capture_default_str();
   app.add_flag("--no-output", o.no_output, "Compile and summarize only; write no CSV");
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
+  app.add_option("--plot", o.plot_dir,
+                 "Also draw the path (top, side, 3D views, curvature) as PNG and SVG into this "
+                 "folder, with gnuplot");
+  app.add_flag("-i,--interactive", o.interactive,
+               "Design interactively: type commands ('straight 40', 'turn 90 radius 15', 'help') "
+               "and see the path after each; reads a pipe too");
+  app.add_flag("-w,--watch", o.watch,
+               "Recompile (and replot with --plot, recheck with --vehicle/--speed) every time the "
+               "script file changes; Ctrl-C stops");
+  app.add_option("--vehicle", o.vehicle,
+                 "Vehicle file (share/vehicles/*.yaml) to check the path against, with --speed "
+                 "(interactive and watch modes)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--speed", o.speed_mps, "Speed to check the path at [m/s]")
+      ->check(CLI::PositiveNumber);
 }
 
-int run(const Options& o) {
+std::string display_name(const qpath::Script& script) {
+  return script.name.empty() ? std::filesystem::path(script.where.file).stem().string()
+                             : script.name;
+}
+
+qpath::SessionCheck session_check(const Options& o) {
+  qpath::SessionCheck check;
+  if (!o.vehicle.empty()) check.vehicle = qpath::load_vehicle(o.vehicle);
+  check.speed_mps = o.speed_mps;
+  return check;
+}
+
+// Writes the CSV (and plots); prints the summary. Throws InputError on bad input.
+void compile_once(const Options& o, const qpath::SessionCheck& check) {
   const qpath::Script script = qpath::load_script(o.script);
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   generate.max_samples = o.max_samples;
   const qpath::Path path = qpath::generate_path(script, generate);
-  if (!o.no_output) {
-    qpath::OutputFile out(o.output);
+  const std::string name = display_name(script);
+  std::string csv = o.no_output ? "" : o.output;
+  if (!o.plot_dir.empty() && (csv.empty() || csv == "-")) {
+    std::filesystem::create_directories(o.plot_dir);
+    csv = o.plot_dir + "/" + name + "_path.csv";  // gnuplot reads a file
+  }
+  if (!csv.empty()) {
+    qpath::OutputFile out(csv);
     qpath::write_path_csv(path, out);
     out.commit();
   }
-  if (!o.quiet) {
-    const std::string name = script.name.empty() ? script.where.file : script.name;
-    fmt::print(stderr, "{}", qpath::format_summary(qpath::summarize(path), name));
+  if (!o.quiet) fmt::print(stderr, "{}", qpath::format_summary(qpath::summarize(path), name));
+  if (check.vehicle && check.speed_mps) {
+    const qpath::CheckReport report =
+        qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {0.0, false});
+    fmt::print(stderr, "{}", qpath::format_check_report(report, path, 3));
+    const qpath::DesignVelocityReport velocity = qpath::design_velocity(path, *check.vehicle);
+    fmt::print(stderr, "  max design velocity {:.2f} m/s; feasible speeds {} m/s\n",
+               velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
   }
+  if (!o.plot_dir.empty()) {
+    std::filesystem::create_directories(o.plot_dir);
+    if (qpath::apps::plot_csv("path", csv, o.plot_dir + "/" + name + "_path", name) != 0) {
+      throw qpath::InputError("plotting failed (is gnuplot installed?)");
+    }
+    if (!o.quiet) fmt::print(stderr, "  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
+  }
+}
+
+int run(const Options& o) {
+  const qpath::SessionCheck check = session_check(o);
+  if (o.interactive) {
+    qpath::Script start;
+    if (!o.script.empty()) start = qpath::load_script(o.script);
+    qpath::DesignSession session(start, check);
+    return qpath::apps::run_interactive(session, o.plot_dir.empty() ? "plots" : o.plot_dir);
+  }
+  if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");
+  if (o.watch) {
+    if (o.script == "-") throw qpath::InputError("--watch needs a script file, not '-'");
+    return qpath::apps::run_watch(o.script, [&] {
+      try {
+        compile_once(o, check);
+      } catch (const qpath::InputError& e) {
+        fmt::print(stderr, "pathc: error: {}\n", e.what());
+      }
+    });
+  }
+  compile_once(o, check);
   return qpath::apps::kOk;
 }
 

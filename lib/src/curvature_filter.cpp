@@ -5,14 +5,15 @@
 namespace qpath {
 
 // A particular solution of eq 11 for the input kd, and its derivative, at local arclength s.
-// For offset + slope s: k_p = offset + slope (s - 2/w). For a rotating phasor: gain * phasor e^{i r s}.
+// For offset + slope s: k_p = offset + slope (s - 2/w). For a rotating phasor: gain * phasor e^{i r
+// s}.
 CurvatureState steady_response(const DesiredCurvature& kd, double omega, double s) {
   CurvatureState p;
   p.k = kd.offset + kd.slope * (s - 2.0 / omega);
   p.dk = kd.slope;
   if (kd.phasor != Complex(0.0, 0.0)) {
-    const Complex rotating = filter_gain(omega, kd.rate_1pm) * kd.phasor *
-                             std::polar(1.0, kd.rate_1pm * s);
+    const Complex rotating =
+        filter_gain(omega, kd.rate_1pm) * kd.phasor * std::polar(1.0, kd.rate_1pm * s);
     p.k += rotating;
     p.dk += Complex(0.0, kd.rate_1pm) * rotating;
   }

@@ -5,7 +5,9 @@
 
 namespace qpath {
 
-double PathSample::curvature() const { return std::hypot(k1, k2); }
+double PathSample::curvature() const {
+  return std::hypot(k1, k2);
+}
 
 PathSample Path::at(double l_m) const {
   if (samples.empty()) return {};
@@ -31,7 +33,8 @@ PathSample Path::at(double l_m) const {
   const Eigen::Vector3d rotation(0.0, -turn2, turn1);
   const double angle = rotation.norm();
   if (angle > 0.0) {
-    out.q_NF = (p.q_NF * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))).normalized();
+    out.q_NF =
+        (p.q_NF * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))).normalized();
   }
   // r(l + s) = r + T s + T' s^2/2 + T'' s^3/6 with T' = k1 N1 + k2 N2 and
   // T'' = k1' N1 + k2' N2 - |k|^2 T (eq 2).

@@ -82,14 +82,15 @@ ResolvedCommand planar_turn(double angle_rad, Complex direction, const Settings&
   }
   if (hold_m > 0.0) resolved.segments.push_back({{k_hold, 0.0, 0.0, 0.0}, hold_m});
   if (settings.ramp_m > 0.0) {
-    resolved.segments.push_back(
-        {{k_hold, -k_hold / settings.ramp_m, 0.0, 0.0}, settings.ramp_m});
+    resolved.segments.push_back({{k_hold, -k_hold / settings.ramp_m, 0.0, 0.0}, settings.ramp_m});
   }
   return resolved;
 }
 
 // Climb angle of a direction in NED: positive up [rad].
-double climb_angle(const Vector3d& T_N) { return std::asin(std::clamp(-T_N.z(), -1.0, 1.0)); }
+double climb_angle(const Vector3d& T_N) {
+  return std::asin(std::clamp(-T_N.z(), -1.0, 1.0));
+}
 
 ResolvedCommand resolve_climb(const Climb& climb, const Settings& settings, const Command& command,
                               const Quaterniond& q_NF, double l_m) {
@@ -102,8 +103,8 @@ ResolvedCommand resolve_climb(const Climb& climb, const Settings& settings, cons
                                  l_m));
   }
   const double climb_now = climb_angle(T_N);
-  const double change_rad = climb.by_deg ? *climb.by_deg * kDegToRad
-                                         : *climb.to_deg * kDegToRad - climb_now;
+  const double change_rad =
+      climb.by_deg ? *climb.by_deg * kDegToRad : *climb.to_deg * kDegToRad - climb_now;
   const double target = climb_now + change_rad;
   if (std::abs(target) >= std::numbers::pi / 2) {
     throw InputError(command.where,
@@ -199,9 +200,9 @@ void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
   const Quaterniond q4 = plus(q, dq3, ds);
   const Quaterniond dq4 = frame_rate(q4, k1);
   const Vector3d dr4 = tangent(q4);
-  c.q_NF = Quaterniond(q.coeffs() + ds / 6.0 *
-                                        (dq1.coeffs() + 2.0 * dq2.coeffs() + 2.0 * dq3.coeffs() +
-                                         dq4.coeffs()))
+  c.q_NF = Quaterniond(q.coeffs() +
+                       ds / 6.0 *
+                           (dq1.coeffs() + 2.0 * dq2.coeffs() + 2.0 * dq3.coeffs() + dq4.coeffs()))
                .normalized();
   // Compensated (Kahan) summation keeps the rounding of long paths at the level of one step.
   const Vector3d increment = ds / 6.0 * (dr1 + 2.0 * dr2 + 2.0 * dr3 + dr4) - c.r_rounding;
@@ -323,7 +324,8 @@ double known_length_m(const Script& script) {
 Path generate_path(const Script& script, const GenerateOptions& options) {
   const double step_m = options.step_m.value_or(script.defaults.step_m);
   if (!(step_m > 0.0) || !std::isfinite(step_m)) {
-    throw InputError(script.where, fmt::format("step must be a positive length in m, not {}", step_m));
+    throw InputError(script.where,
+                     fmt::format("step must be a positive length in m, not {}", step_m));
   }
   Path path;
   path.name = script.name;

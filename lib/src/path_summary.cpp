@@ -31,17 +31,20 @@ std::string format_summary(const PathSummary& s, const std::string& name) {
   std::string out = fmt::format("{}: {} commands, length {:.3f} m, {} samples\n", name, s.commands,
                                 s.length_m, s.samples);
   const double min_radius = s.max_curvature_1pm > 0.0 ? 1.0 / s.max_curvature_1pm : INFINITY;
-  out += fmt::format("  max curvature {:.6g} 1/m (min radius {:.4g} m), max curvature rate "
-                     "{:.6g} 1/m^2\n",
-                     s.max_curvature_1pm, min_radius, s.max_curvature_rate_1pm2);
-  out += fmt::format("  end position [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb "
-                     "{:.6f} deg\n",
-                     s.end_position_m.x(), s.end_position_m.y(), s.end_position_m.z(),
-                     s.end_heading_deg, s.end_climb_deg);
+  out += fmt::format(
+      "  max curvature {:.6g} 1/m (min radius {:.4g} m), max curvature rate "
+      "{:.6g} 1/m^2\n",
+      s.max_curvature_1pm, min_radius, s.max_curvature_rate_1pm2);
+  out += fmt::format(
+      "  end position [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb "
+      "{:.6f} deg\n",
+      s.end_position_m.x(), s.end_position_m.y(), s.end_position_m.z(), s.end_heading_deg,
+      s.end_climb_deg);
   if (s.closed) {
-    out += fmt::format("  closed path: closure error {:.3g} m in position, {:.3g} deg in "
-                       "direction\n",
-                       s.closure.position_m, s.closure.direction_rad * 180.0 / M_PI);
+    out += fmt::format(
+        "  closed path: closure error {:.3g} m in position, {:.3g} deg in "
+        "direction\n",
+        s.closure.position_m, s.closure.direction_rad * 180.0 / M_PI);
   }
   return out;
 }

@@ -18,6 +18,10 @@ set key top left opaque box
 kappa = 'sqrt(column("k1_1pm")**2 + column("k2_1pm")**2)'
 stats csv using (@kappa) nooutput
 set cbrange [0:(STATS_max > 0 ? STATS_max : 1)]
+stats csv using (-column("z_m")) nooutput
+altitude_min = STATS_min
+altitude_max = STATS_max
+altitude_span = STATS_max - STATS_min
 previous = -1
 starts(c) = (c != previous) ? (previous = c, 1) : 0
 first(x) = (starts(column("command")) ? x : NaN)
@@ -40,10 +44,15 @@ do for [f in formats] {
   set title title . " - side view from the east"
   set xlabel "north x [m]"
   set ylabel "altitude -z [m]"
+  if (altitude_span < 2.0) {  # a flat path: show a few metres around it, not at true scale
+    set size noratio
+    set yrange [altitude_min - 5:altitude_max + 5]
+  }
   previous = -1
   plot csv using "x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
        "" using (first(column("x_m"))):(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
 
+  set yrange [*:*]
   set output out . "_3d." . f
   set title title . " - 3D"
   set xlabel "east y [m]"
@@ -51,12 +60,14 @@ do for [f in formats] {
   set zlabel "altitude -z [m]" rotate parallel
   set view 60, 30
   set view equal xyz
+  if (altitude_span < 2.0) { set zrange [altitude_min - 5:altitude_max + 5] }
   set ticslevel 0
   previous = -1
   splot csv using "y_m":"x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
         "" using (first(column("y_m"))):"x_m":(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
   set view noequal
   set size noratio
+  set zrange [*:*]
 
   set output out . "_curvature." . f
   set xlabel "arclength l [m]"

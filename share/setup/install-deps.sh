@@ -7,7 +7,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 
 packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev libfmt-dev catch2
-          libceres-dev libbenchmark-dev zlib1g-dev libzstd-dev liblz4-dev gnuplot-nox)
+          libceres-dev libbenchmark-dev zlib1g-dev libzstd-dev liblz4-dev libedit-dev gnuplot-nox)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,9 +3,9 @@
 //   bench_path --benchmark_filter=Csv        MB/s of CSV written (to /dev/null)
 #include <benchmark/benchmark.h>
 
-#include <cstdio>
 #include <fcntl.h>
 #include <unistd.h>
+#include <cstdio>
 
 #include "qpath/io/path_csv.hpp"
 #include "qpath/path_generator.hpp"

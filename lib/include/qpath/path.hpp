@@ -14,13 +14,13 @@ namespace qpath {
 
 //! The path state at one arclength.
 struct PathSample {
-  double l_m = 0.0;                                       //!< arclength [m]
-  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();         //!< position in N (NED) [m]
+  double l_m = 0.0;                                          //!< arclength [m]
+  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();             //!< position in N (NED) [m]
   Eigen::Quaterniond q_NF = Eigen::Quaterniond::Identity();  //!< frame F -> N, unit
-  double k1 = 0.0, k2 = 0.0;      //!< curvature along N1, N2 [1/m]
-  double dk1 = 0.0, dk2 = 0.0;    //!< dk/dl [1/m^2]
-  double ddk1 = 0.0, ddk2 = 0.0;  //!< d2k/dl2 [1/m^3]
-  int command = 0;                //!< index (from 0) of the script command this sample lies in
+  double k1 = 0.0, k2 = 0.0;                                 //!< curvature along N1, N2 [1/m]
+  double dk1 = 0.0, dk2 = 0.0;                               //!< dk/dl [1/m^2]
+  double ddk1 = 0.0, ddk2 = 0.0;                             //!< d2k/dl2 [1/m^3]
+  int command = 0;  //!< index (from 0) of the script command this sample lies in
 
   Eigen::Vector3d T() const { return q_NF * Eigen::Vector3d::UnitX(); }   //!< tangent, eq 1
   Eigen::Vector3d N1() const { return q_NF * Eigen::Vector3d::UnitY(); }  //!< first normal
@@ -31,12 +31,12 @@ struct PathSample {
 
 //! The stretch of the path made by one script command.
 struct CommandSpan {
-  std::string name;        //!< "straight", "turn", ...
-  double l_start_m = 0.0;  //!< [m]
-  double l_end_m = 0.0;    //!< [m]
-  double kmax_1pm = 0.0;   //!< curvature limit the command used (0 for straights) [1/m]
+  std::string name;          //!< "straight", "turn", ...
+  double l_start_m = 0.0;    //!< [m]
+  double l_end_m = 0.0;      //!< [m]
+  double kmax_1pm = 0.0;     //!< curvature limit the command used (0 for straights) [1/m]
   double omega_n_1pm = 0.0;  //!< filter natural frequency the command used [1/m]
-  SourceLocation where;    //!< the command in the script (empty for a path read from CSV)
+  SourceLocation where;      //!< the command in the script (empty for a path read from CSV)
 };
 
 //! A path sampled every step_m from l = 0 to its length; the last sample sits exactly at the end.

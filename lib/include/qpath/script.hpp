@@ -48,8 +48,8 @@ struct Straight {
 //! the axis perpendicular to the direction at the turn's start counts (DESIGN.md): the turn is
 //! planar, in the plane through T with that normal. Positive angles turn right-handed about axis.
 struct Turn {
-  double angle_deg = 0.0;                                   //!< nonzero [deg]
-  Eigen::Vector3d axis_N = Eigen::Vector3d::UnitZ();       //!< default: down, so + is a right turn
+  double angle_deg = 0.0;                             //!< nonzero [deg]
+  Eigen::Vector3d axis_N = Eigen::Vector3d::UnitZ();  //!< default: down, so + is a right turn
 };
 
 //! Change the climb angle: a turn about the horizontal axis perpendicular to the direction.
@@ -63,8 +63,8 @@ struct Climb {
 //! angle to the axis stays what it was at the start (so the climb angle is kept for a vertical
 //! axis). Once the curvature filter has settled the path is an exact helix.
 struct Helix {
-  double angle_deg = 0.0;                              //!< rotation about the axis, nonzero [deg]
-  double cylinder_radius_m = 0.0;                      //!< radius of the helix's cylinder [m]
+  double angle_deg = 0.0;                             //!< rotation about the axis, nonzero [deg]
+  double cylinder_radius_m = 0.0;                     //!< radius of the helix's cylinder [m]
   Eigen::Vector3d axis_N = Eigen::Vector3d::UnitZ();  //!< default: down (+ = clockwise from above)
 };
 
@@ -82,12 +82,12 @@ std::string command_name(const CommandKind& kind);
 
 //! A whole script.
 struct Script {
-  std::string name;       //!< free text, optional
-  bool closed = false;    //!< the path is meant to end where and how it starts (a lap)
+  std::string name;     //!< free text, optional
+  bool closed = false;  //!< the path is meant to end where and how it starts (a lap)
   StartPose start;
   Defaults defaults;
   std::vector<Command> commands;
-  SourceLocation where;   //!< the file, for messages
+  SourceLocation where;  //!< the file, for messages
 };
 
 }  // namespace qpath

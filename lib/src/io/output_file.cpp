@@ -1,10 +1,10 @@
 #include "qpath/io/output_file.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <fmt/format.h>
 

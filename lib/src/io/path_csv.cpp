@@ -13,14 +13,15 @@ namespace qpath {
 namespace {
 
 constexpr std::array<const char*, 24> kColumns = {
-    "l_m",     "x_m",     "y_m",       "z_m",       "qw",        "qx",        "qy",     "qz",
-    "tx",      "ty",      "tz",        "n1x",       "n1y",       "n1z",       "n2x",    "n2y",
-    "n2z",     "k1_1pm",  "k2_1pm",    "dk1_1pm2",  "dk2_1pm2",  "ddk1_1pm3", "ddk2_1pm3",
-    "command"};
+    "l_m", "x_m",    "y_m",    "z_m",      "qw",       "qx",        "qy",        "qz",
+    "tx",  "ty",     "tz",     "n1x",      "n1y",      "n1z",       "n2x",       "n2y",
+    "n2z", "k1_1pm", "k2_1pm", "dk1_1pm2", "dk2_1pm2", "ddk1_1pm3", "ddk2_1pm3", "command"};
 
 }  // namespace
 
-std::string path_csv_header() { return fmt::format("{}", fmt::join(kColumns, ",")); }
+std::string path_csv_header() {
+  return fmt::format("{}", fmt::join(kColumns, ","));
+}
 
 void write_path_csv(const Path& path, OutputFile& out) {
   fmt::memory_buffer buffer;
@@ -51,8 +52,8 @@ class CsvCursor {
   bool next_line() {
     if (pos_ >= text_.size()) return false;
     const std::size_t end = text_.find('\n', pos_);
-    line_ = std::string_view(text_).substr(pos_, end == std::string::npos ? std::string::npos
-                                                                          : end - pos_);
+    line_ = std::string_view(text_).substr(
+        pos_, end == std::string::npos ? std::string::npos : end - pos_);
     if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
     pos_ = end == std::string::npos ? text_.size() : end + 1;
     ++line_number_;
@@ -87,8 +88,8 @@ double parse_number(const CsvCursor& csv, std::string_view field, const char* co
   double value = 0.0;
   const auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
   if (error != std::errc() || end != field.data() + field.size() || !std::isfinite(value)) {
-    throw InputError(csv.at(field), fmt::format("expected a finite number in column {}, got '{}'",
-                                                column, field));
+    throw InputError(csv.at(field),
+                     fmt::format("expected a finite number in column {}, got '{}'", column, field));
   }
   return value;
 }
@@ -159,16 +160,16 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
   // Rebuild the command spans from the command column (names are not in the CSV).
   for (const PathSample& s : path.samples) {
     while (static_cast<int>(path.commands.size()) <= s.command) {
-      path.commands.push_back({fmt::format("command {}", path.commands.size()), s.l_m, s.l_m,
-                               0.0, 0.0, {}});
+      path.commands.push_back(
+          {fmt::format("command {}", path.commands.size()), s.l_m, s.l_m, 0.0, 0.0, {}});
     }
     CommandSpan& span = path.commands[s.command];
     span.l_end_m = s.l_m;
     span.kmax_1pm = std::max(span.kmax_1pm, s.curvature());
   }
   const ClosureError closure = closure_error(path);
-  path.closed = closure.position_m <= 1e-9 * path.length_m() + 1e-9 &&
-                closure.direction_rad <= 1e-6;
+  path.closed =
+      closure.position_m <= 1e-9 * path.length_m() + 1e-9 && closure.direction_rad <= 1e-6;
   return path;
 }
 

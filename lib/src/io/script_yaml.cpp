@@ -46,7 +46,8 @@ CommandOverrides parse_overrides(const YamlFields& f) {
 Command parse_command(const YAML::Node& item, const std::string& file) {
   const YamlFields outer(item, file, "a command", {"straight", "turn", "climb", "helix"});
   if (item.size() != 1) {
-    outer.fail(item, "expected exactly one command per list entry, e.g. '- straight: {length_m: 10}'");
+    outer.fail(item,
+               "expected exactly one command per list entry, e.g. '- straight: {length_m: 10}'");
   }
   const std::string name = item.begin()->first.Scalar();
   const YAML::Node body = item.begin()->second;
@@ -80,7 +81,8 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
     command.kind = climb;
     command.overrides = parse_overrides(f);
   } else {
-    const YamlFields f(body, file, "helix", {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
+    const YamlFields f(body, file, "helix",
+                       {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
     Helix helix;
     helix.angle_deg = f.nonzero("angle_deg");
     helix.cylinder_radius_m = f.positive("cylinder_radius_m");
@@ -112,8 +114,7 @@ StartPose parse_start(const YamlFields& f) {
   return start;
 }
 
-Defaults parse_defaults(const YamlFields& f) {
-  Defaults d;
+Defaults parse_defaults(const YamlFields& f, Defaults d = {}) {
   if (const auto k = curvature_limit(f)) d.kmax_1pm = *k;
   if (const auto w = f.optional_positive("omega_n_1pm")) d.omega_n_1pm = *w;
   if (const auto s = f.optional_positive("step_m")) d.step_m = *s;
@@ -132,19 +133,19 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
     throw InputError({file_name, 1, 1}, "expected a mapping with at least 'commands'");
   }
   const YamlFields top(root, file_name, "the script",
-                   {"name", "closed", "start", "defaults", "commands"});
+                       {"name", "closed", "start", "defaults", "commands"});
   Script script;
   script.where = {file_name, 0, 0};
   if (top.has("name")) script.name = top.text("name");
   script.closed = top.boolean("closed", false);
   if (top.has("start")) {
-    script.start = parse_start(
-        YamlFields(root["start"], file_name, "start",
-               {"position_m", "heading_deg", "climb_deg", "direction", "settled"}));
+    script.start =
+        parse_start(YamlFields(root["start"], file_name, "start",
+                               {"position_m", "heading_deg", "climb_deg", "direction", "settled"}));
   }
   if (top.has("defaults")) {
-    script.defaults = parse_defaults(YamlFields(root["defaults"], file_name, "defaults",
-                                            with_settings({"step_m"})));
+    script.defaults = parse_defaults(
+        YamlFields(root["defaults"], file_name, "defaults", with_settings({"step_m"})));
   }
   const YAML::Node commands = root["commands"];
   if (!commands) top.fail(root, "missing key 'commands' (a list of path commands)");
@@ -185,34 +186,47 @@ std::string vector_text(const Eigen::Vector3d& v) {
 
 }  // namespace
 
+std::string format_command(const Command& command) {
+  std::string line;
+  if (const auto* s = std::get_if<Straight>(&command.kind)) {
+    line = fmt::format("straight: {{length_m: {}", s->length_m);
+  } else if (const auto* t = std::get_if<Turn>(&command.kind)) {
+    line = fmt::format("turn: {{angle_deg: {}, axis: {}", t->angle_deg, vector_text(t->axis_N));
+  } else if (const auto* c = std::get_if<Climb>(&command.kind)) {
+    line = c->by_deg ? fmt::format("climb: {{by_deg: {}", *c->by_deg)
+                     : fmt::format("climb: {{to_deg: {}", *c->to_deg);
+  } else {
+    const Helix& h = std::get<Helix>(command.kind);
+    line = fmt::format("helix: {{angle_deg: {}, cylinder_radius_m: {}, axis: {}", h.angle_deg,
+                       h.cylinder_radius_m, vector_text(h.axis_N));
+  }
+  append_settings(line, command.overrides);
+  return line + "}";
+}
+
+Command parse_command_text(const std::string& yaml_text, const std::string& file_name) {
+  return parse_command(parse_yaml(yaml_text, file_name), file_name);
+}
+
+Defaults parse_defaults_text(const std::string& yaml_text, const std::string& file_name,
+                             const Defaults& base) {
+  const YAML::Node node = parse_yaml(yaml_text, file_name);
+  return parse_defaults(YamlFields(node, file_name, "defaults", with_settings({"step_m"})), base);
+}
+
 std::string format_script(const Script& script) {
   std::string out;
   if (!script.name.empty()) out += fmt::format("name: \"{}\"\n", script.name);
   out += fmt::format("closed: {}\n", script.closed ? "true" : "false");
-  out += fmt::format("start:\n  position_m: {}\n  heading_deg: {}\n  climb_deg: {}\n  settled: {}\n",
-                     vector_text(script.start.position_m), script.start.heading_deg,
-                     script.start.climb_deg, script.start.settled ? "true" : "false");
+  out +=
+      fmt::format("start:\n  position_m: {}\n  heading_deg: {}\n  climb_deg: {}\n  settled: {}\n",
+                  vector_text(script.start.position_m), script.start.heading_deg,
+                  script.start.climb_deg, script.start.settled ? "true" : "false");
   const Defaults& d = script.defaults;
   out += fmt::format("defaults:\n  kmax_1pm: {}\n  omega_n_1pm: {}\n  ramp_m: {}\n  step_m: {}\n",
                      d.kmax_1pm, d.omega_n_1pm, d.ramp_m, d.step_m);
   out += "commands:\n";
-  for (const Command& command : script.commands) {
-    std::string line;
-    if (const auto* s = std::get_if<Straight>(&command.kind)) {
-      line = fmt::format("straight: {{length_m: {}", s->length_m);
-    } else if (const auto* t = std::get_if<Turn>(&command.kind)) {
-      line = fmt::format("turn: {{angle_deg: {}, axis: {}", t->angle_deg, vector_text(t->axis_N));
-    } else if (const auto* c = std::get_if<Climb>(&command.kind)) {
-      line = c->by_deg ? fmt::format("climb: {{by_deg: {}", *c->by_deg)
-                       : fmt::format("climb: {{to_deg: {}", *c->to_deg);
-    } else {
-      const Helix& h = std::get<Helix>(command.kind);
-      line = fmt::format("helix: {{angle_deg: {}, cylinder_radius_m: {}, axis: {}", h.angle_deg,
-                         h.cylinder_radius_m, vector_text(h.axis_N));
-    }
-    append_settings(line, command.overrides);
-    out += "  - " + line + "}\n";
-  }
+  for (const Command& command : script.commands) out += "  - " + format_command(command) + "\n";
   return out;
 }
 

@@ -18,6 +18,16 @@ Script load_script(const std::string& path);
 //! in their shortest exact form).
 std::string format_script(const Script& script);
 
+//! One command as a YAML flow mapping, e.g. "turn: {angle_deg: 90, axis: [0, 0, 1]}".
+std::string format_command(const Command& command);
+
+//! Parses one command given as YAML ("{straight: {length_m: 10}}"), checked like in a script.
+Command parse_command_text(const std::string& yaml_text, const std::string& file_name);
+
+//! Applies a YAML mapping of default keys ("{radius_m: 15}") onto base, checked like in a script.
+Defaults parse_defaults_text(const std::string& yaml_text, const std::string& file_name,
+                             const Defaults& base);
+
 //! The whole content of a file, or of standard input for "-". Throws InputError if unreadable.
 std::string read_text_file(const std::string& path);
 

@@ -1,0 +1,112 @@
+// pathc --interactive through a pipe and in a pseudo-terminal, pathc --watch, and plots.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "path_test_support.hpp"
+#include "tool_runner.hpp"
+
+using namespace qpath::test;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch_dir() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("qpath_interactive_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+void write(const fs::path& file, const std::string& text) {
+  std::ofstream(file) << text;
+}
+}  // namespace
+
+TEST_CASE("pathc -i: a scripted session through a pipe, and save reproduces the path") {
+  const fs::path dir = scratch_dir();
+  const std::string saved = (dir / "session.yaml").string();
+  const ToolResult r = run_tool(tool("pathc") + " -i",
+                                "straight 30\nturn 180 radius 15\n"
+                                "straight -1\nstraight 60\nturn 180 radius 15\n"
+                                "straight 30\nsave " +
+                                    saved + "\nquit\n");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("error: expected length_m > 0, got -1") != std::string::npos);
+  CHECK(r.out.find("length 214.248 m") != std::string::npos);
+  CHECK(r.out.find("saved 5 commands to " + saved) != std::string::npos);
+  CHECK(r.out.find("pathc> ") == std::string::npos);  // no prompt through a pipe
+  // The saved script compiles to the very path of the session.
+  const ToolResult compiled = run_tool(tool("pathc") + " -q " + saved);
+  const ToolResult session_path = run_tool(tool("pathc") + " -i -q",
+                                           "straight 30\nturn 180 radius 15\nstraight 60\n"
+                                           "turn 180 radius 15\nstraight 30\nplot " +
+                                               dir.string() + "\nquit\n");
+  CHECK(compiled.exit_code == 0);
+  CHECK(qpath::read_text_file((dir / "session_path.csv").string()) == compiled.out);
+  for (const char* view : {"top", "side", "3d", "curvature"}) {
+    INFO(view);
+    CHECK(fs::file_size(dir / (std::string("session_path_") + view + ".png")) > 10'000);
+    CHECK(fs::file_size(dir / (std::string("session_path_") + view + ".svg")) > 10'000);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("pathc -i: in a pseudo-terminal it prompts and edits lines") {
+  // `script` runs pathc on a pty; the input still comes from the pipe behind it.
+  const ToolResult r =
+      run_tool("script -qec '" + tool("pathc") + " -i' /dev/null", "straight 5\nquit\n");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("qpath design session") != std::string::npos);
+  CHECK(r.out.find("pathc> ") != std::string::npos);
+  CHECK(r.out.find("length 5.000 m") != std::string::npos);
+}
+
+TEST_CASE("pathc --watch: recompiles when the script changes and stops on SIGINT") {
+  const fs::path dir = scratch_dir();
+  const fs::path script = dir / "watched.yaml";
+  const fs::path log = dir / "watch.log";
+  write(script, "commands:\n  - straight: {length_m: 10}\n");
+  const std::string command = tool("pathc") + " --watch " + script.string() + " --no-output 2>" +
+                              log.string() + " & echo $!";
+  std::FILE* p = ::popen(command.c_str(), "r");
+  int pid = 0;
+  REQUIRE(std::fscanf(p, "%d", &pid) == 1);
+  ::pclose(p);
+  const auto wait_for = [&](const std::string& text) {
+    for (int i = 0; i < 100; ++i) {
+      std::ifstream in(log);
+      const std::string seen((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      if (seen.find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  };
+  CHECK(wait_for("length 10.000 m"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  write(script, "commands:\n  - straight: {length_m: 25}\n");
+  CHECK(wait_for("length 25.000 m"));
+  write(script, "commands:\n  - straight: {length_m: -2}\n");
+  CHECK(wait_for(script.string() + ":2:26: expected length_m > 0, got -2"));
+  ::kill(pid, SIGINT);
+  CHECK(wait_for("stopped watching"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("pathc --plot: plots every example, non-empty") {
+  const fs::path dir = scratch_dir() / "plots";
+  for (const char* name :
+       {"race_track", "figure_eight", "vertical_loop", "helix", "circle", "mixed_3d"}) {
+    INFO(name);
+    const ToolResult r = run_tool(tool("pathc") + " -q --no-output --plot " + dir.string() + " " +
+                                  source_path(std::string("paths/") + name + ".yaml"));
+    CHECK(r.exit_code == 0);
+    for (const char* view : {"top", "side", "3d", "curvature"}) {
+      CHECK(fs::file_size(dir / (std::string(name) + "_path_" + view + ".png")) > 10'000);
+    }
+  }
+  fs::remove_all(dir.parent_path());
+}

@@ -1,6 +1,8 @@
 // Real-time factor of pathsim: one lap of the race track (12 m/s commanded, PCH on, hummingbird)
 // at the default 1 kHz plant / 500 Hz controller, with the CSV log written to a file (100 Hz and
-// 1 kHz rows) and without logging. The counter "rtf" is simulated seconds per wall-clock second.
+// 1 kHz rows) and without logging. The counter "rtf" is simulated seconds per CPU second (Google
+// Benchmark's rate counters use CPU time); "commit_ms" is the wall time of the file's commit.
+#include <chrono>
 #include <filesystem>
 #include <string>
 
@@ -44,18 +46,23 @@ void BM_RaceTrackLap_CsvLog(benchmark::State& state) {
   config.log_rate_hz = static_cast<double>(state.range(0));
   const std::string file =
       (std::filesystem::temp_directory_path() / "qpath_bench_sim_log.csv").string();
-  double simulated = 0.0;
+  double simulated = 0.0, commit_s = 0.0;
   for (auto _ : state) {
     qpath::OutputFile out(file);
     qpath::SimLogCsvWriter log(out);
     const auto summary = qpath::sim::simulate(
         race_track(), vehicle, config, [&](const qpath::sim::SimSample& s) { log.write(s); });
     log.finish();
-    out.commit();
+    const auto start = std::chrono::steady_clock::now();
+    out.commit();  // flush, fsync, rename
+    commit_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     simulated += summary.duration_s;
   }
   std::filesystem::remove(file);
   state.counters["rtf"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  // Wall time of OutputFile::commit per lap (mostly fsync), to tell it apart from the work.
+  state.counters["commit_ms"] =
+      benchmark::Counter(1e3 * commit_s / static_cast<double>(state.iterations()));
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "qpath/io/sim_log_csv.hpp"
 
 #include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <iterator>
 
 namespace qpath {
@@ -57,6 +60,38 @@ constexpr std::array<const char*, 48> kColumns = {"t_s",
                                                   "wind_z_mps"};
 constexpr std::size_t kFlushBytes = 1 << 20;
 
+// A number with (at most) six decimals, trailing zeros trimmed: micrometres, microseconds and
+// 1e-6 of the other units, written by integer arithmetic (several times faster than the shortest
+// round-trip form, and just as deterministic). Very large or non-finite values use "{}".
+void append_number(fmt::memory_buffer& out, double v) {
+  if (!std::isfinite(v) || std::abs(v) >= 9.0e12) {
+    fmt::format_to(std::back_inserter(out), "{}", v);
+    return;
+  }
+  std::int64_t n = std::llround(v * 1e6);
+  char text[32];
+  char* p = text;
+  if (n < 0) {
+    *p++ = '-';
+    n = -n;
+  }
+  const std::int64_t whole = n / 1000000;
+  std::int64_t frac = n % 1000000;
+  p = std::to_chars(p, text + sizeof text, whole).ptr;
+  if (frac != 0) {
+    char digits[6];
+    for (int i = 5; i >= 0; --i) {
+      digits[i] = static_cast<char>('0' + frac % 10);
+      frac /= 10;
+    }
+    int last = 5;
+    while (digits[last] == '0') --last;
+    *p++ = '.';
+    for (int i = 0; i <= last; ++i) *p++ = digits[i];
+  }
+  out.append(text, p);
+}
+
 }  // namespace
 
 std::string sim_log_csv_header() {
@@ -74,24 +109,35 @@ SimLogCsvWriter::SimLogCsvWriter(OutputFile& out) : out_(out) {
 }
 
 void SimLogCsvWriter::write(const sim::SimSample& s) {
-  auto it = std::back_inserter(buffer_);
-  const auto vec = [&](const Eigen::Vector3d& v) {
-    fmt::format_to(it, ",{},{},{}", v.x(), v.y(), v.z());
+  const auto num = [&](double v) {
+    buffer_.push_back(',');
+    append_number(buffer_, v);
   };
-  fmt::format_to(it, "{},{},{},{},{},{},{},{}", s.t_s, s.lap, s.l_m, s.l_dot_mps, s.l_ddot_mps2,
-                 s.l_dddot_mps3, s.p_h_mps3, s.speed_cmd_mps);
+  const auto vec = [&](const Eigen::Vector3d& v) {
+    num(v.x());
+    num(v.y());
+    num(v.z());
+  };
+  append_number(buffer_, s.t_s);
+  num(s.lap);
+  for (const double v :
+       {s.l_m, s.l_dot_mps, s.l_ddot_mps2, s.l_dddot_mps3, s.p_h_mps3, s.speed_cmd_mps}) {
+    num(v);
+  }
   vec(s.reference.r_N);
   vec(s.reference.v_N);
   vec(s.reference.a_N);
   vec(s.r_N);
   vec(s.v_N);
   vec(s.a_N);
-  fmt::format_to(it, ",{},{},{},{},{},{},{},{}", s.cross_track_m, s.along_track_m, s.l_closest_m,
-                 s.delta_T_cmd, s.delta_T, s.delta_T_dot_cmd_1ps, s.delta_T_dot_est_1ps,
-                 s.saturated ? 1 : 0);
+  for (const double v : {s.cross_track_m, s.along_track_m, s.l_closest_m, s.delta_T_cmd, s.delta_T,
+                         s.delta_T_dot_cmd_1ps, s.delta_T_dot_est_1ps}) {
+    num(v);
+  }
+  num(s.saturated ? 1.0 : 0.0);
   vec(s.omega_cmd_B);
   vec(s.omega_B);
-  fmt::format_to(it, ",{},{},{},{},{}", s.q_NB.w(), s.q_NB.x(), s.q_NB.y(), s.q_NB.z(), s.rpm);
+  for (const double v : {s.q_NB.w(), s.q_NB.x(), s.q_NB.y(), s.q_NB.z(), s.rpm}) num(v);
   vec(s.wind_N);
   buffer_.push_back('\n');
   if (buffer_.size() >= kFlushBytes) {

@@ -64,13 +64,20 @@ Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) cons
 Projection PathProjector::project(const Eigen::Vector3d& r_N, double l_hint_m) {
   if (count_ == 0) return {};
   const std::size_t a = descend(r_N, std::min(last_, count_ - 1));
-  const std::size_t b = descend(r_N, index_of(l_hint_m));
-  const Projection pa = refine(r_N, a), pb = refine(r_N, b);
+  // A second descent from the hint only when it starts somewhere else (more than 0.5 m away):
+  // then the two may end in different local minima and the nearer one wins.
+  const std::size_t h = index_of(l_hint_m);
+  std::size_t gap = a > h ? a - h : h - a;
+  if (path_.closed) gap = std::min(gap, count_ - gap);
+  const Projection pa = refine(r_N, a);
+  last_ = a;
+  if (static_cast<double>(gap) * path_.step_m <= 0.5) return pa;
+  const std::size_t b = descend(r_N, h);
+  const Projection pb = refine(r_N, b);
   if (pb.distance_m < pa.distance_m) {
     last_ = b;
     return pb;
   }
-  last_ = a;
   return pa;
 }
 

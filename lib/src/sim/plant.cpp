@@ -34,12 +34,12 @@ PlantDerivative Plant::derivative(const PlantState& x, const PlantInput& u) cons
   return d;
 }
 
-PlantState Plant::add(const PlantState& x, const PlantDerivative& dx, double h) {
+PlantState Plant::add(const PlantState& x, const PlantDerivative& dx, double h, bool normalize) {
   PlantState y;
   y.r_N = x.r_N + h * dx.r_dot;
   y.v_N = x.v_N + h * dx.v_dot;
   y.q_NB.coeffs() = x.q_NB.coeffs() + h * dx.q_dot;
-  y.q_NB.normalize();
+  if (normalize) y.q_NB.normalize();
   y.omega_B = x.omega_B + h * dx.omega_dot;
   y.delta_T = x.delta_T + h * dx.delta_T_dot;
   return y;

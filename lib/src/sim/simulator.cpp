@@ -219,8 +219,10 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
                             RateLoop::derivative(omega_cmd, s.plant.omega_B));
     };
     const auto add = [](const ContinuousState& s,
-                        const std::pair<PlantDerivative, RateLoopState>& d, double h) {
-      return ContinuousState{Plant::add(s.plant, d.first, h), RateLoop::add(s.rate, d.second, h)};
+                        const std::pair<PlantDerivative, RateLoopState>& d, double h,
+                        bool normalize = false) {
+      return ContinuousState{Plant::add(s.plant, d.first, h, normalize),
+                             RateLoop::add(s.rate, d.second, h)};
     };
     const auto k1 = f(t, x);
     const auto k2 = f(t + 0.5 * dt, add(x, k1, 0.5 * dt));
@@ -236,7 +238,7 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
                     k4.first.delta_T_dot;
     const RateLoopState dr{k1.second.integral + 2.0 * (k2.second.integral + k3.second.integral) +
                            k4.second.integral};
-    x = add(x, {d, dr}, dt / 6.0);
+    x = add(x, {d, dr}, dt / 6.0, true);
     wind.advance(dt);
   }
 

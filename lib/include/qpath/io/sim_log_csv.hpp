@@ -1,6 +1,7 @@
 #pragma once
-// The pathsim log as CSV: one header row, then one row per logged sample. Numbers are written in
-// their shortest exact form, so equal runs give byte-identical files. Columns (units in names):
+// The pathsim log as CSV: one header row, then one row per logged sample. Numbers are written
+// with at most six decimals (trailing zeros trimmed: micrometres, microseconds, 1e-6 of the other
+// units), so equal runs give byte-identical files. Columns (units in names):
 //
 //   t_s                         time
 //   lap                         lap of the reference (from 0)

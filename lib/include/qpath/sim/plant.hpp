@@ -49,8 +49,9 @@ class Plant {
   //! All state derivatives: eq 12/15, q_dot = 1/2 q o (0, omega), omega_dot = input, and
   //! delta_T_dot = (clamp(cmd) - delta_T) / tau (first-order motor lag with saturation).
   PlantDerivative derivative(const PlantState& x, const PlantInput& u) const;
-  //! x + h dx, with the quaternion renormalized.
-  static PlantState add(const PlantState& x, const PlantDerivative& dx, double h);
+  //! x + h dx; the quaternion is renormalized if normalize (RK4: at the end of the step only).
+  static PlantState add(const PlantState& x, const PlantDerivative& dx, double h,
+                        bool normalize = true);
   //! Rotor speed shown for a thrust: rpm_max sqrt(delta_T) [rpm].
   double rpm(double delta_T) const;
   //! Hovering at r_N with body x along heading_rad (from north) and delta_T = g / |a_z|.

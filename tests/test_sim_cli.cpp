@@ -1,6 +1,7 @@
 // pathsim command line: summaries, --compare, logs (byte-identical for equal inputs and seed),
 // path CSV on stdin, exit code 2 with a message on bad input.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include "qpath/io/output_file.hpp"
 #include "qpath/io/sim_log_csv.hpp"
 #include "tool_runner.hpp"
 
@@ -25,6 +27,13 @@ std::string temp(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
           ("qpath_sim_" + std::to_string(::getpid()) + "_" + name))
       .string();
+}
+
+// The number after a label in a summary on stderr (NaN if the label is missing).
+double summary_value(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find(label);
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(text.substr(at + label.size()));
 }
 
 }  // namespace
@@ -66,6 +75,32 @@ TEST_CASE("pathsim: a path CSV from pathc on standard input", "[sim]") {
   CHECK(r.exit_code == 0);
   CHECK(r.err.find("reached the end") != std::string::npos);
   std::filesystem::remove(csv);
+}
+
+TEST_CASE("pathsim: speed profile, speed steps, vehicle file and --compare logs", "[sim]") {
+  const std::string profile = temp("profile.csv"), on = temp("on.csv"), off = temp("off.csv");
+  {
+    qpath::OutputFile out(profile);
+    out.write("l_m,speed_mps\n0,4\n100,6\n214.3,6\n");
+    out.commit();
+  }
+  const std::string track = fmt::format(" {}", src("paths/race_track.yaml"));
+  auto r = run_tool(tool("pathsim") + track + " --schedule " + profile + " -o " + on);
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(summary_value(r.err, "max reference speed") == Approx(6.0).margin(1e-3));
+  r = run_tool(tool("pathsim") + track + " --speed-steps 0:3,5:7 --duration 20");
+  CHECK(r.exit_code == 0);
+  CHECK(summary_value(r.err, "max reference speed") == Approx(7.0).margin(1e-3));
+  r = run_tool(fmt::format("{}{} --vehicle {} --speed 12 --compare -o {} --output-off {} -q",
+                           tool("pathsim"), track, src("share/vehicles/hummingbird.yaml"), on,
+                           off));
+  CHECK(r.exit_code == 0);
+  const std::string ton = qpath::read_text_file(on), toff = qpath::read_text_file(off);
+  CHECK(ton.rfind("t_s,", 0) == 0);
+  CHECK(toff.rfind("t_s,", 0) == 0);
+  CHECK(ton != toff);
+  for (const auto& f : {profile, on, off}) std::filesystem::remove(f);
 }
 
 TEST_CASE("pathsim: bad input exits 2 with a message", "[sim]") {

@@ -300,3 +300,55 @@ TEST_CASE("simulate: same inputs and seed give the same flight, another seed ano
   CHECK(differs);
   CHECK(a.summary.max_cross_track_m == b.summary.max_cross_track_m);
 }
+
+TEST_CASE("simulate: yaw is free, aligning body x with the path leaves the path flown alone",
+          "[sim]") {
+  const qpath::Path path = load("paths/race_track.yaml");
+  SimConfig config;
+  config.speed = qpath::sim::ConstantSpeed{8.0};
+  const Run zero = fly(path, qpath::Vehicle{}, config);
+  config.yaw.mode = qpath::sim::YawMode::kAlignWithPath;
+  const Run align = fly(path, qpath::Vehicle{}, config);
+  // Heading of body x against the path direction, in the middle of the second straight (after
+  // the first 180 deg turn): aligned with yaw control; with r = 0 the heading drifts with the
+  // tilted body rates.
+  double align_error = 0.0, zero_error = 0.0;
+  for (std::size_t i = 0; i < align.samples.size(); ++i) {
+    if (align.samples[i].l_m < 100.0 || align.samples[i].l_m > 110.0) continue;
+    const auto heading_error = [](const SimSample& s) {
+      const Eigen::Vector3d x_B = s.q_NB * Eigen::Vector3d::UnitX();
+      const double body = std::atan2(x_B.y(), x_B.x());
+      const double path = std::atan2(s.reference.v_N.y(), s.reference.v_N.x());
+      return std::abs(std::remainder(body - path, 2.0 * M_PI));
+    };
+    align_error = std::max(align_error, heading_error(align.samples[i]));
+    zero_error = std::max(zero_error, heading_error(zero.samples[i]));
+  }
+  WARN("yaw: heading error on the straight "
+       << align_error * 180 / M_PI << " deg (align), " << zero_error * 180 / M_PI
+       << " deg (zero rate); max cross-track " << align.summary.max_cross_track_m << " / "
+       << zero.summary.max_cross_track_m << " m");
+  CHECK(align_error < 2.0 * M_PI / 180.0);
+  CHECK(zero_error > 30.0 * M_PI / 180.0);  // r = 0 does not hold the heading under tilt
+  CHECK(align.summary.max_cross_track_m ==
+        Approx(zero.summary.max_cross_track_m).epsilon(0.1).margin(0.01));
+}
+
+TEST_CASE("simulate: the controller rate is configurable, the result hardly depends on it",
+          "[sim]") {
+  const qpath::Path path = load("paths/race_track.yaml");
+  SimConfig config;
+  config.speed = qpath::sim::ConstantSpeed{12.0};
+  const Run base = fly(path, qpath::Vehicle{}, config);  // 500 Hz
+  config.control_rate_hz = 1000.0;
+  const Run fast = fly(path, qpath::Vehicle{}, config);
+  config.control_rate_hz = 100.0;
+  const Run slow = fly(path, qpath::Vehicle{}, config);
+  WARN("race track 12 m/s, PCH: max cross-track "
+       << slow.summary.max_cross_track_m << " / " << base.summary.max_cross_track_m << " / "
+       << fast.summary.max_cross_track_m << " m at 100 / 500 / 1000 Hz control");
+  CHECK(fast.summary.max_cross_track_m == Approx(base.summary.max_cross_track_m).epsilon(0.05));
+  CHECK(slow.summary.max_cross_track_m == Approx(base.summary.max_cross_track_m).epsilon(0.2));
+  config.control_rate_hz = 300.0;  // does not divide 1 kHz
+  CHECK_THROWS_AS(qpath::sim::simulate(path, qpath::Vehicle{}, config), qpath::InputError);
+}

@@ -17,6 +17,8 @@ set key top left opaque box
 
 kappa = 'sqrt(column("k1_1pm")**2 + column("k2_1pm")**2)'
 stats csv using (@kappa) nooutput
+# Draw at most about 4000 points per curve: plenty for the eye, and fast for long paths.
+stride = int(STATS_records / 4000) + 1
 set cbrange [0:(STATS_max > 0 ? STATS_max : 1)]
 stats csv using (-column("z_m")) nooutput
 altitude_min = STATS_min
@@ -37,8 +39,8 @@ do for [f in formats] {
   set ylabel "north x [m]"
   set size ratio -1
   previous = -1
-  plot csv using "y_m":"x_m":(@kappa) with lines lw 3 lc palette title "path", \
-       "" using (first(column("y_m"))):"x_m" with points pt 6 ps 1.5 lc rgb "black" title "command start"
+  plot csv every stride using "y_m":"x_m":(@kappa) with lines lw 3 lc palette title "path", \
+       "" every stride using (first(column("y_m"))):"x_m" with points pt 6 ps 1.5 lc rgb "black" title "command start"
 
   set output out . "_side." . f
   set title title . " - side view from the east"
@@ -49,8 +51,8 @@ do for [f in formats] {
     set yrange [altitude_min - 5:altitude_max + 5]
   }
   previous = -1
-  plot csv using "x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
-       "" using (first(column("x_m"))):(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
+  plot csv every stride using "x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
+       "" every stride using (first(column("x_m"))):(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
 
   set yrange [*:*]
   set output out . "_3d." . f
@@ -63,8 +65,8 @@ do for [f in formats] {
   if (altitude_span < 2.0) { set zrange [altitude_min - 5:altitude_max + 5] }
   set ticslevel 0
   previous = -1
-  splot csv using "y_m":"x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
-        "" using (first(column("y_m"))):"x_m":(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
+  splot csv every stride using "y_m":"x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
+        "" every stride using (first(column("y_m"))):"x_m":(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
   set view noequal
   set size noratio
   set zrange [*:*]
@@ -75,12 +77,12 @@ do for [f in formats] {
   unset title
   set ylabel "k [1/m]"
   unset colorbox
-  plot csv using "l_m":"k1_1pm" with lines lw 2 title "k1", "" using "l_m":"k2_1pm" with lines lw 2 title "k2", \
-       "" using "l_m":(@kappa) with lines lw 1 dt 2 lc rgb "black" title "|k|"
+  plot csv every stride using "l_m":"k1_1pm" with lines lw 2 title "k1", "" every stride using "l_m":"k2_1pm" with lines lw 2 title "k2", \
+       "" every stride using "l_m":(@kappa) with lines lw 1 dt 2 lc rgb "black" title "|k|"
   set ylabel "k' [1/m^2]"
-  plot csv using "l_m":"dk1_1pm2" with lines lw 2 title "k1'", "" using "l_m":"dk2_1pm2" with lines lw 2 title "k2'"
+  plot csv every stride using "l_m":"dk1_1pm2" with lines lw 2 title "k1'", "" every stride using "l_m":"dk2_1pm2" with lines lw 2 title "k2'"
   set ylabel "k'' [1/m^3]"
-  plot csv using "l_m":"ddk1_1pm3" with lines lw 2 title "k1''", "" using "l_m":"ddk2_1pm3" with lines lw 2 title "k2''"
+  plot csv every stride using "l_m":"ddk1_1pm3" with lines lw 2 title "k1''", "" every stride using "l_m":"ddk2_1pm3" with lines lw 2 title "k2''"
   unset multiplot
   set colorbox
   unset output

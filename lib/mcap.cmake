@@ -6,3 +6,6 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/io/foxglove.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/path_mcap.cpp
 )
+# McapOptions::background_compression compresses chunks on a second thread (std::async).
+find_package(Threads REQUIRED)
+target_link_libraries(qpath PRIVATE Threads::Threads)

@@ -202,6 +202,18 @@ TEST_CASE("McapWriter: the same input gives the same bytes") {
   }
 }
 
+TEST_CASE("McapWriter: background compression gives the same bytes as compressing in line") {
+  for (McapCompression c : kAll) {
+    const auto body = [](McapWriter& w) { write_three_channels(w, 3000); };
+    McapOptions background = with_compression(c, 3000), inline_ = background;
+    background.background_compression = true;
+    inline_.background_compression = false;
+    const std::string a = write_mcap("background", background, body);
+    CHECK(a == write_mcap("inline", inline_, body));
+    CHECK(read_mcap(a).chunks.size() > 10);
+  }
+}
+
 TEST_CASE("McapWriter: a flipped byte in a chunk is caught by the chunk CRC") {
   std::string bytes = write_mcap("flip", with_compression(McapCompression::none),
                                  [](McapWriter& w) { write_three_channels(w, 10); });

@@ -92,6 +92,26 @@ BENCHMARK(BM_PathMcap)
     ->Arg(static_cast<int>(qpath::McapCompression::lz4))
     ->Unit(benchmark::kMillisecond);
 
+// zstd at other levels (the default is McapOptions{}.zstd_level).
+void BM_PathMcapZstdLevel(benchmark::State& state) {
+  const qpath::Path& path = race_track();
+  qpath::McapOptions options;
+  options.compression = qpath::McapCompression::zstd;
+  options.zstd_level = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    qpath::OutputFile out(kScratch + "_level_loop");
+    benchmark::DoNotOptimize(qpath::write_path_mcap(path, out, options));
+  }
+  std::uint64_t data_bytes = 0;
+  const std::uintmax_t file = committed_size("level", [&](qpath::OutputFile& out) {
+    data_bytes = qpath::write_path_mcap(path, out, options).message_data_bytes;
+  });
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data_bytes));
+  state.counters["file_MB"] = static_cast<double>(file) / 1e6;
+  state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv_size());
+}
+BENCHMARK(BM_PathMcapZstdLevel)->Arg(-3)->Arg(1)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
+
 void BM_RawMcapWriter(benchmark::State& state) {
   const qpath::Path& path = race_track();
   const qpath::McapOptions options = options_for(static_cast<int>(state.range(0)));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 namespace qpath {
@@ -15,6 +16,15 @@ void JsonWriter::write_key(std::string_view key) {
 
 void JsonWriter::write_string(std::string_view s) {
   text_.push_back('"');
+  // Fast path: most strings (keys, frame names) need no escaping.
+  std::size_t plain = 0;
+  while (plain < s.size()) {
+    const auto c = static_cast<unsigned char>(s[plain]);
+    if (c < 0x20 || c == '"' || c == '\\') break;
+    ++plain;
+  }
+  text_.append(s.data(), plain);
+  s.remove_prefix(plain);
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
@@ -56,7 +66,7 @@ void JsonWriter::write_number(double value) {
     return;
   }
   char buffer[32];  // the shortest round-trip form of a double has at most 24 characters
-  const auto end = fmt::format_to_n(buffer, sizeof(buffer), "{}", value).out;
+  char* const end = fmt::format_to(buffer, FMT_COMPILE("{}"), value);
   text_.append(buffer, end);
 }
 
@@ -111,7 +121,7 @@ JsonWriter& JsonWriter::number(std::string_view key, double value) {
 JsonWriter& JsonWriter::integer(std::int64_t value) {
   separate();
   char buffer[24];
-  const auto end = fmt::format_to_n(buffer, sizeof(buffer), "{}", value).out;
+  char* const end = fmt::format_to(buffer, FMT_COMPILE("{}"), value);
   text_.append(buffer, end);
   need_comma_ = true;
   return *this;

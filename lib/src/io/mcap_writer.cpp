@@ -102,7 +102,11 @@ struct McapWriter::Compressors {
 };
 
 McapWriter::McapWriter(OutputFile& out, McapOptions options)
-    : out_(out), options_(std::move(options)), compressors_(std::make_unique<Compressors>()) {
+    : out_(out),
+      options_(std::move(options)),
+      compressors_(std::make_unique<Compressors>()),
+      filling_(std::make_unique<Chunk>()),
+      closed_(std::make_unique<Chunk>()) {
   if (options_.chunk_size_bytes < 1) {
     throw InputError("MCAP: chunk size must be at least 1 byte");
   }
@@ -112,7 +116,7 @@ McapWriter::McapWriter(OutputFile& out, McapOptions options)
                                  ZSTD_minCLevel(), ZSTD_maxCLevel()));
   }
   // Reserve a little more than a chunk so that the usual message never reallocates.
-  chunk_.reserve(std::min<std::size_t>(options_.chunk_size_bytes, 64u << 20) + 4096);
+  filling_->records.reserve(std::min<std::size_t>(options_.chunk_size_bytes, 64u << 20) + 4096);
   put(kMagic);
   std::string header;
   put_string(header, options_.profile, "profile");
@@ -120,7 +124,9 @@ McapWriter::McapWriter(OutputFile& out, McapOptions options)
   put_record(kHeader, header);
 }
 
-McapWriter::~McapWriter() = default;
+McapWriter::~McapWriter() {
+  if (compressing_.valid()) compressing_.wait();
+}
 
 void McapWriter::put(std::string_view bytes) {
   out_.write(bytes);
@@ -190,7 +196,7 @@ std::uint16_t McapWriter::add_channel(
   put_record(kChannel, record);
   channel_records_.push_back(std::move(record));
   sequence_.push_back(0);
-  chunk_index_entries_.emplace_back();
+  filling_->entries.emplace_back();
   stats_.channel_count = id;
   stats_.channel_message_counts.push_back(0);
   return id;
@@ -203,24 +209,26 @@ void McapWriter::write_message(std::uint16_t channel_id, std::uint64_t log_time_
     throw InputError(fmt::format("MCAP: message on unknown channel id {}", channel_id));
   }
   const std::size_t c = channel_id - 1u;
-  std::vector<IndexEntry>& entries = chunk_index_entries_[c];
-  if (entries.empty()) chunk_channels_.push_back(channel_id);
-  if (chunk_.empty()) {
-    chunk_start_ns_ = chunk_end_ns_ = log_time_ns;
+  Chunk& chunk = *filling_;
+  std::vector<IndexEntry>& entries = chunk.entries[c];
+  if (entries.empty()) chunk.channels.push_back(channel_id);
+  if (chunk.records.empty()) {
+    chunk.start_ns = chunk.end_ns = log_time_ns;
   } else {
-    chunk_start_ns_ = std::min(chunk_start_ns_, log_time_ns);
-    chunk_end_ns_ = std::max(chunk_end_ns_, log_time_ns);
+    chunk.start_ns = std::min(chunk.start_ns, log_time_ns);
+    chunk.end_ns = std::max(chunk.end_ns, log_time_ns);
   }
-  entries.push_back({log_time_ns, chunk_.size()});
+  entries.push_back({log_time_ns, chunk.records.size()});
 
   // Message: channel_id u16, sequence u32, log_time, publish_time, data (rest of the record).
-  put_u8(chunk_, kMessage);
-  put_u64(chunk_, 2 + 4 + 8 + 8 + data.size());
-  put_u16(chunk_, channel_id);
-  put_u32(chunk_, sequence_[c]++);
-  put_u64(chunk_, log_time_ns);
-  put_u64(chunk_, log_time_ns);
-  chunk_.append(data);
+  std::string& r = chunk.records;
+  put_u8(r, kMessage);
+  put_u64(r, 2 + 4 + 8 + 8 + data.size());
+  put_u16(r, channel_id);
+  put_u32(r, sequence_[c]++);
+  put_u64(r, log_time_ns);
+  put_u64(r, log_time_ns);
+  r.append(data);
 
   if (stats_.message_count == 0) {
     stats_.message_start_time_ns = stats_.message_end_time_ns = log_time_ns;
@@ -232,64 +240,88 @@ void McapWriter::write_message(std::uint16_t channel_id, std::uint64_t log_time_
   stats_.message_data_bytes += data.size();
   ++stats_.channel_message_counts[c];
 
-  if (chunk_.size() >= options_.chunk_size_bytes) flush_chunk();
+  if (chunk.records.size() >= options_.chunk_size_bytes) close_chunk();
 }
 
-void McapWriter::flush_chunk() {
-  if (chunk_.empty()) return;  // the chunk holds messages only: no messages, no chunk
-  if (stats_.chunk_count == std::numeric_limits<std::uint32_t>::max()) {
-    throw InputError("MCAP: too many chunks; use a larger chunk size");
-  }
-  const std::uint32_t crc = crc32_of(0, chunk_);
-
-  std::string_view records = chunk_;
-  switch (options_.compression) {
+void McapWriter::compress(Chunk& chunk, const McapOptions& options, Compressors& compressors) {
+  chunk.crc = crc32_of(0, chunk.records);
+  chunk.compressed.clear();
+  const std::string& in = chunk.records;
+  switch (options.compression) {
     case McapCompression::none:
       break;
     case McapCompression::zstd: {
-      if (!compressors_->zstd) compressors_->zstd = ZSTD_createCCtx();
-      if (!compressors_->zstd) throw InputError("MCAP: cannot create a zstd context");
-      compressed_.resize(ZSTD_compressBound(chunk_.size()));
+      if (!compressors.zstd) compressors.zstd = ZSTD_createCCtx();
+      if (!compressors.zstd) throw InputError("MCAP: cannot create a zstd context");
+      chunk.compressed.resize(ZSTD_compressBound(in.size()));
       const std::size_t n =
-          ZSTD_compressCCtx(compressors_->zstd, compressed_.data(), compressed_.size(),
-                            chunk_.data(), chunk_.size(), options_.zstd_level);
+          ZSTD_compressCCtx(compressors.zstd, chunk.compressed.data(), chunk.compressed.size(),
+                            in.data(), in.size(), options.zstd_level);
       if (ZSTD_isError(n)) {
         throw InputError(fmt::format("MCAP: zstd compression failed: {}", ZSTD_getErrorName(n)));
       }
-      records = std::string_view(compressed_.data(), n);
+      chunk.compressed.resize(n);
       break;
     }
     case McapCompression::lz4: {
       LZ4F_preferences_t preferences;
       std::fill_n(reinterpret_cast<unsigned char*>(&preferences), sizeof(preferences), 0);
-      preferences.frameInfo.contentSize = chunk_.size();
+      preferences.frameInfo.contentSize = in.size();
       preferences.frameInfo.blockMode = LZ4F_blockIndependent;
-      compressed_.resize(LZ4F_compressFrameBound(chunk_.size(), &preferences));
-      const std::size_t n = LZ4F_compressFrame(compressed_.data(), compressed_.size(),
-                                               chunk_.data(), chunk_.size(), &preferences);
+      chunk.compressed.resize(LZ4F_compressFrameBound(in.size(), &preferences));
+      const std::size_t n = LZ4F_compressFrame(chunk.compressed.data(), chunk.compressed.size(),
+                                               in.data(), in.size(), &preferences);
       if (LZ4F_isError(n)) {
         throw InputError(fmt::format("MCAP: lz4 compression failed: {}", LZ4F_getErrorName(n)));
       }
-      records = std::string_view(compressed_.data(), n);
+      chunk.compressed.resize(n);
       break;
     }
   }
+}
+
+void McapWriter::close_chunk() {
+  if (filling_->records.empty()) return;  // the chunk holds messages only: no messages, no chunk
+  write_closed_chunk();                   // the previous one, so that chunks keep their order
+  std::swap(filling_, closed_);
+  has_closed_ = true;
+  // The new filling chunk reuses the written one's buffers (already cleared).
+  filling_->entries.resize(channel_records_.size());
+  if (options_.background_compression) {
+    compressing_ = std::async(std::launch::async, [chunk = closed_.get(), this] {
+      compress(*chunk, options_, *compressors_);
+    });
+  } else {
+    compress(*closed_, options_, *compressors_);
+  }
+}
+
+void McapWriter::write_closed_chunk() {
+  if (!has_closed_) return;
+  has_closed_ = false;
+  if (compressing_.valid()) compressing_.get();  // rethrows a compression error
+  Chunk& chunk = *closed_;
+  if (stats_.chunk_count == std::numeric_limits<std::uint32_t>::max()) {
+    throw InputError("MCAP: too many chunks; use a larger chunk size");
+  }
+  const std::string_view records =
+      options_.compression == McapCompression::none ? chunk.records : chunk.compressed;
 
   // Chunk: start, end, uncompressed_size, uncompressed_crc, compression, records (u64 + bytes).
   const std::string_view compression = chunk_compression_field(options_.compression);
   ChunkIndex index{};
-  index.start_ns = chunk_start_ns_;
-  index.end_ns = chunk_end_ns_;
+  index.start_ns = chunk.start_ns;
+  index.end_ns = chunk.end_ns;
   index.chunk_offset = offset_;
   index.compressed_size = records.size();
-  index.uncompressed_size = chunk_.size();
+  index.uncompressed_size = chunk.records.size();
   scratch_.clear();
   put_u8(scratch_, kChunk);
   put_u64(scratch_, 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + records.size());
-  put_u64(scratch_, chunk_start_ns_);
-  put_u64(scratch_, chunk_end_ns_);
-  put_u64(scratch_, chunk_.size());
-  put_u32(scratch_, crc);
+  put_u64(scratch_, chunk.start_ns);
+  put_u64(scratch_, chunk.end_ns);
+  put_u64(scratch_, chunk.records.size());
+  put_u32(scratch_, chunk.crc);
   put_string(scratch_, compression);
   put_u64(scratch_, records.size());
   put(scratch_);
@@ -298,10 +330,10 @@ void McapWriter::flush_chunk() {
 
   // One MessageIndex per channel with messages in the chunk, in channel id order, each sorted by
   // log time (stable, so equal times keep the order of writing).
-  std::sort(chunk_channels_.begin(), chunk_channels_.end());
+  std::sort(chunk.channels.begin(), chunk.channels.end());
   const std::uint64_t indexes_start = offset_;
-  for (const std::uint16_t channel_id : chunk_channels_) {
-    std::vector<IndexEntry>& entries = chunk_index_entries_[channel_id - 1u];
+  for (const std::uint16_t channel_id : chunk.channels) {
+    std::vector<IndexEntry>& entries = chunk.entries[channel_id - 1u];
     const auto by_time = [](const IndexEntry& a, const IndexEntry& b) {
       return a.log_time_ns < b.log_time_ns;
     };
@@ -323,13 +355,14 @@ void McapWriter::flush_chunk() {
   chunk_indexes_.push_back(std::move(index));
   ++stats_.chunk_count;
 
-  chunk_.clear();
-  chunk_channels_.clear();
+  chunk.records.clear();
+  chunk.channels.clear();
 }
 
 void McapWriter::finish() {
   check_open("finish");
-  flush_chunk();
+  close_chunk();
+  write_closed_chunk();
 
   // DataEnd: CRC of every byte before it.
   {
@@ -435,8 +468,8 @@ void McapWriter::finish() {
   put(kMagic);
   finished_ = true;
   // Release the chunk buffers; the writer can do nothing more.
-  std::string().swap(chunk_);
-  std::string().swap(compressed_);
+  filling_ = std::make_unique<Chunk>();
+  closed_ = std::make_unique<Chunk>();
 }
 
 std::uint16_t add_json_channel(McapWriter& writer, std::string_view topic,

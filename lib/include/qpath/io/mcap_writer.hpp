@@ -3,11 +3,12 @@
 // schemas and channels in the data section, messages in chunks (none, zstd or lz4 frame
 // compression) each followed by its message indexes, then data end, a summary section (schemas,
 // channels, statistics, chunk indexes), summary offsets and the footer, with every CRC. Memory
-// stays bounded by the chunk size (plus one chunk index per written chunk) however many messages
+// stays bounded by two chunks (plus one chunk index per written chunk) however many messages
 // are written. The same calls give the same bytes.
 
 #include <cstddef>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,8 +40,12 @@ struct McapOptions {
   //! A chunk is closed and written once its uncompressed records reach this size [bytes]; at
   //! least 1. A message larger than this gets a chunk of its own.
   std::size_t chunk_size_bytes = 1024 * 1024;
-  //! Zstandard compression level (1 fast ... 19 small); used only with zstd.
-  int zstd_level = 3;
+  //! Compress and checksum each full chunk on a second thread while the next one fills; the
+  //! bytes are the same either way. Memory then holds two chunks instead of one.
+  bool background_compression = true;
+  //! Zstandard compression level (negative: faster, 1 ... 19: smaller); used only with zstd.
+  //! Level 1 is the default: on qpath's JSON it is faster than 3 and compresses as well.
+  int zstd_level = 1;
   //! The Header's profile ("" = no well-known profile).
   std::string profile;
   //! The Header's library field: who wrote the file.
@@ -67,7 +72,7 @@ class McapWriter {
  public:
   //! Starts the file: writes the magic and the Header. Throws InputError for invalid options.
   McapWriter(OutputFile& out, McapOptions options = {});
-  //! Frees the compressors; does not finish the file.
+  //! Waits for a background compression and frees the buffers; does not finish the file.
   ~McapWriter();
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
@@ -101,12 +106,24 @@ class McapWriter {
     std::vector<std::pair<std::uint16_t, std::uint64_t>> message_index_offsets;
   };
 
+  // A chunk's records with what goes after it: time range, per-channel index entries and, once
+  // closed, its CRC and compressed records.
+  struct Chunk {
+    std::string records;  // uncompressed Message records
+    std::uint64_t start_ns = 0, end_ns = 0;
+    std::vector<std::vector<IndexEntry>> entries;  // by channel id - 1
+    std::vector<std::uint16_t> channels;           // channels with messages in the chunk
+    std::uint32_t crc = 0;
+    std::string compressed;  // the records field when compressed
+  };
+  struct Compressors;  // zstd context, created on first use
+
   void put(std::string_view bytes);
   void put_record(std::uint8_t opcode, std::string_view content);
-  void flush_chunk();
   void check_open(const char* what) const;
-
-  struct Compressors;  // zstd and lz4 contexts, created on first use
+  void close_chunk();         // hands the filling chunk over for compression
+  void write_closed_chunk();  // waits for the closed chunk's compression and writes it
+  static void compress(Chunk& chunk, const McapOptions& options, Compressors& compressors);
 
   OutputFile& out_;
   McapOptions options_;
@@ -118,14 +135,12 @@ class McapWriter {
   std::vector<std::string> channel_records_;  // content of each Channel record, by id - 1
   std::vector<std::uint32_t> sequence_;       // next sequence number per channel
 
-  // The open chunk: uncompressed records, time range, per-channel index entries.
-  std::string chunk_;
-  std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
-  std::vector<std::vector<IndexEntry>> chunk_index_entries_;  // by channel id - 1
-  std::vector<std::uint16_t> chunk_channels_;                 // channels with messages in chunk
   std::unique_ptr<Compressors> compressors_;
-  std::string compressed_;  // reused compression buffer
-  std::string scratch_;     // reused record buffer
+  std::unique_ptr<Chunk> filling_;  // receives messages
+  std::unique_ptr<Chunk> closed_;   // full, being compressed, not yet written (if has_closed_)
+  bool has_closed_ = false;
+  std::future<void> compressing_;  // the background compression of closed_
+  std::string scratch_;            // reused record buffer
   std::vector<ChunkIndex> chunk_indexes_;
 };
 

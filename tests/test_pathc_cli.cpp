@@ -81,3 +81,21 @@ TEST_CASE("pathc: the same script gives byte-identical output") {
   const std::string command = tool("pathc") + " -q " + source_path("paths/mixed_3d.yaml");
   CHECK(run_tool(command).out == run_tool(command).out);
 }
+
+TEST_CASE("pathc: MCAP by extension or --format, with the chosen compression") {
+  const fs::path out = scratch("race.mcap");
+  const ToolResult by_name = run_tool(tool("pathc") + " -q " + source_path("paths/race_track.yaml") +
+                                      " -o " + out.string());
+  CHECK(by_name.exit_code == 0);
+  const std::string file = qpath::read_text_file(out.string());
+  const std::string magic = "\x89MCAP0\r\n";
+  CHECK(file.substr(0, 8) == magic);
+  CHECK(file.substr(file.size() - 8) == magic);
+  CHECK(file.find("zstd") != std::string::npos);
+  const ToolResult piped = run_tool(tool("pathc") + " -q --format mcap --compression lz4 " +
+                                    source_path("paths/circle.yaml"));
+  CHECK(piped.exit_code == 0);
+  CHECK(piped.out.substr(0, 8) == magic);
+  CHECK(piped.out.find("lz4") != std::string::npos);
+  CHECK(run_tool(tool("pathc") + " x.yaml --format xml").exit_code == 2);
+}

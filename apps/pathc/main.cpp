@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/output_format.hpp"
 #include "../common/plot.hpp"
 #include "../common/tool_main.hpp"
 #include "interactive.hpp"
@@ -11,6 +12,7 @@
 #include "qpath/design_velocity.hpp"
 #include "qpath/feasibility.hpp"
 #include "qpath/io/path_csv.hpp"
+#include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
 #include "qpath/path_generator.hpp"
@@ -31,6 +33,7 @@ struct Options {
   std::string vehicle;
   std::optional<double> speed_mps;
   std::string plot_dir;
+  qpath::apps::FormatOptions format;
 };
 
 void setup(CLI::App& app, Options& o) {
@@ -41,6 +44,7 @@ void setup(CLI::App& app, Options& o) {
       "summary on stderr. The script format is in README.md (\"Script format\").\n\n"
       "Examples:\n"
       "  pathc paths/race_track.yaml -o race_track.csv\n"
+      "  pathc paths/race_track.yaml -o race_track.mcap     (MCAP for Foxglove)\n"
       "  pathc paths/helix.yaml --step 0.05 | head\n"
       "  cat my.yaml | pathc - > my.csv\n"
       "  pathc paths/race_track.yaml --plot plots -o plots/race_track.csv\n"
@@ -61,6 +65,7 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--max-samples", o.max_samples,
                  "Refuse paths with more samples than this (about 120 bytes each in memory)")
       ->capture_default_str();
+  qpath::apps::add_format_options(app, o.format);
   app.add_flag("--no-output", o.no_output, "Compile and summarize only; write no CSV");
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
   app.add_option("--plot", o.plot_dir,
@@ -100,12 +105,21 @@ void compile_once(const Options& o, const qpath::SessionCheck& check) {
   generate.max_samples = o.max_samples;
   const qpath::Path path = qpath::generate_path(script, generate);
   const std::string name = display_name(script);
-  std::string csv = o.no_output ? "" : o.output;
-  if (!o.plot_dir.empty() && (csv.empty() || csv == "-")) {
-    std::filesystem::create_directories(o.plot_dir);
-    csv = o.plot_dir + "/" + name + "_path.csv";  // gnuplot reads a file
+  const bool mcap = qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap;
+  if (!o.no_output) {
+    qpath::OutputFile out(o.output);
+    if (mcap) {
+      qpath::write_path_mcap(path, out, qpath::apps::mcap_options(o.format));
+    } else {
+      qpath::write_path_csv(path, out);
+    }
+    out.commit();
   }
-  if (!csv.empty()) {
+  // gnuplot reads a CSV file: the output if it is one, else one written beside the plots.
+  std::string csv = (o.no_output || mcap || o.output == "-") ? "" : o.output;
+  if (!o.plot_dir.empty() && csv.empty()) {
+    std::filesystem::create_directories(o.plot_dir);
+    csv = o.plot_dir + "/" + name + "_path.csv";
     qpath::OutputFile out(csv);
     qpath::write_path_csv(path, out);
     out.commit();

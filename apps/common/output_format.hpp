@@ -1,0 +1,54 @@
+#pragma once
+// The --format / --compression / --chunk-size flags every tool shares: CSV or MCAP output,
+// chosen by flag or by the .mcap extension of -o.
+
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "qpath/io/mcap_writer.hpp"
+#include "qpath/source_location.hpp"
+
+namespace qpath::apps {
+
+enum class Format { kCsv, kMcap };
+
+struct FormatOptions {
+  std::string format = "auto";     //!< "auto" (by extension), "csv" or "mcap"
+  std::string compression = "zstd";  //!< MCAP chunk compression: "zstd", "lz4" or "none"
+  std::size_t chunk_size_bytes = McapOptions{}.chunk_size_bytes;
+};
+
+//! Adds the flags to a tool.
+inline void add_format_options(CLI::App& app, FormatOptions& o) {
+  app.add_option("--format", o.format,
+                 "Output format: csv, mcap (Foxglove, PlotJuggler), or auto: mcap when -o ends "
+                 "in .mcap, else csv")
+      ->check(CLI::IsMember({"auto", "csv", "mcap"}))
+      ->capture_default_str();
+  app.add_option("--compression", o.compression, "MCAP chunk compression: zstd, lz4 or none")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}))
+      ->capture_default_str();
+  app.add_option("--chunk-size", o.chunk_size_bytes, "MCAP chunk size [bytes]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+//! The format to write to `output` ("-" is stdout).
+inline Format resolve_format(const FormatOptions& o, const std::string& output) {
+  if (o.format == "csv") return Format::kCsv;
+  if (o.format == "mcap") return Format::kMcap;
+  const bool mcap_name = output.size() > 5 && output.substr(output.size() - 5) == ".mcap";
+  return mcap_name ? Format::kMcap : Format::kCsv;
+}
+
+//! The MCAP writer settings the flags ask for.
+inline McapOptions mcap_options(const FormatOptions& o) {
+  McapOptions options;
+  options.compression = *parse_mcap_compression(o.compression);
+  options.chunk_size_bytes = o.chunk_size_bytes;
+  return options;
+}
+
+}  // namespace qpath::apps

@@ -102,10 +102,22 @@ void synthetic(const std::string& dir, McapCompression compression) {
         add_json_channel(mcap, "/b", "test.B", flat_number_schema("test.B", {"y"}));
     add_json_channel(mcap, "/unused", "test.B", flat_number_schema("test.B", {"y"}));
     JsonWriter json;
-    std::uint64_t na = 0, nb = 0;
+    std::uint64_t na = 0, nb = 0, nlate = 0;
+    std::uint16_t late = 0;  // a channel added halfway, while a chunk is open
     for (int i = 0; i < count; ++i) {
       const std::uint64_t t = 1'000'000'000ull + 10'000'000ull * static_cast<std::uint64_t>(i);
       json.clear();
+      if (i == count / 2) {
+        late = add_json_channel(mcap, "/late", "test.Late", flat_number_schema("test.Late", {"z"}));
+      }
+      if (late && i % 10 == 0) {
+        json.begin_object().number("z", -1.0 * i).end_object();
+        mcap.write_message(late, t, json.view());
+        if (nlate == 3) e.values.push_back({"/late", nlate, "z", number_json(-1.0 * i)});
+        ++nlate;
+        ++e.message_count;
+        json.clear();
+      }
       if (i % 4 == 3) {
         json.begin_object().number("y", std::sin(0.01 * i)).end_object();
         mcap.write_message(b, t, json.view());
@@ -120,8 +132,11 @@ void synthetic(const std::string& dir, McapCompression compression) {
     }
     mcap.finish();
     out.commit();
-    e.channels = {{"/a", "test.A", na}, {"/b", "test.B", nb}, {"/unused", "test.B", 0}};
-    e.message_count = static_cast<std::uint64_t>(count);
+    e.channels = {{"/a", "test.A", na},
+                  {"/b", "test.B", nb},
+                  {"/unused", "test.B", 0},
+                  {"/late", "test.Late", nlate}};
+    e.message_count += static_cast<std::uint64_t>(count);
     e.start_ns = 1'000'000'000ull;
     e.end_ns = 1'000'000'000ull + 10'000'000ull * (count - 1);
     e.min_chunks = mcap.statistics().chunk_count;

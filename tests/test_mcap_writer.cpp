@@ -180,6 +180,25 @@ TEST_CASE("McapWriter: messages go in chunks with CRCs, message indexes and a fu
   CHECK(f.summary_offsets.size() == 4);
 }
 
+TEST_CASE("McapWriter: channels added between messages come before the chunks using them") {
+  for (McapCompression c : kAll) {
+    const std::string bytes = write_mcap("late", with_compression(c, 1000), [](McapWriter& w) {
+      const std::uint16_t a = w.add_channel(0, "/a", "json");
+      std::uint16_t late = 0;
+      for (std::uint64_t i = 0; i < 300; ++i) {
+        if (i == 150)
+          late = w.add_channel(w.add_schema("late", "jsonschema", "{}"), "/late", "json");
+        w.write_message(late && i % 2 ? late : a, i, fmt::format("{{\"i\":{}}}", i));
+      }
+    });
+    const McapFile f = read_mcap(bytes);  // throws if a message precedes its channel
+    CHECK(f.stats.channel_message_counts.at(2) == 75);
+    CHECK(f.stats.channel_message_counts.at(1) == 225);
+    CHECK(f.schemas.at(1).name == "late");
+    CHECK(f.channels.at(2).schema_id == 1);
+  }
+}
+
 TEST_CASE("McapWriter: log times out of order are indexed sorted, chunk ranges are min/max") {
   const std::string bytes = write_mcap("unordered", {}, [](McapWriter& w) {
     const std::uint16_t ch = w.add_channel(0, "/t", "json");

@@ -99,3 +99,27 @@ TEST_CASE("pathc: MCAP by extension or --format, with the chosen compression") {
   CHECK(piped.out.find("lz4") != std::string::npos);
   CHECK(run_tool(tool("pathc") + " x.yaml --format xml").exit_code == 2);
 }
+
+TEST_CASE("pathc: every kind of bad script is exit code 2 with its one-line error") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"commands:\n  - straight: {length_m: 10, lenght_m: 3}\n", ":2:30: unknown key 'lenght_m'"},
+      {"commands:\n  - straight: {length_m: ten}\n", ":2:26: expected a number for length_m"},
+      {"commands:\n  - turn: {axis: [0, 0, 1]}\n", ":2:11: missing key 'angle_deg' in turn"},
+      {"commands:\n  - straight: {length_m: 0}\n", ":2:26: expected length_m > 0, got 0"},
+      {"commands:\n  - turn: {angle_deg: 90, radius_m: -2}\n", ":2:37: expected radius_m > 0"},
+      {"commands:\n  - straight: {length_m: .inf}\n", ":2:26: expected a finite number"},
+      {"commands:\n  - turn: {angle_deg: 90, axis: [0, 0, 0]}\n", ":2:33: expected a nonzero vector"},
+      {"commands:\n  - turn: {angle_deg: 90, axis: [1, 0, 0]}\n", ":2:5: turn axis is parallel"},
+      {"commands:\n  - straight: {length_m: 1e12}\n", ":2:5: the path would need 1e+14 samples"},
+      {"commands: [\n", ":2:1: invalid YAML"},
+  };
+  const fs::path script = scratch("case.yaml");
+  for (const auto& [yaml, expected] : cases) {
+    INFO(yaml);
+    write(script, yaml);
+    const ToolResult r = run_tool(tool("pathc") + " --no-output " + script.string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.rfind("pathc: error: " + script.string() + expected, 0) == 0);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+}

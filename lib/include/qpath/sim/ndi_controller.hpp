@@ -48,6 +48,7 @@ class ThrustModel {
   ThrustModel(const Vehicle& vehicle, double delta_T_initial, bool limit_rate);
   //! Integrates delta_T_dot_cmd over dt within the limits and reports what was delivered.
   ThrustStep step(double delta_T_dot_cmd_1ps, double dt_s);
+  //! The extension's state: the commanded thrust [-].
   double delta_T() const { return delta_T_; }
 
  private:
@@ -74,6 +75,7 @@ class NdiController {
   NdiOutput step(const TrajectoryPoint& reference, const Measurement& measured, double dt_s);
   //! The extension's commanded thrust [-].
   double delta_T() const { return thrust_.delta_T(); }
+  //! The eq 17 gains in use.
   const ErrorGains& gains() const { return gains_; }
 
  private:

@@ -34,7 +34,9 @@ class RateLoop {
   //! x + h dx.
   static RateLoopState add(const RateLoopState& x, const RateLoopState& dx, double h);
 
+  //! Proportional gain 2 zeta w [1/s].
   double kp_1ps() const { return kp_; }
+  //! Integral gain w^2 [1/s^2].
   double ki_1ps2() const { return ki_; }
 
  private:

@@ -7,7 +7,10 @@
 // The progression is counted over the whole flight (lap after lap on a closed path); the path is
 // looked up at l modulo its length. At the end of the flight (the end of an open path, or of the
 // last lap) the reference stops: once the remaining arclength is no more than the distance the
-// filter needs to stop (2 l_dot / w_v + l_ddot / w_v^2), the commanded speed becomes zero.
+// filter needs to stop (2 l_dot / w_v + l_ddot / w_v^2), the commanded speed becomes zero; below
+// 0.2 m/s it becomes w_v / 4 times the remaining arclength, which glides the last centimetres
+// (the braking starts up to one control step early or late) onto the end. l never passes the end.
+// The reference counts as arrived within 1 cm of the end and below 5 cm/s.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -39,7 +42,9 @@ class PathReferenceModel {
   double jerk(double l_dot_des_mps, double p_h_mps3) const;
   //! Advances the state by dt (RK4, l_dot_des and p_h held), applying the stop rule.
   void step(double l_dot_des_mps, double p_h_mps3, double dt_s);
+  //! Current progression (l, l_dot, l_ddot) and stop flags.
   const ReferenceState& state() const { return state_; }
+  //! Total progression of the flight [m].
   double end_m() const { return end_m_; }
 
  private:

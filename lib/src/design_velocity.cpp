@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -28,19 +29,21 @@ std::vector<SampleRange> command_ranges(const std::vector<SampleGeometry>& geome
   return ranges;
 }
 
-// Residual of one interval end: smallest margin over a command's samples at speed V minus the
-// required margin; its derivative is that of the active sample and limit (margins_at_speed).
+// Residual of one interval end: smallest margin over the candidate samples of a command at
+// speed V minus the required margin; its derivative is that of the active sample and limit
+// (margins_at_speed). The candidates are the samples near the smallest margin at the bracket's
+// ends; the root is verified against every sample afterwards.
 class WorstMarginCost final : public ceres::SizedCostFunction<1, 1> {
  public:
-  WorstMarginCost(const std::vector<SampleGeometry>& geometry, SampleRange range,
+  WorstMarginCost(const std::vector<SampleGeometry>& geometry, std::vector<std::size_t> samples,
                   const Vehicle& vehicle, double margin)
-      : geometry_(geometry), range_(range), vehicle_(vehicle), margin_(margin) {}
+      : geometry_(geometry), samples_(std::move(samples)), vehicle_(vehicle), margin_(margin) {}
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const double V = parameters[0][0];
     double worst = INFINITY, slope = 0.0;
-    for (std::size_t i = range_.begin; i < range_.end; ++i) {
+    for (const std::size_t i : samples_) {
       const MarginsAtSpeed m = margins_at_speed(geometry_[i], V, vehicle_);
       for (std::size_t k = 0; k < kLimitCount; ++k) {
         if (m.value[k] < worst) worst = m.value[k], slope = m.d_dspeed[k];
@@ -54,10 +57,42 @@ class WorstMarginCost final : public ceres::SizedCostFunction<1, 1> {
 
  private:
   const std::vector<SampleGeometry>& geometry_;
-  SampleRange range_;
+  std::vector<std::size_t> samples_;
   const Vehicle& vehicle_;
   double margin_;
 };
+
+// Candidates for the residual: the samples of a range with the smallest margins at speed lo and
+// at hi (at most `count` of each), and the smallest margins there.
+struct Candidates {
+  std::vector<std::size_t> samples;
+  double min_lo = INFINITY, min_hi = INFINITY;
+};
+
+Candidates candidates(const std::vector<SampleGeometry>& geometry, std::size_t begin,
+                      std::size_t end, double lo, double hi, const Vehicle& vehicle,
+                      std::size_t count) {
+  std::vector<std::pair<double, std::size_t>> at_lo, at_hi;
+  at_lo.reserve(end - begin);
+  at_hi.reserve(end - begin);
+  for (std::size_t i = begin; i < end; ++i) {
+    at_lo.emplace_back(requirement_at(geometry[i], {lo, 0.0, 0.0}, vehicle).worst_margin(), i);
+    at_hi.emplace_back(requirement_at(geometry[i], {hi, 0.0, 0.0}, vehicle).worst_margin(), i);
+  }
+  Candidates out;
+  for (auto* list : {&at_lo, &at_hi}) {
+    const std::size_t n = std::min(count, list->size());
+    std::partial_sort(list->begin(), list->begin() + static_cast<std::ptrdiff_t>(n), list->end());
+    for (std::size_t k = 0; k < n; ++k) out.samples.push_back((*list)[k].second);
+  }
+  if (!at_lo.empty()) out.min_lo = at_lo.front().first, out.min_hi = at_hi.front().first;
+  std::sort(out.samples.begin(), out.samples.end());
+  out.samples.erase(std::unique(out.samples.begin(), out.samples.end()), out.samples.end());
+  return out;
+}
+
+// Samples per bracket end that the residual follows (the rest is checked after the solve).
+constexpr std::size_t kCandidates = 32;
 
 // A bracketed end of a feasible interval: the margin crosses the required one in [lo, hi].
 struct Crossing {
@@ -206,24 +241,29 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
 
   // 2. Make each bracket hold a sign change of the full-sample margin (the thinned scan can be
   // off by a little), then solve all interval ends in one bounded Ceres problem.
+  std::vector<Candidates> chosen;
   for (Crossing& x : crossings) {
     const SampleRange r = ranges[x.command];
-    const auto ok = [&](double V) {
-      return full_margin(geometry, r, V, vehicle) >= options.margin;
-    };
-    for (int k = 0; k < 8 && ok(x.lo) != !x.rising; ++k) x.lo = std::max(0.0, x.lo - h);
-    for (int k = 0; k < 8 && ok(x.hi) != x.rising; ++k)
-      x.hi = std::min(options.speed_max_mps, x.hi + h);
+    Candidates c;
+    for (int k = 0; k < 8; ++k) {
+      c = candidates(geometry, r.begin, r.end, x.lo, x.hi, vehicle, kCandidates);
+      const bool lo_ok = c.min_lo >= options.margin, hi_ok = c.min_hi >= options.margin;
+      if (lo_ok == !x.rising && hi_ok == x.rising) break;
+      if (lo_ok != !x.rising) x.lo = std::max(0.0, x.lo - h);
+      if (hi_ok != x.rising) x.hi = std::min(options.speed_max_mps, x.hi + h);
+    }
     x.speed = 0.5 * (x.lo + x.hi);
+    chosen.push_back(std::move(c));
   }
   if (!crossings.empty()) {
     ceres::Problem::Options problem_options;
     problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
-    for (Crossing& x : crossings) {
+    for (std::size_t k = 0; k < crossings.size(); ++k) {
+      Crossing& x = crossings[k];
       problem.AddResidualBlock(
-          new WorstMarginCost(geometry, ranges[x.command], vehicle, options.margin), nullptr,
-          &x.speed);
+          new WorstMarginCost(geometry, std::move(chosen[k].samples), vehicle, options.margin),
+          nullptr, &x.speed);
       problem.SetParameterLowerBound(&x.speed, 0, x.lo);
       problem.SetParameterUpperBound(&x.speed, 0, x.hi);
     }

@@ -13,7 +13,7 @@ RateLoop::RateLoop(const Vehicle& vehicle, double yaw_rate_max_radps)
 
 Eigen::Vector3d RateLoop::limit(const Eigen::Vector3d& omega_cmd_B) const {
   Eigen::Vector3d out = omega_cmd_B;
-  const double tilt = std::hypot(out.x(), out.y());
+  const double tilt = std::sqrt(out.x() * out.x() + out.y() * out.y());
   if (tilt > tilt_rate_max_) {
     out.x() *= tilt_rate_max_ / tilt;
     out.y() *= tilt_rate_max_ / tilt;
@@ -23,7 +23,8 @@ Eigen::Vector3d RateLoop::limit(const Eigen::Vector3d& omega_cmd_B) const {
 }
 
 bool RateLoop::limited(const Eigen::Vector3d& omega_cmd_B) const {
-  return std::hypot(omega_cmd_B.x(), omega_cmd_B.y()) > tilt_rate_max_ ||
+  return omega_cmd_B.x() * omega_cmd_B.x() + omega_cmd_B.y() * omega_cmd_B.y() >
+             tilt_rate_max_ * tilt_rate_max_ ||
          std::abs(omega_cmd_B.z()) > yaw_rate_max_;
 }
 

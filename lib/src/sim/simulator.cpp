@@ -115,7 +115,7 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
   SimSummary summary;
   summary.pch = config.pch;
   std::optional<double> t_arrived;
-  double sum_cross2 = 0.0, sum_speed = 0.0;
+  double sum_cross2 = 0.0, sum_speed = 0.0, min_z_down = 1.0;
   std::size_t n_speed = 0, control_steps = 0, saturated_steps = 0, limited_steps = 0;
 
   for (long k = 0; k <= last_step; ++k) {
@@ -179,9 +179,9 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
     summary.max_cross_track_m = std::max(summary.max_cross_track_m, proj.distance_m);
     summary.max_along_track_m = std::max(summary.max_along_track_m, std::abs(along));
     summary.max_speed_mps = std::max(summary.max_speed_mps, speed);
-    const double z_down = (x.plant.q_NB * Eigen::Vector3d::UnitZ()).z();
-    summary.max_tilt_deg = std::max(
-        summary.max_tilt_deg, std::acos(std::clamp(z_down, -1.0, 1.0)) * 180.0 / std::numbers::pi);
+    // z_B . down = 1 - 2 (qx^2 + qy^2); the tilt is its arccos, taken once at the end.
+    min_z_down = std::min(min_z_down, 1.0 - 2.0 * (x.plant.q_NB.x() * x.plant.q_NB.x() +
+                                                   x.plant.q_NB.y() * x.plant.q_NB.y()));
     sum_cross2 += proj.distance_m * proj.distance_m;
     ++summary.plant_steps;
     if (!t_arrived) {
@@ -242,6 +242,7 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
     wind.advance(dt);
   }
 
+  summary.max_tilt_deg = std::acos(std::clamp(min_z_down, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   summary.reached_end = t_arrived.has_value();
   summary.time_of_flight_s = t_arrived ? *t_arrived : summary.duration_s;
   summary.distance_m = reference.state().l_m;

@@ -1,21 +1,51 @@
 #!/usr/bin/env bash
-# Set-up command 1: install the dependencies, build, and run the main job on an example path:
-# compile paths/race_track.yaml, and write the path (CSV), its summary and plots (PNG, SVG) into
-# the folder qpath-out/ (or the folder given as the first argument).
+# Set-up command 1: install the dependencies, build, and run the main job on the example race
+# track (paths/race_track.yaml) with the paper's vehicle (share/vehicles/hummingbird.yaml):
+#   1. pathc     compile the path                       -> race_track_path.csv, .mcap
+#   2. pathcheck maximum design velocity; check at 9 m/s -> race_track_check_9mps.csv
+#   3. pathsim   fly it at 12 m/s commanded, more than the thrust allows, with and without
+#                pseudo control hedging                 -> race_track_flight_pch.csv/.mcap, ..._nopch.csv
+#   4. plots (PNG and SVG) of all of it                  -> plots/
+# into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
+# summary.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
 out=${1:-qpath-out}
 "$here/install-deps.sh"
 "$here/build.sh"
-mkdir -p "$out"
+mkdir -p "$out/plots"
 bin="$top/build/apps"
+plot="$top/share/plot/qpath-plot"
 script="$top/paths/race_track.yaml"
+vehicle="$top/share/vehicles/hummingbird.yaml"
+summary="$out/summary.txt"
+: > "$summary"
+say() { echo "== $*" | tee -a "$summary" >&2; }
+# Runs a tool with its messages on the terminal and in the summary; pathcheck's exit code 1
+# (infeasible) is a result, not a failure.
+run() { "$@" 2>&1 | tee -a "$summary" >&2; }
 
-echo "== pathc: compile $script" >&2
-"$bin/pathc" "$script" -o "$out/race_track_path.csv" 2>&1 | tee "$out/race_track_summary.txt" >&2
-echo "== plots of the path" >&2
-"$top/share/plot/qpath-plot" path "$out/race_track_path.csv" "$out/plots/race_track_path" race_track
+say "pathc: compile $script"
+run "$bin/pathc" "$script" -o "$out/race_track_path.csv"
+"$bin/pathc" -q "$script" -o "$out/race_track_path.mcap"
 
-echo "== wrote $(cd "$out" && pwd):" >&2
-ls -l "$out" >&2
+say "pathcheck: maximum design velocity for $vehicle"
+run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --vmax
+say "pathcheck: check at 9 m/s"
+run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --speed 9 \
+  -o "$out/race_track_check_9mps.csv"
+
+say "pathsim: fly at 12 m/s commanded, with and without pseudo control hedging"
+run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 --compare \
+  -o "$out/race_track_flight_pch.csv" --output-off "$out/race_track_flight_nopch.csv"
+
+say "plots"
+"$plot" path "$out/race_track_path.csv" "$out/plots/race_track_path" "race track"
+"$plot" check "$out/race_track_check_9mps.csv" "$out/plots/race_track_check_9mps" \
+  "race track at 9 m/s, hummingbird"
+"$plot" sim "$out/race_track_flight_pch.csv" "$out/plots/race_track_flight" \
+  "race track, 12 m/s commanded, hummingbird" "$out/race_track_flight_nopch.csv" "PCH" "no PCH"
+
+say "wrote $(cd "$out" && pwd):"
+(cd "$out" && ls -1 . plots) | tee -a "$summary" >&2

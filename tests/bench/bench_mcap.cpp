@@ -3,8 +3,10 @@
 //                                        CSV, and MCAP with none / zstd / lz4 chunks; counters
 //                                        give the file size and its ratio to the CSV's
 //   bench_mcap --benchmark_filter=Raw    the writer alone on ready-made JSON messages
-// bytes_per_second is message data (the JSON text) written per second, for MCAP; for CSV it is
-// CSV text per second. Files go to a temporary file in /tmp that is never committed.
+// bytes_per_second is message data (the JSON text) written per second of process CPU time (both
+// threads, with background compression), for MCAP; for CSV it is CSV text per second. The
+// second argument of BM_PathMcap is McapOptions::background_compression. Files go to a
+// temporary file in /tmp that is never committed.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -68,12 +70,14 @@ void BM_PathCsv(benchmark::State& state) {
   state.counters["file_MB"] = static_cast<double>(csv_size()) / 1e6;
   state.counters["samples"] = static_cast<double>(path.samples.size());
 }
-BENCHMARK(BM_PathCsv)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathCsv)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 void BM_PathMcap(benchmark::State& state) {
   const qpath::Path& path = race_track();
-  const qpath::McapOptions options = options_for(static_cast<int>(state.range(0)));
-  state.SetLabel(std::string(qpath::mcap_compression_name(options.compression)));
+  qpath::McapOptions options = options_for(static_cast<int>(state.range(0)));
+  options.background_compression = state.range(1) != 0;
+  state.SetLabel(std::string(qpath::mcap_compression_name(options.compression)) +
+                 (options.background_compression ? "" : " inline"));
   for (auto _ : state) {
     qpath::OutputFile out(kScratch + "_mcap_loop");
     benchmark::DoNotOptimize(qpath::write_path_mcap(path, out, options));
@@ -87,9 +91,11 @@ void BM_PathMcap(benchmark::State& state) {
   state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv_size());
 }
 BENCHMARK(BM_PathMcap)
-    ->Arg(static_cast<int>(qpath::McapCompression::none))
-    ->Arg(static_cast<int>(qpath::McapCompression::zstd))
-    ->Arg(static_cast<int>(qpath::McapCompression::lz4))
+    ->Args({static_cast<int>(qpath::McapCompression::none), 1})
+    ->Args({static_cast<int>(qpath::McapCompression::zstd), 1})
+    ->Args({static_cast<int>(qpath::McapCompression::lz4), 1})
+    ->Args({static_cast<int>(qpath::McapCompression::zstd), 0})
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
 // zstd at other levels (the default is McapOptions{}.zstd_level).
@@ -110,7 +116,13 @@ void BM_PathMcapZstdLevel(benchmark::State& state) {
   state.counters["file_MB"] = static_cast<double>(file) / 1e6;
   state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv_size());
 }
-BENCHMARK(BM_PathMcapZstdLevel)->Arg(-3)->Arg(1)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathMcapZstdLevel)
+    ->Arg(-3)
+    ->Arg(1)
+    ->Arg(3)
+    ->Arg(6)
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_RawMcapWriter(benchmark::State& state) {
   const qpath::Path& path = race_track();
@@ -143,6 +155,7 @@ BENCHMARK(BM_RawMcapWriter)
     ->Arg(static_cast<int>(qpath::McapCompression::none))
     ->Arg(static_cast<int>(qpath::McapCompression::zstd))
     ->Arg(static_cast<int>(qpath::McapCompression::lz4))
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

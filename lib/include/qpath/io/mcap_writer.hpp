@@ -54,11 +54,11 @@ struct McapOptions {
 
 //! What has been written so far (the content of the Statistics record).
 struct McapStatistics {
-  std::uint64_t message_count = 0;
-  std::uint64_t message_data_bytes = 0;  //!< sum of the messages' data sizes [bytes]
-  std::uint16_t schema_count = 0;
-  std::uint32_t channel_count = 0;
-  std::uint32_t chunk_count = 0;
+  std::uint64_t message_count = 0;          //!< messages written
+  std::uint64_t message_data_bytes = 0;     //!< sum of the messages' data sizes [bytes]
+  std::uint16_t schema_count = 0;           //!< schemas added
+  std::uint32_t channel_count = 0;          //!< channels added
+  std::uint32_t chunk_count = 0;            //!< chunks written to the output so far
   std::uint64_t message_start_time_ns = 0;  //!< earliest log time, 0 without messages [ns]
   std::uint64_t message_end_time_ns = 0;    //!< latest log time, 0 without messages [ns]
   std::vector<std::uint64_t> channel_message_counts;  //!< indexed by channel id - 1

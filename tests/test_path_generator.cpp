@@ -224,3 +224,20 @@ TEST_CASE("generate_path: the same script gives bit-identical samples") {
     REQUIRE(a.samples[i].q_NF.coeffs() == b.samples[i].q_NF.coeffs());
   }
 }
+
+TEST_CASE("generate_path: a turn with its own omega_n still turns by its angle") {
+  // The straight after the turn keeps the turn's filter frequency, so the exit transient ends
+  // with the area (the heading change) the turn asked for.
+  const Path path = compile(R"(
+defaults: {radius_m: 10, omega_n_1pm: 1.0}
+commands:
+  - straight: {length_m: 10}
+  - turn: {angle_deg: 180, omega_n_1pm: 3.0}
+  - straight: {length_m: 40}
+  - turn: {angle_deg: -90, omega_n_1pm: 0.6}
+  - straight: {length_m: 60}
+)");
+  CHECK(std::abs(test::heading_rad(path.samples.back()) - pi / 2.0) < 1e-6);
+  CHECK(path.commands[2].omega_n_1pm == 3.0);
+  CHECK(path.commands[4].omega_n_1pm == 0.6);
+}

@@ -123,3 +123,24 @@ TEST_CASE("pathc: every kind of bad script is exit code 2 with its one-line erro
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
 }
+
+TEST_CASE("pathc --vehicle --speed: fits the turns, writes the fitted script, exit 1 if it cannot") {
+  const fs::path fitted = scratch("fitted.yaml");
+  const fs::path csv = scratch("fitted.csv");
+  const std::string vehicle = source_path("share/vehicles/hummingbird.yaml");
+  const ToolResult ok = run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") +
+                                 " --vehicle " + vehicle + " --speed 8 --fitted " +
+                                 fitted.string() + " -o " + csv.string());
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.err.find("FEASIBLE") != std::string::npos);
+  CHECK(ok.err.find("closure error") != std::string::npos);
+  // The fitted script compiles to the path that was written.
+  CHECK(run_tool(tool("pathc") + " -q " + fitted.string()).out == qpath::read_text_file(csv.string()));
+  // At 9.9 m/s even level flight needs more than 90 % thrust: no curvature gives a 10 % margin.
+  const ToolResult no = run_tool(tool("pathc") + " --no-output " +
+                                 source_path("paths/race_track.yaml") + " --vehicle " + vehicle +
+                                 " --speed 9.9");
+  CHECK(no.exit_code == 1);
+  CHECK(no.err.find("INFEASIBLE") != std::string::npos);
+  CHECK(run_tool(tool("pathc") + " x.yaml --speed 8").exit_code == 2);  // --vehicle missing
+}

@@ -8,6 +8,7 @@
 #include "../common/plot.hpp"
 #include "../common/tool_main.hpp"
 #include "interactive.hpp"
+#include "qpath/curvature_fit.hpp"
 #include "qpath/design_session.hpp"
 #include "qpath/design_velocity.hpp"
 #include "qpath/feasibility.hpp"
@@ -34,6 +35,9 @@ struct Options {
   std::optional<double> speed_mps;
   std::string plot_dir;
   qpath::apps::FormatOptions format;
+  double margin = qpath::FitOptions{}.margin;
+  std::string fitted;
+  bool verbose = false;
 };
 
 void setup(CLI::App& app, Options& o) {
@@ -48,10 +52,12 @@ void setup(CLI::App& app, Options& o) {
       "  pathc paths/helix.yaml --step 0.05 | head\n"
       "  cat my.yaml | pathc - > my.csv\n"
       "  pathc paths/race_track.yaml --plot plots -o plots/race_track.csv\n"
+      "  pathc paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 9 \\\n"
+      "        --fitted race_track_9mps.yaml -o race_track_9mps.csv   (fit the turns)\n"
       "  pathc --interactive --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
       "  pathc --watch my.yaml --plot plots      (recompile and replot on every save)\n\n"
-      "Exit codes: 0 ok, 2 usage or input error (message names file:line:column), "
-      "3 internal error.");
+      "Exit codes: 0 ok, 1 the fit could not make the path feasible, 2 usage or input error "
+      "(message names file:line:column), 3 internal error.");
   app.add_option("script", o.script,
                  "Path script (YAML); '-' reads standard input. With --interactive: the script "
                  "to start from (optional)");
@@ -78,11 +84,19 @@ void setup(CLI::App& app, Options& o) {
                "Recompile (and replot with --plot, recheck with --vehicle/--speed) every time the "
                "script file changes; Ctrl-C stops");
   app.add_option("--vehicle", o.vehicle,
-                 "Vehicle file (share/vehicles/*.yaml) to check the path against, with --speed "
-                 "(interactive and watch modes)")
+                 "Vehicle file (share/vehicles/*.yaml). With --speed: fit every turn's curvature "
+                 "limit (and omega_n where the script leaves it free) so that the vehicle's limits "
+                 "hold at that speed with --margin (Ceres); in --interactive and --watch: check "
+                 "the path at that speed")
       ->check(CLI::ExistingFile);
-  app.add_option("--speed", o.speed_mps, "Speed to check the path at [m/s]")
+  app.add_option("--speed", o.speed_mps, "Target speed for the fit, or speed to check at [m/s]")
       ->check(CLI::PositiveNumber);
+  app.add_option("--margin", o.margin,
+                 "Fit: relative margin every limit must keep (0.1 = use at most 90 %)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here");
+  app.add_flag("-v,--verbose", o.verbose, "Fit: print the Ceres solver reports");
 }
 
 std::string display_name(const qpath::Script& script) {
@@ -97,9 +111,31 @@ qpath::SessionCheck session_check(const Options& o) {
   return check;
 }
 
-// Writes the CSV (and plots); prints the summary. Throws InputError on bad input.
-void compile_once(const Options& o, const qpath::SessionCheck& check) {
-  const qpath::Script script = qpath::load_script(o.script);
+// Fit mode: the script with fitted curvature limits; prints the report, writes --fitted.
+qpath::Script fit(const Options& o, const qpath::Script& script, const qpath::Vehicle& vehicle,
+                  bool& feasible) {
+  qpath::FitOptions options;
+  options.speed_mps = *o.speed_mps;
+  options.margin = o.margin;
+  options.step_m = o.step_m;
+  const qpath::FitReport report = qpath::fit_curvature(script, vehicle, options);
+  fmt::print(stderr, "{}", qpath::format_fit_report(report));
+  if (o.verbose) fmt::print(stderr, "{}", report.solver.brief_report);
+  if (!o.fitted.empty()) {
+    qpath::OutputFile out(o.fitted);
+    out.write(qpath::format_script(report.script));
+    out.commit();
+  }
+  feasible = report.feasible;
+  return report.script;
+}
+
+// Writes the CSV (and plots); prints the summary. Returns the exit code; throws InputError on bad
+// input.
+int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mode) {
+  qpath::Script script = qpath::load_script(o.script);
+  bool feasible = true;
+  if (fit_mode) script = fit(o, script, *check.vehicle, feasible);
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   generate.max_samples = o.max_samples;
@@ -125,7 +161,7 @@ void compile_once(const Options& o, const qpath::SessionCheck& check) {
     out.commit();
   }
   if (!o.quiet) fmt::print(stderr, "{}", qpath::format_summary(qpath::summarize(path), name));
-  if (check.vehicle && check.speed_mps) {
+  if (check.vehicle && check.speed_mps && !fit_mode) {
     const qpath::CheckReport report =
         qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {0.0, false});
     fmt::print(stderr, "{}", qpath::format_check_report(report, path, 3));
@@ -140,6 +176,7 @@ void compile_once(const Options& o, const qpath::SessionCheck& check) {
     }
     if (!o.quiet) fmt::print(stderr, "  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
   }
+  return feasible ? qpath::apps::kOk : qpath::apps::kInfeasible;
 }
 
 int run(const Options& o) {
@@ -151,18 +188,23 @@ int run(const Options& o) {
     return qpath::apps::run_interactive(session, o.plot_dir.empty() ? "plots" : o.plot_dir);
   }
   if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");
+  if (check.vehicle.has_value() != check.speed_mps.has_value()) {
+    throw qpath::InputError("--vehicle and --speed go together");
+  }
+  if (!o.fitted.empty() && !check.vehicle) {
+    throw qpath::InputError("--fitted needs --vehicle and --speed (fit mode)");
+  }
   if (o.watch) {
     if (o.script == "-") throw qpath::InputError("--watch needs a script file, not '-'");
     return qpath::apps::run_watch(o.script, [&] {
       try {
-        compile_once(o, check);
+        compile_once(o, check, false);
       } catch (const qpath::InputError& e) {
         fmt::print(stderr, "pathc: error: {}\n", e.what());
       }
     });
   }
-  compile_once(o, check);
-  return qpath::apps::kOk;
+  return compile_once(o, check, check.vehicle.has_value());
 }
 
 }  // namespace

@@ -136,11 +136,15 @@ ResolvedCommand resolve_helix(const Helix& helix, const Settings& settings, cons
   return {{{{0.0, 0.0, phasor, torsion_1pm}, length_m}}, std::abs(k0), settings.omega_n_1pm};
 }
 
+// omega_before is the filter frequency of the command before: a straight keeps it unless it sets
+// its own, because the straight carries the exit transient of the turn before it. Switching the
+// filter's frequency while a transient is still running would change the area under the
+// curvature, and a turn would no longer turn by its angle.
 ResolvedCommand resolve(const Command& command, const Defaults& defaults, const Quaterniond& q_NF,
-                        double l_m) {
+                        double l_m, double omega_before) {
   const Settings settings = settings_for(command, defaults);
   if (const auto* straight = std::get_if<Straight>(&command.kind)) {
-    return {{{{}, straight->length_m}}, 0.0, settings.omega_n_1pm};
+    return {{{{}, straight->length_m}}, 0.0, command.overrides.omega_n_1pm.value_or(omega_before)};
   }
   if (const auto* turn = std::get_if<Turn>(&command.kind)) {
     const Complex direction = curvature_direction(q_NF.conjugate() * turn->axis_N, command, l_m);
@@ -344,7 +348,10 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     const Command& command = script.commands[i];
     const Cursor& at = integrator.cursor();
-    const ResolvedCommand resolved = resolve(command, script.defaults, at.q_NF, at.l_m);
+    const double omega_before =
+        path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
+    const ResolvedCommand resolved =
+        resolve(command, script.defaults, at.q_NF, at.l_m, omega_before);
     const double l_end = at.l_m + resolved.length_m();
     const double samples_needed = l_end / step_m + 2.0;
     if (samples_needed > static_cast<double>(options.max_samples)) {

@@ -1,0 +1,122 @@
+// fit_curvature: fitted limits agree with a brute-force bisection over the sampled check, and the
+// fitted path flown at the target speed keeps the margin.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "qpath/curvature_fit.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/path_generator.hpp"
+
+namespace {
+
+qpath::Script script_file(const std::string& relative) {
+  return qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/" + relative);
+}
+
+qpath::Vehicle vehicle_file(const std::string& relative) {
+  return qpath::load_vehicle(std::string(QPATH_SOURCE_DIR) + "/" + relative);
+}
+
+// Smallest margin of the whole path with command i's kmax (and omega_n) set.
+double path_margin(qpath::Script s, std::size_t i, double kmax, double omega,
+                   const qpath::Vehicle& v, double speed) {
+  s.commands[i].overrides.kmax_1pm = kmax;
+  s.commands[i].overrides.omega_n_1pm = omega;
+  const qpath::Path path = qpath::generate_path(s);
+  return qpath::check_constant_speed(path, v, speed, {0.0, false}).worst_margin;
+}
+
+// Largest x in [lo, hi] with f(x) >= margin, by bisection.
+template <class F>
+double bisect_largest(F f, double lo, double hi, double margin) {
+  REQUIRE(f(lo) >= margin);
+  REQUIRE(f(hi) < margin);
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) >= margin ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
+TEST_CASE("fit_curvature: race track, hummingbird at 8 m/s, omega_n given", "[fit]") {
+  qpath::Script script = script_file("paths/race_track.yaml");
+  for (auto& c : script.commands) c.overrides.omega_n_1pm = 1.0;  // fixed: only kmax is fitted
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  qpath::FitOptions o;
+  o.speed_mps = 8.0;
+  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  INFO(qpath::format_fit_report(r));
+  CHECK(r.feasible);
+  CHECK(r.worst_margin >= 0.1);
+  CHECK(r.worst_margin < 0.1 + 1e-3);  // as large as the margin allows
+  CHECK(r.solver.usable);
+  REQUIRE(r.commands.size() == 5);
+  for (const std::size_t i : {1, 3}) {
+    const auto& f = r.commands[i];
+    CHECK(f.kmax_fitted);
+    CHECK_FALSE(f.omega_fitted);
+    CHECK(f.omega_n_1pm == 1.0);
+    // Brute force: bisect kmax of this turn over the sampled check of the whole path.
+    const double brute =
+        bisect_largest([&](double k) { return path_margin(r.script, i, k, 1.0, v, 8.0); },
+                       0.5 * f.kmax_1pm, 2.0 * f.kmax_1pm, 0.1);
+    CHECK(std::abs(f.kmax_1pm - brute) <= 0.005 * brute);
+  }
+  // Settled level turn, closed form: (c_d V)^2 + (k V^2)^2 + g^2 = (0.9 a_z)^2.
+  const double V = 8.0;
+  const double k_closed =
+      std::sqrt(std::pow(0.9 * 22.0, 2) - std::pow(2.0 * V, 2) - std::pow(v.gravity_mps2, 2)) /
+      (V * V);
+  CHECK(r.commands[1].kmax_1pm == Approx(k_closed).epsilon(2e-3));
+  // The straights are not fitted.
+  CHECK_FALSE(r.commands[0].kmax_fitted);
+  CHECK(std::get<qpath::Straight>(r.script.commands[0].kind).length_m == 30.0);
+}
+
+TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin; omega_n fitted",
+          "[fit]") {
+  const qpath::Script script = script_file("paths/race_track.yaml");
+  const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");
+  for (const double margin : {0.1, 0.2}) {
+    qpath::FitOptions o;
+    o.speed_mps = 12.0;
+    o.margin = margin;
+    const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+    INFO(qpath::format_fit_report(r));
+    CHECK(r.feasible);
+    // Independent check of the fitted script, through YAML.
+    const qpath::Script back = qpath::parse_script(qpath::format_script(r.script), "fitted.yaml");
+    const qpath::Path path = qpath::generate_path(back);
+    const auto check = qpath::check_constant_speed(path, v, 12.0, {margin, false});
+    CHECK(check.feasible);
+    CHECK(check.worst_margin >= margin);
+    CHECK(check.worst_margin < margin + 1e-3);
+    // omega_n was free (the script sets it in defaults only) and is fitted: it is the largest
+    // the kmax allows, so 1 % more breaks the margin.
+    const auto& turn = r.commands[1];
+    CHECK(turn.omega_fitted);
+    REQUIRE(back.commands[1].overrides.omega_n_1pm);
+    if (turn.omega_n_1pm < o.omega_n_max_1pm) {
+      CHECK(path_margin(back, 1, turn.kmax_1pm, 1.01 * turn.omega_n_1pm, v, 12.0) < margin);
+    }
+    CHECK(path_margin(back, 1, 1.01 * turn.kmax_1pm, turn.omega_n_1pm, v, 12.0) < margin);
+  }
+}
+
+TEST_CASE("fit_curvature: a speed no straight can fly is reported infeasible", "[fit]") {
+  const qpath::Script script = script_file("paths/race_track.yaml");
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  qpath::FitOptions o;
+  o.speed_mps = 11.0;  // above the level straight's 9.85 m/s
+  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  CHECK_FALSE(r.feasible);
+  CHECK(r.worst_margin < 0.0);
+  CHECK_THAT(qpath::format_fit_report(r), Catch::Contains("INFEASIBLE"));
+  o.speed_mps = -1.0;
+  CHECK_THROWS_AS(qpath::fit_curvature(script, v, o), qpath::InputError);
+}

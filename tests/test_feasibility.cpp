@@ -1,0 +1,199 @@
+// Feasibility requirements (DESIGN.md, eq 5, 8, 12-15): closed forms, derivatives, reports, CSV.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "qpath/feasibility.hpp"
+#include "qpath/io/feasibility_csv.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/speed_profile.hpp"
+
+namespace {
+
+qpath::Path compile_file(const std::string& relative) {
+  return qpath::generate_path(qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/" + relative));
+}
+
+// A level sample heading north, curving right (east) with curvature k.
+qpath::SampleGeometry level(double k) {
+  qpath::SampleGeometry g;
+  g.T_N = Eigen::Vector3d::UnitX();
+  g.kappa_N = k * Eigen::Vector3d::UnitY();
+  g.eta_N = -k * k * g.T_N;
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("requirement_at: hover, level straight and level turn closed forms", "[feasibility]") {
+  const qpath::Vehicle v;
+  const double g = v.gravity_mps2, c = v.c_d_1ps, az = std::abs(v.a_z_mps2);
+  SECTION("hover needs g / |a_z|, no rates") {
+    const auto r = qpath::requirement_at(level(0.0), {0.0, 0.0, 0.0}, v);
+    CHECK(r.delta_T == Approx(g / az));
+    CHECK(r.tilt_rate_radps == 0.0);
+    CHECK(r.thrust_rate_1ps == 0.0);
+    CHECK(r.margins[0] == Approx(1.0 - g / az));
+  }
+  SECTION("level straight: delta_T = sqrt((c_d V)^2 + g^2) / |a_z|") {
+    for (const double V : {1.0, 5.0, 9.0, 12.0}) {
+      const auto r = qpath::requirement_at(level(0.0), {V, 0.0, 0.0}, v);
+      CHECK(r.delta_T == Approx(std::hypot(c * V, g) / az).epsilon(1e-12));
+      CHECK(r.tilt_rate_radps == Approx(0.0).margin(1e-12));
+    }
+  }
+  SECTION("level turn: |t| = sqrt((c_d V)^2 + (k V^2)^2 + g^2), tilt rate = V k sin(bank)") {
+    const double k = 0.05, V = 8.0;
+    const auto r = qpath::requirement_at(level(k), {V, 0.0, 0.0}, v);
+    const double t = std::sqrt(std::pow(c * V, 2) + std::pow(k * V * V, 2) + g * g);
+    CHECK(r.delta_T == Approx(t / az).epsilon(1e-12));
+    // The thrust vector turns about the vertical at the yaw rate V k; its tilt from vertical is
+    // acos(g / |t|), so the tilt rate is V k sin(tilt).
+    CHECK(r.tilt_rate_radps == Approx(V * k * std::sqrt(1.0 - g * g / (t * t))).epsilon(1e-9));
+    CHECK(r.thrust_rate_1ps == Approx(0.0).margin(1e-12));
+  }
+  SECTION("accelerating on a level straight adds l_ddot along T") {
+    const auto r = qpath::requirement_at(level(0.0), {5.0, 2.0, 0.0}, v);
+    CHECK(r.delta_T == Approx(std::hypot(c * 5.0 + 2.0, g) / az).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("requirement_at: over the top of a fast vertical loop the thrust points down (flip)",
+          "[feasibility]") {
+  const qpath::Vehicle v;
+  // At the top, flying south, curving down (+z) with k: t = k V^2 z - g z + c V T.
+  qpath::SampleGeometry top;
+  top.T_N = -Eigen::Vector3d::UnitX();
+  const double k = 0.1;
+  top.kappa_N = k * Eigen::Vector3d::UnitZ();
+  top.eta_N = -k * k * top.T_N;
+  for (const double V : {5.0, 15.0}) {
+    const Eigen::Vector3d t =
+        V * V * top.kappa_N + v.c_d_1ps * V * top.T_N - Eigen::Vector3d(0.0, 0.0, v.gravity_mps2);
+    CHECK((t.z() > 0.0) == (k * V * V > v.gravity_mps2));
+    const auto r = qpath::requirement_at(top, {V, 0.0, 0.0}, v);
+    CHECK(r.delta_T == Approx(t.norm() / 22.0).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("margins_at_speed: values match requirement_at, derivatives match central differences",
+          "[feasibility]") {
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("tests/data/vertical_loop.yaml");
+  const auto geometry = qpath::sample_geometry(path);
+  int compared = 0;
+  for (std::size_t i = 0; i < geometry.size(); i += 97) {
+    for (const double V : {0.7, 3.0, 6.5, 11.0}) {
+      const auto m = qpath::margins_at_speed(geometry[i], V, v);
+      const auto r = qpath::requirement_at(geometry[i], {V, 0.0, 0.0}, v);
+      const double h = 1e-6 * V;
+      const auto up = qpath::margins_at_speed(geometry[i], V + h, v);
+      const auto down = qpath::margins_at_speed(geometry[i], V - h, v);
+      for (std::size_t k = 0; k < qpath::kLimitCount; ++k) {
+        CHECK(m.value[k] == Approx(r.margins[k]).epsilon(1e-12).margin(1e-12));
+        const double numeric = (up.value[k] - down.value[k]) / (2.0 * h);
+        // Skip kinks: |thrust rate| at a sign change.
+        if (std::abs(up.d_dspeed[k] - down.d_dspeed[k]) > 1e-3 * (1.0 + std::abs(numeric)))
+          continue;
+        CHECK(m.d_dspeed[k] == Approx(numeric).epsilon(1e-5).margin(1e-6));
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared > 100);
+}
+
+TEST_CASE("check_constant_speed: worst places name the command and the limit", "[feasibility]") {
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("tests/data/level_turn.yaml");
+  const auto ok = qpath::check_constant_speed(path, v, 5.0);
+  CHECK(ok.feasible);
+  CHECK(ok.violations.empty());
+  CHECK(ok.samples.size() == path.samples.size());
+  const auto bad = qpath::check_constant_speed(path, v, 9.7);
+  CHECK_FALSE(bad.feasible);
+  REQUIRE_FALSE(bad.violations.empty());
+  const auto& worst = bad.violations.front();
+  CHECK(worst.limit == qpath::Limit::kThrustMax);
+  CHECK(worst.command == 1);  // the turn; the straights fly 9.7 m/s
+  CHECK(worst.value > 1.0);
+  CHECK(worst.margin < 0.0);
+  CHECK(worst.l_m > path.commands[1].l_start_m);
+  CHECK(worst.l_m <= path.commands[1].l_end_m);
+  const std::string text = qpath::format_check_report(bad, path);
+  CHECK_THAT(text, Catch::Contains("INFEASIBLE"));
+  CHECK_THAT(text, Catch::Contains("command 1 (turn, "));
+  CHECK_THAT(text, Catch::Contains("level_turn.yaml:12:5"));
+  CHECK_THAT(text, Catch::Contains("thrust_max"));
+  // A margin turns a feasible check into one that falls short.
+  CHECK_FALSE(qpath::check_constant_speed(path, v, 8.5, {0.1, false}).feasible);
+  CHECK(qpath::check_constant_speed(path, v, 8.5, {0.0, false}).feasible);
+}
+
+TEST_CASE(
+    "speed_profile: stays under the pointwise limits, respects the acceleration limit and is "
+    "feasible when checked",
+    "[feasibility]") {
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  qpath::SpeedProfileOptions o;
+  o.accel_max_mps2 = 1.5;
+  {  // from hover: starts at 0 m/s and accelerates at the limit
+    qpath::SpeedProfileOptions hover = o;
+    hover.start_speed_mps = 0.0;
+    const auto result = qpath::speed_profile(path, v, hover);
+    CHECK(result.profile.speed_mps.front() == 0.0);
+    CHECK(result.profile.speed_mps[1] == Approx(std::sqrt(2.0 * 1.5 * path.step_m)));
+  }
+  const auto result = qpath::speed_profile(path, v, o);
+  const auto& p = result.profile;
+  REQUIRE(p.l_m.size() == path.samples.size());
+  // A closed path: the profile wraps around.
+  CHECK(p.speed_mps.front() == Approx(p.speed_mps.back()).epsilon(1e-9));
+  CHECK(result.min_speed_mps < 9.5);  // slows for the turns (v_max 9.40 m/s)
+  for (std::size_t i = 0; i + 1 < p.l_m.size(); ++i) {
+    CHECK(p.speed_mps[i] <= result.limit_speed_mps[i] + 1e-12);
+    const double accel = (std::pow(p.speed_mps[i + 1], 2) - std::pow(p.speed_mps[i], 2)) /
+                         (2.0 * (p.l_m[i + 1] - p.l_m[i]));
+    if (std::abs(accel) > o.accel_max_mps2 * (1.0 + 1e-9)) FAIL("acceleration " << accel);
+  }
+  // On the level straight the limit is the closed form 9.85 m/s.
+  CHECK(result.limit_speed_mps[100] == Approx(9.8467).epsilon(1e-4));
+  const auto check = qpath::check_progression(path, v, qpath::progression_along(path, p));
+  CHECK(check.feasible);
+  // The profile CSV reads back.
+  const std::string csv = [&] {
+    std::string out = qpath::speed_profile_csv_header() + "\n";
+    for (std::size_t i = 0; i < 3; ++i) out += fmt::format("{},{}\n", p.l_m[i], p.speed_mps[i]);
+    return out;
+  }();
+  const auto back = qpath::parse_speed_profile_csv(csv, "p.csv");
+  REQUIRE(back.l_m.size() == 3);
+  CHECK(back.speed_mps[2] == p.speed_mps[2]);
+  CHECK(back.speed_at(0.5 * (p.l_m[1] + p.l_m[2])) ==
+        Approx(0.5 * (p.speed_mps[1] + p.speed_mps[2])));
+}
+
+TEST_CASE("parse_speed_profile_csv: errors name file:line:column", "[feasibility]") {
+  const auto error_of = [](const std::string& text) -> std::string {
+    try {
+      qpath::parse_speed_profile_csv(text, "p.csv");
+    } catch (const qpath::InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  CHECK(error_of("l_m,speed_mps\n0,1\n1,2\n") == "no error");
+  CHECK_THAT(error_of("a,b\n0,1\n"), Catch::StartsWith("p.csv:1:1: expected a speed profile CSV"));
+  CHECK_THAT(error_of("l_m,speed_mps\n0,1\n1,x\n"),
+             Catch::StartsWith("p.csv:3:3: expected a finite"));
+  CHECK_THAT(error_of("l_m,speed_mps\n0,1\n0,2\n"),
+             Catch::StartsWith("p.csv:3:1: expected l_m to increase"));
+  CHECK_THAT(error_of("l_m,speed_mps\n0,-1\n"),
+             Catch::StartsWith("p.csv:2:3: expected speed_mps >= 0"));
+  CHECK_THAT(error_of(""), Catch::StartsWith("p.csv:1:1: empty file"));
+}

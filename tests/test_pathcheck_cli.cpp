@@ -1,0 +1,116 @@
+// pathcheck end to end: exit codes, reports on stderr, CSV outputs, script or path CSV input.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "qpath/io/feasibility_csv.hpp"
+#include "qpath/io/script_yaml.hpp"
+
+namespace {
+
+const std::string kTool = QPATH_BINARY_DIR "/apps/pathcheck";
+const std::string kSource = QPATH_SOURCE_DIR;
+const std::string kHummingbird = kSource + "/share/vehicles/hummingbird.yaml";
+const std::string kTrack = kSource + "/paths/race_track.yaml";
+
+struct Run {
+  int code = -1;
+  std::string err;
+};
+
+// Runs pathcheck with arguments (shell syntax); stderr is captured, stdout discarded.
+Run run(const std::string& args) {
+  const std::string err_file = std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_stderr.txt";
+  const std::string command = kTool + " " + args + " > /dev/null 2> " + err_file;
+  const int status = std::system(command.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = qpath::read_text_file(err_file);
+  return r;
+}
+
+// Largest feasible speed from the --vmax report ("v_max 9.3965 m/s").
+double vmax_of(const std::string& err) {
+  const auto at = err.find("  v_max ");
+  REQUIRE(at != std::string::npos);
+  return std::stod(err.substr(at + 8));
+}
+
+}  // namespace
+
+TEST_CASE("pathcheck: --vmax, and 0.95 / 1.05 v_max feasible / infeasible", "[pathcheck]") {
+  const Run vmax = run(kTrack + " --vehicle " + kHummingbird + " --vmax --verbose");
+  INFO(vmax.err);
+  CHECK(vmax.code == 0);
+  CHECK_THAT(vmax.err, Catch::Contains("bound by thrust_max"));
+  CHECK_THAT(vmax.err, Catch::Contains("Ceres Solver Report"));
+  const double v = vmax_of(vmax.err);
+  CHECK(v == Approx(9.3965).epsilon(1e-4));
+  const Run slow =
+      run(kTrack + " --vehicle " + kHummingbird + " --speed " + std::to_string(0.95 * v));
+  CHECK(slow.code == 0);
+  CHECK_THAT(slow.err, Catch::Contains("FEASIBLE"));
+  const Run fast =
+      run(kTrack + " --vehicle " + kHummingbird + " --speed " + std::to_string(1.05 * v));
+  INFO(fast.err);
+  CHECK(fast.code == 1);
+  CHECK_THAT(fast.err, Catch::Contains("INFEASIBLE"));
+  // The worst place names arclength, command index, name, script line, limit and amount.
+  CHECK_THAT(fast.err, Catch::Contains("thrust_max  l = "));
+  CHECK_THAT(fast.err, Catch::Contains("command 1 (turn, " + kTrack + ":14:5)"));
+  CHECK_THAT(fast.err, Catch::Contains("over by "));
+}
+
+TEST_CASE("pathcheck: vertical loop intervals with the aerobatic vehicle", "[pathcheck]") {
+  const Run r = run(kSource + "/tests/data/vertical_loop.yaml --vehicle " + kSource +
+                    "/tests/data/aerobatic_vehicle.yaml --vmax");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Contains("] u ["));  // two intervals
+  CHECK_THAT(r.err, Catch::Contains("feasible again from"));
+}
+
+TEST_CASE("pathcheck: path CSV from stdin, -o requirements, --profile", "[pathcheck]") {
+  const std::string dir = QPATH_BINARY_DIR;
+  const std::string csv = dir + "/pathcheck_cli_track.csv";
+  const std::string pathc = dir + "/apps/pathc";
+  REQUIRE(std::system((pathc + " " + kTrack + " -q -o " + csv).c_str()) == 0);
+  const std::string req = dir + "/pathcheck_cli_req.csv";
+  const Run r = run("- --vehicle " + kHummingbird + " --speed 8 -o " + req + " < " + csv);
+  INFO(r.err);
+  CHECK(r.code == 0);
+  const std::string text = qpath::read_text_file(req);
+  CHECK(text.rfind(qpath::requirements_csv_header() + "\n", 0) == 0);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 21427);  // header + samples
+  // A speed profile, read back by --profile-in.
+  const std::string prof = dir + "/pathcheck_cli_profile.csv";
+  const Run p =
+      run(kTrack + " --vehicle " + kHummingbird + " --profile " + prof + " --accel-max 2");
+  INFO(p.err);
+  CHECK(p.code == 0);
+  CHECK(qpath::read_text_file(prof).rfind("l_m,speed_mps\n", 0) == 0);
+  const Run back = run(kTrack + " --vehicle " + kHummingbird + " --profile-in " + prof);
+  INFO(back.err);
+  CHECK(back.code == 0);
+  CHECK_THAT(back.err, Catch::Contains("FEASIBLE"));
+}
+
+TEST_CASE("pathcheck: usage and input errors exit 2", "[pathcheck]") {
+  CHECK(run(kTrack + " --vehicle " + kHummingbird).code == 2);  // nothing to do
+  CHECK(run(kTrack + " --speed 5").code == 2);                  // no vehicle
+  CHECK(run(kTrack + " --vehicle " + kHummingbird + " --speed -3").code == 2);
+  const Run bad_vehicle =
+      run(kTrack + " --vehicle " + kSource + "/tests/data/level_turn.yaml --speed 5");
+  CHECK(bad_vehicle.code == 2);
+  CHECK_THAT(bad_vehicle.err, Catch::Contains("level_turn.yaml:"));
+  CHECK_THAT(bad_vehicle.err, Catch::Contains("unknown key"));
+  const Run bad_script = run(kHummingbird + " --vehicle " + kHummingbird + " --speed 5");
+  CHECK(bad_script.code == 2);
+  CHECK_THAT(bad_script.err, Catch::Contains("hummingbird.yaml:"));
+}

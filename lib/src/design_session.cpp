@@ -203,8 +203,9 @@ std::string DesignSession::status() const {
   std::string out = fmt::format(
       "  length {:.3f} m, end [{:.3f}, {:.3f}, {:.3f}] m, heading {:.2f} deg, climb {:.2f} deg, "
       "max curvature {:.4g} 1/m\n",
-      s.length_m, s.end_position_m.x(), s.end_position_m.y(), s.end_position_m.z(),
-      s.end_heading_deg, s.end_climb_deg, s.max_curvature_1pm);
+      s.length_m, display_value(s.end_position_m.x(), 3), display_value(s.end_position_m.y(), 3),
+      display_value(s.end_position_m.z(), 3), display_value(s.end_heading_deg, 2),
+      display_value(s.end_climb_deg, 2), s.max_curvature_1pm);
   if (script_.closed) out += fmt::format("  closure error {:.3g} m\n", s.closure.position_m);
   if (check_.vehicle && check_.speed_mps) {
     const CheckReport check =

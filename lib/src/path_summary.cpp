@@ -27,6 +27,12 @@ PathSummary summarize(const Path& path) {
   return s;
 }
 
+double display_value(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  const double rounded = std::round(v * scale) / scale;
+  return rounded == 0.0 ? 0.0 : rounded;
+}
+
 std::string format_summary(const PathSummary& s, const std::string& name) {
   std::string out = fmt::format("{}: {} commands, length {:.3f} m, {} samples\n", name, s.commands,
                                 s.length_m, s.samples);
@@ -38,8 +44,9 @@ std::string format_summary(const PathSummary& s, const std::string& name) {
   out += fmt::format(
       "  end position [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb "
       "{:.6f} deg\n",
-      s.end_position_m.x(), s.end_position_m.y(), s.end_position_m.z(), s.end_heading_deg,
-      s.end_climb_deg);
+      display_value(s.end_position_m.x(), 6), display_value(s.end_position_m.y(), 6),
+      display_value(s.end_position_m.z(), 6), display_value(s.end_heading_deg, 6),
+      display_value(s.end_climb_deg, 6));
   if (s.closed) {
     out += fmt::format(
         "  closed path: closure error {:.3g} m in position, {:.3g} deg in "

@@ -23,6 +23,10 @@ struct PathSummary {
 //! Summary of a path.
 PathSummary summarize(const Path& path);
 
+//! v rounded to `decimals` places, without a minus sign on a value that prints as zero (for
+//! messages: "-0.000" reads as an error).
+double display_value(double v, int decimals);
+
 //! The summary as a few human-readable lines (each ending in '\n').
 std::string format_summary(const PathSummary& summary, const std::string& name);
 

@@ -179,6 +179,13 @@ struct MarginResidual {
   }
 };
 
+// "kmax" for "command 3 (turn) kmax_1pm (settled)".
+std::string label(const std::string& what) {
+  if (what.find("kmax") != std::string::npos) return "kmax";
+  if (what.find("omega_n") != std::string::npos) return "omega_n";
+  return what;
+}
+
 struct Largest {
   double value = 0.0;
   bool feasible = true;  // margin(value) >= required
@@ -194,7 +201,7 @@ Largest solve_largest(const std::function<double(double)>& margin, double requir
   double a = x0, b = x0, fa = margin(x0) - required, fb = fa;
   if (fa >= 0.0) {
     while (true) {
-      if (a >= hi) return {hi, true, fmt::format("{} at its ceiling {}", what, hi)};
+      if (a >= hi) return {hi, true, fmt::format("{} at its ceiling {:.6g}", label(what), hi)};
       b = std::min(hi, 2.0 * a);
       fb = margin(b) - required;
       if (fb < 0.0) break;
@@ -202,8 +209,7 @@ Largest solve_largest(const std::function<double(double)>& margin, double requir
     }
   } else {
     while (true) {
-      if (b <= lo)
-        return {lo, false, fmt::format("infeasible even with {} at its floor {}", what, lo)};
+      if (b <= lo) return {lo, false, fmt::format("no {} keeps the margin", label(what))};
       a = std::max(lo, 0.5 * b);
       fa = margin(a) - required;
       if (fa >= 0.0) break;
@@ -307,12 +313,13 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
 
   Path path = generate_path(fitted, generate);
   CheckReport check;
+  std::vector<bool> hopeless(fitted.commands.size(), false);
   for (int pass = 0; pass < o.max_passes; ++pass) {
     ++report.passes;
     double change = 0.0;
     for (std::size_t i = 0; i < fitted.commands.size(); ++i) {
       CommandFit& f = report.commands[i];
-      if (!f.kmax_fitted) continue;
+      if (!f.kmax_fitted || hopeless[i]) continue;
       Command& c = fitted.commands[i];
       const LocalModel model(fitted, path, i, vehicle, inner);
       const double ceiling = std::min(o.kmax_max_1pm, ramp_ceiling(c, d, path, i));
@@ -353,8 +360,16 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         const Largest k = solve_largest(by_kmax, inner.margin, o.kmax_min_1pm, ceiling, f.kmax_1pm,
                                         name + " kmax_1pm", o.max_iterations, report.solver);
         kmax = k.value, note = k.note;
-        if (f.omega_fitted)
+        if (!k.feasible) {
+          // Nothing in the range keeps the margin (e.g. a loop whose descending side needs too
+          // little thrust, which a tighter loop would help): keep the script's values.
+          kmax = f.kmax_1pm;
+          omega = f.omega_n_1pm;
+          note += "; kept the script's values";
+          hopeless[i] = true;  // later passes would not find one either
+        } else if (f.omega_fitted) {
           note += (note.empty() ? "" : "; ") + std::string("omega_n at its floor");
+        }
       }
       change = std::max(
           {change, std::abs(kmax / f.kmax_1pm - 1.0), std::abs(omega / f.omega_n_1pm - 1.0)});
@@ -372,7 +387,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     // Only unfitted commands fall short: another pass cannot help.
     bool fixable = false;
     for (const WorstPlace& v : check.violations) {
-      fixable = fixable || report.commands[static_cast<std::size_t>(v.command)].kmax_fitted;
+      const auto k = static_cast<std::size_t>(v.command);
+      fixable = fixable || (report.commands[k].kmax_fitted && !hopeless[k]);
     }
     if (!fixable) break;
   }
@@ -396,21 +412,21 @@ std::string format_fit_report(const FitReport& r) {
       100.0 * r.worst_margin, r.passes, r.passes == 1 ? "" : "es");
   for (const CommandFit& f : r.commands) {
     const std::string where = f.where.str();
-    out += fmt::format("  command {} {}{}:", f.command, f.name,
-                       where.empty() ? "" : " (" + where + ")");
+    std::vector<std::string> parts;
     if (f.kmax_fitted) {
-      out += fmt::format(" kmax {:.6g} -> {:.6g} 1/m (radius {:.4g} m)", f.kmax_before_1pm,
-                         f.kmax_1pm, 1.0 / f.kmax_1pm);
-      out += f.omega_fitted
-                 ? fmt::format(", omega_n {:.6g} -> {:.6g} 1/m", f.omega_before_1pm, f.omega_n_1pm)
-                 : fmt::format(", omega_n {:.6g} 1/m (given)", f.omega_n_1pm);
+      parts.push_back(fmt::format("kmax {:.6g} -> {:.6g} 1/m (radius {:.4g} m)", f.kmax_before_1pm,
+                                  f.kmax_1pm, 1.0 / f.kmax_1pm));
+      parts.push_back(f.omega_fitted ? fmt::format("omega_n {:.6g} -> {:.6g} 1/m",
+                                                   f.omega_before_1pm, f.omega_n_1pm)
+                                     : fmt::format("omega_n {:.6g} 1/m (given)", f.omega_n_1pm));
     }
     if (std::isfinite(f.worst_margin)) {
-      out += fmt::format("; worst margin {:.2f} % ({} at l = {:.2f} m)", 100.0 * f.worst_margin,
-                         limit_name(f.binding), f.binding_l_m);
+      parts.push_back(fmt::format("worst margin {:.2f} % ({} at l = {:.2f} m)",
+                                  100.0 * f.worst_margin, limit_name(f.binding), f.binding_l_m));
     }
-    if (!f.note.empty()) out += "; " + f.note;
-    out += "\n";
+    if (!f.note.empty()) parts.push_back(f.note);
+    out += fmt::format("  command {} {}{}: {}\n", f.command, f.name,
+                       where.empty() ? "" : " (" + where + ")", fmt::join(parts, "; "));
   }
   return out;
 }

@@ -96,3 +96,26 @@ TEST_CASE("DesignSession: what it saves compiles to the identical path") {
     REQUIRE(again.samples[i].r_N == session.path().samples[i].r_N);
   }
 }
+
+TEST_CASE("DesignSession: fit sets the curvature limits for the speed; undo takes it back") {
+  DesignSession session(Script{}, {Vehicle{}, 8.0});
+  CHECK_FALSE(session.handle("fit").ok);  // nothing yet
+  session.handle("straight 20");
+  session.handle("turn 90 radius 30");
+  session.handle("straight 20");
+  session.handle("turn 90 radius 30");
+  const SessionReply fitted = session.handle("fit last");
+  CHECK(fitted.ok);
+  CHECK(fitted.text.find("fit for 8 m/s with margin 10 %") != std::string::npos);
+  const auto kmax = [&](int i) { return *session.script().commands[i].overrides.kmax_1pm; };
+  CHECK(kmax(1) == 1.0 / 30.0);  // as typed: only the last turn was fitted
+  CHECK(kmax(3) > 1.0 / 30.0);   // 8 m/s allows a tighter turn than 30 m radius
+  CHECK(session.handle("fit").ok);
+  CHECK(kmax(1) > 1.0 / 30.0);
+  CHECK(session.handle("set speed 8").text.find("feasible") != std::string::npos);
+  CHECK(session.handle("undo").ok);
+  CHECK(kmax(1) == 1.0 / 30.0);
+  DesignSession no_vehicle(Script{});
+  no_vehicle.handle("turn 90");
+  CHECK(no_vehicle.handle("fit").text.rfind("error: fit needs a vehicle", 0) == 0);
+}

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "qpath/curvature_fit.hpp"
 #include "qpath/design_velocity.hpp"
 #include "qpath/feasibility.hpp"
 #include "qpath/io/script_yaml.hpp"
@@ -113,6 +114,8 @@ Session:
   undo                 take back the last change        list   the commands so far
   set radius 15 | set kmax 0.1 | set omega_n 1 | set ramp 3 | set step 0.01
                        change a default                  set speed 10   speed to check [m/s]
+  fit [last]           fit the curvature limits of all (or the last) turns for the speed, with a
+                       10 % margin on every limit (needs --vehicle and 'set speed')
   save FILE.yaml       write the script (pathc compiles it to this very path)
   plot [DIR]           write the path CSV and plots (PNG, SVG) into DIR (default: plots)
   help                 this text                         quit   leave (also Ctrl-D)
@@ -129,6 +132,7 @@ SessionReply DesignSession::handle(const std::string& line) {
     if (verb == "undo") return undo();
     if (verb == "list") return list();
     if (verb == "set") return set(words);
+    if (verb == "fit") return fit(words);
     if (verb == "save") {
       if (words.size() != 2) return rejected("usage: save FILE.yaml\n");
       return act(SessionAction::kSave, words[1]);
@@ -169,6 +173,28 @@ SessionReply DesignSession::set(const std::vector<std::string>& words) {
   candidate.defaults =
       parse_defaults_text(fmt::format("{{{}: {}}}", key, words[2]), "<input>", script_.defaults);
   return adopt(std::move(candidate), fmt::format("set {} {}", key, words[2]));
+}
+
+SessionReply DesignSession::fit(const std::vector<std::string>& words) {
+  const bool last_only = words.size() == 2 && words[1] == "last";
+  if (words.size() > 2 || (words.size() == 2 && !last_only)) return rejected("usage: fit [last]\n");
+  if (!check_.vehicle || !check_.speed_mps) {
+    return rejected(
+        "fit needs a vehicle and a speed: start with --vehicle FILE, then 'set speed V'\n");
+  }
+  if (script_.commands.empty()) return rejected("nothing to fit yet: add a command first\n");
+  FitOptions options;
+  options.speed_mps = *check_.speed_mps;
+  const FitReport report = fit_curvature(script_, *check_.vehicle, options);
+  Script candidate = script_;
+  if (last_only) {
+    candidate.commands.back().overrides = report.script.commands.back().overrides;
+  } else {
+    candidate = report.script;
+  }
+  SessionReply reply = adopt(std::move(candidate), last_only ? "fit of the last command" : "fit");
+  reply.text = format_fit_report(report) + reply.text;
+  return reply;
 }
 
 SessionReply DesignSession::undo() {

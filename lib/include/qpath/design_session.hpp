@@ -36,7 +36,7 @@ class DesignSession {
   explicit DesignSession(Script start, SessionCheck check = {});
 
   //! Handles one line: a command ("straight 40", "turn 90 axis 0 0 1 kmax 0.2", or YAML such as
-  //! "turn: {angle_deg: 90}"), or undo, list, set, save, plot, help, quit.
+  //! "turn: {angle_deg: 90}"), or undo, list, set, fit, save, plot, help, quit.
   SessionReply handle(const std::string& line);
 
   const Script& script() const { return script_; }
@@ -49,6 +49,7 @@ class DesignSession {
  private:
   SessionReply add_command(const std::string& line);
   SessionReply set(const std::vector<std::string>& words);
+  SessionReply fit(const std::vector<std::string>& words);
   SessionReply undo();
   SessionReply list() const;
   // Compiles candidate; on success it becomes the script (the old one goes on the undo stack).

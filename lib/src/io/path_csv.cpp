@@ -12,12 +12,24 @@ namespace qpath {
 
 namespace {
 
-constexpr std::array<const char*, 24> kColumns = {
+constexpr std::array<const char*, kPathColumnCount> kColumns = {
     "l_m", "x_m",    "y_m",    "z_m",      "qw",       "qx",        "qy",        "qz",
     "tx",  "ty",     "tz",     "n1x",      "n1y",      "n1z",       "n2x",       "n2y",
     "n2z", "k1_1pm", "k2_1pm", "dk1_1pm2", "dk2_1pm2", "ddk1_1pm3", "ddk2_1pm3", "command"};
 
 }  // namespace
+
+const std::array<const char*, kPathColumnCount>& path_columns() {
+  return kColumns;
+}
+
+std::array<double, kPathColumnCount> path_row(const PathSample& s) {
+  const Eigen::Vector3d T = s.T(), N1 = s.N1(), N2 = s.N2();
+  return {s.l_m,      s.r_N.x(),  s.r_N.y(), s.r_N.z(), s.q_NF.w(), s.q_NF.x(),
+          s.q_NF.y(), s.q_NF.z(), T.x(),     T.y(),     T.z(),      N1.x(),
+          N1.y(),     N1.z(),     N2.x(),    N2.y(),    N2.z(),     s.k1,
+          s.k2,       s.dk1,      s.dk2,     s.ddk1,    s.ddk2,     static_cast<double>(s.command)};
+}
 
 std::string path_csv_header() {
   return fmt::format("{}", fmt::join(kColumns, ","));
@@ -28,12 +40,8 @@ void write_path_csv(const Path& path, OutputFile& out) {
   buffer.reserve(1 << 20);
   fmt::format_to(std::back_inserter(buffer), "{}\n", path_csv_header());
   for (const PathSample& s : path.samples) {
-    const Eigen::Vector3d T = s.T(), N1 = s.N1(), N2 = s.N2();
-    fmt::format_to(std::back_inserter(buffer),
-                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                   s.l_m, s.r_N.x(), s.r_N.y(), s.r_N.z(), s.q_NF.w(), s.q_NF.x(), s.q_NF.y(),
-                   s.q_NF.z(), T.x(), T.y(), T.z(), N1.x(), N1.y(), N1.z(), N2.x(), N2.y(), N2.z(),
-                   s.k1, s.k2, s.dk1, s.dk2, s.ddk1, s.ddk2, s.command);
+    const std::array<double, kPathColumnCount> row = path_row(s);
+    fmt::format_to(std::back_inserter(buffer), "{}\n", fmt::join(row, ","));
     if (buffer.size() > (1 << 20) - 1024) {
       out.write({buffer.data(), buffer.size()});
       buffer.clear();

@@ -9,37 +9,32 @@ namespace qpath {
 
 namespace {
 
-// The path CSV's columns (lib/src/io/path_csv.cpp), in its order; test_mcap_writer checks that
-// they equal path_csv_header().
-constexpr std::array<const char*, 24> kFields = {
-    "l_m", "x_m",    "y_m",    "z_m",      "qw",       "qx",        "qy",        "qz",
-    "tx",  "ty",     "tz",     "n1x",      "n1y",      "n1z",       "n2x",       "n2y",
-    "n2z", "k1_1pm", "k2_1pm", "dk1_1pm2", "dk2_1pm2", "ddk1_1pm3", "ddk2_1pm3", "command"};
-
-constexpr std::array<const char*, 24> kDescriptions = {"arclength [m]",
-                                                       "position north [m]",
-                                                       "position east [m]",
-                                                       "position down [m]",
-                                                       "q_NF w",
-                                                       "q_NF x",
-                                                       "q_NF y",
-                                                       "q_NF z",
-                                                       "tangent T, north",
-                                                       "tangent T, east",
-                                                       "tangent T, down",
-                                                       "normal N1, north",
-                                                       "normal N1, east",
-                                                       "normal N1, down",
-                                                       "normal N2, north",
-                                                       "normal N2, east",
-                                                       "normal N2, down",
-                                                       "curvature along N1 [1/m]",
-                                                       "curvature along N2 [1/m]",
-                                                       "dk1/dl [1/m^2]",
-                                                       "dk2/dl [1/m^2]",
-                                                       "d2k1/dl2 [1/m^3]",
-                                                       "d2k2/dl2 [1/m^3]",
-                                                       "index of the script command (from 0)"};
+// What each path column means, for the schema (columns: path_columns()).
+constexpr std::array<const char*, kPathColumnCount> kDescriptions = {
+    "arclength [m]",
+    "position north [m]",
+    "position east [m]",
+    "position down [m]",
+    "q_NF w",
+    "q_NF x",
+    "q_NF y",
+    "q_NF z",
+    "tangent T, north",
+    "tangent T, east",
+    "tangent T, down",
+    "normal N1, north",
+    "normal N1, east",
+    "normal N1, down",
+    "normal N2, north",
+    "normal N2, east",
+    "normal N2, down",
+    "curvature along N1 [1/m]",
+    "curvature along N2 [1/m]",
+    "dk1/dl [1/m^2]",
+    "dk2/dl [1/m^2]",
+    "d2k1/dl2 [1/m^3]",
+    "d2k2/dl2 [1/m^3]",
+    "index of the script command (from 0)"};
 
 }  // namespace
 
@@ -56,22 +51,20 @@ std::size_t path_pose_stride(const Path& path) {
 
 std::string path_sample_schema() {
   std::vector<JsonSchemaField> fields;
-  for (std::size_t i = 0; i < kFields.size(); ++i) {
-    fields.push_back({kFields[i], i + 1 == kFields.size() ? JsonType::integer : JsonType::number,
+  const auto& columns = path_columns();
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    fields.push_back({columns[i], i + 1 == columns.size() ? JsonType::integer : JsonType::number,
                       kDescriptions[i]});
   }
   return flat_record_schema(kPathSampleSchema, fields);
 }
 
 void write_path_sample_json(JsonWriter& w, const PathSample& s) {
-  const Eigen::Vector3d T = s.T(), N1 = s.N1(), N2 = s.N2();
-  const std::array<double, 23> v = {
-      s.l_m,  s.r_N.x(), s.r_N.y(), s.r_N.z(), s.q_NF.w(), s.q_NF.x(), s.q_NF.y(), s.q_NF.z(),
-      T.x(),  T.y(),     T.z(),     N1.x(),    N1.y(),     N1.z(),     N2.x(),     N2.y(),
-      N2.z(), s.k1,      s.k2,      s.dk1,     s.dk2,      s.ddk1,     s.ddk2};
+  const auto& columns = path_columns();
+  const std::array<double, kPathColumnCount> row = path_row(s);
   w.begin_object();
-  for (std::size_t i = 0; i < v.size(); ++i) w.number(kFields[i], v[i]);
-  w.integer(kFields[23], s.command);
+  for (std::size_t i = 0; i + 1 < row.size(); ++i) w.number(columns[i], row[i]);
+  w.integer(columns.back(), s.command);
   w.end_object();
 }
 

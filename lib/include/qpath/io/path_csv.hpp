@@ -1,12 +1,24 @@
 #pragma once
 // The path as CSV: one header row, then one row per sample (columns: README, "Path CSV").
 
+#include <array>
 #include <string>
 
 #include "qpath/io/output_file.hpp"
 #include "qpath/path.hpp"
 
 namespace qpath {
+
+//! Number of columns of a path CSV.
+inline constexpr std::size_t kPathColumnCount = 24;
+
+//! The column names in order: l_m, x_m, y_m, z_m, qw..qz, tx..tz, n1x..n1z, n2x..n2z, k1_1pm,
+//! k2_1pm, dk1_1pm2, dk2_1pm2, ddk1_1pm3, ddk2_1pm3, command (README, "Path CSV").
+const std::array<const char*, kPathColumnCount>& path_columns();
+
+//! One sample's values in column order (T, N1, N2 from q; the command index as a number). Every
+//! output format writes these values.
+std::array<double, kPathColumnCount> path_row(const PathSample& sample);
 
 //! The header row of a path CSV (without the line end).
 std::string path_csv_header();

@@ -1,10 +1,12 @@
-# MCAP output (issue 5): the streaming writer, JSON messages, Foxglove types, the path as MCAP.
+# MCAP output (issue 5): the streaming writer, JSON messages, Foxglove types, the path and the
+# pathsim log as MCAP.
 # zlib (crc32), libzstd and liblz4 are linked privately by lib/CMakeLists.txt.
 target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/io/mcap_writer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/json_message.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/foxglove.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/path_mcap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/sim_log_mcap.cpp
 )
 # McapOptions::background_compression compresses chunks on a second thread (std::async).
 find_package(Threads REQUIRED)

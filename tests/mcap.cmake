@@ -2,6 +2,10 @@
 qpath_test(test_mcap_writer test_mcap_writer.cpp)
 # The test's own reader decompresses and checks CRCs itself.
 target_link_libraries(test_mcap_writer PRIVATE ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
+# The pathsim log as MCAP against its CSV, and pathsim's --format (runs the built pathsim).
+qpath_test(test_sim_mcap test_sim_mcap.cpp)
+target_link_libraries(test_sim_mcap PRIVATE ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
+add_dependencies(test_sim_mcap pathsim)
 
 # The independent check: mcap_fixtures writes MCAP files (three compressions, empty logs, the
 # race track path) with an .expect.json each; check_mcap.mjs reads them with the official

@@ -1,14 +1,15 @@
 // pathsim: fly a path in closed-loop simulation (NDI trajectory control, path reference model with
-// pseudo control hedging) and write a CSV log and a summary.
+// pseudo control hedging) and write a CSV or MCAP log and a summary.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "../common/output_format.hpp"
 #include "../common/tool_main.hpp"
 #include "qpath/io/output_file.hpp"
 #include "qpath/io/path_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 #include "qpath/vehicle.hpp"
@@ -35,6 +36,7 @@ struct Options {
   std::string yaw = "zero";
   std::string output;
   std::string output_off;
+  qpath::apps::FormatOptions format;
   double log_rate_hz = qpath::sim::SimConfig{}.log_rate_hz;
   double plant_rate_hz = qpath::sim::SimConfig{}.plant_rate_hz;
   double control_rate_hz = qpath::sim::SimConfig{}.control_rate_hz;
@@ -49,12 +51,14 @@ void setup(CLI::App& app, Options& o) {
       "Fly a path in closed-loop simulation: path reference model (eq 18) with pseudo control\n"
       "hedging (eq 19) -> NDI trajectory controller (eq 13-17) -> rate loop -> multirotor with\n"
       "drag, motor lag and thrust saturation, in optional wind. Writes a CSV log (columns: see\n"
-      "qpath/io/sim_log_csv.hpp) and a summary on stderr.\n\n"
+      "qpath/io/sim_log_csv.hpp) or an MCAP log (Foxglove, PlotJuggler; share/doc/mcap.md)\n"
+      "and a summary on stderr.\n\n"
       "Examples:\n"
       "  pathsim paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 12 "
       "--compare\n"
       "  pathsim track.csv --vehicle v.yaml --speed-steps 0:5,20:12 -o log.csv\n"
-      "  pathsim paths/race_track.yaml --vehicle v.yaml --speed 8 --gust 5:2:0,5,0 --laps 2\n\n"
+      "  pathsim paths/race_track.yaml --vehicle v.yaml --speed 8 --gust 5:2:0,5,0 --laps 2\n"
+      "  pathsim paths/race_track.yaml --speed 12 -o flight.mcap     (MCAP for Foxglove)\n\n"
       "Exit codes: 0 ok, 2 usage or input error, 3 internal error.");
   app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin")
       ->required();
@@ -89,8 +93,9 @@ void setup(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"zero", "align"}))
       ->capture_default_str();
   app.add_option("-o,--output", o.output,
-                 "Write the log CSV here ('-' = stdout); with --compare: the PCH-on run");
+                 "Write the log here ('-' = stdout); with --compare: the PCH-on run");
   app.add_option("--output-off", o.output_off, "With --compare: write the PCH-off log here");
+  qpath::apps::add_format_options(app, o.format);
   app.add_option("--log-rate", o.log_rate_hz, "Log rows per second; divides the plant rate [Hz]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -210,13 +215,15 @@ qpath::sim::SimConfig make_config(const Options& o) {
 }
 
 qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicle,
-                           const qpath::sim::SimConfig& config, const std::string& output) {
+                           const qpath::sim::SimConfig& config, const std::string& output,
+                           const qpath::apps::FormatOptions& format) {
   if (output.empty()) return qpath::sim::simulate(path, vehicle, config);
+  qpath::SimLogFormat log;
+  if (qpath::apps::resolve_format(format, output) == qpath::apps::Format::kMcap) {
+    log.mcap = qpath::apps::mcap_options(format);
+  }
   qpath::OutputFile out(output);
-  qpath::SimLogCsvWriter log(out);
-  const auto summary = qpath::sim::simulate(path, vehicle, config,
-                                            [&](const qpath::sim::SimSample& s) { log.write(s); });
-  log.finish();
+  const auto summary = qpath::simulate_with_log(path, vehicle, config, out, log);
   out.commit();
   return summary;
 }
@@ -232,13 +239,13 @@ int run(const Options& o) {
   const std::string name = path.name.empty() ? o.path : path.name;
   if (o.compare) {
     config.pch = true;
-    const auto on = fly(path, vehicle, config, o.output);
+    const auto on = fly(path, vehicle, config, o.output, o.format);
     config.pch = false;
-    const auto off = fly(path, vehicle, config, o.output_off);
+    const auto off = fly(path, vehicle, config, o.output_off, o.format);
     if (!o.quiet) fmt::print(stderr, "{}", qpath::sim::format_sim_comparison(on, off, name));
     return qpath::apps::kOk;
   }
-  const auto summary = fly(path, vehicle, config, o.output);
+  const auto summary = fly(path, vehicle, config, o.output, o.format);
   if (!o.quiet) fmt::print(stderr, "{}", qpath::sim::format_sim_summary(summary, name));
   return qpath::apps::kOk;
 }

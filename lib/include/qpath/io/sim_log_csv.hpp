@@ -26,7 +26,10 @@
 //   wind_x_mps ... wind_z_mps   air velocity in N
 // All vectors are in N (NED), body rates in B.
 
+#include <array>
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -34,6 +37,26 @@
 #include "qpath/sim/simulator.hpp"
 
 namespace qpath {
+
+//! Number of columns of the log.
+inline constexpr std::size_t kSimLogColumnCount = 48;
+
+//! The values of one log row, in column order.
+using SimLogRow = std::array<double, kSimLogColumnCount>;
+
+//! The column names, in order (the CSV header; the field names of the MCAP topics).
+const std::array<std::string_view, kSimLogColumnCount>& sim_log_columns();
+
+//! The values of one sample in column order (lap and saturated as 0, 1, ...).
+SimLogRow sim_log_row(const sim::SimSample& sample);
+
+//! Appends v as the log writes numbers: at most six decimals, trailing zeros trimmed (integer
+//! arithmetic); very large or non-finite values in fmt's "{}" form.
+void append_log_number(fmt::memory_buffer& out, double v);
+
+//! The number the log's text of v stands for: v rounded to six decimals (v itself when very
+//! large or not finite).
+double log_rounded(double v);
 
 //! The header row of the log (without the line end).
 std::string sim_log_csv_header();

@@ -1,0 +1,428 @@
+// The pathsim log as MCAP: read back by the tests' own strict reader (mcap_test_reader.hpp) and
+// compared field by field, as text, with the CSV log of the same flight; and pathsim's --format.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "mcap_test_reader.hpp"
+#include "qpath/io/foxglove.hpp"
+#include "qpath/io/path_mcap.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/io/sim_log_mcap.hpp"
+#include "qpath/path_generator.hpp"
+#include "tool_runner.hpp"
+
+using namespace qpath;
+using qpath::test::McapFile;
+using qpath::test::read_mcap;
+
+namespace {
+
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("qpath_sim_mcap_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::vector<std::string> split(std::string_view text, char sep) {
+  std::vector<std::string> out;
+  while (true) {
+    const std::size_t at = text.find(sep);
+    out.emplace_back(text.substr(0, at));
+    if (at == std::string_view::npos) break;
+    text.remove_prefix(at + 1);
+  }
+  return out;
+}
+
+// "k1":v1,"k2":v2 of a flat JSON object with number values -> keys and values as text.
+void flat_members(std::string_view json, std::vector<std::string>& keys,
+                  std::vector<std::string>& values) {
+  REQUIRE(json.size() >= 2);
+  REQUIRE(json.front() == '{');
+  REQUIRE(json.back() == '}');
+  for (const std::string& member : split(json.substr(1, json.size() - 2), ',')) {
+    const std::size_t colon = member.find(':');
+    REQUIRE(colon != std::string::npos);
+    REQUIRE(member.front() == '"');
+    REQUIRE(member[colon - 1] == '"');
+    keys.push_back(member.substr(1, colon - 2));
+    values.push_back(member.substr(colon + 1));
+  }
+}
+
+// Occurrences of what in text.
+std::size_t count_of(std::string_view text, std::string_view what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string_view::npos;
+       at = text.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+// Points of the one line of a one-entity SceneUpdate: every {"x": but the line pose's two.
+std::size_t line_points(std::string_view scene_update) {
+  REQUIRE(count_of(scene_update, R"("lines":[{"type")") == 1);
+  return count_of(scene_update, R"({"x":)") - 2;
+}
+
+const Path& race_track() {
+  static const Path path =
+      generate_path(load_script(std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml"));
+  return path;
+}
+
+// A short race-track flight at 12 m/s (thrust saturates) in gusty, turbulent wind.
+sim::SimConfig short_flight() {
+  sim::SimConfig config;
+  config.speed = sim::ConstantSpeed{12.0};
+  config.duration_s = 4.5;
+  config.wind.constant_N_mps = Eigen::Vector3d(1.0, -2.0, 0.0);
+  config.wind.gusts.push_back({1.0, 2.0, Eigen::Vector3d(0.0, 4.0, 0.0)});
+  sim::Turbulence turbulence;
+  turbulence.sigma_mps = 0.5;
+  config.wind.turbulence = turbulence;
+  return config;
+}
+
+struct Flight {
+  std::vector<sim::SimSample> samples;
+  std::string csv;
+};
+
+const Flight& flight() {
+  static const Flight f = [] {
+    Flight out;
+    const std::string csv_path = temp("flight.csv");
+    {
+      OutputFile file(csv_path);
+      SimLogCsvWriter log(file);
+      sim::simulate(race_track(), Vehicle{}, short_flight(), [&](const sim::SimSample& s) {
+        out.samples.push_back(s);
+        log.write(s);
+      });
+      log.finish();
+      file.commit();
+    }
+    out.csv = read_text_file(csv_path);
+    std::filesystem::remove(csv_path);
+    return out;
+  }();
+  return f;
+}
+
+std::string write_sim_mcap(const std::string& name, const McapOptions& options) {
+  const std::string path = temp(name);
+  {
+    OutputFile out(path);
+    SimLogMcapWriter log(out, race_track(), options);
+    for (const sim::SimSample& s : flight().samples) log.write(s);
+    log.finish();
+    out.commit();
+  }
+  std::string bytes = read_text_file(path);
+  std::filesystem::remove(path);
+  return bytes;
+}
+
+}  // namespace
+
+TEST_CASE("sim log: one column list serves the CSV header and the MCAP topics", "[sim][mcap]") {
+  const auto& columns = sim_log_columns();
+  CHECK(fmt::format("{}", fmt::join(columns, ",")) == sim_log_csv_header());
+  std::set<std::string_view> covered;
+  for (const SimLogTopic& t : sim_log_topics()) {
+    REQUIRE(!t.fields.empty());
+    CHECK(t.fields.front() == "t_s");
+    for (std::string_view f : t.fields) {
+      CHECK(std::find(columns.begin(), columns.end(), f) != columns.end());
+      covered.insert(f);
+    }
+  }
+  CHECK(covered.size() == columns.size());
+  // The row holds the sample's values in column order.
+  sim::SimSample s;
+  s.t_s = 1.25;
+  s.r_N = {1.0, 2.0, 3.0};
+  s.wind_N = {-4.0, 5.0, 6.5};
+  s.saturated = true;
+  const SimLogRow row = sim_log_row(s);
+  const auto at = [&](std::string_view name) {
+    return row[static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) -
+                                        columns.begin())];
+  };
+  CHECK(at("t_s") == 1.25);
+  CHECK(at("y_m") == 2.0);
+  CHECK(at("wind_z_mps") == 6.5);
+  CHECK(at("saturated") == 1.0);
+  CHECK(at("qw") == 1.0);
+}
+
+TEST_CASE("append_log_number: six decimals, trailing zeros trimmed", "[sim][mcap]") {
+  const auto text = [](double v) {
+    fmt::memory_buffer b;
+    append_log_number(b, v);
+    return fmt::to_string(b);
+  };
+  CHECK(text(0.0) == "0");
+  CHECK(text(1.5) == "1.5");
+  CHECK(text(-0.0000004) == "0");
+  CHECK(text(-2.1234567) == "-2.123457");
+  CHECK(text(12.0000001) == "12");
+  CHECK(text(100.25) == "100.25");
+}
+
+TEST_CASE("SimLogMcapWriter: every field of the flat topics equals the CSV of the same flight",
+          "[sim][mcap]") {
+  const Flight& fl = flight();
+  REQUIRE(fl.samples.size() == 451);  // 4.5 s at 100 Hz, t = 0 included
+  const McapCompression c =
+      GENERATE(McapCompression::none, McapCompression::zstd, McapCompression::lz4);
+  McapOptions options;
+  options.compression = c;
+  options.chunk_size_bytes = 64 * 1024;
+  const McapFile f =
+      read_mcap(write_sim_mcap(fmt::format("flight_{}.mcap", mcap_compression_name(c)), options));
+  CHECK(f.chunks.size() > 3);
+  for (const auto& chunk : f.chunks) {
+    CHECK(chunk.compression == (c == McapCompression::none ? "" : mcap_compression_name(c)));
+  }
+
+  std::map<std::string, std::uint16_t> topic;
+  for (const auto& [id, ch] : f.channels) {
+    CHECK(ch.message_encoding == "json");
+    CHECK(f.schemas.at(ch.schema_id).encoding == "jsonschema");
+    topic[ch.topic] = id;
+  }
+  const std::map<std::string, std::string> expected_schema = {
+      {"/sim/vehicle", "qpath.SimVehicle"},
+      {"/sim/reference", "qpath.SimReference"},
+      {"/sim/errors", "qpath.SimErrors"},
+      {"/sim/thrust", "qpath.SimThrust"},
+      {"/sim/rates", "qpath.SimRates"},
+      {"/sim/wind", "qpath.SimWind"},
+      {"/sim/vehicle_pose", "foxglove.PoseInFrame"},
+      {"/sim/reference_pose", "foxglove.PoseInFrame"},
+      {"/tf", "foxglove.FrameTransform"},
+      {"/sim/scene", "foxglove.SceneUpdate"}};
+  REQUIRE(topic.size() == expected_schema.size());
+  for (const auto& [name, schema] : expected_schema) {
+    INFO(name);
+    REQUIRE(topic.count(name) == 1);
+    CHECK(f.schemas.at(f.channels.at(topic.at(name)).schema_id).name == schema);
+  }
+
+  // The CSV: header and rows, split into cells.
+  const std::vector<std::string> lines = split(fl.csv, '\n');
+  REQUIRE(lines.back().empty());  // the CSV ends with a line end
+  const std::vector<std::string> header = split(lines.front(), ',');
+  const std::size_t rows = lines.size() - 2;
+  REQUIRE(rows == fl.samples.size());
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    REQUIRE(it != header.end());
+    return static_cast<std::size_t>(it - header.begin());
+  };
+
+  std::map<std::uint16_t, std::vector<const test::McapMessage*>> by_channel;
+  for (const test::McapMessage& m : f.messages) by_channel[m.channel_id].push_back(&m);
+  std::size_t fields_compared = 0;
+  for (const SimLogTopic& t : sim_log_topics()) {
+    INFO(t.topic);
+    const auto& messages = by_channel[topic.at(std::string(t.topic))];
+    REQUIRE(messages.size() == rows);
+    CHECK(f.stats.channel_message_counts.at(topic.at(std::string(t.topic))) == rows);
+    // The schema lists the fields.
+    const std::string& schema =
+        f.schemas.at(f.channels.at(topic.at(std::string(t.topic))).schema_id).data;
+    for (std::string_view field : t.fields) {
+      CHECK(schema.find(fmt::format("\"{}\":{{\"type\"", field)) != std::string::npos);
+    }
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::vector<std::string> cells = split(lines[r + 1], ',');
+      REQUIRE(cells.size() == header.size());
+      std::vector<std::string> keys, values;
+      flat_members(messages[r]->data, keys, values);
+      REQUIRE(keys.size() == t.fields.size());
+      for (std::size_t i = 0; i < keys.size(); ++i) {
+        CHECK(keys[i] == t.fields[i]);
+        if (values[i] != cells[column(keys[i])]) {
+          FAIL_CHECK(fmt::format("row {} field {}: MCAP {} CSV {}", r, keys[i], values[i],
+                                 cells[column(keys[i])]));
+        }
+        ++fields_compared;
+      }
+      CHECK(messages[r]->log_time ==
+            static_cast<std::uint64_t>(std::llround(std::stod(cells[0]) * 1e9)));
+      CHECK(messages[r]->sequence == r);
+    }
+  }
+  CHECK(fields_compared == rows * (header.size() + 5 + 3));  // t_s on 6 topics, p q r twice
+
+  // Time range: simulated time from 0.
+  CHECK(f.stats.start == 0);
+  CHECK(f.stats.end == sim_log_time_ns(fl.samples.back().t_s));
+  CHECK(f.stats.end == 4'500'000'000u);
+
+  // Poses and transforms: one per row, with the sample's pose (reference: path frame at l),
+  // rounded as the CSV rounds: the same numbers.
+  const auto& vehicle_poses = by_channel[topic.at("/sim/vehicle_pose")];
+  const auto& reference_poses = by_channel[topic.at("/sim/reference_pose")];
+  REQUIRE(vehicle_poses.size() == rows);
+  REQUIRE(reference_poses.size() == rows);
+  for (std::size_t r = 0; r < rows; r += 37) {
+    const sim::SimSample& s = fl.samples[r];
+    const std::uint64_t t = sim_log_time_ns(s.t_s);
+    const auto v3 = [](const Eigen::Vector3d& v) {
+      return Eigen::Vector3d(log_rounded(v.x()), log_rounded(v.y()), log_rounded(v.z()));
+    };
+    const auto q4 = [](const Eigen::Quaterniond& q) {
+      return Eigen::Quaterniond(log_rounded(q.w()), log_rounded(q.x()), log_rounded(q.y()),
+                                log_rounded(q.z()));
+    };
+    JsonWriter w;
+    foxglove::write_pose_in_frame(w, t, "ned", v3(s.r_N), q4(s.q_NB));
+    CHECK(vehicle_poses[r]->data == w.view());
+    w.clear();
+    foxglove::write_pose_in_frame(w, t, "ned", v3(s.reference.r_N),
+                                  q4(race_track().at(s.l_m).q_NF));
+    CHECK(reference_poses[r]->data == w.view());
+    // The position's numbers are the CSV's.
+    const std::vector<std::string> cells = split(lines[r + 1], ',');
+    const std::string& pose = vehicle_poses[r]->data;
+    const std::size_t x = pose.find(R"("position":{"x":)");
+    REQUIRE(x != std::string::npos);
+    CHECK(std::stod(pose.substr(x + 16)) == std::stod(cells[column("x_m")]));
+    const std::size_t w_at = pose.find(R"("w":)");
+    REQUIRE(w_at != std::string::npos);
+    CHECK(std::stod(pose.substr(w_at + 4)) == std::stod(cells[column("qw")]));
+  }
+  // Not trivially the same orientation: the path frame turns, the vehicle tilts.
+  CHECK(vehicle_poses[300]->data != reference_poses[300]->data);
+
+  // /tf: ned in enu at 0 and with each track update, vehicle in ned per row.
+  const std::uint64_t updates = 5;  // t = 1, 2, 3, 4 s and the last row (4.5 s)
+  const auto& tf = by_channel[topic.at("/tf")];
+  CHECK(tf.size() == 1 + rows + updates);
+  std::size_t ned = 0, vehicle = 0;
+  for (const auto* m : tf) {
+    if (m->data.find(R"("parent_frame_id":"enu","child_frame_id":"ned")") != std::string::npos) {
+      ++ned;
+    }
+    if (m->data.find(R"("parent_frame_id":"ned","child_frame_id":"vehicle")") !=
+        std::string::npos) {
+      ++vehicle;
+    }
+  }
+  CHECK(ned == 1 + updates);
+  CHECK(vehicle == rows);
+
+  // Scene: the path at 0, then the track every second and at the end.
+  const auto& scene = by_channel[topic.at("/sim/scene")];
+  REQUIRE(scene.size() == 1 + updates);
+  CHECK(scene[0]->log_time == 0);
+  CHECK(scene[0]->data.find(R"("id":"path")") != std::string::npos);
+  CHECK(line_points(scene[0]->data) == path_scene_entity(race_track()).lines[0].points.size());
+  std::vector<std::uint64_t> times;
+  for (std::size_t i = 1; i < scene.size(); ++i) {
+    CHECK(scene[i]->data.find(R"("id":"track")") != std::string::npos);
+    CHECK(scene[i]->data.find(R"("type":0)") != std::string::npos);
+    times.push_back(scene[i]->log_time);
+  }
+  CHECK(times == std::vector<std::uint64_t>{1'000'000'000u, 2'000'000'000u, 3'000'000'000u,
+                                            4'000'000'000u, 4'500'000'000u});
+  // The last track: a point every 0.1 m of the flown positions, ending at the last one.
+  std::vector<Eigen::Vector3d> track;
+  for (const sim::SimSample& s : fl.samples) {
+    const Eigen::Vector3d p(log_rounded(s.r_N.x()), log_rounded(s.r_N.y()), log_rounded(s.r_N.z()));
+    if (track.empty() || (p - track.back()).norm() >= 0.1) track.push_back(p);
+  }
+  const Eigen::Vector3d end(log_rounded(fl.samples.back().r_N.x()),
+                            log_rounded(fl.samples.back().r_N.y()),
+                            log_rounded(fl.samples.back().r_N.z()));
+  if (track.back() != end) track.push_back(end);
+  REQUIRE(track.size() > 100);
+  CHECK(line_points(scene.back()->data) == track.size());
+  JsonWriter last;
+  last.begin_object().number("x", track.back().x()).number("y", track.back().y());
+  last.number("z", track.back().z()).end_object();
+  CHECK(scene.back()->data.find(std::string(last.view()) + "]") != std::string::npos);
+}
+
+TEST_CASE("SimLogMcapWriter: the same flight gives the same bytes", "[sim][mcap]") {
+  McapOptions options;
+  options.chunk_size_bytes = 32 * 1024;
+  const std::string a = write_sim_mcap("same_a.mcap", options);
+  const std::string b = write_sim_mcap("same_b.mcap", options);
+  CHECK(a.size() > 100'000);
+  CHECK(a == b);
+}
+
+TEST_CASE("SimLogMcapWriter: a log without rows still has every channel", "[sim][mcap]") {
+  const std::string path = temp("empty.mcap");
+  {
+    OutputFile out(path);
+    SimLogMcapWriter log(out, race_track());
+    log.finish();
+    out.commit();
+  }
+  const McapFile f = read_mcap(read_text_file(path));
+  std::filesystem::remove(path);
+  CHECK(f.channels.size() == 10);
+  CHECK(f.stats.message_count == 2);  // ned in enu and the path scene, at 0
+  CHECK(f.stats.end == 0);
+}
+
+TEST_CASE("pathsim: MCAP by extension or --format, CSV otherwise; --output-off by its name",
+          "[sim][mcap]") {
+  using qpath::test::run_tool;
+  using qpath::test::tool;
+  const std::string magic("\x89MCAP0\r\n", 8);
+  const std::string track = std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml";
+  const std::string args = " " + track + " --speed 12 --duration 2 -q";
+  const std::string by_name = temp("cli.mcap"), by_flag = temp("cli_flag.log"),
+                    csv = temp("cli.csv"), forced_csv = temp("cli_forced.mcap"),
+                    off = temp("cli_off.mcap");
+
+  auto r = run_tool(tool("pathsim") + args + " -o " + by_name);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::string bytes = read_text_file(by_name);
+  REQUIRE(bytes.size() > 16);
+  CHECK(bytes.substr(0, 8) == magic);
+  CHECK(bytes.substr(bytes.size() - 8) == magic);
+  const McapFile f = read_mcap(bytes);
+  CHECK(f.stats.end == 2'000'000'000u);
+  CHECK(f.chunks.at(0).compression == "zstd");
+
+  r = run_tool(tool("pathsim") + args + " --format mcap --compression lz4 -o " + by_flag);
+  REQUIRE(r.exit_code == 0);
+  bytes = read_text_file(by_flag);
+  CHECK(bytes.substr(0, 8) == magic);
+  CHECK(read_mcap(bytes).chunks.at(0).compression == "lz4");
+
+  r = run_tool(tool("pathsim") + args + " --format csv -o " + forced_csv);
+  REQUIRE(r.exit_code == 0);
+  CHECK(read_text_file(forced_csv).rfind(sim_log_csv_header() + "\n", 0) == 0);
+
+  r = run_tool(tool("pathsim") + args + " --compare -o " + csv + " --output-off " + off);
+  REQUIRE(r.exit_code == 0);
+  CHECK(read_text_file(csv).rfind(sim_log_csv_header() + "\n", 0) == 0);
+  CHECK(read_text_file(off).substr(0, 8) == magic);
+
+  r = run_tool(tool("pathsim") + args + " --compression brotli -o " + by_name);
+  CHECK(r.exit_code == 2);
+  for (const std::string& p : {by_name, by_flag, csv, forced_csv, off}) std::filesystem::remove(p);
+}

@@ -107,10 +107,11 @@ class LocalModel {
     const Progression p{options_.speed_mps, 0.0, 0.0};
     for (const PathSample& s : path.samples) {
       if (s.command < fitted_local_) continue;
+      const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
       SampleGeometry g;
-      g.T_N = s.T();
-      g.kappa_N = s.k1 * s.N1() + s.k2 * s.N2();
-      g.eta_N = s.dk1 * s.N1() + s.dk2 * s.N2() - (s.k1 * s.k1 + s.k2 * s.k2) * g.T_N;
+      g.T_N = R_NF.col(0);
+      g.kappa_N = s.k1 * R_NF.col(1) + s.k2 * R_NF.col(2);
+      g.eta_N = s.dk1 * R_NF.col(1) + s.dk2 * R_NF.col(2) - (s.k1 * s.k1 + s.k2 * s.k2) * g.T_N;
       worst = std::min(worst, requirement_at(g, p, vehicle_).worst_margin());
     }
     return worst;

@@ -1,6 +1,8 @@
 // Writes the MCAP files that tests/mcap_check/check_mcap.mjs reads with the official TypeScript
 // reader, each with NAME.expect.json saying what the reader must find (channels, schemas, counts,
-// time range, chunk compression, some values). Usage: mcap_fixtures OUTPUT_DIR
+// time range, chunk compression, some values): synthetic logs, empty logs, the race track path
+// and a short pathsim flight of it, each with all three compressions. Usage: mcap_fixtures DIR
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,7 +16,10 @@
 #include "qpath/io/mcap_writer.hpp"
 #include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
+#include "qpath/sim/simulator.hpp"
 
 using namespace qpath;
 
@@ -209,6 +214,90 @@ void race_track(const std::string& dir, const Path& path, McapCompression compre
   write_expectation(dir, e);
 }
 
+// A short pathsim flight of the race track (12 m/s: thrust saturates; wind and a gust).
+void sim_flight(const std::string& dir, const Path& path, McapCompression compression) {
+  Expectation e;
+  e.file = fmt::format("sim_race_track_{}.mcap", mcap_compression_name(compression));
+  e.compression = compression;
+  McapOptions options;
+  options.compression = compression;
+  options.chunk_size_bytes = 64 * 1024;
+  sim::SimConfig config;
+  config.speed = sim::ConstantSpeed{12.0};
+  config.duration_s = 3.5;
+  config.wind.constant_N_mps = Eigen::Vector3d(0.5, -1.5, 0.0);
+  config.wind.gusts.push_back({0.5, 2.0, Eigen::Vector3d(0.0, 3.0, 0.0)});
+  std::vector<sim::SimSample> samples;
+  {
+    OutputFile out(dir + "/" + e.file);
+    SimLogMcapWriter log(out, path, options);
+    sim::simulate(path, Vehicle{}, config, [&](const sim::SimSample& s) {
+      samples.push_back(s);
+      log.write(s);
+    });
+    log.finish();
+    out.commit();
+    e.min_chunks = log.statistics().chunk_count;
+  }
+  const std::uint64_t n = samples.size();
+  const std::uint64_t updates = 4;  // track at 1, 2, 3 s and at the last row (3.5 s)
+  for (const SimLogTopic& t : sim_log_topics()) {
+    e.channels.push_back({std::string(t.topic), std::string(t.schema), n});
+  }
+  e.channels.push_back({std::string(kSimVehiclePoseTopic), std::string(foxglove::kPoseInFrame), n});
+  e.channels.push_back(
+      {std::string(kSimReferencePoseTopic), std::string(foxglove::kPoseInFrame), n});
+  e.channels.push_back(
+      {std::string(kTransformTopic), std::string(foxglove::kFrameTransform), 1 + n + updates});
+  e.channels.push_back(
+      {std::string(kSimSceneTopic), std::string(foxglove::kSceneUpdate), 1 + updates});
+  e.message_count = 8 * n + (1 + n + updates) + (1 + updates);
+  e.start_ns = 0;
+  e.end_ns = sim_log_time_ns(samples.back().t_s);
+
+  // Values: the CSV's text of a few columns (as JSON numbers), poses, frames, scene entities.
+  const auto& columns = sim_log_columns();
+  const auto csv_number = [&](std::size_t row, std::string_view column) {
+    const std::size_t i = static_cast<std::size_t>(
+        std::find(columns.begin(), columns.end(), column) - columns.begin());
+    fmt::memory_buffer b;
+    append_log_number(b, sim_log_row(samples.at(row))[i]);
+    return fmt::to_string(b);
+  };
+  const std::size_t mid = n / 2, last = n - 1;
+  e.values = {
+      {"/sim/vehicle", mid, "x_m", csv_number(mid, "x_m")},
+      {"/sim/vehicle", mid, "qz", csv_number(mid, "qz")},
+      {"/sim/vehicle", last, "t_s", csv_number(last, "t_s")},
+      {"/sim/reference", mid, "l_m", csv_number(mid, "l_m")},
+      {"/sim/reference", mid, "lap", csv_number(mid, "lap")},
+      {"/sim/errors", mid, "cross_track_m", csv_number(mid, "cross_track_m")},
+      {"/sim/thrust", mid, "delta_T", csv_number(mid, "delta_T")},
+      {"/sim/thrust", mid, "saturated", csv_number(mid, "saturated")},
+      {"/sim/rates", mid, "q_cmd_radps", csv_number(mid, "q_cmd_radps")},
+      {"/sim/wind", mid, "wind_y_mps", csv_number(mid, "wind_y_mps")},
+      {std::string(kSimVehiclePoseTopic), mid, "pose.position.y", csv_number(mid, "y_m")},
+      {std::string(kSimVehiclePoseTopic), mid, "frame_id", "\"ned\""},
+      {std::string(kSimReferencePoseTopic), mid, "pose.position.x", csv_number(mid, "x_ref_m")},
+      {std::string(kTransformTopic), 0, "child_frame_id", "\"ned\""},
+      {std::string(kTransformTopic), 1, "child_frame_id", "\"vehicle\""},
+      {std::string(kTransformTopic), 1, "translation.z", csv_number(0, "z_m")},
+      {std::string(kSimSceneTopic), 0, "entities.0.id", "\"path\""},
+      {std::string(kSimSceneTopic), updates, "entities.0.id", "\"track\""},
+      {std::string(kSimSceneTopic), updates, "entities.0.lines.0.type", "0"}};
+  // The last track: a point every 0.1 m of the (rounded) flown positions, then the last one.
+  std::vector<Eigen::Vector3d> track;
+  Eigen::Vector3d p;
+  for (const sim::SimSample& s : samples) {
+    p = {log_rounded(s.r_N.x()), log_rounded(s.r_N.y()), log_rounded(s.r_N.z())};
+    if (track.empty() || (p - track.back()).norm() >= kSimTrackSpacing_m) track.push_back(p);
+  }
+  const std::size_t points = track.size() + (track.back() != p ? 1 : 0);
+  e.values.push_back({std::string(kSimSceneTopic), updates, "entities.0.lines.0.points.length",
+                      fmt::format("{}", points)});
+  write_expectation(dir, e);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -227,8 +316,9 @@ int main(int argc, char** argv) {
       empty(dir, c, false);
       empty(dir, c, true);
       race_track(dir, path, c);
+      sim_flight(dir, path, c);
     }
-    std::printf("mcap_fixtures: wrote 12 files and their expectations to %s\n", dir.c_str());
+    std::printf("mcap_fixtures: wrote 15 files and their expectations to %s\n", dir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mcap_fixtures: %s\n", e.what());
     return 1;

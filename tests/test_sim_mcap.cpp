@@ -370,6 +370,40 @@ TEST_CASE("SimLogMcapWriter: the same flight gives the same bytes", "[sim][mcap]
   CHECK(a == b);
 }
 
+TEST_CASE("SimLogMcapWriter: a long track is thinned to a bounded number of points",
+          "[sim][mcap]") {
+  const std::string path = temp("long.mcap");
+  const int rows = 12000;  // 0.15 m apart on a straight line: 1800 m
+  {
+    OutputFile out(path);
+    SimLogMcapWriter log(out, race_track());
+    for (int i = 0; i < rows; ++i) {
+      sim::SimSample s;
+      s.t_s = 0.01 * i;
+      s.r_N = {0.15 * i, 0.0, -10.0};
+      log.write(s);
+    }
+    log.finish();
+    out.commit();
+  }
+  const McapFile f = read_mcap(read_text_file(path));
+  std::filesystem::remove(path);
+  std::string last_scene;
+  std::size_t scenes = 0;
+  for (const auto& m : f.messages) {
+    if (f.channels.at(m.channel_id).topic == "/sim/scene") {
+      last_scene = m.data;
+      ++scenes;
+    }
+  }
+  CHECK(scenes == 1 + 120);  // the path, then t = 1 ... 119 s and the last row (119.99 s)
+  const std::size_t points = line_points(last_scene);
+  CHECK(points <= kSimTrackMaxPoints + 1);
+  CHECK(points >= kSimTrackMaxPoints / 2);
+  CHECK(last_scene.find(R"("points":[{"x":0,"y":0,"z":-10})") != std::string::npos);
+  CHECK(last_scene.find(R"({"x":1799.85,"y":0,"z":-10}])") != std::string::npos);
+}
+
 TEST_CASE("SimLogMcapWriter: a log without rows still has every channel", "[sim][mcap]") {
   const std::string path = temp("empty.mcap");
   {

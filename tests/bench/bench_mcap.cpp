@@ -3,6 +3,9 @@
 //                                        CSV, and MCAP with none / zstd / lz4 chunks; counters
 //                                        give the file size and its ratio to the CSV's
 //   bench_mcap --benchmark_filter=Raw    the writer alone on ready-made JSON messages
+//   bench_mcap --benchmark_filter=Sim    one race-track lap of pathsim (12 m/s, 100 Hz log) with
+//                                        the CSV log and with the MCAP log (none / zstd / lz4):
+//                                        rtf (simulated s per CPU s), file size and ratio to CSV
 // bytes_per_second is message data (the JSON text) written per second of process CPU time (both
 // threads, with background compression), for MCAP; for CSV it is CSV text per second. The
 // second argument of BM_PathMcap is McapOptions::background_compression. Files go to a
@@ -19,7 +22,10 @@
 #include "qpath/io/path_csv.hpp"
 #include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
+#include "qpath/sim/simulator.hpp"
 
 namespace {
 
@@ -155,6 +161,92 @@ BENCHMARK(BM_RawMcapWriter)
     ->Arg(static_cast<int>(qpath::McapCompression::none))
     ->Arg(static_cast<int>(qpath::McapCompression::zstd))
     ->Arg(static_cast<int>(qpath::McapCompression::lz4))
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+
+// One lap of the race track at the default 0.01 m step, 12 m/s commanded (as bench_sim).
+const qpath::Path& sim_track() {
+  static const qpath::Path path = qpath::generate_path(
+      qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml"));
+  return path;
+}
+
+qpath::sim::SimConfig sim_lap() {
+  qpath::sim::SimConfig config;
+  config.speed = qpath::sim::ConstantSpeed{12.0};
+  return config;
+}
+
+// Flies the lap writing the log (-1: CSV, else an McapCompression) to out.
+qpath::sim::SimSummary fly_lap(int format, qpath::OutputFile& out) {
+  qpath::SimLogFormat log;
+  if (format >= 0) log.mcap = options_for(format);
+  return qpath::simulate_with_log(sim_track(), qpath::Vehicle{}, sim_lap(), out, log);
+}
+
+void BM_SimLapLog(benchmark::State& state) {
+  const int format = static_cast<int>(state.range(0));
+  state.SetLabel(format < 0
+                     ? "csv"
+                     : std::string("mcap ") + std::string(qpath::mcap_compression_name(
+                                                  static_cast<qpath::McapCompression>(format))));
+  double simulated = 0.0;
+  for (auto _ : state) {
+    qpath::OutputFile out(kScratch + "_sim_loop");
+    simulated += fly_lap(format, out).duration_s;
+  }
+  static std::uintmax_t csv = 0;
+  const std::uintmax_t file =
+      committed_size("sim", [&](qpath::OutputFile& out) { fly_lap(format, out); });
+  if (format < 0) csv = file;
+  state.counters["rtf"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["file_MB"] = static_cast<double>(file) / 1e6;
+  if (csv > 0)
+    state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv);
+}
+BENCHMARK(BM_SimLapLog)
+    ->Arg(-1)
+    ->Arg(static_cast<int>(qpath::McapCompression::zstd))
+    ->Arg(static_cast<int>(qpath::McapCompression::lz4))
+    ->Arg(static_cast<int>(qpath::McapCompression::none))
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The MCAP writing alone for the lap's samples (recorded once): message data per CPU second.
+void BM_SimLogMcapWrite(benchmark::State& state) {
+  static const std::vector<qpath::sim::SimSample> samples = [] {
+    std::vector<qpath::sim::SimSample> out;
+    qpath::sim::simulate(sim_track(), qpath::Vehicle{}, sim_lap(),
+                         [&](const qpath::sim::SimSample& s) { out.push_back(s); });
+    return out;
+  }();
+  const int format = static_cast<int>(state.range(0));
+  std::uint64_t data_bytes = 0;
+  for (auto _ : state) {
+    qpath::OutputFile out(kScratch + "_simw_loop");
+    if (format < 0) {
+      qpath::SimLogCsvWriter log(out);
+      for (const auto& s : samples) log.write(s);
+      log.finish();
+      data_bytes = out.bytes_written();
+    } else {
+      qpath::SimLogMcapWriter log(out, sim_track(), options_for(format));
+      for (const auto& s : samples) log.write(s);
+      log.finish();
+      data_bytes = log.statistics().message_data_bytes;
+    }
+  }
+  state.SetLabel(format < 0 ? "csv"
+                            : std::string(qpath::mcap_compression_name(
+                                  static_cast<qpath::McapCompression>(format))));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data_bytes));
+  state.counters["rows"] = static_cast<double>(samples.size());
+}
+BENCHMARK(BM_SimLogMcapWrite)
+    ->Arg(-1)
+    ->Arg(static_cast<int>(qpath::McapCompression::zstd))
+    ->Arg(static_cast<int>(qpath::McapCompression::lz4))
+    ->Arg(static_cast<int>(qpath::McapCompression::none))
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -8,4 +8,5 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/speed_profile.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/curvature_fit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/feasibility_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/feasibility_mcap.cpp
 )

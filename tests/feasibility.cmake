@@ -4,3 +4,4 @@ qpath_test(test_design_velocity ${CMAKE_CURRENT_LIST_DIR}/test_design_velocity.c
 qpath_test(test_feasibility ${CMAKE_CURRENT_LIST_DIR}/test_feasibility.cpp)
 qpath_test(test_curvature_fit ${CMAKE_CURRENT_LIST_DIR}/test_curvature_fit.cpp)
 qpath_test(test_pathcheck_cli ${CMAKE_CURRENT_LIST_DIR}/test_pathcheck_cli.cpp)
+qpath_test(test_feasibility_mcap test_feasibility_mcap.cpp)

@@ -15,7 +15,7 @@ namespace qpath::apps {
 enum class Format { kCsv, kMcap };
 
 struct FormatOptions {
-  std::string format = "auto";     //!< "auto" (by extension), "csv" or "mcap"
+  std::string format = "auto";       //!< "auto" (by extension), "csv" or "mcap"
   std::string compression = "zstd";  //!< MCAP chunk compression: "zstd", "lz4" or "none"
   std::size_t chunk_size_bytes = McapOptions{}.chunk_size_bytes;
 };

@@ -4,10 +4,12 @@
 #include <optional>
 #include <string>
 
+#include "../common/output_format.hpp"
 #include "../common/tool_main.hpp"
 #include "qpath/design_velocity.hpp"
 #include "qpath/feasibility.hpp"
 #include "qpath/io/feasibility_csv.hpp"
+#include "qpath/io/feasibility_mcap.hpp"
 #include "qpath/io/path_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
@@ -31,6 +33,7 @@ struct Options {
   std::optional<double> step_m;
   std::size_t worst = 10;
   bool verbose = false;
+  qpath::apps::FormatOptions format;
 };
 
 void setup(CLI::App& app, Options& o) {
@@ -72,8 +75,9 @@ void setup(CLI::App& app, Options& o) {
                  "Speed at l = 0 for --profile (e.g. 0 from hover) [m/s]; default free")
       ->check(CLI::NonNegativeNumber);
   app.add_option("-o,--output", o.output,
-                 "Write per-sample requirements and margins (CSV) of the speed or profile "
-                 "checked ('-' = stdout)");
+                 "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
+                 "speed or profile checked ('-' = stdout)");
+  qpath::apps::add_format_options(app, o.format);
   app.add_option("--margin", o.margin, "Required relative margin on every limit, e.g. 0.1")
       ->check(CLI::Range(0.0, 0.99))
       ->capture_default_str();
@@ -176,7 +180,11 @@ int run(const Options& o) {
                qpath::format_check_report(report, path, o.worst));
     if (!o.output.empty()) {
       qpath::OutputFile out(o.output);
-      qpath::write_requirements_csv(report, out);
+      if (qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap) {
+        qpath::write_requirements_mcap(path, report, out, qpath::apps::mcap_options(o.format));
+      } else {
+        qpath::write_requirements_csv(report, out);
+      }
       out.commit();
     }
     if (!report.feasible) code = qpath::apps::kInfeasible;

@@ -33,16 +33,8 @@ McapStatistics write_requirements_mcap(const Path& path, const CheckReport& repo
   McapWriter mcap(out, options);
   const std::uint16_t requirements =
       add_json_channel(mcap, kRequirementsTopic, kRequirementSchema, requirement_schema());
-  const std::uint16_t scene = add_json_channel(mcap, kPathSceneTopic, foxglove::kSceneUpdate,
-                                               foxglove::scene_update_schema());
-  const std::uint16_t tf = add_json_channel(mcap, kTransformTopic, foxglove::kFrameTransform,
-                                            foxglove::frame_transform_schema());
+  write_path_scene(mcap, path);
   JsonWriter json;
-  foxglove::write_ned_in_enu(json, 0);
-  mcap.write_message(tf, 0, json.view());
-  json.clear();
-  foxglove::write_scene_update(json, {path_scene_entity(path)});
-  mcap.write_message(scene, 0, json.view());
   for (const Requirement& r : report.samples) {
     json.clear();
     json.begin_object();

@@ -85,24 +85,29 @@ foxglove::SceneEntity path_scene_entity(const Path& path, std::string id, foxglo
   return entity;
 }
 
-McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options) {
-  McapWriter mcap(out, options);
-  const std::uint16_t samples =
-      add_json_channel(mcap, kPathSamplesTopic, kPathSampleSchema, path_sample_schema());
-  const std::uint16_t pose = add_json_channel(mcap, kPathPoseTopic, foxglove::kPoseInFrame,
-                                              foxglove::pose_in_frame_schema());
+std::uint16_t write_path_scene(McapWriter& mcap, const Path& path) {
   const std::uint16_t scene = add_json_channel(mcap, kPathSceneTopic, foxglove::kSceneUpdate,
                                                foxglove::scene_update_schema());
   const std::uint16_t tf = add_json_channel(mcap, kTransformTopic, foxglove::kFrameTransform,
                                             foxglove::frame_transform_schema());
-
   JsonWriter json;
   foxglove::write_ned_in_enu(json, 0);
   mcap.write_message(tf, 0, json.view());
   json.clear();
   foxglove::write_scene_update(json, {path_scene_entity(path)});
   mcap.write_message(scene, 0, json.view());
+  return tf;
+}
 
+McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options) {
+  McapWriter mcap(out, options);
+  const std::uint16_t samples =
+      add_json_channel(mcap, kPathSamplesTopic, kPathSampleSchema, path_sample_schema());
+  const std::uint16_t pose = add_json_channel(mcap, kPathPoseTopic, foxglove::kPoseInFrame,
+                                              foxglove::pose_in_frame_schema());
+  write_path_scene(mcap, path);
+
+  JsonWriter json;
   const std::size_t stride = path_pose_stride(path);
   for (std::size_t i = 0; i < path.samples.size(); ++i) {
     const PathSample& s = path.samples[i];

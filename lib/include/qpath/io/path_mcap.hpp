@@ -45,6 +45,10 @@ void write_path_sample_json(JsonWriter& w, const PathSample& s);
 foxglove::SceneEntity path_scene_entity(const Path& path, std::string id = "path",
                                         foxglove::Color color = {0.1, 0.6, 1.0, 1.0});
 
+//! Adds the /path/scene and /tf channels to mcap and writes, at log time 0, the fixed "ned"-in-
+//! "enu" transform and the path as a scene; returns the /tf channel (for later transforms).
+std::uint16_t write_path_scene(McapWriter& mcap, const Path& path);
+
 //! Writes the path as a complete MCAP file (topics above) to out and returns what was written;
 //! the caller commits out. Throws InputError on write errors.
 McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options = {});

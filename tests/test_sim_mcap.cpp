@@ -419,7 +419,7 @@ TEST_CASE("SimLogMcapWriter: a log without rows still has every channel", "[sim]
   CHECK(f.stats.end == 0);
 }
 
-TEST_CASE("pathsim: MCAP by extension or --format, CSV otherwise; --output-off by its name",
+TEST_CASE("pathsim: MCAP by extension or --format, CSV otherwise, --output-off by its own name",
           "[sim][mcap]") {
   using qpath::test::run_tool;
   using qpath::test::tool;

@@ -39,7 +39,7 @@ inline constexpr std::string_view kSimVehiclePoseTopic = "/sim/vehicle_pose";   
 inline constexpr std::string_view kSimReferencePoseTopic = "/sim/reference_pose";  //!< topic
 inline constexpr std::string_view kSimSceneTopic = "/sim/scene";                   //!< topic
 inline constexpr std::string_view kSimVehicleFrame = "vehicle";  //!< frame B, child of "ned"
-inline constexpr double kSimTrackSpacing_m = 0.1;         //!< initial spacing of track points [m]
+inline constexpr double kSimTrackSpacing_m = 0.1;        //!< initial spacing of track points [m]
 inline constexpr std::size_t kSimTrackMaxPoints = 5000;  //!< track points kept at most
 
 //! A flat topic of the log: its name, schema name and the CSV columns it carries.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "../common/output_format.hpp"
+#include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
 #include "qpath/io/output_file.hpp"
 #include "qpath/io/path_csv.hpp"
@@ -214,16 +215,28 @@ qpath::sim::SimConfig make_config(const Options& o) {
   return c;
 }
 
+// How far a flight is, from a sample: laps and arclength flown, or time of a fixed duration.
+double flight_fraction(const qpath::sim::SimSample& s, const qpath::Path& path,
+                       const qpath::sim::SimConfig& config) {
+  if (config.duration_s) return s.t_s / *config.duration_s;
+  const int laps = path.closed ? config.laps : 1;
+  return (s.lap + s.l_m / std::max(path.length_m(), 1e-9)) / laps;
+}
+
 qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicle,
                            const qpath::sim::SimConfig& config, const std::string& output,
                            const qpath::apps::FormatOptions& format) {
-  if (output.empty()) return qpath::sim::simulate(path, vehicle, config);
+  qpath::apps::Progress progress(config.pch ? "pathsim" : "pathsim (no PCH)");
+  const auto show = [&](const qpath::sim::SimSample& s) {
+    progress.update(flight_fraction(s, path, config));
+  };
+  if (output.empty()) return qpath::sim::simulate(path, vehicle, config, show);
   qpath::SimLogFormat log;
   if (qpath::apps::resolve_format(format, output) == qpath::apps::Format::kMcap) {
     log.mcap = qpath::apps::mcap_options(format);
   }
   qpath::OutputFile out(output);
-  const auto summary = qpath::simulate_with_log(path, vehicle, config, out, log);
+  const auto summary = qpath::simulate_with_log(path, vehicle, config, out, log, show);
   out.commit();
   return summary;
 }

@@ -180,17 +180,24 @@ void SimLogMcapWriter::write_track_update(std::uint64_t t_ns, const Eigen::Vecto
 
 sim::SimSummary simulate_with_log(const Path& path, const Vehicle& vehicle,
                                   const sim::SimConfig& config, OutputFile& out,
-                                  const SimLogFormat& format) {
+                                  const SimLogFormat& format, const sim::SampleSink& observer) {
+  const auto tell = [&](const sim::SimSample& s) {
+    if (observer) observer(s);
+  };
   if (format.mcap) {
     SimLogMcapWriter log(out, path, *format.mcap);
-    const auto summary =
-        sim::simulate(path, vehicle, config, [&](const sim::SimSample& s) { log.write(s); });
+    const auto summary = sim::simulate(path, vehicle, config, [&](const sim::SimSample& s) {
+      log.write(s);
+      tell(s);
+    });
     log.finish();
     return summary;
   }
   SimLogCsvWriter log(out);
-  const auto summary =
-      sim::simulate(path, vehicle, config, [&](const sim::SimSample& s) { log.write(s); });
+  const auto summary = sim::simulate(path, vehicle, config, [&](const sim::SimSample& s) {
+    log.write(s);
+    tell(s);
+  });
   log.finish();
   return summary;
 }

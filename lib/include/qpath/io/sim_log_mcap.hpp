@@ -96,10 +96,10 @@ struct SimLogFormat {
   std::optional<McapOptions> mcap;  //!< nullopt: CSV (sim_log_csv.hpp)
 };
 
-//! Flies path with vehicle (sim::simulate) and writes every sample to out as CSV or MCAP; the
-//! caller commits out.
+//! Flies path with vehicle (sim::simulate) and writes every sample to out as CSV or MCAP (also
+//! passing it to `observer`, if any, e.g. for progress); the caller commits out.
 sim::SimSummary simulate_with_log(const Path& path, const Vehicle& vehicle,
                                   const sim::SimConfig& config, OutputFile& out,
-                                  const SimLogFormat& format);
+                                  const SimLogFormat& format, const sim::SampleSink& observer = {});
 
 }  // namespace qpath

@@ -1,0 +1,22 @@
+// Long runs show progress on stderr when it is a terminal, and nothing in pipes and CI.
+#include <catch2/catch.hpp>
+
+#include "path_test_support.hpp"
+#include "tool_runner.hpp"
+
+using namespace qpath::test;
+
+TEST_CASE("pathsim: progress on a terminal only, erased at the end") {
+  // 150 laps of the race track take more than a second, the point where progress appears.
+  const std::string flight =
+      tool("pathsim") + " " + source_path("paths/race_track.yaml") + " --speed 8 --laps 150";
+  const ToolResult piped = run_tool(flight);
+  CHECK(piped.exit_code == 0);
+  CHECK(piped.err.find('\r') == std::string::npos);
+  CHECK(piped.err.find("pathsim: ") == std::string::npos);
+  const ToolResult terminal = run_tool("script -qec '" + flight + "' /dev/null");
+  CHECK(terminal.exit_code == 0);
+  CHECK(terminal.out.find("\rpathsim: ") != std::string::npos);
+  CHECK(terminal.out.find(std::string(20, ' ') + "\r") != std::string::npos);  // erased
+  CHECK(terminal.out.find("max cross-track") != std::string::npos);
+}

@@ -4,7 +4,7 @@
 #   1. pathc     compile the path                       -> race_track_path.csv, .mcap
 #   2. pathcheck maximum design velocity; check at 9 m/s -> race_track_check_9mps.csv
 #   3. pathsim   fly it at 12 m/s commanded, more than the thrust allows, with and without
-#                pseudo control hedging                 -> race_track_flight_pch.csv/.mcap, ..._nopch.csv
+#                pseudo control hedging  -> race_track_flight_pch.csv and .mcap, ..._nopch.csv
 #   4. plots (PNG and SVG) of all of it                  -> plots/
 # into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
 # summary.txt.
@@ -39,6 +39,9 @@ run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --speed 9 \
 say "pathsim: fly at 12 m/s commanded, with and without pseudo control hedging"
 run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 --compare \
   -o "$out/race_track_flight_pch.csv" --output-off "$out/race_track_flight_nopch.csv"
+
+"$bin/pathsim" -q "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 \
+  -o "$out/race_track_flight_pch.mcap"
 
 say "plots"
 "$plot" path "$out/race_track_path.csv" "$out/plots/race_track_path" "race track"

@@ -84,8 +84,8 @@ TEST_CASE("pathc: the same script gives byte-identical output") {
 
 TEST_CASE("pathc: MCAP by extension or --format, with the chosen compression") {
   const fs::path out = scratch("race.mcap");
-  const ToolResult by_name = run_tool(tool("pathc") + " -q " + source_path("paths/race_track.yaml") +
-                                      " -o " + out.string());
+  const ToolResult by_name = run_tool(tool("pathc") + " -q " +
+                                      source_path("paths/race_track.yaml") + " -o " + out.string());
   CHECK(by_name.exit_code == 0);
   const std::string file = qpath::read_text_file(out.string());
   const std::string magic = "\x89MCAP0\r\n";
@@ -108,7 +108,8 @@ TEST_CASE("pathc: every kind of bad script is exit code 2 with its one-line erro
       {"commands:\n  - straight: {length_m: 0}\n", ":2:26: expected length_m > 0, got 0"},
       {"commands:\n  - turn: {angle_deg: 90, radius_m: -2}\n", ":2:37: expected radius_m > 0"},
       {"commands:\n  - straight: {length_m: .inf}\n", ":2:26: expected a finite number"},
-      {"commands:\n  - turn: {angle_deg: 90, axis: [0, 0, 0]}\n", ":2:33: expected a nonzero vector"},
+      {"commands:\n  - turn: {angle_deg: 90, axis: [0, 0, 0]}\n",
+       ":2:33: expected a nonzero vector"},
       {"commands:\n  - turn: {angle_deg: 90, axis: [1, 0, 0]}\n", ":2:5: turn axis is parallel"},
       {"commands:\n  - straight: {length_m: 1e12}\n", ":2:5: the path would need 1e+14 samples"},
       {"commands: [\n", ":2:1: invalid YAML"},
@@ -124,22 +125,24 @@ TEST_CASE("pathc: every kind of bad script is exit code 2 with its one-line erro
   }
 }
 
-TEST_CASE("pathc --vehicle --speed: fits the turns, writes the fitted script, exit 1 if it cannot") {
+TEST_CASE(
+    "pathc --vehicle --speed: fits the turns, writes the fitted script, exit 1 if it cannot") {
   const fs::path fitted = scratch("fitted.yaml");
   const fs::path csv = scratch("fitted.csv");
   const std::string vehicle = source_path("share/vehicles/hummingbird.yaml");
-  const ToolResult ok = run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") +
-                                 " --vehicle " + vehicle + " --speed 8 --fitted " +
-                                 fitted.string() + " -o " + csv.string());
+  const ToolResult ok =
+      run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") + " --vehicle " +
+               vehicle + " --speed 8 --fitted " + fitted.string() + " -o " + csv.string());
   CHECK(ok.exit_code == 0);
   CHECK(ok.err.find("FEASIBLE") != std::string::npos);
   CHECK(ok.err.find("closure error") != std::string::npos);
   // The fitted script compiles to the path that was written.
-  CHECK(run_tool(tool("pathc") + " -q " + fitted.string()).out == qpath::read_text_file(csv.string()));
+  CHECK(run_tool(tool("pathc") + " -q " + fitted.string()).out ==
+        qpath::read_text_file(csv.string()));
   // At 9.9 m/s even level flight needs more than 90 % thrust: no curvature gives a 10 % margin.
-  const ToolResult no = run_tool(tool("pathc") + " --no-output " +
-                                 source_path("paths/race_track.yaml") + " --vehicle " + vehicle +
-                                 " --speed 9.9");
+  const ToolResult no =
+      run_tool(tool("pathc") + " --no-output " + source_path("paths/race_track.yaml") +
+               " --vehicle " + vehicle + " --speed 9.9");
   CHECK(no.exit_code == 1);
   CHECK(no.err.find("INFEASIBLE") != std::string::npos);
   CHECK(run_tool(tool("pathc") + " x.yaml --speed 8").exit_code == 2);  // --vehicle missing

@@ -78,7 +78,7 @@ TEST_CASE("fit_curvature: race track, hummingbird at 8 m/s, omega_n given", "[fi
   CHECK(std::get<qpath::Straight>(r.script.commands[0].kind).length_m == 30.0);
 }
 
-TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin; omega_n fitted",
+TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin, omega_n fitted",
           "[fit]") {
   const qpath::Script script = script_file("paths/race_track.yaml");
   const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");

@@ -97,7 +97,7 @@ TEST_CASE("DesignSession: what it saves compiles to the identical path") {
   }
 }
 
-TEST_CASE("DesignSession: fit sets the curvature limits for the speed; undo takes it back") {
+TEST_CASE("DesignSession: fit sets the curvature limits for the speed, undo takes it back") {
   DesignSession session(Script{}, {Vehicle{}, 8.0});
   CHECK_FALSE(session.handle("fit").ok);  // nothing yet
   session.handle("straight 20");

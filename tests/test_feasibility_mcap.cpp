@@ -99,7 +99,7 @@ TEST_CASE("write_requirements_mcap: every message carries its CSV row's numbers"
   fs::remove_all(dir);
 }
 
-TEST_CASE("pathcheck -o FILE.mcap writes MCAP; the exit code still says feasible or not") {
+TEST_CASE("pathcheck -o FILE.mcap writes MCAP and the exit code still says feasible or not") {
   const fs::path out =
       fs::temp_directory_path() / ("qpath_check_" + std::to_string(::getpid()) + ".mcap");
   const std::string command =

@@ -57,7 +57,7 @@ TEST_CASE("pathc: a bad script is exit code 2 with file:line:column, and the old
   CHECK(qpath::read_text_file(out.string()) == "previous content\n");
 }
 
-TEST_CASE("pathc: usage errors are exit code 2; --help teaches and exits 0") {
+TEST_CASE("pathc: usage errors are exit code 2, --help teaches and exits 0") {
   CHECK(run_tool(tool("pathc")).exit_code == 2);
   CHECK(run_tool(tool("pathc") + " x.yaml --step -1").exit_code == 2);
   CHECK(run_tool(tool("pathc") + " x.yaml --bogus").exit_code == 2);

@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include "../common/plot.hpp"
-#include "qpath/io/path_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
 
 namespace qpath::apps {
@@ -40,16 +39,7 @@ std::string perform(const SessionReply& reply, const DesignSession& session,
   if (reply.action == SessionAction::kPlot) {
     const std::string dir = reply.argument.empty() ? default_plot_dir : reply.argument;
     const std::string name = session.script().name.empty() ? "session" : session.script().name;
-    const std::string csv = dir + "/" + name + "_path.csv";
-    if (std::system(("mkdir -p " + shell_quote(dir)).c_str()) != 0) {
-      return fmt::format("error: cannot create {}\n", dir);
-    }
-    OutputFile out(csv);
-    write_path_csv(session.path(), out);
-    out.commit();
-    if (plot_csv("path", csv, dir + "/" + name + "_path", name) != 0) {
-      return "error: plotting failed (is gnuplot installed?)\n";
-    }
+    const std::string csv = plot_path(session.path(), dir, name);
     return fmt::format("wrote {} and {}/{}_path_*.png, .svg\n", csv, dir, name);
   }
   return "";

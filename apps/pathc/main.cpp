@@ -151,15 +151,6 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
     }
     out.commit();
   }
-  // gnuplot reads a CSV file: the output if it is one, else one written beside the plots.
-  std::string csv = (o.no_output || mcap || o.output == "-") ? "" : o.output;
-  if (!o.plot_dir.empty() && csv.empty()) {
-    std::filesystem::create_directories(o.plot_dir);
-    csv = o.plot_dir + "/" + name + "_path.csv";
-    qpath::OutputFile out(csv);
-    qpath::write_path_csv(path, out);
-    out.commit();
-  }
   if (!o.quiet) fmt::print(stderr, "{}", qpath::format_summary(qpath::summarize(path), name));
   if (check.vehicle && check.speed_mps && !fit_mode) {
     const qpath::CheckReport report =
@@ -170,10 +161,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
                velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
   }
   if (!o.plot_dir.empty()) {
-    std::filesystem::create_directories(o.plot_dir);
-    if (qpath::apps::plot_csv("path", csv, o.plot_dir + "/" + name + "_path", name) != 0) {
-      throw qpath::InputError("plotting failed (is gnuplot installed?)");
-    }
+    qpath::apps::plot_path(path, o.plot_dir, name);
     if (!o.quiet) fmt::print(stderr, "  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
   }
   return feasible ? qpath::apps::kOk : qpath::apps::kInfeasible;

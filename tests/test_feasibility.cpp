@@ -154,7 +154,8 @@ TEST_CASE(
   REQUIRE(p.l_m.size() == path.samples.size());
   // A closed path: the profile wraps around.
   CHECK(p.speed_mps.front() == Approx(p.speed_mps.back()).epsilon(1e-9));
-  CHECK(result.min_speed_mps < 9.5);  // slows for the turns (v_max 9.40 m/s)
+  CHECK(p.speed_mps.front() == p.speed_mps.back());  // exactly: l = 0 and l = L are one place
+  CHECK(result.min_speed_mps < 9.5);                 // slows for the turns (v_max 9.40 m/s)
   for (std::size_t i = 0; i + 1 < p.l_m.size(); ++i) {
     CHECK(p.speed_mps[i] <= result.limit_speed_mps[i] + 1e-12);
     const double accel = (std::pow(p.speed_mps[i + 1], 2) - std::pow(p.speed_mps[i], 2)) /

@@ -94,10 +94,7 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
     return std::min(o.accel_max_mps2,
                     thrust_accel_bounds(geometry[i], V, vehicle, o.margin).second);
   };
-  // Two laps of each pass settle the wrap-around of a closed path.
-  const int laps = periodic ? 2 : 1;
-  for (int lap = 0; lap < laps; ++lap) {
-    if (periodic) v.front() = std::min(v.front(), v.back());
+  const auto forward = [&] {
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const double ds = geometry[i + 1].l_m - geometry[i].l_m;
       // The step's acceleration must suit both of its ends.
@@ -105,15 +102,38 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
       const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
       v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
     }
-  }
-  for (int lap = 0; lap < laps; ++lap) {
-    if (periodic) v.back() = std::min(v.back(), v.front());
+  };
+  const auto backward = [&] {
     for (std::size_t i = n - 1; i > 0; --i) {
       const double ds = geometry[i].l_m - geometry[i - 1].l_m;
       const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
       const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
       v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
     }
+  };
+  if (!periodic || n < 2) {
+    forward();
+    backward();
+  } else {
+    // l = 0 and l = L are one place: each pass goes round until its value there is the same at
+    // both ends. A forward lap only lowers v.back() if its chain from v.front() never meets a
+    // limit, and then (accelerations >= 0) v.back() >= v.front(); likewise backward. So a pass
+    // settles in two or three laps; the cap only guards against rounding.
+    constexpr int kMaxLaps = 8;
+    for (int lap = 0; lap < kMaxLaps; ++lap) {
+      v.front() = std::min(v.front(), v.back());
+      forward();
+      if (v.back() >= v.front()) break;
+    }
+    // Lowering the end keeps every forward step; the backward pass then brakes into it.
+    v.back() = std::min(v.back(), v.front());
+    for (int lap = 0; lap < kMaxLaps; ++lap) {
+      v.back() = std::min(v.back(), v.front());
+      backward();
+      if (v.front() >= v.back()) break;
+    }
+    // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
+    v.front() = v.back() = std::min(v.front(), v.back());
   }
   result.profile.l_m.resize(n);
   for (std::size_t i = 0; i < n; ++i) result.profile.l_m[i] = geometry[i].l_m;

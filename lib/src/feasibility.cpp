@@ -226,6 +226,7 @@ std::string command_label(const Path& path, int command) {
   }
   const CommandSpan& span = path.commands[command];
   const std::string where = span.where.str();
+  if (span.name.empty()) return fmt::format("command {}", command);  // e.g. read from a CSV
   return where.empty() ? fmt::format("command {} ({})", command, span.name)
                        : fmt::format("command {} ({}, {})", command, span.name, where);
 }

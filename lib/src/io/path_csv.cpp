@@ -165,11 +165,10 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
                        fmt::format("expected uniformly spaced samples (step {} m)", path.step_m));
     }
   }
-  // Rebuild the command spans from the command column (names are not in the CSV).
+  // Rebuild the command spans from the command column (kinds and lines are not in the CSV).
   for (const PathSample& s : path.samples) {
     while (static_cast<int>(path.commands.size()) <= s.command) {
-      path.commands.push_back(
-          {fmt::format("command {}", path.commands.size()), s.l_m, s.l_m, 0.0, 0.0, {}});
+      path.commands.push_back({"", s.l_m, s.l_m, 0.0, 0.0, {}});
     }
     CommandSpan& span = path.commands[s.command];
     span.l_end_m = s.l_m;

@@ -78,23 +78,30 @@ void BM_PathCsv(benchmark::State& state) {
 }
 BENCHMARK(BM_PathCsv)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
+// Times writing the path as MCAP with options, then reports MB/s of message data, the file's
+// size and its ratio to the CSV's (scratch names the files).
+void measure_path_mcap(benchmark::State& state, const qpath::Path& path,
+                       const qpath::McapOptions& options, const std::string& scratch) {
+  for (auto _ : state) {
+    qpath::OutputFile out(kScratch + "_" + scratch + "_loop");
+    benchmark::DoNotOptimize(qpath::write_path_mcap(path, out, options));
+  }
+  std::uint64_t data_bytes = 0;
+  const std::uintmax_t file = committed_size(scratch, [&](qpath::OutputFile& out) {
+    data_bytes = qpath::write_path_mcap(path, out, options).message_data_bytes;
+  });
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data_bytes));
+  state.counters["file_MB"] = static_cast<double>(file) / 1e6;
+  state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv_size());
+}
+
 void BM_PathMcap(benchmark::State& state) {
   const qpath::Path& path = race_track();
   qpath::McapOptions options = options_for(static_cast<int>(state.range(0)));
   options.background_compression = state.range(1) != 0;
   state.SetLabel(std::string(qpath::mcap_compression_name(options.compression)) +
                  (options.background_compression ? "" : " inline"));
-  for (auto _ : state) {
-    qpath::OutputFile out(kScratch + "_mcap_loop");
-    benchmark::DoNotOptimize(qpath::write_path_mcap(path, out, options));
-  }
-  std::uint64_t data_bytes = 0;
-  const std::uintmax_t file = committed_size("mcap", [&](qpath::OutputFile& out) {
-    data_bytes = qpath::write_path_mcap(path, out, options).message_data_bytes;
-  });
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data_bytes));
-  state.counters["file_MB"] = static_cast<double>(file) / 1e6;
-  state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv_size());
+  measure_path_mcap(state, path, options, "mcap");
 }
 BENCHMARK(BM_PathMcap)
     ->Args({static_cast<int>(qpath::McapCompression::none), 1})
@@ -110,17 +117,7 @@ void BM_PathMcapZstdLevel(benchmark::State& state) {
   qpath::McapOptions options;
   options.compression = qpath::McapCompression::zstd;
   options.zstd_level = static_cast<int>(state.range(0));
-  for (auto _ : state) {
-    qpath::OutputFile out(kScratch + "_level_loop");
-    benchmark::DoNotOptimize(qpath::write_path_mcap(path, out, options));
-  }
-  std::uint64_t data_bytes = 0;
-  const std::uintmax_t file = committed_size("level", [&](qpath::OutputFile& out) {
-    data_bytes = qpath::write_path_mcap(path, out, options).message_data_bytes;
-  });
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data_bytes));
-  state.counters["file_MB"] = static_cast<double>(file) / 1e6;
-  state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv_size());
+  measure_path_mcap(state, path, options, "level");
 }
 BENCHMARK(BM_PathMcapZstdLevel)
     ->Arg(-3)

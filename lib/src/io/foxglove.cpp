@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <utility>
 
 namespace qpath::foxglove {
 
@@ -35,28 +36,29 @@ void time_schema(JsonWriter& w, std::string_view key, bool duration, std::string
   w.string("description", description).end_object();
 }
 
-void vector3_schema(JsonWriter& w, std::string_view key, std::string_view title,
-                    std::string_view description) {
+// An object schema whose properties are all numbers, each (name, description), all required.
+void number_object_schema(JsonWriter& w, std::string_view key, std::string_view title,
+                          std::string_view description,
+                          std::initializer_list<std::pair<const char*, const char*>> fields) {
   w.begin_object(key).string("title", title).string("description", description);
   w.string("type", "object").begin_object("properties");
-  typed(w, "x", "number", "x coordinate");
-  typed(w, "y", "number", "y coordinate");
-  typed(w, "z", "number", "z coordinate");
+  for (const auto& [name, text] : fields) typed(w, name, "number", text);
   w.end_object();
-  required(w, {"x", "y", "z"});
+  w.begin_array("required");
+  for (const auto& field : fields) w.string(field.first);
+  w.end_array();
   w.end_object();
 }
 
+void vector3_schema(JsonWriter& w, std::string_view key, std::string_view title,
+                    std::string_view description) {
+  number_object_schema(w, key, title, description,
+                       {{"x", "x coordinate"}, {"y", "y coordinate"}, {"z", "z coordinate"}});
+}
+
 void quaternion_schema(JsonWriter& w, std::string_view key, std::string_view description) {
-  w.begin_object(key).string("title", "foxglove.Quaternion").string("description", description);
-  w.string("type", "object").begin_object("properties");
-  typed(w, "x", "number", "x value");
-  typed(w, "y", "number", "y value");
-  typed(w, "z", "number", "z value");
-  typed(w, "w", "number", "w value");
-  w.end_object();
-  required(w, {"x", "y", "z", "w"});
-  w.end_object();
+  number_object_schema(w, key, "foxglove.Quaternion", description,
+                       {{"x", "x value"}, {"y", "y value"}, {"z", "z value"}, {"w", "w value"}});
 }
 
 void pose_schema(JsonWriter& w, std::string_view key, std::string_view description) {
@@ -70,15 +72,11 @@ void pose_schema(JsonWriter& w, std::string_view key, std::string_view descripti
 }
 
 void color_schema(JsonWriter& w, std::string_view key, std::string_view description) {
-  w.begin_object(key).string("title", "foxglove.Color").string("description", description);
-  w.string("type", "object").begin_object("properties");
-  typed(w, "r", "number", "red in [0, 1]");
-  typed(w, "g", "number", "green in [0, 1]");
-  typed(w, "b", "number", "blue in [0, 1]");
-  typed(w, "a", "number", "alpha in [0, 1]");
-  w.end_object();
-  required(w, {"r", "g", "b", "a"});
-  w.end_object();
+  number_object_schema(w, key, "foxglove.Color", description,
+                       {{"r", "red in [0, 1]"},
+                        {"g", "green in [0, 1]"},
+                        {"b", "blue in [0, 1]"},
+                        {"a", "alpha in [0, 1]"}});
 }
 
 // An array of objects of a type qpath never writes (kept loose: items are objects).

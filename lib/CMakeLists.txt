@@ -5,6 +5,8 @@ add_library(qpath
   src/script.cpp
   src/curvature_filter.cpp
   src/path.cpp
+  src/frame_integration.cpp
+  src/command_geometry.cpp
   src/path_generator.cpp
   src/path_summary.cpp
   src/design_session.cpp

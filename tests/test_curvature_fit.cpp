@@ -45,7 +45,9 @@ double bisect_largest(F f, double lo, double hi, double margin) {
 
 TEST_CASE("fit_curvature: race track, hummingbird at 8 m/s, omega_n given", "[fit]") {
   qpath::Script script = script_file("paths/race_track.yaml");
-  for (auto& c : script.commands) c.overrides.omega_n_1pm = 1.0;  // fixed: only kmax is fitted
+  for (auto& c : script.commands) {  // fixed on the turns (straights keep it): only kmax is fitted
+    if (std::holds_alternative<qpath::Turn>(c.kind)) c.overrides.omega_n_1pm = 1.0;
+  }
   const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
   qpath::FitOptions o;
   o.speed_mps = 8.0;

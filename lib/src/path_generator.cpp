@@ -7,7 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "qpath/command_geometry.hpp"
 #include "qpath/curvature_filter.hpp"
+#include "qpath/frame_integration.hpp"
 
 namespace qpath {
 
@@ -17,144 +19,6 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-// An axis closer than this (as the sine of the angle) to the direction of flight is "parallel".
-constexpr double kParallelSine = 1e-6;
-
-// A stretch of path with one desired-curvature law (eq 11 input).
-struct Segment {
-  DesiredCurvature kd;
-  double length_m = 0.0;
-};
-
-// What a command becomes once the frame at its start is known.
-struct ResolvedCommand {
-  std::vector<Segment> segments;
-  double kmax_1pm = 0.0;
-  double omega_n_1pm = 0.0;
-  double length_m() const {
-    double length = 0.0;
-    for (const Segment& s : segments) length += s.length_m;
-    return length;
-  }
-};
-
-// The settings of one command after applying the script's defaults.
-struct Settings {
-  double kmax_1pm, omega_n_1pm, ramp_m;
-};
-
-Settings settings_for(const Command& command, const Defaults& defaults) {
-  return {command.overrides.kmax_1pm.value_or(defaults.kmax_1pm),
-          command.overrides.omega_n_1pm.value_or(defaults.omega_n_1pm),
-          command.overrides.ramp_m.value_or(defaults.ramp_m)};
-}
-
-// Unit curvature direction (k1 + i k2) that turns T right-handed about the part of axis_F
-// perpendicular to T = x_F: (0, -k2, k1) is parallel to (0, n_y, n_z) (DESIGN.md).
-Complex curvature_direction(const Vector3d& axis_F, const Command& command, double l_m) {
-  const double perpendicular = std::hypot(axis_F.y(), axis_F.z());
-  if (perpendicular < kParallelSine * axis_F.norm()) {
-    throw InputError(command.where,
-                     fmt::format("{} axis is parallel to the direction of flight at l = {:.3f} m; "
-                                 "expected an axis with a part perpendicular to the direction",
-                                 command_name(command.kind), l_m));
-  }
-  return Complex(axis_F.z(), -axis_F.y()) / perpendicular;
-}
-
-// A planar turn by angle_rad (signed) with curvature direction `direction`, held at kmax, with
-// linear clothoid ramps of length ramp_m in and out. The held part has length |angle|/K - ramp.
-ResolvedCommand planar_turn(double angle_rad, Complex direction, const Settings& settings,
-                            const Command& command) {
-  ResolvedCommand resolved{{}, settings.kmax_1pm, settings.omega_n_1pm};
-  if (angle_rad < 0.0) direction = -direction;
-  const Complex k_hold = settings.kmax_1pm * direction;
-  const double hold_m = std::abs(angle_rad) / settings.kmax_1pm - settings.ramp_m;
-  if (hold_m < -1e-12) {
-    throw InputError(command.where,
-                     fmt::format("turn of {:.6g} deg is too short for clothoid ramps of {} m at "
-                                 "curvature {} 1/m; expected ramp_m <= {:.6g}",
-                                 std::abs(angle_rad) / kDegToRad, settings.ramp_m,
-                                 settings.kmax_1pm, std::abs(angle_rad) / settings.kmax_1pm));
-  }
-  if (settings.ramp_m > 0.0) {
-    resolved.segments.push_back({{0.0, k_hold / settings.ramp_m, 0.0, 0.0}, settings.ramp_m});
-  }
-  if (hold_m > 0.0) resolved.segments.push_back({{k_hold, 0.0, 0.0, 0.0}, hold_m});
-  if (settings.ramp_m > 0.0) {
-    resolved.segments.push_back({{k_hold, -k_hold / settings.ramp_m, 0.0, 0.0}, settings.ramp_m});
-  }
-  return resolved;
-}
-
-// Climb angle of a direction in NED: positive up [rad].
-double climb_angle(const Vector3d& T_N) {
-  return std::asin(std::clamp(-T_N.z(), -1.0, 1.0));
-}
-
-ResolvedCommand resolve_climb(const Climb& climb, const Settings& settings, const Command& command,
-                              const Quaterniond& q_NF, double l_m) {
-  const Vector3d T_N = q_NF * Vector3d::UnitX();
-  const Vector3d axis_N(-T_N.y(), T_N.x(), 0.0);  // down x T: horizontal, + pitches up
-  if (axis_N.norm() < kParallelSine) {
-    throw InputError(command.where,
-                     fmt::format("climb is undefined while flying vertically (l = {:.3f} m); "
-                                 "expected a direction with a horizontal part",
-                                 l_m));
-  }
-  const double climb_now = climb_angle(T_N);
-  const double change_rad =
-      climb.by_deg ? *climb.by_deg * kDegToRad : *climb.to_deg * kDegToRad - climb_now;
-  const double target = climb_now + change_rad;
-  if (std::abs(target) >= std::numbers::pi / 2) {
-    throw InputError(command.where,
-                     fmt::format("climb would reach {:.6g} deg; expected a climb angle strictly "
-                                 "between -90 and 90 deg (use a turn about a horizontal axis for "
-                                 "a loop)",
-                                 target / kDegToRad));
-  }
-  if (change_rad == 0.0) return {{}, settings.kmax_1pm, settings.omega_n_1pm};
-  const Complex direction = curvature_direction(q_NF.conjugate() * axis_N, command, l_m);
-  return planar_turn(change_rad, direction, settings, command);
-}
-
-// A helix about a fixed axis n: the frame turns at rate Omega about n, i.e. at Omega n_perp in
-// the parallel-transport frame, whose (k1, k2) then rotates at tau = Omega cos(beta) (beta the
-// angle between T and n). The desired curvature is divided by the filter's gain at tau so that the
-// settled, filtered curvature is exactly the helix's.
-ResolvedCommand resolve_helix(const Helix& helix, const Settings& settings, const Command& command,
-                              const Quaterniond& q_NF, double l_m) {
-  const Vector3d n_F = q_NF.conjugate() * helix.axis_N.normalized();
-  const double sin_beta = std::hypot(n_F.y(), n_F.z());
-  curvature_direction(n_F, command, l_m);  // rejects an axis parallel to T
-  const double angle_rad = helix.angle_deg * kDegToRad;
-  const double omega_about_axis = std::copysign(sin_beta / helix.cylinder_radius_m, angle_rad);
-  const double torsion_1pm = omega_about_axis * n_F.x();
-  const Complex k0 = omega_about_axis * Complex(n_F.z(), -n_F.y());
-  const Complex phasor = k0 / filter_gain(settings.omega_n_1pm, torsion_1pm);
-  const double length_m = std::abs(angle_rad / omega_about_axis);
-  return {{{{0.0, 0.0, phasor, torsion_1pm}, length_m}}, std::abs(k0), settings.omega_n_1pm};
-}
-
-// omega_before is the filter frequency of the command before: a straight keeps it unless it sets
-// its own, because the straight carries the exit transient of the turn before it. Switching the
-// filter's frequency while a transient is still running would change the area under the
-// curvature, and a turn would no longer turn by its angle.
-ResolvedCommand resolve(const Command& command, const Defaults& defaults, const Quaterniond& q_NF,
-                        double l_m, double omega_before) {
-  const Settings settings = settings_for(command, defaults);
-  if (const auto* straight = std::get_if<Straight>(&command.kind)) {
-    return {{{{}, straight->length_m}}, 0.0, command.overrides.omega_n_1pm.value_or(omega_before)};
-  }
-  if (const auto* turn = std::get_if<Turn>(&command.kind)) {
-    const Complex direction = curvature_direction(q_NF.conjugate() * turn->axis_N, command, l_m);
-    return planar_turn(turn->angle_deg * kDegToRad, direction, settings, command);
-  }
-  if (const auto* climb = std::get_if<Climb>(&command.kind)) {
-    return resolve_climb(*climb, settings, command, q_NF, l_m);
-  }
-  return resolve_helix(std::get<Helix>(command.kind), settings, command, q_NF, l_m);
-}
 
 // Initial frame: heading about down, then climb about the new right axis (no roll).
 Quaterniond start_frame(const StartPose& start) {
@@ -163,21 +27,10 @@ Quaterniond start_frame(const StartPose& start) {
   return Quaterniond(heading * climb).normalized();
 }
 
-// dq/dl = 1/2 q o (0, omega) (eq 10) for the body-frame rate omega = (0, -k2, k1).
-Quaterniond frame_rate(const Quaterniond& q, Complex k) {
-  const double wy = -k.imag(), wz = k.real();
-  return Quaterniond(0.5 * (-q.y() * wy - q.z() * wz), 0.5 * (q.y() * wz - q.z() * wy),
-                     0.5 * (q.w() * wy - q.x() * wz), 0.5 * (q.w() * wz + q.x() * wy));
-}
-
 // dr/dl = q o (0,1,0,0) o q* (eq 9), written for a not necessarily unit q as in the paper.
 Vector3d tangent(const Quaterniond& q) {
   return {q.w() * q.w() + q.x() * q.x() - q.y() * q.y() - q.z() * q.z(),
           2.0 * (q.x() * q.y() + q.w() * q.z()), 2.0 * (q.x() * q.z() - q.w() * q.y())};
-}
-
-Quaterniond plus(const Quaterniond& a, const Quaterniond& b, double scale) {
-  return Quaterniond(a.coeffs() + scale * b.coeffs());
 }
 
 // The integrator's state while walking along the path.
@@ -190,26 +43,13 @@ struct Cursor {
 };
 
 // One RK4 step of eq 9 and 10 over ds, with the exact filtered curvature at the start (k0),
-// middle (km) and end (k1) of the step. The quaternion is renormalized afterwards.
+// middle (km) and end (k1) of the step: the frame's stages also give the position's.
 void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
-  const Quaterniond& q = c.q_NF;
-  const Quaterniond dq1 = frame_rate(q, k0);
-  const Vector3d dr1 = tangent(q);
-  const Quaterniond q2 = plus(q, dq1, 0.5 * ds);
-  const Quaterniond dq2 = frame_rate(q2, km);
-  const Vector3d dr2 = tangent(q2);
-  const Quaterniond q3 = plus(q, dq2, 0.5 * ds);
-  const Quaterniond dq3 = frame_rate(q3, km);
-  const Vector3d dr3 = tangent(q3);
-  const Quaterniond q4 = plus(q, dq3, ds);
-  const Quaterniond dq4 = frame_rate(q4, k1);
-  const Vector3d dr4 = tangent(q4);
-  c.q_NF = Quaterniond(q.coeffs() +
-                       ds / 6.0 *
-                           (dq1.coeffs() + 2.0 * dq2.coeffs() + 2.0 * dq3.coeffs() + dq4.coeffs()))
-               .normalized();
+  Vector3d dr = Vector3d::Zero();
+  c.q_NF = frame_rk4_step(c.q_NF, k0, km, k1, ds,
+                          [&dr](const Quaterniond& q, double weight) { dr += weight * tangent(q); });
   // Compensated (Kahan) summation keeps the rounding of long paths at the level of one step.
-  const Vector3d increment = ds / 6.0 * (dr1 + 2.0 * dr2 + 2.0 * dr3 + dr4) - c.r_rounding;
+  const Vector3d increment = ds / 6.0 * dr - c.r_rounding;
   const Vector3d sum = c.r_N + increment;
   c.r_rounding = (sum - c.r_N) - increment;
   c.r_N = sum;
@@ -240,10 +80,8 @@ class Integrator {
       : cursor_(start), step_(step_m), out_(out) {}
 
   const Cursor& cursor() const { return cursor_; }
-  // Puts the curvature filter in its settled state for a segment about to start.
-  void settle_on(const Segment& segment, double omega) {
-    cursor_.k = steady_response(segment.kd, omega, 0.0);
-  }
+  // Starts the curvature filter in the given state (a settled start).
+  void set_filter(const CurvatureState& k) { cursor_.k = k; }
 
   void run(const Segment& segment, double omega, int command) {
     const FilterStep half_step(omega, 0.5 * step_);
@@ -314,7 +152,7 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 double known_length_m(const Script& script) {
   double length = 0.0;
   for (const Command& command : script.commands) {
-    const Settings settings = settings_for(command, script.defaults);
+    const CommandSettings settings = settings_for(command, script.defaults);
     if (const auto* straight = std::get_if<Straight>(&command.kind)) length += straight->length_m;
     if (const auto* turn = std::get_if<Turn>(&command.kind)) {
       length += std::abs(turn->angle_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
@@ -348,10 +186,13 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     const Command& command = script.commands[i];
     const Cursor& at = integrator.cursor();
-    const double omega_before =
+    CommandStart command_start;
+    command_start.state = {at.q_NF, at.k};
+    command_start.omega_before_1pm =
         path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
-    const ResolvedCommand resolved =
-        resolve(command, script.defaults, at.q_NF, at.l_m, omega_before);
+    command_start.l_m = at.l_m;
+    command_start.settled_start = i == 0 && script.start.settled;
+    const ResolvedCommand resolved = resolve_command(command, script.defaults, command_start);
     const double l_end = at.l_m + resolved.length_m();
     const double samples_needed = l_end / step_m + 2.0;
     if (samples_needed > static_cast<double>(options.max_samples)) {
@@ -362,9 +203,7 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
     }
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
                              resolved.omega_n_1pm, command.where});
-    if (i == 0 && script.start.settled && !resolved.segments.empty()) {
-      integrator.settle_on(resolved.segments.front(), resolved.omega_n_1pm);
-    }
+    if (resolved.settled_state) integrator.set_filter(*resolved.settled_state);
     for (const Segment& segment : resolved.segments) {
       integrator.run(segment, resolved.omega_n_1pm, static_cast<int>(i));
     }

@@ -1,0 +1,87 @@
+#pragma once
+// The parallel-transport frame driven by the filtered curvature: one RK4 step of eq 10 (shared by
+// the path generator and the command solver), and the frame after a stretch of desired curvature
+// or after the filter's transient has died out ("settled"), without sampling a path.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "qpath/curvature_filter.hpp"
+
+namespace qpath {
+
+//! A stretch of path with one desired-curvature law (the input of eq 11).
+struct Segment {
+  DesiredCurvature kd;
+  double length_m = 0.0;  //!< [m]
+};
+
+//! The frame and the curvature filter's state at one place on a path.
+struct FrameState {
+  Eigen::Quaterniond q_NF = Eigen::Quaterniond::Identity();  //!< F -> N, unit
+  CurvatureState k;                                          //!< filtered curvature and k'
+  Eigen::Vector3d T() const { return q_NF * Eigen::Vector3d::UnitX(); }  //!< tangent, eq 1
+};
+
+//! dq/dl = 1/2 q o (0, 0, -k2, k1), eq 10 (q need not be unit).
+inline Eigen::Quaterniond frame_rate(const Eigen::Quaterniond& q, Complex k) {
+  const double wy = -k.imag(), wz = k.real();
+  return Eigen::Quaterniond(0.5 * (-q.y() * wy - q.z() * wz), 0.5 * (q.y() * wz - q.z() * wy),
+                            0.5 * (q.w() * wy - q.x() * wz), 0.5 * (q.w() * wz + q.x() * wy));
+}
+
+//! One classical RK4 step of eq 10 over ds, with the exact filtered curvature at the start (k0),
+//! middle (km) and end (k1) of the step; returns q after the step, renormalized. on_stage(q_i, w_i)
+//! is called with each stage's quaternion and RK4 weight (1, 2, 2, 1), e.g. to integrate eq 9.
+template <class OnStage>
+inline Eigen::Quaterniond frame_rk4_step(const Eigen::Quaterniond& q, Complex k0, Complex km,
+                                         Complex k1, double ds, OnStage&& on_stage) {
+  auto plus = [](const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double scale) {
+    return Eigen::Quaterniond(a.coeffs() + scale * b.coeffs());
+  };
+  const Eigen::Quaterniond dq1 = frame_rate(q, k0);
+  on_stage(q, 1.0);
+  const Eigen::Quaterniond q2 = plus(q, dq1, 0.5 * ds);
+  const Eigen::Quaterniond dq2 = frame_rate(q2, km);
+  on_stage(q2, 2.0);
+  const Eigen::Quaterniond q3 = plus(q, dq2, 0.5 * ds);
+  const Eigen::Quaterniond dq3 = frame_rate(q3, km);
+  on_stage(q3, 2.0);
+  const Eigen::Quaterniond q4 = plus(q, dq3, ds);
+  const Eigen::Quaterniond dq4 = frame_rate(q4, k1);
+  on_stage(q4, 1.0);
+  return Eigen::Quaterniond(q.coeffs() + ds / 6.0 *
+                                             (dq1.coeffs() + 2.0 * dq2.coeffs() +
+                                              2.0 * dq3.coeffs() + dq4.coeffs()))
+      .normalized();
+}
+
+//! The same step for the frame alone.
+inline Eigen::Quaterniond frame_rk4_step(const Eigen::Quaterniond& q, Complex k0, Complex km,
+                                         Complex k1, double ds) {
+  return frame_rk4_step(q, k0, km, k1, ds, [](const Eigen::Quaterniond&, double) {});
+}
+
+//! The frame rotated by the constant curvature k over the arclength s (exact: a rotation about
+//! the fixed F axis (0, -k2, k1) by |k| s).
+Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, Complex k,
+                                                double s_m);
+
+//! The frame and filter state after the segments, starting from x, with the filter at omega
+//! (eq 10, 11). RK4 with steps of at most max_step_m (and finer where the curvature or the filter
+//! is fast); where a constant segment's filter has settled the rest is rotated exactly.
+FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, double omega_n_1pm,
+                           double max_step_m = 0.01);
+
+//! The frame once the filter's transient from x has died out with zero desired curvature:
+//! where a straight after this point would point (eq 10, 11). Exact rotation by the pending area
+//! (k' + 2 w k) / w^2 when the transient stays in one plane, integrated otherwise.
+FrameState settle_frame(const FrameState& x, double omega_n_1pm);
+
+//! The rotation still to come from the filter's transient with zero input, as a complex area:
+//! the integral of k from here on, (k' + 2 w k) / w^2 [rad].
+Complex pending_area(const CurvatureState& x, double omega_n_1pm);
+
+}  // namespace qpath

@@ -7,9 +7,10 @@
 using namespace qpath::test;
 
 TEST_CASE("pathsim: progress on a terminal only, erased at the end") {
-  // 150 laps of the race track take more than a second, the point where progress appears.
-  const std::string flight =
-      tool("pathsim") + " " + source_path("paths/race_track.yaml") + " --speed 8 --laps 150";
+  // Progress appears after QPATH_PROGRESS_DELAY seconds (default 1), here at once; 60 laps of the
+  // race track take long enough for some updates (every 200 ms) on any machine.
+  const std::string flight = "QPATH_PROGRESS_DELAY=0 " + tool("pathsim") + " " +
+                             source_path("paths/race_track.yaml") + " --speed 8 --laps 60";
   const ToolResult piped = run_tool(flight);
   CHECK(piped.exit_code == 0);
   CHECK(piped.err.find('\r') == std::string::npos);

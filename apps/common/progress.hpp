@@ -1,11 +1,13 @@
 #pragma once
 // Progress of a long run on stderr: shown only when stderr is a terminal and the run has already
-// taken a second, updated at most five times a second, erased when done. Silent in pipes and CI.
+// taken a second (QPATH_PROGRESS_DELAY seconds, as git's GIT_PROGRESS_DELAY), updated at most five
+// times a second, erased when done. Silent in pipes and CI.
 
 #include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <fmt/format.h>
@@ -17,6 +19,7 @@ class Progress {
   explicit Progress(std::string label)
       : label_(std::move(label)),
         terminal_(::isatty(STDERR_FILENO) != 0),
+        delay_(delay_from_environment()),
         start_(std::chrono::steady_clock::now()),
         last_(start_) {}
   Progress(const Progress&) = delete;
@@ -30,7 +33,7 @@ class Progress {
   void update(double fraction) {
     if (!terminal_) return;
     const auto now = std::chrono::steady_clock::now();
-    if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(200)) {
+    if (now - start_ < delay_ || now - last_ < std::chrono::milliseconds(200)) {
       return;
     }
     last_ = now;
@@ -40,8 +43,17 @@ class Progress {
   }
 
  private:
+  static std::chrono::duration<double> delay_from_environment() {
+    const char* text = std::getenv("QPATH_PROGRESS_DELAY");
+    char* end = nullptr;
+    const double seconds = text ? std::strtod(text, &end) : 1.0;
+    const bool valid = text == nullptr || (end != text && *end == '\0' && seconds >= 0.0);
+    return std::chrono::duration<double>(valid ? seconds : 1.0);
+  }
+
   std::string label_;
   bool terminal_;
+  std::chrono::duration<double> delay_;
   bool shown_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };

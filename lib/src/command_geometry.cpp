@@ -4,8 +4,8 @@
 #include <numbers>
 #include <utility>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 namespace qpath {
 
@@ -27,7 +27,9 @@ constexpr double kCoplanar = 1e-15;
 // Lengths of 1/omega_n after which a helix's filter has settled (e^-45 * 46 < 1e-17).
 constexpr double kSettleLengths = 45.0;
 
-double degrees(double rad) { return rad / kDegToRad; }
+double degrees(double rad) {
+  return rad / kDegToRad;
+}
 
 // Two unit vectors that complete the unit vector v to an orthonormal basis.
 std::pair<Vector3d, Vector3d> perpendicular_basis(const Vector3d& v) {
@@ -53,7 +55,7 @@ Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix
     const Vector dx = jacobian.fullPivLu().solve(-r);
     double t = 1.0;
     Vector next = x + dx, r_next = residual(next);
-    for (int k = 0; k < 30 && !(r_next.norm() < r.norm()); ++k) {
+    for (int k = 0; k < 8 && !(r_next.norm() < r.norm()); ++k) {
       t *= 0.5;
       next = x + t * dx;
       r_next = residual(next);
@@ -81,40 +83,64 @@ Complex curvature_direction(const Vector3d& axis_F, const Command& command, doub
   return Complex(axis_F.z(), -axis_F.y()) / perpendicular;
 }
 
-// A planar turn whose desired curvature integrates to the complex area: held at kmax in the
-// area's direction, with linear clothoid ramps of ramp_m in and out (area K (hold + ramp)).
-std::vector<Segment> planar_segments(Complex area, const CommandSettings& s) {
-  const Complex k_hold = s.kmax_1pm * area / std::abs(area);
+// The first length_m metres of segments (front) or the rest after them (back), splitting the
+// segment that straddles the cut.
+std::vector<Segment> split_segments(const std::vector<Segment>& segments, double length_m,
+                                    bool front) {
+  std::vector<Segment> out;
+  double l = 0.0;
+  for (const Segment& segment : segments) {
+    const double cut = std::clamp(length_m - l, 0.0, segment.length_m);
+    l += segment.length_m;
+    if (front && cut > 0.0) out.push_back({segment.kd, cut});
+    if (!front && cut < segment.length_m) {
+      DesiredCurvature later = segment.kd;
+      later.offset += later.slope * cut;
+      out.push_back({later, segment.length_m - cut});
+    }
+  }
+  return out;
+}
+
+// A planar turn whose desired curvature integrates to the signed area along the unit direction
+// d: held at kmax, with linear clothoid ramps of ramp_m in and out (area K (hold + ramp)). The
+// last kick_m metres carry a binormal part i c: a small rotation out of the plane at the exit.
+std::vector<Segment> planar_segments(double area, Complex d, const CommandSettings& s,
+                                     double kick_m = 0.0, double c = 0.0) {
+  const Complex k_hold = s.kmax_1pm * (area < 0.0 ? -d : d);
   const double hold_m = std::max(0.0, std::abs(area) / s.kmax_1pm - s.ramp_m);
   std::vector<Segment> segments;
   if (s.ramp_m > 0.0) segments.push_back({{0.0, k_hold / s.ramp_m, 0.0, 0.0}, s.ramp_m});
   if (hold_m > 0.0) segments.push_back({{k_hold, 0.0, 0.0, 0.0}, hold_m});
   if (s.ramp_m > 0.0) segments.push_back({{k_hold, -k_hold / s.ramp_m, 0.0, 0.0}, s.ramp_m});
-  return segments;
+  if (c == 0.0 || kick_m <= 0.0) return segments;
+  const double length_m = hold_m + 2.0 * s.ramp_m;
+  std::vector<Segment> kicked = split_segments(segments, length_m - kick_m, true);
+  for (Segment exit : split_segments(segments, length_m - kick_m, false)) {
+    exit.kd.offset *= Complex(1.0, c);
+    exit.kd.slope *= Complex(1.0, c);
+    kicked.push_back(exit);
+  }
+  return kicked;
 }
 
 // Rejects a turn whose area does not leave room for its ramps.
-void check_ramps(Complex area, double angle_rad, Complex jump, const CommandSettings& s,
-                 const CommandStart& start, const Command& command) {
+void check_ramps(double area, const CommandSettings& s, const Command& command) {
   if (std::abs(area) / s.kmax_1pm - s.ramp_m >= -1e-12) return;
-  const std::string makeup =
-      std::abs(jump) > 1e-9
-          ? fmt::format(" (with {:.3g} deg that changing omega_n_1pm from {} to {} takes from the "
-                        "transient before it)",
-                        degrees(std::abs(jump)), start.omega_before_1pm, s.omega_n_1pm)
-          : "";
   throw InputError(command.where,
-                   fmt::format("{} of {:.6g} deg{} is too short for clothoid ramps of {} m at "
+                   fmt::format("{} of {:.6g} deg is too short for clothoid ramps of {} m at "
                                "curvature {} 1/m; expected ramp_m <= {:.6g}",
-                               command_name(command.kind), degrees(std::abs(angle_rad)), makeup,
-                               s.ramp_m, s.kmax_1pm, std::abs(area) / s.kmax_1pm));
+                               command_name(command.kind), degrees(std::abs(area)), s.ramp_m,
+                               s.kmax_1pm, std::abs(area) / s.kmax_1pm));
 }
 
 // A planar turn by angle_rad about axis_N (its part perpendicular to the reference direction).
 // The reference is where the path before it settles; the turn's own settled end must be the
-// reference direction turned by the angle. The area is angle minus the jump of the pending area
-// when omega_n changes (closed form, exact while the inherited transient lies in the turn's
-// plane); otherwise Newton on the complex area against the settled end direction.
+// reference direction turned by the angle. Its desired curvature has the angle as its area
+// (closed form, exact while the transients it inherits lie in its plane). A transient out of the
+// plane is corrected by Newton on the settled end direction, over the area and a binormal kick on
+// the turn's last 2/omega_n metres (the plane's tilt would not do: at 180 deg the end direction
+// does not depend on it).
 ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const CommandSettings& s,
                                const Command& command, const CommandStart& start,
                                const FrameState& reference) {
@@ -122,43 +148,64 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
   Vector3d u = axis_N - axis_N.dot(T_ref) * T_ref;
   if (u.norm() < kParallelSine * axis_N.norm()) parallel_axis_error(command, start.l_m);
   u.normalize();
-  const FrameState& x = start.state;
-  const Complex d0 = curvature_direction(x.q_NF.conjugate() * u, command, start.l_m);
-  const double w = s.omega_n_1pm, w_before = start.omega_before_1pm;
-  const Complex jump = pending_area(x.k, w) - pending_area(x.k, w_before);
-  Complex area = angle_rad * d0 - jump;
-  const double out_of_plane = std::abs((x.k.k * std::conj(d0)).imag()) / w_before +
-                              std::abs((x.k.dk * std::conj(d0)).imag()) / (w_before * w_before);
-  if (out_of_plane > kCoplanar) {
+  const double w = s.omega_n_1pm;
+  const FrameState x{start.state.q_NF, hand_over(start.state.filter, start.omega_before_1pm, w)};
+  const Complex d = curvature_direction(x.q_NF.conjugate() * u, command, start.l_m);
+  // Each command's filtered curvature has the area of its desired curvature (eq 11 is linear and
+  // every command's transient decays at its own omega_n), so in the plane the area is the angle.
+  double area = angle_rad;
+  double kick_m = 0.0, c = 0.0;
+  check_ramps(area, s, command);
+  if (out_of_plane(x.filter, w, d) > kCoplanar) {
     const Vector3d target = Eigen::AngleAxisd(angle_rad, u) * T_ref;
     const auto [e1, e2] = perpendicular_basis(target);
-    const auto residual = [&](const Vector2d& a) {
-      const Complex trial(a[0], a[1]);
-      const Vector3d T = settle_frame(integrate_frame(x, planar_segments(trial, s), w), w).T();
-      return Vector2d(T.dot(e1), T.dot(e2));
+    kick_m = std::min(2.0 / w, 0.5 * (std::abs(area) / s.kmax_1pm + s.ramp_m));
+    // The turn up to well before its exit is the same for every trial: integrate it once.
+    const double prefix_m = std::max(0.0, 0.5 * std::abs(area) / s.kmax_1pm - kick_m);
+    const FrameState before_exit =
+        integrate_frame(x, split_segments(planar_segments(area, d, s), prefix_m, true), w);
+    const auto end_of = [&](double a, double kick) {
+      const std::vector<Segment> segments = planar_segments(a, d, s, kick_m, kick);
+      const bool same_front =
+          (a > 0.0) == (area > 0.0) && std::abs(a) / s.kmax_1pm - kick_m - s.ramp_m >= prefix_m;
+      return same_front ? integrate_frame(before_exit, split_segments(segments, prefix_m, false), w)
+                        : integrate_frame(x, segments, w);
+    };
+    // The rotation from the target to the reached direction (unique up to 180 deg).
+    const auto residual = [&](const Vector2d& v) {
+      const Vector3d T = settle_frame(end_of(v[0], v[1]), w).T();
+      const Vector3d axis = target.cross(T);
+      const double sine = axis.norm();
+      const Vector3d rotation = sine > 0.0 ? axis * (std::atan2(sine, target.dot(T)) / sine)
+                                           : Vector3d(target.dot(T) < 0.0 ? e1 * 3.0 : e1 * 0.0);
+      return Vector2d(rotation.dot(e1), rotation.dot(e2));
     };
     double norm = 0.0;
-    const Vector2d solved = solve_newton<2>(residual, Vector2d(area.real(), area.imag()),
-                                            Vector2d::Constant(std::abs(area) + 1e-3), &norm);
-    area = Complex(solved[0], solved[1]);
-    const Vector3d reached = settle_frame(integrate_frame(x, planar_segments(area, s), w), w).T();
+    const Vector2d solved =
+        solve_newton<2>(residual, Vector2d(area, 0.0), Vector2d(std::abs(area) + 1e-3, 1.0), &norm);
+    area = solved[0];
+    c = solved[1];
+    const Vector3d reached = settle_frame(end_of(area, c), w).T();
     if (!(norm < kAccepted) || reached.dot(target) < 0.5) {
-      throw InputError(command.where,
-                       fmt::format("cannot make the {} at l = {:.3f} m turn by exactly {:.6g} deg "
-                                   "after the transient of the command before it (off by {:.3g} "
-                                   "deg); expected a straight before it",
-                                   command_name(command.kind), start.l_m, degrees(angle_rad),
-                                   degrees(norm)));
+      throw InputError(
+          command.where,
+          fmt::format("cannot make the {} at l = {:.3f} m turn by exactly {:.6g} deg "
+                      "after the transient of the command before it (off by {:.3g} "
+                      "deg); expected a straight before it",
+                      command_name(command.kind), start.l_m, degrees(angle_rad), degrees(norm)));
     }
   }
-  check_ramps(area, angle_rad, jump, s, start, command);
-  ResolvedCommand resolved{planar_segments(area, s), s.kmax_1pm, w, std::nullopt};
-  if (start.settled_start) resolved.settled_state = steady_response(resolved.segments[0].kd, w, 0.0);
+  check_ramps(area, s, command);
+  ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c), s.kmax_1pm, w, std::nullopt};
+  if (start.settled_start)
+    resolved.settled_state = steady_response(resolved.segments[0].kd, w, 0.0);
   return resolved;
 }
 
 // Climb angle of a direction in NED: positive up [rad].
-double climb_angle(const Vector3d& T_N) { return std::asin(std::clamp(-T_N.z(), -1.0, 1.0)); }
+double climb_angle(const Vector3d& T_N) {
+  return std::asin(std::clamp(-T_N.z(), -1.0, 1.0));
+}
 
 // A climb is a planar turn about the horizontal axis down x T of the reference direction, by the
 // change that takes the reference's climb angle to the one asked for.
@@ -209,7 +256,7 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const double rate = std::copysign(sin_beta / helix.cylinder_radius_m, angle_rad);  // Omega
   const double torsion = rate * cos_beta;
   const double curvature = std::abs(rate) * sin_beta;
-  const FrameState& x = start.state;
+  const FrameState x{start.state.q_NF, hand_over(start.state.filter, start.omega_before_1pm, w)};
   const Complex k0 = std::copysign(curvature, angle_rad) *
                      curvature_direction(x.q_NF.conjugate() * n, command, start.l_m);
   const Complex phasor = k0 / filter_gain(w, torsion);
@@ -233,11 +280,15 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
                                 piece(entry, length_m - edge_m, length_m, c2)};
   };
   const auto [e1, e2] = perpendicular_basis(n);
+  // Settled: past the slowest transient, the helix's own or one it inherits.
+  double slowest = w;
+  for (const Transient& t : x.filter.inherited) slowest = std::min(slowest, t.omega_n_1pm);
   const auto axis_residual = [&](const Vector2d& entry) {
-    std::vector<Segment> continued = law(entry, 2.0 * edge_m + kSettleLengths / w, 0.0);
+    std::vector<Segment> continued = law(entry, 2.0 * edge_m + kSettleLengths / slowest, 0.0);
     continued.pop_back();
     const FrameState end = integrate_frame(x, continued, w);
-    const Vector3d darboux_F(torsion, -end.k.k.imag(), end.k.k.real());
+    const Complex k = end.filter.k();
+    const Vector3d darboux_F(torsion, -k.imag(), k.real());
     const Vector3d axis = end.q_NF * darboux_F / rate;
     return Vector2d(axis.dot(e1), axis.dot(e2));
   };
@@ -255,17 +306,16 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const Vector3d u1 = (T_ref - cos_beta * n).normalized(), u2 = n.cross(u1);
   // The helix up to a little before its nominal exit, integrated once for all trial lengths.
   const double prefix_m = std::max(edge_m, nominal_length - 2.0 * edge_m);
-  const FrameState before_exit =
-      integrate_frame(x, {law(entry, 3.0 * edge_m, 0.0)[0], piece(entry, edge_m, prefix_m, 0.0)}, w);
+  const FrameState before_exit = integrate_frame(
+      x, {law(entry, 3.0 * edge_m, 0.0)[0], piece(entry, edge_m, prefix_m, 0.0)}, w);
   const auto exit_residual = [&](const Vector2d& v) {
     if (v[0] < 3.0 * edge_m) return Vector2d(1e3, 1e3);  // too short: worse than any solution
-    const FrameState end =
-        v[0] - edge_m >= prefix_m
-            ? integrate_frame(before_exit,
-                              {piece(entry, prefix_m, v[0] - edge_m, 0.0),
-                               piece(entry, v[0] - edge_m, v[0], v[1])},
-                              w)
-            : integrate_frame(x, law(entry, v[0], v[1]), w);
+    const FrameState end = v[0] - edge_m >= prefix_m
+                               ? integrate_frame(before_exit,
+                                                 {piece(entry, prefix_m, v[0] - edge_m, 0.0),
+                                                  piece(entry, v[0] - edge_m, v[0], v[1])},
+                                                 w)
+                               : integrate_frame(x, law(entry, v[0], v[1]), w);
     const Vector3d T = settle_frame(end, w).T();
     const double azimuth = std::atan2(T.dot(u2), T.dot(u1));
     return Vector2d(std::remainder(azimuth - angle_rad, 2.0 * std::numbers::pi) * sin_beta,
@@ -299,13 +349,13 @@ CommandSettings settings_for(const Command& command, const Defaults& defaults) {
 ResolvedCommand resolve_command(const Command& command, const Defaults& defaults,
                                 const CommandStart& start) {
   if (const auto* straight = std::get_if<Straight>(&command.kind)) {
-    // A straight carries the exit transient of the command before it, so it keeps that
-    // command's filter frequency: another one would change how far that command turns.
+    // A straight has no curvature of its own to filter; it carries the transient of the
+    // command before it at that command's omega_n.
     if (command.overrides.omega_n_1pm) {
       throw InputError(command.where,
-                       "a straight keeps the omega_n_1pm of the command before it (it carries "
-                       "that command's exit transient); expected omega_n_1pm on turns, climbs "
-                       "and helices only");
+                       "a straight has no curvature to filter, so omega_n_1pm would do nothing "
+                       "there (the transient it carries keeps the omega_n of the command before "
+                       "it); expected omega_n_1pm on turns, climbs and helices only");
     }
     return {{{{}, straight->length_m}}, 0.0, start.omega_before_1pm, std::nullopt};
   }

@@ -20,17 +20,75 @@ bool is_constant(const DesiredCurvature& kd) {
 }
 
 // Largest curvature or rate on the segment, for the step size [1/m].
-double fastest_scale(const Segment& segment, double omega) {
+double fastest_scale(const Segment& segment, const FilterState& filter, double omega) {
   const DesiredCurvature& kd = segment.kd;
-  return std::max({omega, std::abs(kd.offset) + std::abs(kd.slope) * segment.length_m +
-                              std::abs(kd.phasor) * std::abs(filter_gain(omega, kd.rate_1pm)),
-                   std::abs(kd.rate_1pm)});
+  double scale = std::max({omega, std::abs(kd.rate_1pm),
+                           std::abs(kd.offset) + std::abs(kd.slope) * segment.length_m +
+                               std::abs(kd.phasor) * std::abs(filter_gain(omega, kd.rate_1pm)) +
+                               std::abs(filter.k())});
+  for (const Transient& t : filter.inherited) scale = std::max(scale, t.omega_n_1pm);
+  return scale;
+}
+
+// Size of a transient as the rotation it still has to give [rad].
+double transient_size(const CurvatureState& x, double omega) {
+  return std::abs(x.k) / omega + std::abs(x.dk) / (omega * omega);
+}
+
+// The part of a transient across the unit complex direction, as a rotation [rad].
+double off_direction(const CurvatureState& x, double omega, Complex direction) {
+  return std::abs((x.k * std::conj(direction)).imag()) / omega +
+         std::abs((x.dk * std::conj(direction)).imag()) / (omega * omega);
 }
 
 }  // namespace
 
+Complex FilterState::k() const {
+  Complex total = active.k;
+  for (const Transient& t : inherited) total += t.x.k;
+  return total;
+}
+
+Complex FilterState::dk() const {
+  Complex total = active.dk;
+  for (const Transient& t : inherited) total += t.x.dk;
+  return total;
+}
+
+Complex FilterState::ddk(Complex k_desired, double omega_n_1pm) const {
+  Complex total = curvature_second_derivative(active, k_desired, omega_n_1pm);
+  for (const Transient& t : inherited) {
+    total += curvature_second_derivative(t.x, 0.0, t.omega_n_1pm);
+  }
+  return total;
+}
+
+FilterState hand_over(FilterState filter, double omega_before, double omega_new) {
+  std::erase_if(filter.inherited, [](const Transient& t) {
+    return transient_size(t.x, t.omega_n_1pm) < kSettledArea;
+  });
+  if (omega_new == omega_before) return filter;
+  if (transient_size(filter.active, omega_before) >= kSettledArea) {
+    filter.inherited.push_back({filter.active, omega_before});
+  }
+  filter.active = {};
+  return filter;
+}
+
 Complex pending_area(const CurvatureState& x, double omega_n_1pm) {
   return (x.dk + 2.0 * omega_n_1pm * x.k) / (omega_n_1pm * omega_n_1pm);
+}
+
+Complex pending_area(const FilterState& filter, double omega_n_1pm) {
+  Complex total = pending_area(filter.active, omega_n_1pm);
+  for (const Transient& t : filter.inherited) total += pending_area(t.x, t.omega_n_1pm);
+  return total;
+}
+
+double out_of_plane(const FilterState& filter, double omega, Complex direction) {
+  double total = off_direction(filter.active, omega, direction);
+  for (const Transient& t : filter.inherited) total += off_direction(t.x, t.omega_n_1pm, direction);
+  return total;
 }
 
 Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, Complex k,
@@ -43,27 +101,36 @@ Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, 
 
 FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, double omega,
                            double max_step_m) {
+  const DesiredCurvature none;
   for (const Segment& segment : segments) {
     if (!(segment.length_m > 0.0)) continue;
-    const double h = std::min(max_step_m, kStepPerScale / fastest_scale(segment, omega));
+    FilterState& f = x.filter;
+    const double h = std::min(max_step_m, kStepPerScale / fastest_scale(segment, f, omega));
     const auto steps = static_cast<long long>(std::ceil(segment.length_m / h));
     const double ds = segment.length_m / static_cast<double>(steps);
     const FilterStep half(omega, 0.5 * ds);
+    std::vector<FilterStep> inherited_half;
+    for (const Transient& t : f.inherited) inherited_half.emplace_back(t.omega_n_1pm, 0.5 * ds);
     const bool constant = is_constant(segment.kd);
     double s = 0.0;
     for (long long i = 0; i < steps; ++i) {
-      if (constant && std::abs(x.k.k - segment.kd.offset) / omega + std::abs(x.k.dk) /
-                                                                         (omega * omega) <
-                          kSettledArea) {
+      if (constant && f.inherited.empty() &&
+          transient_size({f.active.k - segment.kd.offset, f.active.dk}, omega) < kSettledArea) {
         // Settled on a constant input: the rest is a rotation about a fixed axis.
         x.q_NF = rotate_by_constant_curvature(x.q_NF, segment.kd.offset, segment.length_m - s);
-        x.k = {segment.kd.offset, 0.0};
+        f.active = {segment.kd.offset, 0.0};
         break;
       }
-      const CurvatureState middle = half.advance(x.k, segment.kd, s);
-      const CurvatureState end = half.advance(middle, segment.kd, s + 0.5 * ds);
-      x.q_NF = frame_rk4_step(x.q_NF, x.k.k, middle.k, end.k, ds);
-      x.k = end;
+      const Complex k0 = f.k();
+      const CurvatureState middle = half.advance(f.active, segment.kd, s);
+      f.active = half.advance(middle, segment.kd, s + 0.5 * ds);
+      Complex km = middle.k;
+      for (std::size_t j = 0; j < f.inherited.size(); ++j) {
+        const CurvatureState mid = inherited_half[j].advance(f.inherited[j].x, none, 0.0);
+        km += mid.k;
+        f.inherited[j].x = inherited_half[j].advance(mid, none, 0.0);
+      }
+      x.q_NF = frame_rk4_step(x.q_NF, k0, km, f.k(), ds);
       s = static_cast<double>(i + 1) * ds;
     }
   }
@@ -71,17 +138,16 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
 }
 
 FrameState settle_frame(const FrameState& x, double omega) {
-  const Complex area = pending_area(x.k, omega);
-  // The transient (A + B s) e^(-w s) stays in one plane when k and k' are parallel.
-  const double out_of_plane =
-      std::abs((x.k.k * std::conj(x.k.dk)).imag()) / (omega * omega * omega);
-  if (out_of_plane < kSettledArea) {
+  const Complex area = pending_area(x.filter, omega);
+  // The transients (A + B s) e^(-w s) stay in one plane when all their k and k' are parallel.
+  const Complex direction = std::abs(area) > 0.0 ? area / std::abs(area) : Complex(1.0, 0.0);
+  double slowest = omega;
+  for (const Transient& t : x.filter.inherited) slowest = std::min(slowest, t.omega_n_1pm);
+  if (out_of_plane(x.filter, omega, direction) < kSettledArea) {
     return {rotate_by_constant_curvature(x.q_NF, area, 1.0), {}};
   }
-  FrameState settled = integrate_frame(x, {{{}, kSettleLengths / omega}}, omega);
-  settled.q_NF = rotate_by_constant_curvature(settled.q_NF, pending_area(settled.k, omega), 1.0);
-  settled.k = {};
-  return settled;
+  const FrameState settled = integrate_frame(x, {{{}, kSettleLengths / slowest}}, omega);
+  return {rotate_by_constant_curvature(settled.q_NF, pending_area(settled.filter, omega), 1.0), {}};
 }
 
 }  // namespace qpath

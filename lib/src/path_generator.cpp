@@ -39,15 +39,16 @@ struct Cursor {
   Vector3d r_N = Vector3d::Zero();
   Vector3d r_rounding = Vector3d::Zero();  // what the compensated sum of r has not added yet
   Quaterniond q_NF = Quaterniond::Identity();
-  CurvatureState k;
+  FilterState filter;
 };
 
 // One RK4 step of eq 9 and 10 over ds, with the exact filtered curvature at the start (k0),
 // middle (km) and end (k1) of the step: the frame's stages also give the position's.
 void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
   Vector3d dr = Vector3d::Zero();
-  c.q_NF = frame_rk4_step(c.q_NF, k0, km, k1, ds,
-                          [&dr](const Quaterniond& q, double weight) { dr += weight * tangent(q); });
+  c.q_NF = frame_rk4_step(c.q_NF, k0, km, k1, ds, [&dr](const Quaterniond& q, double weight) {
+    dr += weight * tangent(q);
+  });
   // Compensated (Kahan) summation keeps the rounding of long paths at the level of one step.
   const Vector3d increment = ds / 6.0 * dr - c.r_rounding;
   const Vector3d sum = c.r_N + increment;
@@ -57,15 +58,16 @@ void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
 
 PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega,
                        int command) {
-  const Complex ddk = curvature_second_derivative(c.k, kd.at(s_m), omega);
+  const Complex ddk = c.filter.ddk(kd.at(s_m), omega);
+  const Complex k = c.filter.k(), dk = c.filter.dk();
   PathSample sample;
   sample.l_m = c.l_m;
   sample.r_N = c.r_N;
   sample.q_NF = c.q_NF;
-  sample.k1 = c.k.k.real();
-  sample.k2 = c.k.k.imag();
-  sample.dk1 = c.k.dk.real();
-  sample.dk2 = c.k.dk.imag();
+  sample.k1 = k.real();
+  sample.k2 = k.imag();
+  sample.dk1 = dk.real();
+  sample.dk2 = dk.imag();
   sample.ddk1 = ddk.real();
   sample.ddk2 = ddk.imag();
   sample.command = command;
@@ -81,10 +83,18 @@ class Integrator {
 
   const Cursor& cursor() const { return cursor_; }
   // Starts the curvature filter in the given state (a settled start).
-  void set_filter(const CurvatureState& k) { cursor_.k = k; }
+  void set_filter(const CurvatureState& k) { cursor_.filter.active = k; }
+  // Switches the filter's natural frequency for the next command (see hand_over).
+  void hand_over(double omega_before, double omega_new) {
+    cursor_.filter = qpath::hand_over(std::move(cursor_.filter), omega_before, omega_new);
+  }
 
   void run(const Segment& segment, double omega, int command) {
     const FilterStep half_step(omega, 0.5 * step_);
+    std::vector<FilterStep> inherited_half_step;
+    for (const Transient& t : cursor_.filter.inherited) {
+      inherited_half_step.emplace_back(t.omega_n_1pm, 0.5 * step_);
+    }
     const double l_begin = cursor_.l_m;
     const double l_end = l_begin + segment.length_m;
     double s = 0.0;
@@ -103,10 +113,28 @@ class Integrator {
       // From one grid point to the next: the precomputed step (up to rounding, ds = step).
       const bool regular = on_grid && next_l == grid_l;
       const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * ds);
-      const CurvatureState middle = half.advance(cursor_.k, segment.kd, s);
+      FilterState& filter = cursor_.filter;
+      const CurvatureState middle = half.advance(filter.active, segment.kd, s);
       const CurvatureState end = half.advance(middle, segment.kd, s + 0.5 * ds);
-      frame_step(cursor_, cursor_.k.k, middle.k, end.k, ds);
-      cursor_.k = end;
+      if (filter.inherited.empty()) {
+        frame_step(cursor_, filter.active.k, middle.k, end.k, ds);
+        filter.active = end;
+      } else {
+        // Transients of earlier commands at other omega_n decay alongside (zero input).
+        const Complex k0 = filter.k();
+        Complex km = middle.k;
+        filter.active = end;
+        for (std::size_t j = 0; j < filter.inherited.size(); ++j) {
+          const FilterStep inherited_half =
+              regular ? inherited_half_step[j]
+                      : FilterStep(filter.inherited[j].omega_n_1pm, 0.5 * ds);
+          CurvatureState& x = filter.inherited[j].x;
+          const CurvatureState mid = inherited_half.advance(x, {}, 0.0);
+          km += mid.k;
+          x = inherited_half.advance(mid, {}, 0.0);
+        }
+        frame_step(cursor_, k0, km, filter.k(), ds);
+      }
       cursor_.l_m = next_l;
       s += ds;
     }
@@ -187,7 +215,7 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
     const Command& command = script.commands[i];
     const Cursor& at = integrator.cursor();
     CommandStart command_start;
-    command_start.state = {at.q_NF, at.k};
+    command_start.state = {at.q_NF, at.filter};
     command_start.omega_before_1pm =
         path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
     command_start.l_m = at.l_m;
@@ -203,6 +231,7 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
     }
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
                              resolved.omega_n_1pm, command.where});
+    integrator.hand_over(command_start.omega_before_1pm, resolved.omega_n_1pm);
     if (resolved.settled_state) integrator.set_filter(*resolved.settled_state);
     for (const Segment& segment : resolved.segments) {
       integrator.run(segment, resolved.omega_n_1pm, static_cast<int>(i));

@@ -18,10 +18,34 @@ struct Segment {
   double length_m = 0.0;  //!< [m]
 };
 
+//! A transient left by an earlier command whose filter ran at another omega_n: it decays with
+//! zero input at that omega_n.
+struct Transient {
+  CurvatureState x;
+  double omega_n_1pm = 1.0;  //!< [1/m]
+};
+
+//! The curvature filter's state (eq 11): the current command's filter, at its omega_n, plus the
+//! transients of earlier commands that ran at other omega_n, each decaying at its own. Eq 11 is
+//! linear, so the curvature is their sum, and each command's curvature keeps its own area.
+struct FilterState {
+  CurvatureState active;
+  std::vector<Transient> inherited;
+  Complex k() const;   //!< total curvature k1 + i k2 [1/m]
+  Complex dk() const;  //!< total dk/dl [1/m^2]
+  //! Total d2k/dl2 for the desired curvature k_desired of the active filter at omega_n [1/m^3].
+  Complex ddk(Complex k_desired, double omega_n_1pm) const;
+};
+
+//! The filter for a command at omega_new after one at omega_before: the same state while omega_n
+//! stays; otherwise the running filter becomes an inherited transient and a new one starts at
+//! rest. Transients below double precision are dropped.
+FilterState hand_over(FilterState filter, double omega_before_1pm, double omega_new_1pm);
+
 //! The frame and the curvature filter's state at one place on a path.
 struct FrameState {
   Eigen::Quaterniond q_NF = Eigen::Quaterniond::Identity();  //!< F -> N, unit
-  CurvatureState k;                                          //!< filtered curvature and k'
+  FilterState filter;
   Eigen::Vector3d T() const { return q_NF * Eigen::Vector3d::UnitX(); }  //!< tangent, eq 1
 };
 
@@ -52,9 +76,9 @@ inline Eigen::Quaterniond frame_rk4_step(const Eigen::Quaterniond& q, Complex k0
   const Eigen::Quaterniond q4 = plus(q, dq3, ds);
   const Eigen::Quaterniond dq4 = frame_rate(q4, k1);
   on_stage(q4, 1.0);
-  return Eigen::Quaterniond(q.coeffs() + ds / 6.0 *
-                                             (dq1.coeffs() + 2.0 * dq2.coeffs() +
-                                              2.0 * dq3.coeffs() + dq4.coeffs()))
+  return Eigen::Quaterniond(
+             q.coeffs() +
+             ds / 6.0 * (dq1.coeffs() + 2.0 * dq2.coeffs() + 2.0 * dq3.coeffs() + dq4.coeffs()))
       .normalized();
 }
 
@@ -69,9 +93,9 @@ inline Eigen::Quaterniond frame_rk4_step(const Eigen::Quaterniond& q, Complex k0
 Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, Complex k,
                                                 double s_m);
 
-//! The frame and filter state after the segments, starting from x, with the filter at omega
-//! (eq 10, 11). RK4 with steps of at most max_step_m (and finer where the curvature or the filter
-//! is fast); where a constant segment's filter has settled the rest is rotated exactly.
+//! The frame and filter state after the segments, starting from x, with the active filter at
+//! omega (eq 10, 11). RK4 with steps of at most max_step_m (and finer where the curvature or the
+//! filter is fast); where a constant segment's filter has settled the rest is rotated exactly.
 FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, double omega_n_1pm,
                            double max_step_m = 0.01);
 
@@ -80,8 +104,15 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
 //! (k' + 2 w k) / w^2 when the transient stays in one plane, integrated otherwise.
 FrameState settle_frame(const FrameState& x, double omega_n_1pm);
 
-//! The rotation still to come from the filter's transient with zero input, as a complex area:
-//! the integral of k from here on, (k' + 2 w k) / w^2 [rad].
+//! The rotation still to come from a filter's transient with zero input, as a complex area: the
+//! integral of k from here on, (k' + 2 w k) / w^2 [rad].
 Complex pending_area(const CurvatureState& x, double omega_n_1pm);
+//! The same for the whole filter, the active part at omega_n [rad].
+Complex pending_area(const FilterState& filter, double omega_n_1pm);
+
+//! How much of the filter's transients (active part at omega_n) lies outside the plane of the
+//! unit curvature direction: the parts of k / w + k' / w^2 across it, summed [rad]. Zero when the
+//! transients stay in that plane.
+double out_of_plane(const FilterState& filter, double omega_n_1pm, Complex direction);
 
 }  // namespace qpath

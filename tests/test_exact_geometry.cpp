@@ -1,0 +1,372 @@
+// Every command reaches what it asks for, whatever omega_n, ramps, kmax and neighbours
+// (share/doc/path-generation.md, "Exact geometry"): property tests over seeded random scripts and
+// the cases that used to miss.
+#include <catch2/catch.hpp>
+
+#include <numbers>
+#include <random>
+
+#include <fmt/format.h>
+#include <Eigen/Geometry>
+
+#include "path_test_support.hpp"
+#include "qpath/io/script_yaml.hpp"
+
+using namespace qpath;
+using Eigen::Vector3d;
+using qpath::test::compile;
+using std::numbers::pi;
+
+namespace {
+
+constexpr double kDeg = pi / 180.0;
+
+// A length after which a transient at omega_n has died out below 1e-15 (e^-40 * 41).
+double settling_m(double omega_n_1pm) {
+  return 40.0 / omega_n_1pm;
+}
+
+double angle_between(const Vector3d& a, const Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+Command make(CommandKind kind, CommandOverrides overrides = {}) {
+  return {std::move(kind), overrides, {"random.yaml", 1, 1}};
+}
+
+// What the script asks for, without any filter: the direction after each command.
+struct IdealDirection {
+  Vector3d T;
+  void apply(const Turn& t) {
+    const Vector3d u = (t.axis_N - t.axis_N.dot(T) * T).normalized();
+    T = Eigen::AngleAxisd(t.angle_deg * kDeg, u) * T;
+  }
+  double climb() const { return std::asin(-T.z()); }
+  void apply_climb_to(double climb_rad) {
+    const Vector3d horizontal = Vector3d(T.x(), T.y(), 0.0).normalized();
+    T = std::cos(climb_rad) * horizontal - std::sin(climb_rad) * Vector3d::UnitZ();
+  }
+};
+
+struct RandomScript {
+  Script script;
+  Vector3d expected_T;  // the direction the path must settle to at its end
+};
+
+// Back-to-back turns about random axes and climbs, each with its own kmax, omega_n and ramp,
+// sometimes separated by short straights, ending in a straight long enough to settle.
+RandomScript random_turns_and_climbs(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  RandomScript out;
+  Script& s = out.script;
+  s.where = {"random.yaml", 0, 0};
+  s.start.heading_deg = in(-180, 180);
+  s.start.climb_deg = in(-30, 30);
+  s.defaults.omega_n_1pm = in(0.5, 4.0);
+  IdealDirection ideal{Eigen::AngleAxisd(s.start.heading_deg * kDeg, Vector3d::UnitZ()) *
+                       Eigen::AngleAxisd(s.start.climb_deg * kDeg, Vector3d::UnitY()) *
+                       Vector3d::UnitX()};
+  s.commands.push_back(make(Straight{in(1.0, 10.0)}));
+  const int count = 2 + static_cast<int>(unit(rng) * 5);
+  double omega_slowest = s.defaults.omega_n_1pm;  // every transient has settled after 40 / it
+  for (int i = 0; i < count; ++i) {
+    CommandOverrides o;
+    o.kmax_1pm = in(0.03, 0.3);
+    o.omega_n_1pm = in(0.5, 4.0);
+    omega_slowest = std::min(omega_slowest, *o.omega_n_1pm);
+    const bool climb = unit(rng) < 0.4 && std::abs(ideal.T.z()) < 0.9;
+    if (climb) {
+      Climb c;
+      double target = 0.0;
+      if (unit(rng) < 0.5) {
+        c.by_deg = (unit(rng) < 0.5 ? -1.0 : 1.0) * in(5.0, 30.0);
+        target = ideal.climb() + *c.by_deg * kDeg;
+      } else {
+        c.to_deg = in(-40.0, 40.0);
+        target = *c.to_deg * kDeg;
+      }
+      if (std::abs(target) > 80.0 * kDeg || std::abs(target - ideal.climb()) < 1.0 * kDeg) {
+        continue;
+      }
+      o.ramp_m =
+          unit(rng) < 0.5 ? 0.0 : in(0.0, 0.3) * std::abs(target - ideal.climb()) / *o.kmax_1pm;
+      ideal.apply_climb_to(target);
+      s.commands.push_back(make(c, o));
+    } else {
+      Turn t;
+      t.angle_deg = (unit(rng) < 0.5 ? -1.0 : 1.0) * in(10.0, 200.0);
+      t.axis_N = Vector3d(in(-1, 1), in(-1, 1), in(-1, 1));
+      const double perpendicular = (t.axis_N - t.axis_N.dot(ideal.T) * ideal.T).norm();
+      if (perpendicular < 0.2 * t.axis_N.norm()) continue;
+      o.ramp_m = unit(rng) < 0.5 ? 0.0 : in(0.0, 0.3) * std::abs(t.angle_deg) * kDeg / *o.kmax_1pm;
+      ideal.apply(t);
+      s.commands.push_back(make(t, o));
+    }
+    if (unit(rng) < 0.3) s.commands.push_back(make(Straight{in(0.5, 5.0)}));
+  }
+  s.commands.push_back(make(Straight{settling_m(omega_slowest)}));
+  out.expected_T = ideal.T;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("exact geometry: random back-to-back turns and climbs end where the script points") {
+  std::mt19937 rng(20261215);
+  double worst = 0.0;
+  int compiled = 0, refused = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const RandomScript r = random_turns_and_climbs(rng);
+    Path path;
+    try {
+      path = generate_path(r.script, {0.02});
+    } catch (const InputError& e) {
+      // The only refusal allowed: the turn left too little angle for its ramps.
+      INFO(e.what());
+      INFO(format_script(r.script));
+      CHECK(std::string(e.what()).find("too short for clothoid ramps") != std::string::npos);
+      ++refused;
+      continue;
+    }
+    ++compiled;
+    const double error = angle_between(path.samples.back().T(), r.expected_T);
+    INFO(fmt::format("trial {}: {} commands, error {:.3g} rad", trial, r.script.commands.size(),
+                     error));
+    CHECK(error < 1e-8);
+    worst = std::max(worst, error);
+  }
+  WARN(fmt::format("{} compiled, {} refused, worst direction error {:.3g} rad", compiled, refused,
+                   worst));
+  CHECK(compiled >= 140);
+}
+
+TEST_CASE("exact geometry: random paths keep |q| = 1, |dr/dl| = 1 and C3 continuity") {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    RandomScript r = random_turns_and_climbs(rng);
+    // A helix in the middle, entered straight from the command before it.
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Helix h;
+    h.angle_deg = (unit(rng) < 0.5 ? -1 : 1) * (200.0 + 400.0 * unit(rng));
+    h.cylinder_radius_m = 5.0 + 30.0 * unit(rng);
+    h.axis_N = Vector3d(0.3 * unit(rng), 0.3 * unit(rng), 1.0);
+    CommandOverrides o;
+    o.omega_n_1pm = 0.5 + 3.0 * unit(rng);
+    r.script.commands.insert(r.script.commands.begin() + 1, make(h, o));
+    Path path;
+    try {
+      path = generate_path(r.script, {0.01});
+    } catch (const InputError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find("too short") != std::string::npos);
+      continue;
+    }
+    const double h_m = path.step_m;
+    // k' is continuous with |k''| bounded, so over a step it changes by at most h sup|k''| (a
+    // step in the desired curvature makes k'' jump, never k'); k changes by about h |k'|.
+    double ddk_sup = 0.0;
+    for (const PathSample& s : path.samples)
+      ddk_sup = std::max(ddk_sup, std::hypot(s.ddk1, s.ddk2));
+    double worst_q = 0.0, worst_speed = 0.0, worst_k = 0.0, worst_dk = 0.0;
+    for (std::size_t i = 1; i + 2 < path.samples.size(); ++i) {
+      const PathSample& a = path.samples[i];
+      const PathSample& b = path.samples[i + 1];
+      worst_q = std::max(worst_q, std::abs(a.q_NF.norm() - 1.0));
+      const double speed = (b.r_N - path.samples[i - 1].r_N).norm() / (2.0 * h_m);
+      worst_speed = std::max(worst_speed, std::abs(speed - 1.0));
+      const double dk_max = std::max(std::hypot(a.dk1, a.dk2), std::hypot(b.dk1, b.dk2));
+      const double dk_jump = std::hypot(b.dk1 - a.dk1, b.dk2 - a.dk2);
+      const double k_jump = std::hypot(b.k1 - a.k1, b.k2 - a.k2);
+      worst_dk = std::max(worst_dk, dk_jump / (h_m * ddk_sup + 1e-12));
+      worst_k = std::max(worst_k, k_jump / (h_m * dk_max + 0.5 * h_m * h_m * ddk_sup + 1e-12));
+      REQUIRE(std::isfinite(a.ddk1 + a.ddk2));
+    }
+    INFO("trial " << trial);
+    CHECK(worst_q < 1e-12);
+    CHECK(worst_speed < 1e-5);
+    CHECK(worst_k < 1.2);
+    CHECK(worst_dk < 1.2);
+  }
+}
+
+namespace {
+
+// The angle to the axis and the distance from it on the helix command's body: from where its
+// entry has settled to where its exit correction begins.
+struct HelixShape {
+  double angle_min = 1e9, angle_max = -1e9;
+  double radius_min = 1e9, radius_max = -1e9;
+};
+
+// omega_slowest: of the helix and the commands before it whose transients run into it.
+HelixShape helix_shape(const Path& path, int command, const Vector3d& axis, double omega,
+                       double omega_slowest) {
+  const CommandSpan& span = path.commands[static_cast<std::size_t>(command)];
+  const double from = span.l_start_m + settling_m(omega_slowest) * 0.5;
+  const double to = span.l_end_m - 2.5 / omega;
+  REQUIRE(to > from + 10.0);
+  // The axis line: through the centre of curvature of the first settled sample.
+  const PathSample first = path.at(from);
+  const Vector3d kappa = first.k1 * first.N1() + first.k2 * first.N2();
+  const Vector3d n = axis.normalized();
+  const double sin2 = 1.0 - std::pow(first.T().dot(n), 2);
+  // For a helix, the axis passes at cylinder radius from r along the principal normal.
+  const Vector3d centre = first.r_N + kappa.normalized() * (sin2 / kappa.norm());
+  HelixShape shape;
+  for (double l = from; l <= to; l += 0.5) {
+    const PathSample s = path.at(l);
+    const double angle = angle_between(s.T(), n);
+    const Vector3d d = s.r_N - centre;
+    const double radius = (d - d.dot(n) * n).norm();
+    shape.angle_min = std::min(shape.angle_min, angle);
+    shape.angle_max = std::max(shape.angle_max, angle);
+    shape.radius_min = std::min(shape.radius_min, radius);
+    shape.radius_max = std::max(shape.radius_max, radius);
+  }
+  return shape;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "exact geometry: random helices settle on their axis, cone and cylinder and turn by their "
+    "angle") {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  for (int trial = 0; trial < 30; ++trial) {
+    Script s;
+    s.where = {"random.yaml", 0, 0};
+    s.start.heading_deg = in(-180, 180);
+    s.defaults.omega_n_1pm = in(0.5, 3.0);
+    s.commands.push_back(make(Straight{in(1, 10)}));
+    // Entered straight after a climb (its transient still running) or after a settled straight.
+    Climb climb;
+    climb.by_deg = in(-25, 25);
+    CommandOverrides co;
+    co.kmax_1pm = in(0.05, 0.2);
+    s.commands.push_back(make(climb, co));
+    const bool settled_before = unit(rng) < 0.5;
+    if (settled_before) s.commands.push_back(make(Straight{settling_m(s.defaults.omega_n_1pm)}));
+    Helix h;
+    h.cylinder_radius_m = in(5.0, 40.0);
+    h.axis_N = unit(rng) < 0.5 ? Vector3d(0, 0, 1) : Vector3d(in(-0.4, 0.4), in(-0.4, 0.4), 1.0);
+    CommandOverrides ho;
+    ho.omega_n_1pm = in(0.5, 3.0);
+    // Long enough to settle and then be measured: at least 60 / omega + 30 m of helix.
+    const double slowest = std::min(*ho.omega_n_1pm, s.defaults.omega_n_1pm);
+    const double shortest_deg = (60.0 / slowest + 30.0) / h.cylinder_radius_m / kDeg;
+    h.angle_deg = (unit(rng) < 0.5 ? -1 : 1) * std::max(in(360.0, 720.0), shortest_deg);
+    s.commands.push_back(make(h, ho));
+    s.commands.push_back(
+        make(Straight{settling_m(std::min(*ho.omega_n_1pm, s.defaults.omega_n_1pm))}));
+    const Path path = generate_path(s, {0.01});
+    const int helix = static_cast<int>(s.commands.size()) - 2;
+
+    // What the script asks for: the angle to the axis of the direction before the helix.
+    IdealDirection ideal{Eigen::AngleAxisd(s.start.heading_deg * kDeg, Vector3d::UnitZ()) *
+                         Vector3d::UnitX()};
+    ideal.apply_climb_to(*climb.by_deg * kDeg);
+    const Vector3d n = h.axis_N.normalized();
+    const double beta = angle_between(ideal.T, n);
+
+    const HelixShape shape = helix_shape(path, helix, n, *ho.omega_n_1pm,
+                                         std::min(*ho.omega_n_1pm, s.defaults.omega_n_1pm));
+    INFO(
+        fmt::format("trial {}: beta {:.4f} deg, angle [{:.6f}, {:.6f}], radius [{:.6f}, {:.6f}] "
+                    "for {}",
+                    trial, beta / kDeg, shape.angle_min / kDeg, shape.angle_max / kDeg,
+                    shape.radius_min, shape.radius_max, h.cylinder_radius_m));
+    CHECK(std::abs(shape.angle_min - beta) < 0.01 * kDeg);
+    CHECK(std::abs(shape.angle_max - beta) < 0.01 * kDeg);
+    CHECK(shape.radius_min > h.cylinder_radius_m * (1.0 - 1e-3));
+    CHECK(shape.radius_max < h.cylinder_radius_m * (1.0 + 1e-3));
+
+    // Once settled after the helix: the same angle to the axis, turned by the angle about it.
+    const Vector3d end = path.samples.back().T();
+    CHECK(std::abs(angle_between(end, n) - beta) < 1e-7);
+    const Vector3d u1 = (ideal.T - ideal.T.dot(n) * n).normalized(), u2 = n.cross(u1);
+    const double turned = std::atan2(end.dot(u2), end.dot(u1));
+    CHECK(std::abs(std::remainder(turned - h.angle_deg * kDeg, 2 * pi)) < 1e-7);
+  }
+}
+
+TEST_CASE("exact geometry: turns with their own omega_n back to back turn by the sum") {
+  const Path path = compile(R"(
+commands:
+  - straight: {length_m: 20}
+  - turn: {angle_deg: 120, omega_n_1pm: 2.5, radius_m: 15}
+  - turn: {angle_deg: -135, omega_n_1pm: 0.7, radius_m: 15}
+  - turn: {angle_deg: 75, omega_n_1pm: 4, radius_m: 15}
+  - straight: {length_m: 60}
+)");
+  const Vector3d T = path.samples.back().T();
+  CHECK(std::abs(std::atan2(T.y(), T.x()) - 60.0 * kDeg) < 1e-9);
+}
+
+TEST_CASE("exact geometry: a climb right after a turn reaches its angle, and the heading stays") {
+  const Path path = compile(R"(
+commands:
+  - straight: {length_m: 20}
+  - turn: {angle_deg: 90, radius_m: 12, omega_n_1pm: 3}
+  - climb: {by_deg: 20, radius_m: 20, omega_n_1pm: 1.2}
+  - straight: {length_m: 50}
+)");
+  const PathSample& end = path.samples.back();
+  CHECK(std::abs(qpath::test::heading_rad(end) - 90.0 * kDeg) < 1e-9);
+  CHECK(std::abs(qpath::test::climb_rad(end) - 20.0 * kDeg) < 1e-9);
+}
+
+TEST_CASE("exact geometry: the example helices keep their climb angle and cylinder") {
+  struct Case {
+    const char* file;
+    int helix;
+    double climb_deg, radius_m, omega;
+  };
+  for (const Case& c : {Case{"paths/helix.yaml", 2, 10.0, 20.0, 1.0},
+                        Case{"paths/mixed_3d.yaml", 4, 15.0, 18.0, 1.0}}) {
+    const Path path = generate_path(load_script(qpath::test::source_path(c.file)));
+    const HelixShape shape = helix_shape(path, c.helix, Vector3d::UnitZ(), c.omega, c.omega);
+    INFO(c.file);
+    // The angle to the down axis is 90 deg + the climb angle.
+    CHECK(std::abs(shape.angle_min / kDeg - 90.0 - c.climb_deg) < 0.01);
+    CHECK(std::abs(shape.angle_max / kDeg - 90.0 - c.climb_deg) < 0.01);
+    CHECK(shape.radius_min > c.radius_m * (1 - 1e-3));
+    CHECK(shape.radius_max < c.radius_m * (1 + 1e-3));
+  }
+}
+
+TEST_CASE("exact geometry: a settled start on a helix is a helix from the first sample") {
+  const Path path = compile(R"(
+start: {heading_deg: 30, climb_deg: 12, settled: true}
+commands:
+  - helix: {angle_deg: 360, cylinder_radius_m: 15}
+)");
+  double lo = 1e9, hi = -1e9;
+  for (const PathSample& s : path.samples) {
+    lo = std::min(lo, qpath::test::climb_rad(s));
+    hi = std::max(hi, qpath::test::climb_rad(s));
+  }
+  CHECK(std::abs(lo - 12.0 * kDeg) < 1e-9);
+  CHECK(std::abs(hi - 12.0 * kDeg) < 1e-9);
+  CHECK((path.samples.back().r_N - path.samples.front().r_N).head<2>().norm() < 1e-7);
+}
+
+TEST_CASE("exact geometry: requests that cannot be met are errors at the command") {
+  // omega_n on a straight would do nothing.
+  CHECK_THROWS_WITH(
+      compile(R"(
+commands:
+  - turn: {angle_deg: 90}
+  - straight: {length_m: 10, omega_n_1pm: 3}
+)"),
+      Catch::Contains("test.yaml:4:5") && Catch::Contains("a straight has no curvature to filter"));
+  // Ramps longer than the turn: the message says how much ramp would fit.
+  CHECK_THROWS_WITH(compile(R"(
+commands:
+  - turn: {angle_deg: 90, radius_m: 5, omega_n_1pm: 4}
+  - turn: {angle_deg: 20, radius_m: 5, omega_n_1pm: 0.5, ramp_m: 2}
+)"),
+                    Catch::Contains("test.yaml:4:5") && Catch::Contains("expected ramp_m <= 1.74"));
+}

@@ -8,6 +8,7 @@ add_library(qpath
   src/frame_integration.cpp
   src/command_geometry.cpp
   src/path_generator.cpp
+  src/path_closure.cpp
   src/path_summary.cpp
   src/design_session.cpp
   src/io/script_yaml.cpp

@@ -122,3 +122,94 @@ TEST_CASE("fit_curvature: a speed no straight can fly is reported infeasible", "
   o.speed_mps = -1.0;
   CHECK_THROWS_AS(qpath::fit_curvature(script, v, o), qpath::InputError);
 }
+
+namespace {
+
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// The fit changes radii and omega_n, never what a command turns: the fitted path, once settled,
+// points where the script's does (issue: "the fit only changes what it says it changes").
+void check_fit_keeps_geometry(const qpath::Script& script, double speed_mps) {
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  qpath::FitOptions o;
+  o.speed_mps = speed_mps;
+  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  INFO(qpath::format_fit_report(r));
+  const qpath::Path after = qpath::generate_path(r.script);
+  // Compared once settled: both continued by a straight long enough for any omega_n in the fit.
+  const auto settled_end = [](qpath::Script s) {
+    s.commands.push_back({qpath::Straight{200.0}, {}, {}});
+    return qpath::generate_path(s).samples.back().T();
+  };
+  for (std::size_t i = 0; i < script.commands.size(); ++i) {
+    const auto* a = std::get_if<qpath::Turn>(&script.commands[i].kind);
+    const auto* b = std::get_if<qpath::Turn>(&r.script.commands[i].kind);
+    if (a) CHECK((b && a->angle_deg == b->angle_deg && a->axis_N == b->axis_N));
+  }
+  // (A settled start begins inside its first command, with its transient already under way.)
+  if (script.start.settled) {
+    CHECK(angle_between(qpath::generate_path(script).samples.back().T(), after.samples.back().T()) <
+          1e-9);
+  } else {
+    CHECK(angle_between(settled_end(script), settled_end(r.script)) < 1e-8);
+  }
+  CHECK((r.end_m - after.samples.back().r_N).norm() == 0.0);
+  if (script.closed) {
+    CHECK(r.closure_kept);
+    const double gap = (after.samples.back().r_N - after.samples.front().r_N).norm();
+    CHECK(gap <= qpath::closure_tolerance_m(after.length_m()));
+    CHECK(r.closure.error_after_m == Approx(gap).margin(1e-15));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("fit_curvature: an S-curve keeps its angles and ends heading where it started", "[fit]") {
+  check_fit_keeps_geometry(qpath::parse_script(R"(
+commands:
+  - straight: {length_m: 30}
+  - turn: {angle_deg: 90, radius_m: 12}
+  - turn: {angle_deg: -90, radius_m: 12}
+  - straight: {length_m: 40}
+)",
+                                               "s.yaml"),
+                           8.0);
+}
+
+TEST_CASE("fit_curvature: a turn then a climb keep their angles", "[fit]") {
+  check_fit_keeps_geometry(qpath::parse_script(R"(
+commands:
+  - straight: {length_m: 20}
+  - turn: {angle_deg: 90, radius_m: 12}
+  - climb: {by_deg: 15, radius_m: 20}
+  - straight: {length_m: 50}
+)",
+                                               "tc.yaml"),
+                           7.0);
+}
+
+TEST_CASE("fit_curvature: a 3D path with ramps and a helix keeps its geometry", "[fit]") {
+  check_fit_keeps_geometry(qpath::parse_script(R"(
+defaults: {radius_m: 15, ramp_m: 2}
+commands:
+  - straight: {length_m: 20}
+  - turn: {angle_deg: 60, axis: [0.2, 0.3, 1]}
+  - climb: {by_deg: 10}
+  - helix: {angle_deg: 270, cylinder_radius_m: 20}
+  - climb: {to_deg: 0}
+  - turn: {angle_deg: -45}
+  - straight: {length_m: 50}
+)",
+                                               "3d.yaml"),
+                           6.0);
+}
+
+TEST_CASE("fit_curvature: every example keeps its geometry, closed ones stay closed", "[fit]") {
+  for (const char* file : {"paths/race_track.yaml", "paths/figure_eight.yaml", "paths/circle.yaml",
+                           "paths/helix.yaml", "paths/mixed_3d.yaml", "paths/vertical_loop.yaml"}) {
+    INFO(file);
+    check_fit_keeps_geometry(script_file(file), 5.0);
+  }
+}

@@ -126,7 +126,7 @@ std::vector<Segment> planar_segments(double area, Complex d, const CommandSettin
 
 // Rejects a turn whose area does not leave room for its ramps.
 void check_ramps(double area, const CommandSettings& s, const Command& command) {
-  if (std::abs(area) / s.kmax_1pm - s.ramp_m >= -1e-12) return;
+  if (std::abs(area) / s.kmax_1pm - s.ramp_m >= -1e-9 * s.ramp_m) return;
   throw InputError(command.where,
                    fmt::format("{} of {:.6g} deg is too short for clothoid ramps of {} m at "
                                "curvature {} 1/m; expected ramp_m <= {:.6g}",
@@ -196,7 +196,8 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
     }
   }
   check_ramps(area, s, command);
-  ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c), s.kmax_1pm, w, std::nullopt};
+  ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c), s.kmax_1pm, w, std::abs(area),
+                           std::nullopt};
   if (start.settled_start)
     resolved.settled_state = steady_response(resolved.segments[0].kd, w, 0.0);
   return resolved;
@@ -231,7 +232,7 @@ ResolvedCommand resolve_climb(const Climb& climb, const CommandSettings& s, cons
                                  degrees(target)));
   }
   // Nothing to do: an empty command that passes the filter frequency on unchanged.
-  if (change_rad == 0.0) return {{}, s.kmax_1pm, start.omega_before_1pm, std::nullopt};
+  if (change_rad == 0.0) return {{}, s.kmax_1pm, start.omega_before_1pm, 0.0, std::nullopt};
   return resolve_planar(change_rad, axis_N, s, command, start, reference);
 }
 
@@ -263,7 +264,7 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const double nominal_length = std::abs(angle_rad / rate);
   if (start.settled_start) {
     const Segment only{{0.0, 0.0, phasor, torsion}, nominal_length};
-    return {{only}, curvature, w, steady_response(only.kd, w, 0.0)};
+    return {{only}, curvature, w, 0.0, steady_response(only.kd, w, 0.0)};
   }
 
   const double edge_m = std::min(2.0 / w, nominal_length / 3.0);
@@ -329,7 +330,7 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
                                  "m at omega_n_1pm {}; expected a larger angle or omega_n_1pm",
                                  helix.angle_deg, helix.cylinder_radius_m, w));
   }
-  return {law(entry, exit[0], exit[1]), curvature, w, std::nullopt};
+  return {law(entry, exit[0], exit[1]), curvature, w, 0.0, std::nullopt};
 }
 
 }  // namespace
@@ -357,7 +358,7 @@ ResolvedCommand resolve_command(const Command& command, const Defaults& defaults
                        "there (the transient it carries keeps the omega_n of the command before "
                        "it); expected omega_n_1pm on turns, climbs and helices only");
     }
-    return {{{{}, straight->length_m}}, 0.0, start.omega_before_1pm, std::nullopt};
+    return {{{{}, straight->length_m}}, 0.0, start.omega_before_1pm, 0.0, std::nullopt};
   }
   const CommandSettings s = settings_for(command, defaults);
   // Where the path so far points once its transient has died out: what the command turns from.

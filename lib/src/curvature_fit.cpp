@@ -39,22 +39,12 @@ double omega_of(const Command& c, const Defaults& d) {
   return c.overrides.omega_n_1pm.value_or(d.omega_n_1pm);
 }
 
-// The largest curvature a turn with clothoid ramps allows: the held part must not be negative.
+// The largest curvature a turn with clothoid ramps allows: the held part must not be negative
+// (a hair inside, so that the same script compiles at any step).
 double ramp_ceiling(const Command& c, const Defaults& d, const Path& path, std::size_t index) {
   const double ramp = c.overrides.ramp_m.value_or(d.ramp_m);
   if (ramp <= 0.0) return INFINITY;
-  double angle_rad = 0.0;
-  if (const auto* t = std::get_if<Turn>(&c.kind)) angle_rad = std::abs(t->angle_deg) / kRadToDeg;
-  if (const auto* climb = std::get_if<Climb>(&c.kind)) {
-    if (climb->by_deg) {
-      angle_rad = std::abs(*climb->by_deg) / kRadToDeg;
-    } else {
-      const double l = path.commands[index].l_start_m;
-      const double now = std::asin(std::clamp(-path.at(l).T().z(), -1.0, 1.0));
-      angle_rad = std::abs(*climb->to_deg / kRadToDeg - now);
-    }
-  }
-  return angle_rad / ramp;
+  return path.commands[index].turn_rad / ramp * (1.0 - 1e-6);
 }
 
 // The path around one fitted command, regenerated for trial values of its kmax and omega_n: the
@@ -267,6 +257,30 @@ Largest solve_largest(const std::function<double(double)>& margin, double requir
   return {x, fx >= 0.0, ""};
 }
 
+// Closes the fitted path again when the script's own path was closed, records both end poses
+// and regenerates the path.
+void keep_closed(const Script& script, const GenerateOptions& generate, FitReport& report,
+                 Path& path) {
+  const Path original = generate_path(script, generate);
+  report.script_end_m = original.samples.back().r_N;
+  // As for a path read from CSV: closed when the script says so and its ends meet to 1e-6 m/km.
+  const bool was_closed = script.closed && closure_error(original).position_m <=
+                                               1e-6 * std::max(original.length_m(), 1.0) / 1e3;
+  if (was_closed) {
+    std::vector<int> fitted;
+    for (const CommandFit& f : report.commands) {
+      if (f.kmax_fitted) fitted.push_back(f.command);
+    }
+    report.closure = close_path(report.script, fitted, generate);
+    report.closure_kept = report.closure.closed;
+    path = generate_path(report.script, generate);
+  }
+  const Eigen::Vector3d T = path.samples.back().T();
+  report.end_m = path.samples.back().r_N;
+  report.end_heading_deg = std::atan2(T.y(), T.x()) * kRadToDeg;
+  report.end_climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * kRadToDeg;
+}
+
 }  // namespace
 
 FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitOptions& o) {
@@ -393,6 +407,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     }
     if (!fixable) break;
   }
+  keep_closed(script, generate, report, path);
+  check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
   report.feasible = check.feasible;
   report.worst_margin = check.worst_margin;
   for (const Requirement& r : check.samples) {
@@ -428,6 +444,24 @@ std::string format_fit_report(const FitReport& r) {
     if (!f.note.empty()) parts.push_back(f.note);
     out += fmt::format("  command {} {}{}: {}\n", f.command, f.name,
                        where.empty() ? "" : " (" + where + ")", fmt::join(parts, "; "));
+  }
+  out += fmt::format(
+      "  end of the fitted path: [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb {:.6f} "
+      "deg (the script's path ends at [{:.6f}, {:.6f}, {:.6f}] m)\n",
+      r.end_m.x(), r.end_m.y(), r.end_m.z(), r.end_heading_deg, r.end_climb_deg, r.script_end_m.x(),
+      r.script_end_m.y(), r.script_end_m.z());
+  if (!r.closure.changes.empty() || r.closure.error_before_m > 0.0) {
+    out +=
+        fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",
+                    r.closure_kept ? "kept closed" : "NOT closed again", r.closure.error_before_m,
+                    r.closure.error_after_m, r.closure.changes.empty() ? "" : " by changing ",
+                    fmt::join(r.closure.changes, "; "));
+    if (r.closure.direction_after_rad > 1e-6) {
+      out += fmt::format(
+          "  the end direction is {:.3g} deg off the start: the last transient has "
+          "not settled when the path ends; a longer last straight would close it\n",
+          r.closure.direction_after_rad * kRadToDeg);
+    }
   }
   return out;
 }

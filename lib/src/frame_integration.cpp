@@ -11,6 +11,9 @@ namespace {
 constexpr double kSettledArea = 1e-17;
 // A transient longer than this many 1/omega_n has decayed below kSettledArea (e^-45 * 46).
 constexpr double kSettleLengths = 45.0;
+// Below this a transient's remaining rotation can be applied as one rotation: the commutator it
+// leaves out is of second order, below 1e-13 rad [rad].
+constexpr double kSmallTail = 3e-7;
 // Steps are at most this fraction of the shortest length scale (1/omega_n, 1/|k|, 1/rate), which
 // keeps RK4's rotation error near 1e-12 rad per radian turned.
 constexpr double kStepPerScale = 0.01;
@@ -112,6 +115,8 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
     std::vector<FilterStep> inherited_half;
     for (const Transient& t : f.inherited) inherited_half.emplace_back(t.omega_n_1pm, 0.5 * ds);
     const bool constant = is_constant(segment.kd);
+    const SteadyResponse steady(segment.kd, omega);
+    CurvatureState p_start = steady.at(0.0);
     double s = 0.0;
     for (long long i = 0; i < steps; ++i) {
       if (constant && f.inherited.empty() &&
@@ -122,8 +127,12 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
         break;
       }
       const Complex k0 = f.k();
-      const CurvatureState middle = half.advance(f.active, segment.kd, s);
-      f.active = half.advance(middle, segment.kd, s + 0.5 * ds);
+      const double s_next = static_cast<double>(i + 1) * ds;
+      const CurvatureState p_middle = steady.at(0.5 * (s + s_next));
+      const CurvatureState p_end = steady.at(s_next);
+      const CurvatureState middle = half.advance(f.active, p_start, p_middle);
+      f.active = half.advance(middle, p_middle, p_end);
+      p_start = p_end;
       Complex km = middle.k;
       for (std::size_t j = 0; j < f.inherited.size(); ++j) {
         const CurvatureState mid = inherited_half[j].advance(f.inherited[j].x, none, 0.0);
@@ -131,7 +140,7 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
         f.inherited[j].x = inherited_half[j].advance(mid, none, 0.0);
       }
       x.q_NF = frame_rk4_step(x.q_NF, k0, km, f.k(), ds);
-      s = static_cast<double>(i + 1) * ds;
+      s = s_next;
     }
   }
   return x;
@@ -146,7 +155,18 @@ FrameState settle_frame(const FrameState& x, double omega) {
   if (out_of_plane(x.filter, omega, direction) < kSettledArea) {
     return {rotate_by_constant_curvature(x.q_NF, area, 1.0), {}};
   }
-  const FrameState settled = integrate_frame(x, {{{}, kSettleLengths / slowest}}, omega);
+  // Integrate until the transients are small, then give the rest as one rotation: what that
+  // leaves out is of second order in the rest (below 1e-13 rad).
+  FrameState settled = x;
+  const double chunk_m = 2.0 / slowest;
+  for (double s = 0.0; s < kSettleLengths / slowest; s += chunk_m) {
+    settled = integrate_frame(settled, {{{}, chunk_m}}, omega);
+    double size = transient_size(settled.filter.active, omega);
+    for (const Transient& t : settled.filter.inherited) size += transient_size(t.x, t.omega_n_1pm);
+    if (size < kSmallTail) {
+      break;
+    }
+  }
   return {rotate_by_constant_curvature(settled.q_NF, pending_area(settled.filter, omega), 1.0), {}};
 }
 

@@ -95,6 +95,8 @@ class Integrator {
     for (const Transient& t : cursor_.filter.inherited) {
       inherited_half_step.emplace_back(t.omega_n_1pm, 0.5 * step_);
     }
+    const SteadyResponse steady(segment.kd, omega);
+    CurvatureState p_start = steady.at(0.0);
     const double l_begin = cursor_.l_m;
     const double l_end = l_begin + segment.length_m;
     double s = 0.0;
@@ -114,8 +116,11 @@ class Integrator {
       const bool regular = on_grid && next_l == grid_l;
       const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * ds);
       FilterState& filter = cursor_.filter;
-      const CurvatureState middle = half.advance(filter.active, segment.kd, s);
-      const CurvatureState end = half.advance(middle, segment.kd, s + 0.5 * ds);
+      const CurvatureState p_middle = steady.at(s + 0.5 * ds);
+      const CurvatureState p_end = steady.at(s + ds);
+      const CurvatureState middle = half.advance(filter.active, p_start, p_middle);
+      const CurvatureState end = half.advance(middle, p_middle, p_end);
+      p_start = p_end;
       if (filter.inherited.empty()) {
         frame_step(cursor_, filter.active.k, middle.k, end.k, ds);
         filter.active = end;
@@ -230,7 +235,7 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
                                    samples_needed, step_m, options.max_samples));
     }
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
-                             resolved.omega_n_1pm, command.where});
+                             resolved.omega_n_1pm, command.where, resolved.turn_rad});
     integrator.hand_over(command_start.omega_before_1pm, resolved.omega_n_1pm);
     if (resolved.settled_state) integrator.set_filter(*resolved.settled_state);
     for (const Segment& segment : resolved.segments) {

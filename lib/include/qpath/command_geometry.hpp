@@ -17,6 +17,7 @@ struct ResolvedCommand {
   std::vector<Segment> segments;
   double kmax_1pm = 0.0;     //!< held curvature (a helix: its settled curvature) [1/m]
   double omega_n_1pm = 0.0;  //!< the filter's natural frequency on this command [1/m]
+  double turn_rad = 0.0;     //!< a turn's or climb's angle in its plane (its area) [rad]
   //! For the first command of a script with start.settled: the filter state to start in.
   std::optional<CurvatureState> settled_state;
   double length_m() const;  //!< [m]

@@ -35,6 +35,19 @@ Complex filter_gain(double omega_n_1pm, double rate_1pm);
 //! to once the transient from earlier inputs has died out.
 CurvatureState steady_response(const DesiredCurvature& kd, double omega_n_1pm, double s_m);
 
+//! steady_response for one input, quick to evaluate along its segment (the gain is computed once).
+class SteadyResponse {
+ public:
+  SteadyResponse(const DesiredCurvature& kd, double omega_n_1pm);
+  //! The settled state at segment-local s.
+  CurvatureState at(double s_m) const;
+
+ private:
+  DesiredCurvature kd_;
+  double two_over_omega_;
+  Complex gain_phasor_;  // filter_gain(omega, rate) * phasor
+};
+
 //! k'' from eq 11 for a state and the desired curvature at the same place [1/m^3].
 Complex curvature_second_derivative(const CurvatureState& x, Complex k_desired, double omega_n_1pm);
 
@@ -44,6 +57,9 @@ class FilterStep {
   FilterStep(double omega_n_1pm, double ds_m);
   //! The state at segment-local s0 + ds, given the state at s0 (exact for the input kd).
   CurvatureState advance(const CurvatureState& x, const DesiredCurvature& kd, double s0_m) const;
+  //! The same, given the input's settled states p0 at s0 and p1 at s0 + ds.
+  CurvatureState advance(const CurvatureState& x, const CurvatureState& p0,
+                         const CurvatureState& p1) const;
   double ds_m() const { return ds_; }
   double omega_n_1pm() const { return omega_; }
 

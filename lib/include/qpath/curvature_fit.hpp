@@ -14,7 +14,8 @@
 // is repeated while the fitted path still falls short (the transients couple neighbours).
 // Where no kmax in range keeps the margin (feasibility need not be monotone in kmax: the
 // descending side of a slow loop needs more curvature, not less), the script's values stay and
-// the report says so.
+// the report says so. A closed path that closed before the fit is closed again afterwards by the
+// smallest changes of its straights (and, at 1e-5 or so, of the fitted values; path_closure.hpp).
 
 #include <optional>
 #include <string>
@@ -22,6 +23,7 @@
 
 #include "qpath/design_velocity.hpp"
 #include "qpath/feasibility.hpp"
+#include "qpath/path_closure.hpp"
 #include "qpath/script.hpp"
 #include "qpath/vehicle.hpp"
 
@@ -67,6 +69,14 @@ struct FitReport {
   double worst_margin = 0.0;  //!< smallest margin of the fitted path [-]
   int passes = 0;             //!< passes made over the commands
   std::vector<CommandFit> commands;
+  //! Where the script's path ends, and where the fitted one does: the fit changes radii and
+  //! omega_n, never a command's angle, so the directions agree and the positions do not.
+  Eigen::Vector3d script_end_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d end_m = Eigen::Vector3d::Zero();
+  double end_heading_deg = 0.0, end_climb_deg = 0.0;
+  //! A closed script whose path closed is closed again after the fit (path_closure.hpp).
+  bool closure_kept = false;
+  ClosureAdjustment closure;
   Script script;        //!< the fitted script (write it with format_script)
   SolverReport solver;  //!< all Ceres solves of the fit
 };

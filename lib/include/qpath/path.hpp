@@ -37,6 +37,8 @@ struct CommandSpan {
   double kmax_1pm = 0.0;     //!< curvature limit the command used (0 for straights) [1/m]
   double omega_n_1pm = 0.0;  //!< filter natural frequency the command used [1/m]
   SourceLocation where;      //!< the command in the script (empty for a path read from CSV)
+  //! What a turn or climb turns by: the area of its desired curvature (0 for others) [rad]
+  double turn_rad = 0.0;
 };
 
 //! A path sampled every step_m from l = 0 to its length; the last sample sits exactly at the end.

@@ -1,5 +1,6 @@
 # A climbing helix: pitch up to a 10 deg climb, two full right-hand turns about the vertical on a
-# cylinder of 20 m radius (about 27 m of climb), level off and fly out straight.
+# cylinder of 20 m radius at exactly that climb (255 m of helix, 44 m of climb), level off and fly
+# out straight.
 name: helix
 start:
   position_m: [0, 0, -5]

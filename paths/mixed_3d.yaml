@@ -1,6 +1,6 @@
 # A 3D course that mixes everything: a turn with clothoid ramps, a climb, a climbing helix to the
-# left, a level-off, a vertical loop, a turn about a tilted axis (a banked, descending arc) and a
-# final straight.
+# left (15 deg on an 18 m cylinder), a level-off, a vertical loop, a turn about a tilted axis (a
+# banked, descending arc) and a final straight.
 name: mixed_3d
 start:
   position_m: [0, 0, -10]

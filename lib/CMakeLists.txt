@@ -15,7 +15,8 @@ add_library(qpath
   src/io/output_file.cpp
   src/io/path_csv.cpp
 )
-target_include_directories(qpath PUBLIC include)
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/qpath/version.hpp @ONLY)
+target_include_directories(qpath PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(qpath
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp Ceres::ceres ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)

@@ -122,3 +122,28 @@ TEST_CASE("pathsim: bad input exits 2 with a message", "[sim]") {
     CHECK(r.err.find(c.message) != std::string::npos);
   }
 }
+
+TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
+  const std::string circle = std::string(QPATH_SOURCE_DIR) + "/paths/circle.yaml";
+  // The time limit cuts the flight.
+  const auto capped = run_tool(tool("pathsim") + " " + circle + " --speed 5 --max-duration 5");
+  CHECK(capped.exit_code == 1);
+  CHECK(capped.err.find("stopped at the time limit of 5 s") != std::string::npos);
+  // A reference model far too fast for the plant: the state stops being a number.
+  const auto nan = run_tool(tool("pathsim") + " " + circle + " --omega-v 1e6");
+  CHECK(nan.exit_code == 1);
+  CHECK(nan.err.find("diverged at t = ") != std::string::npos);
+  CHECK(nan.err.find("nan") == std::string::npos);
+  // A wind the vehicle cannot fly against: the reference arrives, the vehicle does not.
+  const auto blown = run_tool(tool("pathsim") + " " + circle + " --wind 100,0,0");
+  CHECK(blown.exit_code == 1);
+  CHECK(blown.err.find("did NOT reach the end") != std::string::npos);
+  // A fixed duration flown without a stop is fine.
+  CHECK(run_tool(tool("pathsim") + " " + circle + " --duration 3").exit_code == 0);
+  // Rates and durations that would overflow or fly nothing are refused.
+  for (const char* args :
+       {"--duration 1e19", "--plant-rate 1e300", "--control-rate 3.5e-7", "--speed 1e300"}) {
+    INFO(args);
+    CHECK(run_tool(tool("pathsim") + " " + circle + " " + args).exit_code == 2);
+  }
+}

@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "messages.hpp"
+
 namespace qpath::apps {
 
 class Progress {
@@ -26,7 +28,7 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
   //! Erases the progress line if one was shown.
   ~Progress() {
-    if (shown_) fmt::print(stderr, "\r{:{}}\r", "", label_.size() + 24);
+    if (shown_) qpath::apps::message("\r{:{}}\r", "", label_.size() + 24);
   }
 
   //! Reports how far the run is, fraction in [0, 1].
@@ -38,7 +40,7 @@ class Progress {
     }
     last_ = now;
     shown_ = true;
-    fmt::print(stderr, "\r{}: {:3.0f} %", label_, 100.0 * std::clamp(fraction, 0.0, 1.0));
+    qpath::apps::message("\r{}: {:3.0f} %", label_, 100.0 * std::clamp(fraction, 0.0, 1.0));
     std::fflush(stderr);
   }
 

@@ -6,37 +6,54 @@
 
 #include <exception>
 #include <functional>
+#include <iostream>
 
 #include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
+#include "messages.hpp"
 
 #include "qpath/source_location.hpp"
+#include "qpath/version.hpp"
 
 namespace qpath::apps {
 
 enum ExitCode : int { kOk = 0, kInfeasible = 1, kUsageError = 2, kInternalError = 3 };
 
+//! Prints --help or --version through CLI11; a failure to write it is an error, not a success.
+inline int print_and_exit(CLI::App& app, const CLI::Error& e) {
+  const int code = app.exit(e);
+  std::cout.flush();
+  if (!std::cout) {
+    message("{}: cannot write to standard output\n", app.get_name());
+    return kUsageError;
+  }
+  return code;
+}
+
 //! Parses argv into app, then calls run(); returns the process exit code.
 inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<int()>& run) {
+  app.set_version_flag("--version", fmt::format("{} (qpath) {}", app.get_name(), kVersion),
+                       "Print the version and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return print_and_exit(app, e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return print_and_exit(app, e);
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return print_and_exit(app, e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "{}: {}\nRun with --help for usage.\n", app.get_name(), e.what());
+    qpath::apps::message("{}: {}\nRun with --help for usage.\n", app.get_name(), e.what());
     return kUsageError;
   }
   try {
     return run();
   } catch (const InputError& e) {
-    fmt::print(stderr, "{}: error: {}\n", app.get_name(), e.what());
+    qpath::apps::message("{}: error: {}\n", app.get_name(), e.what());
     return kUsageError;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "{}: internal error: {}\n", app.get_name(), e.what());
+    qpath::apps::message("{}: internal error: {}\n", app.get_name(), e.what());
     return kInternalError;
   }
 }

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/plot.hpp"
 #include "../common/tool_main.hpp"
@@ -113,56 +114,57 @@ qpath::SessionCheck session_check(const Options& o) {
 
 // Fit mode: the script with fitted curvature limits; prints the report, writes --fitted.
 qpath::Script fit(const Options& o, const qpath::Script& script, const qpath::Vehicle& vehicle,
-                  bool& feasible) {
+                  qpath::OutputFile* fitted, bool& feasible) {
   qpath::FitOptions options;
   options.speed_mps = *o.speed_mps;
   options.margin = o.margin;
   options.step_m = o.step_m;
   const qpath::FitReport report = qpath::fit_curvature(script, vehicle, options);
-  fmt::print(stderr, "{}", qpath::format_fit_report(report));
-  if (o.verbose) fmt::print(stderr, "{}", report.solver.brief_report);
-  if (!o.fitted.empty()) {
-    qpath::OutputFile out(o.fitted);
-    out.write(qpath::format_script(report.script));
-    out.commit();
-  }
+  qpath::apps::message("{}", qpath::format_fit_report(report));
+  if (o.verbose) qpath::apps::message("{}", report.solver.brief_report);
+  if (fitted) fitted->write(qpath::format_script(report.script));
   feasible = report.feasible;
   return report.script;
 }
 
 // Writes the CSV (and plots); prints the summary. Returns the exit code; throws InputError on bad
-// input.
+// input. The outputs are committed together at the end, so a failure changes none of them.
 int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mode) {
   qpath::Script script = qpath::load_script(o.script);
+  const std::vector<std::string> outputs = {o.no_output ? "" : o.output, o.fitted};
+  qpath::refuse_overwriting_inputs(outputs, {o.script, o.vehicle});
+  std::optional<qpath::OutputFile> out, fitted;
+  if (!o.no_output) out.emplace(o.output);
+  if (!o.fitted.empty()) fitted.emplace(o.fitted);
   bool feasible = true;
-  if (fit_mode) script = fit(o, script, *check.vehicle, feasible);
+  if (fit_mode) script = fit(o, script, *check.vehicle, fitted ? &*fitted : nullptr, feasible);
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   generate.max_samples = o.max_samples;
   const qpath::Path path = qpath::generate_path(script, generate);
   const std::string name = display_name(script);
   const bool mcap = qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap;
-  if (!o.no_output) {
-    qpath::OutputFile out(o.output);
+  if (out) {
     if (mcap) {
-      qpath::write_path_mcap(path, out, qpath::apps::mcap_options(o.format));
+      qpath::write_path_mcap(path, *out, qpath::apps::mcap_options(o.format));
     } else {
-      qpath::write_path_csv(path, out);
+      qpath::write_path_csv(path, *out);
     }
-    out.commit();
   }
-  if (!o.quiet) fmt::print(stderr, "{}", qpath::format_summary(qpath::summarize(path), name));
+  if (fitted) fitted->commit();
+  if (out) out->commit();
+  if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(qpath::summarize(path), name));
   if (check.vehicle && check.speed_mps && !fit_mode) {
     const qpath::CheckReport report =
         qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {0.0, false});
-    fmt::print(stderr, "{}", qpath::format_check_report(report, path, 3));
+    qpath::apps::message("{}", qpath::format_check_report(report, path, 3));
     const qpath::DesignVelocityReport velocity = qpath::design_velocity(path, *check.vehicle);
-    fmt::print(stderr, "  max design velocity {:.2f} m/s; feasible speeds {} m/s\n",
-               velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
+    qpath::apps::message("  max design velocity {:.2f} m/s; feasible speeds {} m/s\n",
+                         velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
   }
   if (!o.plot_dir.empty()) {
     qpath::apps::plot_path(path, o.plot_dir, name);
-    if (!o.quiet) fmt::print(stderr, "  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
+    if (!o.quiet) qpath::apps::message("  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
   }
   return feasible ? qpath::apps::kOk : qpath::apps::kInfeasible;
 }
@@ -188,7 +190,7 @@ int run(const Options& o) {
       try {
         compile_once(o, check, false);
       } catch (const qpath::InputError& e) {
-        fmt::print(stderr, "pathc: error: {}\n", e.what());
+        qpath::apps::message("pathc: error: {}\n", e.what());
       }
     });
   }

@@ -1,4 +1,5 @@
 #include "watch.hpp"
+#include "../common/messages.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -33,14 +34,14 @@ int run_watch(const std::string& script_path, const std::function<void()>& compi
   stop_requested = 0;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  fmt::print(stderr, "watching {} (Ctrl-C to stop)\n", script_path);
+  qpath::apps::message("watching {} (Ctrl-C to stop)\n", script_path);
   std::string seen = "never";
   while (!stop_requested) {
     const std::string now = file_version(script_path);
     if (now != seen) {
       seen = now;
       if (now.empty()) {
-        fmt::print(stderr, "{}: waiting for the file to exist\n", script_path);
+        qpath::apps::message("{}: waiting for the file to exist\n", script_path);
       } else {
         compile();
       }
@@ -48,7 +49,7 @@ int run_watch(const std::string& script_path, const std::function<void()>& compi
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  fmt::print(stderr, "stopped watching {}\n", script_path);
+  qpath::apps::message("stopped watching {}\n", script_path);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/tool_main.hpp"
 #include "qpath/design_velocity.hpp"
@@ -117,8 +118,13 @@ int run(const Options& o) {
   }
   const qpath::Vehicle vehicle = qpath::load_vehicle(o.vehicle);
   const qpath::Path path = load_path(o);
-  fmt::print(stderr, "pathcheck: {} ({:.2f} m, {} commands), vehicle {}\n", path.name,
-             path.length_m(), path.commands.size(), vehicle.name);
+  // Outputs are opened first and committed together at the end: a failure changes none of them.
+  qpath::refuse_overwriting_inputs({o.output, o.profile_out}, {o.input, o.vehicle, o.profile_in});
+  std::optional<qpath::OutputFile> profile_file, requirements_file;
+  if (!o.profile_out.empty()) profile_file.emplace(o.profile_out);
+  if (!o.output.empty()) requirements_file.emplace(o.output);
+  qpath::apps::message("pathcheck: {} ({:.2f} m, {} commands), vehicle {}\n", path.name,
+                       path.length_m(), path.commands.size(), vehicle.name);
   int code = qpath::apps::kOk;
 
   if (o.vmax) {
@@ -126,10 +132,10 @@ int run(const Options& o) {
     options.margin = o.margin;
     options.speed_max_mps = o.speed_max_mps;
     const qpath::DesignVelocityReport report = qpath::design_velocity(path, vehicle, options);
-    fmt::print(stderr, "{}", qpath::format_design_velocity(report, path));
+    qpath::apps::message("{}", qpath::format_design_velocity(report, path));
     if (o.verbose) {
-      fmt::print(
-          stderr, "  ceres: {} interval ends, {} iterations, {} bisection fallbacks\n  {}",
+      qpath::apps::message(
+          "  ceres: {} interval ends, {} iterations, {} bisection fallbacks\n  {}",
           report.solver.parameters, report.solver.iterations, report.solver.fallbacks,
           report.solver.brief_report.empty() ? "(no solve needed)\n" : report.solver.brief_report);
     }
@@ -145,14 +151,11 @@ int run(const Options& o) {
     options.speed_max_mps = o.speed_max_mps;
     options.start_speed_mps = o.start_speed_mps;
     const qpath::SpeedProfileResult result = qpath::speed_profile(path, vehicle, options);
-    qpath::OutputFile out(o.profile_out);
-    qpath::write_speed_profile_csv(result.profile, out);
-    out.commit();
-    fmt::print(stderr,
-               "speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
-               "time {:.3f} s; written to {}\n",
-               o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s,
-               o.profile_out);
+    qpath::write_speed_profile_csv(result.profile, *profile_file);
+    qpath::apps::message(
+        "speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
+        "time {:.3f} s; written to {}\n",
+        o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s, o.profile_out);
     if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;
@@ -176,19 +179,20 @@ int run(const Options& o) {
       report = qpath::check_progression(path, vehicle, qpath::progression_along(path, *profile),
                                         options);
     }
-    fmt::print(stderr, "check at {}:\n{}", motion,
-               qpath::format_check_report(report, path, o.worst));
-    if (!o.output.empty()) {
-      qpath::OutputFile out(o.output);
+    qpath::apps::message("check at {}:\n{}", motion,
+                         qpath::format_check_report(report, path, o.worst));
+    if (requirements_file) {
       if (qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap) {
-        qpath::write_requirements_mcap(path, report, out, qpath::apps::mcap_options(o.format));
+        qpath::write_requirements_mcap(path, report, *requirements_file,
+                                       qpath::apps::mcap_options(o.format));
       } else {
-        qpath::write_requirements_csv(report, out);
+        qpath::write_requirements_csv(report, *requirements_file);
       }
-      out.commit();
     }
     if (!report.feasible) code = qpath::apps::kInfeasible;
   }
+  if (profile_file) profile_file->commit();
+  if (requirements_file) requirements_file->commit();
   return code;
 }
 

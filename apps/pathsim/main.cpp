@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
@@ -43,6 +44,7 @@ struct Options {
   double control_rate_hz = qpath::sim::SimConfig{}.control_rate_hz;
   double omega_v_radps = qpath::sim::ReferenceModelConfig{}.omega_v_radps;
   std::optional<double> duration_s;
+  double max_duration_s = qpath::sim::SimConfig{}.max_duration_s;
   bool limit_thrust_rate = false;
   bool quiet = false;
 };
@@ -60,7 +62,9 @@ void setup(CLI::App& app, Options& o) {
       "  pathsim track.csv --vehicle v.yaml --speed-steps 0:5,20:12 -o log.csv\n"
       "  pathsim paths/race_track.yaml --vehicle v.yaml --speed 8 --gust 5:2:0,5,0 --laps 2\n"
       "  pathsim paths/race_track.yaml --speed 12 -o flight.mcap     (MCAP for Foxglove)\n\n"
-      "Exit codes: 0 ok, 2 usage or input error, 3 internal error.");
+      "Exit codes: 0 ok, 1 the flight did not reach the end (stopped at the time limit, diverged,\n"
+      "or the vehicle ended more than 5 m from the end), 2 usage or input error, 3 internal "
+      "error.");
   app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin")
       ->required();
   app.add_option("--vehicle", o.vehicle,
@@ -113,6 +117,10 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--duration", o.duration_s,
                  "Fly this long [s] (default: until the end of the path or last lap + 1 s)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--max-duration", o.max_duration_s,
+                 "Time limit [s]: a flight still under way then stops, and pathsim exits 1")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--limit-thrust-rate", o.limit_thrust_rate,
                "The thrust model also limits |d delta_T/dt| to the vehicle's thrust-rate limit");
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
@@ -211,6 +219,7 @@ qpath::sim::SimConfig make_config(const Options& o) {
   c.control_rate_hz = o.control_rate_hz;
   c.reference.omega_v_radps = o.omega_v_radps;
   c.duration_s = o.duration_s;
+  c.max_duration_s = o.max_duration_s;
   c.limit_thrust_rate = o.limit_thrust_rate;
   return c;
 }
@@ -223,22 +232,20 @@ double flight_fraction(const qpath::sim::SimSample& s, const qpath::Path& path,
   return (s.lap + s.l_m / std::max(path.length_m(), 1e-9)) / laps;
 }
 
+// One flight, logged into out when there is one (committed by the caller with the others).
 qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicle,
-                           const qpath::sim::SimConfig& config, const std::string& output,
+                           const qpath::sim::SimConfig& config, qpath::OutputFile* out,
                            const qpath::apps::FormatOptions& format) {
   qpath::apps::Progress progress(config.pch ? "pathsim" : "pathsim (no PCH)");
   const auto show = [&](const qpath::sim::SimSample& s) {
     progress.update(flight_fraction(s, path, config));
   };
-  if (output.empty()) return qpath::sim::simulate(path, vehicle, config, show);
+  if (!out) return qpath::sim::simulate(path, vehicle, config, show);
   qpath::SimLogFormat log;
-  if (qpath::apps::resolve_format(format, output) == qpath::apps::Format::kMcap) {
+  if (qpath::apps::resolve_format(format, out->path()) == qpath::apps::Format::kMcap) {
     log.mcap = qpath::apps::mcap_options(format);
   }
-  qpath::OutputFile out(output);
-  const auto summary = qpath::simulate_with_log(path, vehicle, config, out, log, show);
-  out.commit();
-  return summary;
+  return qpath::simulate_with_log(path, vehicle, config, *out, log, show);
 }
 
 int run(const Options& o) {
@@ -250,17 +257,31 @@ int run(const Options& o) {
   qpath::sim::SimConfig config = make_config(o);
   qpath::sim::check_config(config, vehicle, path);
   const std::string name = path.name.empty() ? o.path : path.name;
+  // Every output is opened before the first flight and committed after the last, so that a
+  // failure (a missing folder for --output-off, a full disk) changes none of them.
+  qpath::refuse_overwriting_inputs({o.output, o.output_off}, {o.path, o.vehicle, o.schedule});
+  std::optional<qpath::OutputFile> out, out_off;
+  if (!o.output.empty()) out.emplace(o.output);
+  if (!o.output_off.empty()) out_off.emplace(o.output_off);
+  const auto log = [](std::optional<qpath::OutputFile>& f) { return f ? &*f : nullptr; };
+  // A fixed --duration only has to fly without a stop; otherwise the vehicle has to get there.
+  const auto flown = [&](const qpath::sim::SimSummary& s) {
+    return s.stopped.empty() && (config.duration_s || s.reached_end);
+  };
   if (o.compare) {
     config.pch = true;
-    const auto on = fly(path, vehicle, config, o.output, o.format);
+    const auto on = fly(path, vehicle, config, log(out), o.format);
     config.pch = false;
-    const auto off = fly(path, vehicle, config, o.output_off, o.format);
-    if (!o.quiet) fmt::print(stderr, "{}", qpath::sim::format_sim_comparison(on, off, name));
-    return qpath::apps::kOk;
+    const auto off = fly(path, vehicle, config, log(out_off), o.format);
+    if (out) out->commit();
+    if (out_off) out_off->commit();
+    if (!o.quiet) qpath::apps::message("{}", qpath::sim::format_sim_comparison(on, off, name));
+    return flown(on) && flown(off) ? qpath::apps::kOk : qpath::apps::kInfeasible;
   }
-  const auto summary = fly(path, vehicle, config, o.output, o.format);
-  if (!o.quiet) fmt::print(stderr, "{}", qpath::sim::format_sim_summary(summary, name));
-  return qpath::apps::kOk;
+  const auto summary = fly(path, vehicle, config, log(out), o.format);
+  if (out) out->commit();
+  if (!o.quiet) qpath::apps::message("{}", qpath::sim::format_sim_summary(summary, name));
+  return flown(summary) ? qpath::apps::kOk : qpath::apps::kInfeasible;
 }
 
 }  // namespace

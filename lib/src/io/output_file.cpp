@@ -1,8 +1,12 @@
 #include "qpath/io/output_file.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <array>
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 
@@ -13,35 +17,174 @@
 namespace qpath {
 
 namespace {
+
 std::string system_error(const std::string& what, const std::string& path) {
   return fmt::format("{}: {}: {}", path, what, std::strerror(errno));
 }
+
+// Temporary files to remove if a signal ends the process. The one piece of process-wide state in
+// the library, as a signal handler needs it: fixed slots, filled before they are marked used, so
+// that the handler (async-signal-safe: only unlink and the previous handler) reads whole paths.
+constexpr std::size_t kSlots = 16;
+struct TemporarySlot {
+  std::array<char, 4096> path{};
+  std::atomic<bool> used{false};
+};
+std::array<TemporarySlot, kSlots> g_temporaries;
+std::array<struct sigaction, 3> g_previous{};
+constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+
+void remove_temporaries_and_chain(int signal) {
+  for (TemporarySlot& slot : g_temporaries) {
+    if (slot.used.load()) ::unlink(slot.path.data());
+  }
+  for (std::size_t i = 0; i < kSignals.size(); ++i) {
+    if (kSignals[i] != signal) continue;
+    const struct sigaction& previous = g_previous[i];
+    if (previous.sa_handler == SIG_IGN) return;
+    if (previous.sa_handler == SIG_DFL) {
+      ::signal(signal, SIG_DFL);
+      ::raise(signal);
+      return;
+    }
+    previous.sa_handler(signal);
+  }
+}
+
+// Puts remove_temporaries_and_chain in front of whatever handles each signal now (unless it is
+// there already), remembering that handler to chain to.
+void install_handlers() {
+  for (std::size_t i = 0; i < kSignals.size(); ++i) {
+    struct sigaction current {};
+    ::sigaction(kSignals[i], nullptr, &current);
+    if (current.sa_handler == remove_temporaries_and_chain) continue;
+    struct sigaction action {};
+    action.sa_handler = remove_temporaries_and_chain;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(kSignals[i], &action, &g_previous[i]);
+  }
+}
+
+int register_temporary(const std::string& path) {
+  install_handlers();
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    TemporarySlot& slot = g_temporaries[i];
+    if (slot.used.load() || path.size() >= slot.path.size()) continue;
+    std::memcpy(slot.path.data(), path.c_str(), path.size() + 1);
+    slot.used.store(true);
+    return static_cast<int>(i);
+  }
+  return -1;  // more than kSlots at once: removed on destruction only
+}
+
+void unregister_temporary(int slot) {
+  if (slot >= 0) g_temporaries[static_cast<std::size_t>(slot)].used.store(false);
+}
+
+// The file a path finally names, following symbolic links (also dangling ones, whose target is
+// where a new file goes).
+std::string follow_links(std::string path) {
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return path;
+    std::array<char, 4096> target{};
+    const ssize_t n = ::readlink(path.c_str(), target.data(), target.size() - 1);
+    if (n <= 0) return path;
+    std::string next(target.data(), static_cast<std::size_t>(n));
+    if (next.front() != '/') {
+      const std::size_t slash = path.rfind('/');
+      next = (slash == std::string::npos ? std::string() : path.substr(0, slash + 1)) + next;
+    }
+    path = next;
+  }
+  throw InputError(fmt::format("{}: too many levels of symbolic links", path));
+}
+
+// A stream that is already open: "-", /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N.
+int open_descriptor(const std::string& path) {
+  if (path == "-" || path == "/dev/stdout") return STDOUT_FILENO;
+  if (path == "/dev/stderr") return STDERR_FILENO;
+  for (const std::string prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    if (path.rfind(prefix, 0) != 0) continue;
+    const std::string number = path.substr(prefix.size());
+    if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::atoi(number.c_str());
+  }
+  return -1;
+}
+
+mode_t process_umask() {
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  return mask;
+}
+
 }  // namespace
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
-  if (path_ == "-") {
+  if (path_.empty()) throw InputError("an output file name is empty");
+  const int descriptor = open_descriptor(path_);
+  if (descriptor == STDOUT_FILENO) {
     stream_ = stdout;
     return;
   }
-  // mkstemp in the target's folder, so that rename() stays on one file system.
-  std::string pattern = path_ + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(pattern.data());
+  if (descriptor >= 0) {
+    const int fd = ::dup(descriptor);
+    stream_ = fd >= 0 ? ::fdopen(fd, "wb") : nullptr;
+    if (!stream_) throw InputError(system_error("cannot write to", path_));
+    owns_stream_ = true;
+    return;
+  }
+  target_path_ = follow_links(path_);
+  struct stat existing {};
+  const bool exists = ::stat(target_path_.c_str(), &existing) == 0;
+  if (exists && S_ISDIR(existing.st_mode)) {
+    throw InputError(fmt::format("{}: is a folder; expected a file name", path_));
+  }
+  if (exists && !S_ISREG(existing.st_mode)) {
+    // A device, FIFO or socket: write into it, never replace it.
+    const int fd = ::open(target_path_.c_str(), O_WRONLY | O_CLOEXEC);
+    stream_ = fd >= 0 ? ::fdopen(fd, "wb") : nullptr;
+    if (!stream_) {
+      if (fd >= 0) ::close(fd);
+      throw InputError(system_error("cannot write to", path_));
+    }
+    owns_stream_ = true;
+    return;
+  }
+  // A temporary file in the target's folder (rename stays on one file system), named after the
+  // target but short enough for any file name the target may have.
+  const std::size_t slash = target_path_.rfind('/');
+  const std::string folder = slash == std::string::npos ? "" : target_path_.substr(0, slash + 1);
+  const std::string base = target_path_.substr(folder.size());
+  std::string pattern = folder + "." + base.substr(0, 200) + ".XXXXXX";
+  const int fd = ::mkostemp(pattern.data(), O_CLOEXEC);
   if (fd < 0) throw InputError(system_error("cannot create output file", path_));
-  ::fchmod(fd, 0644);
+  if (exists) {
+    ::fchmod(fd, existing.st_mode & 07777);
+    if (::fchown(fd, existing.st_uid, existing.st_gid) != 0) {
+      // Not permitted (another owner, not root): the file becomes ours, as with any editor.
+    }
+  } else {
+    ::fchmod(fd, 0666 & ~process_umask());
+  }
   stream_ = ::fdopen(fd, "wb");
   if (!stream_) {
     ::close(fd);
     ::unlink(pattern.c_str());
     throw InputError(system_error("cannot open output file", path_));
   }
+  owns_stream_ = true;
   temporary_path_ = pattern;
+  temporary_slot_ = register_temporary(temporary_path_);
   buffer_.resize(1 << 20);
   std::setvbuf(stream_, buffer_.data(), _IOFBF, buffer_.size());
 }
 
 OutputFile::~OutputFile() {
-  if (stream_ && stream_ != stdout) std::fclose(stream_);
+  if (owns_stream_ && stream_) std::fclose(stream_);
   if (!committed_ && !temporary_path_.empty()) ::unlink(temporary_path_.c_str());
+  unregister_temporary(temporary_slot_);
 }
 
 void OutputFile::write(std::string_view bytes) {
@@ -53,19 +196,45 @@ void OutputFile::write(std::string_view bytes) {
 }
 
 void OutputFile::commit() {
-  if (stream_ == stdout) {
-    if (std::fflush(stdout) != 0) throw InputError(system_error("write error", "<stdout>"));
+  if (!owns_stream_) {
+    if (std::fflush(stream_) != 0) throw InputError(system_error("write error", path_));
     committed_ = true;
     return;
   }
-  const bool flushed = std::fflush(stream_) == 0 && ::fsync(::fileno(stream_)) == 0;
+  const bool in_place = temporary_path_.empty();
+  const bool flushed = std::fflush(stream_) == 0 && (in_place || ::fsync(::fileno(stream_)) == 0);
   const bool closed = std::fclose(stream_) == 0;
   stream_ = nullptr;
   if (!flushed || !closed) throw InputError(system_error("write error", path_));
-  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
+  if (!in_place && std::rename(temporary_path_.c_str(), target_path_.c_str()) != 0) {
     throw InputError(system_error("cannot replace output file", path_));
   }
   committed_ = true;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  if (a == "-" || b == "-" || a.empty() || b.empty()) return false;
+  struct stat sa {
+  }, sb{};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && S_ISREG(sa.st_mode) &&
+         sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+void refuse_overwriting_inputs(const std::vector<std::string>& outputs,
+                               const std::vector<std::string>& inputs) {
+  for (const std::string& out : outputs) {
+    for (const std::string& in : inputs) {
+      if (same_file(out, in)) {
+        throw InputError(fmt::format(
+            "{}: is also an input ({}); expected an output that does not overwrite it", out, in));
+      }
+    }
+    for (const std::string& other : outputs) {
+      if (&other != &out && same_file(out, other)) {
+        throw InputError(fmt::format("{}: given for two outputs ({} and {})", out, out, other));
+      }
+    }
+  }
 }
 
 }  // namespace qpath

@@ -36,7 +36,15 @@ struct ContinuousState {
 void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   require(path.samples.size() >= 2 && path.length_m() > 0.0,
           "the path needs at least two samples and a positive length");
-  require(std::isfinite(c.plant_rate_hz) && c.plant_rate_hz > 0.0, "plant rate must be > 0 Hz");
+  require(std::isfinite(c.plant_rate_hz) && c.plant_rate_hz >= 1.0 && c.plant_rate_hz <= 1e6,
+          fmt::format("plant rate must be within [1, 1e6] Hz, got {:.6g} Hz", c.plant_rate_hz));
+  require(std::isfinite(c.control_rate_hz) && c.control_rate_hz >= 1e-3 * c.plant_rate_hz,
+          fmt::format("control rate must be at least 1/1000 of the plant rate ({:.6g} Hz), got "
+                      "{:.6g} Hz",
+                      c.plant_rate_hz, c.control_rate_hz));
+  require(std::isfinite(c.log_rate_hz) && c.log_rate_hz >= 1e-6 * c.plant_rate_hz,
+          fmt::format("log rate must be at least 1e-6 of the plant rate ({:.6g} Hz), got {:.6g} Hz",
+                      c.plant_rate_hz, c.log_rate_hz));
   require(std::isfinite(c.control_rate_hz) && c.control_rate_hz > 0.0 &&
               is_integer_ratio(c.plant_rate_hz, c.control_rate_hz),
           fmt::format("control rate must divide the plant rate ({} Hz), got {} Hz", c.plant_rate_hz,
@@ -52,9 +60,17 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   require(c.yaw.gain_1ps >= 0.0 && c.yaw.rate_max_radps > 0.0,
           "yaw gain must be >= 0 and the yaw-rate limit > 0");
   require(c.settle_s >= 0.0, "settle time must be >= 0 s");
-  require(!c.duration_s || (std::isfinite(*c.duration_s) && *c.duration_s > 0.0),
-          "duration must be > 0 s");
-  require(c.max_duration_s > 0.0, "maximum duration must be > 0 s");
+  require(!c.duration_s || (std::isfinite(*c.duration_s) && *c.duration_s > 0.0 &&
+                            *c.duration_s * c.plant_rate_hz <= 1e11),
+          "duration must be > 0 s and at most 1e11 plant steps");
+  require(std::isfinite(c.max_duration_s) && c.max_duration_s > 0.0 &&
+              c.max_duration_s * c.plant_rate_hz <= 1e11,
+          fmt::format("time limit must be > 0 s and at most 1e11 plant steps, got {:.6g} s",
+                      c.max_duration_s));
+  require(std::isfinite(c.divergence_m) && c.divergence_m > 0.0,
+          "divergence distance must be > 0 m");
+  require(std::isfinite(c.arrival_tolerance_m) && c.arrival_tolerance_m > 0.0,
+          "arrival tolerance must be > 0 m");
   require(c.initial_offset_N.allFinite(), "initial offset must be finite");
   require(c.wind.constant_N_mps.allFinite(), "wind must be finite");
   for (const Gust& g : c.wind.gusts) {
@@ -67,7 +83,8 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
             "turbulence needs sigma >= 0 m/s, length scale > 0 m and reference speed > 0 m/s");
   }
   if (const auto* s = std::get_if<ConstantSpeed>(&c.speed)) {
-    require(std::isfinite(s->speed_mps) && s->speed_mps >= 0.0, "speed must be >= 0 m/s");
+    require(std::isfinite(s->speed_mps) && s->speed_mps >= 0.0 && s->speed_mps <= 1000.0,
+            fmt::format("speed must be within [0, 1000] m/s, got {:.6g} m/s", s->speed_mps));
   }
   require(v.a_z_mps2 < 0.0, "vehicle a_z must be < 0 (thrust along -z_B)");
   require(v.delta_T_min > 0.0 && v.delta_T_max > v.delta_T_min,
@@ -169,10 +186,26 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
       }
     }
 
+    // A flight whose state is no longer a number stops here (before the projection, which would
+    // search the whole path for it).
+    if (!(x.plant.r_N.allFinite() && x.plant.v_N.allFinite() && x.plant.q_NB.coeffs().allFinite() &&
+          x.plant.omega_B.allFinite() && std::isfinite(x.plant.delta_T) && a_N.allFinite() &&
+          std::isfinite(sample.l_m + sample.l_dot_mps))) {
+      summary.stopped = fmt::format("diverged at t = {:.3f} s: the state is not finite", t);
+      break;
+    }
     // Errors against the path at this plant step (reference advanced linearly since the control
     // step, for the along-track error).
     const double l_ref = sample.l_m + sample.l_dot_mps * (t - t_control);
     const Projection proj = projector.project(x.plant.r_N, l_ref);
+    if (proj.distance_m > config.divergence_m) {
+      summary.stopped = fmt::format(
+          "diverged at t = {:.3f} s: {:.1f} m off the path (more than "
+          "{:.6g} m)",
+          t, proj.distance_m, config.divergence_m);
+      break;
+    }
+    summary.final_distance_m = (x.plant.r_N - sample.reference.r_N).norm();
     double along = l_ref - proj.l_m;
     if (path.closed) along -= length * std::round(along / length);
     const double speed = x.plant.v_N.norm();
@@ -243,7 +276,15 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
   }
 
   summary.max_tilt_deg = std::acos(std::clamp(min_z_down, -1.0, 1.0)) * 180.0 / std::numbers::pi;
-  summary.reached_end = t_arrived.has_value();
+  if (summary.stopped.empty() && !config.duration_s && !t_arrived) {
+    summary.stopped = fmt::format(
+        "stopped at the time limit of {:.6g} s before the end "
+        "(pathsim --max-duration)",
+        config.max_duration_s);
+  }
+  // The vehicle, not only the reference, has to be there.
+  summary.reached_end = t_arrived.has_value() && summary.stopped.empty() &&
+                        summary.final_distance_m <= config.arrival_tolerance_m;
   summary.time_of_flight_s = t_arrived ? *t_arrived : summary.duration_s;
   summary.distance_m = reference.state().l_m;
   summary.rms_cross_track_m =
@@ -288,6 +329,7 @@ const Row kRows[] = {
 std::string format_sim_summary(const SimSummary& s, const std::string& name) {
   std::string out = fmt::format("{}: PCH {}, {}\n", name, s.pch ? "on" : "off",
                                 s.reached_end ? "reached the end" : "did NOT reach the end");
+  if (!s.stopped.empty()) out += fmt::format("  {}\n", s.stopped);
   for (const Row& row : kRows) {
     out += fmt::format("  {:<20} {:>10} {}\n", row.label,
                        fmt::format(fmt::runtime(row.format), row.get(s)), row.unit);
@@ -305,6 +347,10 @@ std::string format_sim_comparison(const SimSummary& on, const SimSummary& off,
   }
   out += fmt::format("  {:<20} {:>10} {:>10}\n", "reached the end", on.reached_end ? "yes" : "no",
                      off.reached_end ? "yes" : "no");
+  for (const SimSummary* s : {&on, &off}) {
+    if (!s->stopped.empty())
+      out += fmt::format("  PCH {}: {}\n", s->pch ? "on" : "off", s->stopped);
+  }
   return out;
 }
 

@@ -1,7 +1,13 @@
 #pragma once
-// An output that is either standard output ("-") or a file written under a temporary name in the
-// same folder and renamed over the target only on commit(), so that a failure never leaves a
-// half-written file or destroys the previous one.
+// An output that never destroys what it should not and never leaves half a file behind:
+// - "-" (and /dev/stdout, /dev/stderr, /dev/fd/N) writes to that open stream;
+// - a device, FIFO or socket (e.g. /dev/null) is written in place, never replaced;
+// - a regular file (new or existing) is written under a temporary name in its folder and renamed
+//   over it only on commit(), so a failure leaves the previous file as it was. A symbolic link is
+//   followed: the file it points at is replaced and the link kept. A replaced file keeps its mode
+//   (and its owner where the process may set it); a new file gets 0666 less the umask.
+// The temporary file is removed when the OutputFile is destroyed uncommitted, and when SIGINT,
+// SIGTERM or SIGHUP ends the process (the previous handler then runs as before).
 
 #include <cstdio>
 #include <string>
@@ -12,7 +18,7 @@ namespace qpath {
 
 class OutputFile {
  public:
-  //! Opens path for writing ("-" is standard output). Throws InputError if it cannot.
+  //! Opens path for writing. Throws InputError if it cannot.
   explicit OutputFile(std::string path);
   //! Removes the temporary file unless commit() succeeded.
   ~OutputFile();
@@ -28,12 +34,22 @@ class OutputFile {
   std::size_t bytes_written() const { return bytes_written_; }
 
  private:
-  std::string path_;
-  std::string temporary_path_;
-  std::vector<char> buffer_;  // stdio buffer of the temporary file
+  std::string path_;            // as given, for messages
+  std::string target_path_;     // the file renamed over on commit (symbolic links followed)
+  std::string temporary_path_;  // empty when writing in place
+  std::vector<char> buffer_;    // stdio buffer of the file
   std::FILE* stream_ = nullptr;
+  bool owns_stream_ = false;
+  int temporary_slot_ = -1;  // in the signal handler's list
   bool committed_ = false;
   std::size_t bytes_written_ = 0;
 };
+
+//! Whether two paths name the same existing file (after links); "-" is never a file.
+bool same_file(const std::string& a, const std::string& b);
+
+//! Throws InputError when an output would overwrite one of the inputs.
+void refuse_overwriting_inputs(const std::vector<std::string>& outputs,
+                               const std::vector<std::string>& inputs);
 
 }  // namespace qpath

@@ -42,7 +42,10 @@ struct SimConfig {
   bool limit_thrust_rate = false;    //!< the thrust model also limits |delta_T_dot| (vehicle)
   std::optional<double> duration_s;  //!< fixed duration; unset: until the end + settle_s [s]
   double settle_s = 1.0;             //!< time flown after the reference reached the end [s]
-  double max_duration_s = 3600.0;    //!< stop here in any case [s]
+  double max_duration_s = 3600.0;    //!< time limit: the flight stops here in any case [s]
+  double divergence_m = 1000.0;      //!< a flight this far off the path has diverged: stop [m]
+  //! The vehicle must end within this distance of the reference to have reached the end [m]
+  double arrival_tolerance_m = 5.0;
   Eigen::Vector3d initial_offset_N = Eigen::Vector3d::Zero();  //!< start off r(0) by this [m]
 };
 
@@ -84,7 +87,13 @@ using SampleSink = std::function<void(const SimSample&)>;
 //! Figures of one flight (statistics over every plant step).
 struct SimSummary {
   bool pch = true;
-  bool reached_end = false;       //!< the reference reached the end of the flight
+  //! The reference reached the end of the flight and the vehicle is within the arrival
+  //! tolerance of it when the run ends, without a stop.
+  bool reached_end = false;
+  //! Why the flight stopped early: diverged (not finite, too far off the path) or the time
+  //! limit; empty otherwise.
+  std::string stopped;
+  double final_distance_m = 0.0;  //!< from the vehicle to the reference at the end [m]
   double time_of_flight_s = 0.0;  //!< time the reference reached the end (or the run's end)
   double duration_s = 0.0;        //!< simulated time [s]
   double distance_m = 0.0;        //!< progression of the reference [m]

@@ -1,0 +1,214 @@
+// OutputFile and the tools' outputs never destroy what they should not and never leave half a
+// file behind: devices, FIFOs and links, modes and owners, signals, several outputs, inputs.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "path_test_support.hpp"
+#include "qpath/io/output_file.hpp"
+#include "qpath/source_location.hpp"
+#include "tool_runner.hpp"
+
+namespace fs = std::filesystem;
+using qpath::OutputFile;
+using qpath::test::run_tool;
+using qpath::test::source_path;
+using qpath::test::tool;
+
+namespace {
+
+// A fresh, empty folder for one test.
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("qpath_out_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  return qpath::read_text_file(p.string());
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+std::size_t entries(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), {}));
+}
+
+void write_and_commit(const std::string& path, const std::string& text) {
+  OutputFile out(path);
+  out.write(text);
+  out.commit();
+}
+
+}  // namespace
+
+TEST_CASE("OutputFile: a regular file is replaced whole, and kept when not committed") {
+  const fs::path dir = scratch("regular");
+  const fs::path target = dir / "a.csv";
+  write_text(target, "old\n");
+  {
+    OutputFile out(target.string());
+    out.write("half");
+  }  // destroyed without commit: the old file stays, no temporary is left
+  CHECK(slurp(target) == "old\n");
+  CHECK(entries(dir) == 1);
+  write_and_commit(target.string(), "new\n");
+  CHECK(slurp(target) == "new\n");
+  CHECK(entries(dir) == 1);
+}
+
+TEST_CASE("OutputFile: /dev/null and other devices are written into, never replaced") {
+  write_and_commit("/dev/null", "nothing\n");
+  struct stat st {};
+  REQUIRE(::stat("/dev/null", &st) == 0);
+  CHECK(S_ISCHR(st.st_mode));
+}
+
+TEST_CASE("OutputFile: a FIFO is written into and stays a FIFO") {
+  const fs::path dir = scratch("fifo");
+  const fs::path fifo = dir / "pipe";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  std::string received;
+  std::thread reader([&] { received = slurp(fifo); });
+  write_and_commit(fifo.string(), "through the pipe\n");
+  reader.join();
+  CHECK(received == "through the pipe\n");
+  struct stat st {};
+  REQUIRE(::lstat(fifo.c_str(), &st) == 0);
+  CHECK(S_ISFIFO(st.st_mode));
+  CHECK(entries(dir) == 1);
+}
+
+TEST_CASE("OutputFile: a symbolic link is followed; the link stays and its file is replaced") {
+  const fs::path dir = scratch("link");
+  fs::create_directories(dir / "real");
+  write_text(dir / "real" / "data.csv", "old\n");
+  fs::create_symlink("real/data.csv", dir / "link.csv");
+  write_and_commit((dir / "link.csv").string(), "new\n");
+  CHECK(fs::is_symlink(dir / "link.csv"));
+  CHECK(slurp(dir / "real" / "data.csv") == "new\n");
+  // A dangling link: the file it names is created.
+  fs::create_symlink("real/fresh.csv", dir / "dangling.csv");
+  write_and_commit((dir / "dangling.csv").string(), "fresh\n");
+  CHECK(fs::is_symlink(dir / "dangling.csv"));
+  CHECK(slurp(dir / "real" / "fresh.csv") == "fresh\n");
+  CHECK(entries(dir / "real") == 2);
+}
+
+TEST_CASE("OutputFile: a replaced file keeps its mode and owner; a new one follows the umask") {
+  const fs::path dir = scratch("mode");
+  const fs::path secret = dir / "secret.csv";
+  write_text(secret, "old\n");
+  REQUIRE(::chmod(secret.c_str(), 0600) == 0);
+  const bool root = ::geteuid() == 0;
+  if (root) REQUIRE(::chown(secret.c_str(), 4321, 4321) == 0);
+  write_and_commit(secret.string(), "new\n");
+  struct stat st {};
+  REQUIRE(::stat(secret.c_str(), &st) == 0);
+  CHECK((st.st_mode & 07777) == 0600);
+  if (root) CHECK(st.st_uid == 4321);
+
+  const mode_t previous = ::umask(027);
+  write_and_commit((dir / "new.csv").string(), "x\n");
+  ::umask(previous);
+  REQUIRE(::stat((dir / "new.csv").c_str(), &st) == 0);
+  CHECK((st.st_mode & 07777) == 0640);
+}
+
+TEST_CASE("OutputFile: a name as long as the file system allows still works") {
+  const fs::path dir = scratch("long");
+  const fs::path target = dir / std::string(250, 'n');
+  write_and_commit(target.string(), "long\n");
+  CHECK(slurp(target) == "long\n");
+  CHECK(entries(dir) == 1);
+}
+
+TEST_CASE("OutputFile: SIGTERM or SIGINT while writing leaves no temporary file and the old file") {
+  for (const int signal : {SIGTERM, SIGINT}) {
+    const fs::path dir = scratch("signal" + std::to_string(signal));
+    const fs::path target = dir / "out.csv";
+    write_text(target, "old\n");
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::signal(signal, SIG_DFL);  // as in a tool (the test framework has handlers of its own)
+      OutputFile out(target.string());
+      out.write("half a file");
+      ::raise(signal);
+      ::_exit(0);  // not reached: the default action ends the process
+    }
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    CHECK(WIFSIGNALED(status));
+    CHECK(WTERMSIG(status) == signal);
+    CHECK(slurp(target) == "old\n");
+    CHECK(entries(dir) == 1);
+  }
+}
+
+TEST_CASE("same_file and refuse_overwriting_inputs") {
+  const fs::path dir = scratch("same");
+  write_text(dir / "a.yaml", "a");
+  fs::create_symlink("a.yaml", dir / "b.yaml");
+  CHECK(qpath::same_file((dir / "a.yaml").string(), (dir / "b.yaml").string()));
+  CHECK_FALSE(qpath::same_file((dir / "a.yaml").string(), (dir / "new.csv").string()));
+  CHECK_FALSE(qpath::same_file("-", "-"));
+  CHECK_THROWS_WITH(
+      qpath::refuse_overwriting_inputs({(dir / "b.yaml").string()}, {(dir / "a.yaml").string()}),
+      Catch::Contains("is also an input"));
+}
+
+TEST_CASE("tools: an output that is an input is refused, nothing is written") {
+  const fs::path dir = scratch("cli_input");
+  fs::copy_file(source_path("paths/circle.yaml"), dir / "circle.yaml");
+  const std::string before = slurp(dir / "circle.yaml");
+  const auto r = run_tool(tool("pathc") + " " + (dir / "circle.yaml").string() + " -o " +
+                          (dir / "circle.yaml").string());
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("is also an input") != std::string::npos);
+  CHECK(slurp(dir / "circle.yaml") == before);
+}
+
+TEST_CASE("tools: when one of several outputs fails, none is replaced") {
+  const fs::path dir = scratch("cli_multi");
+  write_text(dir / "on.csv", "previous\n");
+  const auto sim = run_tool(tool("pathsim") + " " + source_path("paths/circle.yaml") +
+                            " --speed 5 --compare -o " + (dir / "on.csv").string() +
+                            " --output-off " + (dir / "missing" / "off.csv").string());
+  CHECK(sim.exit_code == 2);
+  CHECK(slurp(dir / "on.csv") == "previous\n");
+  const auto fit =
+      run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") + " --vehicle " +
+               source_path("share/vehicles/hummingbird.yaml") + " --speed 8 --fitted " +
+               (dir / "on.csv").string() + " -o " + (dir / "missing" / "path.csv").string());
+  CHECK(fit.exit_code == 2);
+  CHECK(slurp(dir / "on.csv") == "previous\n");
+  CHECK(entries(dir) == 1);
+}
+
+TEST_CASE("tools: a full stderr never aborts; writing --help to a full stdout is an error") {
+  const auto quiet = run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") +
+                              " --no-output 2>/dev/full; echo \"status $?\"");
+  // The tool's own stderr went to /dev/full; the shell's echo reports its status.
+  CHECK(quiet.out.find("status 0") != std::string::npos);
+  const auto help = run_tool(tool("pathc") + " --help >/dev/full; echo \"status $?\"");
+  CHECK(help.out.find("status 2") != std::string::npos);
+}
+
+TEST_CASE("tools: --version on every tool") {
+  for (const char* name : {"pathc", "pathcheck", "pathsim"}) {
+    const auto r = run_tool(tool(name) + " --version");
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find(std::string(name) + " (qpath) ") == 0);
+  }
+}

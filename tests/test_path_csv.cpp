@@ -81,3 +81,36 @@ TEST_CASE("parse_path_csv: malformed input names line and column") {
                     "p.csv:2:1: expected at least two samples");
   CHECK_NOTHROW(parse_path_csv(header + row + row2, "p.csv"));
 }
+
+TEST_CASE("parse_path_csv: a CSV that is not a sampled path is refused, with the place") {
+  const std::string header = path_csv_header() + "\n";
+  const std::string row = "0,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n";
+  const std::string row2 = "0.01,0.01,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n";
+  // l_m must start at 0.
+  CHECK_THROWS_WITH(
+      parse_path_csv(header + "5,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n" + row2, "p.csv"),
+      "p.csv:2:1: expected the first sample at l_m = 0");
+  // A position jump of 1000 m over 1 cm.
+  CHECK_THROWS_WITH(
+      parse_path_csv(header + row + "0.01,1000,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
+                     "p.csv"),
+      Catch::StartsWith("p.csv:3:6: position jumps by 1000 m"));
+  // A command index of two billion (would allocate that many spans) or going back.
+  CHECK_THROWS_WITH(
+      parse_path_csv(
+          header + row + "0.01,0.01,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,2000000000\n",
+          "p.csv"),
+      Catch::StartsWith("p.csv:3:") && Catch::Contains("expected a command index counting up"));
+  // The same column twice.
+  CHECK_THROWS_WITH(parse_path_csv("l_m,l_m\n", "p.csv"),
+                    "p.csv:1:1: column 'l_m' appears twice; expected each column once");
+}
+
+TEST_CASE("parse_path_csv: a closed path sampled coarsely still counts as closed") {
+  const Path coarse =
+      qpath::test::compile(read_text_file(qpath::test::source_path("paths/race_track.yaml")), 0.7);
+  CHECK(parse_path_csv(csv_of(coarse), "coarse.csv").closed);
+  const Path open = qpath::test::compile(
+      read_text_file(qpath::test::source_path("paths/vertical_loop.yaml")), 0.7);
+  CHECK_FALSE(parse_path_csv(csv_of(open), "open.csv").closed);
+}

@@ -147,3 +147,20 @@ TEST_CASE(
   CHECK(no.err.find("INFEASIBLE") != std::string::npos);
   CHECK(run_tool(tool("pathc") + " x.yaml --speed 8").exit_code == 2);  // --vehicle missing
 }
+
+TEST_CASE("pathc: endless, folder and binary inputs are refused with a clear message") {
+  const std::string pathc = qpath::test::tool("pathc");
+  const auto zero = qpath::test::run_tool("timeout 60 " + pathc + " /dev/zero --no-output");
+  CHECK(zero.exit_code == 2);
+  CHECK(zero.err.find("/dev/zero: larger than 64 MiB") != std::string::npos);
+  const auto folder = qpath::test::run_tool(pathc + " " + qpath::test::source_path("paths"));
+  CHECK(folder.exit_code == 2);
+  CHECK(folder.err.find("is a folder; expected a file") != std::string::npos);
+  const std::string mcap = std::string(QPATH_BINARY_DIR) + "/test_binary_input.mcap";
+  REQUIRE(qpath::test::run_tool(pathc + " " + qpath::test::source_path("paths/circle.yaml") +
+                                " -q -o " + mcap)
+              .exit_code == 0);
+  const auto binary = qpath::test::run_tool(pathc + " " + mcap);
+  CHECK(binary.exit_code == 2);
+  CHECK(binary.err.find("is an MCAP file; expected text") != std::string::npos);
+}

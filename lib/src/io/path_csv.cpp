@@ -112,7 +112,13 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
   for (std::size_t c = 0; c < kColumns.size(); ++c) {
     index[c] = -1;
     for (std::size_t h = 0; h < header.size(); ++h) {
-      if (header[h] == kColumns[c]) index[c] = static_cast<int>(h);
+      if (header[h] != kColumns[c]) continue;
+      if (index[c] >= 0) {
+        throw InputError(
+            {file_name, 1, 1},
+            fmt::format("column '{}' appears twice; expected each column once", kColumns[c]));
+      }
+      index[c] = static_cast<int>(h);
     }
     // T, N1 and N2 are derived from q; every other column is needed.
     const bool derived = c >= 8 && c <= 16;
@@ -145,12 +151,32 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
       throw InputError(csv.at(fields[index[4]]), "expected a unit quaternion in qw, qx, qy, qz");
     }
     s.k1 = v[17], s.k2 = v[18], s.dk1 = v[19], s.dk2 = v[20], s.ddk1 = v[21], s.ddk2 = v[22];
-    s.command = static_cast<int>(v[23]);
-    if (s.command < 0 || s.command != v[23]) {
-      throw InputError(csv.at(fields[index[23]]), "expected a command index >= 0");
+    // Command indices count up from 0 (a command shorter than a step may have no sample).
+    const int previous_command = path.samples.empty() ? 0 : path.samples.back().command;
+    if (!(v[23] >= previous_command && v[23] <= previous_command + 1e6) ||
+        v[23] != std::floor(v[23])) {
+      throw InputError(csv.at(fields[index[23]]),
+                       fmt::format("expected a command index counting up from 0 (at least {})",
+                                   previous_command));
     }
-    if (!path.samples.empty() && !(s.l_m > path.samples.back().l_m)) {
-      throw InputError(csv.at(fields[index[0]]), "expected l_m to increase from row to row");
+    s.command = static_cast<int>(v[23]);
+    if (path.samples.empty() && std::abs(s.l_m) > 1e-9) {
+      throw InputError(csv.at(fields[index[0]]), "expected the first sample at l_m = 0");
+    }
+    if (!path.samples.empty()) {
+      const PathSample& before = path.samples.back();
+      const double dl = s.l_m - before.l_m;
+      if (!(dl > 0.0)) {
+        throw InputError(csv.at(fields[index[0]]), "expected l_m to increase from row to row");
+      }
+      // Arclength parameterized: the chord between samples is at most the arc between them.
+      const double chord = (s.r_N - before.r_N).norm();
+      if (chord > dl * (1.0 + 1e-6) + 1e-9 || chord < 0.5 * dl) {
+        throw InputError(csv.at(fields[index[1]]),
+                         fmt::format("position jumps by {:.6g} m over {:.6g} m of arclength; "
+                                     "expected a continuous path sampled by arclength",
+                                     chord, dl));
+      }
     }
     path.samples.push_back(s);
   }
@@ -174,9 +200,14 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
     span.l_end_m = s.l_m;
     span.kmax_1pm = std::max(span.kmax_1pm, s.curvature());
   }
+  // Closed: the ends meet to 1e-6 m per km, or to what the integrator's error at a coarse step
+  // allows (fourth order: L (h k_max)^4).
+  double k_max = 0.0;
+  for (const PathSample& s : path.samples) k_max = std::max(k_max, s.curvature());
+  const double coarse = std::pow(path.step_m * k_max, 4);
   const ClosureError closure = closure_error(path);
-  path.closed =
-      closure.position_m <= 1e-9 * path.length_m() + 1e-9 && closure.direction_rad <= 1e-6;
+  path.closed = closure.position_m <= (1e-9 + coarse) * path.length_m() + 1e-9 &&
+                closure.direction_rad <= 1e-6 + coarse * k_max * path.length_m();
   return path;
 }
 

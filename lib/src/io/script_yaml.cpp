@@ -1,6 +1,12 @@
 #include "qpath/io/script_yaml.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -156,16 +162,44 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
   return script;
 }
 
-std::string read_text_file(const std::string& path) {
-  if (path == "-") {
-    return std::string(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+  const std::string name = path == "-" ? "<stdin>" : path;
+  const int fd = path == "-" ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    throw InputError(
+        fmt::format("{}: cannot open file for reading: {}", name, std::strerror(errno)));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open file for reading", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(fmt::format("{}: read error", path));
-  return text.str();
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    if (fd != STDIN_FILENO) ::close(fd);
+    throw InputError(fmt::format("{}: is a folder; expected a file", name));
+  }
+  std::string text;
+  std::array<char, 1 << 16> chunk{};
+  while (true) {
+    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      if (fd != STDIN_FILENO) ::close(fd);
+      throw InputError(fmt::format("{}: read error: {}", name, std::strerror(error)));
+    }
+    if (n == 0) break;
+    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
+      if (fd != STDIN_FILENO) ::close(fd);
+      throw InputError(fmt::format("{}: larger than {} MiB; expected a smaller text file", name,
+                                   max_bytes >> 20));
+    }
+    text.append(chunk.data(), static_cast<std::size_t>(n));
+  }
+  if (fd != STDIN_FILENO) ::close(fd);
+  if (text.rfind("\x89MCAP", 0) == 0) {
+    throw InputError(
+        fmt::format("{}: is an MCAP file; expected text (a YAML script or vehicle, or "
+                    "a CSV)",
+                    name));
+  }
+  return text;
 }
 
 Script load_script(const std::string& path) {

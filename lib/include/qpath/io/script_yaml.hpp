@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing path scripts as YAML (format: README, "Script format").
 
+#include <cstddef>
 #include <string>
 
 #include "qpath/script.hpp"
@@ -28,7 +29,13 @@ Command parse_command_text(const std::string& yaml_text, const std::string& file
 Defaults parse_defaults_text(const std::string& yaml_text, const std::string& file_name,
                              const Defaults& base);
 
-//! The whole content of a file, or of standard input for "-". Throws InputError if unreadable.
-std::string read_text_file(const std::string& path);
+//! Largest script, vehicle or speed-profile file read [bytes] (64 MiB).
+inline constexpr std::size_t kMaxTextFileBytes = std::size_t{64} << 20;
+//! Largest path CSV read [bytes] (4 GiB, about 30 million samples).
+inline constexpr std::size_t kMaxPathCsvBytes = std::size_t{4} << 30;
+
+//! The whole content of a text file, or of standard input for "-". Throws InputError if it cannot
+//! be read, is a folder, is larger than max_bytes (e.g. /dev/zero) or is an MCAP file.
+std::string read_text_file(const std::string& path, std::size_t max_bytes = kMaxTextFileBytes);
 
 }  // namespace qpath

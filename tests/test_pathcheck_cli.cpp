@@ -1,6 +1,8 @@
 // pathcheck end to end: exit codes, reports on stderr, CSV outputs, script or path CSV input.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <sys/wait.h>
 #include <algorithm>
 #include <array>
@@ -26,7 +28,9 @@ struct Run {
 
 // Runs pathcheck with arguments (shell syntax); stderr is captured, stdout discarded.
 Run run(const std::string& args) {
-  const std::string err_file = std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_stderr.txt";
+  // One file per process: ctest runs the test cases of this program in parallel.
+  const std::string err_file = std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_stderr_" +
+                               std::to_string(::getpid()) + ".txt";
   const std::string command = kTool + " " + args + " > /dev/null 2> " + err_file;
   const int status = std::system(command.c_str());
   Run r;

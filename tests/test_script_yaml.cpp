@@ -152,5 +152,5 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
 
 TEST_CASE("load_script: a missing file is an input error naming the file") {
   CHECK_THROWS_WITH(load_script("/nonexistent/x.yaml"),
-                    "/nonexistent/x.yaml: cannot open file for reading");
+                    "/nonexistent/x.yaml: cannot open file for reading: No such file or directory");
 }

@@ -99,6 +99,7 @@ bool looks_like_csv(const std::string& name, const std::string& text) {
 
 qpath::Path load_path(const Options& o) {
   const std::string text = qpath::read_text_file(o.input, qpath::kMaxPathCsvBytes);
+  qpath::reject_binary_input(text, o.input);
   const std::string name = o.input == "-" ? "<stdin>" : o.input;
   if (looks_like_csv(o.input, text)) return qpath::parse_path_csv(text, name);
   qpath::GenerateOptions generate;

@@ -170,6 +170,7 @@ qpath::sim::Gust parse_gust(const std::string& text) {
 
 qpath::Path load_path(const std::string& file) {
   const std::string text = qpath::read_text_file(file, qpath::kMaxPathCsvBytes);
+  qpath::reject_binary_input(text, file);
   const std::string name = file == "-" ? "<stdin>" : file;
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text.compare(first, 4, "l_m,") == 0) {

@@ -193,17 +193,21 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
     text.append(chunk.data(), static_cast<std::size_t>(n));
   }
   if (fd != STDIN_FILENO) ::close(fd);
-  if (text.rfind("\x89MCAP", 0) == 0) {
-    throw InputError(
-        fmt::format("{}: is an MCAP file; expected text (a YAML script or vehicle, or "
-                    "a CSV)",
-                    name));
-  }
   return text;
 }
 
+void reject_binary_input(const std::string& text, const std::string& name) {
+  if (text.rfind("\x89MCAP", 0) == 0) {
+    throw InputError(fmt::format("{}: is an MCAP file; expected text (a YAML script or vehicle, or "
+                                 "a CSV)",
+                                 name));
+  }
+}
+
 Script load_script(const std::string& path) {
-  return parse_script(read_text_file(path), path == "-" ? "<stdin>" : path);
+  const std::string text = read_text_file(path);
+  reject_binary_input(text, path == "-" ? "<stdin>" : path);
+  return parse_script(text, path == "-" ? "<stdin>" : path);
 }
 
 namespace {

@@ -133,7 +133,9 @@ Vehicle parse_vehicle(const std::string& yaml_text, const std::string& file_name
 }
 
 Vehicle load_vehicle(const std::string& path) {
-  return parse_vehicle(read_text_file(path), path == "-" ? "<stdin>" : path);
+  const std::string text = read_text_file(path);
+  reject_binary_input(text, path == "-" ? "<stdin>" : path);
+  return parse_vehicle(text, path == "-" ? "<stdin>" : path);
 }
 
 std::string format_vehicle(const Vehicle& v) {

@@ -34,8 +34,11 @@ inline constexpr std::size_t kMaxTextFileBytes = std::size_t{64} << 20;
 //! Largest path CSV read [bytes] (4 GiB, about 30 million samples).
 inline constexpr std::size_t kMaxPathCsvBytes = std::size_t{4} << 30;
 
-//! The whole content of a text file, or of standard input for "-". Throws InputError if it cannot
-//! be read, is a folder, is larger than max_bytes (e.g. /dev/zero) or is an MCAP file.
+//! The whole content of a file, or of standard input for "-". Throws InputError if it cannot be
+//! read, is a folder or is larger than max_bytes (e.g. /dev/zero).
 std::string read_text_file(const std::string& path, std::size_t max_bytes = kMaxTextFileBytes);
+
+//! Throws InputError when text read from name is an MCAP file where text was expected.
+void reject_binary_input(const std::string& text, const std::string& name);
 
 }  // namespace qpath

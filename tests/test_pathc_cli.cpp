@@ -63,8 +63,9 @@ TEST_CASE("pathc: usage errors are exit code 2, --help teaches and exits 0") {
   CHECK(run_tool(tool("pathc") + " x.yaml --bogus").exit_code == 2);
   const ToolResult missing = run_tool(tool("pathc") + " /nonexistent.yaml");
   CHECK(missing.exit_code == 2);
-  CHECK(missing.err ==
-        "pathc: error: /nonexistent.yaml: cannot open file for reading: No such file or directory\n");
+  CHECK(
+      missing.err ==
+      "pathc: error: /nonexistent.yaml: cannot open file for reading: No such file or directory\n");
   const ToolResult help = run_tool(tool("pathc") + " --help");
   CHECK(help.exit_code == 0);
   CHECK(help.out.find("[m]") != std::string::npos);

@@ -106,6 +106,14 @@ TEST_CASE("pathcheck: path CSV from stdin, -o requirements, --profile", "[pathch
 }
 
 TEST_CASE("pathcheck: usage and input errors exit 2", "[pathcheck]") {
+  // Numbers that are not numbers, or beyond anything that flies, never pass as FEASIBLE.
+  for (const char* flags : {"--speed nan", "--speed 1e155", "--vmax --speed-max 1e308",
+                            "--vmax --speed-max nan", "--speed 5 --margin nan"}) {
+    INFO(flags);
+    const Run r = run(kTrack + " --vehicle " + kHummingbird + " " + flags);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected a number in ["));
+  }
   CHECK(run(kTrack + " --vehicle " + kHummingbird).code == 2);  // nothing to do
   CHECK(run(kTrack + " --speed 5").code == 2);                  // no vehicle
   CHECK(run(kTrack + " --vehicle " + kHummingbird + " --speed -3").code == 2);

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "qpath/io/output_file.hpp"
+#include "qpath/io/script_yaml.hpp"
 #include "qpath/io/sim_log_csv.hpp"
 #include "tool_runner.hpp"
 
@@ -129,8 +130,20 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   const auto capped = run_tool(tool("pathsim") + " " + circle + " --speed 5 --max-duration 5");
   CHECK(capped.exit_code == 1);
   CHECK(capped.err.find("stopped at the time limit of 5 s") != std::string::npos);
-  // A reference model far too fast for the plant: the state stops being a number.
-  const auto nan = run_tool(tool("pathsim") + " " + circle + " --omega-v 1e6");
+  // Error poles at 1000 rad/s, far too fast for the plant and a 1 kHz step: the state stops
+  // being a number.
+  const std::string stiff = std::string(QPATH_BINARY_DIR) + "/stiff_vehicle.yaml";
+  std::string vehicle =
+      qpath::read_text_file(std::string(QPATH_SOURCE_DIR) + "/share/vehicles/hummingbird.yaml");
+  for (const std::string key : {"omega_radps: 1.7 ", "real_radps: 1.6 "}) {
+    vehicle.replace(vehicle.find(key), key.size(), key.substr(0, key.find(':') + 2) + "1000 ");
+  }
+  {
+    qpath::OutputFile out(stiff);
+    out.write(vehicle);
+    out.commit();
+  }
+  const auto nan = run_tool(tool("pathsim") + " " + circle + " --vehicle " + stiff);
   CHECK(nan.exit_code == 1);
   CHECK(nan.err.find("diverged at t = ") != std::string::npos);
   CHECK(nan.err.find("nan") == std::string::npos);

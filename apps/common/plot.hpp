@@ -1,9 +1,13 @@
 #pragma once
 // Running the gnuplot scripts of share/plot/ from a tool (the tools write the CSV, gnuplot draws).
 
-#include <cstdlib>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <cerrno>
 #include <filesystem>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -17,28 +21,34 @@ inline std::string share_dir() {
   return QPATH_SHARE_DIR;
 }
 
-//! A word for /bin/sh, single-quoted.
-inline std::string shell_quote(const std::string& word) {
-  std::string out = "'";
-  for (char c : word) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 //! Draws the plots of `kind` (path, check, sim) of a CSV into PREFIX_*.png/.svg with
-//! share/plot/qpath-plot; returns its exit code (0 ok).
+//! share/plot/qpath-plot; returns its exit code (0 ok). The script runs as a child process
+//! (posix_spawn, not std::system, which would ignore Ctrl-C while it draws).
 inline int plot_csv(const std::string& kind, const std::string& csv, const std::string& prefix,
                     const std::string& title) {
-  const std::string command =
-      fmt::format("{} {} {} {} {}", shell_quote(share_dir() + "/plot/qpath-plot"),
-                  shell_quote(kind), shell_quote(csv), shell_quote(prefix), shell_quote(title));
-  const int status = std::system(command.c_str());
-  return status == 0 ? 0 : 1;
+  const std::string script = share_dir() + "/plot/qpath-plot";
+  std::vector<std::string> words = {script, kind, csv, prefix, title};
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t child = 0;
+  if (::posix_spawn(&child, script.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 1;
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) return 1;
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
 }
 
 //! Writes DIR/NAME_path.csv and draws it into DIR/NAME_path_*.png/.svg; returns the CSV's name.
-//! Throws InputError if plotting fails.
+//! Throws InputError if the folder cannot be made or plotting fails.
 inline std::string plot_path(const Path& path, const std::string& dir, const std::string& name) {
-  std::filesystem::create_directories(dir);
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir)) {
+    throw InputError(fmt::format("{}: cannot make the plot folder: {}", dir,
+                                 error ? error.message() : "not a folder"));
+  }
   const std::string csv = dir + "/" + name + "_path.csv";
   OutputFile out(csv);
   write_path_csv(path, out);

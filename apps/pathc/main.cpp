@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/flag_checks.hpp"
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/plot.hpp"
@@ -68,7 +69,7 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--step", o.step_m,
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
-      ->check(CLI::PositiveNumber);
+      ->check(qpath::apps::within(1e-6, 1e3, "m"));
   app.add_option("--max-samples", o.max_samples,
                  "Refuse paths with more samples than this (about 120 bytes each in memory)")
       ->capture_default_str();
@@ -91,10 +92,10 @@ void setup(CLI::App& app, Options& o) {
                  "the path at that speed")
       ->check(CLI::ExistingFile);
   app.add_option("--speed", o.speed_mps, "Target speed for the fit, or speed to check at [m/s]")
-      ->check(CLI::PositiveNumber);
+      ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
   app.add_option("--margin", o.margin,
                  "Fit: relative margin every limit must keep (0.1 = use at most 90 %)")
-      ->check(CLI::Range(0.0, 0.99))
+      ->check(qpath::apps::within(0.0, 0.99))
       ->capture_default_str();
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here");
   app.add_flag("-v,--verbose", o.verbose, "Fit: print the Ceres solver reports");

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "../common/flag_checks.hpp"
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/tool_main.hpp"
@@ -56,7 +57,7 @@ void setup(CLI::App& app, Options& o) {
       ->required()
       ->check(CLI::ExistingFile);
   auto* speed = app.add_option("--speed", o.speed_mps, "Check at this constant speed [m/s]")
-                    ->check(CLI::NonNegativeNumber);
+                    ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   auto* profile_in =
       app.add_option("--profile-in", o.profile_in,
                      "Check with this speed profile (CSV with columns l_m,speed_mps)")
@@ -70,24 +71,24 @@ void setup(CLI::App& app, Options& o) {
                  "with the tangential acceleration limit --accel-max");
   app.add_option("--accel-max", o.accel_max_mps2,
                  "Tangential acceleration limit of --profile [m/s^2]")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1e-6, 1e3, "m/s^2"))
       ->capture_default_str();
   app.add_option("--start-speed", o.start_speed_mps,
                  "Speed at l = 0 for --profile (e.g. 0 from hover) [m/s]; default free")
-      ->check(CLI::NonNegativeNumber);
+      ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
                  "speed or profile checked ('-' = stdout)");
   qpath::apps::add_format_options(app, o.format);
   app.add_option("--margin", o.margin, "Required relative margin on every limit, e.g. 0.1")
-      ->check(CLI::Range(0.0, 0.99))
+      ->check(qpath::apps::within(0.0, 0.99))
       ->capture_default_str();
   app.add_option("--speed-max", o.speed_max_mps,
                  "Largest speed searched by --vmax and --profile [m/s]")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1e-3, 1e3, "m/s"))
       ->capture_default_str();
   app.add_option("--step", o.step_m, "Sample spacing when compiling a script [m]")
-      ->check(CLI::PositiveNumber);
+      ->check(qpath::apps::within(1e-6, 1e3, "m"));
   app.add_option("--worst", o.worst, "Number of worst places to list")->capture_default_str();
   app.add_flag("-v,--verbose", o.verbose, "Print the Ceres solver's report on stderr");
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/flag_checks.hpp"
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/progress.hpp"
@@ -70,7 +71,7 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--vehicle", o.vehicle,
                  "Vehicle file (YAML); without it the paper's vehicle (Hummingbird defaults)");
   auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")
-                    ->check(CLI::NonNegativeNumber);
+                    ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   auto* schedule = app.add_option("--schedule", o.schedule,
                                   "Speed-versus-arclength profile CSV (columns l_m, speed_mps)")
                        ->check(CLI::ExistingFile);
@@ -102,24 +103,24 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--output-off", o.output_off, "With --compare: write the PCH-off log here");
   qpath::apps::add_format_options(app, o.format);
   app.add_option("--log-rate", o.log_rate_hz, "Log rows per second; divides the plant rate [Hz]")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1e-6, 1e6, "Hz"))
       ->capture_default_str();
   app.add_option("--plant-rate", o.plant_rate_hz, "Plant (RK4) rate [Hz]")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1.0, 1e6, "Hz"))
       ->capture_default_str();
   app.add_option("--control-rate", o.control_rate_hz,
                  "Controller rate; divides the plant rate [Hz]")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1e-3, 1e6, "Hz"))
       ->capture_default_str();
   app.add_option("--omega-v", o.omega_v_radps, "Reference model bandwidth w_v (eq 18) [rad/s]")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1e-6, 1e3, "rad/s"))
       ->capture_default_str();
   app.add_option("--duration", o.duration_s,
                  "Fly this long [s] (default: until the end of the path or last lap + 1 s)")
-      ->check(CLI::PositiveNumber);
+      ->check(qpath::apps::within(1e-6, 1e8, "s"));
   app.add_option("--max-duration", o.max_duration_s,
                  "Time limit [s]: a flight still under way then stops, and pathsim exits 1")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::within(1e-6, 1e8, "s"))
       ->capture_default_str();
   app.add_flag("--limit-thrust-rate", o.limit_thrust_rate,
                "The thrust model also limits |d delta_T/dt| to the vehicle's thrust-rate limit");

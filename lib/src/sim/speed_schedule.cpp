@@ -25,6 +25,9 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+// Faster than anything that flies; beyond it the checks' numbers overflow [m/s].
+constexpr double kMaxSpeedMps = 1000.0;
+
 bool parse_number(std::string_view text, double& value) {
   text = trim(text);
   if (text.empty()) return false;
@@ -83,8 +86,9 @@ SpeedSteps parse_speed_steps(const std::string& text) {
       throw InputError(fmt::format("--speed-steps: expected 't:v' (time [s]:speed [m/s]), got '{}'",
                                    trim(entry)));
     }
-    if (step.speed_mps < 0.0) {
-      throw InputError(fmt::format("--speed-steps: speed must be >= 0, got '{}'", trim(entry)));
+    if (!(step.speed_mps >= 0.0 && step.speed_mps <= kMaxSpeedMps)) {
+      throw InputError(fmt::format("--speed-steps: speed must be within [0, {:g}] m/s, got '{}'",
+                                   kMaxSpeedMps, trim(entry)));
     }
     if (!out.steps.empty() && step.t_s <= out.steps.back().t_s) {
       throw InputError(fmt::format("--speed-steps: times must increase, got '{}' after {} s",
@@ -124,8 +128,11 @@ SpeedProfile parse_speed_profile_csv(const std::string& csv_text, const std::str
     if (!parse_number(fields[l_col], p.l_m)) {
       throw InputError({file_name, line, 1}, "expected a finite number in column l_m");
     }
-    if (!parse_number(fields[v_col], p.speed_mps) || p.speed_mps < 0.0) {
-      throw InputError({file_name, line, 1}, "expected a number >= 0 in column speed_mps");
+    if (!parse_number(fields[v_col], p.speed_mps) || p.speed_mps < 0.0 ||
+        p.speed_mps > kMaxSpeedMps) {
+      throw InputError(
+          {file_name, line, 1},
+          fmt::format("expected a number in [0, {:g}] in column speed_mps", kMaxSpeedMps));
     }
     if (!profile.points.empty() && p.l_m <= profile.points.back().l_m) {
       throw InputError({file_name, line, 1}, "expected l_m to increase from row to row");

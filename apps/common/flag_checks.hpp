@@ -1,0 +1,34 @@
+#pragma once
+// Checks for numeric flags. CLI11's Range and PositiveNumber let NaN through (every comparison
+// with NaN is false) and print their bounds with all digits; these do neither.
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+namespace qpath::apps {
+
+//! A finite number within [lo, hi] (unit for the message, e.g. "m/s").
+inline CLI::Validator within(double lo, double hi, const std::string& unit = "") {
+  const std::string range =
+      fmt::format("[{:g}, {:g}]{}", lo, hi, unit.empty() ? std::string() : " " + unit);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return fmt::format("expected a number in {}, got '{}'", range, text);
+        }
+        if (used != text.size() || !std::isfinite(value) || value < lo || value > hi) {
+          return fmt::format("expected a number in {}, got '{}'", range, text);
+        }
+        return "";
+      },
+      "NUMBER in " + range);
+}
+
+}  // namespace qpath::apps

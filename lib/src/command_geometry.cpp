@@ -158,7 +158,8 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
   check_ramps(area, s, command);
   if (out_of_plane(x.filter, w, d) > kCoplanar) {
     const Vector3d target = Eigen::AngleAxisd(angle_rad, u) * T_ref;
-    const auto [e1, e2] = perpendicular_basis(target);
+    const auto basis = perpendicular_basis(target);
+    const Vector3d e1 = basis.first, e2 = basis.second;
     kick_m = std::min(2.0 / w, 0.5 * (std::abs(area) / s.kmax_1pm + s.ramp_m));
     // The turn up to well before its exit is the same for every trial: integrate it once.
     const double prefix_m = std::max(0.0, 0.5 * std::abs(area) / s.kmax_1pm - kick_m);
@@ -280,7 +281,8 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
                                 piece(entry, edge_m, length_m - edge_m, 0.0),
                                 piece(entry, length_m - edge_m, length_m, c2)};
   };
-  const auto [e1, e2] = perpendicular_basis(n);
+  const auto basis = perpendicular_basis(n);
+  const Vector3d e1 = basis.first, e2 = basis.second;
   // Settled: past the slowest transient, the helix's own or one it inherits.
   double slowest = w;
   for (const Transient& t : x.filter.inherited) slowest = std::min(slowest, t.omega_n_1pm);

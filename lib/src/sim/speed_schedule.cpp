@@ -17,6 +17,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// (clang 14 still needs the deduction guide that C++20 makes implicit)
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of build-san/ (share/setup/sanitize.sh builds it) for the given
+# seconds each, from the seed corpus in tests/fuzz/corpus/ (copied, so the checkout stays as it
+# is). A crash leaves its input as build-san/fuzz/crash-* and fails; turn it into a regression
+# test. Usage: share/setup/fuzz.sh [seconds per target, default 30]
+set -euo pipefail
+top=$(cd "$(dirname "$0")/../.." && pwd)
+seconds=${1:-30}
+work="$top/build-san/fuzz"
+mkdir -p "$work"
+for target in script vehicle path_csv speed_profile repl; do
+  corpus="$work/corpus_$target"
+  mkdir -p "$corpus"
+  cp -n "$top/tests/fuzz/corpus/$target/"* "$corpus/" 2>/dev/null || true
+  echo "fuzz_$target: ${seconds} s"
+  (cd "$work" && "$top/build-san/tests/fuzz/fuzz_$target" -max_total_time="$seconds" \
+      -max_len=65536 -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 "$corpus" 2>&1 |
+      grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|==|SUMMARY)" || true)
+  if ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* >/dev/null 2>&1; then
+    echo "fuzz_$target found a failing input: $(ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* 2>/dev/null)"
+    exit 1
+  fi
+done

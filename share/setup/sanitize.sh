@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer, then a short
+# libFuzzer run of every parser (tests/fuzz), in build-san/ (clang; no benchmarks). CI runs it
+# after the main test suite. Usage: share/setup/sanitize.sh [seconds per fuzz target, default 30]
+set -euo pipefail
+top=$(cd "$(dirname "$0")/../.." && pwd)
+seconds=${1:-30}
+cmake -S "$top" -B "$top/build-san" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
+      -DQPATH_SANITIZE=address,undefined -DQPATH_BUILD_FUZZERS=ON -DQPATH_BUILD_BENCHMARKS=OFF \
+      -DCMAKE_CXX_FLAGS="-g1" >/dev/null
+cmake --build "$top/build-san" -j"$(nproc)"
+# The Node reader of the MCAP fixtures needs nothing from the sanitizers: the main suite runs it.
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E mcap_node_check
+"$top/share/setup/fuzz.sh" "$seconds"

@@ -1,0 +1,2 @@
+commands:
+  - straight: {lenght_m: 5}

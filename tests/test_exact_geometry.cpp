@@ -158,8 +158,12 @@ TEST_CASE("exact geometry: random paths keep |q| = 1, |dr/dl| = 1 and C3 continu
     try {
       path = generate_path(r.script, {0.01});
     } catch (const InputError& e) {
+      // The helix changes the directions the random script was made for, so a ramp may no
+      // longer fit or a climb may go past vertical: refused, with the reason.
       INFO(e.what());
-      CHECK(std::string(e.what()).find("too short") != std::string::npos);
+      const std::string what = e.what();
+      CHECK((what.find("too short") != std::string::npos ||
+             what.find("climb would reach") != std::string::npos));
       continue;
     }
     const double h_m = path.step_m;

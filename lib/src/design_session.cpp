@@ -152,7 +152,10 @@ SessionReply DesignSession::add_command(const std::string& line) {
   command.where = {"<input>", static_cast<int>(script_.commands.size()) + 1, 0};
   Script candidate = script_;
   candidate.commands.push_back(std::move(command));
-  return adopt(std::move(candidate), format_command(candidate.commands.back()));
+  // The text first: the order in which arguments are evaluated is unspecified, and candidate is
+  // moved into adopt (found by UBSan).
+  std::string text = format_command(candidate.commands.back());
+  return adopt(std::move(candidate), std::move(text));
 }
 
 SessionReply DesignSession::set(const std::vector<std::string>& words) {

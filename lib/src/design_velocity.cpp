@@ -217,6 +217,13 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
   const std::vector<SampleRange> ranges = command_ranges(geometry, commands);
 
   // 1. Bracket: scan speeds on a thinned set of samples of each command.
+  if (!(options.speed_max_mps > 0.0 && options.speed_max_mps <= 1e4) ||
+      !(options.scan_step_mps > 0.0 && options.speed_max_mps / options.scan_step_mps <= 1e6)) {
+    throw InputError(
+        fmt::format("--vmax: expected a top speed in (0, 1e4] m/s scanned in at most "
+                    "1e6 steps, got {:g} m/s in steps of {:g} m/s",
+                    options.speed_max_mps, options.scan_step_mps));
+  }
   const int scan_points = std::max(
       1, static_cast<int>(std::ceil(options.speed_max_mps / options.scan_step_mps - 1e-9)));
   const double h = options.speed_max_mps / scan_points;

@@ -12,7 +12,10 @@ PathProjector::PathProjector(const Path& path)
 
 std::size_t PathProjector::index_of(double l_m) const {
   if (count_ == 0) return 0;
-  const auto i = static_cast<std::size_t>(std::max(0.0, std::round(l_m / path_.step_m)));
+  // Clamped as a double first: a NaN or runaway arclength must not overflow the cast (UBSan).
+  const double index = std::round(l_m / path_.step_m);
+  const double top = static_cast<double>(path_.closed ? count_ * 1024 : count_);
+  const auto i = std::isfinite(index) ? static_cast<std::size_t>(std::clamp(index, 0.0, top)) : 0;
   return path_.closed ? i % count_ : std::min(i, count_ - 1);
 }
 

@@ -157,8 +157,12 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
                                                      vehicle.a_z_mps2)
                                     : 0.0;  // eq 19
 
-      sample.lap = path.closed ? static_cast<int>(std::floor(rs.l_m / length)) : 0;
-      sample.lap = std::clamp(sample.lap, 0, config.laps - 1);
+      // Clamped as a double: a runaway reference must not overflow the int (UBSan).
+      const double lap = path.closed ? std::floor(rs.l_m / length) : 0.0;
+      sample.lap =
+          std::isfinite(lap)
+              ? static_cast<int>(std::clamp(lap, 0.0, static_cast<double>(config.laps - 1)))
+              : 0;
       sample.l_m = l;
       sample.l_dot_mps = rs.l_dot_mps;
       sample.l_ddot_mps2 = rs.l_ddot_mps2;

@@ -366,6 +366,16 @@ commands:
   - straight: {length_m: 10, omega_n_1pm: 3}
 )"),
       Catch::Contains("test.yaml:4:5") && Catch::Contains("a straight has no curvature to filter"));
+  // Settings beyond anything flown would overflow or make the command vanish.
+  CHECK_THROWS_WITH(compile("commands:\n  - turn: {angle_deg: 90, radius_m: 1e-20}\n"),
+                    Catch::Contains("test.yaml:2:5: turn: expected kmax_1pm in [1e-6, 1000]"));
+  CHECK_THROWS_WITH(compile("commands:\n  - turn: {angle_deg: 90, omega_n_1pm: 1e155}\n"),
+                    Catch::Contains("expected omega_n_1pm in [1e-4, 1000] 1/m, got 1e+155"));
+  CHECK_THROWS_WITH(compile("commands:\n  - helix: {angle_deg: 90, cylinder_radius_m: 1e-300}\n"),
+                    Catch::Contains("expected cylinder_radius_m in [1e-3, 1e6] m"));
+  // A second YAML document would be ignored silently.
+  CHECK_THROWS_WITH(compile("commands:\n  - straight: {length_m: 5}\n---\ncommands: []\n"),
+                    Catch::Contains("test.yaml:4:1: a second YAML document"));
   // Ramps longer than the turn: the message says how much ramp would fit.
   CHECK_THROWS_WITH(compile(R"(
 commands:

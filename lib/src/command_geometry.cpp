@@ -335,6 +335,25 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   return {law(entry, exit[0], exit[1]), curvature, w, 0.0, std::nullopt};
 }
 
+// Settings beyond anything flown make the numbers overflow or the path vanish: refused.
+void check_settings(const CommandSettings& s, const Command& command) {
+  const auto require = [&](bool ok, const char* what, double value, const char* range) {
+    if (!ok) {
+      throw InputError(command.where, fmt::format("{}: expected {} in {}, got {:g}",
+                                                  command_name(command.kind), what, range, value));
+    }
+  };
+  require(s.kmax_1pm >= 1e-6 && s.kmax_1pm <= 1e3, "kmax_1pm", s.kmax_1pm,
+          "[1e-6, 1000] 1/m (radius_m 1 mm to 1000 km)");
+  require(s.omega_n_1pm >= 1e-4 && s.omega_n_1pm <= 1e3, "omega_n_1pm", s.omega_n_1pm,
+          "[1e-4, 1000] 1/m");
+  require(s.ramp_m >= 0.0 && s.ramp_m <= 1e6, "ramp_m", s.ramp_m, "[0, 1e6] m");
+  if (const auto* helix = std::get_if<Helix>(&command.kind)) {
+    require(helix->cylinder_radius_m >= 1e-3 && helix->cylinder_radius_m <= 1e6,
+            "cylinder_radius_m", helix->cylinder_radius_m, "[1e-3, 1e6] m");
+  }
+}
+
 }  // namespace
 
 double ResolvedCommand::length_m() const {
@@ -363,6 +382,7 @@ ResolvedCommand resolve_command(const Command& command, const Defaults& defaults
     return {{{{}, straight->length_m}}, 0.0, start.omega_before_1pm, 0.0, std::nullopt};
   }
   const CommandSettings s = settings_for(command, defaults);
+  check_settings(s, command);
   // Where the path so far points once its transient has died out: what the command turns from.
   const FrameState reference =
       start.settled_start ? start.state : settle_frame(start.state, start.omega_before_1pm);

@@ -1,6 +1,7 @@
 #include "qpath/io/yaml_fields.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -8,7 +9,13 @@ namespace qpath {
 
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
   try {
-    return YAML::Load(yaml_text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    if (documents.size() > 1) {
+      const YAML::Mark at = documents[1].Mark();
+      throw InputError({file_name, at.line + 1, at.column + 1},
+                       "a second YAML document; expected one per file (no '---' in between)");
+    }
+    return documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::ParserException& e) {
     throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
                      fmt::format("invalid YAML: {}", e.msg));

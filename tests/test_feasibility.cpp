@@ -1,4 +1,4 @@
-// Feasibility requirements (DESIGN.md, eq 5, 8, 12-15): closed forms, derivatives, reports, CSV.
+// Feasibility requirements (paper eq 5, 8, 12-15): closed forms, derivatives, reports, CSV.
 #include <catch2/catch.hpp>
 
 #include <cmath>

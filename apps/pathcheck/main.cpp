@@ -41,7 +41,7 @@ struct Options {
 void setup(CLI::App& app, Options& o) {
   app.description(
       "Check a path against a vehicle's limits: the thrust delta_T, the tilt rate and the\n"
-      "thrust rate that flying it needs (DESIGN.md, Feasibility; paper eq 5, 8, 12-15).\n"
+      "thrust rate that flying it needs (paper eq 5, 8, 12-15).\n"
       "The input is a path script (YAML, compiled on the fly) or a path CSV from pathc.\n\n"
       "Examples:\n"
       "  pathcheck paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 8\n"

@@ -76,7 +76,7 @@ Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix
 }
 
 // Unit curvature direction (k1 + i k2) that turns T right-handed about the part of axis_F
-// perpendicular to T = x_F: (0, -k2, k1) is parallel to (0, n_y, n_z) (DESIGN.md).
+// perpendicular to T = x_F: (0, -k2, k1) is parallel to (0, n_y, n_z) (paper, section 4).
 Complex curvature_direction(const Vector3d& axis_F, const Command& command, double l_m) {
   const double perpendicular = std::hypot(axis_F.y(), axis_F.z());
   if (perpendicular < kParallelSine * axis_F.norm()) parallel_axis_error(command, l_m);

@@ -1,5 +1,5 @@
 # A long level right turn of curvature 0.05 1/m (radius 20 m) between level straights: the turn
-# settles at its curvature, so its v_max is the closed form of DESIGN.md.
+# settles at its curvature, so its v_max is the closed form of a level turn (README, "pathcheck").
 name: level_turn
 start:
   position_m: [0, 0, -10]

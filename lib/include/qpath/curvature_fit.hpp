@@ -1,5 +1,5 @@
 #pragma once
-// The paper's "fit" mode (DESIGN.md): for a target speed and a vehicle, each turn's curvature
+// The paper's "fit" mode: for a target speed and a vehicle, each turn's curvature
 // limit kmax (and its filter frequency omega_n where the script leaves it free) is set to the
 // largest value for which every limit holds with a margin along the path flown at that speed
 // (eq 5, 8, 11, 12-15). Turns and climbs are fitted; straights and helices (whose curvature is
@@ -81,7 +81,7 @@ struct FitReport {
   SolverReport solver;  //!< all Ceres solves of the fit
 };
 
-//! Fits curvature limits (and free omega_n) of a script for a target speed (DESIGN.md "fit").
+//! Fits curvature limits (and free omega_n) of a script for a target speed (the paper's fit mode).
 //! Throws InputError for bad options (speed <= 0, bounds out of order).
 FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitOptions& options);
 

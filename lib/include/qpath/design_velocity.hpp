@@ -1,5 +1,5 @@
 #pragma once
-// The paper's "derive" mode (DESIGN.md): the maximum design velocity of a path for a vehicle, for
+// The paper's "derive" mode: the maximum design velocity of a path for a vehicle, for
 // the whole path and for each command, with the limit that binds, at constant speed. With drag,
 // feasibility need not be monotone in speed (a vertical loop: flyable slowly and fast, but not in
 // between where the thrust would fall below its minimum), so the result is the set of feasible
@@ -72,7 +72,7 @@ struct DesignVelocityReport {
   SolverReport solver;
 };
 
-//! Feasible constant speeds of a path (DESIGN.md "derive" mode; eq 5, 8, 12-15).
+//! Feasible constant speeds of a path (the paper's derive mode; eq 5, 8, 12-15).
 DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
                                      const DesignVelocityOptions& options = {});
 

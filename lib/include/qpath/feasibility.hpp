@@ -1,6 +1,6 @@
 #pragma once
-// What flying a path asks of a vehicle (DESIGN.md, "Feasibility"): at each sample, the thrust
-// delta_T, the tilt rate sqrt(p^2 + q^2) and the thrust rate d delta_T/dt, from the path
+// What flying a path asks of a vehicle (paper eq 5, 8, 12-15; README, "pathcheck"): at each sample,
+// the thrust delta_T, the tilt rate sqrt(p^2 + q^2) and the thrust rate d delta_T/dt, from the path
 // kinematics (eq 3, 5, 8) and the vehicle model with linear drag (eq 12-15), in still air. Pure
 // functions of the path, the vehicle and the motion along the path.
 //
@@ -71,7 +71,7 @@ struct Requirement {
   Limit worst_limit() const;
 };
 
-//! Requirements at one sample (DESIGN.md: t = a - g + c_d v, t_dot = j + c_d a, eq 12-15).
+//! Requirements at one sample (t = a - g + c_d v, t_dot = j + c_d a, eq 12-15).
 Requirement requirement_at(const SampleGeometry& g, const Progression& p, const Vehicle& vehicle);
 
 //! Relative margins of given requirements (see the top of this file).

@@ -1,5 +1,5 @@
 #pragma once
-// Turn a script into a sampled path (DESIGN.md, "Path generation"): piecewise desired curvature
+// Turn a script into a sampled path (share/doc/path-generation.md): piecewise desired curvature
 // -> critically damped curvature filter (eq 11, exact) -> parallel-transport frame (eq 10) ->
 // position (eq 9), both integrated with RK4 on the exact filtered curvature.
 

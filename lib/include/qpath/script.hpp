@@ -45,8 +45,9 @@ struct Straight {
 };
 
 //! Rotate the direction by angle about an axis in N (the turn plane's normal). Only the part of
-//! the axis perpendicular to the direction at the turn's start counts (DESIGN.md): the turn is
-//! planar, in the plane through T with that normal. Positive angles turn right-handed about axis.
+//! the axis perpendicular to the direction at the turn's start counts
+//! (share/doc/path-generation.md): the turn is planar, in the plane through T with that normal.
+//! Positive angles turn right-handed about axis.
 struct Turn {
   double angle_deg = 0.0;                             //!< nonzero [deg]
   Eigen::Vector3d axis_N = Eigen::Vector3d::UnitZ();  //!< default: down, so + is a right turn

@@ -1,5 +1,5 @@
 #pragma once
-// The simulated multirotor (DESIGN.md, "Closed loop"): translational dynamics with wind-relative
+// The simulated multirotor (paper, section 3): translational dynamics with wind-relative
 // linear drag (eq 12, 15), attitude quaternion driven by the body rates, the body rates driven by
 // the angular acceleration the inner rate loop asks for (the linearized rate dynamics), and the
 // normalized thrust behind a first-order motor lag with saturation.

@@ -58,8 +58,12 @@ void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
 
 PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega,
                        int command) {
-  const Complex ddk = c.filter.ddk(kd.at(s_m), omega);
-  const Complex k = c.filter.k(), dk = c.filter.dk();
+  // Usually the active filter alone (no transient of another omega_n still running).
+  const bool alone = c.filter.inherited.empty();
+  const Complex ddk = alone ? curvature_second_derivative(c.filter.active, kd.at(s_m), omega)
+                            : c.filter.ddk(kd.at(s_m), omega);
+  const Complex k = alone ? c.filter.active.k : c.filter.k();
+  const Complex dk = alone ? c.filter.active.dk : c.filter.dk();
   PathSample sample;
   sample.l_m = c.l_m;
   sample.r_N = c.r_N;

@@ -78,6 +78,24 @@ FilterState hand_over(FilterState filter, double omega_before, double omega_new)
   return filter;
 }
 
+std::vector<FilterStep> inherited_half_steps(const FilterState& filter, double ds_m) {
+  std::vector<FilterStep> steps;
+  for (const Transient& t : filter.inherited) steps.emplace_back(t.omega_n_1pm, 0.5 * ds_m);
+  return steps;
+}
+
+Complex advance_inherited(FilterState& filter, const std::vector<FilterStep>& half_steps,
+                          Complex middle_k) {
+  const DesiredCurvature none;
+  for (std::size_t j = 0; j < filter.inherited.size(); ++j) {
+    CurvatureState& x = filter.inherited[j].x;
+    const CurvatureState middle = half_steps[j].advance(x, none, 0.0);
+    middle_k += middle.k;
+    x = half_steps[j].advance(middle, none, 0.0);
+  }
+  return middle_k;
+}
+
 Complex pending_area(const CurvatureState& x, double omega_n_1pm) {
   return (x.dk + 2.0 * omega_n_1pm * x.k) / (omega_n_1pm * omega_n_1pm);
 }
@@ -104,7 +122,6 @@ Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, 
 
 FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, double omega,
                            double max_step_m) {
-  const DesiredCurvature none;
   for (const Segment& segment : segments) {
     if (!(segment.length_m > 0.0)) continue;
     FilterState& f = x.filter;
@@ -112,8 +129,7 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
     const auto steps = static_cast<long long>(std::ceil(segment.length_m / h));
     const double ds = segment.length_m / static_cast<double>(steps);
     const FilterStep half(omega, 0.5 * ds);
-    std::vector<FilterStep> inherited_half;
-    for (const Transient& t : f.inherited) inherited_half.emplace_back(t.omega_n_1pm, 0.5 * ds);
+    const std::vector<FilterStep> inherited_half = inherited_half_steps(f, ds);
     const bool constant = is_constant(segment.kd);
     const SteadyResponse steady(segment.kd, omega);
     CurvatureState p_start = steady.at(0.0);
@@ -133,12 +149,7 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
       const CurvatureState middle = half.advance(f.active, p_start, p_middle);
       f.active = half.advance(middle, p_middle, p_end);
       p_start = p_end;
-      Complex km = middle.k;
-      for (std::size_t j = 0; j < f.inherited.size(); ++j) {
-        const CurvatureState mid = inherited_half[j].advance(f.inherited[j].x, none, 0.0);
-        km += mid.k;
-        f.inherited[j].x = inherited_half[j].advance(mid, none, 0.0);
-      }
+      const Complex km = advance_inherited(f, inherited_half, middle.k);
       x.q_NF = frame_rk4_step(x.q_NF, k0, km, f.k(), ds);
       s = s_next;
     }

@@ -95,10 +95,7 @@ class Integrator {
 
   void run(const Segment& segment, double omega, int command) {
     const FilterStep half_step(omega, 0.5 * step_);
-    std::vector<FilterStep> inherited_half_step;
-    for (const Transient& t : cursor_.filter.inherited) {
-      inherited_half_step.emplace_back(t.omega_n_1pm, 0.5 * step_);
-    }
+    const std::vector<FilterStep> inherited_half_step = inherited_half_steps(cursor_.filter, step_);
     const SteadyResponse steady(segment.kd, omega);
     CurvatureState p_start = steady.at(0.0);
     const double l_begin = cursor_.l_m;
@@ -131,17 +128,9 @@ class Integrator {
       } else {
         // Transients of earlier commands at other omega_n decay alongside (zero input).
         const Complex k0 = filter.k();
-        Complex km = middle.k;
         filter.active = end;
-        for (std::size_t j = 0; j < filter.inherited.size(); ++j) {
-          const FilterStep inherited_half =
-              regular ? inherited_half_step[j]
-                      : FilterStep(filter.inherited[j].omega_n_1pm, 0.5 * ds);
-          CurvatureState& x = filter.inherited[j].x;
-          const CurvatureState mid = inherited_half.advance(x, {}, 0.0);
-          km += mid.k;
-          x = inherited_half.advance(mid, {}, 0.0);
-        }
+        const Complex km = advance_inherited(
+            filter, regular ? inherited_half_step : inherited_half_steps(filter, ds), middle.k);
         frame_step(cursor_, k0, km, filter.k(), ds);
       }
       cursor_.l_m = next_l;

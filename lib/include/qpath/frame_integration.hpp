@@ -42,6 +42,14 @@ struct FilterState {
 //! rest. Transients below double precision are dropped.
 FilterState hand_over(FilterState filter, double omega_before_1pm, double omega_new_1pm);
 
+//! Half steps of ds / 2 for each inherited transient of the filter, for advance_inherited.
+std::vector<FilterStep> inherited_half_steps(const FilterState& filter, double ds_m);
+
+//! Advances every inherited transient (zero input, its own omega_n) over one step made of two of
+//! its half steps; returns middle_k plus their curvatures at the middle of the step [1/m].
+Complex advance_inherited(FilterState& filter, const std::vector<FilterStep>& half_steps,
+                          Complex middle_k);
+
 //! The frame and the curvature filter's state at one place on a path.
 struct FrameState {
   Eigen::Quaterniond q_NF = Eigen::Quaterniond::Identity();  //!< F -> N, unit

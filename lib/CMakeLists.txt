@@ -14,6 +14,7 @@ add_library(qpath
   src/io/script_yaml.cpp
   src/io/output_file.cpp
   src/io/path_csv.cpp
+  src/io/path_input.cpp
 )
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/qpath/version.hpp @ONLY)
 target_include_directories(qpath PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)

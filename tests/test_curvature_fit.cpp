@@ -51,6 +51,7 @@ TEST_CASE("fit_curvature: race track, hummingbird at 8 m/s, omega_n given", "[fi
   const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
   qpath::FitOptions o;
   o.speed_mps = 8.0;
+  o.margin = 0.1;
   const qpath::FitReport r = qpath::fit_curvature(script, v, o);
   INFO(qpath::format_fit_report(r));
   CHECK(r.feasible);

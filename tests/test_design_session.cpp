@@ -98,7 +98,7 @@ TEST_CASE("DesignSession: what it saves compiles to the identical path") {
 }
 
 TEST_CASE("DesignSession: fit sets the curvature limits for the speed, undo takes it back") {
-  DesignSession session(Script{}, {Vehicle{}, 8.0});
+  DesignSession session(Script{}, {Vehicle{}, 8.0, 0.1});
   CHECK_FALSE(session.handle("fit").ok);  // nothing yet
   session.handle("straight 20");
   session.handle("turn 90 radius 30");
@@ -115,7 +115,7 @@ TEST_CASE("DesignSession: fit sets the curvature limits for the speed, undo take
   CHECK(session.handle("set speed 8").text.find("feasible") != std::string::npos);
   CHECK(session.handle("undo").ok);
   CHECK(kmax(1) == 1.0 / 30.0);
-  DesignSession no_vehicle(Script{});
-  no_vehicle.handle("turn 90");
-  CHECK(no_vehicle.handle("fit").text.rfind("error: fit needs a vehicle", 0) == 0);
+  DesignSession no_speed(Script{}, {Vehicle{}, std::nullopt});
+  no_speed.handle("turn 90");
+  CHECK(no_speed.handle("fit").text.rfind("error: fit needs a speed", 0) == 0);
 }

@@ -195,6 +195,6 @@ TEST_CASE("parse_speed_profile_csv: errors name file:line:column", "[feasibility
   CHECK_THAT(error_of("l_m,speed_mps\n0,1\n0,2\n"),
              Catch::StartsWith("p.csv:3:1: expected l_m to increase"));
   CHECK_THAT(error_of("l_m,speed_mps\n0,-1\n"),
-             Catch::StartsWith("p.csv:2:3: expected speed_mps >= 0"));
+             Catch::StartsWith("p.csv:2:3: expected speed_mps in [0, 1000], got -1"));
   CHECK_THAT(error_of(""), Catch::StartsWith("p.csv:1:1: empty file"));
 }

@@ -141,13 +141,28 @@ TEST_CASE(
   // The fitted script compiles to the path that was written.
   CHECK(run_tool(tool("pathc") + " -q " + fitted.string()).out ==
         qpath::read_text_file(csv.string()));
-  // At 9.9 m/s even level flight needs more than 90 % thrust: no curvature gives a 10 % margin.
+  // At 9.9 m/s even level flight needs more than the full thrust (9.847 m/s is its limit): no
+  // curvature makes the path feasible, even with the default margin of 0.
   const ToolResult no =
       run_tool(tool("pathc") + " --no-output " + source_path("paths/race_track.yaml") +
                " --vehicle " + vehicle + " --speed 9.9");
   CHECK(no.exit_code == 1);
   CHECK(no.err.find("INFEASIBLE") != std::string::npos);
-  CHECK(run_tool(tool("pathc") + " x.yaml --speed 8").exit_code == 2);  // --vehicle missing
+  const ToolResult no_speed =
+      run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + " --vehicle " + vehicle);
+  CHECK(no_speed.exit_code == 2);
+  CHECK_THAT(no_speed.err, Catch::Contains("--vehicle needs --speed"));
+  // Without --vehicle the fit is for the built-in paper's vehicle, and says so; with a margin
+  // of 0.1 the fitted turns are wider than with the default 0.
+  const ToolResult built_in = run_tool(tool("pathc") + " --no-output " +
+                                       source_path("paths/race_track.yaml") + " --speed 8");
+  CHECK(built_in.exit_code == 0);
+  CHECK_THAT(built_in.err, Catch::Contains("(vehicle hummingbird)"));
+  CHECK_THAT(built_in.err, Catch::Contains("margin 0 %"));
+  const ToolResult with_margin =
+      run_tool(tool("pathc") + " --no-output " + source_path("paths/race_track.yaml") +
+               " --speed 8 --margin 0.1");
+  CHECK_THAT(with_margin.err, Catch::Contains("margin 10 %"));
 }
 
 TEST_CASE("pathc: endless, folder and binary inputs are refused with a clear message") {

@@ -33,8 +33,10 @@ TEST_CASE("pathc -i: a scripted session through a pipe, and save reproduces the 
                                 "straight -1\nstraight 60\nturn 180 radius 15\n"
                                 "straight 30\nsave " +
                                     saved + "\nquit\n");
-  CHECK(r.exit_code == 0);
-  CHECK(r.out.find("error: expected length_m > 0, got -1") != std::string::npos);
+  CHECK(r.exit_code == 2);  // a scripted session with a bad line fails, after doing the rest
+  CHECK(r.err.find("error: expected length_m > 0, got -1") != std::string::npos);
+  CHECK(r.err.find("1 line of the session had errors") != std::string::npos);
+  CHECK(r.out.find("error") == std::string::npos);  // errors go to stderr only
   CHECK(r.out.find("length 214.248 m") != std::string::npos);
   CHECK(r.out.find("saved 5 commands to " + saved) != std::string::npos);
   CHECK(r.out.find("pathc> ") == std::string::npos);  // no prompt through a pipe

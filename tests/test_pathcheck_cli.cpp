@@ -115,7 +115,9 @@ TEST_CASE("pathcheck: usage and input errors exit 2", "[pathcheck]") {
     CHECK_THAT(r.err, Catch::Contains("expected a number in ["));
   }
   CHECK(run(kTrack + " --vehicle " + kHummingbird).code == 2);  // nothing to do
-  CHECK(run(kTrack + " --speed 5").code == 2);                  // no vehicle
+  const Run built_in = run(kTrack + " --speed 5");  // no --vehicle: the built-in paper's vehicle
+  CHECK(built_in.code == 0);
+  CHECK_THAT(built_in.err, Catch::Contains("vehicle hummingbird (built in)"));
   CHECK(run(kTrack + " --vehicle " + kHummingbird + " --speed -3").code == 2);
   const Run bad_vehicle =
       run(kTrack + " --vehicle " + kSource + "/tests/data/level_turn.yaml --speed 5");

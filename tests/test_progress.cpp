@@ -14,7 +14,7 @@ TEST_CASE("pathsim: progress on a terminal only, erased at the end") {
   const ToolResult piped = run_tool(flight);
   CHECK(piped.exit_code == 0);
   CHECK(piped.err.find('\r') == std::string::npos);
-  CHECK(piped.err.find("pathsim: ") == std::string::npos);
+  CHECK(run_tool("script -qec '" + flight + " -q' /dev/null").out.find('\r') == std::string::npos);
   const ToolResult terminal = run_tool("script -qec '" + flight + "' /dev/null");
   CHECK(terminal.exit_code == 0);
   CHECK(terminal.out.find("\rpathsim: ") != std::string::npos);

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "qpath/io/feasibility_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/sim/ndi_controller.hpp"
@@ -159,17 +160,18 @@ TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[
   CHECK_THROWS_AS(parse_speed_steps("2:5,1:3"), qpath::InputError);
   CHECK_THROWS_AS(parse_speed_steps("2:-5"), qpath::InputError);
   CHECK_THROWS_AS(parse_speed_steps("abc"), qpath::InputError);
-  const SpeedProfile p = parse_speed_profile_csv("x,l_m,speed_mps\n0,0,5\n0,10,9\n0,20,9\n", "p");
+  const qpath::SpeedProfile p =
+      qpath::parse_speed_profile_csv("x,l_m,speed_mps\n0,0,5\n0,10,9\n0,20,9\n", "p");
   CHECK(commanded_speed(p, 0.0, 5.0) == Approx(7.0));
   CHECK(commanded_speed(p, 0.0, 50.0) == 9.0);
   CHECK(commanded_speed(p, 0.0, -1.0) == 5.0);
   try {
-    parse_speed_profile_csv("l_m,speed_mps\n0,5\n0,6\n", "prof.csv");
+    qpath::parse_speed_profile_csv("l_m,speed_mps\n0,5\n0,6\n", "prof.csv");
     FAIL("expected an error");
   } catch (const qpath::InputError& e) {
     CHECK(std::string(e.what()).find("prof.csv:3") != std::string::npos);
   }
-  CHECK_THROWS_AS(parse_speed_profile_csv("l,v\n0,5\n", "p"), qpath::InputError);
+  CHECK_THROWS_AS(qpath::parse_speed_profile_csv("l,v\n0,5\n", "p"), qpath::InputError);
 }
 
 TEST_CASE("PathReferenceModel: eq 18 settles on the commanded speed and stops at the end",

@@ -31,4 +31,20 @@ inline CLI::Validator within(double lo, double hi, const std::string& unit = "")
       "NUMBER in " + range);
 }
 
+//! A whole number within [lo, hi], written in decimal digits only: CLI11 alone also takes hex
+//! ("0x10"), an empty string (as 0) and, for unsigned types, wraps negative numbers.
+inline CLI::Validator count_within(unsigned long long lo, unsigned long long hi) {
+  const std::string range = fmt::format("[{}, {}]", lo, hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 19 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || std::stoull(text) < lo || std::stoull(text) > hi) {
+          return fmt::format("expected a whole number in {}, got '{}'", range, text);
+        }
+        return "";
+      },
+      "INTEGER in " + range);
+}
+
 }  // namespace qpath::apps

@@ -18,9 +18,10 @@ namespace qpath::apps {
 
 class Progress {
  public:
-  explicit Progress(std::string label)
+  //! A progress line named label; enabled = false (the tools' --quiet) never shows one.
+  explicit Progress(std::string label, bool enabled = true)
       : label_(std::move(label)),
-        terminal_(::isatty(STDERR_FILENO) != 0),
+        terminal_(enabled && ::isatty(STDERR_FILENO) != 0),
         delay_(delay_from_environment()),
         start_(std::chrono::steady_clock::now()),
         last_(start_) {}

@@ -7,6 +7,7 @@
 #include <exception>
 #include <functional>
 #include <iostream>
+#include <new>
 
 #include <fmt/format.h>
 
@@ -51,6 +52,12 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
     return run();
   } catch (const InputError& e) {
     qpath::apps::message("{}: error: {}\n", app.get_name(), e.what());
+    return kUsageError;
+  } catch (const std::bad_alloc&) {
+    qpath::apps::message(
+        "{}: error: not enough memory for this run (a coarser --step, a smaller --max-samples "
+        "or a shorter path needs less)\n",
+        app.get_name());
     return kUsageError;
   } catch (const std::exception& e) {
     qpath::apps::message("{}: internal error: {}\n", app.get_name(), e.what());

@@ -8,7 +8,10 @@
 #include <editline/readline.h>
 #include <fmt/format.h>
 
+#include "../common/messages.hpp"
 #include "../common/plot.hpp"
+#include "qpath/io/path_csv.hpp"
+#include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
 
 namespace qpath::apps {
@@ -45,26 +48,71 @@ std::string perform(const SessionReply& reply, const DesignSession& session,
   return "";
 }
 
+// Writes the session's path to output.path_file; returns false (with a message) on failure.
+bool write_path(const DesignSession& session, const InteractiveOutput& output) {
+  if (output.path_file.empty()) return true;
+  if (session.path().samples.empty()) {
+    message("pathc: no commands, so no path written to {}\n", output.path_file);
+    return true;
+  }
+  try {
+    OutputFile out(output.path_file);
+    if (output.mcap) {
+      write_path_mcap(session.path(), out, output.mcap_options);
+    } else {
+      write_path_csv(session.path(), out);
+    }
+    out.commit();
+  } catch (const std::exception& e) {
+    message("pathc: error: {}\n", e.what());
+    return false;
+  }
+  message("pathc: wrote the path ({} samples) to {}\n", session.path().samples.size(),
+          output.path_file);
+  return true;
+}
+
 }  // namespace
 
-int run_interactive(DesignSession& session, const std::string& plot_dir) {
+int run_interactive(DesignSession& session, const InteractiveOutput& output) {
+  if (output.path_file == "-") {
+    throw InputError(
+        "-o - in --interactive would mix the path with the session's answers on standard "
+        "output; give a file");
+  }
   const bool terminal = ::isatty(STDIN_FILENO) != 0;
   if (terminal)
     fmt::print("qpath design session: type 'help' for the commands, 'quit' to leave.\n");
   std::string line;
+  std::size_t bad_lines = 0;
   while (read_line(terminal, line)) {
     const SessionReply reply = session.handle(line);
-    std::string text = reply.text;
-    try {
-      text += perform(reply, session, plot_dir);
-    } catch (const InputError& e) {
-      text += fmt::format("error: {}\n", e.what());
+    std::string error;
+    std::string text;
+    if (reply.ok) {
+      text = reply.text;
+      try {
+        text += perform(reply, session, output.plot_dir);
+      } catch (const std::exception& e) {  // a failed save or plot changes nothing either
+        error = fmt::format("error: {}\n", e.what());
+      }
+    } else {
+      error = reply.text.rfind("error", 0) == 0 ? reply.text : "error: " + reply.text;
     }
     fmt::print("{}", text);
     std::fflush(stdout);
+    if (!error.empty()) {
+      ++bad_lines;
+      message("{}", error);
+    }
     if (reply.action == SessionAction::kQuit) break;
   }
-  return 0;
+  const bool written = write_path(session, output);
+  if (!terminal && bad_lines > 0) {
+    message("pathc: {} line{} of the session had errors\n", bad_lines, bad_lines == 1 ? "" : "s");
+    return 2;
+  }
+  return written ? 0 : 2;
 }
 
 }  // namespace qpath::apps

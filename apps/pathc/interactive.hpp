@@ -1,13 +1,27 @@
 #pragma once
 // pathc --interactive: the design session on the terminal (or a pipe).
 
+#include <string>
+
 #include "qpath/design_session.hpp"
+#include "qpath/io/mcap_writer.hpp"
 
 namespace qpath::apps {
 
-//! Reads lines from stdin until quit or end of input, answers each on stdout. With a terminal,
-//! lines are edited with libedit (history with the arrow keys); through a pipe, plain lines with
-//! no prompt, so that a session can be scripted. Returns the exit code (0).
-int run_interactive(DesignSession& session, const std::string& plot_dir);
+//! Where the session's results go.
+struct InteractiveOutput {
+  std::string plot_dir = "plots";  //!< folder of 'plot' without an argument
+  std::string path_file;           //!< the path at the end of the session ("" = none; pathc -o)
+  bool mcap = false;               //!< write path_file as MCAP instead of CSV
+  McapOptions mcap_options;
+};
+
+//! Reads lines from stdin until quit or end of input and answers each: replies on stdout, errors
+//! on stderr (a bad line changes nothing). With a terminal, lines are edited with libedit
+//! (history with the arrow keys); through a pipe, plain lines with no prompt, so that a session
+//! can be scripted. At the end the path is written to output.path_file. Returns the exit code:
+//! 0, or 2 when a scripted session (not a terminal) had bad lines or the path could not be
+//! written.
+int run_interactive(DesignSession& session, const InteractiveOutput& output);
 
 }  // namespace qpath::apps

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "../common/flag_checks.hpp"
+#include "../common/inputs.hpp"
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/plot.hpp"
@@ -26,7 +27,7 @@ namespace {
 
 struct Options {
   std::string script;
-  std::string output = "-";
+  std::string output;  //!< "" = not given: stdout, but none in --watch and --interactive
   std::optional<double> step_m;
   std::size_t max_samples = qpath::GenerateOptions{}.max_samples;
   bool quiet = false;
@@ -64,14 +65,16 @@ void setup(CLI::App& app, Options& o) {
                  "Path script (YAML); '-' reads standard input. With --interactive: the script "
                  "to start from (optional)");
   app.add_option("-o,--output", o.output,
-                 "Write the path CSV here ('-' = standard output, the default). The file is "
-                 "written under a temporary name and renamed when complete.");
+                 "Write the path CSV here ('-' = standard output, the default; with --watch and "
+                 "--interactive only when given: after every compile, at the end of the session)."
+                 " A file is written under a temporary name and renamed when complete.");
   app.add_option("--step", o.step_m,
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
       ->check(qpath::apps::within(1e-6, 1e3, "m"));
   app.add_option("--max-samples", o.max_samples,
                  "Refuse paths with more samples than this (about 120 bytes each in memory)")
+      ->check(qpath::apps::count_within(1, 1000000000))
       ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
   app.add_flag("--no-output", o.no_output, "Compile and summarize only; write no CSV");
@@ -85,18 +88,15 @@ void setup(CLI::App& app, Options& o) {
   app.add_flag("-w,--watch", o.watch,
                "Recompile (and replot with --plot, recheck with --vehicle/--speed) every time the "
                "script file changes; Ctrl-C stops");
-  app.add_option("--vehicle", o.vehicle,
-                 "Vehicle file (share/vehicles/*.yaml). With --speed: fit every turn's curvature "
-                 "limit (and omega_n where the script leaves it free) so that the vehicle's limits "
-                 "hold at that speed with --margin (Ceres); in --interactive and --watch: check "
-                 "the path at that speed")
-      ->check(CLI::ExistingFile);
-  app.add_option("--speed", o.speed_mps, "Target speed for the fit, or speed to check at [m/s]")
+  qpath::apps::add_vehicle_option(app, o.vehicle,
+                                  "with --speed, fit the path for it (in --interactive and "
+                                  "--watch: check the path against it)");
+  app.add_option("--speed", o.speed_mps,
+                 "Fit every turn's curvature limit (and omega_n where the script leaves it free) "
+                 "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
+                 "--interactive and --watch: check at this speed [m/s]")
       ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
-  app.add_option("--margin", o.margin,
-                 "Fit: relative margin every limit must keep (0.1 = use at most 90 %)")
-      ->check(qpath::apps::within(0.0, 0.99))
-      ->capture_default_str();
+  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks");
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here");
   app.add_flag("-v,--verbose", o.verbose, "Fit: print the Ceres solver reports");
 }
@@ -108,8 +108,9 @@ std::string display_name(const qpath::Script& script) {
 
 qpath::SessionCheck session_check(const Options& o) {
   qpath::SessionCheck check;
-  if (!o.vehicle.empty()) check.vehicle = qpath::load_vehicle(o.vehicle);
+  check.vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   check.speed_mps = o.speed_mps;
+  check.margin = o.margin;
   return check;
 }
 
@@ -132,10 +133,11 @@ qpath::Script fit(const Options& o, const qpath::Script& script, const qpath::Ve
 // input. The outputs are committed together at the end, so a failure changes none of them.
 int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mode) {
   qpath::Script script = qpath::load_script(o.script);
-  const std::vector<std::string> outputs = {o.no_output ? "" : o.output, o.fitted};
-  qpath::refuse_overwriting_inputs(outputs, {o.script, o.vehicle});
+  const std::string output = o.no_output ? "" : o.output.empty() && !o.watch ? "-" : o.output;
+  qpath::refuse_overwriting_inputs({output, o.fitted}, {o.script, o.vehicle});
+  qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}}, "standard output");
   std::optional<qpath::OutputFile> out, fitted;
-  if (!o.no_output) out.emplace(o.output);
+  if (!output.empty()) out.emplace(output);
   if (!o.fitted.empty()) fitted.emplace(o.fitted);
   bool feasible = true;
   if (fit_mode) script = fit(o, script, *check.vehicle, fitted ? &*fitted : nullptr, feasible);
@@ -144,7 +146,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   generate.max_samples = o.max_samples;
   const qpath::Path path = qpath::generate_path(script, generate);
   const std::string name = display_name(script);
-  const bool mcap = qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap;
+  const bool mcap = qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
   if (out) {
     if (mcap) {
       qpath::write_path_mcap(path, *out, qpath::apps::mcap_options(o.format));
@@ -155,11 +157,16 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   if (fitted) fitted->commit();
   if (out) out->commit();
   if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(qpath::summarize(path), name));
-  if (check.vehicle && check.speed_mps && !fit_mode) {
+  if (check.speed_mps && !fit_mode) {
     const qpath::CheckReport report =
-        qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {0.0, false});
-    qpath::apps::message("{}", qpath::format_check_report(report, path, 3));
-    const qpath::DesignVelocityReport velocity = qpath::design_velocity(path, *check.vehicle);
+        qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {o.margin, false});
+    qpath::apps::message("  at {:g} m/s on {}:\n{}", *check.speed_mps,
+                         qpath::apps::vehicle_label(o.vehicle, *check.vehicle),
+                         qpath::format_check_report(report, path, 3));
+    qpath::DesignVelocityOptions velocity_options;
+    velocity_options.margin = o.margin;
+    const qpath::DesignVelocityReport velocity =
+        qpath::design_velocity(path, *check.vehicle, velocity_options);
     qpath::apps::message("  max design velocity {:.2f} m/s; feasible speeds {} m/s\n",
                          velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
   }
@@ -170,21 +177,30 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   return feasible ? qpath::apps::kOk : qpath::apps::kInfeasible;
 }
 
+// pathc -i: the design session; at its end the path goes to -o when one was given.
+int interactive(const Options& o, const qpath::SessionCheck& check) {
+  qpath::Script start;
+  if (!o.script.empty()) start = qpath::load_script(o.script);
+  if (o.step_m) start.defaults.step_m = *o.step_m;  // 'set step' can change it, 'save' keeps it
+  qpath::DesignSession session(start, check);
+  qpath::apps::InteractiveOutput output;
+  output.plot_dir = o.plot_dir.empty() ? "plots" : o.plot_dir;
+  output.path_file = o.output;
+  output.mcap = qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap;
+  output.mcap_options = qpath::apps::mcap_options(o.format);
+  return qpath::apps::run_interactive(session, output);
+}
+
 int run(const Options& o) {
+  if (!o.vehicle.empty() && !o.speed_mps && !o.interactive) {
+    throw qpath::InputError("--vehicle needs --speed: the speed to fit (or check) the path at");
+  }
+  if (!o.fitted.empty() && !o.speed_mps) {
+    throw qpath::InputError("--fitted needs --speed (fit mode)");
+  }
   const qpath::SessionCheck check = session_check(o);
-  if (o.interactive) {
-    qpath::Script start;
-    if (!o.script.empty()) start = qpath::load_script(o.script);
-    qpath::DesignSession session(start, check);
-    return qpath::apps::run_interactive(session, o.plot_dir.empty() ? "plots" : o.plot_dir);
-  }
+  if (o.interactive) return interactive(o, check);
   if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");
-  if (check.vehicle.has_value() != check.speed_mps.has_value()) {
-    throw qpath::InputError("--vehicle and --speed go together");
-  }
-  if (!o.fitted.empty() && !check.vehicle) {
-    throw qpath::InputError("--fitted needs --vehicle and --speed (fit mode)");
-  }
   if (o.watch) {
     if (o.script == "-") throw qpath::InputError("--watch needs a script file, not '-'");
     return qpath::apps::run_watch(o.script, [&] {
@@ -195,7 +211,7 @@ int run(const Options& o) {
       }
     });
   }
-  return compile_once(o, check, check.vehicle.has_value());
+  return compile_once(o, check, check.speed_mps.has_value());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "../common/flag_checks.hpp"
+#include "../common/inputs.hpp"
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/tool_main.hpp"
@@ -12,7 +13,7 @@
 #include "qpath/feasibility.hpp"
 #include "qpath/io/feasibility_csv.hpp"
 #include "qpath/io/feasibility_mcap.hpp"
-#include "qpath/io/path_csv.hpp"
+#include "qpath/io/path_input.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
 #include "qpath/path_generator.hpp"
@@ -41,92 +42,83 @@ struct Options {
 void setup(CLI::App& app, Options& o) {
   app.description(
       "Check a path against a vehicle's limits: the thrust delta_T, the tilt rate and the\n"
-      "thrust rate that flying it needs (paper eq 5, 8, 12-15).\n"
+      "thrust rate that flying it needs (paper eq 5, 8, 12-15), at --margin (default 0).\n"
       "The input is a path script (YAML, compiled on the fly) or a path CSV from pathc.\n\n"
       "Examples:\n"
       "  pathcheck paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
       "  pathcheck race_track.csv --vehicle share/vehicles/racer.yaml --vmax\n"
-      "  pathcheck paths/race_track.yaml --vehicle V.yaml --profile prof.csv --accel-max 3\n"
+      "  pathcheck paths/race_track.yaml --profile-out prof.csv --accel-max 3 --start-speed 0\n"
+      "  pathcheck P.yaml --profile-out - | pathsim P.yaml --profile-in -   (fly the profile)\n"
       "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n\n"
       "Exit codes: 0 feasible, 1 infeasible, 2 usage or input error, 3 internal error.");
   app.add_option("path", o.input,
                  "Path script (.yaml) or path CSV (.csv, or detected by its header); '-' reads "
                  "standard input")
       ->required();
-  app.add_option("--vehicle", o.vehicle, "Vehicle file (YAML, see share/vehicles/)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to check against");
   auto* speed = app.add_option("--speed", o.speed_mps, "Check at this constant speed [m/s]")
                     ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   auto* profile_in =
       app.add_option("--profile-in", o.profile_in,
-                     "Check with this speed profile (CSV with columns l_m,speed_mps)")
-          ->check(CLI::ExistingFile);
+                     "Check with this speed profile (CSV with columns l_m,speed_mps, e.g. from "
+                     "--profile-out; '-' = stdin)")
+          ->check(qpath::apps::input_file());
   speed->excludes(profile_in);
   app.add_flag("--vmax", o.vmax,
                "Maximum design velocity: feasible constant-speed intervals of the path and of "
                "each command, with the limit that binds");
-  app.add_option("--profile", o.profile_out,
+  app.add_option("--profile-out,--profile", o.profile_out,
                  "Write the maximum speed vs arclength (CSV l_m,speed_mps; '-' = stdout), "
-                 "with the tangential acceleration limit --accel-max");
+                 "with the tangential acceleration limit --accel-max; pathsim --profile-in "
+                 "flies it");
   app.add_option("--accel-max", o.accel_max_mps2,
-                 "Tangential acceleration limit of --profile [m/s^2]")
+                 "Tangential acceleration limit of --profile-out [m/s^2]")
       ->check(qpath::apps::within(1e-6, 1e3, "m/s^2"))
       ->capture_default_str();
   app.add_option("--start-speed", o.start_speed_mps,
-                 "Speed at l = 0 for --profile (e.g. 0 from hover) [m/s]; default free")
+                 "Speed at l = 0 for --profile-out (e.g. 0 from hover) [m/s]; default free")
       ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
                  "speed or profile checked ('-' = stdout)");
   qpath::apps::add_format_options(app, o.format);
-  app.add_option("--margin", o.margin, "Required relative margin on every limit, e.g. 0.1")
-      ->check(qpath::apps::within(0.0, 0.99))
-      ->capture_default_str();
+  qpath::apps::add_margin_option(app, o.margin, "in the check, --vmax and --profile-out");
   app.add_option("--speed-max", o.speed_max_mps,
-                 "Largest speed searched by --vmax and --profile [m/s]")
+                 "Largest speed searched by --vmax and --profile-out [m/s]")
       ->check(qpath::apps::within(1e-3, 1e3, "m/s"))
       ->capture_default_str();
   app.add_option("--step", o.step_m, "Sample spacing when compiling a script [m]")
       ->check(qpath::apps::within(1e-6, 1e3, "m"));
-  app.add_option("--worst", o.worst, "Number of worst places to list")->capture_default_str();
+  app.add_option("--worst", o.worst, "Number of worst places to list")
+      ->check(qpath::apps::count_within(0, 1000000))
+      ->capture_default_str();
   app.add_flag("-v,--verbose", o.verbose, "Print the Ceres solver's report on stderr");
-}
-
-bool looks_like_csv(const std::string& name, const std::string& text) {
-  if (name.size() >= 4 && name.compare(name.size() - 4, 4, ".csv") == 0) return true;
-  return text.rfind("l_m,", 0) == 0;
-}
-
-qpath::Path load_path(const Options& o) {
-  const std::string text = qpath::read_text_file(o.input, qpath::kMaxPathCsvBytes);
-  qpath::reject_binary_input(text, o.input);
-  const std::string name = o.input == "-" ? "<stdin>" : o.input;
-  if (looks_like_csv(o.input, text)) return qpath::parse_path_csv(text, name);
-  qpath::GenerateOptions generate;
-  generate.step_m = o.step_m;
-  qpath::Script script = qpath::parse_script(text, name);
-  qpath::Path path = qpath::generate_path(script, generate);
-  if (path.name.empty()) path.name = name;
-  return path;
 }
 
 int run(const Options& o) {
   if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
-    throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile");
+    throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile-out");
   }
   if (!o.output.empty() && !o.speed_mps && o.profile_in.empty() && o.profile_out.empty()) {
-    throw qpath::InputError("-o needs a motion to check: --speed, --profile-in or --profile");
+    throw qpath::InputError("-o needs a motion to check: --speed, --profile-in or --profile-out");
   }
-  const qpath::Vehicle vehicle = qpath::load_vehicle(o.vehicle);
-  const qpath::Path path = load_path(o);
+  qpath::apps::check_one_dash(
+      {{"PATH", o.input}, {"--vehicle", o.vehicle}, {"--profile-in", o.profile_in}},
+      "standard input");
+  qpath::apps::check_one_dash({{"-o", o.output}, {"--profile-out", o.profile_out}},
+                              "standard output");
+  const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
+  qpath::GenerateOptions generate;
+  generate.step_m = o.step_m;
+  const qpath::Path path = qpath::load_path_input(o.input, generate);
   // Outputs are opened first and committed together at the end: a failure changes none of them.
   qpath::refuse_overwriting_inputs({o.output, o.profile_out}, {o.input, o.vehicle, o.profile_in});
   std::optional<qpath::OutputFile> profile_file, requirements_file;
   if (!o.profile_out.empty()) profile_file.emplace(o.profile_out);
   if (!o.output.empty()) requirements_file.emplace(o.output);
-  qpath::apps::message("pathcheck: {} ({:.2f} m, {} commands), vehicle {}\n", path.name,
-                       path.length_m(), path.commands.size(), vehicle.name);
+  qpath::apps::message("pathcheck: {} ({:.2f} m, {} command{}), vehicle {}\n", path.name,
+                       path.length_m(), path.commands.size(), path.commands.size() == 1 ? "" : "s",
+                       qpath::apps::vehicle_label(o.vehicle, vehicle));
   int code = qpath::apps::kOk;
 
   if (o.vmax) {
@@ -157,7 +149,8 @@ int run(const Options& o) {
     qpath::apps::message(
         "speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
         "time {:.3f} s; written to {}\n",
-        o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s, o.profile_out);
+        o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s,
+        o.profile_out == "-" ? "<stdout>" : o.profile_out);
     if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;
@@ -165,8 +158,8 @@ int run(const Options& o) {
     }
   }
   if (!o.profile_in.empty()) {
-    profile = qpath::parse_speed_profile_csv(qpath::read_text_file(o.profile_in), o.profile_in);
-    motion = fmt::format("speed profile {}", o.profile_in);
+    profile = qpath::load_speed_profile(o.profile_in);
+    motion = fmt::format("speed profile {}", o.profile_in == "-" ? "<stdin>" : o.profile_in);
   }
 
   if (o.speed_mps || !o.profile_in.empty() || (!o.output.empty() && profile)) {

@@ -5,21 +5,19 @@
 #include <vector>
 
 #include "../common/flag_checks.hpp"
+#include "../common/inputs.hpp"
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
+#include "qpath/io/feasibility_csv.hpp"
 #include "qpath/io/output_file.hpp"
-#include "qpath/io/path_csv.hpp"
+#include "qpath/io/path_input.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 #include "qpath/vehicle.hpp"
-#if __has_include("qpath/io/vehicle_yaml.hpp")
-#include "qpath/io/vehicle_yaml.hpp"
-#define QPATH_HAVE_VEHICLE_YAML 1
-#endif
 
 namespace {
 
@@ -27,13 +25,13 @@ struct Options {
   std::string path;
   std::string vehicle;
   std::optional<double> speed_mps;
-  std::string schedule;
-  std::string speed_steps;
+  std::string profile_in;
+  std::optional<std::string> speed_steps;
   std::string pch = "on";
   bool compare = false;
-  std::string wind;
+  std::optional<std::string> wind;
   std::vector<std::string> gusts;
-  std::string turbulence;
+  std::optional<std::string> turbulence;
   std::uint64_t seed = 1;
   int laps = 1;
   std::string yaw = "zero";
@@ -68,13 +66,14 @@ void setup(CLI::App& app, Options& o) {
       "error.");
   app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin")
       ->required();
-  app.add_option("--vehicle", o.vehicle,
-                 "Vehicle file (YAML); without it the paper's vehicle (Hummingbird defaults)");
+  qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to fly");
   auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")
                     ->check(qpath::apps::within(0.0, 1e3, "m/s"));
-  auto* schedule = app.add_option("--schedule", o.schedule,
-                                  "Speed-versus-arclength profile CSV (columns l_m, speed_mps)")
-                       ->check(CLI::ExistingFile);
+  auto* schedule =
+      app.add_option("--profile-in,--schedule", o.profile_in,
+                     "Fly this speed profile: speed vs arclength (CSV l_m,speed_mps, e.g. from "
+                     "pathcheck --profile-out; '-' = stdin)")
+          ->check(qpath::apps::input_file());
   auto* steps =
       app.add_option("--speed-steps", o.speed_steps,
                      "Speed steps in time \"t:v,t:v,...\" [s:m/s]; zero before the first");
@@ -91,9 +90,11 @@ void setup(CLI::App& app, Options& o) {
                  "repeatable");
   app.add_option("--turbulence", o.turbulence,
                  "Dryden-like turbulence \"SIGMA[:L]\" [m/s, m] (default L = 50 m)");
-  app.add_option("--seed", o.seed, "Seed of the turbulence generator")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the turbulence generator")
+      ->check(qpath::apps::count_within(0, 9999999999999999999ULL))
+      ->capture_default_str();
   app.add_option("--laps", o.laps, "Laps of a closed path")
-      ->check(CLI::PositiveNumber)
+      ->check(qpath::apps::count_within(1, 100000))
       ->capture_default_str();
   app.add_option("--yaw", o.yaw, "Yaw mode: zero (zero yaw rate) or align (body x with path)")
       ->check(CLI::IsMember({"zero", "align"}))
@@ -124,7 +125,7 @@ void setup(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_flag("--limit-thrust-rate", o.limit_thrust_rate,
                "The thrust model also limits |d delta_T/dt| to the vehicle's thrust-rate limit");
-  app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
+  app.add_flag("-q,--quiet", o.quiet, "No summary and no progress on stderr");
 }
 
 std::vector<double> parse_numbers(const std::string& text, char sep, const std::string& what) {
@@ -169,44 +170,20 @@ qpath::sim::Gust parse_gust(const std::string& text) {
   return g;
 }
 
-qpath::Path load_path(const std::string& file) {
-  const std::string text = qpath::read_text_file(file, qpath::kMaxPathCsvBytes);
-  qpath::reject_binary_input(text, file);
-  const std::string name = file == "-" ? "<stdin>" : file;
-  const std::size_t first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && text.compare(first, 4, "l_m,") == 0) {
-    return qpath::parse_path_csv(text, name);
-  }
-  return qpath::generate_path(qpath::parse_script(text, name));
-}
-
-qpath::Vehicle load_vehicle_file(const std::string& file) {
-  if (file.empty()) return qpath::Vehicle{};
-#ifdef QPATH_HAVE_VEHICLE_YAML
-  return qpath::load_vehicle(file);
-#else
-  throw qpath::InputError(
-      "--vehicle: this build has no vehicle file reader yet; omit --vehicle "
-      "to fly the paper's vehicle");
-#endif
-}
-
 qpath::sim::SimConfig make_config(const Options& o) {
   qpath::sim::SimConfig c;
   if (o.speed_mps) c.speed = qpath::sim::ConstantSpeed{*o.speed_mps};
-  if (!o.schedule.empty()) {
-    c.speed = qpath::sim::parse_speed_profile_csv(qpath::read_text_file(o.schedule), o.schedule);
-  }
-  if (!o.speed_steps.empty()) c.speed = qpath::sim::parse_speed_steps(o.speed_steps);
+  if (!o.profile_in.empty()) c.speed = qpath::load_speed_profile(o.profile_in);
+  if (o.speed_steps) c.speed = qpath::sim::parse_speed_steps(*o.speed_steps);
   c.pch = o.pch == "on";
-  if (!o.wind.empty()) c.wind.constant_N_mps = parse_vector(o.wind, "--wind");
+  if (o.wind) c.wind.constant_N_mps = parse_vector(*o.wind, "--wind");
   for (const std::string& g : o.gusts) c.wind.gusts.push_back(parse_gust(g));
-  if (!o.turbulence.empty()) {
-    const std::vector<double> t = parse_numbers(o.turbulence, ':', "--turbulence");
+  if (o.turbulence) {
+    const std::vector<double> t = parse_numbers(*o.turbulence, ':', "--turbulence");
     if (t.size() > 2 || t[0] < 0.0 || (t.size() == 2 && !(t[1] > 0.0))) {
       throw qpath::InputError(fmt::format(
           "--turbulence: expected \"SIGMA[:L]\" with SIGMA >= 0 m/s and L > 0 m, got '{}'",
-          o.turbulence));
+          *o.turbulence));
     }
     qpath::sim::Turbulence turbulence;
     turbulence.sigma_mps = t[0];
@@ -234,11 +211,24 @@ double flight_fraction(const qpath::sim::SimSample& s, const qpath::Path& path,
   return (s.lap + s.l_m / std::max(path.length_m(), 1e-9)) / laps;
 }
 
+// What the flight is commanded to fly, for the summary's first line.
+std::string describe_speed(const Options& o, const qpath::sim::SimConfig& config) {
+  if (o.speed_steps) return fmt::format("speed steps {} [s:m/s]", *o.speed_steps);
+  if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed)) {
+    const auto [lo, hi] = std::minmax_element(p->speed_mps.begin(), p->speed_mps.end());
+    return fmt::format("speed profile {} ({:.3f} to {:.3f} m/s)",
+                       o.profile_in == "-" ? "<stdin>" : o.profile_in, *lo, *hi);
+  }
+  return fmt::format("constant speed {:g} m/s",
+                     std::get<qpath::sim::ConstantSpeed>(config.speed).speed_mps);
+}
+
 // One flight, logged into out when there is one (committed by the caller with the others).
 qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicle,
                            const qpath::sim::SimConfig& config, qpath::OutputFile* out,
-                           const qpath::apps::FormatOptions& format) {
-  qpath::apps::Progress progress(config.pch ? "pathsim" : "pathsim (no PCH)");
+                           const Options& o) {
+  const qpath::apps::FormatOptions& format = o.format;
+  qpath::apps::Progress progress(config.pch ? "pathsim" : "pathsim (no PCH)", !o.quiet);
   const auto show = [&](const qpath::sim::SimSample& s) {
     progress.update(flight_fraction(s, path, config));
   };
@@ -254,33 +244,45 @@ int run(const Options& o) {
   if (!o.output_off.empty() && !o.compare) {
     throw qpath::InputError("--output-off is only meaningful with --compare");
   }
-  const qpath::Path path = load_path(o.path);
-  const qpath::Vehicle vehicle = load_vehicle_file(o.vehicle);
+  const qpath::Path path = qpath::load_path_input(o.path);
+  qpath::apps::check_one_dash(
+      {{"PATH", o.path}, {"--vehicle", o.vehicle}, {"--profile-in", o.profile_in}},
+      "standard input");
+  qpath::apps::check_one_dash({{"-o", o.output}, {"--output-off", o.output_off}},
+                              "standard output");
+  const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::sim::SimConfig config = make_config(o);
   qpath::sim::check_config(config, vehicle, path);
-  const std::string name = path.name.empty() ? o.path : path.name;
+  const std::string& name = path.name;
   // Every output is opened before the first flight and committed after the last, so that a
   // failure (a missing folder for --output-off, a full disk) changes none of them.
-  qpath::refuse_overwriting_inputs({o.output, o.output_off}, {o.path, o.vehicle, o.schedule});
+  qpath::refuse_overwriting_inputs({o.output, o.output_off}, {o.path, o.vehicle, o.profile_in});
   std::optional<qpath::OutputFile> out, out_off;
   if (!o.output.empty()) out.emplace(o.output);
   if (!o.output_off.empty()) out_off.emplace(o.output_off);
   const auto log = [](std::optional<qpath::OutputFile>& f) { return f ? &*f : nullptr; };
+  if (!o.quiet) {
+    qpath::apps::message(
+        "pathsim: {} ({:.2f} m{}), vehicle {}, {}\n", name, path.length_m(),
+        path.closed ? fmt::format(", closed, {} lap{}", config.laps, config.laps == 1 ? "" : "s")
+                    : "",
+        qpath::apps::vehicle_label(o.vehicle, vehicle), describe_speed(o, config));
+  }
   // A fixed --duration only has to fly without a stop; otherwise the vehicle has to get there.
   const auto flown = [&](const qpath::sim::SimSummary& s) {
     return s.stopped.empty() && (config.duration_s || s.reached_end);
   };
   if (o.compare) {
     config.pch = true;
-    const auto on = fly(path, vehicle, config, log(out), o.format);
+    const auto on = fly(path, vehicle, config, log(out), o);
     config.pch = false;
-    const auto off = fly(path, vehicle, config, log(out_off), o.format);
+    const auto off = fly(path, vehicle, config, log(out_off), o);
     if (out) out->commit();
     if (out_off) out_off->commit();
     if (!o.quiet) qpath::apps::message("{}", qpath::sim::format_sim_comparison(on, off, name));
     return flown(on) && flown(off) ? qpath::apps::kOk : qpath::apps::kInfeasible;
   }
-  const auto summary = fly(path, vehicle, config, log(out), o.format);
+  const auto summary = fly(path, vehicle, config, log(out), o);
   if (out) out->commit();
   if (!o.quiet) qpath::apps::message("{}", qpath::sim::format_sim_summary(summary, name));
   return flown(summary) ? qpath::apps::kOk : qpath::apps::kInfeasible;

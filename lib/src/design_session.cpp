@@ -12,6 +12,7 @@
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/path_summary.hpp"
+#include "qpath/speed_profile.hpp"
 
 namespace qpath {
 
@@ -114,8 +115,8 @@ Session:
   undo                 take back the last change        list   the commands so far
   set radius 15 | set kmax 0.1 | set omega_n 1 | set ramp 3 | set step 0.01
                        change a default                  set speed 10   speed to check [m/s]
-  fit [last]           fit the curvature limits of all (or the last) turns for the speed, with a
-                       10 % margin on every limit (needs --vehicle and 'set speed')
+  fit [last]           fit the curvature limits of all (or the last) turns for the speed, with
+                       pathc's --margin on every limit (needs 'set speed' or --speed)
   save FILE.yaml       write the script (pathc compiles it to this very path)
   plot [DIR]           write the path CSV and plots (PNG, SVG) into DIR (default: plots)
   help                 this text                         quit   leave (also Ctrl-D)
@@ -165,8 +166,9 @@ SessionReply DesignSession::set(const std::vector<std::string>& words) {
   if (words[1] == "speed") {
     double speed = 0.0;
     std::istringstream in(words[2]);
-    if (!(in >> speed) || !(speed > 0.0) || !std::isfinite(speed)) {
-      return rejected(fmt::format("expected a speed > 0 in m/s, got '{}'\n", words[2]));
+    if (!(in >> speed) || !(speed > 0.0) || !(speed <= kMaxSpeedMps) || !in.eof()) {
+      return rejected(
+          fmt::format("expected a speed in (0, {:g}] m/s, got '{}'\n", kMaxSpeedMps, words[2]));
     }
     check_.speed_mps = speed;
     return answer(status());
@@ -183,11 +185,13 @@ SessionReply DesignSession::fit(const std::vector<std::string>& words) {
   if (words.size() > 2 || (words.size() == 2 && !last_only)) return rejected("usage: fit [last]\n");
   if (!check_.vehicle || !check_.speed_mps) {
     return rejected(
-        "fit needs a vehicle and a speed: start with --vehicle FILE, then 'set speed V'\n");
+        "fit needs a speed: 'set speed V' (or pathc -i --speed V; --vehicle FILE for another "
+        "vehicle than the built-in one)\n");
   }
   if (script_.commands.empty()) return rejected("nothing to fit yet: add a command first\n");
   FitOptions options;
   options.speed_mps = *check_.speed_mps;
+  options.margin = check_.margin;
   const FitReport report = fit_curvature(script_, *check_.vehicle, options);
   Script candidate = script_;
   if (last_only) {
@@ -238,7 +242,7 @@ std::string DesignSession::status() const {
   if (script_.closed) out += fmt::format("  closure error {:.3g} m\n", s.closure.position_m);
   if (check_.vehicle && check_.speed_mps) {
     const CheckReport check =
-        check_constant_speed(path_, *check_.vehicle, *check_.speed_mps, {0.0, false});
+        check_constant_speed(path_, *check_.vehicle, *check_.speed_mps, {check_.margin, false});
     out += fmt::format("  at {} m/s on {}: {}", *check_.speed_mps, check_.vehicle->name,
                        check.feasible ? "feasible" : "INFEASIBLE");
     if (!check.violations.empty()) {
@@ -246,7 +250,9 @@ std::string DesignSession::status() const {
       out += fmt::format(" ({} at l = {:.2f} m, {}: {:.4g} against {:.4g})", limit_name(w.limit),
                          w.l_m, command_label(path_, w.command), w.value, w.bound);
     }
-    const DesignVelocityReport v = design_velocity(path_, *check_.vehicle);
+    DesignVelocityOptions velocity_options;
+    velocity_options.margin = check_.margin;
+    const DesignVelocityReport v = design_velocity(path_, *check_.vehicle, velocity_options);
     out += fmt::format("; max design velocity {:.2f} m/s, feasible speeds {} m/s\n", v.v_max_mps,
                        format_intervals(v.intervals));
   }

@@ -34,13 +34,13 @@ double display_value(double v, int decimals) {
 }
 
 std::string format_summary(const PathSummary& s, const std::string& name) {
-  std::string out = fmt::format("{}: {} commands, length {:.3f} m, {} samples\n", name, s.commands,
-                                s.length_m, s.samples);
-  const double min_radius = s.max_curvature_1pm > 0.0 ? 1.0 / s.max_curvature_1pm : INFINITY;
-  out += fmt::format(
-      "  max curvature {:.6g} 1/m (min radius {:.4g} m), max curvature rate "
-      "{:.6g} 1/m^2\n",
-      s.max_curvature_1pm, min_radius, s.max_curvature_rate_1pm2);
+  std::string out = fmt::format("{}: {} command{}, length {:.3f} m, {} samples\n", name, s.commands,
+                                s.commands == 1 ? "" : "s", s.length_m, s.samples);
+  const std::string min_radius = s.max_curvature_1pm > 0.0
+                                     ? fmt::format("min radius {:.4g} m", 1.0 / s.max_curvature_1pm)
+                                     : std::string("straight throughout");
+  out += fmt::format("  max curvature {:.6g} 1/m ({}), max curvature rate {:.6g} 1/m^2\n",
+                     s.max_curvature_1pm, min_radius, s.max_curvature_rate_1pm2);
   out += fmt::format(
       "  end position [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb "
       "{:.6f} deg\n",

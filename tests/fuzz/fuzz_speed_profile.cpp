@@ -1,5 +1,6 @@
 // Fuzz target: the speed-profile CSV reader and the --speed-steps parser.
 #include "fuzz_input.hpp"
+#include "qpath/io/feasibility_csv.hpp"
 #include "qpath/sim/speed_schedule.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -8,6 +9,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       qpath::sim::parse_speed_steps(text);
     } catch (const qpath::InputError&) {
     }
-    qpath::sim::parse_speed_profile_csv(text, "fuzz.csv");
+    qpath::parse_speed_profile_csv(text, "fuzz.csv");
   });
 }

@@ -28,6 +28,7 @@ struct SessionReply {
 struct SessionCheck {
   std::optional<Vehicle> vehicle;
   std::optional<double> speed_mps;  //!< [m/s]
+  double margin = 0.0;              //!< relative margin the checks and 'fit' ask of every limit
 };
 
 class DesignSession {

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "qpath/io/script_yaml.hpp"
+
 namespace qpath {
 
 std::string requirements_csv_header() {
@@ -106,9 +108,10 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
                                      k == 0 ? "l_m" : "speed_mps", f));
       }
     }
-    if (values[1] < 0.0) {
-      throw InputError({file, line_number, column_of(fields[v_column])},
-                       fmt::format("expected speed_mps >= 0, got {}", values[1]));
+    if (values[1] < 0.0 || values[1] > kMaxSpeedMps) {
+      throw InputError(
+          {file, line_number, column_of(fields[v_column])},
+          fmt::format("expected speed_mps in [0, {:g}], got {}", kMaxSpeedMps, values[1]));
     }
     if (!profile.l_m.empty() && !(values[0] > profile.l_m.back())) {
       throw InputError({file, line_number, column_of(fields[l_column])},
@@ -120,6 +123,13 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
   if (l_column < 0) throw InputError({file, 1, 1}, "empty file; expected a speed profile CSV");
   if (profile.l_m.empty()) throw InputError({file, line_number, 1}, "expected at least one row");
   return profile;
+}
+
+SpeedProfile load_speed_profile(const std::string& path) {
+  const std::string name = path == "-" ? "<stdin>" : path;
+  const std::string text = read_text_file(path);
+  reject_binary_input(text, name);
+  return parse_speed_profile_csv(text, name);
 }
 
 }  // namespace qpath

@@ -193,14 +193,17 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
     text.append(chunk.data(), static_cast<std::size_t>(n));
   }
   if (fd != STDIN_FILENO) ::close(fd);
+  // A UTF-8 byte-order mark (some Windows editors write one) is not part of the text.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   return text;
 }
 
 void reject_binary_input(const std::string& text, const std::string& name) {
   if (text.rfind("\x89MCAP", 0) == 0) {
-    throw InputError(fmt::format("{}: is an MCAP file; expected text (a YAML script or vehicle, or "
-                                 "a CSV)",
-                                 name));
+    throw InputError(
+        fmt::format("{}: is an MCAP file; expected text (a YAML script or vehicle, or "
+                    "a CSV)",
+                    name));
   }
 }
 

@@ -4,8 +4,31 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 
 namespace qpath {
+
+namespace {
+
+// Where flow brackets ([ and {) first nest deeper than depth: the place to name when yaml-cpp
+// gives up on deep nesting (its own mark is then at the end of the text).
+SourceLocation deep_nesting_place(const std::string& text, const std::string& file, int depth) {
+  int line = 1, column = 1, open = 0;
+  for (const char c : text) {
+    if (c == '[' || c == '{') ++open;
+    if (c == ']' || c == '}') --open;
+    if (open > depth) return {file, line, column};
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {file, 1, 1};
+}
+
+}  // namespace
 
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
   try {
@@ -16,6 +39,12 @@ YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name
                        "a second YAML document; expected one per file (no '---' in between)");
     }
     return documents.empty() ? YAML::Node() : documents.front();
+  } catch (const YAML::DeepRecursion& e) {
+    constexpr int kDepth = 100;  // far deeper than any script or vehicle file, far below 2000
+    throw InputError(deep_nesting_place(yaml_text, file_name, kDepth),
+                     fmt::format("nesting deeper than {} levels; expected a script or vehicle "
+                                 "file's few levels",
+                                 kDepth));
   } catch (const YAML::ParserException& e) {
     throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
                      fmt::format("invalid YAML: {}", e.msg));
@@ -118,7 +147,19 @@ std::string YamlFields::text(const std::string& key) const {
   const YAML::Node value = node_[key];
   if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
   if (!value.IsScalar()) fail(value, fmt::format("expected a string for {}", key));
-  return value.Scalar();
+  // Texts are echoed in reports and on terminals: one short line without control characters.
+  constexpr std::size_t kMaxLength = 200;
+  const std::string& text = value.Scalar();
+  if (text.size() > kMaxLength) {
+    fail(value, fmt::format("expected at most {} characters for {}, got {}", kMaxLength, key,
+                            text.size()));
+  }
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      fail(value, fmt::format("expected {} on one line without control characters", key));
+    }
+  }
+  return text;
 }
 
 bool YamlFields::boolean(const std::string& key, bool fallback) const {

@@ -72,15 +72,25 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   require(std::isfinite(c.arrival_tolerance_m) && c.arrival_tolerance_m > 0.0,
           "arrival tolerance must be > 0 m");
   require(c.initial_offset_N.allFinite(), "initial offset must be finite");
-  require(c.wind.constant_N_mps.allFinite(), "wind must be finite");
+  // Stronger than any wind measured on earth (about 135 m/s); beyond, the numbers overflow.
+  constexpr double kMaxWindMps = 150.0;
+  require(c.wind.constant_N_mps.allFinite() && c.wind.constant_N_mps.norm() <= kMaxWindMps,
+          fmt::format("wind must be at most {:g} m/s", kMaxWindMps));
   for (const Gust& g : c.wind.gusts) {
-    require(g.duration_s > 0.0 && std::isfinite(g.start_s) && g.amplitude_N_mps.allFinite(),
-            "gusts need a duration > 0 s and finite start and amplitude");
+    require(g.duration_s > 0.0 && g.duration_s <= 1e6 && std::isfinite(g.start_s) &&
+                std::abs(g.start_s) <= 1e8 && g.amplitude_N_mps.allFinite() &&
+                g.amplitude_N_mps.norm() <= kMaxWindMps,
+            fmt::format("gusts need a duration in (0, 1e6] s, a start within 1e8 s and an "
+                        "amplitude of at most {:g} m/s",
+                        kMaxWindMps));
   }
   if (c.wind.turbulence) {
     const Turbulence& t = *c.wind.turbulence;
-    require(t.sigma_mps >= 0.0 && t.length_scale_m > 0.0 && t.reference_speed_mps > 0.0,
-            "turbulence needs sigma >= 0 m/s, length scale > 0 m and reference speed > 0 m/s");
+    require(t.sigma_mps >= 0.0 && t.sigma_mps <= kMaxWindMps / 3.0 && t.length_scale_m > 0.0 &&
+                t.length_scale_m <= 1e5 && t.reference_speed_mps > 0.0,
+            fmt::format("turbulence needs sigma in [0, {:g}] m/s, length scale in (0, 1e5] m and "
+                        "reference speed > 0 m/s",
+                        kMaxWindMps / 3.0));
   }
   if (const auto* s = std::get_if<ConstantSpeed>(&c.speed)) {
     require(std::isfinite(s->speed_mps) && s->speed_mps >= 0.0 && s->speed_mps <= 1000.0,
@@ -203,10 +213,11 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
     const double l_ref = sample.l_m + sample.l_dot_mps * (t - t_control);
     const Projection proj = projector.project(x.plant.r_N, l_ref);
     if (proj.distance_m > config.divergence_m) {
-      summary.stopped = fmt::format(
-          "diverged at t = {:.3f} s: {:.1f} m off the path (more than "
-          "{:.6g} m)",
-          t, proj.distance_m, config.divergence_m);
+      summary.stopped =
+          fmt::format("diverged at t = {:.3f} s: {} off the path (more than {:.6g} m)", t,
+                      std::isfinite(proj.distance_m) ? fmt::format("{:.1f} m", proj.distance_m)
+                                                     : std::string("too far to measure"),
+                      config.divergence_m);
       break;
     }
     summary.final_distance_m = (x.plant.r_N - sample.reference.r_N).norm();

@@ -28,9 +28,6 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// Faster than anything that flies; beyond it the checks' numbers overflow [m/s].
-constexpr double kMaxSpeedMps = 1000.0;
-
 bool parse_number(std::string_view text, double& value) {
   text = trim(text);
   if (text.empty()) return false;
@@ -63,19 +60,7 @@ double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m) {
                                  }
                                  return speed;
                                },
-                               [l_m](const SpeedProfile& p) {
-                                 const auto& pts = p.points;
-                                 if (pts.empty()) return 0.0;
-                                 if (l_m <= pts.front().l_m) return pts.front().speed_mps;
-                                 if (l_m >= pts.back().l_m) return pts.back().speed_mps;
-                                 const auto it = std::upper_bound(
-                                     pts.begin(), pts.end(), l_m,
-                                     [](double l, const ProfilePoint& q) { return l < q.l_m; });
-                                 const ProfilePoint& b = *it;
-                                 const ProfilePoint& a = *(it - 1);
-                                 const double u = (l_m - a.l_m) / (b.l_m - a.l_m);
-                                 return a.speed_mps + u * (b.speed_mps - a.speed_mps);
-                               }},
+                               [l_m](const SpeedProfile& p) { return p.speed_at(l_m); }},
                     schedule);
 }
 
@@ -100,50 +85,6 @@ SpeedSteps parse_speed_steps(const std::string& text) {
     out.steps.push_back(step);
   }
   return out;
-}
-
-SpeedProfile parse_speed_profile_csv(const std::string& csv_text, const std::string& file_name) {
-  std::vector<std::string_view> lines = split(csv_text, '\n');
-  while (!lines.empty() && trim(lines.back()).empty()) lines.pop_back();
-  if (lines.empty())
-    throw InputError({file_name, 1, 1}, "empty file; expected a speed profile CSV");
-  const std::vector<std::string_view> header = split(trim(lines[0]), ',');
-  int l_col = -1, v_col = -1;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (trim(header[i]) == "l_m") l_col = static_cast<int>(i);
-    if (trim(header[i]) == "speed_mps") v_col = static_cast<int>(i);
-  }
-  if (l_col < 0 || v_col < 0) {
-    throw InputError({file_name, 1, 1},
-                     "expected a header with columns 'l_m' and 'speed_mps' (speed profile CSV)");
-  }
-  SpeedProfile profile;
-  for (std::size_t row = 1; row < lines.size(); ++row) {
-    const int line = static_cast<int>(row) + 1;
-    if (trim(lines[row]).empty()) continue;
-    const std::vector<std::string_view> fields = split(trim(lines[row]), ',');
-    const auto need = static_cast<std::size_t>(std::max(l_col, v_col));
-    if (fields.size() <= need) {
-      throw InputError({file_name, line, 1},
-                       fmt::format("expected {} fields, got {}", header.size(), fields.size()));
-    }
-    ProfilePoint p;
-    if (!parse_number(fields[l_col], p.l_m)) {
-      throw InputError({file_name, line, 1}, "expected a finite number in column l_m");
-    }
-    if (!parse_number(fields[v_col], p.speed_mps) || p.speed_mps < 0.0 ||
-        p.speed_mps > kMaxSpeedMps) {
-      throw InputError(
-          {file_name, line, 1},
-          fmt::format("expected a number in [0, {:g}] in column speed_mps", kMaxSpeedMps));
-    }
-    if (!profile.points.empty() && p.l_m <= profile.points.back().l_m) {
-      throw InputError({file_name, line, 1}, "expected l_m to increase from row to row");
-    }
-    profile.points.push_back(p);
-  }
-  if (profile.points.empty()) throw InputError({file_name, 2, 1}, "expected at least one row");
-  return profile;
 }
 
 }  // namespace qpath::sim

@@ -27,4 +27,7 @@ void write_speed_profile_csv(const SpeedProfile& profile, OutputFile& out);
 //! increasing, speeds finite and >= 0). Throws InputError with file:line:column.
 SpeedProfile parse_speed_profile_csv(const std::string& csv_text, const std::string& file_name);
 
+//! Reads and parses a speed profile CSV file ('-' = standard input).
+SpeedProfile load_speed_profile(const std::string& path);
+
 }  // namespace qpath

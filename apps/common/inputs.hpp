@@ -1,0 +1,75 @@
+#pragma once
+// The input flags every tool shares, with one name and one meaning everywhere:
+//   --vehicle FILE     the vehicle; optional, default the paper's vehicle (built in, the same as
+//                      share/vehicles/hummingbird.yaml)
+//   --margin M         relative margin every limit must keep; default 0 (the limits themselves)
+//   --profile-in FILE  a speed profile to fly or check (CSV l_m,speed_mps)
+// Every input file may be '-' (standard input); only one input of a run can be.
+
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "flag_checks.hpp"
+#include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/source_location.hpp"
+#include "qpath/vehicle.hpp"
+
+namespace qpath::apps {
+
+//! An existing file, or '-' for standard input.
+inline CLI::Validator input_file() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        return name == "-" ? std::string() : CLI::ExistingFile(name);
+      },
+      "FILE or -");
+}
+
+//! --vehicle FILE (optional; see vehicle_or_default).
+inline CLI::Option* add_vehicle_option(CLI::App& app, std::string& file, const std::string& use) {
+  return app
+      .add_option("--vehicle", file,
+                  "Vehicle file (YAML, share/vehicles/*.yaml; '-' = stdin): " + use +
+                      ". Default: the paper's vehicle, built in (= hummingbird.yaml)")
+      ->check(input_file());
+}
+
+//! --margin M, the same flag and default (0) in every tool.
+inline CLI::Option* add_margin_option(CLI::App& app, double& margin, const std::string& use) {
+  return app
+      .add_option("--margin", margin,
+                  "Relative margin every limit must keep, " + use +
+                      " (0.1 = at most 90 % of each limit; default 0: the limits themselves)")
+      ->check(within(0.0, 0.99))
+      ->capture_default_str();
+}
+
+//! The vehicle of --vehicle, or the built-in paper's vehicle when the flag was not given.
+inline Vehicle vehicle_or_default(const std::string& file) {
+  return file.empty() ? Vehicle{} : load_vehicle(file);
+}
+
+//! How reports name the vehicle: its name, and "(built in)" when no file was given.
+inline std::string vehicle_label(const std::string& file, const Vehicle& vehicle) {
+  return file.empty() ? vehicle.name + " (built in)" : vehicle.name;
+}
+
+//! Refuses a run in which more than one of files (flag, file name) is '-': standard input for
+//! inputs, standard output for outputs (stream names the stream for the message).
+inline void check_one_dash(const std::vector<std::pair<std::string, std::string>>& files,
+                           const std::string& stream) {
+  std::string first;
+  for (const auto& [flag, file] : files) {
+    if (file != "-") continue;
+    if (!first.empty()) {
+      throw InputError(
+          fmt::format("{} and {} are both {} ('-'); only one can be", first, flag, stream));
+    }
+    first = flag;
+  }
+}
+
+}  // namespace qpath::apps

@@ -1,0 +1,19 @@
+#pragma once
+// The path a tool is given: a path script (compiled on the fly) or a path CSV from pathc.
+
+#include <string>
+
+#include "qpath/path.hpp"
+#include "qpath/path_generator.hpp"
+
+namespace qpath {
+
+//! True when text (named file) is a path CSV rather than a script: the name ends in .csv, or
+//! the first line is a CSV header whose first column is l_m (quoted or not).
+bool looks_like_path_csv(const std::string& file, const std::string& text);
+
+//! Reads file ('-' = standard input) as a path CSV or compiles it as a script (with options;
+//! the path is named after the file when the script has no name). Throws InputError.
+Path load_path_input(const std::string& file, const GenerateOptions& options = {});
+
+}  // namespace qpath

@@ -1,0 +1,25 @@
+#include "qpath/io/path_input.hpp"
+
+#include "qpath/io/path_csv.hpp"
+#include "qpath/io/script_yaml.hpp"
+
+namespace qpath {
+
+bool looks_like_path_csv(const std::string& file, const std::string& text) {
+  if (file.size() >= 4 && file.compare(file.size() - 4, 4, ".csv") == 0) return true;
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return false;
+  return text.compare(first, 4, "l_m,") == 0 || text.compare(first, 6, "\"l_m\",") == 0;
+}
+
+Path load_path_input(const std::string& file, const GenerateOptions& options) {
+  const std::string name = file == "-" ? "<stdin>" : file;
+  const std::string text = read_text_file(file, kMaxPathCsvBytes);
+  reject_binary_input(text, name);
+  if (looks_like_path_csv(file, text)) return parse_path_csv(text, name);
+  Path path = generate_path(parse_script(text, name), options);
+  if (path.name.empty()) path.name = name;
+  return path;
+}
+
+}  // namespace qpath

@@ -1,0 +1,186 @@
+// What the three tools share (README, "Conventions"): '-' for every input, one flag name and one
+// default for one thing, whole-number flags that take only whole numbers, inputs with CRLF or a
+// byte-order mark, and reports that say what they flew.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "path_test_support.hpp"
+#include "tool_runner.hpp"
+
+using namespace qpath::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTrack = source_path("paths/race_track.yaml");
+const std::string kCircle = source_path("paths/circle.yaml");
+const std::string kHummingbird = source_path("share/vehicles/hummingbird.yaml");
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("qpath_conventions_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+}  // namespace
+
+TEST_CASE("conventions: a profile piped from pathcheck into pathsim, both through '-'") {
+  // (In a subshell, so that the runner's redirections apply to the whole pipe.)
+  const ToolResult r =
+      run_tool(fmt::format("({} {} --profile-out - --accel-max 3 | {} {} --profile-in -)",
+                           tool("pathcheck"), kTrack, tool("pathsim"), kTrack));
+  CHECK(r.exit_code == 0);
+  // The summary says what was flown: vehicle and commanded speed.
+  CHECK_THAT(r.err, Catch::Contains("vehicle hummingbird (built in), speed profile <stdin> ("));
+  CHECK_THAT(r.err, Catch::Contains("PCH on, reached the end"));
+  // The old names still work: pathcheck --profile and pathsim --schedule.
+  const fs::path profile = scratch("profile.csv");
+  REQUIRE(run_tool(tool("pathcheck") + " " + kTrack + " --profile " + profile.string()).exit_code ==
+          0);
+  const ToolResult old =
+      run_tool(tool("pathsim") + " " + kTrack + " --schedule " + profile.string() + " -q");
+  CHECK(old.exit_code == 0);
+  fs::remove_all(profile.parent_path());
+}
+
+TEST_CASE("conventions: --vehicle - reads standard input, and two inputs cannot both be '-'") {
+  const std::string vehicle = qpath::read_text_file(kHummingbird);
+  const ToolResult check =
+      run_tool(tool("pathcheck") + " " + kTrack + " --vehicle - --speed 8", vehicle);
+  CHECK(check.exit_code == 0);
+  CHECK_THAT(check.err, Catch::Contains("vehicle hummingbird\n"));  // from the file, not built in
+  const ToolResult sim =
+      run_tool(tool("pathsim") + " " + kCircle + " --vehicle - --speed 5 -q", vehicle);
+  CHECK(sim.exit_code == 0);
+  const ToolResult two = run_tool(tool("pathcheck") + " - --vehicle - --speed 8", vehicle);
+  CHECK(two.exit_code == 2);
+  CHECK_THAT(two.err, Catch::Contains("PATH and --vehicle are both standard input ('-')"));
+  const ToolResult outputs =
+      run_tool(tool("pathcheck") + " " + kTrack + " --speed 8 -o - --profile-out -");
+  CHECK(outputs.exit_code == 2);
+  CHECK_THAT(outputs.err, Catch::Contains("are both standard output"));
+}
+
+TEST_CASE("conventions: --vehicle defaults to the built-in paper's vehicle, the same as its file") {
+  // Same numbers with the file and without it; only the label says where it came from.
+  const ToolResult with_file =
+      run_tool(tool("pathcheck") + " " + kTrack + " --vmax --vehicle " + kHummingbird);
+  const ToolResult built_in = run_tool(tool("pathcheck") + " " + kTrack + " --vmax");
+  REQUIRE(with_file.exit_code == 0);
+  REQUIRE(built_in.exit_code == 0);
+  const auto after_first_line = [](const std::string& s) { return s.substr(s.find('\n')); };
+  CHECK(after_first_line(with_file.err) == after_first_line(built_in.err));
+  CHECK_THAT(built_in.err, Catch::Contains("vehicle hummingbird (built in)"));
+}
+
+TEST_CASE("conventions: --margin is 0 by default in every tool") {
+  for (const char* name : {"pathc", "pathcheck"}) {
+    INFO(name);
+    const ToolResult help = run_tool(tool(name) + " --help");
+    CHECK_THAT(help.out, Catch::Contains("default 0: the limits themselves"));
+  }
+  // pathcheck at the default margin and at --margin 0 says the same.
+  const std::string check = tool("pathcheck") + " " + kTrack + " --speed 9.3";
+  CHECK(run_tool(check).err == run_tool(check + " --margin 0").err);
+  CHECK(run_tool(check + " --margin 0.1").exit_code == 1);
+}
+
+TEST_CASE("conventions: whole-number flags take decimal digits only, in range") {
+  const std::vector<std::string> bad = {
+      tool("pathsim") + " " + kCircle + " --laps 0x10",
+      tool("pathsim") + " " + kCircle + " --laps 0",
+      tool("pathsim") + " " + kCircle + " --laps ''",
+      tool("pathsim") + " " + kCircle + " --seed -1",
+      tool("pathsim") + " " + kCircle + " --seed 99999999999999999999",
+      tool("pathc") + " " + kCircle + " --max-samples -1",
+      tool("pathc") + " " + kCircle + " --max-samples 1e3",
+      tool("pathcheck") + " " + kCircle + " --speed 5 --worst -1",
+  };
+  for (const std::string& command : bad) {
+    INFO(command);
+    const ToolResult r = run_tool(command);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected a whole number in ["));
+    CHECK(r.err.size() < 200);  // one readable line, no 300-digit bound
+  }
+}
+
+TEST_CASE("conventions: an empty --wind, --turbulence or --speed-steps is an error, not 'none'") {
+  for (const char* flag : {"--wind ''", "--turbulence ''", "--speed-steps ''"}) {
+    INFO(flag);
+    const ToolResult r =
+        run_tool(tool("pathsim") + " " + kCircle + " " + std::string(flag) + " -q");
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected"));
+  }
+  const ToolResult storm = run_tool(tool("pathsim") + " " + kCircle + " --wind 1e300,0,0 -q");
+  CHECK(storm.exit_code == 2);
+  CHECK_THAT(storm.err, Catch::Contains("wind must be at most 150 m/s"));
+}
+
+TEST_CASE("conventions: CSV inputs with CRLF line ends or a byte-order mark read the same") {
+  const ToolResult csv = run_tool(tool("pathc") + " " + kCircle + " -q --step 0.1");
+  REQUIRE(csv.exit_code == 0);
+  std::string crlf;
+  for (const char c : csv.out) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const std::string bom = "\xEF\xBB\xBF" + csv.out;
+  const std::string check = tool("pathcheck") + " - --speed 5";
+  const ToolResult plain = run_tool(check, csv.out);
+  REQUIRE(plain.exit_code == 0);
+  CHECK(run_tool(check, crlf).err == plain.err);
+  CHECK(run_tool(check, bom).err == plain.err);
+  const std::string profile = "\xEF\xBB\xBFl_m,speed_mps\r\n0,5\r\n100,6\r\n";
+  CHECK(run_tool(tool("pathsim") + " " + kCircle + " --profile-in - -q", profile).exit_code == 0);
+  // A quoted header is still recognized as a CSV and named in the error.
+  const ToolResult quoted = run_tool(tool("pathsim") + " - -q", "\"l_m\",\"x_m\"\n0,0\n");
+  CHECK(quoted.exit_code == 2);
+  CHECK_THAT(quoted.err, Catch::Contains("<stdin>:1:"));
+  CHECK_THAT(quoted.err, Catch::Contains("l_m"));
+}
+
+TEST_CASE("conventions: straight-only summaries, long names and deep nesting read well") {
+  const ToolResult straight =
+      run_tool(tool("pathc") + " - --no-output", "commands:\n  - straight: {length_m: 10}\n");
+  CHECK(straight.exit_code == 0);
+  CHECK_THAT(straight.err, Catch::Contains("1 command, "));
+  CHECK_THAT(straight.err, Catch::Contains("(straight throughout)"));
+  CHECK(straight.err.find("inf") == std::string::npos);
+  const ToolResult long_name =
+      run_tool(tool("pathc") + " - --no-output",
+               "name: " + std::string(100000, 'a') + "\ncommands: [{straight: {length_m: 1}}]\n");
+  CHECK(long_name.exit_code == 2);
+  CHECK_THAT(long_name.err, Catch::Contains("<stdin>:1:7: expected at most 200 characters"));
+  CHECK(long_name.err.size() < 200);  // the name is not echoed
+  const ToolResult deep = run_tool(tool("pathc") + " - --no-output", std::string(5000, '['));
+  CHECK(deep.exit_code == 2);
+  CHECK_THAT(deep.err, Catch::Contains("<stdin>:1:101: nesting deeper than 100 levels"));
+}
+
+TEST_CASE("conventions: pathc -i honours -o, --step and --margin, and --watch writes no CSV") {
+  const fs::path csv = scratch("session.csv");
+  const fs::path saved = scratch("session.yaml");
+  const std::string lines = "straight 10\nturn 90\nsave " + saved.string() + "\n";
+  const ToolResult r =
+      run_tool(tool("pathc") + " -i --step 0.1 --speed 8 --margin 0.1 -o " + csv.string(), lines);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("wrote the path (259 samples) to " + csv.string()));
+  // The path written is the saved script's (at the --step of the session)...
+  CHECK(run_tool(tool("pathc") + " -q " + saved.string()).out ==
+        qpath::read_text_file(csv.string()));
+  // ...and the check used the margin: 8 m/s keeps 10 % on the straight (v_max 8.60 m/s), not in
+  // the turn of radius 10 m.
+  CHECK_THAT(r.out, Catch::Contains("max design velocity 8.60 m/s"));
+  CHECK_THAT(r.out, Catch::Contains("INFEASIBLE"));
+  CHECK(run_tool(tool("pathc") + " -i -o -", lines).exit_code == 2);  // would mix with replies
+  const ToolResult watch = run_tool("timeout -s INT 3 " + tool("pathc") + " -w " + kCircle);
+  CHECK(watch.out.empty());
+  CHECK_THAT(watch.err, Catch::Contains("circle: 1 command"));
+  fs::remove_all(csv.parent_path());
+}

@@ -79,7 +79,7 @@ TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
   }
   SECTION("out of range") {
     CHECK_THAT(error_of(replace(good, "a_z_mps2: -22", "a_z_mps2: 22")),
-               Catch::StartsWith("v.yaml:2:11: expected a_z_mps2 in"));
+               Catch::StartsWith("v.yaml:2:11: expected a_z_mps2 < 0, got 22"));
     CHECK_THAT(error_of(replace(good, "delta_T_max: 1", "delta_T_max: 0.1")),
                Catch::StartsWith("v.yaml:4:14: expected delta_T_max > delta_T_min"));
   }

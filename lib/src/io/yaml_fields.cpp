@@ -110,8 +110,15 @@ double YamlFields::number_in(const std::string& key, double lo, double hi, bool 
   const bool above = open_lo ? value > lo : value >= lo;
   const bool below = open_hi ? value < hi : value <= hi;
   if (!above || !below) {
-    fail_at(key, fmt::format("expected {} in {}{}, {}{}, got {}", key, open_lo ? "(" : "[", lo, hi,
-                             open_hi ? ")" : "]", value));
+    // An unbounded side reads as a comparison ("expected x >= 0"), never as "inf".
+    const char* lo_op = open_lo ? ">" : ">=";
+    const char* hi_op = open_hi ? "<" : "<=";
+    const std::string range =
+        std::isinf(hi)   ? fmt::format("{} {} {:g}", key, lo_op, lo)
+        : std::isinf(lo) ? fmt::format("{} {} {:g}", key, hi_op, hi)
+                         : fmt::format("{} in {}{:g}, {:g}{}", key, open_lo ? "(" : "[", lo, hi,
+                                       open_hi ? ")" : "]");
+    fail_at(key, fmt::format("expected {}, got {:g}", range, value));
   }
   return value;
 }

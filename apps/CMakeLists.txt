@@ -8,3 +8,5 @@ target_compile_definitions(pathc PRIVATE QPATH_SHARE_DIR="${PROJECT_SOURCE_DIR}/
 # Tools of the other modules.
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
+# Man pages and bash completion of the tools (after the tools: it runs them).
+include(${CMAKE_CURRENT_SOURCE_DIR}/docs.cmake)

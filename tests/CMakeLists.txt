@@ -29,6 +29,7 @@ qpath_test(test_cli_conventions test_cli_conventions.cpp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/docs.cmake OPTIONAL)
 
 if(QPATH_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -10,21 +10,24 @@ if (!exists("csv") || !exists("out")) {
   exit status 2
 }
 if (!exists("title")) title = csv
-set datafile separator ","
-set grid
-set key outside right top box
+dir = ""
+do for [i = strlen(ARG0):1:-1] { if (ARG0[i:i] eq "/") { dir = ARG0[1:i]; break } }
+load dir . "common.gp"
 stats csv using "l_m" nooutput
 stride = int(STATS_records / 4000) + 1
+set xrange [0:STATS_max]
+# Both images share one layout, so their arclength axes line up too; legends are on the right.
+W = 1100; ML = 90; MR = 230; MT = 45; MB = 60
+XLABEL = "arclength l [m]"
 
 do for [f in "png svg"] {
-  if (f eq "png") { set terminal pngcairo size 1100,700 font ",11" noenhanced }
-  if (f eq "svg") { set terminal svg size 1100,700 font ",11" noenhanced }
-
+  H = 650
+  eval term(f)
   set output out . "_usage." . f
   set title title . " - use of the vehicle limits along the path"
-  set xlabel "arclength l [m]"
+  eval panel(1, 1); eval key_right(1, 1)
   set ylabel "fraction of the limit [-]"
-  set yrange [0:*]
+  set yrange [0:1.1<*]  # the limit, 1, is never on the border
   plot csv every stride using "l_m":(1 - column("margin_thrust_max")) with lines lw 2 title "thrust / max thrust", \
        "" every stride using "l_m":(1 / (1 + column("margin_thrust_min"))) with lines lw 2 title "min thrust / thrust", \
        "" every stride using "l_m":(1 - column("margin_tilt_rate")) with lines lw 2 title "tilt rate / limit", \
@@ -32,15 +35,22 @@ do for [f in "png svg"] {
        1 with lines lw 2 dt 2 lc rgb "red" title "limit"
   set yrange [*:*]
 
+  H = 850
+  eval term(f)
   set output out . "_requirements." . f
-  set multiplot layout 3,1 title title . " - what the path asks of the vehicle"
+  set offsets 0, 0, graph 0.08, graph 0.08
+  set multiplot title title . " - what the path asks of the vehicle"
   unset title
+  eval panel(1, 3); eval key_right(1, 3)
   set ylabel "delta_T [-]"
   plot csv every stride using "l_m":"delta_T" with lines lw 2 title "normalized thrust"
+  eval panel(2, 3); eval key_right(2, 3)
   set ylabel "tilt rate [rad/s]"
   plot csv every stride using "l_m":"tilt_rate_radps" with lines lw 2 title "sqrt(p^2 + q^2)"
+  eval panel(3, 3); eval key_right(3, 3)
   set ylabel "d delta_T/dt [1/s]"
   plot csv every stride using "l_m":"thrust_rate_1ps" with lines lw 2 title "thrust rate"
   unset multiplot
+  set offsets 0, 0, 0, 0
   unset output
 }

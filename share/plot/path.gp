@@ -8,82 +8,129 @@ if (!exists("csv") || !exists("out")) {
   exit status 2
 }
 if (!exists("title")) title = csv
+dir = ""
+do for [i = strlen(ARG0):1:-1] { if (ARG0[i:i] eq "/") { dir = ARG0[1:i]; break } }
+load dir . "common.gp"
 
-set datafile separator ","
 set palette defined (0 "#313695", 1 "#4575b4", 2 "#74add1", 3 "#fdae61", 4 "#f46d43", 5 "#a50026")
 set cblabel "curvature |k| [1/m]"
-set grid
-set key top left opaque box
 
 kappa = 'sqrt(column("k1_1pm")**2 + column("k2_1pm")**2)'
 stats csv using (@kappa) nooutput
 # Draw at most about 4000 points per curve: plenty for the eye, and fast for long paths.
 stride = int(STATS_records / 4000) + 1
 set cbrange [0:(STATS_max > 0 ? STATS_max : 1)]
-stats csv using (-column("z_m")) nooutput
-altitude_min = STATS_min
-altitude_max = STATS_max
-altitude_span = STATS_max - STATS_min
+# A curvature panel whose curves are all zero (k' of a circle) gets [-1:1], not a warning.
+zero_k = (STATS_max == 0)
+stats csv using (abs(column("dk1_1pm2")) + abs(column("dk2_1pm2"))) nooutput
+zero_dk = (STATS_max == 0)
+stats csv using (abs(column("ddk1_1pm3")) + abs(column("ddk2_1pm3"))) nooutput
+zero_ddk = (STATS_max == 0)
+yrange_if_zero(zero) = zero ? "set yrange [-1:1]" : "set yrange [*:*]"
+stats csv using "x_m":"y_m" nooutput
+north_min = STATS_min_x; north_max = STATS_max_x; east_min = STATS_min_y; east_max = STATS_max_y
+stats csv using "l_m":(-column("z_m")) nooutput
+length = STATS_max_x; alt_min = STATS_min_y; alt_max = STATS_max_y
 previous = -1
 starts(c) = (c != previous) ? (previous = c, 1) : 0
 first(x) = (starts(column("command")) ? x : NaN)
+path_style = "with lines lw 3 lc palette title 'path'"
+start_style = "with points pt 6 ps 1.5 lw 1.5 lc rgb 'black' title 'command start'"
 
-formats = "png svg"
-do for [f in formats] {
-  if (f eq "png") { set terminal pngcairo size 1000,800 font ",11" noenhanced }
-  if (f eq "svg") { set terminal svg size 1000,800 font ",11" noenhanced }
-
+do for [f in "png svg"] {
+  # Top view at one scale: east right, north up.
+  ML = 80; MR = 185; MT = 45; MB = 55
+  A0 = east_min; A1 = east_max; B0 = north_min; B1 = north_max
+  heading = title . " - top view"
+  WMIN = title_width(heading)
+  dummy = map_fit(0)
+  eval term(f)
+  eval map_ranges
   set output out . "_top." . f
-  set title title . " - top view"
+  set title heading
   set xlabel "east y [m]"
   set ylabel "north x [m]"
   set size ratio -1
   previous = -1
-  plot csv every stride using "y_m":"x_m":(@kappa) with lines lw 3 lc palette title "path", \
-       "" every stride using (first(column("y_m"))):"x_m" with points pt 6 ps 1.5 lc rgb "black" title "command start"
+  plot csv every stride using "y_m":"x_m":(@kappa) @path_style, \
+       "" every stride using (first(column("y_m"))):"x_m" @start_style
 
+  # Side view from the east: north right, altitude up; a flat path gets at least 10 % of the
+  # horizontal extent (and 4 m) of altitude, and, flatter than 1:4, a stretched altitude scale.
+  A0 = north_min; A1 = north_max; B0 = alt_min; B1 = alt_max
+  span = max(0.1 * (A1 - A0), 4)
+  if (B1 - B0 < span) { B0 = (B0 + B1 - span) / 2; B1 = B0 + span }
+  ML = 80; MR = 185
+  WMIN = title_width(title . " - side view from the east (altitude stretched 2.0x)")
+  dummy = map_fit(0.25)
+  eval term(f)
+  eval map_ranges
   set output out . "_side." . f
-  set title title . " - side view from the east"
+  set title title . " - side view from the east" . \
+      (EXAGGERATION > 1.05 ? sprintf(" (altitude stretched %.1fx)", EXAGGERATION) : "")
   set xlabel "north x [m]"
   set ylabel "altitude -z [m]"
-  if (altitude_span < 2.0) {  # a flat path: show a few metres around it, not at true scale
-    set size noratio
-    set yrange [altitude_min - 5:altitude_max + 5]
-  }
+  if (EXAGGERATION > 1.05) { set size noratio } else { set size ratio -1 }
   previous = -1
-  plot csv every stride using "x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
-       "" every stride using (first(column("x_m"))):(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
+  plot csv every stride using "x_m":(-column("z_m")):(@kappa) @path_style, \
+       "" every stride using (first(column("x_m"))):(-column("z_m")) @start_style
+  set size noratio
+  set xrange [*:*]; set yrange [*:*]
 
-  set yrange [*:*]
+  # 3D at one scale in all axes, in a box with a square base and at least a quarter as high
+  # as wide, so that neither a flat path nor a straight line squashes an axis.
+  W = 1000; H = 800
+  eval term(f)
   set output out . "_3d." . f
-  set title title . " - 3D"
+  set lmargin; set rmargin; set tmargin; set bmargin
+  set colorbox user origin screen 0.87, screen 0.3 size screen 0.025, screen 0.4
+  set key at screen 0.02, screen 0.97 left top vertical box opaque samplen 2
+  set title title . " - 3D" offset 0, -1
   set xlabel "east y [m]"
   set ylabel "north x [m]"
   set zlabel "altitude -z [m]" rotate parallel
-  set view 60, 30
+  span = 1.1 * max(east_max - east_min, north_max - north_min) + 2
+  set xrange [(east_min + east_max - span) / 2:(east_min + east_max + span) / 2]
+  set yrange [(north_min + north_max - span) / 2:(north_min + north_max + span) / 2]
+  zspan = min(span, max(0.25 * span, 1.1 * (alt_max - alt_min) + 2))
+  set zrange [(alt_min + alt_max - zspan) / 2:(alt_min + alt_max + zspan) / 2]
+  set ztics nice_step(zspan / 3)  # a short altitude axis gets few tics
+  set view 60, 30, 1.25 - 0.25 * (zspan / span - 0.25) / 0.75  # larger for a flatter box
   set view equal xyz
-  if (altitude_span < 2.0) { set zrange [altitude_min - 5:altitude_max + 5] }
+  set border 4095 lc rgb "#888888"
+  set tics textcolor rgb "black"
   set ticslevel 0
   previous = -1
-  splot csv every stride using "y_m":"x_m":(-column("z_m")):(@kappa) with lines lw 3 lc palette title "path", \
-        "" every stride using (first(column("y_m"))):"x_m":(-column("z_m")) with points pt 6 ps 1.5 lc rgb "black" title "command start"
+  splot csv every stride using "y_m":"x_m":(-column("z_m")):(@kappa) @path_style, \
+        "" every stride using (first(column("y_m"))):"x_m":(-column("z_m")) @start_style
   set view noequal
-  set size noratio
-  set zrange [*:*]
+  set border 31 lc rgb "black"
+  set ztics autofreq
+  set xrange [*:*]; set yrange [*:*]; set zrange [*:*]
+  set title offset 0, 0
 
+  # Curvature and its derivatives: three panels over one arclength axis, legends on the right.
+  W = 1100; H = 850; ML = 90; MR = 120; MT = 45; MB = 60
+  eval term(f)
   set output out . "_curvature." . f
-  set xlabel "arclength l [m]"
-  set multiplot layout 3,1 title title . " - curvature and its derivatives over arclength"
-  unset title
-  set ylabel "k [1/m]"
+  XLABEL = "arclength l [m]"
+  set xrange [0:length]
+  set offsets 0, 0, graph 0.08, graph 0.08
   unset colorbox
+  set multiplot title title . " - curvature and its derivatives over arclength"
+  unset title
+  eval panel(1, 3); eval key_right(1, 3); eval yrange_if_zero(zero_k)
+  set ylabel "k [1/m]"
   plot csv every stride using "l_m":"k1_1pm" with lines lw 2 title "k1", "" every stride using "l_m":"k2_1pm" with lines lw 2 title "k2", \
        "" every stride using "l_m":(@kappa) with lines lw 1 dt 2 lc rgb "black" title "|k|"
+  eval panel(2, 3); eval key_right(2, 3); eval yrange_if_zero(zero_dk)
   set ylabel "k' [1/m^2]"
   plot csv every stride using "l_m":"dk1_1pm2" with lines lw 2 title "k1'", "" every stride using "l_m":"dk2_1pm2" with lines lw 2 title "k2'"
+  eval panel(3, 3); eval key_right(3, 3); eval yrange_if_zero(zero_ddk)
   set ylabel "k'' [1/m^3]"
   plot csv every stride using "l_m":"ddk1_1pm3" with lines lw 2 title "k1''", "" every stride using "l_m":"ddk2_1pm3" with lines lw 2 title "k2''"
   unset multiplot
-  set colorbox
+  set offsets 0, 0, 0, 0
+  set xrange [*:*]; set yrange [*:*]
   unset output
 }

@@ -9,6 +9,8 @@ add_library(qpath
   src/command_geometry.cpp
   src/path_generator.cpp
   src/path_closure.cpp
+  src/path_constraints.cpp
+  src/path_solver.cpp
   src/path_summary.cpp
   src/design_session.cpp
   src/io/script_yaml.cpp

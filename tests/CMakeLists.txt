@@ -24,6 +24,7 @@ qpath_test(test_design_session test_design_session.cpp)
 qpath_test(test_pathc_interactive test_pathc_interactive.cpp)
 qpath_test(test_progress test_progress.cpp)
 qpath_test(test_cli_conventions test_cli_conventions.cpp)
+qpath_test(test_path_solver test_path_solver.cpp)
 
 # Each module's own tests (one file per module, so that work on modules stays apart).
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -183,4 +184,47 @@ TEST_CASE("conventions: pathc -i honours -o, --step and --margin, and --watch wr
   CHECK(watch.out.empty());
   CHECK_THAT(watch.err, Catch::Contains("circle: 1 command"));
   fs::remove_all(csv.parent_path());
+}
+
+TEST_CASE("conventions: found in the reliability campaign (tests/reliability/campaign.py)") {
+  // Hexadecimal is not a decimal number; usage errors are one line.
+  for (const std::string& command : {tool("pathc") + " " + kCircle + " --step 0x10 --no-output",
+                                     tool("pathsim") + " " + kCircle + " --speed 0x5 -q",
+                                     tool("pathsim") + " " + kCircle + " --wind 0x10,0,0 -q"}) {
+    INFO(command);
+    const ToolResult r = run_tool(command);
+    CHECK(r.exit_code == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  // An empty output name is an error, not "no output".
+  for (const std::string& command :
+       {tool("pathc") + " " + kCircle + " -o ''", tool("pathc") + " " + kCircle + " --plot ''",
+        tool("pathcheck") + " " + kCircle + " --profile-out ''",
+        tool("pathsim") + " " + kCircle + " --compare --output-off ''"}) {
+    INFO(command);
+    CHECK(run_tool(command).exit_code == 2);
+  }
+  // A gust's start is one number.
+  CHECK(run_tool(tool("pathsim") + " " + kCircle + " --gust 1,5:1:0,3,0 -q").exit_code == 2);
+  // A name too long for the file system fails before the other output is replaced.
+  const fs::path kept = scratch("kept.yaml");
+  { std::ofstream(kept) << "old\n"; }
+  const std::string long_name = scratch(std::string(300, 'x') + ".csv").string();
+  const ToolResult too_long = run_tool(tool("pathc") + " " + kCircle + " --speed 5 -q --fitted " +
+                                       kept.string() + " -o " + long_name);
+  CHECK(too_long.exit_code == 2);
+  CHECK_THAT(too_long.err, Catch::Contains("file name longer than"));
+  CHECK(qpath::read_text_file(kept.string()) == "old\n");
+  // So does a plot folder that cannot be made.
+  const ToolResult bad_plot = run_tool(tool("pathc") + " " + kCircle + " -q -o " + kept.string() +
+                                       " --plot " + kept.string() + "/plots");
+  CHECK(bad_plot.exit_code == 2);
+  CHECK(qpath::read_text_file(kept.string()) == "old\n");
+  // A signal ignored by the caller (nohup) stays ignored: the output is complete.
+  const fs::path out = scratch("hup.csv");
+  const ToolResult hup = run_tool("(trap '' HUP; " + tool("pathc") + " " + kCircle + " -q -o " +
+                                  out.string() + " & pid=$!; kill -HUP $pid; wait $pid)");
+  CHECK(hup.exit_code == 0);
+  CHECK(fs::file_size(out) > 1000000);
+  fs::remove_all(out.parent_path());
 }

@@ -141,7 +141,7 @@ void check_fit_keeps_geometry(const qpath::Script& script, double speed_mps) {
   const qpath::Path after = qpath::generate_path(r.script);
   // Compared once settled: both continued by a straight long enough for any omega_n in the fit.
   const auto settled_end = [](qpath::Script s) {
-    s.commands.push_back({qpath::Straight{200.0}, {}, {}});
+    s.commands.push_back({qpath::Straight{200.0}, {}, {}, {}});
     return qpath::generate_path(s).samples.back().T();
   };
   for (std::size_t i = 0; i < script.commands.size(); ++i) {

@@ -31,7 +31,7 @@ double angle_between(const Vector3d& a, const Vector3d& b) {
 }
 
 Command make(CommandKind kind, CommandOverrides overrides = {}) {
-  return {std::move(kind), overrides, {"random.yaml", 1, 1}};
+  return {std::move(kind), overrides, {"random.yaml", 1, 1}, {}};
 }
 
 // What the script asks for, without any filter: the direction after each command.

@@ -23,7 +23,9 @@ inline CLI::Validator within(double lo, double hi, const std::string& unit = "")
         } catch (const std::exception&) {
           return fmt::format("expected a number in {}, got '{}'", range, text);
         }
-        if (used != text.size() || !std::isfinite(value) || value < lo || value > hi) {
+        // (std::stod also reads hexadecimal, "0x10": not a number anyone means here.)
+        const bool decimal = text.find_first_not_of("0123456789+-.eE") == std::string::npos;
+        if (!decimal || used != text.size() || !std::isfinite(value) || value < lo || value > hi) {
           return fmt::format("expected a number in {}, got '{}'", range, text);
         }
         return "";
@@ -45,6 +47,15 @@ inline CLI::Validator count_within(unsigned long long lo, unsigned long long hi)
         return "";
       },
       "INTEGER in " + range);
+}
+
+//! A file or folder name that is not empty ('' would otherwise mean "not given").
+inline CLI::Validator non_empty_name() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return text.empty() ? std::string("expected a file name, got ''") : std::string();
+      },
+      "");
 }
 
 }  // namespace qpath::apps

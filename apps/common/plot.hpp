@@ -40,15 +40,20 @@ inline int plot_csv(const std::string& kind, const std::string& csv, const std::
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
 }
 
-//! Writes DIR/NAME_path.csv and draws it into DIR/NAME_path_*.png/.svg; returns the CSV's name.
-//! Throws InputError if the folder cannot be made or plotting fails.
-inline std::string plot_path(const Path& path, const std::string& dir, const std::string& name) {
+//! Makes the plot folder (and its parents) if need be; throws InputError if it cannot.
+inline void make_plot_folder(const std::string& dir) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error || !std::filesystem::is_directory(dir)) {
     throw InputError(fmt::format("{}: cannot make the plot folder: {}", dir,
                                  error ? error.message() : "not a folder"));
   }
+}
+
+//! Writes DIR/NAME_path.csv and draws it into DIR/NAME_path_*.png/.svg; returns the CSV's name.
+//! Throws InputError if the folder cannot be made or plotting fails.
+inline std::string plot_path(const Path& path, const std::string& dir, const std::string& name) {
+  make_plot_folder(dir);
   const std::string csv = dir + "/" + name + "_path.csv";
   OutputFile out(csv);
   write_path_csv(path, out);

@@ -19,6 +19,7 @@
 #include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/path_design.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/path_summary.hpp"
 #include "watch.hpp"
@@ -40,6 +41,7 @@ struct Options {
   qpath::apps::FormatOptions format;
   double margin = qpath::FitOptions{}.margin;
   std::string fitted;
+  std::string solved;
   bool verbose = false;
 };
 
@@ -59,7 +61,8 @@ void setup(CLI::App& app, Options& o) {
       "        --fitted race_track_9mps.yaml -o race_track_9mps.csv   (fit the turns)\n"
       "  pathc --interactive --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
       "  pathc --watch my.yaml --plot plots      (recompile and replot on every save)\n\n"
-      "Exit codes: 0 ok, 1 the fit could not make the path feasible, 2 usage or input error "
+      "Exit codes: 0 ok, 1 the fit could not make the path feasible or the free values could "
+      "not meet the constraints (gates, closure, end), 2 usage or input error "
       "(message names file:line:column), 3 internal error.");
   app.add_option("script", o.script,
                  "Path script (YAML); '-' reads standard input. With --interactive: the script "
@@ -67,7 +70,8 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("-o,--output", o.output,
                  "Write the path CSV here ('-' = standard output, the default; with --watch and "
                  "--interactive only when given: after every compile, at the end of the session)."
-                 " A file is written under a temporary name and renamed when complete.");
+                 " A file is written under a temporary name and renamed when complete.")
+      ->check(qpath::apps::non_empty_name());
   app.add_option("--step", o.step_m,
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
@@ -81,7 +85,8 @@ void setup(CLI::App& app, Options& o) {
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
   app.add_option("--plot", o.plot_dir,
                  "Also draw the path (top, side, 3D views, curvature) as PNG and SVG into this "
-                 "folder, with gnuplot");
+                 "folder, with gnuplot")
+      ->check(qpath::apps::non_empty_name());
   app.add_flag("-i,--interactive", o.interactive,
                "Design interactively: type commands ('straight 40', 'turn 90 radius 15', 'help') "
                "and see the path after each; reads a pipe too");
@@ -97,7 +102,12 @@ void setup(CLI::App& app, Options& o) {
                  "--interactive and --watch: check at this speed [m/s]")
       ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
   qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks");
-  app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here");
+  app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here")
+      ->check(qpath::apps::non_empty_name());
+  app.add_option("--solved", o.solved,
+                 "Write the script with its free values solved (YAML; it compiles to the very "
+                 "path written) here")
+      ->check(qpath::apps::non_empty_name());
   app.add_flag("-v,--verbose", o.verbose, "Fit: print the Ceres solver reports");
 }
 
@@ -114,19 +124,34 @@ qpath::SessionCheck session_check(const Options& o) {
   return check;
 }
 
-// Fit mode: the script with fitted curvature limits; prints the report, writes --fitted.
-qpath::Script fit(const Options& o, const qpath::Script& script, const qpath::Vehicle& vehicle,
-                  qpath::OutputFile* fitted, bool& feasible) {
-  qpath::FitOptions options;
-  options.speed_mps = *o.speed_mps;
-  options.margin = o.margin;
-  options.step_m = o.step_m;
-  const qpath::FitReport report = qpath::fit_curvature(script, vehicle, options);
-  qpath::apps::message("{}", qpath::format_fit_report(report));
-  if (o.verbose) qpath::apps::message("{}", report.solver.brief_report);
-  if (fitted) fitted->write(qpath::format_script(report.script));
-  feasible = report.feasible;
-  return report.script;
+// The script to compile: free values solved for the constraints and, in fit mode, curvature
+// limits fitted; prints the reports. ok is false when a constraint or the fit's margin fails.
+qpath::Script design(const Options& o, const qpath::Script& script,
+                     const qpath::SessionCheck& check, bool fit_mode, bool& ok) {
+  qpath::SolveOptions solve;
+  solve.generate.step_m = o.step_m;
+  solve.generate.max_samples = o.max_samples;
+  std::optional<qpath::FitTarget> fit;
+  if (fit_mode) {
+    fit.emplace();
+    fit->vehicle = *check.vehicle;
+    fit->options.speed_mps = *o.speed_mps;
+    fit->options.margin = o.margin;
+  }
+  const qpath::DesignResult result = qpath::design_path(script, solve, fit);
+  if (result.fit && !o.quiet) {
+    qpath::apps::message("{}", qpath::format_fit_report(*result.fit));
+    if (o.verbose) qpath::apps::message("{}", result.fit->solver.brief_report);
+  }
+  if (result.solve && !o.quiet) {
+    qpath::apps::message("{}", qpath::format_solve_report(*result.solve));
+    if (result.rounds > 1) {
+      qpath::apps::message("  (fit and solve alternated {} times)\n", result.rounds);
+    }
+    if (o.verbose) qpath::apps::message("  ceres: {}", result.solve->brief_report);
+  }
+  ok = result.ok();
+  return result.script;
 }
 
 // Writes the CSV (and plots); prints the summary. Returns the exit code; throws InputError on bad
@@ -134,13 +159,17 @@ qpath::Script fit(const Options& o, const qpath::Script& script, const qpath::Ve
 int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mode) {
   qpath::Script script = qpath::load_script(o.script);
   const std::string output = o.no_output ? "" : o.output.empty() && !o.watch ? "-" : o.output;
-  qpath::refuse_overwriting_inputs({output, o.fitted}, {o.script, o.vehicle});
-  qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}}, "standard output");
-  std::optional<qpath::OutputFile> out, fitted;
+  qpath::refuse_overwriting_inputs({output, o.fitted, o.solved}, {o.script, o.vehicle});
+  qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}, {"--solved", o.solved}},
+                              "standard output");
+  std::optional<qpath::OutputFile> out, fitted, solved;
   if (!output.empty()) out.emplace(output);
   if (!o.fitted.empty()) fitted.emplace(o.fitted);
+  if (!o.solved.empty()) solved.emplace(o.solved);
   bool feasible = true;
-  if (fit_mode) script = fit(o, script, *check.vehicle, fitted ? &*fitted : nullptr, feasible);
+  if (fit_mode || script.has_constraints()) script = design(o, script, check, fit_mode, feasible);
+  if (fitted) fitted->write(qpath::format_script(script));
+  if (solved) solved->write(qpath::format_script(script));
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   generate.max_samples = o.max_samples;
@@ -154,7 +183,10 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
       qpath::write_path_csv(path, *out);
     }
   }
+  // The plot folder before any commit: if it cannot be made, no output is replaced.
+  if (!o.plot_dir.empty()) qpath::apps::make_plot_folder(o.plot_dir);
   if (fitted) fitted->commit();
+  if (solved) solved->commit();
   if (out) out->commit();
   if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(qpath::summarize(path), name));
   if (check.speed_mps && !fit_mode) {

@@ -70,7 +70,8 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--profile-out,--profile", o.profile_out,
                  "Write the maximum speed vs arclength (CSV l_m,speed_mps; '-' = stdout), "
                  "with the tangential acceleration limit --accel-max; pathsim --profile-in "
-                 "flies it");
+                 "flies it")
+      ->check(qpath::apps::non_empty_name());
   app.add_option("--accel-max", o.accel_max_mps2,
                  "Tangential acceleration limit of --profile-out [m/s^2]")
       ->check(qpath::apps::within(1e-6, 1e3, "m/s^2"))
@@ -80,7 +81,8 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
-                 "speed or profile checked ('-' = stdout)");
+                 "speed or profile checked ('-' = stdout)")
+      ->check(qpath::apps::non_empty_name());
   qpath::apps::add_format_options(app, o.format);
   qpath::apps::add_margin_option(app, o.margin, "in the check, --vmax and --profile-out");
   app.add_option("--speed-max", o.speed_max_mps,

@@ -100,8 +100,10 @@ void setup(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"zero", "align"}))
       ->capture_default_str();
   app.add_option("-o,--output", o.output,
-                 "Write the log here ('-' = stdout); with --compare: the PCH-on run");
-  app.add_option("--output-off", o.output_off, "With --compare: write the PCH-off log here");
+                 "Write the log here ('-' = stdout); with --compare: the PCH-on run")
+      ->check(qpath::apps::non_empty_name());
+  app.add_option("--output-off", o.output_off, "With --compare: write the PCH-off log here")
+      ->check(qpath::apps::non_empty_name());
   qpath::apps::add_format_options(app, o.format);
   app.add_option("--log-rate", o.log_rate_hz, "Log rows per second; divides the plant rate [Hz]")
       ->check(qpath::apps::within(1e-6, 1e6, "Hz"))
@@ -136,6 +138,9 @@ std::vector<double> parse_numbers(const std::string& text, char sep, const std::
     const std::string part = text.substr(start, end == std::string::npos ? end : end - start);
     try {
       std::size_t used = 0;
+      if (part.find_first_not_of("0123456789+-.eE") != std::string::npos) {
+        throw std::invalid_argument(part);  // (std::stod would read hexadecimal too)
+      }
       out.push_back(std::stod(part, &used));
       if (used != part.size() || !std::isfinite(out.back())) throw std::invalid_argument(part);
     } catch (const std::exception&) {
@@ -163,8 +168,8 @@ qpath::sim::Gust parse_gust(const std::string& text) {
     throw qpath::InputError(fmt::format("--gust: expected \"t0:duration:N,E,D\", got '{}'", text));
   }
   qpath::sim::Gust g;
-  g.start_s = parse_numbers(text.substr(0, a), ',', "--gust start").at(0);
-  g.duration_s = parse_numbers(text.substr(a + 1, b - a - 1), ',', "--gust duration").at(0);
+  g.start_s = parse_numbers(text.substr(0, a), ':', "--gust start").at(0);
+  g.duration_s = parse_numbers(text.substr(a + 1, b - a - 1), ':', "--gust duration").at(0);
   g.amplitude_N_mps = parse_vector(text.substr(b + 1), "--gust amplitude");
   if (!(g.duration_s > 0.0)) throw qpath::InputError("--gust: duration must be > 0 s");
   return g;

@@ -395,4 +395,89 @@ ResolvedCommand resolve_command(const Command& command, const Defaults& defaults
   return resolve_helix(std::get<Helix>(command.kind), s, command, start, reference);
 }
 
+namespace {
+
+// The bytes of every input of resolve_command (not l_m, which only names places in messages).
+class InputKey {
+ public:
+  void add(double v) { text_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void add(const std::optional<double>& v) {
+    text_ += v ? 'y' : 'n';
+    if (v) add(*v);
+  }
+  void add(const Eigen::Vector3d& v) {
+    for (int i = 0; i < 3; ++i) add(v[i]);
+  }
+  void add(Complex c) {
+    add(c.real());
+    add(c.imag());
+  }
+  void add(const CurvatureState& x) {
+    add(x.k);
+    add(x.dk);
+  }
+  std::string take() { return std::move(text_); }
+
+ private:
+  std::string text_;
+};
+
+std::string input_key(const Command& command, const Defaults& defaults, const CommandStart& start) {
+  InputKey key;
+  std::visit(
+      [&key](const auto& kind) {
+        using Kind = std::decay_t<decltype(kind)>;
+        if constexpr (std::is_same_v<Kind, Straight>) {
+          key.add(0.0);
+          key.add(kind.length_m);
+        } else if constexpr (std::is_same_v<Kind, Turn>) {
+          key.add(1.0);
+          key.add(kind.angle_deg);
+          key.add(kind.axis_N);
+        } else if constexpr (std::is_same_v<Kind, Climb>) {
+          key.add(2.0);
+          key.add(kind.by_deg);
+          key.add(kind.to_deg);
+        } else {
+          key.add(3.0);
+          key.add(kind.angle_deg);
+          key.add(kind.cylinder_radius_m);
+          key.add(kind.axis_N);
+        }
+      },
+      command.kind);
+  key.add(command.overrides.kmax_1pm);
+  key.add(command.overrides.omega_n_1pm);
+  key.add(command.overrides.ramp_m);
+  key.add(defaults.kmax_1pm);
+  key.add(defaults.omega_n_1pm);
+  key.add(defaults.ramp_m);
+  key.add(start.omega_before_1pm);
+  key.add(start.settled_start ? 1.0 : 0.0);
+  const Eigen::Quaterniond& q = start.state.q_NF;
+  for (const double v : {q.w(), q.x(), q.y(), q.z()}) key.add(v);
+  key.add(start.state.filter.active);
+  for (const Transient& t : start.state.filter.inherited) {
+    key.add(t.x);
+    key.add(t.omega_n_1pm);
+  }
+  return key.take();
+}
+
+}  // namespace
+
+ResolvedCommand ResolveCache::resolve(const Command& command, const Defaults& defaults,
+                                      const CommandStart& start) {
+  std::string key = input_key(command, defaults, start);
+  if (const auto found = entries_.find(key); found != entries_.end()) {
+    ++hits_;
+    return found->second;
+  }
+  ++misses_;
+  ResolvedCommand result = resolve_command(command, defaults, start);
+  if (entries_.size() >= capacity_) entries_.clear();
+  entries_.emplace(std::move(key), result);
+  return result;
+}
+
 }  // namespace qpath

@@ -28,8 +28,13 @@ bool settled_at(const Path& path, std::size_t i) {
   return std::hypot(s.k1, s.k2) < 1e-7 && std::hypot(s.dk1, s.dk2) < 1e-7;
 }
 
+// Turns and climbs, unless their curvature limit is a free value (the path solver's to choose).
 bool is_fitted_kind(const Command& c) {
-  return std::holds_alternative<Turn>(c.kind) || std::holds_alternative<Climb>(c.kind);
+  const bool free_limit = std::any_of(c.free.begin(), c.free.end(), [](const FreeRange& f) {
+    return f.key == "radius_m" || f.key == "kmax_1pm";
+  });
+  return (std::holds_alternative<Turn>(c.kind) || std::holds_alternative<Climb>(c.kind)) &&
+         !free_limit;
 }
 
 double kmax_of(const Command& c, const Defaults& d) {
@@ -264,8 +269,10 @@ void keep_closed(const Script& script, const GenerateOptions& generate, FitRepor
   const Path original = generate_path(script, generate);
   report.script_end_m = original.samples.back().r_N;
   // As for a path read from CSV: closed when the script says so and its ends meet to 1e-6 m/km.
-  const bool was_closed = script.closed && closure_error(original).position_m <=
-                                               1e-6 * std::max(original.length_m(), 1.0) / 1e3;
+  // (A script with free values is kept closed by the path solver instead.)
+  const bool was_closed =
+      script.closed && script.free_count() == 0 &&
+      closure_error(original).position_m <= 1e-6 * std::max(original.length_m(), 1.0) / 1e3;
   if (was_closed) {
     std::vector<int> fitted;
     for (const CommandFit& f : report.commands) {
@@ -320,8 +327,9 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     f.kmax_1pm = f.kmax_before_1pm;
     f.omega_before_1pm = f.omega_n_1pm = omega_of(c, d);
     if (!f.kmax_fitted) {
-      f.note = std::holds_alternative<Helix>(c.kind) ? "helix: curvature set by its geometry"
-                                                     : "not fitted";
+      f.note = std::holds_alternative<Helix>(c.kind)      ? "helix: curvature set by its geometry"
+               : std::holds_alternative<Straight>(c.kind) ? "not fitted"
+                                                          : "curvature limit free: solved";
     }
     report.commands.push_back(f);
   }

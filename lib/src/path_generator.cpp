@@ -218,7 +218,9 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
         path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
     command_start.l_m = at.l_m;
     command_start.settled_start = i == 0 && script.start.settled;
-    const ResolvedCommand resolved = resolve_command(command, script.defaults, command_start);
+    const ResolvedCommand resolved =
+        options.cache ? options.cache->resolve(command, script.defaults, command_start)
+                      : resolve_command(command, script.defaults, command_start);
     const double l_end = at.l_m + resolved.length_m();
     const double samples_needed = l_end / step_m + 2.0;
     if (samples_needed > static_cast<double>(options.max_samples)) {

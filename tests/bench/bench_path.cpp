@@ -20,8 +20,8 @@ qpath::Script course(double length_m) {
   script.defaults.ramp_m = 3.0;
   const double turn_m = (M_PI / 2.0) * 15.0;
   for (double l = 0.0; l < length_m; l += 60.0 + turn_m) {
-    script.commands.push_back({qpath::Straight{60.0}, {}, {}});
-    script.commands.push_back({qpath::Turn{90.0, Eigen::Vector3d::UnitZ()}, {}, {}});
+    script.commands.push_back({qpath::Straight{60.0}, {}, {}, {}});
+    script.commands.push_back({qpath::Turn{90.0, Eigen::Vector3d::UnitZ()}, {}, {}, {}});
   }
   return script;
 }

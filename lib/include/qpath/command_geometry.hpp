@@ -5,6 +5,8 @@
 // settles on the cylinder and cone it asks for, whatever omega_n, ramps, kmax and neighbours.
 
 #include <optional>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "qpath/frame_integration.hpp"
@@ -42,5 +44,24 @@ CommandSettings settings_for(const Command& command, const Defaults& defaults);
 //! Throws InputError at the command for geometry that cannot be built.
 ResolvedCommand resolve_command(const Command& command, const Defaults& defaults,
                                 const CommandStart& start);
+
+//! A memo of resolve_command by its exact inputs, for callers that generate many paths which
+//! differ in a few commands (the path solver): a command whose inputs are bit for bit those of
+//! an earlier call gets that call's result without solving again. Holds at most `capacity`
+//! results (then starts over).
+class ResolveCache {
+ public:
+  explicit ResolveCache(std::size_t capacity = 4096) : capacity_(capacity) {}
+  //! resolve_command, or the result of an earlier call with the same inputs.
+  ResolvedCommand resolve(const Command& command, const Defaults& defaults,
+                          const CommandStart& start);
+  std::size_t hits() const { return hits_; }
+  std::size_t misses() const { return misses_; }
+
+ private:
+  std::unordered_map<std::string, ResolvedCommand> entries_;
+  std::size_t capacity_;
+  std::size_t hits_ = 0, misses_ = 0;
+};
 
 }  // namespace qpath

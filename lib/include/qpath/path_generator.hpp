@@ -5,6 +5,7 @@
 
 #include <cstddef>
 
+#include "qpath/command_geometry.hpp"
 #include "qpath/path.hpp"
 #include "qpath/script.hpp"
 
@@ -15,6 +16,8 @@ struct GenerateOptions {
   std::optional<double> step_m;
   //! Refuse paths with more samples than this (each sample takes about 120 bytes).
   std::size_t max_samples = 50'000'000;
+  //! Where to remember resolved commands across calls (see ResolveCache); none by default.
+  ResolveCache* cache = nullptr;
 };
 
 //! Compile a script into a path. Throws InputError (pointing at the command) for geometry that

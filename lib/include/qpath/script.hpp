@@ -71,12 +71,46 @@ struct Helix {
 
 using CommandKind = std::variant<Straight, Turn, Climb, Helix>;
 
+//! A number of a command left for the solver (`{free: [MIN, MAX], start: VALUE}` in a script):
+//! the command holds its current value (the start value until solved), this its range.
+struct FreeRange {
+  std::string key;       //!< as written: length_m, angle_deg, radius_m, kmax_1pm, by_deg,
+                         //!< to_deg or cylinder_radius_m
+  double min = 0.0;      //!< [unit of key]
+  double max = 0.0;      //!< >= min [unit of key]
+  SourceLocation where;  //!< the `{free: ...}` in the script
+};
+
 //! One entry of the script's command list.
 struct Command {
   CommandKind kind;
   CommandOverrides overrides;
-  SourceLocation where;  //!< the command in the script, for messages
+  SourceLocation where;         //!< the command in the script, for messages
+  std::vector<FreeRange> free;  //!< its numbers the solver may choose (usually none)
 };
+
+//! A gate the path passes through, in the order of the script's list.
+struct Gate {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  //!< in N (NED) [m]
+  //! Direction of flight through the gate (unit, NED); unset: any.
+  std::optional<Eigen::Vector3d> direction;
+  double tolerance_m = 0.01;  //!< how close the path must pass [m]
+  SourceLocation where;
+};
+
+//! Where and how the path must end; each part optional.
+struct EndPose {
+  std::optional<Eigen::Vector3d> position_m;  //!< r(L) in N (NED) [m]
+  std::optional<double> heading_deg;          //!< direction of T(L) from north [deg]
+  std::optional<double> climb_deg;            //!< angle of T(L) above the horizon [deg]
+  SourceLocation where;
+  bool any() const { return position_m || heading_deg || climb_deg; }
+};
+
+//! The value of a command's number named as in scripts (see FreeRange::key), e.g. its length_m.
+double free_value(const Command& command, const std::string& key);
+//! Sets that number (radius_m sets kmax_1pm = 1 / value).
+void set_free_value(Command& command, const std::string& key, double value);
 
 //! Name of a command's kind as written in scripts ("straight", "turn", "climb", "helix").
 std::string command_name(const CommandKind& kind);
@@ -88,7 +122,16 @@ struct Script {
   StartPose start;
   Defaults defaults;
   std::vector<Command> commands;
-  SourceLocation where;  //!< the file, for messages
+  std::vector<Gate> gates;  //!< constraints the solver meets (README, "Solving a path")
+  EndPose end;
+  SourceLocation where;         //!< the file, for messages
+  SourceLocation closed_where;  //!< the `closed:` key, when given
+
+  //! Number of free values over all commands.
+  std::size_t free_count() const;
+  //! True when the script asks for something a solver must meet or check: free values, gates,
+  //! an end pose.
+  bool has_constraints() const { return free_count() > 0 || !gates.empty() || end.any(); }
 };
 
 }  // namespace qpath

@@ -58,6 +58,9 @@ void install_handlers() {
     struct sigaction current {};
     ::sigaction(kSignals[i], nullptr, &current);
     if (current.sa_handler == remove_temporaries_and_chain) continue;
+    // An ignored signal (nohup, a shell's background job) stays ignored: the run goes on and
+    // finishes its outputs.
+    if (current.sa_handler == SIG_IGN) continue;
     struct sigaction action {};
     action.sa_handler = remove_temporaries_and_chain;
     sigemptyset(&action.sa_mask);
@@ -157,6 +160,12 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   const std::size_t slash = target_path_.rfind('/');
   const std::string folder = slash == std::string::npos ? "" : target_path_.substr(0, slash + 1);
   const std::string base = target_path_.substr(folder.size());
+  // A name the file system cannot hold fails now, before any output of the run is committed.
+  const long name_max = ::pathconf(folder.empty() ? "." : folder.c_str(), _PC_NAME_MAX);
+  if (base.size() > static_cast<std::size_t>(name_max > 0 ? name_max : 255)) {
+    throw InputError(
+        fmt::format("{}: file name longer than {} bytes", path_, name_max > 0 ? name_max : 255));
+  }
   std::string pattern = folder + "." + base.substr(0, 200) + ".XXXXXX";
   const int fd = ::mkostemp(pattern.data(), O_CLOEXEC);
   if (fd < 0) throw InputError(system_error("cannot create output file", path_));

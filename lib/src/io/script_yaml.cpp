@@ -30,16 +30,46 @@ std::set<std::string> with_settings(std::set<std::string> keys,
   return keys;
 }
 
-// kmax_1pm or radius_m (= 1 / kmax), if either is given.
-std::optional<double> curvature_limit(const YamlFields& f) {
-  f.exclusive("kmax_1pm", "radius_m");
-  if (f.has("radius_m")) return 1.0 / f.positive("radius_m");
-  return f.optional_positive("kmax_1pm");
+bool is_positive(double v) {
+  return v > 0.0;
+}
+bool is_nonzero(double v) {
+  return v != 0.0;
 }
 
-CommandOverrides parse_overrides(const YamlFields& f) {
+// A command's number that may be left free (`{free: [MIN, MAX], start: VALUE}`): the free range
+// is added to the command and its start value returned; otherwise the number from `fixed`.
+// Angles' ranges must not include 0 (a turn of 0 is no turn): `nonzero_range`.
+template <class Fixed>
+double number_or_free(const YamlFields& f, const std::string& key, Command* command,
+                      bool (*valid)(double), const std::string& expected, Fixed fixed,
+                      bool nonzero_range = false) {
+  if (!f.is_free(key)) return fixed();
+  if (!command) f.fail_at(key, fmt::format("{} cannot be free here, only in a command", key));
+  const auto [range, start] = f.free_range(key, valid, expected);
+  if (nonzero_range && !(range.min * range.max > 0.0)) {
+    f.fail_at(key, fmt::format("expected a free range of {} on one side of 0, got [{:g}, {:g}]",
+                               key, range.min, range.max));
+  }
+  command->free.push_back(range);
+  return start;
+}
+
+// kmax_1pm or radius_m (= 1 / kmax), if either is given (either may be free in a command).
+std::optional<double> curvature_limit(const YamlFields& f, Command* command = nullptr) {
+  f.exclusive("kmax_1pm", "radius_m");
+  if (f.has("radius_m")) {
+    return 1.0 / number_or_free(f, "radius_m", command, is_positive, "a radius > 0 m",
+                                [&] { return f.positive("radius_m"); });
+  }
+  if (!f.has("kmax_1pm")) return std::nullopt;
+  return number_or_free(f, "kmax_1pm", command, is_positive, "a curvature > 0 1/m",
+                        [&] { return f.positive("kmax_1pm"); });
+}
+
+CommandOverrides parse_overrides(const YamlFields& f, Command* command) {
   CommandOverrides o;
-  o.kmax_1pm = curvature_limit(f);
+  o.kmax_1pm = curvature_limit(f, command);
   o.omega_n_1pm = f.optional_positive("omega_n_1pm");
   if (f.has("ramp_m")) {
     const double ramp = f.number("ramp_m");
@@ -61,37 +91,52 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   command.where = outer.where();
   if (name == "straight") {
     const YamlFields f(body, file, "straight", {"length_m", "omega_n_1pm"});
-    command.kind = Straight{f.positive("length_m")};
+    command.kind = Straight{number_or_free(f, "length_m", &command, is_positive, "a length > 0 m",
+                                           [&] { return f.positive("length_m"); })};
     command.overrides.omega_n_1pm = f.optional_positive("omega_n_1pm");
   } else if (name == "turn") {
     const YamlFields f(body, file, "turn", with_settings({"angle_deg", "axis"}));
     Turn turn;
-    turn.angle_deg = f.nonzero("angle_deg");
+    turn.angle_deg = number_or_free(
+        f, "angle_deg", &command, is_nonzero, "an angle other than 0",
+        [&] { return f.nonzero("angle_deg"); }, true);
     if (f.has("axis")) turn.axis_N = f.direction("axis");
+    command.overrides = parse_overrides(f, &command);
     command.kind = turn;
-    command.overrides = parse_overrides(f);
   } else if (name == "climb") {
     const YamlFields f(body, file, "climb", with_settings({"by_deg", "to_deg"}));
     f.exclusive("by_deg", "to_deg");
     Climb climb;
     if (f.has("by_deg")) {
-      climb.by_deg = f.nonzero("by_deg");
+      climb.by_deg = number_or_free(
+          f, "by_deg", &command, is_nonzero, "an angle other than 0",
+          [&] { return f.nonzero("by_deg"); }, true);
     } else if (f.has("to_deg")) {
-      climb.to_deg = f.number("to_deg");
-      if (std::abs(*climb.to_deg) >= 90.0) {
-        f.fail(f.get("to_deg"), "expected to_deg strictly between -90 and 90");
-      }
+      climb.to_deg = number_or_free(
+          f, "to_deg", &command, [](double v) { return std::abs(v) < 90.0; },
+          "an angle strictly between -90 and 90",
+          [&] {
+            const double to = f.number("to_deg");
+            if (std::abs(to) >= 90.0) {
+              f.fail(f.get("to_deg"), "expected to_deg strictly between -90 and 90");
+            }
+            return to;
+          });
     } else {
       f.fail(body, "missing key 'by_deg' or 'to_deg' in climb");
     }
+    command.overrides = parse_overrides(f, &command);
     command.kind = climb;
-    command.overrides = parse_overrides(f);
   } else {
     const YamlFields f(body, file, "helix",
                        {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
     Helix helix;
-    helix.angle_deg = f.nonzero("angle_deg");
-    helix.cylinder_radius_m = f.positive("cylinder_radius_m");
+    helix.angle_deg = number_or_free(
+        f, "angle_deg", &command, is_nonzero, "an angle other than 0",
+        [&] { return f.nonzero("angle_deg"); }, true);
+    helix.cylinder_radius_m =
+        number_or_free(f, "cylinder_radius_m", &command, is_positive, "a radius > 0 m",
+                       [&] { return f.positive("cylinder_radius_m"); });
     if (f.has("axis")) helix.axis_N = f.direction("axis");
     command.kind = helix;
     command.overrides.omega_n_1pm = f.optional_positive("omega_n_1pm");
@@ -120,8 +165,38 @@ StartPose parse_start(const YamlFields& f) {
   return start;
 }
 
+// A horizontal direction from a heading [deg]: north 0, east 90.
+Eigen::Vector3d heading_direction(double heading_deg) {
+  const double h = heading_deg * M_PI / 180.0;
+  return {std::cos(h), std::sin(h), 0.0};
+}
+
+Gate parse_gate(const YAML::Node& node, const std::string& file) {
+  const YamlFields f(node, file, "a gate",
+                     {"position_m", "direction", "heading_deg", "tolerance_m"});
+  Gate gate;
+  gate.where = f.where();
+  gate.position_m = f.vector("position_m");
+  f.exclusive("direction", "heading_deg");
+  if (f.has("direction")) gate.direction = f.direction("direction").normalized();
+  if (f.has("heading_deg")) gate.direction = heading_direction(f.number("heading_deg"));
+  if (f.has("tolerance_m")) gate.tolerance_m = f.number_in("tolerance_m", 1e-9, 1e3);
+  return gate;
+}
+
+EndPose parse_end(const YamlFields& f) {
+  EndPose end;
+  end.where = f.where();
+  if (f.has("position_m")) end.position_m = f.vector("position_m");
+  if (f.has("heading_deg")) end.heading_deg = f.number("heading_deg");
+  if (f.has("climb_deg")) end.climb_deg = f.number_in("climb_deg", -90.0, 90.0);
+  if (!end.any())
+    f.fail(f.get("position_m"), "expected position_m, heading_deg or climb_deg in end");
+  return end;
+}
+
 Defaults parse_defaults(const YamlFields& f, Defaults d = {}) {
-  if (const auto k = curvature_limit(f)) d.kmax_1pm = *k;
+  if (const auto k = curvature_limit(f, nullptr)) d.kmax_1pm = *k;
   if (const auto w = f.optional_positive("omega_n_1pm")) d.omega_n_1pm = *w;
   if (const auto s = f.optional_positive("step_m")) d.step_m = *s;
   if (f.has("ramp_m")) {
@@ -139,11 +214,23 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
     throw InputError({file_name, 1, 1}, "expected a mapping with at least 'commands'");
   }
   const YamlFields top(root, file_name, "the script",
-                       {"name", "closed", "start", "defaults", "commands"});
+                       {"name", "closed", "start", "defaults", "commands", "gates", "end"});
   Script script;
   script.where = {file_name, 0, 0};
   if (top.has("name")) script.name = top.text("name");
   script.closed = top.boolean("closed", false);
+  if (top.has("closed")) script.closed_where = top.location(root["closed"]);
+  if (top.has("gates")) {
+    const YAML::Node gates = root["gates"];
+    if (!gates.IsSequence() || gates.size() == 0) {
+      top.fail(gates, "expected a non-empty list of gates, e.g. '- {position_m: [40, 0, -10]}'");
+    }
+    for (const YAML::Node& g : gates) script.gates.push_back(parse_gate(g, file_name));
+  }
+  if (top.has("end")) {
+    script.end = parse_end(
+        YamlFields(root["end"], file_name, "end", {"position_m", "heading_deg", "climb_deg"}));
+  }
   if (top.has("start")) {
     script.start =
         parse_start(YamlFields(root["start"], file_name, "start",
@@ -268,6 +355,20 @@ std::string format_script(const Script& script) {
                      d.kmax_1pm, d.omega_n_1pm, d.ramp_m, d.step_m);
   out += "commands:\n";
   for (const Command& command : script.commands) out += "  - " + format_command(command) + "\n";
+  if (!script.gates.empty()) out += "gates:\n";
+  for (const Gate& g : script.gates) {
+    out += fmt::format("  - {{position_m: {}", vector_text(g.position_m));
+    if (g.direction) out += fmt::format(", direction: {}", vector_text(*g.direction));
+    out += fmt::format(", tolerance_m: {}}}\n", g.tolerance_m);
+  }
+  if (script.end.any()) {
+    out += "end:\n";
+    if (script.end.position_m) {
+      out += fmt::format("  position_m: {}\n", vector_text(*script.end.position_m));
+    }
+    if (script.end.heading_deg) out += fmt::format("  heading_deg: {}\n", *script.end.heading_deg);
+    if (script.end.climb_deg) out += fmt::format("  climb_deg: {}\n", *script.end.climb_deg);
+  }
   return out;
 }
 

@@ -113,11 +113,11 @@ double YamlFields::number_in(const std::string& key, double lo, double hi, bool 
     // An unbounded side reads as a comparison ("expected x >= 0"), never as "inf".
     const char* lo_op = open_lo ? ">" : ">=";
     const char* hi_op = open_hi ? "<" : "<=";
-    const std::string range =
-        std::isinf(hi)   ? fmt::format("{} {} {:g}", key, lo_op, lo)
-        : std::isinf(lo) ? fmt::format("{} {} {:g}", key, hi_op, hi)
-                         : fmt::format("{} in {}{:g}, {:g}{}", key, open_lo ? "(" : "[", lo, hi,
-                                       open_hi ? ")" : "]");
+    const std::string range = std::isinf(hi) ? fmt::format("{} {} {:g}", key, lo_op, lo)
+                              : std::isinf(lo)
+                                  ? fmt::format("{} {} {:g}", key, hi_op, hi)
+                                  : fmt::format("{} in {}{:g}, {:g}{}", key, open_lo ? "(" : "[",
+                                                lo, hi, open_hi ? ")" : "]");
     fail_at(key, fmt::format("expected {}, got {:g}", range, value));
   }
   return value;
@@ -186,6 +186,41 @@ Eigen::Vector3d YamlFields::vector(const std::string& key) const {
     fail(value, fmt::format("expected a list of three numbers [x, y, z] for {}", key));
   }
   return {to_number(value[0], key), to_number(value[1], key), to_number(value[2], key)};
+}
+
+std::pair<FreeRange, double> YamlFields::free_range(const std::string& key,
+                                                    const std::function<bool(double)>& valid,
+                                                    const std::string& expected) const {
+  const YAML::Node node = node_[key];
+  const YamlFields f(node, file_, "a free value (" + key + ")", {"free", "start"});
+  const YAML::Node range = f.get("free");
+  if (!range) f.fail(node, fmt::format("missing key 'free' in the free value {}", key));
+  if (!range.IsSequence() || range.size() != 2) {
+    f.fail(range, fmt::format("expected [MIN, MAX] for the free {}", key));
+  }
+  FreeRange out;
+  out.key = key;
+  out.where = location(node);
+  out.min = to_number(range[0], key);
+  out.max = to_number(range[1], key);
+  for (const auto& [value, at] : {std::pair{out.min, range[0]}, std::pair{out.max, range[1]}}) {
+    if (!valid(value)) {
+      f.fail(at, fmt::format("expected {} for the free {}, got {:g}", expected, key, value));
+    }
+  }
+  if (out.min > out.max) {
+    f.fail(range, fmt::format("expected MIN <= MAX for the free {}, got [{:g}, {:g}]", key, out.min,
+                              out.max));
+  }
+  double start = 0.5 * (out.min + out.max);
+  if (f.has("start")) {
+    start = f.number("start");
+    if (start < out.min || start > out.max) {
+      f.fail_at("start", fmt::format("expected start within [{:g}, {:g}], got {:g}", out.min,
+                                     out.max, start));
+    }
+  }
+  return {out, start};
 }
 
 std::set<std::string> YamlFields::missing(const std::set<std::string>& required) const {

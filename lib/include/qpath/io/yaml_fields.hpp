@@ -4,6 +4,7 @@
 // that point at the offending node as file:line:column. Internal to the library's I/O: it exposes
 // yaml-cpp types.
 
+#include <functional>
 #include <optional>
 #include <set>
 #include <string>
@@ -11,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
+#include "qpath/script.hpp"
 #include "qpath/source_location.hpp"
 
 namespace qpath {
@@ -55,6 +57,14 @@ class YamlFields {
   bool boolean(const std::string& key, bool fallback) const;
   //! Three finite numbers [x, y, z].
   Eigen::Vector3d vector(const std::string& key) const;
+  //! True when key holds a free value: a mapping `{free: [MIN, MAX], start: VALUE}`.
+  bool is_free(const std::string& key) const { return has(key) && node_[key].IsMap(); }
+  //! The free value at key: its range (MIN <= MAX, both `valid`; `expected` says what valid is,
+  //! for the message) and its start value (default: the middle of the range), returned as the
+  //! command's current value.
+  std::pair<FreeRange, double> free_range(const std::string& key,
+                                          const std::function<bool(double)>& valid,
+                                          const std::string& expected) const;
   //! The names of the allowed keys that are absent (for "missing key" checks).
   std::set<std::string> missing(const std::set<std::string>& required) const;
 

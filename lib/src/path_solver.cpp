@@ -1,0 +1,354 @@
+#include "qpath/path_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+#include <Eigen/Dense>
+
+namespace qpath {
+
+namespace {
+
+// Angles weigh as lengths of this lever arm in the least-squares sum: 0.1 rad ~ 1 m [m/rad].
+constexpr double kAngleWeight_m = 10.0;
+
+// Where the solver's unknowns live in the script: command index and free range index.
+struct Unknown {
+  std::size_t command = 0;
+  std::size_t range = 0;
+};
+
+// The constraints' residuals as one vector of a script whose free values are x.
+class PathResiduals {
+ public:
+  PathResiduals(const Script& script, GenerateOptions generate)
+      : script_(script), generate_(generate) {
+    generate_.cache = &cache_;  // commands before a changed value resolve as before
+    for (std::size_t c = 0; c < script.commands.size(); ++c) {
+      for (std::size_t r = 0; r < script.commands[c].free.size(); ++r) unknowns_.push_back({c, r});
+    }
+    size_ = 0;
+    for (const ConstraintResidual& block : blocks(script)) size_ += block.values.size();
+  }
+
+  std::size_t unknowns() const { return unknowns_.size(); }
+  std::size_t size() const { return size_; }
+  int evaluations() const { return evaluations_; }
+  const FreeRange& range(std::size_t j) const {
+    const Unknown& u = unknowns_[j];
+    return script_.commands[u.command].free[u.range];
+  }
+  std::size_t command(std::size_t j) const { return unknowns_[j].command; }
+
+  //! The script with free values x.
+  Script with(const double* x) const {
+    Script s = script_;
+    for (std::size_t j = 0; j < unknowns_.size(); ++j) {
+      set_free_value(s.commands[unknowns_[j].command], range(j).key, x[j]);
+    }
+    return s;
+  }
+
+  //! The constraint residuals of a script's path.
+  std::vector<ConstraintResidual> blocks(const Script& s) const {
+    ++evaluations_;
+    return constraint_residuals(s, generate_path(s, generate_));
+  }
+
+  //! The weighted residual vector at x; false where the path cannot be built there.
+  bool evaluate(const double* x, double* out) const {
+    std::vector<ConstraintResidual> b;
+    try {
+      b = blocks(with(x));
+    } catch (const InputError&) {
+      return false;
+    }
+    std::size_t k = 0;
+    for (const ConstraintResidual& block : b) {
+      for (const double v : block.values) out[k++] = block.angular ? kAngleWeight_m * v : v;
+    }
+    return true;
+  }
+
+  //! Forward differences of evaluate (backward at the upper bound, or where the forward probe
+  //! cannot be built); false where neither can. Relative step 1e-5: well above the noise of the
+  //! generator's own Newton solves (about 1e-9), and truncation about 1e-5 relative; plenty for
+  //! Levenberg-Marquardt and Gauss-Newton, at one path per free value.
+  bool jacobian(const double* x, const double* r, double* jac /* row-major size x n */) const {
+    const std::size_t n = unknowns_.size();
+    std::vector<double> probe(x, x + n), moved(size_);
+    for (std::size_t j = 0; j < n; ++j) {
+      const FreeRange& b = range(j);
+      const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
+      double to = std::min(x[j] + h, b.max);
+      probe[j] = to;
+      bool ok = to > x[j] && evaluate(probe.data(), moved.data());
+      if (!ok) {
+        to = std::max(x[j] - h, b.min);
+        probe[j] = to;
+        ok = to < x[j] && evaluate(probe.data(), moved.data());
+      }
+      probe[j] = x[j];
+      if (!ok) return false;
+      for (std::size_t i = 0; i < size_; ++i) jac[i * n + j] = (moved[i] - r[i]) / (to - x[j]);
+    }
+    return true;
+  }
+
+ private:
+  Script script_;
+  GenerateOptions generate_;
+  std::vector<Unknown> unknowns_;
+  std::size_t size_ = 0;
+  mutable int evaluations_ = 0;
+  mutable ResolveCache cache_;
+};
+
+// The residuals for Ceres: one parameter block holding every free value.
+class SolveCost : public ceres::CostFunction {
+ public:
+  explicit SolveCost(const PathResiduals& residuals) : residuals_(residuals) {
+    set_num_residuals(static_cast<int>(residuals.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(residuals.unknowns()));
+  }
+  bool Evaluate(double const* const* parameters, double* r, double** jacobians) const override {
+    if (!residuals_.evaluate(parameters[0], r)) return false;
+    return !jacobians || !jacobians[0] || residuals_.jacobian(parameters[0], r, jacobians[0]);
+  }
+
+ private:
+  const PathResiduals& residuals_;
+};
+
+// How many independent equations the constraints stand for at x: per constraint its dimension,
+// less the components that hold whatever the free values are (zero and with zero derivatives).
+int count_equations(const PathResiduals& p, const std::vector<ConstraintResidual>& blocks,
+                    const std::vector<double>& x, SourceLocation& past_count) {
+  const std::size_t n = p.unknowns();
+  std::vector<double> r(p.size()), jac(p.size() * std::max<std::size_t>(n, 1), 0.0);
+  const bool have_jacobian =
+      p.evaluate(x.data(), r.data()) && (n == 0 || p.jacobian(x.data(), r.data(), jac.data()));
+  int equations = 0;
+  std::size_t row = 0;
+  for (const ConstraintResidual& block : blocks) {
+    int moving = 0;
+    for (std::size_t i = 0; i < block.values.size(); ++i, ++row) {
+      double slope = 0.0;
+      for (std::size_t j = 0; j < n; ++j) slope = std::max(slope, std::abs(jac[row * n + j]));
+      // (Derivatives by differences carry noise of about 1e-8 where the true one is 0.)
+      const bool held =
+          have_jacobian && std::abs(block.values[i]) <= block.tolerance && slope < 1e-6;
+      if (!held) ++moving;
+    }
+    equations += std::min(moving, block.dimension);
+    if (equations > static_cast<int>(n) && past_count.file.empty()) past_count = block.where;
+  }
+  return equations;
+}
+
+// The constraint furthest off, relative to its tolerance.
+std::string worst_constraint(const std::vector<ConstraintResidual>& blocks) {
+  const ConstraintResidual* worst = nullptr;
+  for (const ConstraintResidual& b : blocks) {
+    if (!worst || b.error() / b.tolerance > worst->error() / worst->tolerance) worst = &b;
+  }
+  return worst ? worst->name : "";
+}
+
+// Stops the search once every constraint is met a hundred times over (a constraint no free
+// value moves, such as the direction of a lap of turns, keeps the sampling's small error, so the
+// cost alone never gets there).
+class StopWhenMet : public ceres::IterationCallback {
+ public:
+  StopWhenMet(const PathResiduals& residuals, const double* x) : residuals_(residuals), x_(x) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    std::vector<ConstraintResidual> blocks;
+    try {
+      blocks = residuals_.blocks(residuals_.with(x_));
+    } catch (const InputError&) {
+      return ceres::SOLVER_CONTINUE;
+    }
+    const bool met = std::all_of(blocks.begin(), blocks.end(), [](const ConstraintResidual& b) {
+      return b.error() <= 0.01 * b.tolerance;
+    });
+    return met ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const PathResiduals& residuals_;
+  const double* x_;
+};
+
+// Gauss-Newton with the smallest steps (pseudo-inverse) that keep the free values in their
+// ranges: values at a bound that the step would push out stay there, the others take the step,
+// halved until the residual decreases. The Jacobian comes from `jacobian_of` (the search path)
+// and is renewed every `renew` iterations (1: every one; 0: never, for the polish at the final
+// step, whose residuals differ from the search's by the sampling only). Stops when every
+// constraint of `residuals` is met a hundred times over.
+int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_of,
+                 std::vector<double>& x, int iterations, int renew) {
+  const std::size_t n = x.size(), m = residuals.size();
+  Eigen::VectorXd r(m), r_next(m);
+  std::vector<double> jr(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(m, n);
+  if (!residuals.evaluate(x.data(), r.data())) return 0;
+  const auto met = [&](const std::vector<double>& at) {
+    const auto blocks = residuals.blocks(residuals.with(at.data()));
+    return std::all_of(blocks.begin(), blocks.end(),
+                       [](const ConstraintResidual& b) { return b.error() <= 0.01 * b.tolerance; });
+  };
+  int iteration = 0;
+  for (; iteration < iterations && !met(x); ++iteration) {
+    if (iteration == 0 || (renew > 0 && iteration % renew == 0)) {
+      if (!jacobian_of.evaluate(x.data(), jr.data()) ||
+          !jacobian_of.jacobian(x.data(), jr.data(), jac.data())) {
+        return iteration;
+      }
+    }
+    // A value the step would carry past a bound goes to the bound and is held there; the others
+    // solve for what is left (at most n rounds).
+    std::vector<bool> held(n, false);
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    for (std::size_t round = 0; round <= n; ++round) {
+      Eigen::MatrixXd active = jac;
+      Eigen::VectorXd rhs = -r;
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto c = static_cast<Eigen::Index>(j);
+        if (!held[j]) continue;
+        rhs -= jac.col(c) * step[c];
+        active.col(c).setZero();
+      }
+      // Directions the constraints do not see (e.g. a climb's angle against its straight's
+      // length, where only the height gained counts) get no step: rank cut at 1e-8.
+      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+      cod.setThreshold(1e-8);
+      const Eigen::VectorXd solved = cod.compute(active).solve(rhs);
+      bool changed = false;
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto c = static_cast<Eigen::Index>(j);
+        if (held[j]) continue;
+        step[c] = solved[c];
+        const FreeRange& b = residuals.range(j);
+        if (x[j] + step[c] < b.min || x[j] + step[c] > b.max) {
+          step[c] = std::clamp(x[j] + step[c], b.min, b.max) - x[j];
+          held[j] = changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    bool improved = false;
+    for (double fraction = 1.0; fraction > 1e-3 && !improved; fraction *= 0.5) {
+      std::vector<double> next = x;
+      for (std::size_t j = 0; j < n; ++j) {
+        const FreeRange& b = residuals.range(j);
+        next[j] = std::clamp(x[j] + fraction * step[static_cast<Eigen::Index>(j)], b.min, b.max);
+      }
+      if (residuals.evaluate(next.data(), r_next.data()) && r_next.norm() < r.norm()) {
+        x = next;
+        r = r_next;
+        improved = true;
+      }
+    }
+    if (!improved) return iteration;
+  }
+  return iteration;
+}
+
+}  // namespace
+
+SolveReport solve_path(const Script& script, const SolveOptions& options) {
+  const PathResiduals final(script, options.generate);
+  const std::size_t n = final.unknowns();
+  std::vector<double> x;
+  for (std::size_t j = 0; j < n; ++j) {
+    x.push_back(free_value(script.commands[final.command(j)], final.range(j).key));
+  }
+  SolveReport report;
+  const std::vector<ConstraintResidual> start_blocks = final.blocks(script);
+  if (n > 0) {
+    SourceLocation past_count;
+    report.equations = count_equations(final, start_blocks, x, past_count);
+    if (report.equations > static_cast<int>(n)) {
+      throw InputError(past_count,
+                       fmt::format("the constraints ask for {} equations but the script has "
+                                   "only {} free value{}; free more values or drop constraints",
+                                   report.equations, n, n == 1 ? "" : "s"));
+    }
+  }
+  const double final_step = options.generate.step_m.value_or(script.defaults.step_m);
+  if (n > 0) {
+    GenerateOptions search_generate = options.generate;
+    search_generate.step_m = std::max(final_step, options.search_step_m);
+    const PathResiduals search(script, search_generate);
+    ceres::Problem problem;
+    problem.AddResidualBlock(new SolveCost(search), nullptr, x.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      problem.SetParameterLowerBound(x.data(), static_cast<int>(j), final.range(j).min);
+      problem.SetParameterUpperBound(x.data(), static_cast<int>(j), final.range(j).max);
+    }
+    ceres::Solver::Options solver;
+    solver.linear_solver_type = ceres::DENSE_QR;
+    solver.max_num_iterations = options.max_iterations;
+    solver.function_tolerance = 1e-10;
+    solver.gradient_tolerance = 1e-15;
+    solver.parameter_tolerance = 1e-13;
+    solver.logging_type = ceres::SILENT;
+    solver.update_state_every_iteration = true;
+    StopWhenMet stop(search, x.data());
+    solver.callbacks.push_back(&stop);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    report.iterations = static_cast<int>(summary.iterations.size());  // (0 is the start)
+    report.brief_report = summary.BriefReport() + "\n";
+    // Levenberg-Marquardt under Ceres's bounds crawls once a value nears its bound (each step
+    // is cut short at the box); Gauss-Newton with held bounds finishes in a few steps.
+    report.iterations += gauss_newton(search, search, x, options.gauss_newton_iterations, 1);
+    if (search_generate.step_m != final_step)
+      report.iterations += gauss_newton(final, search, x, 4, 0);
+    report.path_evaluations = search.evaluations();
+  }
+  report.script = final.with(x.data());
+  report.residuals = final.blocks(report.script);
+  report.path_evaluations += final.evaluations();
+  for (std::size_t j = 0; j < n; ++j) {
+    const FreeRange& range = final.range(j);
+    const double start = free_value(script.commands[final.command(j)], range.key);
+    const double slack = 1e-9 * std::max(1.0, std::abs(range.max - range.min));
+    report.values.push_back({final.command(j), range, start, x[j],
+                             x[j] <= range.min + slack || x[j] >= range.max - slack});
+  }
+  report.solved = std::all_of(report.residuals.begin(), report.residuals.end(),
+                              [](const ConstraintResidual& r) { return r.met(); });
+  report.worst = worst_constraint(report.residuals);
+  return report;
+}
+
+std::string format_solve_report(const SolveReport& r) {
+  std::string out;
+  if (!r.values.empty()) {
+    out += fmt::format("solve: {} free value{}, {} equation{}, {} iterations, {} paths: {}\n",
+                       r.values.size(), r.values.size() == 1 ? "" : "s", r.equations,
+                       r.equations == 1 ? "" : "s", r.iterations, r.path_evaluations,
+                       r.solved ? "SOLVED" : "NOT SOLVED");
+  } else {
+    out += fmt::format("constraints: {}\n", r.solved ? "all met" : "NOT met");
+  }
+  for (const FreeSolution& v : r.values) {
+    const Command& c = r.script.commands[v.command];
+    out += fmt::format("  command {} {} ({}): {} = {:.9g} (free in [{:g}, {:g}], from {:.6g}){}\n",
+                       v.command, command_name(c.kind), v.range.where.str(), v.range.key, v.value,
+                       v.range.min, v.range.max, v.start, v.at_bound ? " AT BOUND" : "");
+  }
+  for (const ConstraintResidual& c : r.residuals) {
+    const double scale = c.angular ? 180.0 / M_PI : 1.0;
+    out += fmt::format("  {} ({}), l = {:.3f} m: residual {:.3g} {} (tolerance {:.3g}){}\n", c.name,
+                       c.where.str(), c.l_m, c.error() * scale, c.angular ? "deg" : "m",
+                       c.tolerance * scale, c.met() ? "" : " NOT MET");
+  }
+  if (!r.solved) out += fmt::format("  furthest off: {}\n", r.worst);
+  return out;
+}
+
+}  // namespace qpath

@@ -1,0 +1,160 @@
+// Solving a path (issue: free values, closure, gates, end poses): residuals below tolerance on
+// the examples and on seeded random gate sets known to be reachable, exit 1 for gates out of
+// reach, exit 2 for ill-posed constraints, and --solved scripts that compile to the same path.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include <fmt/format.h>
+
+#include "path_test_support.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/path_solver.hpp"
+#include "tool_runner.hpp"
+
+using namespace qpath::test;
+
+namespace {
+
+qpath::Script script_file(const std::string& relative) {
+  return qpath::load_script(source_path(relative));
+}
+
+void require_all_met(const qpath::SolveReport& r) {
+  INFO(qpath::format_solve_report(r));
+  REQUIRE(r.solved);
+  for (const qpath::ConstraintResidual& c : r.residuals) CHECK(c.error() <= c.tolerance);
+}
+
+}  // namespace
+
+TEST_CASE("solve_path: the free figure eight closes, and its solved script is the same path") {
+  const qpath::SolveReport r = solve_path(script_file("paths/figure_eight_free.yaml"));
+  require_all_met(r);
+  CHECK(r.values.size() == 4);
+  CHECK(r.equations == 2);  // x and y: height and direction close whatever the straights are
+  const qpath::Path solved = qpath::generate_path(r.script);
+  const qpath::Path again =
+      qpath::generate_path(qpath::parse_script(qpath::format_script(r.script), "solved.yaml"));
+  REQUIRE(again.samples.size() == solved.samples.size());
+  for (std::size_t i = 0; i < solved.samples.size(); ++i) {
+    REQUIRE(again.samples[i].r_N == solved.samples[i].r_N);
+  }
+  CHECK(qpath::closure_error(solved).position_m < 1e-9);
+}
+
+TEST_CASE("solve_path: the gate course passes its five gates at different heights, closed") {
+  const qpath::SolveReport r = solve_path(script_file("paths/gate_course.yaml"));
+  require_all_met(r);
+  int gates = 0;
+  double previous_l = -1.0;
+  for (const qpath::ConstraintResidual& c : r.residuals) {
+    if (c.name.rfind("gate", 0) != 0) continue;
+    ++gates;
+    CHECK(c.l_m > previous_l);  // in order
+    previous_l = c.l_m;
+  }
+  CHECK(gates == 5);
+}
+
+TEST_CASE("solve_path: seeded random gate sets taken from a path are found again") {
+  std::mt19937 random(2026);
+  std::uniform_real_distribution<double> length(10.0, 40.0), angle(40.0, 140.0), unit(0.0, 1.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    INFO("trial " << trial);
+    // A level path of straights and turns with known values...
+    qpath::Script truth;
+    truth.where = {"random.yaml", 1, 1};
+    truth.defaults.kmax_1pm = 1.0 / 15.0;
+    const auto add = [&truth](qpath::CommandKind kind, int line) {
+      qpath::Command c;
+      c.kind = std::move(kind);
+      c.where = {"random.yaml", line, 1};
+      truth.commands.push_back(std::move(c));
+    };
+    for (int i = 0; i < 4; ++i) {
+      add(qpath::Straight{length(random)}, 2 * i + 1);
+      const double a = (unit(random) < 0.5 ? -1.0 : 1.0) * angle(random);
+      add(qpath::Turn{a, Eigen::Vector3d::UnitZ()}, 2 * i + 2);
+    }
+    add(qpath::Straight{20.0}, 9);
+    const qpath::Path path = qpath::generate_path(truth);
+    // ...gates at two random places on it, and its values perturbed by up to 5 % as the start.
+    qpath::Script puzzle = truth;
+    for (const double f : {0.25 + 0.2 * unit(random), 0.7 + 0.2 * unit(random)}) {
+      qpath::Gate gate;
+      gate.position_m = path.at(f * path.length_m()).r_N;
+      gate.where = {"random.yaml", 20, 1};
+      puzzle.gates.push_back(gate);
+    }
+    for (std::size_t i = 0; i + 1 < puzzle.commands.size(); ++i) {
+      qpath::Command& c = puzzle.commands[i];
+      const std::string key =
+          std::holds_alternative<qpath::Straight>(c.kind) ? "length_m" : "angle_deg";
+      const double v = qpath::free_value(c, key);
+      c.free.push_back({key, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v), c.where});
+      qpath::set_free_value(c, key, v * (1.0 + 0.1 * (unit(random) - 0.5)));
+    }
+    require_all_met(solve_path(puzzle));
+  }
+}
+
+TEST_CASE("solve_path: a gate out of reach is reported, with the constraint furthest off") {
+  qpath::Script s = script_file("paths/figure_eight_free.yaml");
+  qpath::Gate far;
+  far.position_m = {1000.0, 0.0, -20.0};  // straights of at most 40 m cannot get there
+  far.where = {"far.yaml", 3, 5};
+  s.gates.push_back(far);
+  const qpath::SolveReport r = solve_path(s);
+  CHECK_FALSE(r.solved);
+  CHECK_FALSE(r.worst.empty());           // relative to the tolerances: here the closure (1e-7 m)
+  CHECK_FALSE(r.residuals.back().met());  // the gate
+  CHECK_THAT(qpath::format_solve_report(r), Catch::Contains("NOT MET"));
+}
+
+TEST_CASE("solve_path: more equations than free values is an error at the constraint") {
+  const std::string yaml =
+      "closed: true\n"
+      "commands:\n"
+      "  - straight: {length_m: {free: [1, 50]}}\n"
+      "  - turn: {angle_deg: 270}\n"
+      "  - straight: {length_m: 20}\n";
+  try {
+    solve_path(qpath::parse_script(yaml, "ill.yaml"));
+    FAIL("expected an error");
+  } catch (const qpath::InputError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::StartsWith("ill.yaml:1:9:"));
+    CHECK_THAT(std::string(e.what()), Catch::Contains("only 1 free value"));
+  }
+  CHECK_THROWS_WITH(
+      qpath::parse_script("commands:\n  - straight: {length_m: {free: [5, 1]}}\n", "bad.yaml"),
+      Catch::StartsWith("bad.yaml:2:33: expected MIN <= MAX"));
+  CHECK_THROWS_WITH(
+      qpath::parse_script("commands:\n  - turn: {angle_deg: {free: [-10, 10]}}\n", "bad.yaml"),
+      Catch::Contains("on one side of 0"));
+}
+
+TEST_CASE("pathc: solves free values, writes --solved, exit 1 out of reach and 2 ill-posed") {
+  const std::string dir = std::string(QPATH_BINARY_DIR) + "/solver_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const ToolResult ok = run_tool(tool("pathc") + " " + source_path("paths/figure_eight_free.yaml") +
+                                 " -o " + dir + "/f8.csv --solved " + dir + "/f8.yaml");
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.err, Catch::Contains("SOLVED"));
+  CHECK(run_tool(tool("pathc") + " -q " + dir + "/f8.yaml").out ==
+        qpath::read_text_file(dir + "/f8.csv"));
+  const std::string far = qpath::read_text_file(source_path("paths/figure_eight_free.yaml")) +
+                          "gates:\n  - {position_m: [1000, 0, -20]}\n";
+  const ToolResult out_of_reach = run_tool(tool("pathc") + " - --no-output", far);
+  CHECK(out_of_reach.exit_code == 1);
+  CHECK_THAT(out_of_reach.err, Catch::Contains("NOT SOLVED"));
+  CHECK_THAT(out_of_reach.err, Catch::Contains("furthest off: "));
+  CHECK_THAT(out_of_reach.err, Catch::Contains("AT BOUND"));
+  const ToolResult ill =
+      run_tool(tool("pathc") + " - --no-output",
+               "closed: true\ncommands:\n  - straight: {length_m: {free: [1, 50]}}\n"
+               "  - turn: {angle_deg: 270}\n");
+  CHECK(ill.exit_code == 2);
+  CHECK_THAT(ill.err, Catch::Contains("<stdin>:1:9:"));
+  std::filesystem::remove_all(dir);
+}

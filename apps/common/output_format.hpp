@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "flag_checks.hpp"
+
 #include "qpath/io/mcap_writer.hpp"
 #include "qpath/source_location.hpp"
 
@@ -31,7 +33,7 @@ inline void add_format_options(CLI::App& app, FormatOptions& o) {
       ->check(CLI::IsMember({"zstd", "lz4", "none"}))
       ->capture_default_str();
   app.add_option("--chunk-size", o.chunk_size_bytes, "MCAP chunk size [bytes]")
-      ->check(CLI::PositiveNumber)
+      ->check(count_within(1, 4294967296ULL))
       ->capture_default_str();
 }
 

@@ -118,6 +118,9 @@ int run(const Options& o) {
   std::optional<qpath::OutputFile> profile_file, requirements_file;
   if (!o.profile_out.empty()) profile_file.emplace(o.profile_out);
   if (!o.output.empty()) requirements_file.emplace(o.output);
+  // Every input is read before the first line of the report, so a rejection is one line.
+  std::optional<qpath::SpeedProfile> profile_in;
+  if (!o.profile_in.empty()) profile_in = qpath::load_speed_profile(o.profile_in);
   qpath::apps::message("pathcheck: {} ({:.2f} m, {} command{}), vehicle {}\n", path.name,
                        path.length_m(), path.commands.size(), path.commands.size() == 1 ? "" : "s",
                        qpath::apps::vehicle_label(o.vehicle, vehicle));
@@ -160,7 +163,7 @@ int run(const Options& o) {
     }
   }
   if (!o.profile_in.empty()) {
-    profile = qpath::load_speed_profile(o.profile_in);
+    profile = profile_in;
     motion = fmt::format("speed profile {}", o.profile_in == "-" ? "<stdin>" : o.profile_in);
   }
 

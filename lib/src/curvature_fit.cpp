@@ -314,6 +314,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   const Defaults& d = script.defaults;
   GenerateOptions generate;
   generate.step_m = o.step_m;
+  generate.max_samples = o.max_samples;
 
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     const Command& c = script.commands[i];

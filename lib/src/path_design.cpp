@@ -32,6 +32,7 @@ DesignResult design_path(const Script& script, const SolveOptions& solve,
   if (!fit) return result;
   FitOptions options = fit->options;
   options.step_m = solve.generate.step_m;
+  options.max_samples = solve.generate.max_samples;
   // The fit moves where the turns end, so the free values are solved again, and the fit redone
   // on the re-solved path, until the free values stop moving (two or three rounds).
   constexpr int kMaxRounds = 5;

@@ -38,8 +38,10 @@ struct FitOptions {
   double omega_n_min_1pm = 0.5;  //!< floor of a fitted omega_n [1/m]
   double omega_n_max_1pm = 5.0;  //!< ceiling of a fitted omega_n [1/m]
   std::optional<double> step_m;  //!< sample spacing; unset: the script's step_m [m]
-  int max_passes = 3;            //!< passes over the commands [-]
-  int max_iterations = 50;       //!< Ceres iterations per solve [-]
+  //! Refuse paths with more samples than this, as pathc --max-samples.
+  std::size_t max_samples = GenerateOptions{}.max_samples;
+  int max_passes = 3;       //!< passes over the commands [-]
+  int max_iterations = 50;  //!< Ceres iterations per solve [-]
 };
 
 //! The fit of one command.

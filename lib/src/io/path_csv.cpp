@@ -151,6 +151,15 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
       throw InputError(csv.at(fields[index[4]]), "expected a unit quaternion in qw, qx, qy, qz");
     }
     s.k1 = v[17], s.k2 = v[18], s.dk1 = v[19], s.dk2 = v[20], s.ddk1 = v[21], s.ddk2 = v[22];
+    // Curvature and its derivatives within what a script can make (kmax <= 1e3 1/m, omega_n
+    // <= 1e3 1/m, so k' <= 1e6, k'' <= 1e9): beyond, the checks' numbers overflow.
+    for (std::size_t c = 17; c <= 22; ++c) {
+      const double bound = c <= 18 ? 1e3 : c <= 20 ? 1e7 : 1e11;
+      if (index[c] >= 0 && std::abs(v[c]) > bound) {
+        throw InputError(csv.at(fields[index[c]]),
+                         fmt::format("expected |{}| <= {:g}, got {:g}", kColumns[c], bound, v[c]));
+      }
+    }
     // Command indices count up from 0 (a command shorter than a step may have no sample).
     const int previous_command = path.samples.empty() ? 0 : path.samples.back().command;
     if (!(v[23] >= previous_command && v[23] <= previous_command + 1e6) ||

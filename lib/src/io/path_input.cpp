@@ -14,7 +14,10 @@ bool looks_like_path_csv(const std::string& file, const std::string& text) {
 
 Path load_path_input(const std::string& file, const GenerateOptions& options) {
   const std::string name = file == "-" ? "<stdin>" : file;
-  const std::string text = read_text_file(file, kMaxPathCsvBytes);
+  // A path CSV may be large; anything else is held to the limit of scripts.
+  const std::string text = read_text_file(file, [&file](const std::string& head) {
+    return looks_like_path_csv(file, head) ? kMaxPathCsvBytes : kMaxTextFileBytes;
+  });
   reject_binary_input(text, name);
   if (looks_like_path_csv(file, text)) return parse_path_csv(text, name);
   Path path = generate_path(parse_script(text, name), options);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -30,11 +31,33 @@ std::set<std::string> with_settings(std::set<std::string> keys,
   return keys;
 }
 
+// Beyond anything flown, and where the path's numbers would overflow: lengths and positions
+// within 1e7 m (10 000 km), angles within 1e5 deg (about 280 turns).
+constexpr double kMaxLength_m = 1e7;
+constexpr double kMaxAngle_deg = 1e5;
+
 bool is_positive(double v) {
   return v > 0.0;
 }
-bool is_nonzero(double v) {
-  return v != 0.0;
+bool is_length(double v) {
+  return v > 0.0 && v <= kMaxLength_m;
+}
+bool is_angle(double v) {
+  return v != 0.0 && std::abs(v) <= kMaxAngle_deg;
+}
+double length_at(const YamlFields& f, const std::string& key) {
+  const double l = f.positive(key);
+  if (l > kMaxLength_m) {
+    f.fail_at(key, fmt::format("expected {} <= {:g} m, got {:g}", key, kMaxLength_m, l));
+  }
+  return l;
+}
+double angle_at(const YamlFields& f, const std::string& key) {
+  const double a = f.nonzero(key);
+  if (std::abs(a) > kMaxAngle_deg) {
+    f.fail_at(key, fmt::format("expected {} within +-{:g} deg, got {:g}", key, kMaxAngle_deg, a));
+  }
+  return a;
 }
 
 // A command's number that may be left free (`{free: [MIN, MAX], start: VALUE}`): the free range
@@ -91,15 +114,16 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   command.where = outer.where();
   if (name == "straight") {
     const YamlFields f(body, file, "straight", {"length_m", "omega_n_1pm"});
-    command.kind = Straight{number_or_free(f, "length_m", &command, is_positive, "a length > 0 m",
-                                           [&] { return f.positive("length_m"); })};
+    command.kind =
+        Straight{number_or_free(f, "length_m", &command, is_length, "a length in (0, 1e7] m",
+                                [&] { return length_at(f, "length_m"); })};
     command.overrides.omega_n_1pm = f.optional_positive("omega_n_1pm");
   } else if (name == "turn") {
     const YamlFields f(body, file, "turn", with_settings({"angle_deg", "axis"}));
     Turn turn;
     turn.angle_deg = number_or_free(
-        f, "angle_deg", &command, is_nonzero, "an angle other than 0",
-        [&] { return f.nonzero("angle_deg"); }, true);
+        f, "angle_deg", &command, is_angle, "an angle other than 0 within +-1e5 deg",
+        [&] { return angle_at(f, "angle_deg"); }, true);
     if (f.has("axis")) turn.axis_N = f.direction("axis");
     command.overrides = parse_overrides(f, &command);
     command.kind = turn;
@@ -109,8 +133,8 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
     Climb climb;
     if (f.has("by_deg")) {
       climb.by_deg = number_or_free(
-          f, "by_deg", &command, is_nonzero, "an angle other than 0",
-          [&] { return f.nonzero("by_deg"); }, true);
+          f, "by_deg", &command, is_angle, "an angle other than 0 within +-1e5 deg",
+          [&] { return angle_at(f, "by_deg"); }, true);
     } else if (f.has("to_deg")) {
       climb.to_deg = number_or_free(
           f, "to_deg", &command, [](double v) { return std::abs(v) < 90.0; },
@@ -132,8 +156,8 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
                        {"angle_deg", "cylinder_radius_m", "axis", "omega_n_1pm"});
     Helix helix;
     helix.angle_deg = number_or_free(
-        f, "angle_deg", &command, is_nonzero, "an angle other than 0",
-        [&] { return f.nonzero("angle_deg"); }, true);
+        f, "angle_deg", &command, is_angle, "an angle other than 0 within +-1e5 deg",
+        [&] { return angle_at(f, "angle_deg"); }, true);
     helix.cylinder_radius_m =
         number_or_free(f, "cylinder_radius_m", &command, is_positive, "a radius > 0 m",
                        [&] { return f.positive("cylinder_radius_m"); });
@@ -146,7 +170,12 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
 
 StartPose parse_start(const YamlFields& f) {
   StartPose start;
-  if (f.has("position_m")) start.position_m = f.vector("position_m");
+  if (f.has("position_m")) {
+    start.position_m = f.vector("position_m");
+    if (start.position_m.cwiseAbs().maxCoeff() > kMaxLength_m) {
+      f.fail_at("position_m", "expected a start position within 1e7 m of the origin");
+    }
+  }
   start.settled = f.boolean("settled", false);
   f.exclusive("heading_deg", "direction");
   f.exclusive("climb_deg", "direction");
@@ -195,10 +224,17 @@ EndPose parse_end(const YamlFields& f) {
   return end;
 }
 
+// Defaults hold for every command, straights included, so they get the commands' bounds here.
 Defaults parse_defaults(const YamlFields& f, Defaults d = {}) {
   if (const auto k = curvature_limit(f, nullptr)) d.kmax_1pm = *k;
-  if (const auto w = f.optional_positive("omega_n_1pm")) d.omega_n_1pm = *w;
-  if (const auto s = f.optional_positive("step_m")) d.step_m = *s;
+  if (f.has("kmax_1pm") || f.has("radius_m")) {
+    if (!(d.kmax_1pm >= 1e-6 && d.kmax_1pm <= 1e3)) {
+      f.fail_at(f.has("kmax_1pm") ? "kmax_1pm" : "radius_m",
+                "expected a radius in [1e-3, 1e6] m (kmax_1pm in [1e-6, 1e3])");
+    }
+  }
+  if (f.has("omega_n_1pm")) d.omega_n_1pm = f.number_in("omega_n_1pm", 1e-4, 1e3);
+  if (f.has("step_m")) d.step_m = f.number_in("step_m", 1e-6, 1e3);
   if (f.has("ramp_m")) {
     d.ramp_m = f.number("ramp_m");
     if (d.ramp_m < 0.0) f.fail(f.get("ramp_m"), "expected ramp_m >= 0");
@@ -250,6 +286,13 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
 }
 
 std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+  return read_text_file(path, [max_bytes](const std::string&) { return max_bytes; });
+}
+
+std::string read_text_file(const std::string& path,
+                           const std::function<std::size_t(const std::string& head)>& limit_for) {
+  constexpr std::size_t kHead = std::size_t{1} << 16;
+  std::optional<std::size_t> limit;
   const std::string name = path == "-" ? "<stdin>" : path;
   const int fd = path == "-" ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
@@ -272,12 +315,13 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
       throw InputError(fmt::format("{}: read error: {}", name, std::strerror(error)));
     }
     if (n == 0) break;
-    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
-      if (fd != STDIN_FILENO) ::close(fd);
-      throw InputError(fmt::format("{}: larger than {} MiB; expected a smaller text file", name,
-                                   max_bytes >> 20));
-    }
     text.append(chunk.data(), static_cast<std::size_t>(n));
+    if (!limit && text.size() >= kHead) limit = limit_for(text);
+    if (limit && text.size() > *limit) {
+      if (fd != STDIN_FILENO) ::close(fd);
+      throw InputError(
+          fmt::format("{}: larger than {} MiB; expected a smaller text file", name, *limit >> 20));
+    }
   }
   if (fd != STDIN_FILENO) ::close(fd);
   // A UTF-8 byte-order mark (some Windows editors write one) is not part of the text.

@@ -2,6 +2,7 @@
 // Reading and writing path scripts as YAML (format: README, "Script format").
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "qpath/script.hpp"
@@ -37,6 +38,11 @@ inline constexpr std::size_t kMaxPathCsvBytes = std::size_t{4} << 30;
 //! The whole content of a file, or of standard input for "-". Throws InputError if it cannot be
 //! read, is a folder or is larger than max_bytes (e.g. /dev/zero).
 std::string read_text_file(const std::string& path, std::size_t max_bytes = kMaxTextFileBytes);
+
+//! read_text_file whose limit is decided by what the file starts with: limit_for(head) is called
+//! once on the first 64 KiB (or the whole text if shorter), e.g. a larger limit for a path CSV.
+std::string read_text_file(const std::string& path,
+                           const std::function<std::size_t(const std::string& head)>& limit_for);
 
 //! Throws InputError when text read from name is an MCAP file where text was expected.
 void reject_binary_input(const std::string& text, const std::string& name);

@@ -175,15 +175,26 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 }
 
 // Arclength that can be known before integrating (straights and turns), for reserving memory.
+// A lower bound of a command's length, known before it is resolved [m]: a turn's or climb's
+// angle at its held curvature plus a ramp, a helix's angle on its cylinder.
+double least_length_m(const Command& command, const Defaults& defaults) {
+  const CommandSettings settings = settings_for(command, defaults);
+  if (const auto* straight = std::get_if<Straight>(&command.kind)) return straight->length_m;
+  if (const auto* turn = std::get_if<Turn>(&command.kind)) {
+    return std::abs(turn->angle_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
+  }
+  if (const auto* climb = std::get_if<Climb>(&command.kind); climb && climb->by_deg) {
+    return std::abs(*climb->by_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
+  }
+  if (const auto* helix = std::get_if<Helix>(&command.kind)) {
+    return std::abs(helix->angle_deg) * kDegToRad * helix->cylinder_radius_m;
+  }
+  return 0.0;
+}
+
 double known_length_m(const Script& script) {
   double length = 0.0;
-  for (const Command& command : script.commands) {
-    const CommandSettings settings = settings_for(command, script.defaults);
-    if (const auto* straight = std::get_if<Straight>(&command.kind)) length += straight->length_m;
-    if (const auto* turn = std::get_if<Turn>(&command.kind)) {
-      length += std::abs(turn->angle_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
-    }
-  }
+  for (const Command& command : script.commands) length += least_length_m(command, script.defaults);
   return length;
 }
 
@@ -218,17 +229,21 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
         path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
     command_start.l_m = at.l_m;
     command_start.settled_start = i == 0 && script.start.settled;
+    const auto refuse_beyond = [&](double l_end) {
+      const double samples_needed = l_end / step_m + 2.0;
+      if (samples_needed > static_cast<double>(options.max_samples)) {
+        throw InputError(command.where,
+                         fmt::format("the path would need {:.4g} samples at step {} m, more than "
+                                     "the limit of {}; expected a larger step_m or a shorter path",
+                                     samples_needed, step_m, options.max_samples));
+      }
+    };
+    refuse_beyond(at.l_m + least_length_m(command, script.defaults));  // before solving it
     const ResolvedCommand resolved =
         options.cache ? options.cache->resolve(command, script.defaults, command_start)
                       : resolve_command(command, script.defaults, command_start);
     const double l_end = at.l_m + resolved.length_m();
-    const double samples_needed = l_end / step_m + 2.0;
-    if (samples_needed > static_cast<double>(options.max_samples)) {
-      throw InputError(command.where,
-                       fmt::format("the path would need {:.4g} samples at step {} m, more than "
-                                   "the limit of {}; expected a larger step_m or a shorter path",
-                                   samples_needed, step_m, options.max_samples));
-    }
+    refuse_beyond(l_end);
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
                              resolved.omega_n_1pm, command.where, resolved.turn_rad});
     integrator.hand_over(command_start.omega_before_1pm, resolved.omega_n_1pm);

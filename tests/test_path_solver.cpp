@@ -143,6 +143,16 @@ TEST_CASE("pathc: solves free values, writes --solved, exit 1 out of reach and 2
   CHECK_THAT(ok.err, Catch::Contains("SOLVED"));
   CHECK(run_tool(tool("pathc") + " -q " + dir + "/f8.yaml").out ==
         qpath::read_text_file(dir + "/f8.csv"));
+  // With --speed the fit and the solve alternate until both hold: tighter turns, the straights
+  // solved again, still closed.
+  const ToolResult fitted =
+      run_tool(tool("pathc") + " " + source_path("paths/figure_eight_free.yaml") +
+               " --speed 8 --solved " + dir + "/f8_8mps.yaml -o " + dir + "/f8_8mps.csv");
+  CHECK(fitted.exit_code == 0);
+  CHECK_THAT(fitted.err, Catch::Contains("FEASIBLE"));
+  CHECK_THAT(fitted.err, Catch::Contains(": SOLVED"));
+  CHECK(run_tool(tool("pathc") + " -q " + dir + "/f8_8mps.yaml").out ==
+        qpath::read_text_file(dir + "/f8_8mps.csv"));
   const std::string far = qpath::read_text_file(source_path("paths/figure_eight_free.yaml")) +
                           "gates:\n  - {position_m: [1000, 0, -20]}\n";
   const ToolResult out_of_reach = run_tool(tool("pathc") + " - --no-output", far);

@@ -183,10 +183,9 @@ class StopWhenMet : public ceres::IterationCallback {
 
 // Gauss-Newton with the smallest steps (pseudo-inverse) that keep the free values in their
 // ranges: values at a bound that the step would push out stay there, the others take the step,
-// halved until the residual decreases. The Jacobian comes from `jacobian_of` (the search path)
-// and is renewed every `renew` iterations (1: every one; 0: never, for the polish at the final
-// step, whose residuals differ from the search's by the sampling only). Stops when every
-// constraint of `residuals` is met a hundred times over.
+// halved until the residual decreases. The Jacobian comes from `jacobian_of` and is renewed
+// every `renew` iterations (0: never). Stops when every constraint of `residuals` is met a
+// hundred times over.
 int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_of,
                  std::vector<double>& x, int iterations, int renew) {
   const std::size_t n = x.size(), m = residuals.size();
@@ -305,8 +304,11 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     // Levenberg-Marquardt under Ceres's bounds crawls once a value nears its bound (each step
     // is cut short at the box); Gauss-Newton with held bounds finishes in a few steps.
     report.iterations += gauss_newton(search, search, x, options.gauss_newton_iterations, 1);
-    if (search_generate.step_m != final_step)
-      report.iterations += gauss_newton(final, search, x, 4, 0);
+    // The polish at the script's step: the sampling moves the residuals by about 1e-6 m per km,
+    // which a few steps with the final path's own Jacobian remove.
+    if (search_generate.step_m != final_step) {
+      report.iterations += gauss_newton(final, final, x, 6, 3);
+    }
     report.path_evaluations = search.evaluations();
   }
   report.script = final.with(x.data());

@@ -7,6 +7,8 @@ function(qpath_benchmark name)
 endfunction()
 
 qpath_benchmark(bench_path bench_path.cpp)
+qpath_benchmark(bench_solver bench_solver.cpp)
+target_compile_definitions(bench_solver PRIVATE QPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)

@@ -228,3 +228,17 @@ TEST_CASE("conventions: found in the reliability campaign (tests/reliability/cam
   CHECK(fs::file_size(out) > 1000000);
   fs::remove_all(out.parent_path());
 }
+
+TEST_CASE("conventions: pathcheck -q says it with the exit code; a session cannot save over -o") {
+  const ToolResult quiet = run_tool(tool("pathcheck") + " " + kCircle + " --speed 5 -q");
+  CHECK(quiet.exit_code == 0);
+  CHECK(quiet.err.empty());
+  CHECK(run_tool(tool("pathcheck") + " " + kCircle + " --speed 9.7 -q").exit_code == 1);
+  const fs::path out = scratch("session_out.csv");
+  const ToolResult r = run_tool(tool("pathc") + " -i -o " + out.string(),
+                                "straight 10\nsave " + out.string() + "\n");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("is where -o writes the path"));
+  CHECK(qpath::read_text_file(out.string()).rfind("l_m,", 0) == 0);  // the path, not a script
+  fs::remove_all(out.parent_path());
+}

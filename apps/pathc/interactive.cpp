@@ -31,8 +31,14 @@ bool read_line(bool terminal, std::string& line) {
 
 // Carries out what the session asked for; returns what to print.
 std::string perform(const SessionReply& reply, const DesignSession& session,
-                    const std::string& default_plot_dir) {
+                    const InteractiveOutput& output) {
+  const std::string& default_plot_dir = output.plot_dir;
   if (reply.action == SessionAction::kSave) {
+    if (!output.path_file.empty() && same_file(reply.argument, output.path_file)) {
+      throw InputError(fmt::format(
+          "{} is where -o writes the path at the end; save the script under another name",
+          reply.argument));
+    }
     OutputFile out(reply.argument);
     out.write(format_script(session.script()));
     out.commit();
@@ -92,7 +98,7 @@ int run_interactive(DesignSession& session, const InteractiveOutput& output) {
     if (reply.ok) {
       text = reply.text;
       try {
-        text += perform(reply, session, output.plot_dir);
+        text += perform(reply, session, output);
       } catch (const std::exception& e) {  // a failed save or plot changes nothing either
         error = fmt::format("error: {}\n", e.what());
       }

@@ -36,6 +36,7 @@ struct Options {
   std::optional<double> step_m;
   std::size_t worst = 10;
   bool verbose = false;
+  bool quiet = false;
   qpath::apps::FormatOptions format;
 };
 
@@ -95,6 +96,9 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::count_within(0, 1000000))
       ->capture_default_str();
   app.add_flag("-v,--verbose", o.verbose, "Print the Ceres solver's report on stderr");
+  app.add_flag("-q,--quiet", o.quiet,
+               "No report on stderr: the exit code says feasible (0) or not (1); errors are "
+               "still printed");
 }
 
 int run(const Options& o) {
@@ -121,9 +125,12 @@ int run(const Options& o) {
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
   if (!o.profile_in.empty()) profile_in = qpath::load_speed_profile(o.profile_in);
-  qpath::apps::message("pathcheck: {} ({:.2f} m, {} command{}), vehicle {}\n", path.name,
-                       path.length_m(), path.commands.size(), path.commands.size() == 1 ? "" : "s",
-                       qpath::apps::vehicle_label(o.vehicle, vehicle));
+  // The report is printed once every output is committed, so that a failure is the only line.
+  std::string report_text;
+  const auto say = [&report_text](const std::string& text) { report_text += text; };
+  say(fmt::format("pathcheck: {} ({:.2f} m, {} command{}), vehicle {}\n", path.name,
+                  path.length_m(), path.commands.size(), path.commands.size() == 1 ? "" : "s",
+                  qpath::apps::vehicle_label(o.vehicle, vehicle)));
   int code = qpath::apps::kOk;
 
   if (o.vmax) {
@@ -131,12 +138,12 @@ int run(const Options& o) {
     options.margin = o.margin;
     options.speed_max_mps = o.speed_max_mps;
     const qpath::DesignVelocityReport report = qpath::design_velocity(path, vehicle, options);
-    qpath::apps::message("{}", qpath::format_design_velocity(report, path));
+    say(qpath::format_design_velocity(report, path));
     if (o.verbose) {
-      qpath::apps::message(
+      say(fmt::format(
           "  ceres: {} interval ends, {} iterations, {} bisection fallbacks\n  {}",
           report.solver.parameters, report.solver.iterations, report.solver.fallbacks,
-          report.solver.brief_report.empty() ? "(no solve needed)\n" : report.solver.brief_report);
+          report.solver.brief_report.empty() ? "(no solve needed)\n" : report.solver.brief_report));
     }
     if (report.intervals.empty()) code = qpath::apps::kInfeasible;
   }
@@ -151,11 +158,11 @@ int run(const Options& o) {
     options.start_speed_mps = o.start_speed_mps;
     const qpath::SpeedProfileResult result = qpath::speed_profile(path, vehicle, options);
     qpath::write_speed_profile_csv(result.profile, *profile_file);
-    qpath::apps::message(
-        "speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
-        "time {:.3f} s; written to {}\n",
-        o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s,
-        o.profile_out == "-" ? "<stdout>" : o.profile_out);
+    say(
+        fmt::format("speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
+                    "time {:.3f} s; written to {}\n",
+                    o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s,
+                    o.profile_out == "-" ? "<stdout>" : o.profile_out));
     if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;
@@ -179,8 +186,7 @@ int run(const Options& o) {
       report = qpath::check_progression(path, vehicle, qpath::progression_along(path, *profile),
                                         options);
     }
-    qpath::apps::message("check at {}:\n{}", motion,
-                         qpath::format_check_report(report, path, o.worst));
+    say(fmt::format("check at {}:\n{}", motion, qpath::format_check_report(report, path, o.worst)));
     if (requirements_file) {
       if (qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap) {
         qpath::write_requirements_mcap(path, report, *requirements_file,
@@ -193,6 +199,7 @@ int run(const Options& o) {
   }
   if (profile_file) profile_file->commit();
   if (requirements_file) requirements_file->commit();
+  if (!o.quiet) qpath::apps::message("{}", report_text);
   return code;
 }
 

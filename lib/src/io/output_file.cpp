@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include <fmt/format.h>
 
@@ -225,8 +226,15 @@ bool same_file(const std::string& a, const std::string& b) {
   if (a == "-" || b == "-" || a.empty() || b.empty()) return false;
   struct stat sa {
   }, sb{};
-  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && S_ISREG(sa.st_mode) &&
-         sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  const bool a_exists = ::stat(a.c_str(), &sa) == 0, b_exists = ::stat(b.c_str(), &sb) == 0;
+  if (a_exists && b_exists) {
+    return S_ISREG(sa.st_mode) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  }
+  // Files yet to be written: the same name once "." and ".." are resolved.
+  std::error_code error_a, error_b;
+  const auto pa = std::filesystem::weakly_canonical(a, error_a);
+  const auto pb = std::filesystem::weakly_canonical(b, error_b);
+  return !a_exists && !b_exists && !error_a && !error_b && pa == pb;
 }
 
 void refuse_overwriting_inputs(const std::vector<std::string>& outputs,

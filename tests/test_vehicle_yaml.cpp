@@ -80,6 +80,9 @@ TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
   SECTION("out of range") {
     CHECK_THAT(error_of(replace(good, "a_z_mps2: -22", "a_z_mps2: 22")),
                Catch::StartsWith("v.yaml:2:11: expected a_z_mps2 < 0, got 22"));
+    // The first-order motor lag needs a time constant (pathsim divides by it).
+    CHECK_THAT(error_of(replace(good, "motor_time_constant_s: 0.02", "motor_time_constant_s: -0")),
+               Catch::Contains("expected motor_time_constant_s > 0, got -0"));
     CHECK_THAT(error_of(replace(good, "delta_T_max: 1", "delta_T_max: 0.1")),
                Catch::StartsWith("v.yaml:4:14: expected delta_T_max > delta_T_min"));
   }

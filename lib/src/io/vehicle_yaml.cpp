@@ -33,7 +33,7 @@ const std::array<NumberField, 12> kNumbers = {{
     {"gravity_mps2", &Vehicle::gravity_mps2, {0.0, INFINITY, true}},
     {"body_rate_max_radps", &Vehicle::body_rate_max_radps, {0.0, INFINITY, true}},
     {"thrust_rate_max_1ps", &Vehicle::thrust_rate_max_1ps, {0.0, INFINITY, true}},
-    {"motor_time_constant_s", &Vehicle::motor_time_constant_s, {0.0, INFINITY}},
+    {"motor_time_constant_s", &Vehicle::motor_time_constant_s, {0.0, INFINITY, true}},
     {"rpm_max", &Vehicle::rpm_max, {0.0, INFINITY, true}},
     {"rpm_min", &Vehicle::rpm_min, {0.0, INFINITY}},
     {"rate_loop_omega_radps", &Vehicle::rate_loop_omega_radps, {0.0, INFINITY, true}},

@@ -497,6 +497,22 @@ def byte_flip(rng, data):
     return bytes(b), "byte-flip: " + ",".join(what)
 
 
+# Variants README.md calls valid for every text input (other line ends, a UTF-8 byte-order
+# mark, no final newline): each must give the same result as the original.
+LINE_END_VARIANTS = ("crlf", "bom", "bom-crlf", "no-final-newline")
+
+
+def line_end_variant(op, data):
+    """The LINE_END_VARIANTS op of data, as (mutated bytes, description, expectation)."""
+    if op == "crlf":
+        return data.replace(b"\n", b"\r\n"), "crlf", "same"
+    if op == "bom":
+        return b"\xef\xbb\xbf" + data, "bom", "same"
+    if op == "bom-crlf":
+        return b"\xef\xbb\xbf" + data.replace(b"\n", b"\r\n"), "bom-crlf", "same"
+    return data.rstrip(b"\n"), "no-final-newline", "same"
+
+
 def mutate_yaml(rng, data, kind_of_file):
     """Returns (mutated bytes, op, expect) for a script or a vehicle file."""
     ops = ["truncate", "flip", "delete-line", "dup-line", "swap-lines", "number", "number",
@@ -543,12 +559,8 @@ def mutate_yaml(rng, data, kind_of_file):
             what.append("line %d %s -> %s" % (line, data[a:b].decode(), rep.decode()))
             m = m[:a] + rep + m[b:]
         return m, "number: " + "; ".join(what), expect
-    if op == "crlf":
-        return data.replace(b"\n", b"\r\n"), "crlf", "same"
-    if op == "bom":
-        return b"\xef\xbb\xbf" + data, "bom", "same"
-    if op == "bom-crlf":
-        return b"\xef\xbb\xbf" + data.replace(b"\n", b"\r\n"), "bom-crlf", "same"
+    if op in LINE_END_VARIANTS:
+        return line_end_variant(op, data)
     if op == "cr-only":
         return data.replace(b"\n", b"\r"), "cr-only line ends", "any"
     if op == "empty":
@@ -578,8 +590,6 @@ def mutate_yaml(rng, data, kind_of_file):
         a, b = rng.choice(spans)
         m = b"x: &a [1, 2]\n" + data[:a] + b"*a" + data[b:]
         return m, "alias: a list alias where a number was", "reject"
-    if op == "no-final-newline":
-        return data.rstrip(b"\n"), "no-final-newline", "same"
     if op == "nul-tail":
         return data + b"\x00\x00\x00", "NUL bytes at the end", "any"
     if op == "one-command":
@@ -723,14 +733,8 @@ def mutate_path_csv(rng, data):
         rng.shuffle(perm)
         return join_csv([header[p] for p in perm], [[x[p] for p in perm] for x in rows2]), \
             "reorder-columns", "same"
-    if op == "crlf":
-        return data.replace(b"\n", b"\r\n"), "crlf", "same"
-    if op == "bom":
-        return b"\xef\xbb\xbf" + data, "bom", "same"
-    if op == "bom-crlf":
-        return b"\xef\xbb\xbf" + data.replace(b"\n", b"\r\n"), "bom-crlf", "same"
-    if op == "no-final-newline":
-        return data.rstrip(b"\n"), "no-final-newline", "same"
+    if op in LINE_END_VARIANTS:
+        return line_end_variant(op, data)
     if op == "blank-lines":
         lines = data.split(b"\n")
         lines.insert(i + 1, b"")
@@ -863,14 +867,8 @@ def mutate_profile_csv(rng, data):
         c = rng.randrange(2)
         return join_csv(header + [header[c]], [x + [x[c]] for x in rows2]), \
             "dup-column: %s" % header[c], "any"
-    if op == "crlf":
-        return data.replace(b"\n", b"\r\n"), "crlf", "same"
-    if op == "bom":
-        return b"\xef\xbb\xbf" + data, "bom", "same"
-    if op == "bom-crlf":
-        return b"\xef\xbb\xbf" + data.replace(b"\n", b"\r\n"), "bom-crlf", "same"
-    if op == "no-final-newline":
-        return data.rstrip(b"\n"), "no-final-newline", "same"
+    if op in LINE_END_VARIANTS:
+        return line_end_variant(op, data)
     if op == "header-only":
         return (",".join(header) + "\n").encode(), "header-only", "reject"
     if op == "one-row":

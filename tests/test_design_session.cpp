@@ -1,9 +1,12 @@
 // The interactive design session: the script vocabulary line by line, undo, set, and checks.
 #include <catch2/catch.hpp>
 
+#include <fmt/format.h>
+
 #include "path_test_support.hpp"
 #include "qpath/design_session.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/path_constraints.hpp"
 
 using namespace qpath;
 
@@ -118,4 +121,186 @@ TEST_CASE("DesignSession: fit sets the curvature limits for the speed, undo take
   DesignSession no_speed(Script{}, {Vehicle{}, std::nullopt});
   no_speed.handle("turn 90");
   CHECK(no_speed.handle("fit").text.rfind("error: fit needs a speed", 0) == 0);
+}
+
+namespace {
+
+// A session with a short open path of known values: 20 m north, a right turn of 90 deg with
+// radius 20 m, 30 m east.
+DesignSession known_path_session() {
+  DesignSession session(Script{});
+  for (const char* line : {"straight 20", "turn 90 radius 20", "straight 30"}) {
+    REQUIRE(session.handle(line).ok);
+  }
+  return session;
+}
+
+// A gate line through the path's point at l with its direction, exact to the last digit.
+std::string gate_at(const Path& path, double l_m, double tolerance_m) {
+  const PathSample s = path.at(l_m);
+  const Eigen::Vector3d t = s.T();
+  return fmt::format("gate {} {} {} direction {} {} {} tolerance {}", s.r_N.x(), s.r_N.y(),
+                     s.r_N.z(), t.x(), t.y(), t.z(), tolerance_m);
+}
+
+double value_of(const DesignSession& session, std::size_t command, const std::string& key) {
+  return free_value(session.script().commands[command], key);
+}
+
+}  // namespace
+
+TEST_CASE("DesignSession: a gate pinned on a known path solves the free values back to it") {
+  DesignSession session = known_path_session();
+  const std::string gate = gate_at(session.path(), session.path().length_m() - 10.0, 1e-6);
+  REQUIRE(session.handle("free 0 length 10 40 start 25").ok);
+  const SessionReply freed = session.handle("free 1 angle 45 135 start 80");
+  REQUIRE(freed.ok);
+  CHECK(freed.text.find("+ command 1: turn: {angle_deg: {free: [45, 135], start: 80}") !=
+        std::string::npos);
+  CHECK(session.script().free_count() == 2);
+  CHECK(value_of(session, 1, "angle_deg") == 80.0);  // no gate yet: nothing solved
+  CHECK(session.handle("list").text.find("length_m: {free: [10, 40], start: 25}") !=
+        std::string::npos);
+
+  const SessionReply solved = session.handle(gate);
+  REQUIRE(solved.ok);
+  INFO(solved.text);
+  CHECK(solved.text.find("2 free values, 2 equations") != std::string::npos);
+  CHECK(solved.text.find(": SOLVED") != std::string::npos);
+  CHECK(solved.text.find("constraints: 2 of 2 met") != std::string::npos);
+  CHECK(value_of(session, 0, "length_m") == Approx(20.0).margin(1e-6));
+  CHECK(value_of(session, 1, "angle_deg") == Approx(90.0).margin(1e-6));
+  CHECK(session.script().free_count() == 2);  // the ranges stay: it can be solved again
+  const std::vector<ConstraintResidual> residuals =
+      constraint_residuals(session.script(), session.path());
+  REQUIRE(residuals.size() == 2);
+  for (const ConstraintResidual& r : residuals) CHECK(r.error() <= r.tolerance);
+  const std::string listed = session.handle("gates").text;
+  CHECK(listed.find("gate 1 position at l = ") != std::string::npos);
+  CHECK(listed.find("gate 1 direction at l = ") != std::string::npos);
+  CHECK(listed.find("NOT MET") == std::string::npos);
+  CHECK(session.handle("solve").text.find(": SOLVED") != std::string::npos);  // again, at once
+
+  // The saved script keeps the free ranges and the gate and is the very path.
+  const Script saved = parse_script(format_script(session.script(), true), "saved.yaml");
+  CHECK(saved.free_count() == 2);
+  CHECK(saved.gates.size() == 1);
+  const Path again = generate_path(saved);
+  REQUIRE(again.samples.size() == session.path().samples.size());
+  CHECK(again.samples.back().r_N == session.path().samples.back().r_N);
+
+  // undo takes back the solve (one change), then the gate with its solve.
+  REQUIRE(session.handle("undo").ok);
+  CHECK(session.script().gates.size() == 1);
+  REQUIRE(session.handle("undo").ok);
+  CHECK(session.script().gates.empty());
+  CHECK(value_of(session, 0, "length_m") == 25.0);
+  CHECK(value_of(session, 1, "angle_deg") == 80.0);
+
+  // fix (or free ... off) makes a number of it again, at its value.
+  REQUIRE(session.handle("fix 0 length").ok);
+  CHECK(session.script().commands[0].free.empty());
+  CHECK(value_of(session, 0, "length_m") == 25.0);
+  REQUIRE(session.handle("free 1 angle off").ok);
+  CHECK(session.script().free_count() == 0);
+}
+
+TEST_CASE("DesignSession: an end pose and the curvature limit as free values") {
+  DesignSession session = known_path_session();
+  const Eigen::Vector3d end = session.path().samples.back().r_N;
+  REQUIRE(session.handle("free 0 length 5 50 start 12").ok);
+  REQUIRE(session.handle("free 2 length 5 50 start 41").ok);
+  const SessionReply solved =
+      session.handle(fmt::format("end {} {} {}", end.x(), end.y(), end.z()));
+  REQUIRE(solved.ok);
+  INFO(solved.text);
+  CHECK(solved.text.find(": SOLVED") != std::string::npos);
+  CHECK(value_of(session, 0, "length_m") == Approx(20.0).margin(1e-6));
+  CHECK(value_of(session, 2, "length_m") == Approx(30.0).margin(1e-6));
+  CHECK(session.handle("end off").ok);
+  CHECK_FALSE(session.script().end.any());
+  // The turn's radius, free from its value now (20 m), written as a radius.
+  const SessionReply radius = session.handle("free 1 radius 10 30");
+  REQUIRE(radius.ok);
+  CHECK(radius.text.find("radius_m: {free: [10, 30], start: 20}") != std::string::npos);
+  // kmax is the same number: freeing it replaces the radius's range.
+  REQUIRE(session.handle("free 1 kmax 0.04 0.08").ok);
+  REQUIRE(session.script().commands[1].free.size() == 1);
+  CHECK(session.script().commands[1].free[0].key == "kmax_1pm");
+  CHECK(session.handle("close on").ok);
+  CHECK(session.script().closed);
+  CHECK(session.handle("close off").ok);
+  CHECK_FALSE(session.script().closed);
+}
+
+TEST_CASE("DesignSession: a change the free values cannot be solved for is kept, and says so") {
+  DesignSession session = known_path_session();
+  const std::string gate = gate_at(session.path(), session.path().length_m() - 10.0, 1e-6);
+  REQUIRE(session.handle("free 1 angle 45 135 start 80").ok);
+  // One free value, two equations (across the path and its heading, both the angle's): ill-posed.
+  const SessionReply reply = session.handle(gate);
+  CHECK(reply.ok);
+  CHECK(reply.text.find("not solved: ") != std::string::npos);
+  CHECK(session.script().gates.size() == 1);
+  CHECK(value_of(session, 1, "angle_deg") == 80.0);
+  CHECK(reply.text.find("constraints: 0 of 2 met; furthest off: gate 1") != std::string::npos);
+  // A gate out of reach of the ranges: the values reached are kept, NOT SOLVED.
+  REQUIRE(session.handle("free 0 length 10 40 start 25").ok);
+  REQUIRE(session.handle("gate remove 1").ok);
+  const SessionReply far = session.handle("gate 500 500 0");
+  CHECK(far.ok);
+  CHECK(far.text.find("NOT SOLVED") != std::string::npos);
+  CHECK(far.text.find("AT BOUND") != std::string::npos);
+  CHECK(session.script().gates.size() == 1);
+}
+
+TEST_CASE("DesignSession: bad free, gate, end and solve lines say what was expected") {
+  DesignSession session = known_path_session();
+  REQUIRE(session.handle("free 2 length 10 40").ok);
+  const std::string before = format_script(session.script(), true);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"free 3 length 1 2", "expected a command number from 0 to 2, got '3'"},
+      {"free -1 length 1 2", "expected a command number from 0 to 2, got '-1'"},
+      {"free 0 length 40 10", "expected MIN <= MAX for the free length_m, got [40, 10]"},
+      {"free 0 angle 1 2", "expected length_m for command 0 (straight), got 'angle'"},
+      {"free 1 length 1 2",
+       "expected angle_deg, radius_m, kmax_1pm for command 1 (turn), got 'length'"},
+      {"free 0 length 30 40", "expected start within [30, 40], got 20"},
+      {"free 0 length 10 40 start 50", "expected start within [10, 40], got 50"},
+      {"free 0 length 0 40", "expected a length in (0, 1e7] m for the free length_m, got 0"},
+      {"free 1 angle -10 100",
+       "expected a free range of angle_deg on one side of 0, got [-10, 100]"},
+      {"free 0 length 1 x", "expected a number for MAX, got 'x'"},
+      {"free 0 length", "usage: free N KEY MIN MAX [start V], free N KEY off, or fix N KEY"},
+      {"fix 0 length", "length_m of command 0 is not free"},
+      {"gate 1 2",
+       "usage: gate X Y Z [heading DEG | direction DX DY DZ] [tolerance M], or "
+       "gate remove K"},
+      {"gate 1 2 3 heading 9 direction 1 0 0", "give either direction or heading_deg, not both"},
+      {"gate 1 2 3 tolerance", "'tolerance' needs 1 value"},
+      {"gate remove 1", "there are no gates yet"},
+      {"end off", "there is no end pose to remove"},
+      {"end climb 95", "climb_deg"},
+      {"close maybe", "usage: close on | off"},
+      {"solve fit", "solve fit needs a speed"},
+      {"solve now", "usage: solve [fit]"},
+  };
+  for (const auto& [line, message] : cases) {
+    INFO(line);
+    const SessionReply reply = session.handle(line);
+    CHECK_FALSE(reply.ok);
+    CHECK(reply.text.rfind("error: ", 0) == 0);
+    CHECK(reply.text.find(message) != std::string::npos);
+    CHECK(format_script(session.script(), true) == before);
+  }
+  // Nothing went on the undo stack: one undo takes back the free value, the next the straight.
+  REQUIRE(session.handle("undo").ok);
+  CHECK(session.script().free_count() == 0);
+  REQUIRE(session.handle("undo").ok);
+  CHECK(session.script().commands.size() == 2);
+  CHECK(session.handle("solve").text ==
+        "error: nothing to solve: expected free values ('free N KEY MIN MAX') and something to "
+        "meet ('gate', 'end' or 'close on')\n");
+  CHECK(DesignSession(Script{}).handle("free 0 length 1 2").text ==
+        "error: there are no commands yet\n");
 }

@@ -7,7 +7,10 @@
 #include <fstream>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "path_test_support.hpp"
+#include "qpath/io/path_csv.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath::test;
@@ -53,6 +56,49 @@ TEST_CASE("pathc -i: a scripted session through a pipe, and save reproduces the 
     CHECK(fs::file_size(dir / (std::string("session_path_") + view + ".png")) > 10'000);
     CHECK(fs::file_size(dir / (std::string("session_path_") + view + ".svg")) > 10'000);
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE(
+    "pathc -i: free values and a gate are solved, and the saved script compiles to the path") {
+  const fs::path dir = scratch_dir();
+  const std::string saved = (dir / "solved.yaml").string();
+  const std::string csv = (dir / "session.csv").string();
+  // The gate: 10 m before the end of the path with the known values, and its direction there.
+  const qpath::Path known = compile(
+      "commands: [{straight: {length_m: 20}}, {turn: {angle_deg: 90, radius_m: 20}}, "
+      "{straight: {length_m: 30}}]");
+  const qpath::PathSample g = known.at(known.length_m() - 10.0);
+  const std::string gate =
+      fmt::format("gate {} {} {} direction {} {} {} tolerance 1e-6\n", g.r_N.x(), g.r_N.y(),
+                  g.r_N.z(), g.T().x(), g.T().y(), g.T().z());
+  const ToolResult r = run_tool(tool("pathc") + " -i -o " + csv,
+                                "straight 20\nturn 90 radius 20\nstraight 30\n"
+                                "free 0 length 10 40 start 25\nfree 1 angle 45 135 start 80\n" +
+                                    gate + "solve\ngates\nsave " + saved + "\nquit\n");
+  INFO(r.out);
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.find("solve: 2 free values, 2 equations") != std::string::npos);
+  CHECK(r.out.find("NOT SOLVED") == std::string::npos);
+  CHECK(r.out.find("command 0 straight (<input>:1): length_m = 20") != std::string::npos);
+  CHECK(r.out.find("gate 1 direction at l = ") != std::string::npos);
+  CHECK(r.out.find("saved 3 commands to " + saved) != std::string::npos);
+  // The saved script has the free ranges and the gate: pathc solves it again, to the same path.
+  const std::string text = qpath::read_text_file(saved);
+  CHECK(text.find("length_m: {free: [10, 40], start: ") != std::string::npos);
+  CHECK(text.find("gates:") != std::string::npos);
+  const ToolResult compiled = run_tool(tool("pathc") + " " + saved);
+  CHECK(compiled.exit_code == 0);
+  CHECK(compiled.err.find(": SOLVED") != std::string::npos);
+  const qpath::Path session_path = qpath::parse_path_csv(qpath::read_text_file(csv), csv);
+  const qpath::Path compiled_path = qpath::parse_path_csv(compiled.out, "compiled.csv");
+  REQUIRE(compiled_path.samples.size() == session_path.samples.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < compiled_path.samples.size(); ++i) {
+    worst = std::max(worst, (compiled_path.samples[i].r_N - session_path.samples[i].r_N).norm());
+  }
+  CHECK(worst < 1e-6);
   fs::remove_all(dir);
 }
 

@@ -40,7 +40,7 @@ std::string perform(const SessionReply& reply, const DesignSession& session,
           reply.argument));
     }
     OutputFile out(reply.argument);
-    out.write(format_script(session.script()));
+    out.write(format_script(session.script(), true));  // free ranges kept: it can be solved again
     out.commit();
     return fmt::format("saved {} commands to {}\n", session.script().commands.size(),
                        reply.argument);

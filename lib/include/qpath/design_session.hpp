@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "qpath/curvature_fit.hpp"
 #include "qpath/path.hpp"
 #include "qpath/script.hpp"
 #include "qpath/vehicle.hpp"
@@ -37,7 +38,9 @@ class DesignSession {
   explicit DesignSession(Script start, SessionCheck check = {});
 
   //! Handles one line: a command ("straight 40", "turn 90 axis 0 0 1 kmax 0.2", or YAML such as
-  //! "turn: {angle_deg: 90}"), or undo, list, set, fit, save, plot, help, quit.
+  //! "turn: {angle_deg: 90}"), or undo, list, set, fit, free, fix, gate, gates, end, close,
+  //! solve, save, plot, help, quit. While the script has free values and something to meet
+  //! (gates, an end pose, closure), every change is solved for it before it is adopted.
   SessionReply handle(const std::string& line);
 
   const Script& script() const { return script_; }
@@ -53,8 +56,20 @@ class DesignSession {
   SessionReply fit(const std::vector<std::string>& words);
   SessionReply undo();
   SessionReply list() const;
-  // Compiles candidate; on success it becomes the script (the old one goes on the undo stack).
+  SessionReply free_or_fix(const std::vector<std::string>& words);
+  SessionReply gate(const std::vector<std::string>& words);
+  SessionReply gates() const;
+  SessionReply end_pose(const std::vector<std::string>& words);
+  SessionReply close_path(const std::vector<std::string>& words);
+  SessionReply solve(const std::vector<std::string>& words);
+  // Compiles candidate (solved first when it has free values and constraints); on success it
+  // becomes the script (the old one goes on the undo stack).
   SessionReply adopt(Script candidate, const std::string& what);
+  // Makes candidate and its path the script; the old one goes on the undo stack.
+  void commit(Script candidate, Path path);
+  // The fit's options for the session's speed and margin; throws InputError (naming verb) when
+  // no vehicle or speed is set.
+  FitOptions fit_options(const std::string& verb) const;
   std::string status() const;
 
   Script script_;

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -213,7 +214,8 @@ Gate parse_gate(const YAML::Node& node, const std::string& file) {
   return gate;
 }
 
-EndPose parse_end(const YamlFields& f) {
+EndPose parse_end(const YAML::Node& node, const std::string& file) {
+  const YamlFields f(node, file, "end", {"position_m", "heading_deg", "climb_deg"});
   EndPose end;
   end.where = f.where();
   if (f.has("position_m")) end.position_m = f.vector("position_m");
@@ -263,10 +265,7 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
     }
     for (const YAML::Node& g : gates) script.gates.push_back(parse_gate(g, file_name));
   }
-  if (top.has("end")) {
-    script.end = parse_end(
-        YamlFields(root["end"], file_name, "end", {"position_m", "heading_deg", "climb_deg"}));
-  }
+  if (top.has("end")) script.end = parse_end(root["end"], file_name);
   if (top.has("start")) {
     script.start =
         parse_start(YamlFields(root["start"], file_name, "start",
@@ -346,8 +345,40 @@ Script load_script(const std::string& path) {
 
 namespace {
 
-void append_settings(std::string& out, const CommandOverrides& o) {
-  if (o.kmax_1pm) out += fmt::format(", kmax_1pm: {}", *o.kmax_1pm);
+// value, or the bound of r it is just outside of by rounding (1 / (1 / radius) may be).
+double rounded_into(double value, const FreeRange& r) {
+  constexpr double kRounding = 1e-12;
+  if (value < r.min && r.min - value <= kRounding * std::abs(r.min)) return r.min;
+  if (value > r.max && value - r.max <= kRounding * std::abs(r.max)) return r.max;
+  return value;
+}
+
+// "key: value", or (with_free, when the command leaves key free) "key: {free: [MIN, MAX],
+// start: value}".
+std::string entry(const Command& c, const std::string& key, double value, bool with_free) {
+  if (with_free) {
+    for (const FreeRange& r : c.free) {
+      if (r.key == key) {
+        return fmt::format("{}: {{free: [{}, {}], start: {}}}", key, r.min, r.max,
+                           rounded_into(value, r));
+      }
+    }
+  }
+  return fmt::format("{}: {}", key, value);
+}
+
+bool is_free(const Command& c, const std::string& key) {
+  return std::any_of(c.free.begin(), c.free.end(),
+                     [&](const FreeRange& r) { return r.key == key; });
+}
+
+void append_settings(std::string& out, const Command& c, bool with_free) {
+  const CommandOverrides& o = c.overrides;
+  if (o.kmax_1pm) {
+    out += fmt::format(", {}", with_free && is_free(c, "radius_m")
+                                   ? entry(c, "radius_m", 1.0 / *o.kmax_1pm, true)
+                                   : entry(c, "kmax_1pm", *o.kmax_1pm, with_free));
+  }
   if (o.omega_n_1pm) out += fmt::format(", omega_n_1pm: {}", *o.omega_n_1pm);
   if (o.ramp_m) out += fmt::format(", ramp_m: {}", *o.ramp_m);
 }
@@ -358,26 +389,38 @@ std::string vector_text(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-std::string format_command(const Command& command) {
+std::string format_command(const Command& command, bool with_free) {
+  const auto number = [&](const std::string& key, double value) {
+    return entry(command, key, value, with_free);
+  };
   std::string line;
   if (const auto* s = std::get_if<Straight>(&command.kind)) {
-    line = fmt::format("straight: {{length_m: {}", s->length_m);
+    line = fmt::format("straight: {{{}", number("length_m", s->length_m));
   } else if (const auto* t = std::get_if<Turn>(&command.kind)) {
-    line = fmt::format("turn: {{angle_deg: {}, axis: {}", t->angle_deg, vector_text(t->axis_N));
+    line = fmt::format("turn: {{{}, axis: {}", number("angle_deg", t->angle_deg),
+                       vector_text(t->axis_N));
   } else if (const auto* c = std::get_if<Climb>(&command.kind)) {
-    line = c->by_deg ? fmt::format("climb: {{by_deg: {}", *c->by_deg)
-                     : fmt::format("climb: {{to_deg: {}", *c->to_deg);
+    line = fmt::format("climb: {{{}",
+                       c->by_deg ? number("by_deg", *c->by_deg) : number("to_deg", *c->to_deg));
   } else {
     const Helix& h = std::get<Helix>(command.kind);
-    line = fmt::format("helix: {{angle_deg: {}, cylinder_radius_m: {}, axis: {}", h.angle_deg,
-                       h.cylinder_radius_m, vector_text(h.axis_N));
+    line = fmt::format("helix: {{{}, {}, axis: {}", number("angle_deg", h.angle_deg),
+                       number("cylinder_radius_m", h.cylinder_radius_m), vector_text(h.axis_N));
   }
-  append_settings(line, command.overrides);
+  append_settings(line, command, with_free);
   return line + "}";
 }
 
 Command parse_command_text(const std::string& yaml_text, const std::string& file_name) {
   return parse_command(parse_yaml(yaml_text, file_name), file_name);
+}
+
+Gate parse_gate_text(const std::string& yaml_text, const std::string& file_name) {
+  return parse_gate(parse_yaml(yaml_text, file_name), file_name);
+}
+
+EndPose parse_end_text(const std::string& yaml_text, const std::string& file_name) {
+  return parse_end(parse_yaml(yaml_text, file_name), file_name);
 }
 
 Defaults parse_defaults_text(const std::string& yaml_text, const std::string& file_name,
@@ -386,7 +429,7 @@ Defaults parse_defaults_text(const std::string& yaml_text, const std::string& fi
   return parse_defaults(YamlFields(node, file_name, "defaults", with_settings({"step_m"})), base);
 }
 
-std::string format_script(const Script& script) {
+std::string format_script(const Script& script, bool with_free) {
   std::string out;
   if (!script.name.empty()) out += fmt::format("name: \"{}\"\n", script.name);
   out += fmt::format("closed: {}\n", script.closed ? "true" : "false");
@@ -398,7 +441,9 @@ std::string format_script(const Script& script) {
   out += fmt::format("defaults:\n  kmax_1pm: {}\n  omega_n_1pm: {}\n  ramp_m: {}\n  step_m: {}\n",
                      d.kmax_1pm, d.omega_n_1pm, d.ramp_m, d.step_m);
   out += "commands:\n";
-  for (const Command& command : script.commands) out += "  - " + format_command(command) + "\n";
+  for (const Command& command : script.commands) {
+    out += fmt::format("  - {}\n", format_command(command, with_free));
+  }
   if (!script.gates.empty()) out += "gates:\n";
   for (const Gate& g : script.gates) {
     out += fmt::format("  - {{position_m: {}", vector_text(g.position_m));

@@ -17,14 +17,24 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name);
 Script load_script(const std::string& path);
 
 //! The script as YAML that parse_script reads back to an identical Script (numbers are written
-//! in their shortest exact form).
-std::string format_script(const Script& script);
+//! in their shortest exact form). Free values are written as the numbers they hold (a solved
+//! script), or with with_free as `{free: [MIN, MAX], start: VALUE}` starting at that number.
+std::string format_script(const Script& script, bool with_free = false);
 
-//! One command as a YAML flow mapping, e.g. "turn: {angle_deg: 90, axis: [0, 0, 1]}".
-std::string format_command(const Command& command);
+//! One command as a YAML flow mapping, e.g. "turn: {angle_deg: 90, axis: [0, 0, 1]}"; with_free
+//! as in format_script.
+std::string format_command(const Command& command, bool with_free = false);
 
 //! Parses one command given as YAML ("{straight: {length_m: 10}}"), checked like in a script.
 Command parse_command_text(const std::string& yaml_text, const std::string& file_name);
+
+//! Parses one gate given as YAML ("{position_m: [40, 0, -10], heading_deg: 90}"), checked like in
+//! a script.
+Gate parse_gate_text(const std::string& yaml_text, const std::string& file_name);
+
+//! Parses an end pose given as YAML ("{position_m: [0, 0, 0], heading_deg: 90}"), checked like in
+//! a script.
+EndPose parse_end_text(const std::string& yaml_text, const std::string& file_name);
 
 //! Applies a YAML mapping of default keys ("{radius_m: 15}") onto base, checked like in a script.
 Defaults parse_defaults_text(const std::string& yaml_text, const std::string& file_name,

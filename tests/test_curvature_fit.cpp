@@ -3,7 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "qpath/curvature_fit.hpp"
 #include "qpath/io/script_yaml.hpp"
@@ -108,6 +111,41 @@ TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin, omeg
       CHECK(path_margin(back, 1, turn.kmax_1pm, 1.01 * turn.omega_n_1pm, v, 12.0) < margin);
     }
     CHECK(path_margin(back, 1, 1.01 * turn.kmax_1pm, turn.omega_n_1pm, v, 12.0) < margin);
+  }
+}
+
+TEST_CASE("fit_curvature: commands that start between samples keep the margin (seeded)", "[fit]") {
+  // A fitted climb or turn is solved on a window of the path; the window must be sampled where
+  // the path is, or the sampled largest tilt rate (at a kink of the desired curvature) moves by
+  // tenths of a percent. Straights of random lengths put every command at a random grid phase.
+  std::mt19937 random(1215);
+  std::uniform_real_distribution<double> length(5.0, 30.0), climb(5.0, 20.0), turn(30.0, 150.0),
+      speed(5.0, 10.0);
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  for (int trial = 0; trial < 6; ++trial) {
+    const double up = climb(random);
+    const std::string yaml = fmt::format(
+        "commands:\n"
+        "  - straight: {{length_m: {}}}\n"
+        "  - climb: {{by_deg: {}}}\n"
+        "  - straight: {{length_m: {}}}\n"
+        "  - climb: {{to_deg: 0}}\n"
+        "  - straight: {{length_m: {}}}\n"
+        "  - turn: {{angle_deg: {}}}\n"
+        "  - straight: {{length_m: {}}}\n"
+        "  - climb: {{by_deg: {}}}\n"
+        "  - straight: {{length_m: 20}}\n",
+        length(random), up, length(random), length(random), turn(random), length(random),
+        -climb(random));
+    qpath::FitOptions o;
+    o.speed_mps = speed(random);
+    const qpath::FitReport r = qpath::fit_curvature(qpath::parse_script(yaml, "random.yaml"), v, o);
+    INFO("trial " << trial << "\n" << yaml << qpath::format_fit_report(r));
+    CHECK(r.feasible);
+    const auto check =
+        qpath::check_constant_speed(qpath::generate_path(r.script), v, o.speed_mps, {0.0, false});
+    CHECK(check.worst_margin >= 0.0);
+    CHECK(check.worst_margin < 1e-3);  // and the limits are used: it binds somewhere
   }
 }
 

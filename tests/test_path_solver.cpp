@@ -9,6 +9,7 @@
 
 #include "path_test_support.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/path_design.hpp"
 #include "qpath/path_solver.hpp"
 #include "tool_runner.hpp"
 
@@ -55,6 +56,34 @@ TEST_CASE("solve_path: the gate course passes its five gates at different height
     previous_l = c.l_m;
   }
   CHECK(gates == 5);
+}
+
+TEST_CASE("design_path: the gate course fitted for the hummingbird at 7 m/s is flyable, solved") {
+  qpath::FitTarget fit;
+  fit.options.speed_mps = 7.0;
+  const qpath::DesignResult r =
+      qpath::design_path(script_file("paths/gate_course.yaml"), qpath::SolveOptions{}, fit);
+  INFO(qpath::format_design_report(r));
+  REQUIRE(r.solve);
+  require_all_met(*r.solve);
+  REQUIRE(r.fit);
+  CHECK(r.fit->feasible);
+  REQUIRE(r.check);
+  CHECK(r.ok());
+  // The compiled script itself: every gate and the closure met, every limit kept at 7 m/s.
+  const qpath::Path path = qpath::generate_path(r.script);
+  for (const qpath::ConstraintResidual& c : qpath::constraint_residuals(r.script, path)) {
+    CHECK(c.met());
+  }
+  const auto check = qpath::check_constant_speed(path, fit.vehicle, 7.0, {0.0, false});
+  CHECK(check.feasible);
+  CHECK(check.worst_margin == r.check->worst_margin);
+  // The fit made the turns tighter than the script's 15 m (that is what it is for).
+  double tightest_m = INFINITY;
+  for (const qpath::CommandFit& f : r.fit->commands) {
+    if (f.kmax_fitted) tightest_m = std::min(tightest_m, 1.0 / f.kmax_1pm);
+  }
+  CHECK(tightest_m < 5.0);
 }
 
 TEST_CASE("solve_path: seeded random gate sets taken from a path are found again") {

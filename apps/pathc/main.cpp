@@ -139,16 +139,10 @@ qpath::Script design(const Options& o, const qpath::Script& script,
     fit->options.margin = o.margin;
   }
   const qpath::DesignResult result = qpath::design_path(script, solve, fit);
-  if (result.fit && !o.quiet) {
-    qpath::apps::message("{}", qpath::format_fit_report(*result.fit));
-    if (o.verbose) qpath::apps::message("{}", result.fit->solver.brief_report);
-  }
-  if (result.solve && !o.quiet) {
-    qpath::apps::message("{}", qpath::format_solve_report(*result.solve));
-    if (result.rounds > 1) {
-      qpath::apps::message("  (fit and solve alternated {} times)\n", result.rounds);
-    }
-    if (o.verbose) qpath::apps::message("  ceres: {}", result.solve->brief_report);
+  if (!o.quiet) qpath::apps::message("{}", qpath::format_design_report(result));
+  if (o.verbose) {
+    if (result.fit) qpath::apps::message("{}", result.fit->solver.brief_report);
+    if (result.solve) qpath::apps::message("  ceres: {}", result.solve->brief_report);
   }
   ok = result.ok();
   return result.script;

@@ -67,12 +67,27 @@ class LocalModel {
     local_.name = script.name;
     local_.defaults = script.defaults;
     local_.where = script.where;
-    const PathSample at = full.at(full.commands[first].l_start_m);
+    step_m_ = options.step_m.value_or(script.defaults.step_m);
+    const double l_first = full.commands[first].l_start_m;
+    const PathSample at = full.at(l_first);
     const Eigen::Vector3d T = at.T();
-    local_.start.position_m = at.r_N;
     local_.start.heading_deg = std::atan2(T.y(), T.x()) * kRadToDeg;
     local_.start.climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * kRadToDeg;
     local_.start.settled = first == 0 && script.start.settled;
+    // The window is sampled where the whole path is (on its grid l = i * step): the largest
+    // tilt rate sits at a kink of the desired curvature, and a grid shifted by a fraction of a
+    // step moves the sampled maximum by tenths of a percent. So the window starts with the
+    // straight from the grid point before the first command (its start is taken as settled).
+    const double lead_m = l_first - std::floor(l_first / step_m_ + 1e-9) * step_m_;
+    local_.start.position_m = at.r_N - lead_m * T;
+    if (lead_m > 1e-9 * step_m_ && !local_.start.settled) {
+      Command lead;
+      lead.kind = Straight{lead_m};
+      lead.where = script.commands[first].where;
+      local_.commands.push_back(lead);
+    } else {
+      local_.start.position_m = at.r_N;
+    }
     for (std::size_t i = first; i <= last; ++i) {
       Command c = script.commands[i];
       // After the fitted command only its exit transient matters: e^(-w s)(1 + w s) < 1e-5.
@@ -81,8 +96,7 @@ class LocalModel {
       }
       local_.commands.push_back(c);
     }
-    fitted_local_ = static_cast<int>(fitted - first);
-    step_m_ = options.step_m.value_or(script.defaults.step_m);
+    fitted_local_ = static_cast<int>(local_.commands.size() - 1 - (last - fitted));
   }
 
   // Smallest margin over the fitted command's and the following unfitted commands' samples.
@@ -400,12 +414,15 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       f.kmax_1pm = kmax;
       f.omega_n_1pm = omega;
       f.note = note;
+
+      const bool changed =
+          c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
       c.overrides.kmax_1pm = kmax;
       if (f.omega_fitted) c.overrides.omega_n_1pm = omega;
+      // The directions at the commands' starts do not depend on the fitted values (each
+      // turn's angle is fixed), but where the later commands start on the sample grid does.
+      if (changed) path = generate_path(fitted, generate);
     }
-    // The directions at the commands' starts do not depend on the fitted values (each turn's
-    // angle is fixed), so one path per pass serves every window.
-    path = generate_path(fitted, generate);
     check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
     if (check.feasible || change < 1e-9) break;
     // Only unfitted commands fall short: another pass cannot help.

@@ -159,11 +159,7 @@ bool to_solve(const Script& script) {
 
 // What design_path did: the fit's report, the solve's, and a note when not all of it holds.
 std::string design_report(const DesignResult& result) {
-  std::string out;
-  if (result.fit) out += format_fit_report(*result.fit);
-  if (result.solve) out += format_solve_report(*result.solve);
-  if (result.rounds > 1)
-    out += fmt::format("  (fit and solve alternated {} times)\n", result.rounds);
+  std::string out = format_design_report(result);
   if (!result.ok()) out += "  (the values reached are kept; 'undo' takes the change back)\n";
   return out;
 }

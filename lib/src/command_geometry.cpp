@@ -163,18 +163,19 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
     kick_m = std::min(2.0 / w, 0.5 * (std::abs(area) / s.kmax_1pm + s.ramp_m));
     // The turn up to well before its exit is the same for every trial: integrate it once.
     const double prefix_m = std::max(0.0, 0.5 * std::abs(area) / s.kmax_1pm - kick_m);
-    const FrameState before_exit =
-        integrate_frame(x, split_segments(planar_segments(area, d, s), prefix_m, true), w);
+    const FrameState before_exit = integrate_frame(
+        x, split_segments(planar_segments(area, d, s), prefix_m, true), w, start.step_scale);
     const auto end_of = [&](double a, double kick) {
       const std::vector<Segment> segments = planar_segments(a, d, s, kick_m, kick);
       const bool same_front =
           (a > 0.0) == (area > 0.0) && std::abs(a) / s.kmax_1pm - kick_m - s.ramp_m >= prefix_m;
-      return same_front ? integrate_frame(before_exit, split_segments(segments, prefix_m, false), w)
-                        : integrate_frame(x, segments, w);
+      return same_front ? integrate_frame(before_exit, split_segments(segments, prefix_m, false), w,
+                                          start.step_scale)
+                        : integrate_frame(x, segments, w, start.step_scale);
     };
     // The rotation from the target to the reached direction (unique up to 180 deg).
     const auto residual = [&](const Vector2d& v) {
-      const Vector3d T = settle_frame(end_of(v[0], v[1]), w).T();
+      const Vector3d T = settle_frame(end_of(v[0], v[1]), w, start.step_scale).T();
       const Vector3d axis = target.cross(T);
       const double sine = axis.norm();
       const Vector3d rotation = sine > 0.0 ? axis * (std::atan2(sine, target.dot(T)) / sine)
@@ -186,7 +187,7 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
         solve_newton<2>(residual, Vector2d(area, 0.0), Vector2d(std::abs(area) + 1e-3, 1.0), &norm);
     area = solved[0];
     c = solved[1];
-    const Vector3d reached = settle_frame(end_of(area, c), w).T();
+    const Vector3d reached = settle_frame(end_of(area, c), w, start.step_scale).T();
     if (!(norm < kAccepted) || reached.dot(target) < 0.5) {
       throw InputError(
           command.where,
@@ -289,7 +290,7 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const auto axis_residual = [&](const Vector2d& entry) {
     std::vector<Segment> continued = law(entry, 2.0 * edge_m + kSettleLengths / slowest, 0.0);
     continued.pop_back();
-    const FrameState end = integrate_frame(x, continued, w);
+    const FrameState end = integrate_frame(x, continued, w, start.step_scale);
     const Complex k = end.filter.k();
     const Vector3d darboux_F(torsion, -k.imag(), k.real());
     const Vector3d axis = end.q_NF * darboux_F / rate;
@@ -309,17 +310,18 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const Vector3d u1 = (T_ref - cos_beta * n).normalized(), u2 = n.cross(u1);
   // The helix up to a little before its nominal exit, integrated once for all trial lengths.
   const double prefix_m = std::max(edge_m, nominal_length - 2.0 * edge_m);
-  const FrameState before_exit = integrate_frame(
-      x, {law(entry, 3.0 * edge_m, 0.0)[0], piece(entry, edge_m, prefix_m, 0.0)}, w);
+  const FrameState before_exit =
+      integrate_frame(x, {law(entry, 3.0 * edge_m, 0.0)[0], piece(entry, edge_m, prefix_m, 0.0)}, w,
+                      start.step_scale);
   const auto exit_residual = [&](const Vector2d& v) {
     if (v[0] < 3.0 * edge_m) return Vector2d(1e3, 1e3);  // too short: worse than any solution
     const FrameState end = v[0] - edge_m >= prefix_m
                                ? integrate_frame(before_exit,
                                                  {piece(entry, prefix_m, v[0] - edge_m, 0.0),
                                                   piece(entry, v[0] - edge_m, v[0], v[1])},
-                                                 w)
-                               : integrate_frame(x, law(entry, v[0], v[1]), w);
-    const Vector3d T = settle_frame(end, w).T();
+                                                 w, start.step_scale)
+                               : integrate_frame(x, law(entry, v[0], v[1]), w, start.step_scale);
+    const Vector3d T = settle_frame(end, w, start.step_scale).T();
     const double azimuth = std::atan2(T.dot(u2), T.dot(u1));
     return Vector2d(std::remainder(azimuth - angle_rad, 2.0 * std::numbers::pi) * sin_beta,
                     T.dot(n) - cos_beta);
@@ -385,7 +387,8 @@ ResolvedCommand resolve_command(const Command& command, const Defaults& defaults
   check_settings(s, command);
   // Where the path so far points once its transient has died out: what the command turns from.
   const FrameState reference =
-      start.settled_start ? start.state : settle_frame(start.state, start.omega_before_1pm);
+      start.settled_start ? start.state
+                          : settle_frame(start.state, start.omega_before_1pm, start.step_scale);
   if (const auto* turn = std::get_if<Turn>(&command.kind)) {
     return resolve_planar(turn->angle_deg * kDegToRad, turn->axis_N, s, command, start, reference);
   }
@@ -454,6 +457,7 @@ std::string input_key(const Command& command, const Defaults& defaults, const Co
   key.add(defaults.ramp_m);
   key.add(start.omega_before_1pm);
   key.add(start.settled_start ? 1.0 : 0.0);
+  key.add(start.step_scale);
   const Eigen::Quaterniond& q = start.state.q_NF;
   for (const double v : {q.w(), q.x(), q.y(), q.z()}) key.add(v);
   key.add(start.state.filter.active);

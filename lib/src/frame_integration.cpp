@@ -17,6 +17,8 @@ constexpr double kSmallTail = 3e-7;
 // Steps are at most this fraction of the shortest length scale (1/omega_n, 1/|k|, 1/rate), which
 // keeps RK4's rotation error near 1e-12 rad per radian turned.
 constexpr double kStepPerScale = 0.01;
+// And at most this long [m].
+constexpr double kMaxStep_m = 0.01;
 
 bool is_constant(const DesiredCurvature& kd) {
   return kd.slope == Complex(0.0, 0.0) && kd.phasor == Complex(0.0, 0.0);
@@ -121,11 +123,12 @@ Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, 
 }
 
 FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, double omega,
-                           double max_step_m) {
+                           double step_scale) {
   for (const Segment& segment : segments) {
     if (!(segment.length_m > 0.0)) continue;
     FilterState& f = x.filter;
-    const double h = std::min(max_step_m, kStepPerScale / fastest_scale(segment, f, omega));
+    const double h =
+        step_scale * std::min(kMaxStep_m, kStepPerScale / fastest_scale(segment, f, omega));
     const auto steps = static_cast<long long>(std::ceil(segment.length_m / h));
     const double ds = segment.length_m / static_cast<double>(steps);
     const FilterStep half(omega, 0.5 * ds);
@@ -157,7 +160,7 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
   return x;
 }
 
-FrameState settle_frame(const FrameState& x, double omega) {
+FrameState settle_frame(const FrameState& x, double omega, double step_scale) {
   const Complex area = pending_area(x.filter, omega);
   // The transients (A + B s) e^(-w s) stay in one plane when all their k and k' are parallel.
   const Complex direction = std::abs(area) > 0.0 ? area / std::abs(area) : Complex(1.0, 0.0);
@@ -171,7 +174,7 @@ FrameState settle_frame(const FrameState& x, double omega) {
   FrameState settled = x;
   const double chunk_m = 2.0 / slowest;
   for (double s = 0.0; s < kSettleLengths / slowest; s += chunk_m) {
-    settled = integrate_frame(settled, {{{}, chunk_m}}, omega);
+    settled = integrate_frame(settled, {{{}, chunk_m}}, omega, step_scale);
     double size = transient_size(settled.filter.active, omega);
     for (const Transient& t : settled.filter.inherited) size += transient_size(t.x, t.omega_n_1pm);
     if (size < kSmallTail) {

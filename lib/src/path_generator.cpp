@@ -229,6 +229,7 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
         path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
     command_start.l_m = at.l_m;
     command_start.settled_start = i == 0 && script.start.settled;
+    command_start.step_scale = options.resolve_step_scale;
     const auto refuse_beyond = [&](double l_end) {
       const double samples_needed = l_end / step_m + 2.0;
       if (samples_needed > static_cast<double>(options.max_samples)) {

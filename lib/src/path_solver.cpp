@@ -280,6 +280,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   if (n > 0) {
     GenerateOptions search_generate = options.generate;
     search_generate.step_m = std::max(final_step, options.search_step_m);
+    search_generate.resolve_step_scale = options.search_resolve_step_scale;
     const PathResiduals search(script, search_generate);
     ceres::Problem problem;
     problem.AddResidualBlock(new SolveCost(search), nullptr, x.data());
@@ -304,9 +305,11 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     // Levenberg-Marquardt under Ceres's bounds crawls once a value nears its bound (each step
     // is cut short at the box); Gauss-Newton with held bounds finishes in a few steps.
     report.iterations += gauss_newton(search, search, x, options.gauss_newton_iterations, 1);
-    // The polish at the script's step: the sampling moves the residuals by about 1e-6 m per km,
-    // which a few steps with the final path's own Jacobian remove.
-    if (search_generate.step_m != final_step) {
+    // The polish at the script's step and exact resolution: they move the residuals by about
+    // 1e-6 m per km, which a few steps remove, with the search's Jacobian where that will do
+    // (it differs by as little) and else the final path's own.
+    if (search_generate.step_m != final_step || search_generate.resolve_step_scale != 1.0) {
+      report.iterations += gauss_newton(final, search, x, 3, 0);
       report.iterations += gauss_newton(final, final, x, 6, 3);
     }
     report.path_evaluations = search.evaluations();

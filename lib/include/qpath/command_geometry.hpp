@@ -31,6 +31,9 @@ struct CommandStart {
   double omega_before_1pm = 1;  //!< the filter's frequency up to here [1/m]
   double l_m = 0.0;             //!< arclength of the start, for messages [m]
   bool settled_start = false;   //!< first command of a script with start.settled
+  //! Steps of the frame integrations that resolve the command, relative to the exact ones
+  //! (integrate_frame); > 1 only for a search that polishes at 1 afterwards.
+  double step_scale = 1.0;
 };
 
 //! The settings of one command after applying the script's defaults.

@@ -102,15 +102,18 @@ Eigen::Quaterniond rotate_by_constant_curvature(const Eigen::Quaterniond& q_NF, 
                                                 double s_m);
 
 //! The frame and filter state after the segments, starting from x, with the active filter at
-//! omega (eq 10, 11). RK4 with steps of at most max_step_m (and finer where the curvature or the
-//! filter is fast); where a constant segment's filter has settled the rest is rotated exactly.
+//! omega (eq 10, 11). RK4 with steps of at most 0.01 m and 1 % of the shortest length scale
+//! (1/omega_n, 1/|k|), about 1e-12 rad per radian turned, each times step_scale (a search that
+//! needs less: the error grows as its 4th power); where a constant segment's filter has settled
+//! the rest is rotated exactly.
 FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, double omega_n_1pm,
-                           double max_step_m = 0.01);
+                           double step_scale = 1.0);
 
 //! The frame once the filter's transient from x has died out with zero desired curvature:
 //! where a straight after this point would point (eq 10, 11). Exact rotation by the pending area
-//! (k' + 2 w k) / w^2 when the transient stays in one plane, integrated otherwise.
-FrameState settle_frame(const FrameState& x, double omega_n_1pm);
+//! (k' + 2 w k) / w^2 when the transient stays in one plane, integrated otherwise (steps as
+//! integrate_frame's).
+FrameState settle_frame(const FrameState& x, double omega_n_1pm, double step_scale = 1.0);
 
 //! The rotation still to come from a filter's transient with zero input, as a complex area: the
 //! integral of k from here on, (k' + 2 w k) / w^2 [rad].

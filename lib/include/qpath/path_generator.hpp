@@ -18,6 +18,9 @@ struct GenerateOptions {
   std::size_t max_samples = 50'000'000;
   //! Where to remember resolved commands across calls (see ResolveCache); none by default.
   ResolveCache* cache = nullptr;
+  //! Steps of the integrations that resolve the commands, relative to the exact ones (see
+  //! CommandStart::step_scale): 1, unless a search polishes at 1 afterwards.
+  double resolve_step_scale = 1.0;
 };
 
 //! Compile a script into a path. Throws InputError (pointing at the command) for geometry that

@@ -22,6 +22,10 @@ struct SolveOptions {
   //! Sample spacing while searching; 0: the final step. The residuals change by about 1e-6 m
   //! per km from it (RK4, 4th order), which the polish at the final step removes [m].
   double search_step_m = 0.1;
+  //! Steps of the integrations that resolve the commands while searching, relative to the
+  //! exact ones (GenerateOptions::resolve_step_scale): RK4's error, about 1e-12 rad per radian
+  //! at 1, grows as the 4th power, and the polish at 1 removes it.
+  double search_resolve_step_scale = 5.0;
   //! Levenberg-Marquardt iterations (Ceres, bounded): the global part of the search.
   int max_iterations = 12;
   //! Then Gauss-Newton iterations with held bounds: the local part (LM under bounds crawls

@@ -79,14 +79,13 @@ class LocalModel {
     // step moves the sampled maximum by tenths of a percent. So the window starts with the
     // straight from the grid point before the first command (its start is taken as settled).
     const double lead_m = l_first - std::floor(l_first / step_m_ + 1e-9) * step_m_;
-    local_.start.position_m = at.r_N - lead_m * T;
-    if (lead_m > 1e-9 * step_m_ && !local_.start.settled) {
-      Command lead;
-      lead.kind = Straight{lead_m};
-      lead.where = script.commands[first].where;
-      local_.commands.push_back(lead);
-    } else {
-      local_.start.position_m = at.r_N;
+    const bool lead = lead_m > 1e-9 * step_m_ && !local_.start.settled;
+    local_.start.position_m = lead ? Eigen::Vector3d(at.r_N - lead_m * T) : at.r_N;
+    if (lead) {
+      Command straight;
+      straight.kind = Straight{lead_m};
+      straight.where = script.commands[first].where;
+      local_.commands.push_back(straight);
     }
     for (std::size_t i = first; i <= last; ++i) {
       Command c = script.commands[i];
@@ -414,7 +413,6 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       f.kmax_1pm = kmax;
       f.omega_n_1pm = omega;
       f.note = note;
-
       const bool changed =
           c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
       c.overrides.kmax_1pm = kmax;

@@ -67,7 +67,8 @@ DesignResult design_path(const Script& script, const SolveOptions& solve,
   FitOptions options = fit->options;
   options.step_m = solve.generate.step_m;
   options.max_samples = solve.generate.max_samples;
-  if (free) options.margin += kDesignSlack;
+  result.fit_slack = free ? kDesignSlack : 0.0;
+  options.margin += result.fit_slack;
   // The fit moves where the turns end, so the free values are solved after it, and the fit
   // redone on the solved path, until the solved path keeps the margin. The first fit is made on
   // the path of the free values' starts (the fit hardly depends on them). Every fit starts from
@@ -76,7 +77,6 @@ DesignResult design_path(const Script& script, const SolveOptions& solve,
   for (result.rounds = 1; result.rounds <= kMaxRounds; ++result.rounds) {
     result.fit = fit_curvature(with_free_values_of(script, result.script), fit->vehicle, options);
     result.fit->margin = fit->options.margin;  // as asked (the slack is reported apart)
-    result.fit_slack = options.margin - fit->options.margin;
     result.script = result.fit->script;
     if (!free) break;
     result.solve = solve_path(result.script, solve);

@@ -128,6 +128,64 @@ TEST_CASE("solve_path: seeded random gate sets taken from a path are found again
   }
 }
 
+TEST_CASE("solve_path: seeded random 3D gate sets (climbs and turns) are found again") {
+  std::mt19937 random(1512);
+  std::uniform_real_distribution<double> length(10.0, 30.0), angle(40.0, 120.0), climb(5.0, 15.0),
+      unit(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    INFO("trial " << trial);
+    // Legs of a turn, a climb or descent on a straight, level off, a level straight: the
+    // lengths and turn angles are free, the climb angles not (only the height gained counts).
+    qpath::Script truth;
+    truth.where = {"random3d.yaml", 1, 1};
+    truth.defaults.kmax_1pm = 1.0 / 15.0;
+    const auto add = [&truth](qpath::CommandKind kind) {
+      qpath::Command c;
+      c.kind = std::move(kind);
+      c.where = {"random3d.yaml", static_cast<int>(truth.commands.size()) + 2, 1};
+      truth.commands.push_back(std::move(c));
+    };
+    for (int leg = 0; leg < 3; ++leg) {
+      const double a = (unit(random) < 0.5 ? -1.0 : 1.0) * angle(random);
+      add(qpath::Turn{a, Eigen::Vector3d::UnitZ()});
+      add(qpath::Straight{10.0});
+      qpath::Climb up;
+      up.by_deg = (unit(random) < 0.5 ? -1.0 : 1.0) * climb(random);
+      add(up);
+      add(qpath::Straight{length(random)});
+      qpath::Climb level;
+      level.to_deg = 0.0;
+      add(level);
+      add(qpath::Straight{length(random)});
+    }
+    const qpath::Path path = qpath::generate_path(truth);
+    // A gate in the middle of each leg's level straight (its height set by the climb before).
+    qpath::Script puzzle = truth;
+    for (std::size_t leg = 0; leg < 3; ++leg) {
+      const qpath::CommandSpan& level = path.commands[6 * leg + 5];
+      qpath::Gate gate;
+      gate.position_m = path.at(0.5 * (level.l_start_m + level.l_end_m)).r_N;
+      gate.where = {"random3d.yaml", 40, 1};
+      puzzle.gates.push_back(gate);
+    }
+    int free_values = 0;
+    for (qpath::Command& c : puzzle.commands) {
+      const bool turn = std::holds_alternative<qpath::Turn>(c.kind);
+      const auto* straight = std::get_if<qpath::Straight>(&c.kind);
+      if (!turn && !(straight && straight->length_m != 10.0)) continue;
+      const std::string key = turn ? "angle_deg" : "length_m";
+      const double v = qpath::free_value(c, key);
+      c.free.push_back({key, std::min(0.5 * v, 2.0 * v), std::max(0.5 * v, 2.0 * v), c.where});
+      qpath::set_free_value(c, key, v * (1.0 + 0.1 * (unit(random) - 0.5)));
+      ++free_values;
+    }
+    CHECK(free_values == 9);
+    const qpath::SolveReport r = solve_path(puzzle);
+    require_all_met(r);
+    CHECK(r.equations == 6);  // two across each gate
+  }
+}
+
 TEST_CASE("solve_path: a gate out of reach is reported, with the constraint furthest off") {
   qpath::Script s = script_file("paths/figure_eight_free.yaml");
   qpath::Gate far;

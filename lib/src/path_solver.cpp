@@ -20,6 +20,14 @@ struct Unknown {
   std::size_t range = 0;
 };
 
+// Every constraint is met a hundred times over (where the solver stops: a constraint no free
+// value moves, such as the direction of a lap of turns, keeps the sampling's small error, so
+// the cost alone never gets there).
+bool all_well_met(const std::vector<ConstraintResidual>& blocks) {
+  return std::all_of(blocks.begin(), blocks.end(),
+                     [](const ConstraintResidual& b) { return b.error() <= 0.01 * b.tolerance; });
+}
+
 // The constraints' residuals as one vector of a script whose free values are x.
 class PathResiduals {
  public:
@@ -57,8 +65,9 @@ class PathResiduals {
     return constraint_residuals(s, generate_path(s, generate_));
   }
 
-  //! The weighted residual vector at x; false where the path cannot be built there.
-  bool evaluate(const double* x, double* out) const {
+  //! The weighted residual vector at x; false where the path cannot be built there. With
+  //! well_met, also whether every constraint is met a hundred times over.
+  bool evaluate(const double* x, double* out, bool* well_met = nullptr) const {
     std::vector<ConstraintResidual> b;
     try {
       b = blocks(with(x));
@@ -69,6 +78,7 @@ class PathResiduals {
     for (const ConstraintResidual& block : b) {
       for (const double v : block.values) out[k++] = block.angular ? kAngleWeight_m * v : v;
     }
+    if (well_met) *well_met = all_well_met(b);
     return true;
   }
 
@@ -157,9 +167,7 @@ std::string worst_constraint(const std::vector<ConstraintResidual>& blocks) {
   return worst ? worst->name : "";
 }
 
-// Stops the search once every constraint is met a hundred times over (a constraint no free
-// value moves, such as the direction of a lap of turns, keeps the sampling's small error, so the
-// cost alone never gets there).
+// Stops the search once every constraint is met a hundred times over.
 class StopWhenMet : public ceres::IterationCallback {
  public:
   StopWhenMet(const PathResiduals& residuals, const double* x) : residuals_(residuals), x_(x) {}
@@ -170,10 +178,7 @@ class StopWhenMet : public ceres::IterationCallback {
     } catch (const InputError&) {
       return ceres::SOLVER_CONTINUE;
     }
-    const bool met = std::all_of(blocks.begin(), blocks.end(), [](const ConstraintResidual& b) {
-      return b.error() <= 0.01 * b.tolerance;
-    });
-    return met ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    return all_well_met(blocks) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -183,28 +188,29 @@ class StopWhenMet : public ceres::IterationCallback {
 
 // Gauss-Newton with the smallest steps (pseudo-inverse) that keep the free values in their
 // ranges: values at a bound that the step would push out stay there, the others take the step,
-// halved until the residual decreases. The Jacobian comes from `jacobian_of` and is renewed
-// every `renew` iterations (0: never). Stops when every constraint of `residuals` is met a
-// hundred times over.
+// halved until the residual decreases. The Jacobian comes from `jacobian_of`, fresh at the start
+// and every `renew` iterations (0: only when a step fails), and in between is carried along by
+// Broyden's secant update (no paths). Stops when every constraint of `residuals` is met a
+// hundred times over, or when a step from a fresh Jacobian fails.
 int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_of,
                  std::vector<double>& x, int iterations, int renew) {
   const std::size_t n = x.size(), m = residuals.size();
   Eigen::VectorXd r(m), r_next(m);
   std::vector<double> jr(m);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(m, n);
-  if (!residuals.evaluate(x.data(), r.data())) return 0;
-  const auto met = [&](const std::vector<double>& at) {
-    const auto blocks = residuals.blocks(residuals.with(at.data()));
-    return std::all_of(blocks.begin(), blocks.end(),
-                       [](const ConstraintResidual& b) { return b.error() <= 0.01 * b.tolerance; });
-  };
-  int iteration = 0;
-  for (; iteration < iterations && !met(x); ++iteration) {
-    if (iteration == 0 || (renew > 0 && iteration % renew == 0)) {
+  bool met = false;
+  if (!residuals.evaluate(x.data(), r.data(), &met)) return 0;
+  bool fresh = false, need_fresh = true;
+  int since_fresh = 0, iteration = 0;
+  for (; iteration < iterations && !met; ++iteration) {
+    if (need_fresh || (renew > 0 && since_fresh >= renew)) {
       if (!jacobian_of.evaluate(x.data(), jr.data()) ||
           !jacobian_of.jacobian(x.data(), jr.data(), jac.data())) {
         return iteration;
       }
+      fresh = true;
+      need_fresh = false;
+      since_fresh = 0;
     }
     // A value the step would carry past a bound goes to the bound and is held there; the others
     // solve for what is left (at most n rounds).
@@ -237,20 +243,31 @@ int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_o
       }
       if (!changed) break;
     }
-    bool improved = false;
+    std::vector<double> next = x;
+    bool improved = false, next_met = false;
     for (double fraction = 1.0; fraction > 1e-3 && !improved; fraction *= 0.5) {
-      std::vector<double> next = x;
       for (std::size_t j = 0; j < n; ++j) {
         const FreeRange& b = residuals.range(j);
         next[j] = std::clamp(x[j] + fraction * step[static_cast<Eigen::Index>(j)], b.min, b.max);
       }
-      if (residuals.evaluate(next.data(), r_next.data()) && r_next.norm() < r.norm()) {
-        x = next;
-        r = r_next;
-        improved = true;
-      }
+      improved =
+          residuals.evaluate(next.data(), r_next.data(), &next_met) && r_next.norm() < r.norm();
     }
-    if (!improved) return iteration;
+    if (!improved) {
+      if (fresh) return iteration;
+      need_fresh = true;  // the secant Jacobian led nowhere: the step again from a fresh one
+      continue;
+    }
+    // Broyden: the Jacobian that maps the step taken onto the change of the residuals.
+    Eigen::VectorXd dx(static_cast<Eigen::Index>(n));
+    for (std::size_t j = 0; j < n; ++j) dx[static_cast<Eigen::Index>(j)] = next[j] - x[j];
+    if (dx.squaredNorm() > 0.0)
+      jac += ((r_next - r) - jac * dx) * dx.transpose() / dx.squaredNorm();
+    x = next;
+    r = r_next;
+    met = next_met;
+    fresh = false;
+    ++since_fresh;
   }
   return iteration;
 }
@@ -304,7 +321,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     report.brief_report = summary.BriefReport() + "\n";
     // Levenberg-Marquardt under Ceres's bounds crawls once a value nears its bound (each step
     // is cut short at the box); Gauss-Newton with held bounds finishes in a few steps.
-    report.iterations += gauss_newton(search, search, x, options.gauss_newton_iterations, 1);
+    report.iterations += gauss_newton(search, search, x, options.gauss_newton_iterations, 0);
     // The polish at the script's step and exact resolution: they move the residuals by about
     // 1e-6 m per km, which a few steps remove, with the search's Jacobian where that will do
     // (it differs by as little) and else the final path's own.

@@ -58,7 +58,7 @@ TEST_CASE("solve_path: the gate course passes its five gates at different height
   CHECK(gates == 5);
 }
 
-TEST_CASE("design_path: the gate course fitted for the hummingbird at 7 m/s is flyable, solved") {
+TEST_CASE("design_path: the gate course fitted for the hummingbird at 7 m/s is solved and flyable") {
   qpath::FitTarget fit;
   fit.options.speed_mps = 7.0;
   const qpath::DesignResult r =

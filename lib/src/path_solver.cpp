@@ -282,23 +282,23 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     x.push_back(free_value(script.commands[final.command(j)], final.range(j).key));
   }
   SolveReport report;
-  const std::vector<ConstraintResidual> start_blocks = final.blocks(script);
+  const double final_step = options.generate.step_m.value_or(script.defaults.step_m);
+  GenerateOptions search_generate = options.generate;
+  search_generate.step_m = std::max(final_step, options.search_step_m);
+  search_generate.resolve_step_scale = options.search_resolve_step_scale;
   if (n > 0) {
+    const PathResiduals search(script, search_generate);
+    // The count on final paths: at the search's step the sampling's error in a constraint
+    // that holds whatever the values are (the direction of a lap of turns) exceeds its
+    // tolerance.
     SourceLocation past_count;
-    report.equations = count_equations(final, start_blocks, x, past_count);
+    report.equations = count_equations(final, final.blocks(script), x, past_count);
     if (report.equations > static_cast<int>(n)) {
       throw InputError(past_count,
                        fmt::format("the constraints ask for {} equations but the script has "
                                    "only {} free value{}; free more values or drop constraints",
                                    report.equations, n, n == 1 ? "" : "s"));
     }
-  }
-  const double final_step = options.generate.step_m.value_or(script.defaults.step_m);
-  if (n > 0) {
-    GenerateOptions search_generate = options.generate;
-    search_generate.step_m = std::max(final_step, options.search_step_m);
-    search_generate.resolve_step_scale = options.search_resolve_step_scale;
-    const PathResiduals search(script, search_generate);
     ceres::Problem problem;
     problem.AddResidualBlock(new SolveCost(search), nullptr, x.data());
     for (std::size_t j = 0; j < n; ++j) {

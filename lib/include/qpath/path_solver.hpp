@@ -26,10 +26,10 @@ struct SolveOptions {
   //! exact ones (GenerateOptions::resolve_step_scale): RK4's error, about 1e-12 rad per radian
   //! at 1, grows as the 4th power, and the polish at 1 removes it.
   double search_resolve_step_scale = 5.0;
-  //! Levenberg-Marquardt iterations (Ceres, bounded): the global part of the search. Few:
-  //! under bounds each costs several Jacobians (Ceres's projected line search), and the damped
-  //! first steps are what the Gauss-Newton after it needs.
-  int max_iterations = 3;
+  //! Levenberg-Marquardt iterations (Ceres, bounded): the global part of the search, its
+  //! damped first steps. Few: under bounds each costs several Jacobians (Ceres's projected
+  //! line search), and Gauss-Newton with Broyden's update does the rest for a path or two a step.
+  int max_iterations = 2;
   //! Then Gauss-Newton iterations with held bounds and Broyden's secant Jacobian: the local
   //! part (LM under bounds crawls once a value nears its bound).
   int gauss_newton_iterations = 30;

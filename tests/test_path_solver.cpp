@@ -58,7 +58,8 @@ TEST_CASE("solve_path: the gate course passes its five gates at different height
   CHECK(gates == 5);
 }
 
-TEST_CASE("design_path: the gate course fitted for the hummingbird at 7 m/s is solved and flyable") {
+TEST_CASE(
+    "design_path: the gate course fitted for the hummingbird at 7 m/s is solved and flyable") {
   qpath::FitTarget fit;
   fit.options.speed_mps = 7.0;
   const qpath::DesignResult r =
@@ -197,6 +198,28 @@ TEST_CASE("solve_path: a gate out of reach is reported, with the constraint furt
   CHECK_FALSE(r.worst.empty());           // relative to the tolerances: here the closure (1e-7 m)
   CHECK_FALSE(r.residuals.back().met());  // the gate
   CHECK_THAT(qpath::format_solve_report(r), Catch::Contains("NOT MET"));
+}
+
+TEST_CASE("solve_path: constraints no free value can move are reported as such") {
+  // Both gates lie beside the first straight, before any turn: no length or angle moves the
+  // path sideways there (and the level path's height is held), so the 2 equations left do not
+  // move at all.
+  const std::string yaml =
+      "commands:\n"
+      "  - straight: {length_m: {free: [20, 60], start: 40}}\n"
+      "  - turn: {angle_deg: {free: [30, 150], start: 90}}\n"
+      "  - straight: {length_m: {free: [5, 40], start: 20}}\n"
+      "  - turn: {angle_deg: {free: [30, 150], start: 90}}\n"
+      "  - straight: {length_m: 10}\n"
+      "gates:\n"
+      "  - {position_m: [5, 2, 0]}\n"
+      "  - {position_m: [15, -1, 0]}\n";
+  const qpath::SolveReport r = solve_path(qpath::parse_script(yaml, "beside.yaml"));
+  INFO(qpath::format_solve_report(r));
+  CHECK_FALSE(r.solved);
+  CHECK(r.equations == 2);
+  CHECK(r.directions == 0);
+  CHECK_THAT(qpath::format_solve_report(r), Catch::Contains("do not move the residuals"));
 }
 
 TEST_CASE("solve_path: more equations than free values is an error at the constraint") {

@@ -272,6 +272,19 @@ int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_o
   return iteration;
 }
 
+// The rank of the residuals' Jacobian at x (singular values above 1e-6 of the largest, the
+// differences' noise being about 1e-9 of it); 0 where it cannot be evaluated.
+int directions_at(const PathResiduals& p, const std::vector<double>& x) {
+  const std::size_t n = x.size(), m = p.size();
+  std::vector<double> r(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(m, n);
+  if (!p.evaluate(x.data(), r.data()) || !p.jacobian(x.data(), r.data(), jac.data())) return 0;
+  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(jac).singularValues();
+  int rank = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) rank += s[i] > 1e-6 * s[0] ? 1 : 0;
+  return rank;
+}
+
 }  // namespace
 
 SolveReport solve_path(const Script& script, const SolveOptions& options) {
@@ -344,6 +357,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   report.solved = std::all_of(report.residuals.begin(), report.residuals.end(),
                               [](const ConstraintResidual& r) { return r.met(); });
   report.worst = worst_constraint(report.residuals);
+  if (!report.solved && n > 0) report.directions = directions_at(final, x);
   return report;
 }
 
@@ -370,6 +384,18 @@ std::string format_solve_report(const SolveReport& r) {
                        c.tolerance * scale, c.met() ? "" : " NOT MET");
   }
   if (!r.solved) out += fmt::format("  furthest off: {}\n", r.worst);
+  if (!r.solved && r.directions < r.equations) {
+    const std::string moved = r.directions == 0
+                                  ? "do not move the residuals there at all"
+                                  : fmt::format(
+                                        "move the residuals in only {} independent direction{} "
+                                        "there",
+                                        r.directions, r.directions == 1 ? "" : "s");
+    out += fmt::format(
+        "  the free values {}, for {} equations: the constraints ask for more than these values "
+        "can give (free others, or move a gate)\n",
+        moved, r.equations);
+  }
   return out;
 }
 

@@ -51,6 +51,10 @@ struct SolveReport {
   std::vector<ConstraintResidual> residuals;  //!< on the path of `script`, at the final step
   int equations = 0;                          //!< independent equations the constraints stand for
   bool solved = false;                        //!< every constraint is met
+  //! When not solved: in how many independent directions the free values move the residuals
+  //! there (the rank of their Jacobian); fewer than `equations` says the constraints ask for
+  //! more than these free values can give, wherever they are.
+  int directions = 0;
   std::string worst;         //!< the constraint furthest off (relative to its tolerance)
   int iterations = 0;        //!< solver iterations
   int path_evaluations = 0;  //!< paths generated

@@ -302,8 +302,8 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   if (n > 0) {
     const PathResiduals search(script, search_generate);
     // The count on final paths: at the search's step the sampling's error in a constraint
-    // that holds whatever the values are (the direction of a lap of turns) exceeds its
-    // tolerance.
+    // that holds whatever the values are (the direction of a lap of turns) moves with them as
+    // the commands' ends slide along the grid, and would count as an equation.
     SourceLocation past_count;
     report.equations = count_equations(final, final.blocks(script), x, past_count);
     if (report.equations > static_cast<int>(n)) {
@@ -346,7 +346,6 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   }
   report.script = final.with(x.data());
   report.residuals = final.blocks(report.script);
-  report.path_evaluations += final.evaluations();
   for (std::size_t j = 0; j < n; ++j) {
     const FreeRange& range = final.range(j);
     const double start = free_value(script.commands[final.command(j)], range.key);
@@ -358,6 +357,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
                               [](const ConstraintResidual& r) { return r.met(); });
   report.worst = worst_constraint(report.residuals);
   if (!report.solved && n > 0) report.directions = directions_at(final, x);
+  report.path_evaluations += final.evaluations();
   return report;
 }
 

@@ -919,6 +919,12 @@ def sentinel(tag):
     return ("SENTINEL: previous content of %s, must survive a failed run\n" % tag).encode()
 
 
+def baseline_case(tool, args, what, files):
+    """An unmutated input that must succeed and write out.csv over its sentinel."""
+    return Case("baseline", tool, args, what, files=files,
+                targets={"out.csv": sentinel("out.csv")}, main_output="out.csv")
+
+
 def script_cases(rng, n):
     sources = sorted(f for f in os.listdir(os.path.join(REPO, "paths")) if f.endswith(".yaml"))
     cases = []
@@ -966,10 +972,7 @@ def script_baselines():
                                                 "fit.yaml", "-o", "out.csv", "-q"]),
                 (("script-pathcheck", src), "pathcheck", ["in.yaml", "--step", "0.5", "--speed",
                                                           "5", "-o", "out.csv"])]:
-            out.append((key, Case("baseline", tool, args, "original " + src,
-                                  files={"in.yaml": data},
-                                  targets={"out.csv": sentinel("out.csv")},
-                                  main_output="out.csv")))
+            out.append((key, baseline_case(tool, args, "original " + src, {"in.yaml": data})))
     return out
 
 
@@ -1026,9 +1029,7 @@ def vehicle_baselines():
                                                    "--duration", "2", "-o", "out.csv"]),
                 (("veh-fit", src), "pathc", ["in.yaml", "--step", "0.1", "--vehicle", "veh.yaml",
                                              "--speed", "5", "-o", "out.csv", "-q"])]:
-            out.append((key, Case("baseline", tool, args, "original " + src, files=files,
-                                  targets={"out.csv": sentinel("out.csv")},
-                                  main_output="out.csv")))
+            out.append((key, baseline_case(tool, args, "original " + src, files)))
     return out
 
 
@@ -1064,10 +1065,7 @@ def path_csv_baselines():
                                                        "out.csv"]),
                 (("csv-pathsim", src), "pathsim", ["path.csv", "--duration", "2", "-o",
                                                    "out.csv"])]:
-            out.append((key, Case("baseline", tool, args, "original " + src,
-                                  files={"path.csv": data},
-                                  targets={"out.csv": sentinel("out.csv")},
-                                  main_output="out.csv")))
+            out.append((key, baseline_case(tool, args, "original " + src, {"path.csv": data})))
     return out
 
 
@@ -1098,14 +1096,11 @@ def profile_cases(rng, n):
 def profile_baselines():
     files = {"rt.csv": CTX.rt_csv, "prof.csv": CTX.profile_csv}
     return [
-        ("prof-pathcheck", Case("baseline", "pathcheck", ["rt.csv", "--profile-in", "prof.csv",
-                                                          "-o", "out.csv"], "original",
-                                files=files, targets={"out.csv": sentinel("out.csv")},
-                                main_output="out.csv")),
-        ("prof-pathsim", Case("baseline", "pathsim", ["rt.csv", "--profile-in", "prof.csv",
-                                                      "--duration", "2", "-o", "out.csv"],
-                              "original", files=files, targets={"out.csv": sentinel("out.csv")},
-                              main_output="out.csv")),
+        ("prof-pathcheck", baseline_case("pathcheck", ["rt.csv", "--profile-in", "prof.csv",
+                                                       "-o", "out.csv"], "original", files)),
+        ("prof-pathsim", baseline_case("pathsim", ["rt.csv", "--profile-in", "prof.csv",
+                                                   "--duration", "2", "-o", "out.csv"],
+                                       "original", files)),
     ]
 
 

@@ -166,10 +166,7 @@ std::string design_report(const DesignResult& result) {
 
 // One constraint's residual on a line.
 std::string residual_text(const ConstraintResidual& r) {
-  const double scale = r.angular ? 180.0 / M_PI : 1.0;
-  return fmt::format("{} at l = {:.3f} m: residual {:.3g} {} (tolerance {:.3g}){}\n", r.name, r.l_m,
-                     r.error() * scale, r.angular ? "deg" : "m", r.tolerance * scale,
-                     r.met() ? "" : " NOT MET");
+  return fmt::format("{} at l = {:.3f} m: {}\n", r.name, r.l_m, r.text());
 }
 
 // Where gates, end poses and the closed flag typed in the session come from, for messages.

@@ -81,6 +81,12 @@ double ConstraintResidual::error() const {
   return std::sqrt(sum);
 }
 
+std::string ConstraintResidual::text() const {
+  const double scale = angular ? 180.0 / M_PI : 1.0;
+  return fmt::format("residual {:.3g} {} (tolerance {:.3g}){}", error() * scale,
+                     angular ? "deg" : "m", tolerance * scale, met() ? "" : " NOT MET");
+}
+
 std::vector<ConstraintResidual> constraint_residuals(const Script& script, const Path& path) {
   std::vector<ConstraintResidual> out;
   if (path.samples.empty()) return out;

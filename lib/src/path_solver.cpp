@@ -378,10 +378,7 @@ std::string format_solve_report(const SolveReport& r) {
                        v.range.min, v.range.max, v.start, v.at_bound ? " AT BOUND" : "");
   }
   for (const ConstraintResidual& c : r.residuals) {
-    const double scale = c.angular ? 180.0 / M_PI : 1.0;
-    out += fmt::format("  {} ({}), l = {:.3f} m: residual {:.3g} {} (tolerance {:.3g}){}\n", c.name,
-                       c.where.str(), c.l_m, c.error() * scale, c.angular ? "deg" : "m",
-                       c.tolerance * scale, c.met() ? "" : " NOT MET");
+    out += fmt::format("  {} ({}), l = {:.3f} m: {}\n", c.name, c.where.str(), c.l_m, c.text());
   }
   if (!r.solved) out += fmt::format("  furthest off: {}\n", r.worst);
   if (!r.solved && r.directions < r.equations) {

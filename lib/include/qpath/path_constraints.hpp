@@ -25,6 +25,8 @@ struct ConstraintResidual {
   //! |values| (Euclidean norm).
   double error() const;
   bool met() const { return error() <= tolerance; }
+  //! "residual 0.2 m (tolerance 0.01) NOT MET" (angles in deg).
+  std::string text() const;
 };
 
 //! The residuals of every constraint of the script on its path, in the script's order: closure

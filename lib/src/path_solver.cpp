@@ -20,12 +20,19 @@ struct Unknown {
   std::size_t range = 0;
 };
 
-// Every constraint is met a hundred times over (where the solver stops: a constraint no free
-// value moves, such as the direction of a lap of turns, keeps the sampling's small error, so
-// the cost alone never gets there).
-bool all_well_met(const std::vector<ConstraintResidual>& blocks) {
-  return std::all_of(blocks.begin(), blocks.end(),
-                     [](const ConstraintResidual& b) { return b.error() <= 0.01 * b.tolerance; });
+// How far a path meets its constraints: not every one, every one (within its tolerance), or every
+// one a hundred times over (where the solver stops: a constraint no free value moves, such as the
+// direction of a lap of turns, keeps the sampling's small error, so the cost alone never gets
+// there).
+enum class Met { no, all, well };
+
+Met how_met(const std::vector<ConstraintResidual>& blocks) {
+  const auto within = [&blocks](double share) {
+    return std::all_of(blocks.begin(), blocks.end(), [share](const ConstraintResidual& b) {
+      return b.error() <= share * b.tolerance;
+    });
+  };
+  return within(0.01) ? Met::well : within(1.0) ? Met::all : Met::no;
 }
 
 // The constraints' residuals as one vector of a script whose free values are x.
@@ -65,9 +72,9 @@ class PathResiduals {
     return constraint_residuals(s, generate_path(s, generate_));
   }
 
-  //! The weighted residual vector at x; false where the path cannot be built there. With
-  //! well_met, also whether every constraint is met a hundred times over.
-  bool evaluate(const double* x, double* out, bool* well_met = nullptr) const {
+  //! The weighted residual vector at x; false where the path cannot be built there. With met,
+  //! also how far the constraints are met.
+  bool evaluate(const double* x, double* out, Met* met = nullptr) const {
     std::vector<ConstraintResidual> b;
     try {
       b = blocks(with(x));
@@ -78,7 +85,7 @@ class PathResiduals {
     for (const ConstraintResidual& block : b) {
       for (const double v : block.values) out[k++] = block.angular ? kAngleWeight_m * v : v;
     }
-    if (well_met) *well_met = all_well_met(b);
+    if (met) *met = how_met(b);
     return true;
   }
 
@@ -178,7 +185,8 @@ class StopWhenMet : public ceres::IterationCallback {
     } catch (const InputError&) {
       return ceres::SOLVER_CONTINUE;
     }
-    return all_well_met(blocks) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    return how_met(blocks) == Met::well ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                        : ceres::SOLVER_CONTINUE;
   }
 
  private:
@@ -186,66 +194,96 @@ class StopWhenMet : public ceres::IterationCallback {
   const double* x_;
 };
 
-// Gauss-Newton with the smallest steps (pseudo-inverse) that keep the free values in their
-// ranges: values at a bound that the step would push out stay there, the others take the step,
-// halved until the residual decreases. The Jacobian comes from `jacobian_of`, fresh at the start
-// and every `renew` iterations (0: only when a step fails), and in between is carried along by
-// Broyden's secant update (no paths). Stops when every constraint of `residuals` is met a
-// hundred times over, or when a step from a fresh Jacobian fails.
-int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_of,
-                 std::vector<double>& x, int iterations, int renew) {
+using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The smallest step (pseudo-inverse) of Gauss-Newton that keeps the free values in their ranges:
+// a value the step would carry past a bound goes to the bound and is held there, and the others
+// solve for what is left (at most n rounds).
+Eigen::VectorXd bounded_step(const PathResiduals& p, const Jacobian& jac, const Eigen::VectorXd& r,
+                             const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::vector<bool> held(n, false);
+  Eigen::VectorXd step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  for (std::size_t round = 0; round <= n; ++round) {
+    Eigen::MatrixXd active = jac;
+    Eigen::VectorXd rhs = -r;
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto c = static_cast<Eigen::Index>(j);
+      if (!held[j]) continue;
+      rhs -= jac.col(c) * step[c];
+      active.col(c).setZero();
+    }
+    // Directions the constraints do not see (e.g. a climb's angle against its straight's
+    // length, where only the height gained counts) get no step: rank cut at 1e-8.
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+    cod.setThreshold(1e-8);
+    const Eigen::VectorXd solved = cod.compute(active).solve(rhs);
+    bool changed = false;
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto c = static_cast<Eigen::Index>(j);
+      if (held[j]) continue;
+      step[c] = solved[c];
+      const FreeRange& b = p.range(j);
+      if (x[j] + step[c] < b.min || x[j] + step[c] > b.max) {
+        step[c] = std::clamp(x[j] + step[c], b.min, b.max) - x[j];
+        held[j] = changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return step;
+}
+
+// Gauss-Newton with bounded steps (bounded_step), halved until the residual decreases. The
+// Jacobian is kept from one run to the next (the polish at the final step starts from the
+// search's); it comes fresh from `jacobian_of` when there is none yet, every `renew` iterations
+// (0: never) and when a step from a carried one fails, and in between is carried along by
+// Broyden's secant update (no paths). A run stops when every constraint is met a hundred times
+// over; when every one is met and a step no longer halves the residual, or fails (the sampling's
+// noise floor: no step gets further there); or when a step from a fresh Jacobian fails.
+class GaussNewton {
+ public:
+  // Runs at most `iterations` steps from x; returns how many it took.
+  int run(const PathResiduals& residuals, const PathResiduals& jacobian_of, std::vector<double>& x,
+          int iterations, int renew);
+  // How far the last run's end met the constraints.
+  Met met() const { return met_; }
+
+ private:
+  Met met_ = Met::no;
+  Jacobian jac_;
+  bool have_jacobian_ = false;
+};
+
+int GaussNewton::run(const PathResiduals& residuals, const PathResiduals& jacobian_of,
+                     std::vector<double>& x, int iterations, int renew) {
   const std::size_t n = x.size(), m = residuals.size();
   Eigen::VectorXd r(m), r_next(m);
   std::vector<double> jr(m);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(m, n);
-  bool met = false;
+  Met& met = met_;
+  met = Met::no;
   if (!residuals.evaluate(x.data(), r.data(), &met)) return 0;
-  bool fresh = false, need_fresh = true;
+  bool fresh = false, need_fresh = !have_jacobian_;
   int since_fresh = 0, iteration = 0;
-  for (; iteration < iterations && !met; ++iteration) {
+  for (; iteration < iterations && met != Met::well; ++iteration) {
     if (need_fresh || (renew > 0 && since_fresh >= renew)) {
+      jac_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
       if (!jacobian_of.evaluate(x.data(), jr.data()) ||
-          !jacobian_of.jacobian(x.data(), jr.data(), jac.data())) {
+          !jacobian_of.jacobian(x.data(), jr.data(), jac_.data())) {
         return iteration;
       }
-      fresh = true;
+      have_jacobian_ = fresh = true;
       need_fresh = false;
       since_fresh = 0;
     }
-    // A value the step would carry past a bound goes to the bound and is held there; the others
-    // solve for what is left (at most n rounds).
-    std::vector<bool> held(n, false);
-    Eigen::VectorXd step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-    for (std::size_t round = 0; round <= n; ++round) {
-      Eigen::MatrixXd active = jac;
-      Eigen::VectorXd rhs = -r;
-      for (std::size_t j = 0; j < n; ++j) {
-        const auto c = static_cast<Eigen::Index>(j);
-        if (!held[j]) continue;
-        rhs -= jac.col(c) * step[c];
-        active.col(c).setZero();
-      }
-      // Directions the constraints do not see (e.g. a climb's angle against its straight's
-      // length, where only the height gained counts) get no step: rank cut at 1e-8.
-      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-      cod.setThreshold(1e-8);
-      const Eigen::VectorXd solved = cod.compute(active).solve(rhs);
-      bool changed = false;
-      for (std::size_t j = 0; j < n; ++j) {
-        const auto c = static_cast<Eigen::Index>(j);
-        if (held[j]) continue;
-        step[c] = solved[c];
-        const FreeRange& b = residuals.range(j);
-        if (x[j] + step[c] < b.min || x[j] + step[c] > b.max) {
-          step[c] = std::clamp(x[j] + step[c], b.min, b.max) - x[j];
-          held[j] = changed = true;
-        }
-      }
-      if (!changed) break;
-    }
+    const Eigen::VectorXd step = bounded_step(residuals, jac_, r, x);
     std::vector<double> next = x;
-    bool improved = false, next_met = false;
-    for (double fraction = 1.0; fraction > 1e-3 && !improved; fraction *= 0.5) {
+    bool improved = false;
+    Met next_met = Met::no;
+    // Once every constraint is met, only the whole step is tried (halving it would not pass
+    // the noise floor either).
+    const double least_fraction = met == Met::all ? 1.0 : 1e-3;
+    for (double fraction = 1.0; fraction >= least_fraction && !improved; fraction *= 0.5) {
       for (std::size_t j = 0; j < n; ++j) {
         const FreeRange& b = residuals.range(j);
         next[j] = std::clamp(x[j] + fraction * step[static_cast<Eigen::Index>(j)], b.min, b.max);
@@ -254,7 +292,7 @@ int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_o
           residuals.evaluate(next.data(), r_next.data(), &next_met) && r_next.norm() < r.norm();
     }
     if (!improved) {
-      if (fresh) return iteration;
+      if (fresh || met == Met::all) return iteration;
       need_fresh = true;  // the secant Jacobian led nowhere: the step again from a fresh one
       continue;
     }
@@ -262,12 +300,14 @@ int gauss_newton(const PathResiduals& residuals, const PathResiduals& jacobian_o
     Eigen::VectorXd dx(static_cast<Eigen::Index>(n));
     for (std::size_t j = 0; j < n; ++j) dx[static_cast<Eigen::Index>(j)] = next[j] - x[j];
     if (dx.squaredNorm() > 0.0)
-      jac += ((r_next - r) - jac * dx) * dx.transpose() / dx.squaredNorm();
+      jac_ += ((r_next - r) - jac_ * dx) * dx.transpose() / dx.squaredNorm();
+    const bool stalled = next_met == Met::all && r_next.norm() > 0.5 * r.norm();
     x = next;
     r = r_next;
     met = next_met;
     fresh = false;
     ++since_fresh;
+    if (stalled) return iteration + 1;
   }
   return iteration;
 }
@@ -301,11 +341,16 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   search_generate.resolve_step_scale = options.search_resolve_step_scale;
   if (n > 0) {
     const PathResiduals search(script, search_generate);
-    // The count on final paths: at the search's step the sampling's error in a constraint
-    // that holds whatever the values are (the direction of a lap of turns) moves with them as
-    // the commands' ends slide along the grid, and would count as an equation.
+    // The count on paths sampled at the final step: at the search's step the sampling's error
+    // in a constraint that holds whatever the values are (the direction of a lap of turns)
+    // moves with them as the commands' ends slide along the grid, and would count as an
+    // equation. The commands may be resolved as coarsely as in the search: that moves the
+    // residuals by about 1e-12 rad per radian, far below the count's 1e-6.
     SourceLocation past_count;
-    report.equations = count_equations(final, final.blocks(script), x, past_count);
+    GenerateOptions count_generate = options.generate;
+    count_generate.resolve_step_scale = search_generate.resolve_step_scale;
+    const PathResiduals counting(script, count_generate);
+    report.equations = count_equations(counting, final.blocks(script), x, past_count);
     if (report.equations > static_cast<int>(n)) {
       throw InputError(past_count,
                        fmt::format("the constraints ask for {} equations but the script has "
@@ -334,15 +379,17 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     report.brief_report = summary.BriefReport() + "\n";
     // Levenberg-Marquardt under Ceres's bounds crawls once a value nears its bound (each step
     // is cut short at the box); Gauss-Newton with held bounds finishes in a few steps.
-    report.iterations += gauss_newton(search, search, x, options.gauss_newton_iterations, 0);
+    GaussNewton gauss_newton;
+    report.iterations += gauss_newton.run(search, search, x, options.gauss_newton_iterations, 0);
     // The polish at the script's step and exact resolution: they move the residuals by about
     // 1e-6 m per km, which a few steps remove, with the search's Jacobian where that will do
     // (it differs by as little) and else the final path's own.
     if (search_generate.step_m != final_step || search_generate.resolve_step_scale != 1.0) {
-      report.iterations += gauss_newton(final, search, x, 3, 0);
-      report.iterations += gauss_newton(final, final, x, 6, 3);
+      report.iterations += gauss_newton.run(final, search, x, 3, 0);
+      if (gauss_newton.met() == Met::no)
+        report.iterations += gauss_newton.run(final, final, x, 6, 3);
     }
-    report.path_evaluations = search.evaluations();
+    report.path_evaluations = search.evaluations() + counting.evaluations();
   }
   report.script = final.with(x.data());
   report.residuals = final.blocks(report.script);

@@ -19,6 +19,8 @@ constexpr double kSmallTail = 3e-7;
 constexpr double kStepPerScale = 0.01;
 // And at most this long [m].
 constexpr double kMaxStep_m = 0.01;
+// In a decaying transient's tail steps grow up to this many times (settle_frame).
+constexpr double kLongestTailStep = 8.0;
 
 bool is_constant(const DesiredCurvature& kd) {
   return kd.slope == Complex(0.0, 0.0) && kd.phasor == Complex(0.0, 0.0);
@@ -171,15 +173,23 @@ FrameState settle_frame(const FrameState& x, double omega, double step_scale) {
   }
   // Integrate until the transients are small, then give the rest as one rotation: what that
   // leaves out is of second order in the rest (below 1e-13 rad).
+  const auto size_of = [omega](const FrameState& f) {
+    double size = transient_size(f.filter.active, omega);
+    for (const Transient& t : f.filter.inherited) size += transient_size(t.x, t.omega_n_1pm);
+    return size;
+  };
   FrameState settled = x;
   const double chunk_m = 2.0 / slowest;
+  const double first_size = size_of(x);
+  double size = first_size;
   for (double s = 0.0; s < kSettleLengths / slowest; s += chunk_m) {
-    settled = integrate_frame(settled, {{{}, chunk_m}}, omega, step_scale);
-    double size = transient_size(settled.filter.active, omega);
-    for (const Transient& t : settled.filter.inherited) size += transient_size(t.x, t.omega_n_1pm);
-    if (size < kSmallTail) {
-      break;
-    }
+    // RK4's error in a step grows as h^5 times the curvature, which falls with the transient:
+    // as it decays the steps may grow by the fifth root of the decay for the same error per
+    // step (at most kLongestTailStep times).
+    const double longer = std::clamp(std::pow(first_size / size, 0.2), 1.0, kLongestTailStep);
+    settled = integrate_frame(settled, {{{}, chunk_m}}, omega, step_scale * longer);
+    size = size_of(settled);
+    if (size < kSmallTail) break;
   }
   return {rotate_by_constant_curvature(settled.q_NF, pending_area(settled.filter, omega), 1.0), {}};
 }

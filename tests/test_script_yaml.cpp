@@ -143,6 +143,12 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:3:5: the path would need 1.001e+08 samples at step 0.01 m, more than the limit"},
       {"beyond anything flown", head + "  - straight: {length_m: 1e9}\n",
        "bad.yaml:2:26: expected length_m <= 1e+07 m, got 1e+09"},
+      {"gate beyond anything flown",
+       "gates:\n  - {position_m: [1e9, 0, 0]}\n" + head + "  - straight: {length_m: 1}\n",
+       "bad.yaml:2:18: expected a gate position within 1e7 m of the origin"},
+      {"end beyond anything flown",
+       "end: {position_m: [0, -2e7, 0]}\n" + head + "  - straight: {length_m: 1}\n",
+       "bad.yaml:1:19: expected an end position within 1e7 m of the origin"},
   };
   for (const Case& c : cases) {
     INFO(c.what << "\n" << c.yaml);

@@ -169,14 +169,18 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   return command;
 }
 
+// A position (`what`: "a start", "a gate", "an end") within 1e7 m of the origin in every axis [m].
+Eigen::Vector3d bounded_position(const YamlFields& f, const char* what) {
+  const Eigen::Vector3d p = f.vector("position_m");
+  if (p.cwiseAbs().maxCoeff() > kMaxLength_m) {
+    f.fail_at("position_m", fmt::format("expected {} position within 1e7 m of the origin", what));
+  }
+  return p;
+}
+
 StartPose parse_start(const YamlFields& f) {
   StartPose start;
-  if (f.has("position_m")) {
-    start.position_m = f.vector("position_m");
-    if (start.position_m.cwiseAbs().maxCoeff() > kMaxLength_m) {
-      f.fail_at("position_m", "expected a start position within 1e7 m of the origin");
-    }
-  }
+  if (f.has("position_m")) start.position_m = bounded_position(f, "a start");
   start.settled = f.boolean("settled", false);
   f.exclusive("heading_deg", "direction");
   f.exclusive("climb_deg", "direction");
@@ -206,7 +210,7 @@ Gate parse_gate(const YAML::Node& node, const std::string& file) {
                      {"position_m", "direction", "heading_deg", "tolerance_m"});
   Gate gate;
   gate.where = f.where();
-  gate.position_m = f.vector("position_m");
+  gate.position_m = bounded_position(f, "a gate");
   f.exclusive("direction", "heading_deg");
   if (f.has("direction")) gate.direction = f.direction("direction").normalized();
   if (f.has("heading_deg")) gate.direction = heading_direction(f.number("heading_deg"));
@@ -218,7 +222,7 @@ EndPose parse_end(const YAML::Node& node, const std::string& file) {
   const YamlFields f(node, file, "end", {"position_m", "heading_deg", "climb_deg"});
   EndPose end;
   end.where = f.where();
-  if (f.has("position_m")) end.position_m = f.vector("position_m");
+  if (f.has("position_m")) end.position_m = bounded_position(f, "an end");
   if (f.has("heading_deg")) end.heading_deg = f.number("heading_deg");
   if (f.has("climb_deg")) end.climb_deg = f.number_in("climb_deg", -90.0, 90.0);
   if (!end.any())

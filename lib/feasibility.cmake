@@ -6,6 +6,7 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/feasibility.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/design_velocity.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/speed_profile.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/jerk_limit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/curvature_fit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/path_design.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/feasibility_csv.cpp

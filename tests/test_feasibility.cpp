@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include "qpath/feasibility.hpp"
 #include "qpath/io/feasibility_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/jerk_limit.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/speed_profile.hpp"
 
@@ -197,4 +199,98 @@ TEST_CASE("parse_speed_profile_csv: errors name file:line:column", "[feasibility
   CHECK_THAT(error_of("l_m,speed_mps\n0,-1\n"),
              Catch::StartsWith("p.csv:2:3: expected speed_mps in [0, 1000], got -1"));
   CHECK_THAT(error_of(""), Catch::StartsWith("p.csv:1:1: empty file"));
+}
+
+TEST_CASE("average_in_time: seeded random profiles keep |a| and get |j| <= 2 a / tau, exactly",
+          "[feasibility]") {
+  // Random profiles whose v^2 is piecewise linear in l (piecewise constant acceleration, within
+  // a_max), from rest or moving, averaged over random windows.
+  std::mt19937 random(20261217);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const double a_max = 0.5 + 3.0 * uniform(random), window = 0.2 + 1.5 * uniform(random);
+    const double step = 0.01;
+    qpath::SpeedProfile p;
+    double v2 = trial % 2 == 0 ? 0.0 : 25.0 * uniform(random);
+    double a = a_max;
+    for (int i = 0; i < 3000; ++i) {
+      if (i % 300 == 0 && i > 0) a = a_max * (2.0 * uniform(random) - 1.0);
+      p.l_m.push_back(i * step);
+      p.speed_mps.push_back(std::sqrt(v2));
+      if (v2 + 2.0 * a * step < 1.0 && a < 0.0) a = -a;  // keeps moving inside
+      v2 += 2.0 * a * step;
+    }
+    const qpath::AveragedMotion m = qpath::average_in_time(p, window, false);
+    const qpath::SpeedProfile& q = m.profile;
+    INFO("trial " << trial << ", a_max " << a_max << ", window " << window);
+    REQUIRE(q.planned());
+    REQUIRE(q.l_m == p.l_m);
+    if (trial % 2 == 0) {  // from rest: no speed, no acceleration, the jerk a / window
+      CHECK(q.speed_mps.front() == 0.0);
+      CHECK(q.accel_mps2.front() == Approx(0.0).margin(1e-12));
+      CHECK(q.jerk_mps3.front() == Approx(a_max / window));
+    }
+    for (std::size_t i = 0; i < q.l_m.size(); ++i) {
+      if (std::abs(q.accel_mps2[i]) > a_max * (1.0 + 1e-9)) FAIL("accel " << q.accel_mps2[i]);
+      if (std::abs(q.jerk_mps3[i]) > 2.0 * a_max / window * (1.0 + 1e-9)) FAIL("jerk at " << i);
+    }
+    // The acceleration is the speed's: l_ddot = v dv/dl (central differences where it moves
+    // at 1 m/s or more; nearer rest v grows as l^(2/3) and the differences are poor).
+    for (std::size_t i = 1; i + 1 < q.l_m.size(); ++i) {
+      if (q.speed_mps[i] < 1.0) continue;
+      const double dv = (q.speed_mps[i + 1] - q.speed_mps[i - 1]) / (q.l_m[i + 1] - q.l_m[i - 1]);
+      if (std::abs(q.speed_mps[i] * dv - q.accel_mps2[i]) > 1e-2 * (1.0 + a_max)) {
+        FAIL("l_ddot " << q.accel_mps2[i] << " vs v dv/dl " << q.speed_mps[i] * dv << " at " << i);
+      }
+    }
+    CHECK(m.duration_s > 0.0);
+  }
+}
+
+TEST_CASE(
+    "speed_profile: with --jerk-max a profile from hover is third order, under the limits and "
+    "feasible where the accel-only one is not",
+    "[feasibility]") {
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  qpath::SpeedProfileOptions o;
+  o.start_speed_mps = 0.0;
+  const auto accel_only = qpath::speed_profile(path, v, o);
+  o.jerk_max_mps3 = 4.0;
+  const auto jerk_limited = qpath::speed_profile(path, v, o);
+  const qpath::SpeedProfile& p = jerk_limited.profile;
+  REQUIRE(p.planned());
+  REQUIRE(p.l_m.size() == path.samples.size());
+  CHECK(p.speed_mps.front() == 0.0);
+  CHECK(p.jerk_mps3.front() > 1.0);  // it starts moving: jerk first
+  for (std::size_t i = 0; i < p.l_m.size(); ++i) {
+    if (p.speed_mps[i] > jerk_limited.limit_speed_mps[i] + 1e-9) FAIL("over the limit at " << i);
+    if (std::abs(p.accel_mps2[i]) > o.accel_max_mps2 * (1.0 + 1e-9)) FAIL("accel at " << i);
+    if (std::abs(p.jerk_mps3[i]) > *o.jerk_max_mps3 * (1.0 + 1e-9)) FAIL("jerk at " << i);
+  }
+  // The accel-only profile's switches spike the tilt and thrust rates; the jerk limit removes
+  // them, for a little more time.
+  CHECK_FALSE(qpath::check_progression(path, v, qpath::progression_along(path, accel_only.profile))
+                  .feasible);
+  CHECK(qpath::check_progression(path, v, qpath::progression_along(path, p)).feasible);
+  CHECK(jerk_limited.lap_time_s > accel_only.lap_time_s);
+  CHECK(jerk_limited.lap_time_s < 1.1 * accel_only.lap_time_s);
+  CHECK(accel_only.constant_speed_time_s == Approx(path.length_m() / 9.397).epsilon(1e-3));
+  // The CSV carries the plan and reads back; half a plan is an error.
+  qpath::SpeedProfile back = qpath::parse_speed_profile_csv(
+      fmt::format("l_m,speed_mps,accel_mps2,jerk_mps3\n0,0,0,{}\n0.01,{},{},2\n", p.jerk_mps3[0],
+                  p.speed_mps[1], p.accel_mps2[1]),
+      "p.csv");
+  CHECK(back.planned());
+  CHECK(back.jerk_at(0.0) == p.jerk_mps3[0]);
+  CHECK_THAT(
+      [] {
+        try {
+          qpath::parse_speed_profile_csv("l_m,speed_mps,accel_mps2\n0,0,0\n", "p.csv");
+        } catch (const qpath::InputError& e) {
+          return std::string(e.what());
+        }
+        return std::string("no error");
+      }(),
+      Catch::StartsWith("p.csv:1:1: expected a speed profile CSV"));
 }

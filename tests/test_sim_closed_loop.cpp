@@ -10,6 +10,7 @@
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/speed_profile.hpp"
 
 namespace {
 
@@ -351,4 +352,32 @@ TEST_CASE("simulate: the controller rate is configurable, the result hardly depe
   CHECK(slow.summary.max_cross_track_m == Approx(base.summary.max_cross_track_m).epsilon(0.2));
   config.control_rate_hz = 300.0;  // does not divide 1 kHz
   CHECK_THROWS_AS(qpath::sim::simulate(path, qpath::Vehicle{}, config), qpath::InputError);
+}
+
+TEST_CASE("simulate: a jerk-limited profile from hover is flown to the end, on the plan", "[sim]") {
+  const qpath::Path path = load("paths/race_track.yaml");
+  const qpath::Vehicle vehicle;
+  qpath::SpeedProfileOptions o;
+  o.start_speed_mps = 0.0;
+  o.jerk_max_mps3 = 4.0;
+  const qpath::SpeedProfileResult plan = qpath::speed_profile(path, vehicle, o);
+  SimConfig config;
+  config.speed = plan.profile;
+  const Run run = fly(path, vehicle, config);
+  WARN("race track from hover, jerk <= 4 m/s^3: max cross-track "
+       << run.summary.max_cross_track_m << " m, time of flight " << run.summary.time_of_flight_s
+       << " s (plan " << plan.lap_time_s << " s)");
+  CHECK(run.summary.reached_end);
+  CHECK(run.summary.max_cross_track_m < 0.1);
+  // The reference follows the plan (feed-forward): on it to a few cm/s until the stop rule
+  // brakes for the end (the plan ends at full speed: no end speed was asked for), and never
+  // ahead of it.
+  double worst = 0.0, ahead = 0.0;
+  for (const SimSample& s : run.samples) {
+    const double off = s.l_dot_mps - plan.profile.speed_at(s.l_m);
+    ahead = std::max(ahead, off);
+    if (s.l_m < path.length_m() - 30.0 && s.lap == 0) worst = std::max(worst, std::abs(off));
+  }
+  CHECK(ahead < 0.05);
+  CHECK(worst < 0.05);
 }

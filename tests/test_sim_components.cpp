@@ -177,12 +177,12 @@ TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[
 TEST_CASE("PathReferenceModel: eq 18 settles on the commanded speed and stops at the end",
           "[sim]") {
   PathReferenceModel model({1.0}, 1000.0);
-  CHECK(model.jerk(10.0, 0.0) == Approx(10.0));
-  CHECK(model.jerk(10.0, 4.0) == Approx(6.0));  // p_h slows the progression
-  for (int i = 0; i < 2000; ++i) model.step(10.0, 0.0, 0.01);
+  CHECK(model.jerk({10.0}, 0.0) == Approx(10.0));
+  CHECK(model.jerk({10.0}, 4.0) == Approx(6.0));  // p_h slows the progression
+  for (int i = 0; i < 2000; ++i) model.step({10.0}, 0.0, 0.01);
   CHECK(model.state().l_dot_mps == Approx(10.0).margin(1e-4));
   PathReferenceModel stop({1.0}, 50.0);
-  for (int i = 0; i < 3000; ++i) stop.step(5.0, 0.0, 0.01);
+  for (int i = 0; i < 3000; ++i) stop.step({5.0}, 0.0, 0.01);
   CHECK(stop.state().arrived);
   CHECK(stop.state().l_m <= 50.0);
   CHECK(stop.state().l_m == Approx(50.0).margin(0.05));

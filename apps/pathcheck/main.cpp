@@ -30,6 +30,7 @@ struct Options {
   std::string profile_out;
   double accel_max_mps2 = qpath::SpeedProfileOptions{}.accel_max_mps2;
   std::optional<double> start_speed_mps;
+  std::optional<double> jerk_max_mps3;
   std::string output;
   double margin = 0.0;
   double speed_max_mps = qpath::DesignVelocityOptions{}.speed_max_mps;
@@ -49,6 +50,7 @@ void setup(CLI::App& app, Options& o) {
       "  pathcheck paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
       "  pathcheck race_track.csv --vehicle share/vehicles/racer.yaml --vmax\n"
       "  pathcheck paths/race_track.yaml --profile-out prof.csv --accel-max 3 --start-speed 0\n"
+      "  pathcheck paths/race_track.yaml --profile-out p.csv --start-speed 0 --jerk-max 4\n"
       "  pathcheck P.yaml --profile-out - | pathsim P.yaml --profile-in -   (fly the profile)\n"
       "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n\n"
       "Exit codes: 0 feasible, 1 infeasible, 2 usage or input error, 3 internal error.");
@@ -77,6 +79,11 @@ void setup(CLI::App& app, Options& o) {
                  "Tangential acceleration limit of --profile-out [m/s^2]")
       ->check(qpath::apps::within(1e-6, 1e3, "m/s^2"))
       ->capture_default_str();
+  app.add_option("--jerk-max", o.jerk_max_mps3,
+                 "Jerk limit of --profile-out (third order: a profile from hover starts moving, "
+                 "and the CSV gets its planned accel_mps2 and jerk_mps3, which pathsim follows) "
+                 "[m/s^3]; default none")
+      ->check(qpath::apps::within(1e-3, 1e6, "m/s^3"));
   app.add_option("--start-speed", o.start_speed_mps,
                  "Speed at l = 0 for --profile-out (e.g. 0 from hover) [m/s]; default free")
       ->check(qpath::apps::within(0.0, 1e3, "m/s"));
@@ -156,13 +163,16 @@ int run(const Options& o) {
     options.margin = o.margin;
     options.speed_max_mps = o.speed_max_mps;
     options.start_speed_mps = o.start_speed_mps;
+    options.jerk_max_mps3 = o.jerk_max_mps3;
     const qpath::SpeedProfileResult result = qpath::speed_profile(path, vehicle, options);
     qpath::write_speed_profile_csv(result.profile, *profile_file);
-    say(
-        fmt::format("speed profile (accel <= {:.3g} m/s^2, margin {:.3g} %): min {:.3f} m/s, "
-                    "time {:.3f} s; written to {}\n",
-                    o.accel_max_mps2, 100.0 * o.margin, result.min_speed_mps, result.lap_time_s,
-                    o.profile_out == "-" ? "<stdout>" : o.profile_out));
+    say(fmt::format(
+        "speed profile (accel <= {:.3g} m/s^2{}, margin {:.3g} %): min {:.3f} m/s, time {:.3f} "
+        "s (at the largest constant speed: {:.3f} s); written to {}\n",
+        o.accel_max_mps2,
+        o.jerk_max_mps3 ? fmt::format(", jerk <= {:.3g} m/s^3", *o.jerk_max_mps3) : "",
+        100.0 * o.margin, result.min_speed_mps, result.lap_time_s, result.constant_speed_time_s,
+        o.profile_out == "-" ? "<stdout>" : o.profile_out));
     if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;

@@ -2,17 +2,35 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+
+#include "qpath/jerk_limit.hpp"
 
 namespace qpath {
 
-double SpeedProfile::speed_at(double l) const {
-  if (l_m.empty()) return 0.0;
-  if (l <= l_m.front()) return speed_mps.front();
-  if (l >= l_m.back()) return speed_mps.back();
+namespace {
+
+// A column of the profile at l: linear between its points, clamped to the ends.
+double interpolate(const std::vector<double>& l_m, const std::vector<double>& column, double l) {
+  if (l_m.empty() || column.size() != l_m.size()) return 0.0;
+  if (l <= l_m.front()) return column.front();
+  if (l >= l_m.back()) return column.back();
   const auto it = std::upper_bound(l_m.begin(), l_m.end(), l);
   const std::size_t i = static_cast<std::size_t>(it - l_m.begin());
   const double s = (l - l_m[i - 1]) / (l_m[i] - l_m[i - 1]);
-  return speed_mps[i - 1] + s * (speed_mps[i] - speed_mps[i - 1]);
+  return column[i - 1] + s * (column[i] - column[i - 1]);
+}
+
+}  // namespace
+
+double SpeedProfile::speed_at(double l) const {
+  return interpolate(l_m, speed_mps, l);
+}
+double SpeedProfile::accel_at(double l) const {
+  return interpolate(l_m, accel_mps2, l);
+}
+double SpeedProfile::jerk_at(double l) const {
+  return interpolate(l_m, jerk_mps3, l);
 }
 
 namespace {
@@ -66,6 +84,36 @@ std::pair<double, double> thrust_accel_bounds(const SampleGeometry& g, double V,
   return {std::max(0.0, -b + root), std::max(0.0, b + root)};
 }
 
+// The lowest of v within w metres of each point l (around the lap on a closed path): a limit
+// that holds wherever a window of that reach is averaged (a sliding minimum, O(n)).
+std::vector<double> lowest_within(const std::vector<double>& l, const std::vector<double>& v,
+                                  double w, bool closed) {
+  const std::size_t n = l.size();
+  const double length = l.back() - l.front();
+  std::vector<std::pair<double, double>> points;  // (l, v), increasing l
+  for (std::size_t i = 0; closed && i < n; ++i) {
+    if (l[i] - length >= l.front() - w && i + 1 < n) points.emplace_back(l[i] - length, v[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) points.emplace_back(l[i], v[i]);
+  for (std::size_t i = 1; closed && i < n; ++i) {
+    if (l[i] + length <= l.back() + w) points.emplace_back(l[i] + length, v[i]);
+  }
+  std::deque<std::size_t> window;  // indices of points, their v increasing
+  std::vector<double> out(n);
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (; next < points.size() && points[next].first <= l[i] + w; ++next) {
+      while (!window.empty() && points[window.back()].second >= points[next].second) {
+        window.pop_back();
+      }
+      window.push_back(next);
+    }
+    while (points[window.front()].first < l[i] - w) window.pop_front();
+    out[i] = points[window.front()].second;
+  }
+  return out;
+}
+
 }  // namespace
 
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
@@ -82,8 +130,18 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
     result.limit_speed_mps[i] = speed;
     result.limit[i] = limit;
   }
-  std::vector<double> v = result.limit_speed_mps;
   if (n == 0) return result;
+  std::vector<double> l(n);
+  for (std::size_t i = 0; i < n; ++i) l[i] = geometry[i].l_m;
+  const double slowest =
+      *std::min_element(result.limit_speed_mps.begin(), result.limit_speed_mps.end());
+  result.constant_speed_time_s = slowest > 0.0 ? path.length_m() / slowest : INFINITY;
+  std::vector<double> v = result.limit_speed_mps;
+  // Averaging over window_s mixes the speeds of places up to top * window_s apart.
+  const double window_s = o.jerk_max_mps3 ? 2.0 * o.accel_max_mps2 / *o.jerk_max_mps3 : 0.0;
+  if (o.jerk_max_mps3) {
+    v = lowest_within(l, v, *std::max_element(v.begin(), v.end()) * window_s, path.closed);
+  }
   if (o.start_speed_mps) v.front() = std::min(v.front(), *o.start_speed_mps);
   if (o.end_speed_mps) v.back() = std::min(v.back(), *o.end_speed_mps);
   const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
@@ -135,16 +193,21 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
     // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
     v.front() = v.back() = std::min(v.front(), v.back());
   }
-  result.profile.l_m.resize(n);
-  for (std::size_t i = 0; i < n; ++i) result.profile.l_m[i] = geometry[i].l_m;
+  result.profile.l_m = l;
   result.profile.speed_mps = v;
-  result.min_speed_mps = *std::min_element(v.begin(), v.end());
   double time = 0.0;
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double mean = 0.5 * (v[i] + v[i + 1]);
     time += mean > 0.0 ? (geometry[i + 1].l_m - geometry[i].l_m) / mean : INFINITY;
   }
   result.lap_time_s = time;
+  if (o.jerk_max_mps3 && std::isfinite(time)) {
+    const AveragedMotion motion = average_in_time(result.profile, window_s, periodic);
+    result.profile = motion.profile;
+    result.lap_time_s = motion.duration_s;
+  }
+  result.min_speed_mps =
+      *std::min_element(result.profile.speed_mps.begin(), result.profile.speed_mps.end());
   return result;
 }
 

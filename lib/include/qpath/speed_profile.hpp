@@ -5,8 +5,11 @@
 // forward and a backward pass. The pointwise limit at each sample is the top of the lowest
 // feasible constant-speed interval there (eq 5, 8, 12-15); the passes bound l_ddot by
 // accel_max_mps2 and, in closed form, by the maximum thrust with the acceleration included.
-// Jerk is not limited: where the acceleration switches, l_dddot is large (pathsim's reference
-// model, eq 18, smooths the schedule).
+// With jerk_max_mps3 the profile is also third order (bounded jerk, jerk_limit.hpp): the limits
+// are first eroded by the distance the averaging window spans, the passes run under them, and
+// the motion is averaged in time; a profile from hover then starts moving, with its planned
+// acceleration and jerk, which pathsim's reference follows. Without it, where the acceleration
+// switches, l_dddot is large (pathsim's reference model, eq 18, smooths the schedule).
 
 #include <optional>
 #include <vector>
@@ -31,14 +34,24 @@ struct SpeedProfileOptions {
   //! Speed at the end; unset: free (periodic for closed paths).
   std::optional<double> end_speed_mps;
   double scan_step_mps = 0.25;  //!< step of the pointwise search before bisection [m/s]
+  //! Jerk limit |l_dddot| [m/s^3]; unset: none (the acceleration switches at once).
+  std::optional<double> jerk_max_mps3;
 };
 
-//! A speed schedule: speed as a function of arclength, piecewise linear between the points.
+//! A speed schedule: speed as a function of arclength, piecewise linear between the points;
+//! a planned motion (jerk-limited) also gives its acceleration and jerk there.
 struct SpeedProfile {
-  std::vector<double> l_m;        //!< increasing [m]
-  std::vector<double> speed_mps;  //!< >= 0 [m/s]
+  std::vector<double> l_m;         //!< increasing [m]
+  std::vector<double> speed_mps;   //!< >= 0 [m/s]
+  std::vector<double> accel_mps2;  //!< l_ddot at l_m, or empty [m/s^2]
+  std::vector<double> jerk_mps3;   //!< l_dddot at l_m, or empty [m/s^3]
   //! Speed at l (linear interpolation, clamped to the ends) [m/s].
   double speed_at(double l_m) const;
+  //! Whether the profile plans acceleration and jerk (accel_mps2, jerk_mps3 given).
+  bool planned() const { return !accel_mps2.empty() && accel_mps2.size() == l_m.size(); }
+  //! Planned acceleration and jerk at l (linear interpolation, clamped; 0 when not planned).
+  double accel_at(double l_m) const;
+  double jerk_at(double l_m) const;
 };
 
 //! The result of speed_profile: the profile and the pointwise limits it stays under.
@@ -47,6 +60,7 @@ struct SpeedProfileResult {
   std::vector<double> limit_speed_mps;  //!< pointwise constant-speed limit per sample [m/s]
   std::vector<Limit> limit;             //!< which limit sets it (kThrustMax if only the cap)
   double lap_time_s = 0.0;              //!< time to fly the profile [s] (inf if it stops)
+  double constant_speed_time_s = 0.0;   //!< at its largest constant speed (inf if none) [s]
   double min_speed_mps = 0.0;           //!< [m/s]
 };
 

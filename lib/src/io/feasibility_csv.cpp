@@ -40,9 +40,16 @@ std::string speed_profile_csv_header() {
 
 void write_speed_profile_csv(const SpeedProfile& profile, OutputFile& out) {
   fmt::memory_buffer buffer;
-  fmt::format_to(std::back_inserter(buffer), "{}\n", speed_profile_csv_header());
+  const bool planned = profile.planned();
+  fmt::format_to(std::back_inserter(buffer), "{}{}\n", speed_profile_csv_header(),
+                 planned ? ",accel_mps2,jerk_mps3" : "");
   for (std::size_t i = 0; i < profile.l_m.size(); ++i) {
-    fmt::format_to(std::back_inserter(buffer), "{},{}\n", profile.l_m[i], profile.speed_mps[i]);
+    fmt::format_to(std::back_inserter(buffer), "{},{}", profile.l_m[i], profile.speed_mps[i]);
+    if (planned) {
+      fmt::format_to(std::back_inserter(buffer), ",{},{}", profile.accel_mps2[i],
+                     profile.jerk_mps3[i]);
+    }
+    buffer.push_back('\n');
   }
   out.write({buffer.data(), buffer.size()});
 }
@@ -66,7 +73,7 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
   SpeedProfile profile;
   std::size_t pos = 0;
   int line_number = 0;
-  int l_column = -1, v_column = -1;
+  int l_column = -1, v_column = -1, a_column = -1, j_column = -1;
   std::size_t columns = 0;
   while (pos < text.size()) {
     const std::size_t end = text.find('\n', pos);
@@ -85,11 +92,15 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
       for (std::size_t c = 0; c < fields.size(); ++c) {
         if (fields[c] == "l_m") l_column = static_cast<int>(c);
         if (fields[c] == "speed_mps") v_column = static_cast<int>(c);
+        if (fields[c] == "accel_mps2") a_column = static_cast<int>(c);
+        if (fields[c] == "jerk_mps3") j_column = static_cast<int>(c);
       }
-      if (l_column < 0 || v_column < 0) {
+      if (l_column < 0 || v_column < 0 || (a_column < 0) != (j_column < 0)) {
         throw InputError(
             {file, line_number, 1},
-            fmt::format("expected a speed profile CSV with header {}", speed_profile_csv_header()));
+            fmt::format("expected a speed profile CSV with header {} (and, planned, both of "
+                        "accel_mps2,jerk_mps3)",
+                        speed_profile_csv_header()));
       }
       continue;
     }
@@ -97,15 +108,17 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
       throw InputError({file, line_number, 1},
                        fmt::format("expected {} fields, got {}", columns, fields.size()));
     }
-    double values[2] = {0.0, 0.0};
-    const int which[2] = {l_column, v_column};
-    for (int k = 0; k < 2; ++k) {
+    double values[4] = {0.0, 0.0, 0.0, 0.0};
+    const int which[4] = {l_column, v_column, a_column, j_column};
+    const char* names[4] = {"l_m", "speed_mps", "accel_mps2", "jerk_mps3"};
+    for (int k = 0; k < 4; ++k) {
+      if (which[k] < 0) continue;
       const std::string_view f = fields[which[k]];
       const auto [ptr, error] = std::from_chars(f.data(), f.data() + f.size(), values[k]);
       if (error != std::errc() || ptr != f.data() + f.size() || !std::isfinite(values[k])) {
-        throw InputError({file, line_number, column_of(f)},
-                         fmt::format("expected a finite number in column {}, got '{}'",
-                                     k == 0 ? "l_m" : "speed_mps", f));
+        throw InputError(
+            {file, line_number, column_of(f)},
+            fmt::format("expected a finite number in column {}, got '{}'", names[k], f));
       }
     }
     if (values[1] < 0.0 || values[1] > kMaxSpeedMps) {
@@ -119,6 +132,10 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
     }
     profile.l_m.push_back(values[0]);
     profile.speed_mps.push_back(values[1]);
+    if (a_column >= 0) {
+      profile.accel_mps2.push_back(values[2]);
+      profile.jerk_mps3.push_back(values[3]);
+    }
   }
   if (l_column < 0) throw InputError({file, 1, 1}, "empty file; expected a speed profile CSV");
   if (profile.l_m.empty()) throw InputError({file, line_number, 1}, "expected at least one row");

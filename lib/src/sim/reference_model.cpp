@@ -8,26 +8,29 @@ namespace qpath::sim {
 PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, double end_m)
     : config_(config), end_m_(end_m) {}
 
-double PathReferenceModel::effective_speed(double l_dot_des_mps) const {
-  if (!state_.stopping) return l_dot_des_mps;
+SpeedCommand PathReferenceModel::effective(const SpeedCommand& command) const {
+  if (!state_.stopping) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).
-  if (std::abs(state_.l_dot_mps) > 0.2) return 0.0;
-  return 0.25 * config_.omega_v_radps * (end_m_ - state_.l_m);
+  if (std::abs(state_.l_dot_mps) > 0.2) return {};
+  return {0.25 * config_.omega_v_radps * (end_m_ - state_.l_m)};
 }
 
-double PathReferenceModel::jerk(double l_dot_des_mps, double p_h_mps3) const {
+double PathReferenceModel::jerk(const SpeedCommand& command, double p_h_mps3) const {
   const double w = config_.omega_v_radps;
-  return w * w * (effective_speed(l_dot_des_mps) - state_.l_dot_mps) -
-         2.0 * w * state_.l_ddot_mps2 - p_h_mps3;
+  const SpeedCommand u = effective(command);
+  return u.jerk_mps3 + w * w * (u.speed_mps - state_.l_dot_mps) +
+         2.0 * w * (u.accel_mps2 - state_.l_ddot_mps2) - p_h_mps3;
 }
 
-void PathReferenceModel::step(double l_dot_des_mps, double p_h_mps3, double dt_s) {
+void PathReferenceModel::step(const SpeedCommand& command, double p_h_mps3, double dt_s) {
   const double w = config_.omega_v_radps;
-  const double u = effective_speed(l_dot_des_mps);
+  const SpeedCommand u = effective(command);
   // (l, l_dot, l_ddot) with l_dddot from eq 18: linear, so RK4 with held inputs.
   const auto f = [&](const Eigen::Vector3d& x) {
-    return Eigen::Vector3d(x[1], x[2], w * w * (u - x[1]) - 2.0 * w * x[2] - p_h_mps3);
+    return Eigen::Vector3d(
+        x[1], x[2],
+        u.jerk_mps3 + w * w * (u.speed_mps - x[1]) + 2.0 * w * (u.accel_mps2 - x[2]) - p_h_mps3);
   };
   const Eigen::Vector3d x(state_.l_m, state_.l_dot_mps, state_.l_ddot_mps2);
   const Eigen::Vector3d k1 = f(x);

@@ -154,8 +154,8 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
     if (k % control_every == 0) {
       const ReferenceState rs = reference.state();
       const double l = wrap_arclength(path, rs.l_m);
-      const double speed_cmd = commanded_speed(config.speed, t, l);
-      const double l_dddot = reference.jerk(speed_cmd, p_h_previous);  // eq 18, p_h of step k-1
+      const SpeedCommand command = commanded_motion(config.speed, t, l);
+      const double l_dddot = reference.jerk(command, p_h_previous);  // eq 18, p_h of step k-1
       const TrajectoryPoint ref = path_reference(path, l, rs.l_dot_mps, rs.l_ddot_mps2, l_dddot);
       const NdiOutput out =
           controller.step(ref, {x.plant.r_N, x.plant.v_N, a_N, x.plant.q_NB}, dt_control);
@@ -178,14 +178,14 @@ SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& c
       sample.l_ddot_mps2 = rs.l_ddot_mps2;
       sample.l_dddot_mps3 = l_dddot;
       sample.p_h_mps3 = p_h_previous;
-      sample.speed_cmd_mps = speed_cmd;
+      sample.speed_cmd_mps = command.speed_mps;
       sample.reference = ref;
       sample.delta_T_dot_cmd_1ps = out.delta_T_dot_cmd_1ps;
       sample.delta_T_dot_est_1ps = out.thrust.delta_T_dot_est_1ps;
       sample.omega_cmd_B = omega_cmd;
       sample.saturated = out.thrust.saturated;
 
-      reference.step(speed_cmd, p_h_previous, dt_control);
+      reference.step(command, p_h_previous, dt_control);
       p_h_previous = p_h;
       thrust_start = out.thrust.delta_T_start;
       thrust_rate = out.thrust.delta_T_dot_est_1ps;

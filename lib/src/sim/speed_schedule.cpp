@@ -50,18 +50,25 @@ std::vector<std::string_view> split(std::string_view text, char separator) {
 
 }  // namespace
 
+SpeedCommand commanded_motion(const SpeedSchedule& schedule, double t_s, double l_m) {
+  return std::visit(
+      Overloaded{[](const ConstantSpeed& c) { return SpeedCommand{c.speed_mps}; },
+                 [t_s](const SpeedSteps& s) {
+                   double speed = 0.0;
+                   for (const SpeedStep& step : s.steps) {
+                     if (step.t_s > t_s) break;
+                     speed = step.speed_mps;
+                   }
+                   return SpeedCommand{speed};
+                 },
+                 [l_m](const SpeedProfile& p) {
+                   return SpeedCommand{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m)};
+                 }},
+      schedule);
+}
+
 double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m) {
-  return std::visit(Overloaded{[](const ConstantSpeed& c) { return c.speed_mps; },
-                               [t_s](const SpeedSteps& s) {
-                                 double speed = 0.0;
-                                 for (const SpeedStep& step : s.steps) {
-                                   if (step.t_s > t_s) break;
-                                   speed = step.speed_mps;
-                                 }
-                                 return speed;
-                               },
-                               [l_m](const SpeedProfile& p) { return p.speed_at(l_m); }},
-                    schedule);
+  return commanded_motion(schedule, t_s, l_m).speed_mps;
 }
 
 SpeedSteps parse_speed_steps(const std::string& text) {

@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "qpath/path.hpp"
+#include "qpath/sim/speed_schedule.hpp"
 
 namespace qpath::sim {
 
@@ -39,16 +40,19 @@ class PathReferenceModel {
   PathReferenceModel(const ReferenceModelConfig& config, double end_m);
 
   //! eq 18: l_dddot = w_v^2 (l_dot_des - l_dot) - 2 w_v l_ddot - p_h, with the stop rule applied.
-  double jerk(double l_dot_des_mps, double p_h_mps3) const;
-  //! Advances the state by dt (RK4, l_dot_des and p_h held), applying the stop rule.
-  void step(double l_dot_des_mps, double p_h_mps3, double dt_s);
+  //! A planned command (acceleration a_des and jerk j_des) is followed with them as feed-forward,
+  //! l_dddot = j_des + w_v^2 (l_dot_des - l_dot) + 2 w_v (a_des - l_ddot) - p_h: on the plan it is
+  //! the plan, and off it the error decays as eq 18's; from rest it starts with the plan's jerk.
+  double jerk(const SpeedCommand& command, double p_h_mps3) const;
+  //! Advances the state by dt (RK4, the command and p_h held), applying the stop rule.
+  void step(const SpeedCommand& command, double p_h_mps3, double dt_s);
   //! Current progression (l, l_dot, l_ddot) and stop flags.
   const ReferenceState& state() const { return state_; }
   //! Total progression of the flight [m].
   double end_m() const { return end_m_; }
 
  private:
-  double effective_speed(double l_dot_des_mps) const;
+  SpeedCommand effective(const SpeedCommand& command) const;
   ReferenceModelConfig config_;
   double end_m_;
   ReferenceState state_;

@@ -29,6 +29,17 @@ struct SpeedSteps {
 
 using SpeedSchedule = std::variant<ConstantSpeed, SpeedSteps, SpeedProfile>;
 
+//! What the schedule asks of the progression: the speed, and for a planned profile
+//! (jerk-limited, SpeedProfile::planned) the acceleration and jerk that go with it.
+struct SpeedCommand {
+  double speed_mps = 0.0;   //!< l_dot_des [m/s]
+  double accel_mps2 = 0.0;  //!< planned l_ddot, 0 unless planned [m/s^2]
+  double jerk_mps3 = 0.0;   //!< planned l_dddot, 0 unless planned [m/s^3]
+};
+
+//! The command for eq 18 at time t and (wrapped) arclength l.
+SpeedCommand commanded_motion(const SpeedSchedule& schedule, double t_s, double l_m);
+
 //! l_dot_des for eq 18 at time t and (wrapped) arclength l [m/s].
 double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m);
 

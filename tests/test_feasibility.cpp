@@ -273,6 +273,12 @@ TEST_CASE(
   CHECK_FALSE(qpath::check_progression(path, v, qpath::progression_along(path, accel_only.profile))
                   .feasible);
   CHECK(qpath::check_progression(path, v, qpath::progression_along(path, p)).feasible);
+  // Where the thrust's acceleration bound binds (the helix's climbing straight), averaging
+  // would pass it by a little; the profile keeps a wider margin there until it holds.
+  const qpath::Path helix = compile_file("paths/helix.yaml");
+  CHECK(qpath::check_progression(
+            helix, v, qpath::progression_along(helix, qpath::speed_profile(helix, v, o).profile))
+            .feasible);
   CHECK(jerk_limited.lap_time_s > accel_only.lap_time_s);
   CHECK(jerk_limited.lap_time_s < 1.1 * accel_only.lap_time_s);
   CHECK(accel_only.constant_speed_time_s == Approx(path.length_m() / 9.397).epsilon(1e-3));

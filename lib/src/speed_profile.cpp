@@ -136,76 +136,92 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   const double slowest =
       *std::min_element(result.limit_speed_mps.begin(), result.limit_speed_mps.end());
   result.constant_speed_time_s = slowest > 0.0 ? path.length_m() / slowest : INFINITY;
-  std::vector<double> v = result.limit_speed_mps;
-  // Averaging over window_s mixes the speeds of places up to top * window_s apart.
+  // The speeds the profile stays under. Averaging over window_s mixes the speeds of places up
+  // to the fastest times window_s apart.
+  std::vector<double> top = result.limit_speed_mps;
   const double window_s = o.jerk_max_mps3 ? 2.0 * o.accel_max_mps2 / *o.jerk_max_mps3 : 0.0;
   if (o.jerk_max_mps3) {
-    v = lowest_within(l, v, *std::max_element(v.begin(), v.end()) * window_s, path.closed);
+    top = lowest_within(l, top, *std::max_element(top.begin(), top.end()) * window_s, path.closed);
   }
-  if (o.start_speed_mps) v.front() = std::min(v.front(), *o.start_speed_mps);
-  if (o.end_speed_mps) v.back() = std::min(v.back(), *o.end_speed_mps);
+  if (o.start_speed_mps) top.front() = std::min(top.front(), *o.start_speed_mps);
+  if (o.end_speed_mps) top.back() = std::min(top.back(), *o.end_speed_mps);
   const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
-  const auto accel = [&](std::size_t i, double V) {
-    return std::min(o.accel_max_mps2, thrust_accel_bounds(geometry[i], V, vehicle, o.margin).first);
-  };
-  const auto decel = [&](std::size_t i, double V) {
-    return std::min(o.accel_max_mps2,
-                    thrust_accel_bounds(geometry[i], V, vehicle, o.margin).second);
-  };
-  const auto forward = [&] {
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      const double ds = geometry[i + 1].l_m - geometry[i].l_m;
-      // The step's acceleration must suit both of its ends.
-      const double reach = std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds);
-      const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
-      v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
-    }
-  };
-  const auto backward = [&] {
-    for (std::size_t i = n - 1; i > 0; --i) {
-      const double ds = geometry[i].l_m - geometry[i - 1].l_m;
-      const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
-      const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
-      v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
-    }
-  };
-  if (!periodic || n < 2) {
-    forward();
-    backward();
-  } else {
-    // l = 0 and l = L are one place: each pass goes round until its value there is the same at
-    // both ends. A forward lap only lowers v.back() if its chain from v.front() never meets a
-    // limit, and then (accelerations >= 0) v.back() >= v.front(); likewise backward. So a pass
-    // settles in two or three laps; the cap only guards against rounding.
-    constexpr int kMaxLaps = 8;
-    for (int lap = 0; lap < kMaxLaps; ++lap) {
-      v.front() = std::min(v.front(), v.back());
+  // The passes under the limits `top`, with the thrust's acceleration bounds at accel_margin.
+  const auto plan = [&](double accel_margin) {
+    std::vector<double> v = top;
+    const auto accel = [&](std::size_t i, double V) {
+      return std::min(o.accel_max_mps2,
+                      thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).first);
+    };
+    const auto decel = [&](std::size_t i, double V) {
+      return std::min(o.accel_max_mps2,
+                      thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).second);
+    };
+    const auto forward = [&] {
+      for (std::size_t i = 0; i + 1 < n; ++i) {
+        const double ds = geometry[i + 1].l_m - geometry[i].l_m;
+        // The step's acceleration must suit both of its ends.
+        const double reach = std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds);
+        const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
+        v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
+      }
+    };
+    const auto backward = [&] {
+      for (std::size_t i = n - 1; i > 0; --i) {
+        const double ds = geometry[i].l_m - geometry[i - 1].l_m;
+        const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
+        const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
+        v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
+      }
+    };
+    if (!periodic || n < 2) {
       forward();
-      if (v.back() >= v.front()) break;
-    }
-    // Lowering the end keeps every forward step; the backward pass then brakes into it.
-    v.back() = std::min(v.back(), v.front());
-    for (int lap = 0; lap < kMaxLaps; ++lap) {
-      v.back() = std::min(v.back(), v.front());
       backward();
-      if (v.front() >= v.back()) break;
+    } else {
+      // l = 0 and l = L are one place: each pass goes round until its value there is the same at
+      // both ends. A forward lap only lowers v.back() if its chain from v.front() never meets a
+      // limit, and then (accelerations >= 0) v.back() >= v.front(); likewise backward. So a pass
+      // settles in two or three laps; the cap only guards against rounding.
+      constexpr int kMaxLaps = 8;
+      for (int lap = 0; lap < kMaxLaps; ++lap) {
+        v.front() = std::min(v.front(), v.back());
+        forward();
+        if (v.back() >= v.front()) break;
+      }
+      // Lowering the end keeps every forward step; the backward pass then brakes into it.
+      v.back() = std::min(v.back(), v.front());
+      for (int lap = 0; lap < kMaxLaps; ++lap) {
+        v.back() = std::min(v.back(), v.front());
+        backward();
+        if (v.front() >= v.back()) break;
+      }
+      // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
+      v.front() = v.back() = std::min(v.front(), v.back());
     }
-    // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
-    v.front() = v.back() = std::min(v.front(), v.back());
+    AveragedMotion planned{{l, v, {}, {}}, 0.0};
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double mean = 0.5 * (v[i] + v[i + 1]);
+      planned.duration_s += mean > 0.0 ? (geometry[i + 1].l_m - geometry[i].l_m) / mean : INFINITY;
+    }
+    if (o.jerk_max_mps3 && std::isfinite(planned.duration_s)) {
+      planned = average_in_time(planned.profile, window_s, periodic);
+    }
+    return planned;
+  };
+  AveragedMotion planned = plan(o.margin);
+  // Averaging mixes the thrust's acceleration bounds of neighbouring speeds, so where they bind
+  // the mean may pass them by a little: the passes then keep a wider margin there, doubled
+  // until the averaged profile keeps the margin asked for (on the race track, the helix: at most
+  // one round).
+  for (double extra = 1e-3; o.jerk_max_mps3 && planned.profile.planned() && extra < 0.2;
+       extra *= 2.0) {
+    const CheckReport check = check_progression(
+        path, vehicle, progression_along(path, planned.profile), {options.margin, false});
+    if (check.feasible) break;
+    planned = plan(o.margin + extra);
   }
-  result.profile.l_m = l;
-  result.profile.speed_mps = v;
-  double time = 0.0;
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double mean = 0.5 * (v[i] + v[i + 1]);
-    time += mean > 0.0 ? (geometry[i + 1].l_m - geometry[i].l_m) / mean : INFINITY;
-  }
-  result.lap_time_s = time;
-  if (o.jerk_max_mps3 && std::isfinite(time)) {
-    const AveragedMotion motion = average_in_time(result.profile, window_s, periodic);
-    result.profile = motion.profile;
-    result.lap_time_s = motion.duration_s;
-  }
+  result.profile = planned.profile;
+  result.lap_time_s = planned.duration_s;
   result.min_speed_mps =
       *std::min_element(result.profile.speed_mps.begin(), result.profile.speed_mps.end());
   return result;

@@ -1,4 +1,5 @@
-# Closed-loop simulation (pathsim): plant, rate loop, wind, NDI controller, reference model, PCH.
+# Closed-loop simulation (pathsim): plant, rate loop, wind, NDI controller, reference model, PCH;
+# and the trajectory in time with its flatness feed-forward (pathcheck --trajectory).
 target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/plant.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/rate_loop.cpp
@@ -10,4 +11,6 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/path_projection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/simulator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/sim_log_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/trajectory.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/trajectory_csv.cpp
 )

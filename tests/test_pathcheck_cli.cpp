@@ -105,6 +105,39 @@ TEST_CASE("pathcheck: path CSV from stdin, -o requirements, --profile", "[pathch
   CHECK_THAT(back.err, Catch::Contains("FEASIBLE"));
 }
 
+TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", "[pathcheck]") {
+  const std::string dir = QPATH_BINARY_DIR;
+  const std::string pid = std::to_string(::getpid());
+  const std::string traj = dir + "/pathcheck_cli_trajectory_" + pid + ".csv";
+  const std::string prof = dir + "/pathcheck_cli_jerk_profile_" + pid + ".csv";
+  const Run r = run(kTrack + " --profile-out " + prof + " --start-speed 0 --jerk-max 4" +
+                    " --trajectory " + traj + " --rate 50 --yaw align");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Contains("jerk <= 4 m/s^3"));
+  CHECK_THAT(r.err, Catch::Contains("at the largest constant speed: 22.801 s"));
+  CHECK_THAT(r.err, Catch::Contains("trajectory: 1271 samples at 50 Hz, 25.390 s"));
+  CHECK(qpath::read_text_file(prof).rfind("l_m,speed_mps,accel_mps2,jerk_mps3\n", 0) == 0);
+  const std::string text = qpath::read_text_file(traj);
+  CHECK(text.rfind("t_s,l_m,l_dot_mps,x_m,y_m,z_m,vx_mps,", 0) == 0);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 1272);  // header + samples
+  // The profile read back gives the same trajectory, byte for byte.
+  const std::string again = dir + "/pathcheck_cli_trajectory_again_" + pid + ".csv";
+  CHECK(run(kTrack + " --profile-in " + prof + " --trajectory " + again + " --rate 50 --yaw align")
+            .code == 0);
+  CHECK(qpath::read_text_file(again) == text);
+  // No motion, or one that stops: exit 2, and the file from before is left as it was.
+  const Run none = run(kTrack + " --vmax --trajectory " + traj);
+  CHECK(none.code == 2);
+  CHECK_THAT(none.err, Catch::Contains("--trajectory needs a motion"));
+  const Run stopped = run(kTrack + " --speed 0 --trajectory " + traj);
+  CHECK(stopped.code == 2);
+  CHECK_THAT(stopped.err, Catch::Contains("the speed profile stops at l = 0.000 m"));
+  CHECK(qpath::read_text_file(traj) == text);
+  CHECK(run(kTrack + " --speed 8 --trajectory " + traj + " --rate 0").code == 2);
+  for (const std::string& f : {traj, prof, again}) std::remove(f.c_str());
+}
+
 TEST_CASE("pathcheck: usage and input errors exit 2", "[pathcheck]") {
   // Numbers that are not numbers, or beyond anything that flies, never pass as FEASIBLE.
   for (const char* flags : {"--speed nan", "--speed 1e155", "--vmax --speed-max 1e308",

@@ -15,9 +15,11 @@
 #include "qpath/io/feasibility_mcap.hpp"
 #include "qpath/io/path_input.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/trajectory_csv.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/speed_profile.hpp"
+#include "qpath/trajectory.hpp"
 
 namespace {
 
@@ -32,6 +34,9 @@ struct Options {
   std::optional<double> start_speed_mps;
   std::optional<double> jerk_max_mps3;
   std::string output;
+  std::string trajectory;
+  double rate_hz = qpath::TrajectoryOptions{}.rate_hz;
+  std::string yaw = "zero";
   double margin = 0.0;
   double speed_max_mps = qpath::DesignVelocityOptions{}.speed_max_mps;
   std::optional<double> step_m;
@@ -52,7 +57,8 @@ void setup(CLI::App& app, Options& o) {
       "  pathcheck paths/race_track.yaml --profile-out prof.csv --accel-max 3 --start-speed 0\n"
       "  pathcheck paths/race_track.yaml --profile-out p.csv --start-speed 0 --jerk-max 4\n"
       "  pathcheck P.yaml --profile-out - | pathsim P.yaml --profile-in -   (fly the profile)\n"
-      "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n\n"
+      "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n"
+      "  pathcheck paths/race_track.yaml --speed 8 --trajectory traj.csv --rate 50 --yaw align\n\n"
       "Exit codes: 0 feasible, 1 infeasible, 2 usage or input error, 3 internal error.");
   app.add_option("path", o.input,
                  "Path script (.yaml) or path CSV (.csv, or detected by its header); '-' reads "
@@ -91,6 +97,20 @@ void setup(CLI::App& app, Options& o) {
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
                  "speed or profile checked ('-' = stdout)")
       ->check(qpath::apps::non_empty_name());
+  app.add_option("--trajectory", o.trajectory,
+                 "Write the path as a function of time (CSV: t, position, velocity, acceleration, "
+                 "jerk in NED; yaw, attitude quaternion, normalized thrust and body rates, the "
+                 "flatness feed-forward) for the motion checked: --speed, --profile-in or the "
+                 "computed --profile-out ('-' = stdout)")
+      ->check(qpath::apps::non_empty_name());
+  app.add_option("--rate", o.rate_hz, "Samples per second of --trajectory [Hz]")
+      ->check(qpath::apps::within(1e-3, 1e6, "Hz"))
+      ->capture_default_str();
+  app.add_option("--yaw", o.yaw,
+                 "Yaw of --trajectory: zero (zero yaw rate, body x along the start's direction) "
+                 "or align (body x with the path), as pathsim's")
+      ->check(CLI::IsMember({"zero", "align"}))
+      ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
   qpath::apps::add_margin_option(app, o.margin, "in the check, --vmax and --profile-out");
   app.add_option("--speed-max", o.speed_max_mps,
@@ -115,20 +135,26 @@ int run(const Options& o) {
   if (!o.output.empty() && !o.speed_mps && o.profile_in.empty() && o.profile_out.empty()) {
     throw qpath::InputError("-o needs a motion to check: --speed, --profile-in or --profile-out");
   }
+  if (!o.trajectory.empty() && !o.speed_mps && o.profile_in.empty() && o.profile_out.empty()) {
+    throw qpath::InputError("--trajectory needs a motion: --speed, --profile-in or --profile-out");
+  }
   qpath::apps::check_one_dash(
       {{"PATH", o.input}, {"--vehicle", o.vehicle}, {"--profile-in", o.profile_in}},
       "standard input");
-  qpath::apps::check_one_dash({{"-o", o.output}, {"--profile-out", o.profile_out}},
-                              "standard output");
+  qpath::apps::check_one_dash(
+      {{"-o", o.output}, {"--profile-out", o.profile_out}, {"--trajectory", o.trajectory}},
+      "standard output");
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   const qpath::Path path = qpath::load_path_input(o.input, generate);
   // Outputs are opened first and committed together at the end: a failure changes none of them.
-  qpath::refuse_overwriting_inputs({o.output, o.profile_out}, {o.input, o.vehicle, o.profile_in});
-  std::optional<qpath::OutputFile> profile_file, requirements_file;
+  qpath::refuse_overwriting_inputs({o.output, o.profile_out, o.trajectory},
+                                   {o.input, o.vehicle, o.profile_in});
+  std::optional<qpath::OutputFile> profile_file, requirements_file, trajectory_file;
   if (!o.profile_out.empty()) profile_file.emplace(o.profile_out);
   if (!o.output.empty()) requirements_file.emplace(o.output);
+  if (!o.trajectory.empty()) trajectory_file.emplace(o.trajectory);
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
   if (!o.profile_in.empty()) profile_in = qpath::load_speed_profile(o.profile_in);
@@ -156,6 +182,7 @@ int run(const Options& o) {
   }
 
   std::optional<qpath::SpeedProfile> profile;
+  std::optional<qpath::SpeedProfile> computed;  // by --profile-out
   std::string motion;
   if (!o.profile_out.empty()) {
     qpath::SpeedProfileOptions options;
@@ -174,6 +201,7 @@ int run(const Options& o) {
         100.0 * o.margin, result.min_speed_mps, result.lap_time_s, result.constant_speed_time_s,
         o.profile_out == "-" ? "<stdout>" : o.profile_out));
     if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
+    computed = result.profile;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;
       motion = "the speed profile above";
@@ -207,8 +235,23 @@ int run(const Options& o) {
     }
     if (!report.feasible) code = qpath::apps::kInfeasible;
   }
+  if (trajectory_file) {
+    qpath::TrajectoryOptions options;
+    options.rate_hz = o.rate_hz;
+    options.yaw = *qpath::sim::parse_yaw_mode(o.yaw);
+    const qpath::SpeedProfile flown = o.speed_mps
+                                          ? qpath::constant_speed_profile(path, *o.speed_mps)
+                                          : (profile_in ? *profile_in : *computed);
+    const std::vector<qpath::TrajectorySample> trajectory =
+        qpath::time_parameterize(path, vehicle, flown, options);
+    qpath::write_trajectory_csv(trajectory, *trajectory_file);
+    say(fmt::format("trajectory: {} samples at {:g} Hz, {:.3f} s; written to {}\n",
+                    trajectory.size(), o.rate_hz, trajectory.empty() ? 0.0 : trajectory.back().t_s,
+                    o.trajectory == "-" ? "<stdout>" : o.trajectory));
+  }
   if (profile_file) profile_file->commit();
   if (requirements_file) requirements_file->commit();
+  if (trajectory_file) trajectory_file->commit();
   if (!o.quiet) qpath::apps::message("{}", report_text);
   return code;
 }

@@ -1,0 +1,152 @@
+// The trajectory in time (pathcheck --trajectory): its derivatives agree with finite differences
+// of what it samples, the attitude and thrust are the flatness feed-forward of eq 12-14, and
+// its times are the profile's.
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/trajectory.hpp"
+
+namespace {
+
+qpath::Path compile_file(const std::string& relative) {
+  return qpath::generate_path(qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/" + relative));
+}
+
+// Worst |central difference of f - derivative g| over the interior samples, relative to the
+// largest |g| (plus 1).
+template <class F, class G>
+double worst_difference(const std::vector<qpath::TrajectorySample>& s, F f, G g) {
+  double worst = 0.0, scale = 1.0;
+  for (std::size_t k = 1; k + 2 < s.size(); ++k) {
+    const Eigen::Vector3d d = (f(s[k + 1]) - f(s[k - 1])) / (s[k + 1].t_s - s[k - 1].t_s);
+    worst = std::max(worst, (d - g(s[k])).norm());
+    scale = std::max(scale, g(s[k]).norm());
+  }
+  return worst / scale;
+}
+
+// Checks every invariant of a trajectory, and its body rates and thrust rate against the
+// finite differences of its attitude and thrust.
+void check_trajectory(const std::vector<qpath::TrajectorySample>& s, const qpath::Vehicle& v,
+                      double rate_hz) {
+  REQUIRE(s.size() > 10);
+  const double dt = 1.0 / rate_hz;
+  for (std::size_t k = 0; k + 1 < s.size(); ++k) {
+    if (std::abs(s[k + 1].t_s - s[k].t_s - dt) > 1e-9 && k + 2 < s.size()) FAIL("time step " << k);
+  }
+  using S = qpath::TrajectorySample;
+  // Velocity, acceleration, jerk: the time derivatives of what comes before (O(dt^2)).
+  CHECK(worst_difference(
+            s, [](const S& x) { return x.r_N; }, [](const S& x) { return x.v_N; }) < 2e-3);
+  CHECK(worst_difference(
+            s, [](const S& x) { return x.v_N; }, [](const S& x) { return x.a_N; }) < 2e-2);
+  const Eigen::Vector3d gravity(0.0, 0.0, v.gravity_mps2);
+  double worst_rate = 0.0, worst_thrust_rate = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const S& x = s[k];
+    INFO("sample " << k << " at t = " << x.t_s);
+    REQUIRE(std::abs(x.q_NB.norm() - 1.0) < 1e-12);
+    // eq 12: the thrust along -z_B with delta_T = |a - g + c_d v| / |a_z|.
+    const Eigen::Vector3d t = x.a_N - gravity + v.c_d_1ps * x.v_N;
+    CHECK(x.delta_T == Approx(t.norm() / std::abs(v.a_z_mps2)).epsilon(1e-12));
+    CHECK((x.q_NB * Eigen::Vector3d::UnitZ() + t.normalized()).norm() < 1e-9);
+    // (A jerk-limited plan's jerk steps, and the body rates with it: not across a step.)
+    const bool smooth =
+        k > 0 && k + 1 < s.size() && std::abs(s[k + 1].l_dddot_mps3 - s[k - 1].l_dddot_mps3) < 1e-9;
+    if (smooth) {
+      // Body rates from the attitude: q_k^-1 q_k+1 = (1, omega dt / 2) at the midpoint.
+      const Eigen::Quaterniond dq = x.q_NB.conjugate() * s[k + 1].q_NB;
+      const Eigen::Vector3d omega = 2.0 * dq.vec() * (dq.w() < 0 ? -1.0 : 1.0) / dt;
+      worst_rate =
+          std::max(worst_rate, (omega - 0.5 * (x.omega_B_radps + s[k + 1].omega_B_radps)).norm());
+      const double thrust_rate = (s[k + 1].delta_T - s[k - 1].delta_T) / (2.0 * dt);
+      worst_thrust_rate = std::max(worst_thrust_rate, std::abs(thrust_rate - x.delta_T_dot_1ps));
+    }
+  }
+  WARN("body rates vs the attitude's differences: worst " << worst_rate << " rad/s; thrust rate "
+                                                          << worst_thrust_rate << " 1/s");
+  // The differences' error is O(dt^2) (about 350 dt^2 on these paths, where the curvature's
+  // third derivative steps at the clothoids' ends); a wrong term would be O(0.1-1) rad/s.
+  CHECK(worst_rate < 1000.0 * dt * dt);
+  CHECK(worst_thrust_rate < 1000.0 * dt * dt);
+}
+
+}  // namespace
+
+TEST_CASE("time_parameterize: at constant speed, flatness and finite differences agree",
+          "[trajectory]") {
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  for (const qpath::sim::YawMode yaw :
+       {qpath::sim::YawMode::kZeroRate, qpath::sim::YawMode::kAlignWithPath}) {
+    qpath::TrajectoryOptions o;
+    o.rate_hz = 200.0;
+    o.yaw = yaw;
+    const auto s = qpath::time_parameterize(path, v, qpath::constant_speed_profile(path, 8.0), o);
+    check_trajectory(s, v, o.rate_hz);
+    // One lap at 8 m/s takes L / 8; on the first straight (level) the thrust is the closed form.
+    CHECK(s.back().t_s == Approx(path.length_m() / 8.0).epsilon(1e-12));
+    CHECK(s.back().l_m == Approx(path.length_m()).epsilon(1e-12));
+    CHECK(s[1].delta_T ==
+          Approx(std::hypot(v.gravity_mps2, v.c_d_1ps * 8.0) / std::abs(v.a_z_mps2)));
+    if (yaw == qpath::sim::YawMode::kAlignWithPath) {
+      // Body x stays in the plane of the path direction and z_B.
+      for (const auto& x : s) {
+        const Eigen::Matrix3d R = x.q_NB.toRotationMatrix();
+        const Eigen::Vector3d T = x.v_N.normalized();
+        CHECK(std::abs(T.dot(R.col(1))) < 1e-9);
+      }
+    } else {
+      for (const auto& x : s) CHECK(x.omega_B_radps.z() == 0.0);
+    }
+  }
+}
+
+TEST_CASE("time_parameterize: seeded random jerk-limited profiles from hover on 3D paths",
+          "[trajectory]") {
+  const qpath::Vehicle v;
+  std::mt19937 random(1217);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml", "paths/mixed_3d.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    qpath::SpeedProfileOptions p;
+    p.start_speed_mps = 0.0;
+    p.accel_max_mps2 = 1.0 + 2.0 * uniform(random);
+    p.jerk_max_mps3 = 2.0 + 6.0 * uniform(random);
+    const qpath::SpeedProfileResult profile = qpath::speed_profile(path, v, p);
+    qpath::TrajectoryOptions o;
+    o.rate_hz = 100.0 + 200.0 * uniform(random);
+    INFO(name << ": accel " << p.accel_max_mps2 << ", jerk " << *p.jerk_max_mps3 << ", rate "
+              << o.rate_hz);
+    const auto s = qpath::time_parameterize(path, v, profile.profile, o);
+    check_trajectory(s, v, o.rate_hz);
+    // It starts at rest with the plan's jerk, takes the profile's time and ends at the end.
+    CHECK(s.front().l_dot_mps == 0.0);
+    CHECK(s.back().t_s == Approx(profile.lap_time_s).epsilon(1e-6));
+    CHECK(s.back().l_m == Approx(path.length_m()).epsilon(1e-12));
+    // Its jerk along the path stays within the limit (the plan's own).
+    for (std::size_t k = 1; k + 1 < s.size(); ++k) {
+      const double l_ddot = [&](std::size_t i) {
+        return (s[i + 1].l_dot_mps - s[i - 1].l_dot_mps) / (s[i + 1].t_s - s[i - 1].t_s);
+      }(k);
+      if (std::abs(l_ddot) > p.accel_max_mps2 * 1.01) FAIL("l_ddot " << l_ddot << " at " << k);
+    }
+  }
+}
+
+TEST_CASE("time_parameterize: a profile that stops before the end is an error", "[trajectory]") {
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  qpath::SpeedProfile p;
+  p.l_m = {0.0, 10.0, 20.0, path.length_m()};
+  p.speed_mps = {5.0, 0.0, 0.0, 5.0};
+  CHECK_THROWS_WITH(qpath::time_parameterize(path, v, p),
+                    Catch::StartsWith("the speed profile stops at l = 10.000 m before the end"));
+  CHECK_THROWS_WITH(qpath::time_parameterize(path, v, qpath::constant_speed_profile(path, 0.0)),
+                    Catch::StartsWith("the speed profile stops at l = 0.000 m"));
+}

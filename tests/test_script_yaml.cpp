@@ -138,6 +138,10 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
       {"climb past vertical", head + "  - climb: {by_deg: 100}\n",
        "bad.yaml:2:5: climb would reach 100 deg"},
       {"invalid YAML", head + "  - straight: {length_m: 1\n", "bad.yaml:3:1: invalid YAML"},
+      // (yaml-cpp 0.7's LoadAll never returns on a stream its next token stops; fuzz_script.)
+      {"a lone comma", "# a comment\n,\n", "bad.yaml:2:1: invalid YAML: unexpected ','"},
+      {"a second document", head + "  - straight: {length_m: 1}\n---\nname: x\n",
+       "bad.yaml:4:1: a second YAML document; expected one per file"},
       {"not a mapping", "- 1\n- 2\n", "bad.yaml:1:1: expected a mapping with at least"},
       {"too many samples", head + "  - straight: {length_m: 1000}\n  - straight: {length_m: 1e6}\n",
        "bad.yaml:3:5: the path would need 1.001e+08 samples at step 0.01 m, more than the limit"},

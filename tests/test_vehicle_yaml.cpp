@@ -97,6 +97,9 @@ TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
   }
   SECTION("invalid YAML") {
     CHECK_THAT(error_of("name: [a\n"), Catch::StartsWith("v.yaml:"));
+    // (yaml-cpp 0.7's LoadAll never returns on these; found by fuzz_vehicle.)
+    CHECK(error_of(",\n") == "v.yaml:1:1: invalid YAML: unexpected ','");
+    CHECK(error_of("# a comment\n,omma: 1\n") == "v.yaml:2:1: invalid YAML: unexpected ','");
   }
   SECTION("not a mapping") {
     CHECK_THAT(error_of("- 1\n"), Catch::StartsWith("v.yaml:1:1"));

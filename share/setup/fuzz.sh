@@ -16,8 +16,11 @@ for target in script vehicle path_csv speed_profile repl; do
   (cd "$work" && "$top/build-san/tests/fuzz/fuzz_$target" -max_total_time="$seconds" \
       -max_len=65536 -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 "$corpus" 2>&1 |
       grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|==|SUMMARY)" || true)
-  if ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* >/dev/null 2>&1; then
-    echo "fuzz_$target found a failing input: $(ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* 2>/dev/null)"
+  # (Each kind on its own: one ls of the three globs fails, and so said nothing, unless all
+  # three kinds were there.)
+  failing=$(compgen -G "$work/crash-*"; compgen -G "$work/timeout-*"; compgen -G "$work/oom-*") || true
+  if [[ -n "$failing" ]]; then
+    echo "fuzz_$target found a failing input: $failing"
     exit 1
   fi
 done

@@ -1,10 +1,13 @@
 #include "qpath/io/yaml_fields.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <vector>
 
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 namespace qpath {
 
@@ -28,17 +31,60 @@ SourceLocation deep_nesting_place(const std::string& text, const std::string& fi
   return {file, 1, 1};
 }
 
+// Where each document of a YAML stream starts, and where its root node is (the parser's other
+// events are not needed).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts, roots;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
 }  // namespace
 
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
-    if (documents.size() > 1) {
-      const YAML::Mark at = documents[1].Mark();
-      throw InputError({file_name, at.line + 1, at.column + 1},
+    // The documents are counted first, two at most: yaml-cpp 0.7's LoadAll never returns (and
+    // allocates without end) on a stream whose next token no document takes, such as ",": its
+    // parser then reports one empty document after another at the same place.
+    std::istringstream stream(yaml_text);
+    YAML::Parser parser(stream);
+    DocumentStarts starts;
+    for (int d = 0; d < 2 && parser.HandleNextDocument(starts); ++d) {
+    }
+    if (starts.starts.size() > 1) {
+      const YAML::Mark at = starts.starts[1];
+      if (at.pos == starts.starts[0].pos && at.pos >= 0 &&
+          static_cast<std::size_t>(at.pos) < yaml_text.size()) {
+        throw InputError({file_name, at.line + 1, at.column + 1},
+                         fmt::format("invalid YAML: unexpected '{}'", yaml_text[at.pos]));
+      }
+      const YAML::Mark root = starts.roots.size() > 1 ? starts.roots[1] : at;
+      throw InputError({file_name, root.line + 1, root.column + 1},
                        "a second YAML document; expected one per file (no '---' in between)");
     }
-    return documents.empty() ? YAML::Node() : documents.front();
+    return starts.starts.empty() ? YAML::Node() : YAML::Load(yaml_text);
   } catch (const YAML::DeepRecursion& e) {
     constexpr int kDepth = 100;  // far deeper than any script or vehicle file, far below 2000
     throw InputError(deep_nesting_place(yaml_text, file_name, kDepth),

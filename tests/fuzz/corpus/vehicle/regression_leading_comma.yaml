@@ -1,0 +1,3 @@
+,omma~ds:
+ ­  straight:nul {len‰thands:
+ ­  st:_m -5}

@@ -28,3 +28,4 @@ target_link_libraries(qpath
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/mission.cmake)

@@ -30,6 +30,7 @@ qpath_test(test_path_solver test_path_solver.cpp)
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/mission.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/docs.cmake OPTIONAL)
 
 if(QPATH_BUILD_BENCHMARKS)

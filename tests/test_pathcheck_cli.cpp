@@ -135,6 +135,19 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
   CHECK_THAT(stopped.err, Catch::Contains("the speed profile stops at l = 0.000 m"));
   CHECK(qpath::read_text_file(traj) == text);
   CHECK(run(kTrack + " --speed 8 --trajectory " + traj + " --rate 0").code == 2);
+  // A mission needs its origin; a bad origin is named.
+  const std::string plan = dir + "/pathcheck_cli_mission_" + pid + ".plan";
+  const Run no_origin = run(kTrack + " --speed 8 --trajectory " + plan);
+  CHECK(no_origin.code == 2);
+  CHECK_THAT(no_origin.err, Catch::Contains("needs --origin LAT,LON,ALT"));
+  CHECK(run(kTrack + " --speed 8 --trajectory " + plan + " --origin 47,8").code == 2);
+  const Run mission =
+      run(kTrack + " --speed 8 --trajectory " + plan + " --origin 47.3977,8.5456,488");
+  INFO(mission.err);
+  CHECK(mission.code == 0);
+  CHECK_THAT(mission.err, Catch::Contains("mission: 40 waypoints"));
+  CHECK(qpath::read_text_file(plan).rfind("{\n  \"fileType\": \"Plan\"", 0) == 0);
+  std::remove(plan.c_str());
   for (const std::string& f : {traj, prof, again}) std::remove(f.c_str());
 }
 

@@ -13,10 +13,12 @@
 #include "qpath/feasibility.hpp"
 #include "qpath/io/feasibility_csv.hpp"
 #include "qpath/io/feasibility_mcap.hpp"
+#include "qpath/io/mission_qgc.hpp"
 #include "qpath/io/path_input.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/trajectory_csv.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/mission.hpp"
 #include "qpath/path_generator.hpp"
 #include "qpath/speed_profile.hpp"
 #include "qpath/trajectory.hpp"
@@ -37,6 +39,10 @@ struct Options {
   std::string trajectory;
   double rate_hz = qpath::TrajectoryOptions{}.rate_hz;
   std::string yaw = "zero";
+  std::string trajectory_format = "auto";
+  std::string origin;
+  qpath::MissionOptions mission;
+  double speed_step_mps = 0.5;
   double margin = 0.0;
   double speed_max_mps = qpath::DesignVelocityOptions{}.speed_max_mps;
   std::optional<double> step_m;
@@ -58,7 +64,9 @@ void setup(CLI::App& app, Options& o) {
       "  pathcheck paths/race_track.yaml --profile-out p.csv --start-speed 0 --jerk-max 4\n"
       "  pathcheck P.yaml --profile-out - | pathsim P.yaml --profile-in -   (fly the profile)\n"
       "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n"
-      "  pathcheck paths/race_track.yaml --speed 8 --trajectory traj.csv --rate 50 --yaw align\n\n"
+      "  pathcheck paths/race_track.yaml --speed 8 --trajectory traj.csv --rate 50 --yaw align\n"
+      "  pathcheck paths/race_track.yaml --speed 8 --trajectory lap.plan --origin "
+      "47.3977,8.5456,488\n\n"
       "Exit codes: 0 feasible, 1 infeasible, 2 usage or input error, 3 internal error.");
   app.add_option("path", o.input,
                  "Path script (.yaml) or path CSV (.csv, or detected by its header); '-' reads "
@@ -101,7 +109,8 @@ void setup(CLI::App& app, Options& o) {
                  "Write the path as a function of time (CSV: t, position, velocity, acceleration, "
                  "jerk in NED; yaw, attitude quaternion, normalized thrust and body rates, the "
                  "flatness feed-forward) for the motion checked: --speed, --profile-in or the "
-                 "computed --profile-out ('-' = stdout)")
+                 "computed --profile-out ('-' = stdout); FILE.plan or FILE.waypoints: a "
+                 "QGroundControl mission of it instead (with --origin)")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--rate", o.rate_hz, "Samples per second of --trajectory [Hz]")
       ->check(qpath::apps::within(1e-3, 1e6, "Hz"))
@@ -110,6 +119,26 @@ void setup(CLI::App& app, Options& o) {
                  "Yaw of --trajectory: zero (zero yaw rate, body x along the start's direction) "
                  "or align (body x with the path), as pathsim's")
       ->check(CLI::IsMember({"zero", "align"}))
+      ->capture_default_str();
+  app.add_option("--trajectory-format", o.trajectory_format,
+                 "Format of --trajectory: csv, plan (QGroundControl mission, JSON), waypoints "
+                 "(QGC WPL 110, ArduPilot), or auto: by the file's extension (.plan, "
+                 ".waypoints; else csv)")
+      ->check(CLI::IsMember({"auto", "csv", "plan", "waypoints"}))
+      ->capture_default_str();
+  app.add_option("--origin", o.origin,
+                 "Geodetic origin of local NED for a mission: LAT,LON,ALT (WGS-84 deg, deg; the "
+                 "home altitude in m), e.g. 47.3977,8.5456,488");
+  app.add_option("--waypoint-spacing", o.mission.spacing_m, "Longest leg of a mission [m]")
+      ->check(qpath::apps::within(1e-3, 1e6, "m"))
+      ->capture_default_str();
+  app.add_option("--chord-tolerance", o.mission.chord_tolerance_m,
+                 "Largest distance of the path from a mission's legs [m]")
+      ->check(qpath::apps::within(1e-4, 1e3, "m"))
+      ->capture_default_str();
+  app.add_option("--speed-step", o.speed_step_mps,
+                 "A mission changes speed where a leg's differs by this much [m/s]")
+      ->check(qpath::apps::within(0.0, 1e3, "m/s"))
       ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
   qpath::apps::add_margin_option(app, o.margin, "in the check, --vmax and --profile-out");
@@ -128,6 +157,18 @@ void setup(CLI::App& app, Options& o) {
                "still printed");
 }
 
+// The format of --trajectory: as given, or by the file's extension.
+std::string resolved_trajectory_format(const Options& o) {
+  if (o.trajectory_format != "auto") return o.trajectory_format;
+  const auto ends_with = [&o](const std::string& suffix) {
+    return o.trajectory.size() >= suffix.size() &&
+           o.trajectory.compare(o.trajectory.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends_with(".plan")) return "plan";
+  if (ends_with(".waypoints")) return "waypoints";
+  return "csv";
+}
+
 int run(const Options& o) {
   if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
     throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile-out");
@@ -144,6 +185,14 @@ int run(const Options& o) {
   qpath::apps::check_one_dash(
       {{"-o", o.output}, {"--profile-out", o.profile_out}, {"--trajectory", o.trajectory}},
       "standard output");
+  const std::string trajectory_format = resolved_trajectory_format(o);
+  std::optional<qpath::GeodeticOrigin> origin;
+  if (!o.origin.empty()) origin = qpath::parse_geodetic_origin(o.origin);
+  if (trajectory_format != "csv" && !o.trajectory.empty() && !origin) {
+    throw qpath::InputError(fmt::format(
+        "--trajectory {} (a mission) needs --origin LAT,LON,ALT: where local NED (0, 0, 0) is",
+        o.trajectory));
+  }
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
@@ -244,10 +293,26 @@ int run(const Options& o) {
                                           : (profile_in ? *profile_in : *computed);
     const std::vector<qpath::TrajectorySample> trajectory =
         qpath::time_parameterize(path, vehicle, flown, options);
-    qpath::write_trajectory_csv(trajectory, *trajectory_file);
-    say(fmt::format("trajectory: {} samples at {:g} Hz, {:.3f} s; written to {}\n",
-                    trajectory.size(), o.rate_hz, trajectory.empty() ? 0.0 : trajectory.back().t_s,
-                    o.trajectory == "-" ? "<stdout>" : o.trajectory));
+    const std::string where = o.trajectory == "-" ? "<stdout>" : o.trajectory;
+    if (trajectory_format == "csv") {
+      qpath::write_trajectory_csv(trajectory, *trajectory_file);
+      say(fmt::format("trajectory: {} samples at {:g} Hz, {:.3f} s; written to {}\n",
+                      trajectory.size(), o.rate_hz,
+                      trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
+    } else {
+      const std::vector<qpath::GeodeticWaypoint> waypoints =
+          qpath::to_geodetic(qpath::mission_waypoints(path, flown, o.mission), *origin);
+      if (trajectory_format == "plan") {
+        qpath::write_qgc_plan(waypoints, *origin, o.speed_step_mps, *trajectory_file);
+      } else {
+        qpath::write_qgc_waypoints(waypoints, *origin, o.speed_step_mps, *trajectory_file);
+      }
+      say(
+          fmt::format("mission: {} waypoints (legs <= {:g} m, within {:g} m of the path), "
+                      "{:.3f} s; written to {}\n",
+                      waypoints.size(), o.mission.spacing_m, o.mission.chord_tolerance_m,
+                      trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
+    }
   }
   if (profile_file) profile_file->commit();
   if (requirements_file) requirements_file->commit();

@@ -1,0 +1,167 @@
+#include "qpath/io/mission_qgc.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <iterator>
+
+#include <fmt/format.h>
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include "qpath/source_location.hpp"
+
+namespace qpath {
+
+namespace {
+
+// MAVLink commands and frames of the mission.
+constexpr int kNavWaypoint = 16;
+constexpr int kNavTakeoff = 22;
+constexpr int kDoChangeSpeed = 178;
+constexpr int kFrameGlobal = 0;             // MAV_FRAME_GLOBAL (the home item of WPL)
+constexpr int kFrameGlobalRelativeAlt = 3;  // MAV_FRAME_GLOBAL_RELATIVE_ALT
+// Acceptance radius of each waypoint [m].
+constexpr double kAcceptance_m = 1.0;
+
+// One mission item: command, frame and the seven MAVLink parameters (NaN: unset).
+struct Item {
+  int command = kNavWaypoint;
+  int frame = kFrameGlobalRelativeAlt;
+  double params[7] = {0.0, 0.0, 0.0, NAN, 0.0, 0.0, 0.0};
+};
+
+// The mission: takeoff, then speed changes and waypoints.
+std::vector<Item> mission_items(const std::vector<GeodeticWaypoint>& w, double speed_step) {
+  std::vector<Item> items;
+  if (w.empty()) return items;
+  items.push_back({kNavTakeoff,
+                   kFrameGlobalRelativeAlt,
+                   {0.0, 0.0, 0.0, NAN, w[0].lat_deg, w[0].lon_deg, w[0].height_m}});
+  double speed = -1.0;
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    if (std::abs(w[i].leg_speed_mps - speed) >= speed_step) {
+      speed = w[i].leg_speed_mps;
+      // param1 1: ground speed; param3 -1: throttle unchanged.
+      items.push_back(
+          {kDoChangeSpeed, kFrameGlobalRelativeAlt, {1.0, speed, -1.0, 0.0, 0.0, 0.0, 0.0}});
+    }
+    items.push_back({kNavWaypoint,
+                     kFrameGlobalRelativeAlt,
+                     {0.0, kAcceptance_m, 0.0, NAN, w[i].lat_deg, w[i].lon_deg, w[i].height_m}});
+  }
+  return items;
+}
+
+// A number for JSON: shortest exact form, NaN as null.
+std::string json_number(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : "null";
+}
+
+bool parse_number(std::string_view text, double& value) {
+  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
+  while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return !text.empty() && error == std::errc() && end == text.data() + text.size() &&
+         std::isfinite(value);
+}
+
+}  // namespace
+
+GeodeticOrigin parse_geodetic_origin(const std::string& text) {
+  double v[3];
+  std::size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t comma = text.find(',', start);
+    const bool last = k == 2;
+    if ((comma == std::string::npos) != last ||
+        !parse_number(
+            std::string_view(text).substr(start, last ? std::string::npos : comma - start), v[k])) {
+      throw InputError(
+          fmt::format("--origin: expected LAT,LON,ALT (deg, deg, m), e.g. 47.3977,8.5456,488; "
+                      "got '{}'",
+                      text));
+    }
+    start = comma + 1;
+  }
+  if (std::abs(v[0]) > 90.0 || std::abs(v[1]) > 180.0 || std::abs(v[2]) > 1e5) {
+    throw InputError(
+        fmt::format("--origin: expected a latitude within [-90, 90], a longitude "
+                    "within [-180, 180] deg and an altitude within 1e5 m; got '{}'",
+                    text));
+  }
+  return {v[0], v[1], v[2]};
+}
+
+std::vector<GeodeticWaypoint> to_geodetic(const std::vector<Waypoint>& waypoints,
+                                          const GeodeticOrigin& origin) {
+  // GeographicLib's local frame is east-north-up at the origin.
+  const GeographicLib::LocalCartesian local(origin.lat_deg, origin.lon_deg, origin.alt_m);
+  std::vector<GeodeticWaypoint> out;
+  for (const Waypoint& w : waypoints) {
+    GeodeticWaypoint g;
+    double h = 0.0;
+    local.Reverse(w.r_N.y(), w.r_N.x(), -w.r_N.z(), g.lat_deg, g.lon_deg, h);
+    g.height_m = h - origin.alt_m;
+    g.leg_speed_mps = w.leg_speed_mps;
+    out.push_back(g);
+  }
+  return out;
+}
+
+void write_qgc_plan(const std::vector<GeodeticWaypoint>& waypoints, const GeodeticOrigin& origin,
+                    double speed_step_mps, OutputFile& out) {
+  fmt::memory_buffer b;
+  const auto to = std::back_inserter(b);
+  fmt::format_to(
+      to,
+      "{{\n  \"fileType\": \"Plan\",\n  \"groundStation\": \"QGroundControl\",\n  \"version\": "
+      "1,\n");
+  fmt::format_to(to, "  \"geoFence\": {{\"circles\": [], \"polygons\": [], \"version\": 2}},\n");
+  fmt::format_to(to, "  \"rallyPoints\": {{\"points\": [], \"version\": 2}},\n");
+  fmt::format_to(
+      to,
+      "  \"mission\": {{\n    \"version\": 2,\n    \"firmwareType\": 12,\n    \"vehicleType\": "
+      "2,\n");
+  const double cruise = waypoints.size() > 1 ? waypoints[1].leg_speed_mps : 5.0;
+  fmt::format_to(to, "    \"cruiseSpeed\": {},\n    \"hoverSpeed\": {},\n", json_number(cruise),
+                 json_number(cruise));
+  fmt::format_to(to, "    \"plannedHomePosition\": [{}, {}, {}],\n", json_number(origin.lat_deg),
+                 json_number(origin.lon_deg), json_number(origin.alt_m));
+  fmt::format_to(to, "    \"items\": [");
+  const std::vector<Item> items = mission_items(waypoints, speed_step_mps);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    fmt::format_to(
+        to,
+        "{}\n      {{\"type\": \"SimpleItem\", \"doJumpId\": {}, \"autoContinue\": true, "
+        "\"command\": {}, \"frame\": {}, \"params\": [{}, {}, {}, {}, {}, {}, {}]}}",
+        i == 0 ? "" : ",", i + 1, it.command, it.frame, json_number(it.params[0]),
+        json_number(it.params[1]), json_number(it.params[2]), json_number(it.params[3]),
+        json_number(it.params[4]), json_number(it.params[5]), json_number(it.params[6]));
+  }
+  fmt::format_to(to, "\n    ]\n  }}\n}}\n");
+  out.write({b.data(), b.size()});
+}
+
+void write_qgc_waypoints(const std::vector<GeodeticWaypoint>& waypoints,
+                         const GeodeticOrigin& origin, double speed_step_mps, OutputFile& out) {
+  fmt::memory_buffer b;
+  // WPL has no null: an unset yaw is 0 there.
+  const auto row = [&b](std::size_t index, bool current, int frame, int command,
+                        const double* params) {
+    fmt::format_to(std::back_inserter(b), "{}\t{}\t{}\t{}", index, current ? 1 : 0, frame, command);
+    for (int k = 0; k < 7; ++k) {
+      fmt::format_to(std::back_inserter(b), "\t{}", std::isfinite(params[k]) ? params[k] : 0.0);
+    }
+    fmt::format_to(std::back_inserter(b), "\t1\n");
+  };
+  fmt::format_to(std::back_inserter(b), "QGC WPL 110\n");
+  const double home[7] = {0.0, 0.0, 0.0, 0.0, origin.lat_deg, origin.lon_deg, origin.alt_m};
+  row(0, true, kFrameGlobal, kNavWaypoint, home);
+  const std::vector<Item> items = mission_items(waypoints, speed_step_mps);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    row(i + 1, false, items[i].frame, items[i].command, items[i].params);
+  }
+  out.write({b.data(), b.size()});
+}
+
+}  // namespace qpath

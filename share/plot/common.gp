@@ -1,6 +1,6 @@
-# Shared layout of the qpath plots (loaded by path.gp, check.gp and sim.gp). Every plot is laid
-# out in pixels: the canvas is W x H, the plot area keeps fixed margins (ML, MR, MT, MB), so the
-# panels of one image share their x axis positions and legends sit outside the data.
+# Shared layout of the qpath plots (loaded by path.gp, check.gp, sim.gp and trajectory.gp). Every
+# plot is laid out in pixels: the canvas is W x H, the plot area keeps fixed margins (ML, MR, MT,
+# MB), so the panels of one image share their x axis positions and legends sit outside the data.
 set datafile separator ","
 set grid
 max(a, b) = (a > b) ? a : b

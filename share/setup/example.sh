@@ -5,7 +5,11 @@
 #   2. pathcheck maximum design velocity; check at 9 m/s -> race_track_check_9mps.csv
 #   3. pathsim   fly it at 12 m/s commanded, more than the thrust allows, with and without
 #                pseudo control hedging  -> race_track_flight_pch.csv and .mcap, ..._nopch.csv
-#   4. plots (PNG and SVG) of all of it                  -> plots/
+#   4. pathcheck a jerk-limited speed profile from hover, its trajectory in time and a
+#                QGroundControl mission (origin: the PX4 SITL default, Zurich); pathsim flies
+#                the profile -> race_track_profile.csv, _trajectory.csv, race_track.plan,
+#                race_track_flight_profile.csv
+#   5. plots (PNG and SVG) of all of it                  -> plots/
 # into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
 # summary.txt.
 set -euo pipefail
@@ -43,12 +47,25 @@ run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 --
 "$bin/pathsim" -q "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 \
   -o "$out/race_track_flight_pch.mcap"
 
+say "pathcheck: a profile from hover (jerk <= 4 m/s^3), its trajectory and a QGroundControl mission"
+run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --start-speed 0 \
+  --jerk-max 4 --profile-out "$out/race_track_profile.csv" \
+  --trajectory "$out/race_track_trajectory.csv" --yaw align
+"$bin/pathcheck" -q "$out/race_track_path.csv" --vehicle "$vehicle" \
+  --profile-in "$out/race_track_profile.csv" --trajectory "$out/race_track.plan" \
+  --origin 47.397742,8.545594,488
+say "pathsim: fly the profile from hover"
+run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" \
+  --profile-in "$out/race_track_profile.csv" -o "$out/race_track_flight_profile.csv"
+
 say "plots"
 "$plot" path "$out/race_track_path.csv" "$out/plots/race_track_path" "race track"
 "$plot" check "$out/race_track_check_9mps.csv" "$out/plots/race_track_check_9mps" \
   "race track at 9 m/s, hummingbird"
 "$plot" sim "$out/race_track_flight_pch.csv" "$out/plots/race_track_flight" \
   "race track, 12 m/s commanded, hummingbird" "$out/race_track_flight_nopch.csv" "PCH" "no PCH"
+"$plot" trajectory "$out/race_track_trajectory.csv" "$out/plots/race_track" \
+  "race track from hover, jerk <= 4 m/s^3, hummingbird"
 
 say "wrote $(cd "$out" && pwd):"
 (cd "$out" && ls -1 . plots) | tee -a "$summary" >&2

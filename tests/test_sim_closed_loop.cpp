@@ -379,5 +379,16 @@ TEST_CASE("simulate: a jerk-limited profile from hover is flown to the end, on t
     if (s.l_m < path.length_m() - 30.0 && s.lap == 0) worst = std::max(worst, std::abs(off));
   }
   CHECK(ahead < 0.05);
+  // A plan from hover to hover is followed to the end: it arrives when the plan does.
+  o.end_speed_mps = 0.0;
+  const qpath::SpeedProfileResult to_rest = qpath::speed_profile(path, vehicle, o);
+  config.speed = to_rest.profile;
+  const Run stop = fly(path, vehicle, config);
+  WARN("hover to hover: time of flight " << stop.summary.time_of_flight_s << " s (plan "
+                                         << to_rest.lap_time_s << " s), max cross-track "
+                                         << stop.summary.max_cross_track_m << " m");
+  CHECK(stop.summary.reached_end);
+  CHECK(stop.summary.time_of_flight_s == Approx(to_rest.lap_time_s).margin(0.5));
+  CHECK(stop.summary.max_cross_track_m < 0.1);
   CHECK(worst < 0.05);
 }

@@ -1,6 +1,7 @@
 // pathcheck: can a vehicle fly a path? Requirements (thrust, tilt rate, thrust rate) along the
 // path at a constant speed or a speed profile, the maximum design velocity (feasible speed
 // intervals) and a flyable maximum-speed profile.
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -34,6 +35,7 @@ struct Options {
   std::string profile_out;
   double accel_max_mps2 = qpath::SpeedProfileOptions{}.accel_max_mps2;
   std::optional<double> start_speed_mps;
+  std::optional<double> end_speed_mps;
   std::optional<double> jerk_max_mps3;
   std::string output;
   std::string trajectory;
@@ -61,7 +63,8 @@ void setup(CLI::App& app, Options& o) {
       "  pathcheck paths/race_track.yaml --vehicle share/vehicles/hummingbird.yaml --speed 8\n"
       "  pathcheck race_track.csv --vehicle share/vehicles/racer.yaml --vmax\n"
       "  pathcheck paths/race_track.yaml --profile-out prof.csv --accel-max 3 --start-speed 0\n"
-      "  pathcheck paths/race_track.yaml --profile-out p.csv --start-speed 0 --jerk-max 4\n"
+      "  pathcheck paths/race_track.yaml --profile-out p.csv --start-speed 0 --end-speed 0 "
+      "--jerk-max 4\n"
       "  pathcheck P.yaml --profile-out - | pathsim P.yaml --profile-in -   (fly the profile)\n"
       "  pathc paths/race_track.yaml | pathcheck - --vehicle V.yaml --speed 8 -o req.csv\n"
       "  pathcheck paths/race_track.yaml --speed 8 --trajectory traj.csv --rate 50 --yaw align\n"
@@ -100,6 +103,9 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::within(1e-3, 1e6, "m/s^3"));
   app.add_option("--start-speed", o.start_speed_mps,
                  "Speed at l = 0 for --profile-out (e.g. 0 from hover) [m/s]; default free")
+      ->check(qpath::apps::within(0.0, 1e3, "m/s"));
+  app.add_option("--end-speed", o.end_speed_mps,
+                 "Speed at the end for --profile-out (e.g. 0 to end in hover) [m/s]; default free")
       ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
@@ -239,6 +245,7 @@ int run(const Options& o) {
     options.margin = o.margin;
     options.speed_max_mps = o.speed_max_mps;
     options.start_speed_mps = o.start_speed_mps;
+    options.end_speed_mps = o.end_speed_mps;
     options.jerk_max_mps3 = o.jerk_max_mps3;
     const qpath::SpeedProfileResult result = qpath::speed_profile(path, vehicle, options);
     qpath::write_speed_profile_csv(result.profile, *profile_file);
@@ -249,7 +256,13 @@ int run(const Options& o) {
         o.jerk_max_mps3 ? fmt::format(", jerk <= {:.3g} m/s^3", *o.jerk_max_mps3) : "",
         100.0 * o.margin, result.min_speed_mps, result.lap_time_s, result.constant_speed_time_s,
         o.profile_out == "-" ? "<stdout>" : o.profile_out));
-    if (!(result.min_speed_mps > 0.0) && !o.start_speed_mps) code = qpath::apps::kInfeasible;
+    // (A profile that stops only where it was asked to, at its ends, is flyable.)
+    const bool stops_inside = [&] {
+      const std::vector<double>& v = result.profile.speed_mps;
+      return v.size() > 2 && *std::min_element(v.begin() + 1, v.end() - 1) <= 0.0;
+    }();
+    if (stops_inside || (!(result.min_speed_mps > 0.0) && !o.start_speed_mps && !o.end_speed_mps))
+      code = qpath::apps::kInfeasible;
     computed = result.profile;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;

@@ -9,7 +9,7 @@ PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, doubl
     : config_(config), end_m_(end_m) {}
 
 SpeedCommand PathReferenceModel::effective(const SpeedCommand& command) const {
-  if (!state_.stopping) return command;
+  if (!state_.stopping || command.ends_at_rest) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).
   if (std::abs(state_.l_dot_mps) > 0.2) return {};

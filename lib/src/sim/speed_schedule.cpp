@@ -52,18 +52,20 @@ std::vector<std::string_view> split(std::string_view text, char separator) {
 
 SpeedCommand commanded_motion(const SpeedSchedule& schedule, double t_s, double l_m) {
   return std::visit(
-      Overloaded{[](const ConstantSpeed& c) { return SpeedCommand{c.speed_mps}; },
-                 [t_s](const SpeedSteps& s) {
-                   double speed = 0.0;
-                   for (const SpeedStep& step : s.steps) {
-                     if (step.t_s > t_s) break;
-                     speed = step.speed_mps;
-                   }
-                   return SpeedCommand{speed};
-                 },
-                 [l_m](const SpeedProfile& p) {
-                   return SpeedCommand{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m)};
-                 }},
+      Overloaded{
+          [](const ConstantSpeed& c) { return SpeedCommand{c.speed_mps}; },
+          [t_s](const SpeedSteps& s) {
+            double speed = 0.0;
+            for (const SpeedStep& step : s.steps) {
+              if (step.t_s > t_s) break;
+              speed = step.speed_mps;
+            }
+            return SpeedCommand{speed};
+          },
+          [l_m](const SpeedProfile& p) {
+            const bool ends_at_rest = p.planned() && p.speed_mps.back() == 0.0;
+            return SpeedCommand{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m), ends_at_rest};
+          }},
       schedule);
 }
 

@@ -9,7 +9,8 @@
 // last lap) the reference stops: once the remaining arclength is no more than the distance the
 // filter needs to stop (2 l_dot / w_v + l_ddot / w_v^2), the commanded speed becomes zero; below
 // 0.2 m/s it becomes w_v / 4 times the remaining arclength, which glides the last centimetres
-// (the braking starts up to one control step early or late) onto the end. l never passes the end.
+// (the braking starts up to one control step early or late) onto the end. A planned profile that
+// ends at rest brakes by itself and is followed to the end instead. l never passes the end.
 // The reference counts as arrived within 1 cm of the end and below 5 cm/s.
 
 #include <Eigen/Core>

@@ -35,6 +35,9 @@ struct SpeedCommand {
   double speed_mps = 0.0;   //!< l_dot_des [m/s]
   double accel_mps2 = 0.0;  //!< planned l_ddot, 0 unless planned [m/s^2]
   double jerk_mps3 = 0.0;   //!< planned l_dddot, 0 unless planned [m/s^3]
+  //! The plan itself comes to rest at the end (a planned profile ending at 0 m/s): the
+  //! reference model's stop rule then leaves it to the plan.
+  bool ends_at_rest = false;
 };
 
 //! The command for eq 18 at time t and (wrapped) arclength l.

@@ -78,10 +78,10 @@ std::vector<Stretch> stretches_of(const SpeedProfile& p) {
   return out;
 }
 
-// The profile's motion over all time: laps before and after it (periodic), or its end speeds
-// held before and after it.
-Motion whole_motion(const SpeedProfile& p, double window_s, bool periodic) {
-  std::vector<Stretch> lap = stretches_of(p);
+// The profile's motion over all time, from the stretches of its one pass: laps before and after
+// it (periodic), or its end speeds held before and after it.
+Motion whole_motion(const SpeedProfile& p, std::vector<Stretch> lap, double window_s,
+                    bool periodic) {
   const double T = lap.back().t0;
   const double L = p.l_m.back() - p.l_m.front();
   std::vector<Stretch> all;
@@ -114,12 +114,13 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
     out.profile.jerk_mps3.assign(profile.l_m.size(), 0.0);
     return out;
   }
-  const Motion m = whole_motion(profile, window_s, periodic);
+  const std::vector<Stretch> lap = stretches_of(profile);
+  const Motion m = whole_motion(profile, lap, window_s, periodic);
   const double h = 0.5 * window_s;
   const auto mean_l = [&](double t) { return (m.area(t + h) - m.area(t - h)) / window_s; };
   // Arrives at the last point after the lap and half a window (at rest: all of the window).
   double lo = -h;
-  const double end = stretches_of(profile).back().t0 + h;
+  const double end = lap.back().t0 + h;
   std::vector<double> times;
   for (const double l : profile.l_m) {
     // The last time the mean is at most l (from rest, the mean waits at the start until the

@@ -114,6 +114,62 @@ std::vector<double> lowest_within(const std::vector<double>& l, const std::vecto
   return out;
 }
 
+// The forward and backward passes under the speeds `top`, with the acceleration at most
+// accel_max and within the thrust's bounds at accel_margin; periodic: round a closed lap.
+std::vector<double> accel_limited_passes(const std::vector<SampleGeometry>& geometry,
+                                         std::vector<double> v, const Vehicle& vehicle,
+                                         double accel_max, double accel_margin, bool periodic) {
+  const std::size_t n = geometry.size();
+  const auto accel = [&](std::size_t i, double V) {
+    return std::min(accel_max, thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).first);
+  };
+  const auto decel = [&](std::size_t i, double V) {
+    return std::min(accel_max, thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).second);
+  };
+  const auto forward = [&] {
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double ds = geometry[i + 1].l_m - geometry[i].l_m;
+      // The step's acceleration must suit both of its ends.
+      const double reach = std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds);
+      const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
+      v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
+    }
+  };
+  const auto backward = [&] {
+    for (std::size_t i = n - 1; i > 0; --i) {
+      const double ds = geometry[i].l_m - geometry[i - 1].l_m;
+      const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
+      const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
+      v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
+    }
+  };
+  if (!periodic || n < 2) {
+    forward();
+    backward();
+  } else {
+    // l = 0 and l = L are one place: each pass goes round until its value there is the same at
+    // both ends. A forward lap only lowers v.back() if its chain from v.front() never meets a
+    // limit, and then (accelerations >= 0) v.back() >= v.front(); likewise backward. So a pass
+    // settles in two or three laps; the cap only guards against rounding.
+    constexpr int kMaxLaps = 8;
+    for (int lap = 0; lap < kMaxLaps; ++lap) {
+      v.front() = std::min(v.front(), v.back());
+      forward();
+      if (v.back() >= v.front()) break;
+    }
+    // Lowering the end keeps every forward step; the backward pass then brakes into it.
+    v.back() = std::min(v.back(), v.front());
+    for (int lap = 0; lap < kMaxLaps; ++lap) {
+      v.back() = std::min(v.back(), v.front());
+      backward();
+      if (v.front() >= v.back()) break;
+    }
+    // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
+    v.front() = v.back() = std::min(v.front(), v.back());
+  }
+  return v;
+}
+
 }  // namespace
 
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
@@ -146,58 +202,11 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   if (o.start_speed_mps) top.front() = std::min(top.front(), *o.start_speed_mps);
   if (o.end_speed_mps) top.back() = std::min(top.back(), *o.end_speed_mps);
   const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
-  // The passes under the limits `top`, with the thrust's acceleration bounds at accel_margin.
+  // The passes under `top`, with the thrust's acceleration bounds at accel_margin, and the
+  // jerk limit's average of them.
   const auto plan = [&](double accel_margin) {
-    std::vector<double> v = top;
-    const auto accel = [&](std::size_t i, double V) {
-      return std::min(o.accel_max_mps2,
-                      thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).first);
-    };
-    const auto decel = [&](std::size_t i, double V) {
-      return std::min(o.accel_max_mps2,
-                      thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).second);
-    };
-    const auto forward = [&] {
-      for (std::size_t i = 0; i + 1 < n; ++i) {
-        const double ds = geometry[i + 1].l_m - geometry[i].l_m;
-        // The step's acceleration must suit both of its ends.
-        const double reach = std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds);
-        const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
-        v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
-      }
-    };
-    const auto backward = [&] {
-      for (std::size_t i = n - 1; i > 0; --i) {
-        const double ds = geometry[i].l_m - geometry[i - 1].l_m;
-        const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
-        const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
-        v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
-      }
-    };
-    if (!periodic || n < 2) {
-      forward();
-      backward();
-    } else {
-      // l = 0 and l = L are one place: each pass goes round until its value there is the same at
-      // both ends. A forward lap only lowers v.back() if its chain from v.front() never meets a
-      // limit, and then (accelerations >= 0) v.back() >= v.front(); likewise backward. So a pass
-      // settles in two or three laps; the cap only guards against rounding.
-      constexpr int kMaxLaps = 8;
-      for (int lap = 0; lap < kMaxLaps; ++lap) {
-        v.front() = std::min(v.front(), v.back());
-        forward();
-        if (v.back() >= v.front()) break;
-      }
-      // Lowering the end keeps every forward step; the backward pass then brakes into it.
-      v.back() = std::min(v.back(), v.front());
-      for (int lap = 0; lap < kMaxLaps; ++lap) {
-        v.back() = std::min(v.back(), v.front());
-        backward();
-        if (v.front() >= v.back()) break;
-      }
-      // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
-      v.front() = v.back() = std::min(v.front(), v.back());
-    }
+    const std::vector<double> v =
+        accel_limited_passes(geometry, top, vehicle, o.accel_max_mps2, accel_margin, periodic);
     AveragedMotion planned{{l, v, {}, {}}, 0.0};
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const double mean = 0.5 * (v[i] + v[i + 1]);

@@ -1,5 +1,5 @@
 # MCAP output (issue 5): the streaming writer, JSON messages, Foxglove types, the path and the
-# pathsim log as MCAP.
+# pathsim log as MCAP, and the trajectory as a ROS 2 bag (CDR).
 # zlib (crc32), libzstd and liblz4 are linked privately by lib/CMakeLists.txt.
 target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/io/mcap_writer.cpp
@@ -7,6 +7,7 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/io/foxglove.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/path_mcap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/sim_log_mcap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/trajectory_ros2.cpp
 )
 # McapOptions::background_compression compresses chunks on a second thread (std::async).
 find_package(Threads REQUIRED)

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "mcap_test_reader.hpp"
+#include "qpath/io/cdr.hpp"
 #include "qpath/io/foxglove.hpp"
 #include "qpath/io/json_message.hpp"
 #include "qpath/io/mcap_writer.hpp"
@@ -456,4 +457,20 @@ TEST_CASE("write_path_mcap: the race track's samples carry the same numbers as i
   for (const char* key : {"l_m", "ddk2_1pm3", "command"}) {
     CHECK(schema.find(fmt::format("\"{}\":{{\"type\"", key)) != std::string::npos);
   }
+}
+
+TEST_CASE("CdrWriter: the CDR_LE header, alignment from after it, strings with their NUL",
+          "[mcap]") {
+  qpath::CdrWriter w;
+  w.u8(7);            // at 0
+  w.u32(0x01020304);  // padded to 4
+  w.string("ab");     // length 3 (with the NUL) at 8, then 'a' 'b' '\0' at 12..14
+  w.f64(1.0);         // padded to 16 (one byte)
+  w.sequence(2);      // at 24
+  w.f32(2.0f);        // at 28
+  const std::string want = std::string("\0\x01\0\0", 4) + std::string("\x07\0\0\0", 4) +
+                           std::string("\x04\x03\x02\x01", 4) + std::string("\x03\0\0\0", 4) +
+                           std::string("ab\0\0", 4) + std::string("\0\0\0\0\0\0\xf0\x3f", 8) +
+                           std::string("\x02\0\0\0", 4) + std::string("\0\0\0\x40", 4);
+  CHECK(w.bytes() == want);
 }

@@ -18,6 +18,7 @@
 #include "qpath/io/path_input.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/io/trajectory_csv.hpp"
+#include "qpath/io/trajectory_ros2.hpp"
 #include "qpath/io/vehicle_yaml.hpp"
 #include "qpath/mission.hpp"
 #include "qpath/path_generator.hpp"
@@ -115,8 +116,8 @@ void setup(CLI::App& app, Options& o) {
                  "Write the path as a function of time (CSV: t, position, velocity, acceleration, "
                  "jerk in NED; yaw, attitude quaternion, normalized thrust and body rates, the "
                  "flatness feed-forward) for the motion checked: --speed, --profile-in or the "
-                 "computed --profile-out ('-' = stdout); FILE.plan or FILE.waypoints: a "
-                 "QGroundControl mission of it instead (with --origin)")
+                 "computed --profile-out ('-' = stdout); FILE.mcap: a ROS 2 bag of it; "
+                 "FILE.plan or FILE.waypoints: a QGroundControl mission of it (with --origin)")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--rate", o.rate_hz, "Samples per second of --trajectory [Hz]")
       ->check(qpath::apps::within(1e-3, 1e6, "Hz"))
@@ -127,10 +128,10 @@ void setup(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"zero", "align"}))
       ->capture_default_str();
   app.add_option("--trajectory-format", o.trajectory_format,
-                 "Format of --trajectory: csv, plan (QGroundControl mission, JSON), waypoints "
-                 "(QGC WPL 110, ArduPilot), or auto: by the file's extension (.plan, "
-                 ".waypoints; else csv)")
-      ->check(CLI::IsMember({"auto", "csv", "plan", "waypoints"}))
+                 "Format of --trajectory: csv, ros2 (a ROS 2 bag: MCAP with CDR messages), plan "
+                 "(QGroundControl mission, JSON), waypoints (QGC WPL 110, ArduPilot), or auto: "
+                 "by the file's extension (.mcap, .plan, .waypoints; else csv)")
+      ->check(CLI::IsMember({"auto", "csv", "ros2", "plan", "waypoints"}))
       ->capture_default_str();
   app.add_option("--origin", o.origin,
                  "Geodetic origin of local NED for a mission: LAT,LON,ALT (WGS-84 deg, deg; the "
@@ -170,6 +171,7 @@ std::string resolved_trajectory_format(const Options& o) {
     return o.trajectory.size() >= suffix.size() &&
            o.trajectory.compare(o.trajectory.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
+  if (ends_with(".mcap")) return "ros2";
   if (ends_with(".plan")) return "plan";
   if (ends_with(".waypoints")) return "waypoints";
   return "csv";
@@ -194,7 +196,8 @@ int run(const Options& o) {
   const std::string trajectory_format = resolved_trajectory_format(o);
   std::optional<qpath::GeodeticOrigin> origin;
   if (!o.origin.empty()) origin = qpath::parse_geodetic_origin(o.origin);
-  if (trajectory_format != "csv" && !o.trajectory.empty() && !origin) {
+  const bool mission = trajectory_format == "plan" || trajectory_format == "waypoints";
+  if (mission && !o.trajectory.empty() && !origin) {
     throw qpath::InputError(fmt::format(
         "--trajectory {} (a mission) needs --origin LAT,LON,ALT: where local NED (0, 0, 0) is",
         o.trajectory));
@@ -307,11 +310,16 @@ int run(const Options& o) {
     const std::vector<qpath::TrajectorySample> trajectory =
         qpath::time_parameterize(path, vehicle, flown, options);
     const std::string where = o.trajectory == "-" ? "<stdout>" : o.trajectory;
-    if (trajectory_format == "csv") {
-      qpath::write_trajectory_csv(trajectory, *trajectory_file);
-      say(fmt::format("trajectory: {} samples at {:g} Hz, {:.3f} s; written to {}\n",
-                      trajectory.size(), o.rate_hz,
-                      trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
+    if (trajectory_format == "csv" || trajectory_format == "ros2") {
+      if (trajectory_format == "csv") {
+        qpath::write_trajectory_csv(trajectory, *trajectory_file);
+      } else {
+        qpath::write_trajectory_ros2_bag(trajectory, qpath::apps::mcap_options(o.format),
+                                         *trajectory_file);
+      }
+      say(fmt::format("trajectory{}: {} samples at {:g} Hz, {:.3f} s; written to {}\n",
+                      trajectory_format == "ros2" ? " (ROS 2 bag)" : "", trajectory.size(),
+                      o.rate_hz, trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
     } else {
       const std::vector<qpath::GeodeticWaypoint> waypoints =
           qpath::to_geodetic(qpath::mission_waypoints(path, flown, o.mission), *origin);

@@ -7,8 +7,8 @@
 #                pseudo control hedging  -> race_track_flight_pch.csv and .mcap, ..._nopch.csv
 #   4. pathcheck a jerk-limited speed profile from hover, its trajectory in time and a
 #                QGroundControl mission (origin: the PX4 SITL default, Zurich); pathsim flies
-#                the profile -> race_track_profile.csv, _trajectory.csv, race_track.plan,
-#                race_track_flight_profile.csv
+#                the profile -> race_track_profile.csv, _trajectory.csv and .mcap (a ROS 2
+#                bag), race_track.plan, race_track_flight_profile.csv
 #   5. plots (PNG and SVG) of all of it                  -> plots/
 # into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
 # summary.txt.
@@ -54,6 +54,8 @@ run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --start-spe
 "$bin/pathcheck" -q "$out/race_track_path.csv" --vehicle "$vehicle" \
   --profile-in "$out/race_track_profile.csv" --trajectory "$out/race_track.plan" \
   --origin 47.397742,8.545594,488
+"$bin/pathcheck" -q "$out/race_track_path.csv" --vehicle "$vehicle" --yaw align \
+  --profile-in "$out/race_track_profile.csv" --trajectory "$out/race_track_trajectory.mcap"
 say "pathsim: fly the profile from hover"
 run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" \
   --profile-in "$out/race_track_profile.csv" -o "$out/race_track_flight_profile.csv"

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Installs what the MCAP checks need (tests/mcap_check: the official TypeScript MCAP reader
-# @mcap/core with @mcap/nodejs and @mcap/support, under Node.js). Idempotent: Node.js and npm
+# @mcap/core with @mcap/nodejs and @mcap/support, and Foxglove's ROS 2 message parser and CDR
+# reader @foxglove/rosmsg and @foxglove/rosmsg2-serialization, under Node.js). Idempotent: Node.js and npm
 # come from apt-get only if `node` is missing; the npm packages are installed from
 # tests/mcap_check/package-lock.json (npm ci) unless node_modules already matches it.
 # Usage: share/setup/install-node-deps.sh   (as root, or with sudo available, if node is missing)
@@ -38,4 +39,4 @@ else
     npm install --no-audit --no-fund
   fi
 fi
-node -e 'import("@mcap/core").then(() => import("@mcap/nodejs")).then(() => import("@mcap/support")).then(() => console.log("install-node-deps: @mcap/core, @mcap/nodejs and @mcap/support load under node " + process.version))'
+node -e 'Promise.all(["@mcap/core", "@mcap/nodejs", "@mcap/support", "@foxglove/rosmsg", "@foxglove/rosmsg2-serialization"].map((m) => import(m))).then(() => console.log("install-node-deps: @mcap/core, @mcap/nodejs, @mcap/support, @foxglove/rosmsg and @foxglove/rosmsg2-serialization load under node " + process.version))'

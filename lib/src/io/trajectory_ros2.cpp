@@ -1,0 +1,207 @@
+#include "qpath/io/trajectory_ros2.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "qpath/io/cdr.hpp"
+
+namespace qpath {
+
+namespace {
+
+// The message definitions (ROS 2 Humble), each field fully qualified.
+constexpr const char* kTime = "int32 sec\nuint32 nanosec\n";
+constexpr const char* kHeader = "builtin_interfaces/Time stamp\nstring frame_id\n";
+constexpr const char* kPoint = "float64 x\nfloat64 y\nfloat64 z\n";
+constexpr const char* kQuaternion = "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n";
+constexpr const char* kPose =
+    "geometry_msgs/Point position\ngeometry_msgs/Quaternion orientation\n";
+constexpr const char* kPoseStamped = "std_msgs/Header header\ngeometry_msgs/Pose pose\n";
+constexpr const char* kTransform =
+    "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n";
+constexpr const char* kTransformStamped =
+    "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n";
+constexpr const char* kTwist = "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n";
+constexpr const char* kMultiDofPoint =
+    "geometry_msgs/Transform[] transforms\ngeometry_msgs/Twist[] velocities\n"
+    "geometry_msgs/Twist[] accelerations\nbuiltin_interfaces/Duration time_from_start\n";
+
+// A ros2msg schema: the message's definition, then each type it uses after a line of 80 '='
+// and "MSG: package/Type" (the MCAP registry's concatenation).
+std::string schema(const char* definition,
+                   const std::vector<std::pair<const char*, const char*>>& uses) {
+  std::string text = definition;
+  for (const auto& [name, body] : uses) {
+    text += std::string(80, '=') + "\nMSG: " + name + "\n" + body;
+  }
+  return text;
+}
+
+// REP 103: NED -> ENU for positions and vectors, and the FLU body's attitude in ENU.
+Eigen::Vector3d enu(const Eigen::Vector3d& ned) {
+  return {ned.y(), ned.x(), -ned.z()};
+}
+Eigen::Quaterniond enu_flu(const Eigen::Quaterniond& q_NB) {
+  const Eigen::Quaterniond q_EN(0.0, M_SQRT1_2, M_SQRT1_2, 0.0);  // 180 deg about (1, 1, 0)
+  const Eigen::Quaterniond q_BF(0.0, 1.0, 0.0, 0.0);              // FRD <- FLU: 180 deg about x
+  return (q_EN * q_NB * q_BF).normalized();
+}
+
+void time(CdrWriter& w, double t_s) {
+  const double sec = std::floor(t_s);
+  w.i32(static_cast<std::int32_t>(sec));
+  w.u32(static_cast<std::uint32_t>(std::llround((t_s - sec) * 1e9) % 1000000000));
+}
+void header(CdrWriter& w, double t_s, const char* frame) {
+  time(w, t_s);
+  w.string(frame);
+}
+void vector3(CdrWriter& w, const Eigen::Vector3d& v) {
+  w.f64(v.x());
+  w.f64(v.y());
+  w.f64(v.z());
+}
+void quaternion(CdrWriter& w, const Eigen::Quaterniond& q) {
+  w.f64(q.x());
+  w.f64(q.y());
+  w.f64(q.z());
+  w.f64(q.w());
+}
+void pose(CdrWriter& w, const TrajectorySample& s) {
+  vector3(w, enu(s.r_N));
+  quaternion(w, enu_flu(s.q_NB));
+}
+void twist(CdrWriter& w, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
+  vector3(w, linear);
+  vector3(w, angular);
+}
+void floats(CdrWriter& w, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) w.f32(static_cast<float>(v[i]));
+}
+
+// Yaw rate about NED z from the body rates (ZYX Euler angles): (q sin(roll) + r cos(roll)) /
+// cos(pitch) [rad/s].
+double yaw_rate(const TrajectorySample& s) {
+  const Eigen::Matrix3d R = s.q_NB.toRotationMatrix();
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+  return (s.omega_B_radps.y() * std::sin(roll) + s.omega_B_radps.z() * std::cos(roll)) /
+         std::cos(pitch);
+}
+
+std::uint64_t nanoseconds(double t_s) {
+  return static_cast<std::uint64_t>(std::llround(t_s * 1e9));
+}
+
+}  // namespace
+
+void write_trajectory_ros2_bag(const std::vector<TrajectorySample>& samples, McapOptions options,
+                               OutputFile& out) {
+  options.profile = "ros2";
+  McapWriter mcap(out, options);
+  const auto channel = [&mcap](const char* type, const std::string& text, const char* topic) {
+    return mcap.add_channel(mcap.add_schema(type, "ros2msg", text), topic, "cdr");
+  };
+  const std::pair<const char*, const char*> time_use{"builtin_interfaces/Time", kTime},
+      header_use{"std_msgs/Header", kHeader}, point_use{"geometry_msgs/Point", kPoint},
+      quaternion_use{"geometry_msgs/Quaternion", kQuaternion},
+      vector_use{"geometry_msgs/Vector3", kPoint}, pose_use{"geometry_msgs/Pose", kPose},
+      transform_use{"geometry_msgs/Transform", kTransform};
+  const std::uint16_t path_channel =
+      channel("nav_msgs/msg/Path",
+              schema("std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
+                     {header_use,
+                      time_use,
+                      {"geometry_msgs/PoseStamped", kPoseStamped},
+                      pose_use,
+                      point_use,
+                      quaternion_use}),
+              "/qpath/path");
+  const std::uint16_t trajectory_channel =
+      channel("trajectory_msgs/msg/MultiDOFJointTrajectory",
+              schema("std_msgs/Header header\nstring[] joint_names\n"
+                     "trajectory_msgs/MultiDOFJointTrajectoryPoint[] points\n",
+                     {header_use,
+                      time_use,
+                      {"trajectory_msgs/MultiDOFJointTrajectoryPoint", kMultiDofPoint},
+                      transform_use,
+                      vector_use,
+                      quaternion_use,
+                      {"geometry_msgs/Twist", kTwist},
+                      {"builtin_interfaces/Duration", kTime}}),
+              "/qpath/trajectory");
+  const std::uint16_t pose_channel =
+      channel("geometry_msgs/msg/PoseStamped",
+              schema(kPoseStamped, {header_use, time_use, pose_use, point_use, quaternion_use}),
+              "/qpath/pose");
+  const std::uint16_t tf_channel =
+      channel("tf2_msgs/msg/TFMessage",
+              schema("geometry_msgs/TransformStamped[] transforms\n",
+                     {{"geometry_msgs/TransformStamped", kTransformStamped},
+                      header_use,
+                      time_use,
+                      transform_use,
+                      vector_use,
+                      quaternion_use}),
+              "/tf");
+  const std::uint16_t px4_channel = channel(
+      "px4_msgs/msg/TrajectorySetpoint",
+      "uint64 timestamp\nfloat32[3] position\nfloat32[3] velocity\nfloat32[3] acceleration\n"
+      "float32[3] jerk\nfloat32 yaw\nfloat32 yawspeed\n",
+      "/fmu/in/trajectory_setpoint");
+
+  {  // The whole flight, once.
+    CdrWriter path;
+    header(path, 0.0, "map");
+    path.sequence(samples.size());
+    for (const TrajectorySample& s : samples) {
+      header(path, s.t_s, "map");
+      pose(path, s);
+    }
+    mcap.write_message(path_channel, 0, path.bytes());
+    CdrWriter trajectory;
+    header(trajectory, 0.0, "map");
+    trajectory.sequence(1);
+    trajectory.string("base_link");
+    trajectory.sequence(samples.size());
+    for (const TrajectorySample& s : samples) {
+      trajectory.sequence(1);
+      pose(trajectory, s);
+      const Eigen::Vector3d rates_flu(s.omega_B_radps.x(), -s.omega_B_radps.y(),
+                                      -s.omega_B_radps.z());
+      trajectory.sequence(1);
+      twist(trajectory, enu(s.v_N), rates_flu);
+      trajectory.sequence(1);
+      twist(trajectory, enu(s.a_N), Eigen::Vector3d::Zero());
+      time(trajectory, s.t_s);
+    }
+    mcap.write_message(trajectory_channel, 0, trajectory.bytes());
+  }
+  for (const TrajectorySample& s : samples) {
+    const std::uint64_t t_ns = nanoseconds(s.t_s);
+    CdrWriter p;
+    header(p, s.t_s, "map");
+    pose(p, s);
+    mcap.write_message(pose_channel, t_ns, p.bytes());
+    CdrWriter tf;
+    tf.sequence(1);
+    header(tf, s.t_s, "map");
+    tf.string("base_link");
+    pose(tf, s);  // (a Transform is laid out as a Pose: a vector and a quaternion)
+    mcap.write_message(tf_channel, t_ns, tf.bytes());
+    CdrWriter px4;
+    px4.u64(static_cast<std::uint64_t>(std::llround(s.t_s * 1e6)));
+    floats(px4, s.r_N);
+    floats(px4, s.v_N);
+    floats(px4, s.a_N);
+    floats(px4, s.j_N);
+    px4.f32(static_cast<float>(s.yaw_rad));
+    px4.f32(static_cast<float>(yaw_rate(s)));
+    mcap.write_message(px4_channel, t_ns, px4.bytes());
+  }
+  mcap.finish();
+}
+
+}  // namespace qpath

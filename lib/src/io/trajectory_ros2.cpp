@@ -49,10 +49,16 @@ Eigen::Quaterniond enu_flu(const Eigen::Quaterniond& q_NB) {
   return (q_EN * q_NB * q_BF).normalized();
 }
 
+std::uint64_t nanoseconds(double t_s) {
+  return static_cast<std::uint64_t>(std::llround(t_s * 1e9));
+}
+
+// builtin_interfaces/Time (and Duration) from t >= 0: whole seconds and nanoseconds, from one
+// rounding (a t just below a second must not lose it).
 void time(CdrWriter& w, double t_s) {
-  const double sec = std::floor(t_s);
-  w.i32(static_cast<std::int32_t>(sec));
-  w.u32(static_cast<std::uint32_t>(std::llround((t_s - sec) * 1e9) % 1000000000));
+  const std::uint64_t ns = nanoseconds(t_s);
+  w.i32(static_cast<std::int32_t>(ns / 1000000000u));
+  w.u32(static_cast<std::uint32_t>(ns % 1000000000u));
 }
 void header(CdrWriter& w, double t_s, const char* frame) {
   time(w, t_s);
@@ -89,10 +95,6 @@ double yaw_rate(const TrajectorySample& s) {
   const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
   return (s.omega_B_radps.y() * std::sin(roll) + s.omega_B_radps.z() * std::cos(roll)) /
          std::cos(pitch);
-}
-
-std::uint64_t nanoseconds(double t_s) {
-  return static_cast<std::uint64_t>(std::llround(t_s * 1e9));
 }
 
 }  // namespace

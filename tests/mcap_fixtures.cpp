@@ -1,7 +1,8 @@
 // Writes the MCAP files that tests/mcap_check/check_mcap.mjs reads with the official TypeScript
 // reader, each with NAME.expect.json saying what the reader must find (channels, schemas, counts,
 // time range, chunk compression, some values): synthetic logs, empty logs, the race track path
-// and a short pathsim flight of it, each with all three compressions. Usage: mcap_fixtures DIR
+// and a short pathsim flight of it (both in CDR and in JSON), each with all three compressions.
+// Usage: mcap_fixtures DIR
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,10 +13,13 @@
 #include <fmt/format.h>
 
 #include "qpath/io/foxglove.hpp"
+#include "qpath/io/foxglove_cdr.hpp"
 #include "qpath/io/json_message.hpp"
 #include "qpath/io/mcap_writer.hpp"
 #include "qpath/io/path_mcap.hpp"
+#include "qpath/io/ros2msg.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_cdr.hpp"
 #include "qpath/io/sim_log_csv.hpp"
 #include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
@@ -28,6 +32,7 @@ namespace {
 struct ExpectedChannel {
   std::string topic, schema;
   std::uint64_t count = 0;
+  bool cdr = false;  // ros2msg schema and CDR messages, else jsonschema and JSON
 };
 
 // One value the reader must find: field (dotted path; ".length" of an array) of the index-th
@@ -67,7 +72,8 @@ void write_expectation(const std::string& dir, const Expectation& e) {
   w.begin_array("channels");
   for (const ExpectedChannel& c : e.channels) {
     w.begin_object().string("topic", c.topic).string("schema", c.schema);
-    w.string("schema_encoding", "jsonschema").string("message_encoding", "json");
+    w.string("schema_encoding", c.cdr ? "ros2msg" : "jsonschema");
+    w.string("message_encoding", c.cdr ? "cdr" : "json");
     w.string("count", fmt::format("{}", c.count)).end_object();
   }
   w.end_array().begin_array("values");
@@ -172,12 +178,16 @@ void empty(const std::string& dir, McapCompression compression, bool with_channe
   write_expectation(dir, e);
 }
 
-void race_track(const std::string& dir, const Path& path, McapCompression compression) {
+void race_track(const std::string& dir, const Path& path, McapCompression compression,
+                MessageEncoding encoding) {
+  const bool cdr = encoding == MessageEncoding::cdr;
   Expectation e;
-  e.file = fmt::format("race_track_{}.mcap", mcap_compression_name(compression));
+  e.file = fmt::format("race_track_{}_{}.mcap", message_encoding_name(encoding),
+                       mcap_compression_name(compression));
   e.compression = compression;
   McapOptions options;
   options.compression = compression;
+  options.message_encoding = encoding;
   options.chunk_size_bytes = 256 * 1024;
   {
     OutputFile out(dir + "/" + e.file);
@@ -186,10 +196,16 @@ void race_track(const std::string& dir, const Path& path, McapCompression compre
   }
   const std::size_t n = path.samples.size(), stride = path_pose_stride(path);
   const std::size_t poses = (n - 1) / stride + 1 + ((n - 1) % stride != 0 ? 1 : 0);
-  e.channels = {{std::string(kPathSamplesTopic), std::string(kPathSampleSchema), n},
-                {std::string(kPathPoseTopic), std::string(foxglove::kPoseInFrame), poses},
-                {std::string(kPathSceneTopic), std::string(foxglove::kSceneUpdate), 1},
-                {std::string(kTransformTopic), std::string(foxglove::kFrameTransform), 1}};
+  const auto schema = [cdr](std::string_view ros2, std::string_view json) {
+    return std::string(cdr ? ros2 : json);
+  };
+  e.channels = {
+      {std::string(kPathSamplesTopic), schema(kRos2PathSampleSchema, kPathSampleSchema), n, cdr},
+      {std::string(kPathPoseTopic), schema(foxglove::kRos2PoseInFrame, foxglove::kPoseInFrame),
+       poses, cdr},
+      {std::string(kPathSceneTopic), schema(foxglove::kRos2SceneUpdate, foxglove::kSceneUpdate), 1,
+       cdr},
+      {std::string(kTransformTopic), schema(ros2::kTfMessage, foxglove::kFrameTransform), 1, cdr}};
   e.message_count = n + poses + 2;
   e.start_ns = 0;
   e.end_ns = path_log_time_ns(path.length_m());
@@ -209,24 +225,48 @@ void race_track(const std::string& dir, const Path& path, McapCompression compre
                fmt::format("{}", poses)},
               {std::string(kPathPoseTopic), 1, "pose.position.x",
                number_json(path.samples[stride].r_N.x())},
-              {std::string(kTransformTopic), 0, "child_frame_id", "\"ned\""},
-              {std::string(kTransformTopic), 0, "parent_frame_id", "\"enu\""}};
+              {std::string(kTransformTopic), 0,
+               cdr ? "transforms.0.child_frame_id" : "child_frame_id", "\"ned\""},
+              {std::string(kTransformTopic), 0,
+               cdr ? "transforms.0.header.frame_id" : "parent_frame_id", "\"enu\""}};
+  if (cdr) {
+    e.values.push_back({std::string(kTransformTopic), 0, "transforms.0.transform.rotation.x",
+                        number_json(std::sqrt(0.5))});
+    e.values.push_back(
+        {std::string(kPathPoseTopic), 1, "timestamp.nanosec",
+         fmt::format("{}", path_log_time_ns(path.samples[stride].l_m) % 1'000'000'000u)});
+  }
   write_expectation(dir, e);
 }
 
 // A short pathsim flight of the race track (12 m/s: thrust saturates; wind and a gust).
-void sim_flight(const std::string& dir, const Path& path, McapCompression compression) {
-  Expectation e;
-  e.file = fmt::format("sim_race_track_{}.mcap", mcap_compression_name(compression));
-  e.compression = compression;
-  McapOptions options;
-  options.compression = compression;
-  options.chunk_size_bytes = 64 * 1024;
+sim::SimConfig short_flight() {
   sim::SimConfig config;
   config.speed = sim::ConstantSpeed{12.0};
   config.duration_s = 3.5;
   config.wind.constant_N_mps = Eigen::Vector3d(0.5, -1.5, 0.0);
   config.wind.gusts.push_back({0.5, 2.0, Eigen::Vector3d(0.0, 3.0, 0.0)});
+  return config;
+}
+
+// The column's value in a log row.
+double column_value(const sim::SimSample& s, std::string_view column) {
+  const auto& columns = sim_log_columns();
+  const std::size_t i =
+      static_cast<std::size_t>(std::find(columns.begin(), columns.end(), column) - columns.begin());
+  return sim_log_row(s).at(i);
+}
+
+// The JSON log of the short flight (--encoding json).
+void sim_flight(const std::string& dir, const Path& path, McapCompression compression) {
+  Expectation e;
+  e.file = fmt::format("sim_race_track_json_{}.mcap", mcap_compression_name(compression));
+  e.compression = compression;
+  McapOptions options;
+  options.compression = compression;
+  options.chunk_size_bytes = 64 * 1024;
+  options.message_encoding = MessageEncoding::json;
+  const sim::SimConfig config = short_flight();
   std::vector<sim::SimSample> samples;
   {
     OutputFile out(dir + "/" + e.file);
@@ -256,12 +296,9 @@ void sim_flight(const std::string& dir, const Path& path, McapCompression compre
   e.end_ns = sim_log_time_ns(samples.back().t_s);
 
   // Values: the CSV's text of a few columns (as JSON numbers), poses, frames, scene entities.
-  const auto& columns = sim_log_columns();
   const auto csv_number = [&](std::size_t row, std::string_view column) {
-    const std::size_t i = static_cast<std::size_t>(
-        std::find(columns.begin(), columns.end(), column) - columns.begin());
     fmt::memory_buffer b;
-    append_log_number(b, sim_log_row(samples.at(row))[i]);
+    append_log_number(b, column_value(samples.at(row), column));
     return fmt::to_string(b);
   };
   const std::size_t mid = n / 2, last = n - 1;
@@ -298,6 +335,103 @@ void sim_flight(const std::string& dir, const Path& path, McapCompression compre
   write_expectation(dir, e);
 }
 
+// The default CDR log of the same flight: values as written (float32 or float64 of the number
+// on the 2^-20 grid) and, independently, within the CSV's resolution of the CSV's numbers.
+void sim_flight_cdr(const std::string& dir, const Path& path, McapCompression compression) {
+  Expectation e;
+  e.file = fmt::format("sim_race_track_cdr_{}.mcap", mcap_compression_name(compression));
+  e.compression = compression;
+  McapOptions options;
+  options.compression = compression;
+  options.chunk_size_bytes = 64 * 1024;
+  std::vector<sim::SimSample> samples;
+  {
+    OutputFile out(dir + "/" + e.file);
+    SimLogCdrWriter log(out, path, options);
+    sim::simulate(path, Vehicle{}, short_flight(), [&](const sim::SimSample& s) {
+      samples.push_back(s);
+      log.write(s);
+    });
+    log.finish();
+    out.commit();
+    e.min_chunks = log.statistics().chunk_count;
+  }
+  const std::uint64_t n = samples.size();
+  // Transforms: at the first row at or after every 100 ms, and at the last row.
+  std::uint64_t transforms = 0, next_ns = 0;
+  bool last_written = false;
+  for (const sim::SimSample& s : samples) {
+    const std::uint64_t t = sim_log_time_ns(s.t_s);
+    last_written = t >= next_ns;
+    if (last_written) {
+      ++transforms;
+      while (next_ns <= t) next_ns += kSimPosePeriodNs;
+    }
+  }
+  if (!last_written) ++transforms;
+  e.channels = {{std::string(kSimLogTopic), std::string(kSimLogSchema), n, true},
+                {std::string(kTransformTopic), std::string(ros2::kTfMessage), transforms, true},
+                {std::string(kSimSceneTopic), std::string(foxglove::kRos2SceneUpdate), 1, true}};
+  e.message_count = n + transforms + 1;
+  e.start_ns = 0;
+  e.end_ns = sim_log_time_ns(samples.back().t_s);
+
+  const std::size_t mid = n / 2, last = n - 1;
+  const auto as_written = [&](std::size_t row, std::string_view column, bool f32) {
+    const double v = sim_log_quantized(column_value(samples.at(row), column));
+    return number_json(f32 ? static_cast<double>(static_cast<float>(v)) : v);
+  };
+  const auto near_csv = [&](std::size_t row, std::string_view column) {
+    const double v = column_value(samples.at(row), column);
+    fmt::memory_buffer b;
+    append_log_number(b, v);
+    return fmt::format("{{\"near\":{},\"tol\":{}}}", fmt::to_string(b),
+                       1.5e-6 + 1.2e-7 * std::abs(v));
+  };
+  const std::string log(kSimLogTopic);
+  e.values = {
+      {log, mid, "t_s", as_written(mid, "t_s", false)},
+      {log, last, "t_s", as_written(last, "t_s", false)},
+      {log, mid, "vehicle.x_m", as_written(mid, "x_m", true)},
+      {log, mid, "vehicle.qz", as_written(mid, "qz", true)},
+      {log, mid, "vehicle.r_radps", as_written(mid, "r_radps", true)},
+      {log, mid, "reference.l_m", as_written(mid, "l_m", false)},
+      {log, mid, "reference.lap", fmt::format("{}", samples[mid].lap)},
+      {log, mid, "errors.cross_track_m", as_written(mid, "cross_track_m", true)},
+      {log, mid, "errors.l_closest_m", as_written(mid, "l_closest_m", false)},
+      {log, mid, "thrust.delta_t", as_written(mid, "delta_T", true)},
+      {log, mid, "thrust.saturated", samples[mid].saturated ? "true" : "false"},
+      {log, mid, "rates.q_cmd_radps", as_written(mid, "q_cmd_radps", true)},
+      {log, mid, "wind.wind_y_mps", as_written(mid, "wind_y_mps", true)},
+      {log, mid, "vehicle.y_m", near_csv(mid, "y_m")},
+      {log, mid, "vehicle.vx_mps", near_csv(mid, "vx_mps")},
+      {log, mid, "reference.x_ref_m", near_csv(mid, "x_ref_m")},
+      {log, mid, "errors.along_track_m", near_csv(mid, "along_track_m")},
+      {log, mid, "thrust.rpm", near_csv(mid, "rpm")},
+      {log, last, "reference.l_m", near_csv(last, "l_m")},
+      {std::string(kTransformTopic), 0, "transforms.0.child_frame_id", "\"ned\""},
+      {std::string(kTransformTopic), 0, "transforms.0.header.frame_id", "\"enu\""},
+      {std::string(kTransformTopic), 1, "transforms.1.child_frame_id", "\"vehicle\""},
+      {std::string(kTransformTopic), 1, "transforms.1.header.frame_id", "\"ned\""},
+      {std::string(kTransformTopic), 1, "transforms.2.child_frame_id", "\"reference\""},
+      {std::string(kTransformTopic), 0, "transforms.1.transform.translation.z", near_csv(0, "z_m")},
+      {std::string(kSimSceneTopic), 0, "entities.0.id", "\"path\""},
+      {std::string(kSimSceneTopic), 0, "entities.1.id", "\"track\""},
+      {std::string(kSimSceneTopic), 0, "entities.1.lines.0.type", "0"},
+      {std::string(kSimSceneTopic), 0, "entities.1.frame_id", "\"ned\""}};
+  // The track: a point every 0.1 m of the written positions, then the last one.
+  std::vector<Eigen::Vector3d> track;
+  Eigen::Vector3d p;
+  for (const sim::SimSample& s : samples) {
+    p = {sim_log_quantized(s.r_N.x()), sim_log_quantized(s.r_N.y()), sim_log_quantized(s.r_N.z())};
+    if (track.empty() || (p - track.back()).norm() >= kSimTrackSpacing_m) track.push_back(p);
+  }
+  const std::size_t points = track.size() + (track.back() != p ? 1 : 0);
+  e.values.push_back({std::string(kSimSceneTopic), 0, "entities.1.lines.0.points.length",
+                      fmt::format("{}", points)});
+  write_expectation(dir, e);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -315,10 +449,12 @@ int main(int argc, char** argv) {
       synthetic(dir, c);
       empty(dir, c, false);
       empty(dir, c, true);
-      race_track(dir, path, c);
+      race_track(dir, path, c, MessageEncoding::cdr);
+      race_track(dir, path, c, MessageEncoding::json);
       sim_flight(dir, path, c);
+      sim_flight_cdr(dir, path, c);
     }
-    std::printf("mcap_fixtures: wrote 15 files and their expectations to %s\n", dir.c_str());
+    std::printf("mcap_fixtures: wrote 21 files and their expectations to %s\n", dir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mcap_fixtures: %s\n", e.what());
     return 1;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "cdr_test_reader.hpp"
 #include "mcap_test_reader.hpp"
 #include "path_test_support.hpp"
 #include "qpath/io/feasibility_csv.hpp"
@@ -49,6 +50,7 @@ TEST_CASE("write_requirements_mcap: every message carries its CSV row's numbers"
     McapOptions options;
     options.compression = McapCompression::lz4;
     options.chunk_size_bytes = 64 * 1024;
+    options.message_encoding = MessageEncoding::json;
     OutputFile mcap(mcap_file);
     write_requirements_mcap(path, report, mcap, options);
     mcap.commit();
@@ -97,6 +99,47 @@ TEST_CASE("write_requirements_mcap: every message carries its CSV row's numbers"
   INFO(node.out << node.err);
   CHECK(node.exit_code == 0);
   fs::remove_all(dir);
+}
+
+TEST_CASE("write_requirements_mcap in CDR: every message decodes to its requirement", "[cdr]") {
+  const Path path = generate_path(load_script(test::source_path("paths/race_track.yaml")));
+  const CheckReport report = check_constant_speed(path, Vehicle{}, 9.0);
+  const std::string file =
+      (fs::temp_directory_path() / ("qpath_req_cdr_" + std::to_string(::getpid()) + ".mcap"))
+          .string();
+  {
+    OutputFile out(file);
+    write_requirements_mcap(path, report, out);  // CDR is the default
+    out.commit();
+  }
+  const test::McapFile f = test::read_mcap(read_text_file(file));
+  fs::remove(file);
+  std::uint16_t channel = 0;
+  for (const auto& [id, c] : f.channels) {
+    CHECK(c.message_encoding == "cdr");
+    if (c.topic == "/check/requirements") channel = id;
+  }
+  REQUIRE(channel != 0);
+  const test::McapSchema& schema = f.schemas.at(f.channels.at(channel).schema_id);
+  CHECK(schema.name == "qpath_msgs/msg/Requirement");
+  CHECK(schema.data.find("float64 delta_t  # normalized thrust [-]\n") != std::string::npos);
+  CHECK(schema.data.find("string worst_limit") != std::string::npos);
+  std::size_t count = 0;
+  for (const test::McapMessage& m : f.messages) {
+    if (m.channel_id != channel) continue;
+    const Requirement& want = report.samples.at(count++);
+    test::CdrReader r(m.data);
+    CHECK(r.f64() == want.l_m);
+    CHECK(r.i32() == want.command);
+    for (double v : {want.speed_mps, want.accel_mps2, want.delta_T, want.tilt_rate_radps,
+                     want.thrust_rate_1ps}) {
+      CHECK(r.f64() == v);
+    }
+    for (double margin : want.margins) CHECK(r.f64() == margin);
+    CHECK(r.string() == limit_name(want.worst_limit()));
+    CHECK(r.left() == 0);
+  }
+  CHECK(count == report.samples.size());
 }
 
 TEST_CASE("pathcheck -o FILE.mcap writes MCAP and the exit code still says feasible or not") {

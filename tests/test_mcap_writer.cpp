@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "cdr_test_reader.hpp"
 #include "mcap_test_reader.hpp"
 #include "qpath/io/cdr.hpp"
 #include "qpath/io/foxglove.hpp"
@@ -401,7 +402,9 @@ TEST_CASE("write_path_mcap: the race track's samples carry the same numbers as i
       temp_path(fmt::format("race_track_{}.mcap", mcap_compression_name(c)));
   {
     OutputFile out(mcap_path);
-    write_path_mcap(path, out, with_compression(c));
+    McapOptions options = with_compression(c);
+    options.message_encoding = MessageEncoding::json;
+    write_path_mcap(path, out, options);
     out.commit();
   }
   const McapFile f = read_mcap(read_text_file(mcap_path));
@@ -456,6 +459,56 @@ TEST_CASE("write_path_mcap: the race track's samples carry the same numbers as i
   const std::string schema = f.schemas.at(f.channels.at(topic.at("/path/samples")).schema_id).data;
   for (const char* key : {"l_m", "ddk2_1pm3", "command"}) {
     CHECK(schema.find(fmt::format("\"{}\":{{\"type\"", key)) != std::string::npos);
+  }
+}
+
+TEST_CASE("write_path_mcap in CDR: every sample is its CSV row's numbers, exactly", "[mcap][cdr]") {
+  GenerateOptions generate;
+  generate.step_m = 0.05;
+  const Path path = generate_path(
+      load_script(std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml"), generate);
+  const std::string mcap_path = temp_path("race_track_cdr.mcap");
+  {
+    OutputFile out(mcap_path);
+    write_path_mcap(path, out, with_compression(McapCompression::zstd, 64 * 1024));
+    out.commit();
+  }
+  const McapFile f = read_mcap(read_text_file(mcap_path));
+  std::map<std::string, std::uint16_t> topic;
+  for (const auto& [id, ch] : f.channels) {
+    topic[ch.topic] = id;
+    CHECK(ch.message_encoding == "cdr");
+    CHECK(f.schemas.at(ch.schema_id).encoding == "ros2msg");
+  }
+  REQUIRE(topic.size() == 4);
+  const std::string schema = f.schemas.at(f.channels.at(topic.at("/path/samples")).schema_id).data;
+  CHECK(schema.rfind("float64 l_m  # arclength [m]\n", 0) == 0);
+  CHECK(schema.find("\nint32 command  # ") != std::string::npos);
+  std::size_t row = 0;
+  for (const test::McapMessage& m : f.messages) {
+    if (m.channel_id != topic.at("/path/samples")) continue;
+    REQUIRE(row < path.samples.size());
+    const auto want = path_row(path.samples[row]);
+    test::CdrReader r(m.data);
+    for (std::size_t i = 0; i + 1 < want.size(); ++i) CHECK(r.f64() == want[i]);
+    CHECK(r.i32() == path.samples[row].command);
+    CHECK(r.left() == 0);
+    CHECK(m.log_time == path_log_time_ns(path.samples[row].l_m));
+    ++row;
+  }
+  CHECK(row == path.samples.size());
+  // /tf: one TFMessage with "ned" in "enu".
+  for (const test::McapMessage& m : f.messages) {
+    if (m.channel_id != topic.at("/tf")) continue;
+    test::CdrReader r(m.data);
+    CHECK(r.u32() == 1);
+    CHECK(r.i32() == 0);
+    CHECK(r.u32() == 0);
+    CHECK(r.string() == "enu");
+    CHECK(r.string() == "ned");
+    for (double want : {0.0, 0.0, 0.0, std::sqrt(0.5), std::sqrt(0.5), 0.0, 0.0}) {
+      CHECK(r.f64() == Approx(want).margin(1e-15));
+    }
   }
 }
 

@@ -1,5 +1,6 @@
-// The pathsim log as MCAP: read back by the tests' own strict reader (mcap_test_reader.hpp) and
-// compared field by field, as text, with the CSV log of the same flight; and pathsim's --format.
+// The pathsim log as MCAP, JSON and CDR: read back by the tests' own strict readers
+// (mcap_test_reader.hpp, cdr_test_reader.hpp) and compared field by field with the CSV log of
+// the same flight (JSON: as text; CDR: within the resolution); and pathsim's --format/--encoding.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -14,10 +15,12 @@
 
 #include <fmt/format.h>
 
+#include "cdr_test_reader.hpp"
 #include "mcap_test_reader.hpp"
 #include "qpath/io/foxglove.hpp"
 #include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_cdr.hpp"
 #include "qpath/io/sim_log_csv.hpp"
 #include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
@@ -123,11 +126,13 @@ const Flight& flight() {
   return f;
 }
 
+// The flight's log written by Writer (SimLogMcapWriter: JSON; SimLogCdrWriter: CDR).
+template <class Writer = SimLogMcapWriter>
 std::string write_sim_mcap(const std::string& name, const McapOptions& options) {
   const std::string path = temp(name);
   {
     OutputFile out(path);
-    SimLogMcapWriter log(out, race_track(), options);
+    Writer log(out, race_track(), options);
     for (const sim::SimSample& s : flight().samples) log.write(s);
     log.finish();
     out.commit();
@@ -459,4 +464,207 @@ TEST_CASE("pathsim: MCAP by extension or --format, CSV otherwise, --output-off b
   r = run_tool(tool("pathsim") + args + " --compression brotli -o " + by_name);
   CHECK(r.exit_code == 2);
   for (const std::string& p : {by_name, by_flag, csv, forced_csv, off}) std::filesystem::remove(p);
+}
+
+namespace {
+
+// The CSV cells of the flight, by row and column name.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  double at(std::size_t row, std::string_view column) const {
+    const auto it = std::find(header.begin(), header.end(), column);
+    REQUIRE(it != header.end());
+    return std::stod(rows.at(row).at(static_cast<std::size_t>(it - header.begin())));
+  }
+};
+
+CsvTable csv_table(const std::string& csv) {
+  CsvTable t;
+  std::vector<std::string> lines = split(csv, '\n');
+  lines.pop_back();  // after the last line end
+  t.header = split(lines.front(), ',');
+  for (std::size_t i = 1; i < lines.size(); ++i) t.rows.push_back(split(lines[i], ','));
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("SimLogCdrWriter: every field of /sim/log is the CSV's number within the resolution",
+          "[sim][mcap][cdr]") {
+  const Flight& fl = flight();
+  const CsvTable csv = csv_table(fl.csv);
+  REQUIRE(csv.rows.size() == fl.samples.size());
+  McapOptions options;
+  options.compression = GENERATE(McapCompression::zstd, McapCompression::lz4);
+  options.chunk_size_bytes = 16 * 1024;
+  const McapFile f = read_mcap(write_sim_mcap<SimLogCdrWriter>("cdr.mcap", options));
+  CHECK(f.chunks.size() > 3);
+
+  std::map<std::string, std::uint16_t> topic;
+  for (const auto& [id, ch] : f.channels) {
+    CHECK(ch.message_encoding == "cdr");
+    CHECK(f.schemas.at(ch.schema_id).encoding == "ros2msg");
+    topic[ch.topic] = id;
+  }
+  REQUIRE(topic.size() == 3);
+  CHECK(f.schemas.at(f.channels.at(topic.at("/sim/log")).schema_id).name ==
+        "qpath_msgs/msg/SimLog");
+  CHECK(f.schemas.at(f.channels.at(topic.at("/tf")).schema_id).name == "tf2_msgs/msg/TFMessage");
+  CHECK(f.schemas.at(f.channels.at(topic.at("/sim/scene")).schema_id).name ==
+        "foxglove_msgs/msg/SceneUpdate");
+
+  // /sim/log: every row, every column but the measured rates' repetition in "rates".
+  std::size_t row = 0, transforms = 0;
+  double worst_f32 = 0.0, worst_f64 = 0.0;
+  for (const test::McapMessage& m : f.messages) {
+    const std::string& name = f.channels.at(m.channel_id).topic;
+    if (name == "/tf") {
+      // ned in enu, then vehicle and reference in ned, at the row's time.
+      test::CdrReader r(m.data);
+      REQUIRE(r.u32() == 3);
+      for (const char* child : {"ned", "vehicle", "reference"}) {
+        const std::uint64_t stamp = static_cast<std::uint64_t>(r.i32()) * 1'000'000'000u + r.u32();
+        CHECK(stamp == m.log_time);
+        CHECK(r.string() == (child == std::string("ned") ? "enu" : "ned"));
+        CHECK(r.string() == child);
+        for (int i = 0; i < 7; ++i) r.f64();
+      }
+      CHECK(r.left() == 0);
+      ++transforms;
+      continue;
+    }
+    if (name != "/sim/log") continue;
+    REQUIRE(row < fl.samples.size());
+    INFO("row " << row);
+    const sim::SimSample& s = fl.samples[row];
+    CHECK(m.log_time == sim_log_time_ns(s.t_s));
+    test::CdrReader r(m.data);
+    const double t = r.f64();
+    CHECK(t == sim_log_quantized(s.t_s));
+    worst_f64 = std::max(worst_f64, std::abs(t - csv.at(row, "t_s")));
+    const SimLogRow values = sim_log_row(s);
+    for (const SimLogTopic& group : sim_log_topics()) {
+      for (std::string_view column : group.fields) {
+        if (column == "t_s") continue;
+        if (group.topic == "/sim/rates" && column.find("_cmd_") == std::string_view::npos) continue;
+        INFO(column);
+        const auto i = static_cast<std::size_t>(
+            std::find(sim_log_columns().begin(), sim_log_columns().end(), column) -
+            sim_log_columns().begin());
+        const double exact = values[i];
+        const double cell = csv.at(row, column);
+        switch (sim_log_cdr_field_type(column)) {
+          case ros2::FieldType::float64: {
+            const double v = r.f64();
+            CHECK(v == sim_log_quantized(exact));
+            worst_f64 = std::max(worst_f64, std::abs(v - cell));
+            break;
+          }
+          case ros2::FieldType::float32: {
+            const double v = r.f32();
+            CHECK(v == static_cast<float>(sim_log_quantized(exact)));
+            worst_f32 = std::max(worst_f32, std::abs(v - cell) / (1.0 + std::abs(cell)));
+            break;
+          }
+          case ros2::FieldType::int32:
+            CHECK(r.i32() == static_cast<std::int32_t>(cell));
+            break;
+          case ros2::FieldType::boolean:
+            CHECK(r.u8() == static_cast<std::uint8_t>(cell));
+            break;
+          case ros2::FieldType::string:
+            FAIL("no string columns in the sim log");
+        }
+      }
+    }
+    CHECK(r.left() == 0);
+    ++row;
+  }
+  CHECK(row == fl.samples.size());
+  // CSV rounding (0.5e-6) plus the 2^-20 grid (0.48e-6), and float32's 6e-8 relative.
+  CHECK(worst_f64 <= 1.0e-6);
+  CHECK(worst_f32 <= 1.0e-6);
+  CHECK(worst_f64 > 0.0);  // the comparison saw rounded numbers
+  // 4.5 s: a transform at 0, 0.1, ..., 4.5 s.
+  CHECK(transforms == 46);
+
+  // The scene: one message, the last one written, at log time 0: path and flown track.
+  const test::McapMessage& last = f.messages.back();
+  REQUIRE(f.channels.at(last.channel_id).topic == "/sim/scene");
+  CHECK(last.log_time == 0);
+  CHECK(f.stats.channel_message_counts.at(topic.at("/sim/scene")) == 1);
+  CHECK(f.stats.start == 0);
+  CHECK(f.stats.end == sim_log_time_ns(fl.samples.back().t_s));
+  CHECK(last.data.find(std::string("\x05\0\0\0path\0", 9)) != std::string::npos);
+  CHECK(last.data.find(std::string("\x06\0\0\0track\0", 10)) != std::string::npos);
+}
+
+TEST_CASE("SimLogCdrWriter: the same flight gives the same bytes; no rows still has channels",
+          "[sim][mcap][cdr]") {
+  McapOptions options;
+  options.chunk_size_bytes = 32 * 1024;
+  const std::string a = write_sim_mcap<SimLogCdrWriter>("cdr_a.mcap", options);
+  const std::string b = write_sim_mcap<SimLogCdrWriter>("cdr_b.mcap", options);
+  CHECK(a.size() > 20'000);
+  CHECK(a == b);
+
+  const std::string path = temp("cdr_empty.mcap");
+  {
+    OutputFile out(path);
+    SimLogCdrWriter log(out, race_track());
+    log.finish();
+    out.commit();
+  }
+  const McapFile f = read_mcap(read_text_file(path));
+  std::filesystem::remove(path);
+  CHECK(f.channels.size() == 3);
+  CHECK(f.stats.message_count == 1);  // the scene with the path alone
+  CHECK(f.messages.at(0).data.find(std::string("\x06\0\0\0track\0", 10)) == std::string::npos);
+}
+
+TEST_CASE("SimLogCdrWriter: a race-track lap takes at most half the CSV's bytes (zstd)",
+          "[sim][mcap][cdr]") {
+  // The figure of tests/bench/bench_mcap.cpp (BM_SimLapLog), as a byte count: deterministic.
+  sim::SimConfig config;
+  config.speed = sim::ConstantSpeed{12.0};
+  const std::string csv_path = temp("lap.csv"), mcap_path = temp("lap.mcap");
+  for (const bool mcap : {false, true}) {
+    OutputFile out(mcap ? mcap_path : csv_path);
+    SimLogFormat format;
+    if (mcap) format.mcap = McapOptions{};
+    simulate_with_log(race_track(), Vehicle{}, config, out, format);
+    out.commit();
+  }
+  const auto csv = std::filesystem::file_size(csv_path);
+  const auto mcap = std::filesystem::file_size(mcap_path);
+  INFO("csv " << csv << " B, mcap " << mcap << " B");
+  CHECK(read_mcap(read_text_file(mcap_path)).channels.at(1).message_encoding == "cdr");
+  CHECK(static_cast<double>(mcap) <= 0.5 * static_cast<double>(csv));
+  std::filesystem::remove(csv_path);
+  std::filesystem::remove(mcap_path);
+}
+
+TEST_CASE("pathsim: CDR by default, JSON with --encoding json, other encodings rejected",
+          "[sim][mcap][cdr]") {
+  using qpath::test::run_tool;
+  using qpath::test::tool;
+  std::string args = " ";
+  args += QPATH_SOURCE_DIR;
+  args += "/paths/race_track.yaml --speed 12 --duration 1 -q -o ";
+  const std::string file = temp("encoding.mcap");
+  for (const std::string encoding : {"", "cdr", "json"}) {
+    INFO(encoding);
+    const auto r = run_tool(tool("pathsim") + args + file +
+                            (encoding.empty() ? "" : " --encoding " + encoding));
+    REQUIRE(r.exit_code == 0);
+    const McapFile f = read_mcap(read_text_file(file));
+    for (const auto& [id, ch] : f.channels) {
+      CHECK(ch.message_encoding == (encoding == "json" ? "json" : "cdr"));
+    }
+  }
+  const auto r = run_tool(tool("pathsim") + args + file + " --encoding xml");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--encoding") != std::string::npos);
+  std::filesystem::remove(file);
 }

@@ -1,6 +1,6 @@
 #pragma once
-// The --format / --compression / --chunk-size flags every tool shares: CSV or MCAP output,
-// chosen by flag or by the .mcap extension of -o.
+// The --format / --encoding / --compression / --chunk-size flags every tool shares: CSV or MCAP
+// output, chosen by flag or by the .mcap extension of -o, and the MCAP's message encoding.
 
 #include <map>
 #include <string>
@@ -18,6 +18,7 @@ enum class Format { kCsv, kMcap };
 
 struct FormatOptions {
   std::string format = "auto";       //!< "auto" (by extension), "csv" or "mcap"
+  std::string encoding = "cdr";      //!< MCAP message encoding: "cdr" or "json"
   std::string compression = "zstd";  //!< MCAP chunk compression: "zstd", "lz4" or "none"
   std::size_t chunk_size_bytes = McapOptions{}.chunk_size_bytes;
 };
@@ -28,6 +29,11 @@ inline void add_format_options(CLI::App& app, FormatOptions& o) {
                  "Output format: csv, mcap (Foxglove, PlotJuggler), or auto: mcap when -o ends "
                  "in .mcap, else csv")
       ->check(CLI::IsMember({"auto", "csv", "mcap"}))
+      ->capture_default_str();
+  app.add_option("--encoding", o.encoding,
+                 "MCAP message encoding: cdr (ROS 2 CDR: compact, read by Foxglove, PlotJuggler "
+                 "and ROS 2) or json (text, the CSV's numbers; read by anything)")
+      ->check(CLI::IsMember({"cdr", "json"}))
       ->capture_default_str();
   app.add_option("--compression", o.compression, "MCAP chunk compression: zstd, lz4 or none")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}))
@@ -50,6 +56,7 @@ inline McapOptions mcap_options(const FormatOptions& o) {
   McapOptions options;
   options.compression = *parse_mcap_compression(o.compression);
   options.chunk_size_bytes = o.chunk_size_bytes;
+  options.message_encoding = o.encoding == "json" ? MessageEncoding::json : MessageEncoding::cdr;
   return options;
 }
 

@@ -9,7 +9,10 @@
 //    "message_count": "N", "start_ns": "T0", "end_ns": "T1", "min_chunks": K,
 //    "channels": [{"topic", "schema", "schema_encoding", "message_encoding", "count": "N"}],
 //    "values": [{"topic", "index", "field": "a.b.0.c" | "points.length", "value": JSON}]}
-//   (64-bit numbers as strings.) For each file: McapIndexedReader (summary CRC, statistics, chunk
+//   (64-bit numbers as strings.) JSON channels ("jsonschema" / "json") are parsed as JSON; ROS 2
+//   channels ("ros2msg" / "cdr") have their schema parsed by @foxglove/rosmsg and their messages
+//   decoded by @foxglove/rosmsg2-serialization (Foxglove's own parser and CDR reader); a value
+//   {"near": X, "tol": T} matches any number within T of X. For each file: McapIndexedReader (summary CRC, statistics, chunk
 //   indexes, summary offsets, every message via readMessages({validateCrcs: true})),
 //   McapStreamReader({validateCrcs: true}) over the whole file, and the data section CRC
 //   recomputed here. Exits 1 with one line per mismatch.
@@ -17,11 +20,14 @@
 import { open, readFile, readdir, stat } from "node:fs/promises";
 import path from "node:path";
 
-let McapIndexedReader, McapStreamReader, FileHandleReadable, loadDecompressHandlers;
+let McapIndexedReader, McapStreamReader, FileHandleReadable, loadDecompressHandlers, parseRosmsg,
+  MessageReader;
 try {
   ({ McapIndexedReader, McapStreamReader } = await import("@mcap/core"));
   ({ FileHandleReadable } = await import("@mcap/nodejs"));
   ({ loadDecompressHandlers } = await import("@mcap/support"));
+  ({ parse: parseRosmsg } = await import("@foxglove/rosmsg"));
+  ({ MessageReader } = await import("@foxglove/rosmsg2-serialization"));
 } catch (error) {
   console.error(
     `check_mcap: cannot load the @mcap npm packages (${error.message}); ` +
@@ -53,7 +59,14 @@ function lookup(value, field) {
   return value;
 }
 
-const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+// Decoded messages hold BigInt for 64-bit integers; compare them as the strings JSON would give.
+const plain = (v) => JSON.parse(JSON.stringify(v, (_, x) => (typeof x === "bigint" ? x.toString() : x)));
+const same = (got, want) => {
+  if (want !== null && typeof want === "object" && "near" in want && "tol" in want) {
+    return typeof got === "number" && Math.abs(got - want.near) <= want.tol;
+  }
+  return JSON.stringify(plain(got)) === JSON.stringify(want);
+};
 
 async function checkFile(expectPath, decompressHandlers) {
   const errors = [];
@@ -131,8 +144,9 @@ async function checkFile(expectPath, decompressHandlers) {
       }
     }
 
-    // Channels and schemas by topic.
+    // Channels and schemas by topic; a CDR reader per ROS 2 channel.
     const topicOf = new Map();
+    const cdrReaders = new Map();
     const expectedByTopic = new Map(expect.channels.map((c) => [c.topic, c]));
     for (const channel of reader.channelsById.values()) {
       topicOf.set(channel.id, channel.topic);
@@ -146,14 +160,23 @@ async function checkFile(expectPath, decompressHandlers) {
       else {
         if (schema.name !== want.schema) fail(`channel '${channel.topic}' schema '${schema.name}', expected '${want.schema}'`);
         if (schema.encoding !== want.schema_encoding) fail(`schema '${schema.name}' encoding '${schema.encoding}'`);
-        let parsed;
-        try {
-          parsed = JSON.parse(new TextDecoder().decode(schema.data));
-        } catch (error) {
-          fail(`schema '${schema.name}' is not JSON: ${error.message}`);
-        }
-        if (parsed && (parsed.type !== "object" || typeof parsed.properties !== "object")) {
-          fail(`schema '${schema.name}' is not {"type":"object","properties":{...}}`);
+        if (schema.encoding === "ros2msg") {
+          try {
+            const definitions = parseRosmsg(new TextDecoder().decode(schema.data), { ros2: true });
+            cdrReaders.set(channel.id, new MessageReader(definitions));
+          } catch (error) {
+            fail(`schema '${schema.name}' is not a ros2msg definition: ${error.message}`);
+          }
+        } else {
+          let parsed;
+          try {
+            parsed = JSON.parse(new TextDecoder().decode(schema.data));
+          } catch (error) {
+            fail(`schema '${schema.name}' is not JSON: ${error.message}`);
+          }
+          if (parsed && (parsed.type !== "object" || typeof parsed.properties !== "object")) {
+            fail(`schema '${schema.name}' is not {"type":"object","properties":{...}}`);
+          }
         }
       }
       if (channel.messageEncoding !== want.message_encoding) fail(`channel '${channel.topic}' message encoding '${channel.messageEncoding}'`);
@@ -184,10 +207,11 @@ async function checkFile(expectPath, decompressHandlers) {
       counts.set(topic, index + 1);
       total++;
       let data;
+      const cdr = cdrReaders.get(message.channelId);
       try {
-        data = JSON.parse(new TextDecoder().decode(message.data));
+        data = cdr ? cdr.readMessage(message.data) : JSON.parse(new TextDecoder().decode(message.data));
       } catch (error) {
-        fail(`message ${index} on '${topic}' is not JSON: ${error.message}`);
+        fail(`message ${index} on '${topic}' does not decode: ${error.message}`);
         continue;
       }
       for (const v of wantValues.get(`${topic}#${index}`) ?? []) {

@@ -3,12 +3,38 @@
 #include "qpath/io/foxglove.hpp"
 #include "qpath/io/json_message.hpp"
 #include "qpath/io/path_mcap.hpp"
+#include "qpath/io/ros2msg.hpp"
 
 namespace qpath {
 
 namespace {
 constexpr std::string_view kRequirementsTopic = "/check/requirements";
 constexpr std::string_view kRequirementSchema = "qpath.Requirement";
+constexpr std::string_view kRos2RequirementSchema = "qpath_msgs/msg/Requirement";
+
+void write_requirement_json(JsonWriter& json, const Requirement& r) {
+  json.begin_object();
+  json.number("l_m", r.l_m).integer("command", r.command).number("speed_mps", r.speed_mps);
+  json.number("accel_mps2", r.accel_mps2).number("delta_T", r.delta_T);
+  json.number("tilt_rate_radps", r.tilt_rate_radps).number("thrust_rate_1ps", r.thrust_rate_1ps);
+  for (std::size_t i = 0; i < kLimitCount; ++i) {
+    json.number("margin_" + limit_name(kAllLimits[i]), r.margins[i]);
+  }
+  json.string("worst_limit", limit_name(r.worst_limit()));
+  json.end_object();
+}
+
+// In the order of requirement_ros2msg().
+void write_requirement_cdr(CdrWriter& w, const Requirement& r) {
+  w.f64(r.l_m);
+  w.i32(r.command);
+  for (double v : {r.speed_mps, r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps}) {
+    w.f64(v);
+  }
+  for (double margin : r.margins) w.f64(margin);
+  w.string(limit_name(r.worst_limit()));
+}
+
 }  // namespace
 
 std::string requirement_schema() {
@@ -28,25 +54,45 @@ std::string requirement_schema() {
   return flat_record_schema(kRequirementSchema, fields);
 }
 
+std::string requirement_ros2msg() {
+  using ros2::FieldType;
+  std::vector<ros2::Field> fields = {
+      {"l_m", FieldType::float64, "arclength [m]"},
+      {"command", FieldType::int32, "index of the script command (from 0)"},
+      {"speed_mps", FieldType::float64, "speed along the path [m/s]"},
+      {"accel_mps2", FieldType::float64, "tangential acceleration [m/s^2]"},
+      {"delta_T", FieldType::float64, "normalized thrust [-]"},
+      {"tilt_rate_radps", FieldType::float64, "tilt rate sqrt(p^2 + q^2) [rad/s]"},
+      {"thrust_rate_1ps", FieldType::float64, "d delta_T / dt [1/s]"}};
+  for (const Limit limit : kAllLimits) {
+    fields.push_back({"margin_" + limit_name(limit), FieldType::float64,
+                      "relative margin, >= 0 where the limit holds [-]"});
+  }
+  fields.push_back({"worst_limit", FieldType::string, "the limit with the smallest margin"});
+  return ros2::flat_definition(fields);
+}
+
 McapStatistics write_requirements_mcap(const Path& path, const CheckReport& report, OutputFile& out,
                                        const McapOptions& options) {
   McapWriter mcap(out, options);
-  const std::uint16_t requirements =
-      add_json_channel(mcap, kRequirementsTopic, kRequirementSchema, requirement_schema());
-  write_path_scene(mcap, path);
+  LogChannels channels(mcap, options.message_encoding);
+  static const ChannelSchema schema{kRequirementSchema, requirement_schema, kRos2RequirementSchema,
+                                    requirement_ros2msg};
+  const std::uint16_t requirements = channels.add(kRequirementsTopic, schema);
+  write_path_scene(channels, path);
   JsonWriter json;
+  CdrWriter cdr;
   for (const Requirement& r : report.samples) {
-    json.clear();
-    json.begin_object();
-    json.number("l_m", r.l_m).integer("command", r.command).number("speed_mps", r.speed_mps);
-    json.number("accel_mps2", r.accel_mps2).number("delta_T", r.delta_T);
-    json.number("tilt_rate_radps", r.tilt_rate_radps).number("thrust_rate_1ps", r.thrust_rate_1ps);
-    for (std::size_t i = 0; i < kLimitCount; ++i) {
-      json.number("margin_" + limit_name(kAllLimits[i]), r.margins[i]);
+    const std::uint64_t t = path_log_time_ns(r.l_m);
+    if (options.message_encoding == MessageEncoding::cdr) {
+      cdr.clear();
+      write_requirement_cdr(cdr, r);
+      mcap.write_message(requirements, t, cdr.bytes());
+    } else {
+      json.clear();
+      write_requirement_json(json, r);
+      mcap.write_message(requirements, t, json.view());
     }
-    json.string("worst_limit", limit_name(r.worst_limit()));
-    json.end_object();
-    mcap.write_message(requirements, path_log_time_ns(r.l_m), json.view());
   }
   mcap.finish();
   return mcap.statistics();

@@ -254,11 +254,15 @@ void write_frame_transform(JsonWriter& w, std::uint64_t timestamp_ns,
   w.end_object();
 }
 
-void write_ned_in_enu(JsonWriter& w, std::uint64_t timestamp_ns) {
-  // x_enu = y_ned, y_enu = x_ned, z_enu = -z_ned: half a turn about (1, 1, 0) / sqrt(2).
+Eigen::Quaterniond ned_in_enu_rotation() {
+  // x_enu = y_ned, y_enu = x_ned, z_enu = -z_ned.
   const double h = std::sqrt(0.5);
+  return {0.0, h, h, 0.0};
+}
+
+void write_ned_in_enu(JsonWriter& w, std::uint64_t timestamp_ns) {
   write_frame_transform(w, timestamp_ns, kEnuFrame, kNedFrame, Eigen::Vector3d::Zero(),
-                        Eigen::Quaterniond(0.0, h, h, 0.0));
+                        ned_in_enu_rotation());
 }
 
 void write_scene_update(JsonWriter& w, const std::vector<SceneEntity>& entities) {

@@ -94,6 +94,10 @@ std::optional<McapCompression> parse_mcap_compression(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view message_encoding_name(MessageEncoding encoding) {
+  return encoding == MessageEncoding::json ? "json" : "cdr";
+}
+
 struct McapWriter::Compressors {
   ZSTD_CCtx* zstd = nullptr;
   ~Compressors() {

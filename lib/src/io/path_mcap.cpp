@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "qpath/io/path_csv.hpp"
+#include "qpath/io/ros2msg.hpp"
 
 namespace qpath {
 
@@ -59,6 +60,23 @@ std::string path_sample_schema() {
   return flat_record_schema(kPathSampleSchema, fields);
 }
 
+std::string path_sample_ros2msg() {
+  std::vector<ros2::Field> fields;
+  const auto& columns = path_columns();
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    fields.push_back({columns[i],
+                      i + 1 == columns.size() ? ros2::FieldType::int32 : ros2::FieldType::float64,
+                      kDescriptions[i]});
+  }
+  return ros2::flat_definition(fields);
+}
+
+void write_path_sample_cdr(CdrWriter& w, const PathSample& s) {
+  const std::array<double, kPathColumnCount> row = path_row(s);
+  for (std::size_t i = 0; i + 1 < row.size(); ++i) w.f64(row[i]);
+  w.i32(s.command);
+}
+
 void write_path_sample_json(JsonWriter& w, const PathSample& s) {
   const auto& columns = path_columns();
   const std::array<double, kPathColumnCount> row = path_row(s);
@@ -85,40 +103,41 @@ foxglove::SceneEntity path_scene_entity(const Path& path, std::string id, foxglo
   return entity;
 }
 
-std::uint16_t write_path_scene(McapWriter& mcap, const Path& path) {
-  const std::uint16_t scene = add_json_channel(mcap, kPathSceneTopic, foxglove::kSceneUpdate,
-                                               foxglove::scene_update_schema());
-  const std::uint16_t tf = add_json_channel(mcap, kTransformTopic, foxglove::kFrameTransform,
-                                            foxglove::frame_transform_schema());
-  JsonWriter json;
-  foxglove::write_ned_in_enu(json, 0);
-  mcap.write_message(tf, 0, json.view());
-  json.clear();
-  foxglove::write_scene_update(json, {path_scene_entity(path)});
-  mcap.write_message(scene, 0, json.view());
+std::uint16_t write_path_scene(LogChannels& channels, const Path& path) {
+  const std::uint16_t scene = channels.add(kPathSceneTopic, scene_schema());
+  const std::uint16_t tf = channels.add(kTransformTopic, transform_schema());
+  channels.write_ned_in_enu(tf, 0);
+  channels.write_scene(scene, 0, {path_scene_entity(path)});
   return tf;
 }
 
 McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options) {
   McapWriter mcap(out, options);
-  const std::uint16_t samples =
-      add_json_channel(mcap, kPathSamplesTopic, kPathSampleSchema, path_sample_schema());
-  const std::uint16_t pose = add_json_channel(mcap, kPathPoseTopic, foxglove::kPoseInFrame,
-                                              foxglove::pose_in_frame_schema());
-  write_path_scene(mcap, path);
+  LogChannels channels(mcap, options.message_encoding);
+  const bool cdr = options.message_encoding == MessageEncoding::cdr;
+  static const ChannelSchema sample_schema{kPathSampleSchema, path_sample_schema,
+                                           kRos2PathSampleSchema, path_sample_ros2msg};
+  const std::uint16_t samples = channels.add(kPathSamplesTopic, sample_schema);
+  const std::uint16_t pose = channels.add(kPathPoseTopic, pose_schema());
+  write_path_scene(channels, path);
 
   JsonWriter json;
+  CdrWriter cdr_sample;
   const std::size_t stride = path_pose_stride(path);
   for (std::size_t i = 0; i < path.samples.size(); ++i) {
     const PathSample& s = path.samples[i];
     const std::uint64_t t = path_log_time_ns(s.l_m);
-    json.clear();
-    write_path_sample_json(json, s);
-    mcap.write_message(samples, t, json.view());
-    if (i % stride == 0 || i + 1 == path.samples.size()) {
+    if (cdr) {
+      cdr_sample.clear();
+      write_path_sample_cdr(cdr_sample, s);
+      mcap.write_message(samples, t, cdr_sample.bytes());
+    } else {
       json.clear();
-      foxglove::write_pose_in_frame(json, t, foxglove::kNedFrame, s.r_N, s.q_NF);
-      mcap.write_message(pose, t, json.view());
+      write_path_sample_json(json, s);
+      mcap.write_message(samples, t, json.view());
+    }
+    if (i % stride == 0 || i + 1 == path.samples.size()) {
+      channels.write_pose(pose, t, s.r_N, s.q_NF);
     }
   }
   mcap.finish();

@@ -6,6 +6,7 @@
 
 #include "qpath/io/foxglove.hpp"
 #include "qpath/io/path_mcap.hpp"
+#include "qpath/io/sim_log_cdr.hpp"
 #include "qpath/io/sim_log_csv.hpp"
 #include "qpath/source_location.hpp"
 
@@ -130,7 +131,7 @@ void SimLogMcapWriter::write(const sim::SimSample& s) {
   foxglove::write_frame_transform(json_, t, foxglove::kNedFrame, kSimVehicleFrame, r, q_NB);
   mcap_.write_message(tf_, t, json_.view());
 
-  add_track_point(r);
+  track_.add(r);
   last_position_ = r;
   if (t >= next_update_ns_) {
     write_track_update(t, r);
@@ -147,27 +148,13 @@ void SimLogMcapWriter::finish() {
   mcap_.finish();
 }
 
-void SimLogMcapWriter::add_track_point(const Eigen::Vector3d& position) {
-  if (!track_.empty() && (position - track_.back()).norm() < track_spacing_m_) return;
-  track_.push_back(position);
-  if (track_.size() > kSimTrackMaxPoints) {
-    // Thin to every other point (keeping the first and the newest), double the spacing.
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < track_.size(); i += 2) track_[kept++] = track_[i];
-    if ((track_.size() - 1) % 2 != 0) track_[kept++] = track_.back();
-    track_.resize(kept);
-    track_spacing_m_ *= 2.0;
-  }
-}
-
 void SimLogMcapWriter::write_track_update(std::uint64_t t_ns, const Eigen::Vector3d& position) {
   foxglove::SceneEntity track;
   track.timestamp_ns = t_ns;
   track.id = "track";
   foxglove::Line line;
   line.color = kTrackColor;
-  line.points = track_;
-  if (line.points.empty() || line.points.back() != position) line.points.push_back(position);
+  line.points = track_.line_to(position);
   track.lines.push_back(std::move(line));
   json_.clear();
   foxglove::write_scene_update(json_, {track});
@@ -178,28 +165,33 @@ void SimLogMcapWriter::write_track_update(std::uint64_t t_ns, const Eigen::Vecto
   mcap_.write_message(tf_, t_ns, json_.view());
 }
 
-sim::SimSummary simulate_with_log(const Path& path, const Vehicle& vehicle,
-                                  const sim::SimConfig& config, OutputFile& out,
-                                  const SimLogFormat& format, const sim::SampleSink& observer) {
-  const auto tell = [&](const sim::SimSample& s) {
-    if (observer) observer(s);
-  };
-  if (format.mcap) {
-    SimLogMcapWriter log(out, path, *format.mcap);
-    const auto summary = sim::simulate(path, vehicle, config, [&](const sim::SimSample& s) {
-      log.write(s);
-      tell(s);
-    });
-    log.finish();
-    return summary;
-  }
-  SimLogCsvWriter log(out);
+namespace {
+// Flies the path with every sample going to log.write() and to observer, then finishes log.
+template <class Log>
+sim::SimSummary fly_logged(Log& log, const Path& path, const Vehicle& vehicle,
+                           const sim::SimConfig& config, const sim::SampleSink& observer) {
   const auto summary = sim::simulate(path, vehicle, config, [&](const sim::SimSample& s) {
     log.write(s);
-    tell(s);
+    if (observer) observer(s);
   });
   log.finish();
   return summary;
+}
+}  // namespace
+
+sim::SimSummary simulate_with_log(const Path& path, const Vehicle& vehicle,
+                                  const sim::SimConfig& config, OutputFile& out,
+                                  const SimLogFormat& format, const sim::SampleSink& observer) {
+  if (format.mcap && format.mcap->message_encoding == MessageEncoding::cdr) {
+    SimLogCdrWriter log(out, path, *format.mcap);
+    return fly_logged(log, path, vehicle, config, observer);
+  }
+  if (format.mcap) {
+    SimLogMcapWriter log(out, path, *format.mcap);
+    return fly_logged(log, path, vehicle, config, observer);
+  }
+  SimLogCsvWriter log(out);
+  return fly_logged(log, path, vehicle, config, observer);
 }
 
 }  // namespace qpath

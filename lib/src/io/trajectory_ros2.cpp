@@ -6,38 +6,19 @@
 #include <Eigen/Geometry>
 
 #include "qpath/io/cdr.hpp"
+#include "qpath/io/ros2msg.hpp"
 
 namespace qpath {
 
 namespace {
 
-// The message definitions (ROS 2 Humble), each field fully qualified.
-constexpr const char* kTime = "int32 sec\nuint32 nanosec\n";
-constexpr const char* kHeader = "builtin_interfaces/Time stamp\nstring frame_id\n";
-constexpr const char* kPoint = "float64 x\nfloat64 y\nfloat64 z\n";
-constexpr const char* kQuaternion = "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n";
-constexpr const char* kPose =
-    "geometry_msgs/Point position\ngeometry_msgs/Quaternion orientation\n";
-constexpr const char* kPoseStamped = "std_msgs/Header header\ngeometry_msgs/Pose pose\n";
-constexpr const char* kTransform =
-    "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n";
-constexpr const char* kTransformStamped =
-    "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n";
-constexpr const char* kTwist = "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n";
-constexpr const char* kMultiDofPoint =
-    "geometry_msgs/Transform[] transforms\ngeometry_msgs/Twist[] velocities\n"
-    "geometry_msgs/Twist[] accelerations\nbuiltin_interfaces/Duration time_from_start\n";
+using ros2::write_quaternion;
+using ros2::write_vector3;
 
-// A ros2msg schema: the message's definition, then each type it uses after a line of 80 '='
-// and "MSG: package/Type" (the MCAP registry's concatenation).
-std::string schema(const char* definition,
-                   const std::vector<std::pair<const char*, const char*>>& uses) {
-  std::string text = definition;
-  for (const auto& [name, body] : uses) {
-    text += std::string(80, '=') + "\nMSG: " + name + "\n" + body;
-  }
-  return text;
-}
+constexpr ros2::MessageType kMultiDofPoint{
+    "trajectory_msgs/MultiDOFJointTrajectoryPoint",
+    "geometry_msgs/Transform[] transforms\ngeometry_msgs/Twist[] velocities\n"
+    "geometry_msgs/Twist[] accelerations\nbuiltin_interfaces/Duration time_from_start\n"};
 
 // REP 103: NED -> ENU for positions and vectors, and the FLU body's attitude in ENU.
 Eigen::Vector3d enu(const Eigen::Vector3d& ned) {
@@ -53,35 +34,21 @@ std::uint64_t nanoseconds(double t_s) {
   return static_cast<std::uint64_t>(std::llround(t_s * 1e9));
 }
 
-// builtin_interfaces/Time (and Duration) from t >= 0: whole seconds and nanoseconds, from one
-// rounding (a t just below a second must not lose it).
+// builtin_interfaces/Time (and Duration) and std_msgs/Header at t >= 0 [s]: seconds and
+// nanoseconds from one rounding (a t just below a second must not lose it).
 void time(CdrWriter& w, double t_s) {
-  const std::uint64_t ns = nanoseconds(t_s);
-  w.i32(static_cast<std::int32_t>(ns / 1000000000u));
-  w.u32(static_cast<std::uint32_t>(ns % 1000000000u));
+  ros2::write_time(w, nanoseconds(t_s));
 }
 void header(CdrWriter& w, double t_s, const char* frame) {
-  time(w, t_s);
-  w.string(frame);
-}
-void vector3(CdrWriter& w, const Eigen::Vector3d& v) {
-  w.f64(v.x());
-  w.f64(v.y());
-  w.f64(v.z());
-}
-void quaternion(CdrWriter& w, const Eigen::Quaterniond& q) {
-  w.f64(q.x());
-  w.f64(q.y());
-  w.f64(q.z());
-  w.f64(q.w());
+  ros2::write_header(w, nanoseconds(t_s), frame);
 }
 void pose(CdrWriter& w, const TrajectorySample& s) {
-  vector3(w, enu(s.r_N));
-  quaternion(w, enu_flu(s.q_NB));
+  write_vector3(w, enu(s.r_N));
+  write_quaternion(w, enu_flu(s.q_NB));
 }
 void twist(CdrWriter& w, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
-  vector3(w, linear);
-  vector3(w, angular);
+  write_vector3(w, linear);
+  write_vector3(w, angular);
 }
 void floats(CdrWriter& w, const Eigen::Vector3d& v) {
   for (int i = 0; i < 3; ++i) w.f32(static_cast<float>(v[i]));
@@ -104,50 +71,25 @@ void write_trajectory_ros2_bag(const std::vector<TrajectorySample>& samples, Mca
   options.profile = "ros2";
   McapWriter mcap(out, options);
   const auto channel = [&mcap](const char* type, const std::string& text, const char* topic) {
-    return mcap.add_channel(mcap.add_schema(type, "ros2msg", text), topic, "cdr");
+    return ros2::add_cdr_channel(mcap, type, text, topic);
   };
-  const std::pair<const char*, const char*> time_use{"builtin_interfaces/Time", kTime},
-      header_use{"std_msgs/Header", kHeader}, point_use{"geometry_msgs/Point", kPoint},
-      quaternion_use{"geometry_msgs/Quaternion", kQuaternion},
-      vector_use{"geometry_msgs/Vector3", kPoint}, pose_use{"geometry_msgs/Pose", kPose},
-      transform_use{"geometry_msgs/Transform", kTransform};
+  using namespace ros2;
   const std::uint16_t path_channel =
       channel("nav_msgs/msg/Path",
               schema("std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
-                     {header_use,
-                      time_use,
-                      {"geometry_msgs/PoseStamped", kPoseStamped},
-                      pose_use,
-                      point_use,
-                      quaternion_use}),
+                     {kHeader, kTime, kPoseStamped, kPose, kPoint, kQuaternion}),
               "/qpath/path");
-  const std::uint16_t trajectory_channel =
-      channel("trajectory_msgs/msg/MultiDOFJointTrajectory",
-              schema("std_msgs/Header header\nstring[] joint_names\n"
-                     "trajectory_msgs/MultiDOFJointTrajectoryPoint[] points\n",
-                     {header_use,
-                      time_use,
-                      {"trajectory_msgs/MultiDOFJointTrajectoryPoint", kMultiDofPoint},
-                      transform_use,
-                      vector_use,
-                      quaternion_use,
-                      {"geometry_msgs/Twist", kTwist},
-                      {"builtin_interfaces/Duration", kTime}}),
-              "/qpath/trajectory");
-  const std::uint16_t pose_channel =
-      channel("geometry_msgs/msg/PoseStamped",
-              schema(kPoseStamped, {header_use, time_use, pose_use, point_use, quaternion_use}),
-              "/qpath/pose");
-  const std::uint16_t tf_channel =
-      channel("tf2_msgs/msg/TFMessage",
-              schema("geometry_msgs/TransformStamped[] transforms\n",
-                     {{"geometry_msgs/TransformStamped", kTransformStamped},
-                      header_use,
-                      time_use,
-                      transform_use,
-                      vector_use,
-                      quaternion_use}),
-              "/tf");
+  const std::uint16_t trajectory_channel = channel(
+      "trajectory_msgs/msg/MultiDOFJointTrajectory",
+      schema(
+          "std_msgs/Header header\nstring[] joint_names\n"
+          "trajectory_msgs/MultiDOFJointTrajectoryPoint[] points\n",
+          {kHeader, kTime, kMultiDofPoint, kTransform, kVector3, kQuaternion, kTwist, kDuration}),
+      "/qpath/trajectory");
+  const std::uint16_t pose_channel = channel(
+      "geometry_msgs/msg/PoseStamped",
+      schema(kPoseStamped.definition, {kHeader, kTime, kPose, kPoint, kQuaternion}), "/qpath/pose");
+  const std::uint16_t tf_channel = channel(kTfMessage.data(), tf_message_schema(), "/tf");
   const std::uint16_t px4_channel = channel(
       "px4_msgs/msg/TrajectorySetpoint",
       "uint64 timestamp\nfloat32[3] position\nfloat32[3] velocity\nfloat32[3] acceleration\n"

@@ -18,7 +18,9 @@ static_assert(std::endian::native == std::endian::little, "CdrWriter writes host
 class CdrWriter {
  public:
   //! Starts a message: the encapsulation header CDR_LE (0x00 0x01) with zero options.
-  CdrWriter() { bytes_.assign({'\0', '\x01', '\0', '\0'}); }
+  CdrWriter() { clear(); }
+  //! Starts a new message in the same buffer (keeps its capacity).
+  void clear() { bytes_.assign({'\0', '\x01', '\0', '\0'}); }
 
   void u8(std::uint8_t v) { put(v); }
   void i32(std::int32_t v) { put(v); }

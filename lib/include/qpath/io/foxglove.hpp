@@ -77,6 +77,9 @@ void write_frame_transform(JsonWriter& w, std::uint64_t timestamp_ns,
                            std::string_view parent_frame_id, std::string_view child_frame_id,
                            const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation);
 
+//! The orientation of "ned" in "enu": half a turn about (1, 1, 0) / sqrt(2).
+Eigen::Quaterniond ned_in_enu_rotation();
+
 //! Writes the fixed foxglove.FrameTransform from "enu" (parent) to "ned" (child).
 void write_ned_in_enu(JsonWriter& w, std::uint64_t timestamp_ns);
 

@@ -33,6 +33,15 @@ std::string_view mcap_compression_name(McapCompression compression);
 //! The compression named by "none", "zstd" or "lz4"; nullopt for any other name.
 std::optional<McapCompression> parse_mcap_compression(std::string_view name);
 
+//! How qpath's logs encode their messages (the writer itself takes any bytes).
+enum class MessageEncoding {
+  cdr,   //!< ROS 2 CDR with ros2msg schemas: compact, for Foxglove, PlotJuggler and ROS 2
+  json,  //!< JSON with jsonschema schemas: readable text, the numbers as the CSV writes them
+};
+
+//! The command-line name of an encoding: "cdr" or "json".
+std::string_view message_encoding_name(MessageEncoding encoding);
+
 //! Settings of an MCAP file.
 struct McapOptions {
   //! Compression of the chunks.
@@ -48,6 +57,8 @@ struct McapOptions {
   int zstd_level = 1;
   //! The Header's profile ("" = no well-known profile).
   std::string profile;
+  //! How the path, requirements and sim logs encode their messages (not used by McapWriter).
+  MessageEncoding message_encoding = MessageEncoding::cdr;
   //! The Header's library field: who wrote the file.
   std::string library = "qpath 0.1";
 };

@@ -1,12 +1,14 @@
 #pragma once
-// The path as MCAP (share/doc/mcap.md), for Foxglove and PlotJuggler:
-//   /path/samples  qpath.PathSample (jsonschema): one message per sample, the same columns and
-//                  numbers as the path CSV (write_path_csv);
-//   /path/pose     foxglove.PoseInFrame: the frame F (position r, orientation q_NF) in "ned",
-//                  every path_pose_stride(path) samples and at the last one;
-//   /path/scene    foxglove.SceneUpdate: the whole path as one LINE_STRIP in "ned" (same points
-//                  as /path/pose), at log time 0;
-//   /tf            foxglove.FrameTransform: "ned" in "enu" (fixed), at log time 0.
+// The path as MCAP (share/doc/mcap.md), for Foxglove and PlotJuggler, in CDR (ROS 2 types) or
+// JSON (McapOptions::message_encoding); the schema names are CDR / JSON:
+//   /path/samples  qpath_msgs/msg/PathSample / qpath.PathSample: one message per sample, the
+//                  path CSV's columns and numbers (write_path_csv), float64 and int32 in CDR;
+//   /path/pose     foxglove_msgs/msg/PoseInFrame / foxglove.PoseInFrame: the frame F (position r,
+//                  orientation q_NF) in "ned", every path_pose_stride(path) samples and the last;
+//   /path/scene    foxglove_msgs/msg/SceneUpdate / foxglove.SceneUpdate: the whole path as one
+//                  LINE_STRIP in "ned" (same points as /path/pose), at log time 0;
+//   /tf            tf2_msgs/msg/TFMessage / foxglove.FrameTransform: "ned" in "enu" (fixed), at
+//                  log time 0.
 // Time: a path has no time, so arclength stands for it: 1 m of arclength = 1 s of log time,
 // log_time_ns = round(l_m * 1e9) (path_log_time_ns).
 
@@ -16,6 +18,7 @@
 
 #include "qpath/io/foxglove.hpp"
 #include "qpath/io/json_message.hpp"
+#include "qpath/io/log_channels.hpp"
 #include "qpath/io/mcap_writer.hpp"
 #include "qpath/io/output_file.hpp"
 #include "qpath/path.hpp"
@@ -27,6 +30,7 @@ inline constexpr std::string_view kPathPoseTopic = "/path/pose";           //!< 
 inline constexpr std::string_view kPathSceneTopic = "/path/scene";         //!< topic
 inline constexpr std::string_view kTransformTopic = "/tf";                 //!< topic
 inline constexpr std::string_view kPathSampleSchema = "qpath.PathSample";  //!< schema name
+inline constexpr std::string_view kRos2PathSampleSchema = "qpath_msgs/msg/PathSample";  //!< CDR
 
 //! Log time standing for arclength l: 1 m = 1 s, round(l_m * 1e9) [ns]; l_m < 0 gives 0.
 std::uint64_t path_log_time_ns(double l_m);
@@ -38,6 +42,13 @@ std::size_t path_pose_stride(const Path& path);
 //! The jsonschema of qpath.PathSample: the path CSV columns, all numbers (command an integer).
 std::string path_sample_schema();
 
+//! The ros2msg definition of qpath_msgs/msg/PathSample: the path CSV columns, float64 (command
+//! int32), each with its unit as a comment.
+std::string path_sample_ros2msg();
+
+//! Writes one sample as a qpath_msgs/msg/PathSample (CDR; the numbers of its CSV row).
+void write_path_sample_cdr(CdrWriter& w, const PathSample& s);
+
 //! Writes one sample as a qpath.PathSample JSON object (same numbers as its CSV row).
 void write_path_sample_json(JsonWriter& w, const PathSample& s);
 
@@ -45,9 +56,9 @@ void write_path_sample_json(JsonWriter& w, const PathSample& s);
 foxglove::SceneEntity path_scene_entity(const Path& path, std::string id = "path",
                                         foxglove::Color color = {0.1, 0.6, 1.0, 1.0});
 
-//! Adds the /path/scene and /tf channels to mcap and writes, at log time 0, the fixed "ned"-in-
-//! "enu" transform and the path as a scene; returns the /tf channel (for later transforms).
-std::uint16_t write_path_scene(McapWriter& mcap, const Path& path);
+//! Adds the /path/scene and /tf channels and writes, at log time 0, the fixed "ned"-in-"enu"
+//! transform and the path as a scene; returns the /tf channel (for later transforms).
+std::uint16_t write_path_scene(LogChannels& channels, const Path& path);
 
 //! Writes the path as a complete MCAP file (topics above) to out and returns what was written;
 //! the caller commits out. Throws InputError on write errors.

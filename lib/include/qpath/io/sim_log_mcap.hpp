@@ -1,6 +1,7 @@
 #pragma once
-// The pathsim log as MCAP (share/doc/mcap.md), for Foxglove and PlotJuggler. Log time is the
-// simulated time, log_time_ns = round(t_s * 1e9) (sim_log_time_ns); the flight starts at 0.
+// The pathsim log as JSON MCAP (--encoding json; share/doc/mcap.md), for Foxglove and
+// PlotJuggler; the default CDR log is sim_log_cdr.hpp. Log time is the simulated time,
+// log_time_ns = round(t_s * 1e9) (sim_log_time_ns); the flight starts at 0.
 //
 //   /sim/vehicle, /sim/reference, /sim/errors, /sim/thrust, /sim/rates, /sim/wind
 //       flat jsonschema records, one per log row; the field names are the CSV columns
@@ -26,6 +27,7 @@
 #include <fmt/format.h>
 #include <Eigen/Core>
 
+#include "qpath/io/flown_track.hpp"
 #include "qpath/io/json_message.hpp"
 #include "qpath/io/mcap_writer.hpp"
 #include "qpath/io/output_file.hpp"
@@ -39,8 +41,6 @@ inline constexpr std::string_view kSimVehiclePoseTopic = "/sim/vehicle_pose";   
 inline constexpr std::string_view kSimReferencePoseTopic = "/sim/reference_pose";  //!< topic
 inline constexpr std::string_view kSimSceneTopic = "/sim/scene";                   //!< topic
 inline constexpr std::string_view kSimVehicleFrame = "vehicle";  //!< frame B, child of "ned"
-inline constexpr double kSimTrackSpacing_m = 0.1;        //!< initial spacing of track points [m]
-inline constexpr std::size_t kSimTrackMaxPoints = 5000;  //!< track points kept at most
 
 //! A flat topic of the log: its name, schema name and the CSV columns it carries.
 struct SimLogTopic {
@@ -76,7 +76,6 @@ class SimLogMcapWriter {
   };
 
   void write_track_update(std::uint64_t t_ns, const Eigen::Vector3d& position);
-  void add_track_point(const Eigen::Vector3d& position);
 
   const Path& path_;
   McapWriter mcap_;
@@ -84,14 +83,14 @@ class SimLogMcapWriter {
   std::uint16_t vehicle_pose_ = 0, reference_pose_ = 0, tf_ = 0, scene_ = 0;
   JsonWriter json_;
   fmt::memory_buffer text_;
-  std::vector<Eigen::Vector3d> track_;
-  double track_spacing_m_ = kSimTrackSpacing_m;
+  FlownTrack track_;
   std::uint64_t next_update_ns_ = 1'000'000'000u;
   std::optional<std::uint64_t> pending_ns_;  // last row's time when not yet in a track update
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
 };
 
-//! How simulate_with_log writes the log: CSV, or MCAP with these options.
+//! How simulate_with_log writes the log: CSV, or MCAP with these options (CDR or JSON by
+//! McapOptions::message_encoding).
 struct SimLogFormat {
   std::optional<McapOptions> mcap;  //!< nullopt: CSV (sim_log_csv.hpp)
 };

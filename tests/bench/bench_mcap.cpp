@@ -4,8 +4,10 @@
 //                                        give the file size and its ratio to the CSV's
 //   bench_mcap --benchmark_filter=Raw    the writer alone on ready-made JSON messages
 //   bench_mcap --benchmark_filter=Sim    one race-track lap of pathsim (12 m/s, 100 Hz log) with
-//                                        the CSV log and with the MCAP log (none / zstd / lz4):
-//                                        rtf (simulated s per CPU s), file size and ratio to CSV
+//                                        the CSV log and with the MCAP log (CDR: zstd / lz4 /
+//                                        none; JSON: zstd): rtf (simulated s per CPU s), file
+//                                        size and ratio to CSV; the targets (issue 12): CDR zstd
+//                                        <= 1.0x the CSV's time and <= 0.5x its bytes
 // bytes_per_second is message data (the JSON text) written per second of process CPU time (both
 // threads, with background compression), for MCAP; for CSV it is CSV text per second. The
 // second argument of BM_PathMcap is McapOptions::background_compression. Files go to a
@@ -17,11 +19,14 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "qpath/io/json_message.hpp"
 #include "qpath/io/mcap_writer.hpp"
 #include "qpath/io/path_csv.hpp"
 #include "qpath/io/path_mcap.hpp"
 #include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_cdr.hpp"
 #include "qpath/io/sim_log_csv.hpp"
 #include "qpath/io/sim_log_mcap.hpp"
 #include "qpath/path_generator.hpp"
@@ -174,42 +179,80 @@ qpath::sim::SimConfig sim_lap() {
   return config;
 }
 
-// Flies the lap writing the log (-1: CSV, else an McapCompression) to out.
-qpath::sim::SimSummary fly_lap(int format, qpath::OutputFile& out) {
+// The sim log's MCAP options: compression (an McapCompression) and encoding (a
+// MessageEncoding), the benchmark's two arguments.
+qpath::McapOptions sim_options(const benchmark::State& state) {
+  qpath::McapOptions options = options_for(static_cast<int>(state.range(0)));
+  options.message_encoding = static_cast<qpath::MessageEncoding>(state.range(1));
+  return options;
+}
+
+// "csv" for a compression of -1, else e.g. "mcap cdr zstd".
+std::string sim_label(const benchmark::State& state) {
+  if (state.range(0) < 0) return "csv";
+  const qpath::McapOptions o = sim_options(state);
+  return fmt::format("mcap {} {}", qpath::message_encoding_name(o.message_encoding),
+                     qpath::mcap_compression_name(o.compression));
+}
+
+// Flies the lap writing the log (CSV for a compression of -1) to out.
+qpath::sim::SimSummary fly_lap(const benchmark::State& state, qpath::OutputFile& out) {
   qpath::SimLogFormat log;
-  if (format >= 0) log.mcap = options_for(format);
+  if (state.range(0) >= 0) log.mcap = sim_options(state);
   return qpath::simulate_with_log(sim_track(), qpath::Vehicle{}, sim_lap(), out, log);
 }
 
 void BM_SimLapLog(benchmark::State& state) {
   const int format = static_cast<int>(state.range(0));
-  state.SetLabel(format < 0
-                     ? "csv"
-                     : std::string("mcap ") + std::string(qpath::mcap_compression_name(
-                                                  static_cast<qpath::McapCompression>(format))));
+  state.SetLabel(sim_label(state));
   double simulated = 0.0;
   for (auto _ : state) {
     qpath::OutputFile out(kScratch + "_sim_loop");
-    simulated += fly_lap(format, out).duration_s;
+    simulated += fly_lap(state, out).duration_s;
   }
   static std::uintmax_t csv = 0;
   const std::uintmax_t file =
-      committed_size("sim", [&](qpath::OutputFile& out) { fly_lap(format, out); });
+      committed_size("sim", [&](qpath::OutputFile& out) { fly_lap(state, out); });
   if (format < 0) csv = file;
   state.counters["rtf"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
   state.counters["file_MB"] = static_cast<double>(file) / 1e6;
   if (csv > 0)
     state.counters["ratio_to_csv"] = static_cast<double>(file) / static_cast<double>(csv);
 }
+// Arguments: compression (-1: the CSV log), encoding.
+void sim_log_args(benchmark::internal::Benchmark* b) {
+  const int cdr = static_cast<int>(qpath::MessageEncoding::cdr);
+  const int json = static_cast<int>(qpath::MessageEncoding::json);
+  b->Args({-1, cdr});
+  for (qpath::McapCompression c :
+       {qpath::McapCompression::zstd, qpath::McapCompression::lz4, qpath::McapCompression::none}) {
+    b->Args({static_cast<int>(c), cdr});
+  }
+  b->Args({static_cast<int>(qpath::McapCompression::zstd), json});
+}
 BENCHMARK(BM_SimLapLog)
-    ->Arg(-1)
-    ->Arg(static_cast<int>(qpath::McapCompression::zstd))
-    ->Arg(static_cast<int>(qpath::McapCompression::lz4))
-    ->Arg(static_cast<int>(qpath::McapCompression::none))
+    ->Apply(sim_log_args)
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
+// The same in wall-clock time, what a user waits for: chunks are compressed on a second thread
+// while the flight goes on (McapOptions::background_compression).
+BENCHMARK(BM_SimLapLog)
+    ->Name("BM_SimLapLogWall")
+    ->Apply(sim_log_args)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
-// The MCAP writing alone for the lap's samples (recorded once): message data per CPU second.
+// Writes the samples with a sim log Writer; returns the message data written [bytes].
+template <class Writer>
+std::uint64_t write_log(qpath::OutputFile& out, const std::vector<qpath::sim::SimSample>& samples,
+                        const qpath::McapOptions& options) {
+  Writer log(out, sim_track(), options);
+  for (const auto& s : samples) log.write(s);
+  log.finish();
+  return log.statistics().message_data_bytes;
+}
+
+// The log writing alone for the lap's samples (recorded once): log data per CPU second.
 void BM_SimLogMcapWrite(benchmark::State& state) {
   static const std::vector<qpath::sim::SimSample> samples = [] {
     std::vector<qpath::sim::SimSample> out;
@@ -226,24 +269,18 @@ void BM_SimLogMcapWrite(benchmark::State& state) {
       for (const auto& s : samples) log.write(s);
       log.finish();
       data_bytes = out.bytes_written();
+    } else if (sim_options(state).message_encoding == qpath::MessageEncoding::cdr) {
+      data_bytes = write_log<qpath::SimLogCdrWriter>(out, samples, sim_options(state));
     } else {
-      qpath::SimLogMcapWriter log(out, sim_track(), options_for(format));
-      for (const auto& s : samples) log.write(s);
-      log.finish();
-      data_bytes = log.statistics().message_data_bytes;
+      data_bytes = write_log<qpath::SimLogMcapWriter>(out, samples, sim_options(state));
     }
   }
-  state.SetLabel(format < 0 ? "csv"
-                            : std::string(qpath::mcap_compression_name(
-                                  static_cast<qpath::McapCompression>(format))));
+  state.SetLabel(sim_label(state));
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data_bytes));
   state.counters["rows"] = static_cast<double>(samples.size());
 }
 BENCHMARK(BM_SimLogMcapWrite)
-    ->Arg(-1)
-    ->Arg(static_cast<int>(qpath::McapCompression::zstd))
-    ->Arg(static_cast<int>(qpath::McapCompression::lz4))
-    ->Arg(static_cast<int>(qpath::McapCompression::none))
+    ->Apply(sim_log_args)
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 

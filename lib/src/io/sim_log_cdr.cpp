@@ -48,9 +48,12 @@ Eigen::Quaterniond quantized(const Eigen::Quaterniond& q) {
 }  // namespace
 
 double sim_log_quantized(double v) {
-  if (!std::isfinite(v) || std::abs(v) >= 0x1p32) return v;
-  return std::ldexp(std::nearbyint(std::ldexp(v, kSimLogResolutionExponent)),
-                    -kSimLogResolutionExponent);
+  if (!(std::abs(v) < 0x1p31)) return v;  // also NaN and infinities
+  // Scaling by powers of two is exact; adding and subtracting 1.5 * 2^52 rounds the scaled
+  // value (below 2^51) to the nearest whole number, ties to even, without a libm call.
+  constexpr double kScale = 0x1p20, kRound = 0x1.8p52;
+  static_assert(kScale == double(1u << kSimLogResolutionExponent));
+  return ((v * kScale + kRound) - kRound) / kScale;
 }
 
 ros2::FieldType sim_log_cdr_field_type(std::string_view column) {
@@ -109,8 +112,7 @@ void SimLogCdrWriter::write(const sim::SimSample& s) {
   const Eigen::Vector3d r_N = quantized(s.r_N);
   track_.add(r_N);
   last_position_ = r_N;
-  const Poses poses{t, r_N, quantized(s.reference.r_N), quantized(s.q_NB),
-                    quantized(path_.at(s.l_m).q_NF)};
+  const Poses poses{t, s.l_m, r_N, quantized(s.reference.r_N), quantized(s.q_NB)};
   if (t >= next_poses_ns_) {
     write_transforms(poses);
     while (next_poses_ns_ <= t) next_poses_ns_ += kSimPosePeriodNs;
@@ -124,7 +126,7 @@ void SimLogCdrWriter::write_transforms(const Poses& p) {
   cdr_.clear();
   ros2::StampedTransform vehicle{p.t_ns, foxglove::kNedFrame, kSimVehicleFrame, p.r_N, p.q_NB};
   ros2::StampedTransform reference{p.t_ns, foxglove::kNedFrame, kSimReferenceFrame, p.r_ref_N,
-                                   p.q_NF};
+                                   quantized(path_.at(p.l_m).q_NF)};
   ros2::write_tf_message(cdr_, {foxglove::ned_in_enu(p.t_ns), vehicle, reference});
   mcap_.write_message(tf_, p.t_ns, cdr_.bytes());
 }

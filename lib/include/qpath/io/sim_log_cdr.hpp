@@ -48,7 +48,8 @@ inline constexpr std::string_view kSimReferenceFrame = "reference";  //!< frame 
 inline constexpr std::uint64_t kSimPosePeriodNs = 100'000'000u;      //!< /tf every 100 ms (10 Hz)
 inline constexpr int kSimLogResolutionExponent = 20;  //!< numbers are multiples of 2^-20
 
-//! v rounded to the nearest multiple of 2^-20; non-finite and |v| >= 2^32 unchanged.
+//! v rounded to the nearest multiple of 2^-20 (ties to even, -0 to +0); non-finite values and
+//! |v| >= 2^31 unchanged.
 double sim_log_quantized(double v);
 
 //! The CDR type of a log column: see the top of this file.
@@ -74,8 +75,9 @@ class SimLogCdrWriter {
   // What the transforms of one row need.
   struct Poses {
     std::uint64_t t_ns = 0;
+    double l_m = 0.0;  // of the reference, for the path frame q_NF
     Eigen::Vector3d r_N, r_ref_N;
-    Eigen::Quaterniond q_NB, q_NF;
+    Eigen::Quaterniond q_NB;
   };
   struct Column {
     std::size_t index;  // into sim_log_row()

@@ -14,9 +14,12 @@
 // temporary file in /tmp that is never committed.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -239,6 +242,47 @@ BENCHMARK(BM_SimLapLog)
 BENCHMARK(BM_SimLapLog)
     ->Name("BM_SimLapLogWall")
     ->Apply(sim_log_args)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Wall and process CPU time now [s].
+std::pair<double, double> clocks() {
+  timespec cpu{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return {wall, static_cast<double>(cpu.tv_sec) + 1e-9 * static_cast<double>(cpu.tv_nsec)};
+}
+
+// The MCAP lap against the CSV lap, paired: every iteration flies both, one after the other, so
+// that the shared machine's load drifts alike for both; counters wall_ratio and cpu_ratio are
+// the MCAP's time over the CSV's (the target of issue 12: <= 1.0 for CDR zstd).
+void BM_SimLapLogVsCsv(benchmark::State& state) {
+  state.SetLabel(sim_label(state));
+  qpath::SimLogFormat mcap;
+  mcap.mcap = sim_options(state);
+  double wall[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0};
+  for (auto _ : state) {
+    for (int i = 0; i < 2; ++i) {
+      const auto [w0, c0] = clocks();
+      qpath::OutputFile out(kScratch + "_pair_loop");
+      qpath::simulate_with_log(sim_track(), qpath::Vehicle{}, sim_lap(), out,
+                               i == 0 ? qpath::SimLogFormat{} : mcap);
+      const auto [w1, c1] = clocks();
+      wall[i] += w1 - w0;
+      cpu[i] += c1 - c0;
+    }
+  }
+  state.counters["wall_ratio"] = wall[1] / wall[0];
+  state.counters["cpu_ratio"] = cpu[1] / cpu[0];
+}
+BENCHMARK(BM_SimLapLogVsCsv)
+    ->Args({static_cast<int>(qpath::McapCompression::zstd),
+            static_cast<int>(qpath::MessageEncoding::cdr)})
+    ->Args({static_cast<int>(qpath::McapCompression::lz4),
+            static_cast<int>(qpath::MessageEncoding::cdr)})
+    ->Args({static_cast<int>(qpath::McapCompression::zstd),
+            static_cast<int>(qpath::MessageEncoding::json)})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

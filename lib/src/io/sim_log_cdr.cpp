@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "qpath/io/foxglove_cdr.hpp"
 #include "qpath/io/path_mcap.hpp"
@@ -45,7 +46,40 @@ Eigen::Quaterniond quantized(const Eigen::Quaterniond& q) {
           sim_log_quantized(q.z())};
 }
 
+// Bytes of a value of the type in CDR.
+std::size_t field_size(ros2::FieldType type) {
+  switch (type) {
+    case ros2::FieldType::float64:
+      return 8;
+    case ros2::FieldType::boolean:
+      return 1;
+    default:
+      return 4;
+  }
+}
+
+// Puts v, as the column's type, at its place in a record of the fixed layout.
+template <class T>
+void put_at(std::string& record, std::size_t offset, T v) {
+  std::memcpy(record.data() + offset, &v, sizeof v);
+}
+
 }  // namespace
+
+void SimLogCdrWriter::store(std::string& record, const Column& c, double v) {
+  switch (c.type) {
+    case ros2::FieldType::float32:
+      return put_at(record, c.offset, static_cast<float>(v));
+    case ros2::FieldType::float64:
+      return put_at(record, c.offset, v);
+    case ros2::FieldType::int32:
+      return put_at(record, c.offset, static_cast<std::int32_t>(std::lround(v)));
+    case ros2::FieldType::boolean:
+      return put_at(record, c.offset, static_cast<std::uint8_t>(v != 0.0 ? 1 : 0));
+    case ros2::FieldType::string:
+      break;
+  }
+}
 
 double sim_log_quantized(double v) {
   if (!(std::abs(v) < 0x1p31)) return v;  // also NaN and infinities
@@ -86,14 +120,21 @@ std::string sim_log_ros2msg() {
 
 SimLogCdrWriter::SimLogCdrWriter(OutputFile& out, const Path& path, const McapOptions& options)
     : path_(path), mcap_(out, options) {
-  columns_.push_back({column_index("t_s"), sim_log_cdr_field_type("t_s")});
+  columns_.push_back({column_index("t_s"), sim_log_cdr_field_type("t_s"), 0});
   for (const SimLogTopic& topic : sim_log_topics()) {
     for (std::string_view name : topic.fields) {
       if (in_cdr_log(topic, name)) {
-        columns_.push_back({column_index(name), sim_log_cdr_field_type(name)});
+        columns_.push_back({column_index(name), sim_log_cdr_field_type(name), 0});
       }
     }
   }
+  // Every row has the same layout: write one of zeros and note where each value goes.
+  CdrWriter layout;
+  for (Column& c : columns_) {
+    ros2::write_number(layout, c.type, 0.0);
+    c.offset = layout.bytes().size() - field_size(c.type);
+  }
+  record_ = layout.bytes();
   log_ = ros2::add_cdr_channel(mcap_, kSimLogSchema, sim_log_ros2msg(), kSimLogTopic);
   tf_ = ros2::add_cdr_channel(mcap_, ros2::kTfMessage, ros2::tf_message_schema(), kTransformTopic);
   scene_ = ros2::add_cdr_channel(mcap_, foxglove::kRos2SceneUpdate,
@@ -103,11 +144,8 @@ SimLogCdrWriter::SimLogCdrWriter(OutputFile& out, const Path& path, const McapOp
 void SimLogCdrWriter::write(const sim::SimSample& s) {
   const std::uint64_t t = sim_log_time_ns(s.t_s);
   const SimLogRow row = sim_log_row(s);
-  cdr_.clear();
-  for (const Column& c : columns_) {
-    ros2::write_number(cdr_, c.type, sim_log_quantized(row[c.index]));
-  }
-  mcap_.write_message(log_, t, cdr_.bytes());
+  for (const Column& c : columns_) store(record_, c, sim_log_quantized(row[c.index]));
+  mcap_.write_message(log_, t, record_);
 
   const Eigen::Vector3d r_N = quantized(s.r_N);
   track_.add(r_N);

@@ -48,7 +48,10 @@ struct McapOptions {
   McapCompression compression = McapCompression::zstd;
   //! A chunk is closed and written once its uncompressed records reach this size [bytes]; at
   //! least 1. A message larger than this gets a chunk of its own.
-  std::size_t chunk_size_bytes = 1024 * 1024;
+  //! 256 KiB: while the flight goes on, full chunks are compressed on the second thread, so
+  //! that a one-lap CDR log costs no more wall time than its CSV (1 MiB left the one chunk of a
+  //! lap to be compressed at the end: 1.15x); the files are as small (0.3 % smaller).
+  std::size_t chunk_size_bytes = 256 * 1024;
   //! Compress and checksum each full chunk on a second thread while the next one fills; the
   //! bytes are the same either way. Memory then holds two chunks instead of one.
   bool background_compression = true;

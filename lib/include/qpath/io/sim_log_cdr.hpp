@@ -82,13 +82,17 @@ class SimLogCdrWriter {
   struct Column {
     std::size_t index;  // into sim_log_row()
     ros2::FieldType type;
+    std::size_t offset;  // of its value in the record
   };
+  // Writes v as c's type at c's place in the record.
+  static void store(std::string& record, const Column& c, double v);
 
   void write_transforms(const Poses& poses);
 
   const Path& path_;
   McapWriter mcap_;
   std::vector<Column> columns_;  // in message order, t_s first
+  std::string record_;           // one /sim/log message: every row has the same layout
   std::uint16_t log_ = 0, tf_ = 0, scene_ = 0;
   CdrWriter cdr_;
   FlownTrack track_;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
+#include "qpath/io/path_csv.hpp"
 #include "qpath/io/script_yaml.hpp"
 #include "qpath/path_design.hpp"
 #include "qpath/path_solver.hpp"
@@ -277,4 +278,60 @@ TEST_CASE("pathc: solves free values, writes --solved, exit 1 out of reach and 2
   CHECK(ill.exit_code == 2);
   CHECK_THAT(ill.err, Catch::Contains("<stdin>:1:9:"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("generate_path_from: the path from a command on equals the whole path, byte for byte") {
+  // The solver's probes change one free value and generate from its command on; seeded random
+  // values across the gate course's ranges, each command in turn, two steps (the search's and
+  // the exact one), with and without inherited filter transients (omega_n differs by command).
+  const qpath::Script base_script = script_file("paths/gate_course.yaml");
+  std::mt19937 rng(20261217);
+  for (const double step : {0.01, 0.05}) {
+    qpath::GenerateOptions options;
+    options.step_m = step;
+    qpath::PathCheckpoints checkpoints;
+    options.checkpoints = &checkpoints;
+    qpath::Script script = base_script;
+    for (std::size_t c = 1; c < script.commands.size(); ++c) {
+      if (c % 4 == 0)
+        script.commands[c].overrides.omega_n_1pm = 0.6 + 0.1 * static_cast<double>(c % 7);
+    }
+    const qpath::Path base = qpath::generate_path(script, options);
+    REQUIRE(checkpoints.at_command.size() == script.commands.size());
+    const qpath::PathCheckpoints base_checkpoints = checkpoints;
+    int compared = 0;
+    for (std::size_t c = 1; c < script.commands.size(); ++c) {
+      for (const qpath::FreeRange& range : script.commands[c].free) {
+        qpath::Script changed = script;
+        std::uniform_real_distribution<double> value(range.min, range.max);
+        qpath::set_free_value(changed.commands[c], range.key, value(rng));
+        INFO("step " << step << ", command " << c << " " << range.key);
+        qpath::PathCheckpoints whole_checkpoints, from_checkpoints;
+        qpath::GenerateOptions whole_options = options, from_options = options;
+        whole_options.checkpoints = &whole_checkpoints;
+        from_options.checkpoints = &from_checkpoints;
+        const qpath::Path whole = qpath::generate_path(changed, whole_options);
+        const qpath::Path from =
+            qpath::generate_path_from(changed, from_options, base, base_checkpoints, c);
+        REQUIRE(from.samples.size() == whole.samples.size());
+        REQUIRE(from.commands.size() == whole.commands.size());
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < whole.samples.size(); ++i) {
+          differing += qpath::path_row(from.samples[i]) != qpath::path_row(whole.samples[i]);
+        }
+        CHECK(differing == 0);
+        for (std::size_t i = 0; i < whole.commands.size(); ++i) {
+          CHECK(from.commands[i].l_start_m == whole.commands[i].l_start_m);
+          CHECK(from.commands[i].l_end_m == whole.commands[i].l_end_m);
+        }
+        CHECK(from_checkpoints.at_command.size() == whole_checkpoints.at_command.size());
+        CHECK(from_checkpoints.at_command.back().grid_index ==
+              whole_checkpoints.at_command.back().grid_index);
+        // The change shows: the path differs from the base after the command's start.
+        CHECK(whole.samples.back().r_N != base.samples.back().r_N);
+        ++compared;
+      }
+    }
+    CHECK(compared == 17);
+  }
 }

@@ -33,14 +33,7 @@ Vector3d tangent(const Quaterniond& q) {
           2.0 * (q.x() * q.y() + q.w() * q.z()), 2.0 * (q.x() * q.z() - q.w() * q.y())};
 }
 
-// The integrator's state while walking along the path.
-struct Cursor {
-  double l_m = 0.0;
-  Vector3d r_N = Vector3d::Zero();
-  Vector3d r_rounding = Vector3d::Zero();  // what the compensated sum of r has not added yet
-  Quaterniond q_NF = Quaterniond::Identity();
-  FilterState filter;
-};
+using Cursor = GeneratorState;
 
 // One RK4 step of eq 9 and 10 over ds, with the exact filtered curvature at the start (k0),
 // middle (km) and end (k1) of the step: the frame's stages also give the position's.
@@ -82,10 +75,11 @@ PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, 
 // segment boundary, and records a sample at every grid point.
 class Integrator {
  public:
-  Integrator(const Cursor& start, double step_m, std::vector<PathSample>& out)
-      : cursor_(start), step_(step_m), out_(out) {}
+  Integrator(const Cursor& start, long long grid_index, double step_m, std::vector<PathSample>& out)
+      : cursor_(start), step_(step_m), out_(out), grid_index_(grid_index) {}
 
   const Cursor& cursor() const { return cursor_; }
+  long long grid_index() const { return grid_index_; }
   // Starts the curvature filter in the given state (a settled start).
   void set_filter(const CurvatureState& k) { cursor_.filter.active = k; }
   // Switches the filter's natural frequency for the next command (see hand_over).
@@ -198,31 +192,28 @@ double known_length_m(const Script& script) {
   return length;
 }
 
-}  // namespace
-
-Path generate_path(const Script& script, const GenerateOptions& options) {
+// The step of a script's path, checked.
+double path_step_m(const Script& script, const GenerateOptions& options) {
   const double step_m = options.step_m.value_or(script.defaults.step_m);
   if (!(step_m > 0.0) || !std::isfinite(step_m)) {
     throw InputError(script.where,
                      fmt::format("step must be a positive length in m, not {}", step_m));
   }
-  Path path;
-  path.name = script.name;
-  path.closed = script.closed;
-  path.step_m = step_m;
-  const double known_samples = known_length_m(script) / step_m + 2.0;
-  if (known_samples <= static_cast<double>(options.max_samples)) {
-    path.samples.reserve(static_cast<std::size_t>(known_samples));
-    advise_huge_pages(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
-  }
+  return step_m;
+}
 
-  Cursor start;
-  start.r_N = script.start.position_m;
-  start.q_NF = start_frame(script.start);
-  Integrator integrator(start, step_m, path.samples);
-  for (std::size_t i = 0; i < script.commands.size(); ++i) {
+// Generates script's commands from `first` on into path (which holds those before), from the
+// integrator's state at the start of command `first`.
+void continue_path(const Script& script, const GenerateOptions& options, std::size_t first,
+                   Integrator& integrator, Path& path) {
+  const double step_m = path.step_m;
+  if (options.checkpoints) options.checkpoints->at_command.resize(first);
+  for (std::size_t i = first; i < script.commands.size(); ++i) {
     const Command& command = script.commands[i];
     const Cursor& at = integrator.cursor();
+    if (options.checkpoints) {
+      options.checkpoints->at_command.push_back({at, integrator.grid_index()});
+    }
     CommandStart command_start;
     command_start.state = {at.q_NF, at.filter};
     command_start.omega_before_1pm =
@@ -254,6 +245,55 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
     }
   }
   integrator.finish();
+}
+
+// An empty path of the script, its samples reserved for the length known beforehand.
+Path empty_path(const Script& script, double step_m, const GenerateOptions& options) {
+  Path path;
+  path.name = script.name;
+  path.closed = script.closed;
+  path.step_m = step_m;
+  const double known_samples = known_length_m(script) / step_m + 2.0;
+  if (known_samples <= static_cast<double>(options.max_samples)) {
+    path.samples.reserve(static_cast<std::size_t>(known_samples));
+    advise_huge_pages(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
+  }
+  return path;
+}
+
+}  // namespace
+
+Path generate_path(const Script& script, const GenerateOptions& options) {
+  const double step_m = path_step_m(script, options);
+  Path path = empty_path(script, step_m, options);
+  Cursor start;
+  start.r_N = script.start.position_m;
+  start.q_NF = start_frame(script.start);
+  Integrator integrator(start, 0, step_m, path.samples);
+  continue_path(script, options, 0, integrator, path);
+  return path;
+}
+
+Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
+                        const PathCheckpoints& base_checkpoints, std::size_t from) {
+  if (from == 0 || from >= script.commands.size() || from >= base_checkpoints.at_command.size() ||
+      from >= base.commands.size()) {
+    return generate_path(script, options);
+  }
+  const double step_m = path_step_m(script, options);
+  Path path = empty_path(script, step_m, options);
+  const PathCheckpoints::At& at = base_checkpoints.at_command[from];
+  const auto before = base.samples.begin() + static_cast<std::ptrdiff_t>(at.grid_index);
+  path.samples.insert(path.samples.end(), base.samples.begin(), before);
+  path.commands.assign(base.commands.begin(),
+                       base.commands.begin() + static_cast<std::ptrdiff_t>(from));
+  if (options.checkpoints) {
+    options.checkpoints->at_command.assign(
+        base_checkpoints.at_command.begin(),
+        base_checkpoints.at_command.begin() + static_cast<std::ptrdiff_t>(from));
+  }
+  Integrator integrator(at.state, at.grid_index, step_m, path.samples);
+  continue_path(script, options, from, integrator, path);
   return path;
 }
 

@@ -73,26 +73,45 @@ class PathResiduals {
   }
 
   //! The weighted residual vector at x; false where the path cannot be built there. With met,
-  //! also how far the constraints are met.
+  //! also how far the constraints are met. Keeps the path at x for the probes of jacobian(x).
   bool evaluate(const double* x, double* out, Met* met = nullptr) const {
-    std::vector<ConstraintResidual> b;
+    base_.valid = false;
+    const Script s = with(x);
+    GenerateOptions generate = generate_;
+    generate.checkpoints = &base_.checkpoints;
     try {
-      b = blocks(with(x));
+      base_.path = generate_path(s, generate);
     } catch (const InputError&) {
       return false;
     }
-    std::size_t k = 0;
-    for (const ConstraintResidual& block : b) {
-      for (const double v : block.values) out[k++] = block.angular ? kAngleWeight_m * v : v;
+    ++evaluations_;
+    base_.x.assign(x, x + unknowns_.size());
+    base_.valid = true;
+    return weigh(constraint_residuals(s, base_.path), out, met);
+  }
+
+  //! evaluate at a probe that differs from the last evaluated x in free value j alone: the path
+  //! is the same up to j's command, so only the rest is generated (generate_path_from).
+  bool evaluate_probe(const double* x, std::size_t j, double* out) const {
+    for (std::size_t i = 0; i < unknowns_.size(); ++i) {
+      if (i != j && !(base_.valid && x[i] == base_.x[i])) return evaluate(x, out);
     }
-    if (met) *met = how_met(b);
-    return true;
+    const Script s = with(x);
+    std::vector<ConstraintResidual> b;
+    try {
+      b = constraint_residuals(
+          s, generate_path_from(s, generate_, base_.path, base_.checkpoints, command(j)));
+    } catch (const InputError&) {
+      return false;
+    }
+    ++evaluations_;
+    return weigh(b, out, nullptr);
   }
 
   //! Forward differences of evaluate (backward at the upper bound, or where the forward probe
-  //! cannot be built); false where neither can. Relative step 1e-5: well above the noise of the
-  //! generator's own Newton solves (about 1e-9), and truncation about 1e-5 relative; plenty for
-  //! Levenberg-Marquardt and Gauss-Newton, at one path per free value.
+  //! cannot be built); false where neither can. Call right after evaluate(x). Relative step 1e-5:
+  //! well above the noise of the generator's own Newton solves (about 1e-9), and truncation about
+  //! 1e-5 relative; plenty for Levenberg-Marquardt and Gauss-Newton, at one path per free value.
   bool jacobian(const double* x, const double* r, double* jac /* row-major size x n */) const {
     const std::size_t n = unknowns_.size();
     std::vector<double> probe(x, x + n), moved(size_);
@@ -101,11 +120,11 @@ class PathResiduals {
       const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
       double to = std::min(x[j] + h, b.max);
       probe[j] = to;
-      bool ok = to > x[j] && evaluate(probe.data(), moved.data());
+      bool ok = to > x[j] && evaluate_probe(probe.data(), j, moved.data());
       if (!ok) {
         to = std::max(x[j] - h, b.min);
         probe[j] = to;
-        ok = to < x[j] && evaluate(probe.data(), moved.data());
+        ok = to < x[j] && evaluate_probe(probe.data(), j, moved.data());
       }
       probe[j] = x[j];
       if (!ok) return false;
@@ -115,12 +134,31 @@ class PathResiduals {
   }
 
  private:
+  // The blocks as one weighted vector into out (and how far they are met into met).
+  static bool weigh(const std::vector<ConstraintResidual>& blocks, double* out, Met* met) {
+    std::size_t k = 0;
+    for (const ConstraintResidual& block : blocks) {
+      for (const double v : block.values) out[k++] = block.angular ? kAngleWeight_m * v : v;
+    }
+    if (met) *met = how_met(blocks);
+    return true;
+  }
+
+  // The path of the last evaluate(), where its probes start from.
+  struct Base {
+    bool valid = false;
+    std::vector<double> x;
+    Path path;
+    PathCheckpoints checkpoints;
+  };
+
   Script script_;
   GenerateOptions generate_;
   std::vector<Unknown> unknowns_;
   std::size_t size_ = 0;
   mutable int evaluations_ = 0;
   mutable ResolveCache cache_;
+  mutable Base base_;
 };
 
 // The residuals for Ceres: one parameter block holding every free value.

@@ -12,6 +12,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(QPATH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# libqpath.so by default (other projects link it; the tools and tests too); OFF: libqpath.a.
+option(BUILD_SHARED_LIBS "Build libqpath as a shared library" ON)
 option(QPATH_BUILD_TESTS "Build the Catch2 tests" ON)
 option(QPATH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(QPATH_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
@@ -40,6 +42,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
+include(GNUInstallDirs)
+# Installed tools find libqpath relative to themselves (a moved prefix keeps working).
+file(RELATIVE_PATH QPATH_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${QPATH_BIN_TO_LIB}")
+
 add_subdirectory(lib)
 add_subdirectory(apps)
 
@@ -51,3 +58,6 @@ endif()
 if(QPATH_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
+
+# cpack -G DEB in the build folder: a Debian package of the tools, library and share/qpath.
+include(${PROJECT_SOURCE_DIR}/apps/package.cmake)

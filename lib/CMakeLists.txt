@@ -1,5 +1,6 @@
 # The qpath library: all of the logic. Pure computation (path, feasibility, dynamics) and I/O
 # (YAML, CSV, MCAP) live in separate files; the apps are thin mains over this.
+include(GNUInstallDirs)
 add_library(qpath
   src/source_location.cpp
   src/script.cpp
@@ -18,14 +19,28 @@ add_library(qpath
   src/io/path_csv.cpp
   src/io/path_input.cpp
 )
+add_library(qpath::qpath ALIAS qpath)
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/qpath/version.hpp @ONLY)
-target_include_directories(qpath PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(qpath
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # the library's private headers, e.g. io/yaml_fields.hpp
+# The public headers need Eigen and fmt only; the rest is the library's own business.
 target_link_libraries(qpath
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp Ceres::ceres ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
+# libqpath.so.0 -> libqpath.so.0.1.0; calls inside the library need not go through the PLT.
+set_target_properties(qpath PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                       EXPORT_NAME qpath)
+if(BUILD_SHARED_LIBS)
+  target_compile_options(qpath PRIVATE -fno-semantic-interposition)
+endif()
 
 # Each module lists its own sources (one file per module, so that work on modules stays apart).
 include(${CMAKE_CURRENT_SOURCE_DIR}/feasibility.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mission.cmake)
+# cmake --install: the library, its headers, the CMake package and qpath.pc.
+include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)

@@ -36,3 +36,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/docs.cmake OPTIONAL)
 if(QPATH_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# cmake --install into a temporary, then moved, prefix; a find_package and a pkg-config consumer
+# built against it; the installed tools run from it (tests/install/check_install.sh).
+add_test(NAME install_and_consume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})

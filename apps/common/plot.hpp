@@ -11,15 +11,12 @@
 
 #include <fmt/format.h>
 
+#include "share_dir.hpp"
+
 #include "qpath/io/path_csv.hpp"
 #include "qpath/path.hpp"
 
 namespace qpath::apps {
-
-//! The share/ folder of this checkout (set at build time).
-inline std::string share_dir() {
-  return QPATH_SHARE_DIR;
-}
 
 //! Draws the plots of `kind` (path, check, sim) of a CSV into PREFIX_*.png/.svg with
 //! share/plot/qpath-plot; returns its exit code (0 ok). The script runs as a child process

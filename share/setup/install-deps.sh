@@ -2,8 +2,8 @@
 # Installs what qpath needs on Debian 12, only what is missing: the compiler, CMake and the
 # -dev packages of Eigen, CLI11, yaml-cpp, fmt, Catch2 v2, Ceres, Google Benchmark, zlib, zstd,
 # lz4 and GeographicLib, gnuplot for plots, help2man and bash-completion for the man pages and
-# completions, clang 14 with its sanitizer and libFuzzer runtimes, and Node.js with the MCAP
-# reader used by the tests.
+# completions, clang 14 with its sanitizer and libFuzzer runtimes, dpkg-dev for the Debian
+# package, and Node.js with the MCAP reader used by the tests.
 # Uses sudo for apt-get when not run as root.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -12,7 +12,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev l
           libceres-dev libbenchmark-dev zlib1g-dev libzstd-dev liblz4-dev libedit-dev gnuplot-nox
           libgeographiclib-dev  # WGS-84 for QGroundControl missions
           help2man bash-completion  # man pages (built with help2man); bash completion (and its tests)
-          clang-14 libclang-rt-14-dev)  # clang: the sanitizer and libFuzzer tree (sanitize.sh)
+          clang-14 libclang-rt-14-dev  # clang: the sanitizer and libFuzzer tree (sanitize.sh)
+          dpkg-dev)  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
 
 missing=()
 for p in "${packages[@]}"; do

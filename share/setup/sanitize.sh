@@ -7,9 +7,11 @@ top=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-30}
 cmake -S "$top" -B "$top/build-san" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
       -DQPATH_SANITIZE=address,undefined -DQPATH_BUILD_FUZZERS=ON -DQPATH_BUILD_BENCHMARKS=OFF \
+      -DBUILD_SHARED_LIBS=OFF \
       -DCMAKE_CXX_FLAGS="-g1" >/dev/null
 cmake --build "$top/build-san" -j"$(nproc)"
-# The Node reader of the MCAP fixtures needs nothing from the sanitizers: the main suite runs it.
+# The Node reader of the MCAP fixtures needs nothing from the sanitizers, and the install check
+# needs the shared library of the main build: the main suite runs both.
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E mcap_node_check
+  ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "mcap_node_check|install_and_consume"
 "$top/share/setup/fuzz.sh" "$seconds"

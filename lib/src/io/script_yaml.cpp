@@ -18,7 +18,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "qpath/io/yaml_fields.hpp"
+#include "io/yaml_fields.hpp"
 
 namespace qpath {
 

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "qpath/io/script_yaml.hpp"
-#include "qpath/io/yaml_fields.hpp"
+#include "io/yaml_fields.hpp"
 
 namespace qpath {
 

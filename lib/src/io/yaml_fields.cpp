@@ -1,4 +1,4 @@
-#include "qpath/io/yaml_fields.hpp"
+#include "io/yaml_fields.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,0 +1,118 @@
+// The steppable simulator (sim::Simulator): simulate() is a thin loop over it, and both give
+// the logs and summaries the closed loop gave before it was split into parts (checksums of the
+// CSV logs and summaries recorded from the single-loop simulate() of 2026-12-17), for flights
+// that cover PCH on and off, wind with a gust and turbulence, aligned yaw, the thrust-rate limit,
+// speed steps, two laps to the end and a diverging start.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/sim/simulator.hpp"
+
+using namespace qpath;
+
+namespace {
+
+// FNV-1a, 64 bits.
+std::uint64_t fnv1a(std::string_view text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+Path example(const char* name) {
+  return generate_path(load_script(std::string(QPATH_SOURCE_DIR) + "/paths/" + name));
+}
+
+struct Flight {
+  const char* name;
+  const char* path;
+  sim::SimConfig config;
+  std::uint64_t csv_fnv = 0, summary_fnv = 0;  // of the single-loop simulate()
+  long rows = 0;
+};
+
+std::vector<Flight> flights() {
+  std::vector<Flight> out;
+  {
+    sim::SimConfig c;
+    c.speed = sim::ConstantSpeed{12.0};
+    c.duration_s = 6.0;
+    out.push_back({"race track 12 m/s, PCH", "race_track.yaml", c, 0xbd209dc89d5e2ae7,
+                   0x5e59ccc6a202cc1d, 601});
+    c.pch = false;
+    out.push_back({"race track 12 m/s, no PCH", "race_track.yaml", c, 0xefebfdba16a26901,
+                   0x693e1907a095f928, 601});
+  }
+  {
+    sim::SimConfig c;
+    c.speed = sim::ConstantSpeed{6.0};
+    c.duration_s = 5.0;
+    c.wind.constant_N_mps = Eigen::Vector3d(1.0, -2.0, 0.5);
+    c.wind.gusts.push_back({1.0, 2.0, Eigen::Vector3d(0.0, 4.0, 0.0)});
+    sim::Turbulence turbulence;
+    turbulence.sigma_mps = 0.7;
+    turbulence.seed = 7;
+    c.wind.turbulence = turbulence;
+    c.yaw.mode = sim::YawMode::kAlignWithPath;
+    c.limit_thrust_rate = true;
+    out.push_back({"helix in wind, aligned yaw, thrust-rate limit", "helix.yaml", c,
+                   0x38fda3b4cedb7992, 0x1ff5467d434e023f, 501});
+  }
+  {
+    sim::SimConfig c;
+    c.speed = sim::SpeedSteps{{{0.0, 4.0}, {2.0, 9.0}, {4.0, 6.0}}};
+    c.laps = 2;
+    c.log_rate_hz = 50.0;
+    out.push_back({"circle, speed steps, two laps to the end", "circle.yaml", c, 0xd3585cbed0de87,
+                   0xc69ab3a1981b3e4b, 2493});
+  }
+  {
+    sim::SimConfig c;
+    c.speed = sim::ConstantSpeed{25.0};
+    c.pch = false;
+    c.initial_offset_N = Eigen::Vector3d(0.0, 1.0, 0.0);
+    c.divergence_m = 6.0;
+    out.push_back({"race track at 25 m/s without PCH, started 1 m off: diverges", "race_track.yaml",
+                   c, 0x460d00e1b0260fd, 0xb9a77cbf3da8797a, 386});
+  }
+  return out;
+}
+
+// The CSV log and the summary of a flight by simulate().
+std::pair<std::string, std::string> fly(const Flight& f) {
+  std::string csv;
+  const sim::SimSummary s =
+      sim::simulate(example(f.path), Vehicle{}, f.config, [&csv](const sim::SimSample& sample) {
+        fmt::memory_buffer row;
+        for (const double v : sim_log_row(sample)) {
+          append_log_number(row, v);
+          row.push_back(',');
+        }
+        csv.append(row.data(), row.size());
+        csv += '\n';
+      });
+  return {csv, format_sim_summary(s, f.name) + s.stopped};
+}
+
+}  // namespace
+
+TEST_CASE("simulate: the logs and summaries of the single-loop closed loop, bit for bit", "[sim]") {
+  for (const Flight& f : flights()) {
+    const auto [csv, summary] = fly(f);
+    INFO(f.name << "\n" << summary);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == f.rows);
+    CHECK(fnv1a(csv) == f.csv_fnv);
+    CHECK(fnv1a(summary) == f.summary_fnv);
+  }
+}

@@ -89,19 +89,22 @@ std::vector<Flight> flights() {
   return out;
 }
 
+// A sample as a line of CSV numbers.
+std::string csv_line(const sim::SimSample& sample) {
+  fmt::memory_buffer row;
+  for (const double v : sim_log_row(sample)) {
+    append_log_number(row, v);
+    row.push_back(',');
+  }
+  return fmt::to_string(row) + "\n";
+}
+
 // The CSV log and the summary of a flight by simulate().
 std::pair<std::string, std::string> fly(const Flight& f) {
   std::string csv;
   const sim::SimSummary s =
-      sim::simulate(example(f.path), Vehicle{}, f.config, [&csv](const sim::SimSample& sample) {
-        fmt::memory_buffer row;
-        for (const double v : sim_log_row(sample)) {
-          append_log_number(row, v);
-          row.push_back(',');
-        }
-        csv.append(row.data(), row.size());
-        csv += '\n';
-      });
+      sim::simulate(example(f.path), Vehicle{}, f.config,
+                    [&csv](const sim::SimSample& sample) { csv += csv_line(sample); });
   return {csv, format_sim_summary(s, f.name) + s.stopped};
 }
 
@@ -115,4 +118,39 @@ TEST_CASE("simulate: the logs and summaries of the single-loop closed loop, bit 
     CHECK(fnv1a(csv) == f.csv_fnv);
     CHECK(fnv1a(summary) == f.summary_fnv);
   }
+}
+
+TEST_CASE("Simulator: stepped by hand, reset, and over once over", "[sim]") {
+  const Flight f = flights().at(2);  // the helix in gusty, turbulent wind
+  const Path path = example(f.path);
+  sim::Simulator simulator(path, Vehicle{}, f.config);
+  const auto [csv, summary] = fly(f);
+  for (int round = 0; round < 2; ++round) {
+    INFO("round " << round);
+    std::string log;
+    long steps = 0;
+    double t_previous = -0.001;
+    while (simulator.step()) {
+      ++steps;
+      const sim::SimSample& s = simulator.sample();
+      CHECK(s.t_s == Approx(t_previous + 0.001).margin(1e-12).epsilon(0));
+      t_previous = s.t_s;
+      if (simulator.on_log_step()) log += csv_line(s);
+    }
+    CHECK(steps == 5001);  // 0 ... 5 s at 1 kHz
+    CHECK(log == csv);     // the same samples as simulate() hands its sink
+    CHECK(format_sim_summary(simulator.summary(), f.name) + simulator.summary().stopped == summary);
+    // Over is over.
+    CHECK_FALSE(simulator.step());
+    CHECK(simulator.summary().plant_steps == 5001);
+    simulator.reset();  // the same flight again: the turbulence starts from its seed
+    CHECK(simulator.summary().plant_steps == 0);
+  }
+}
+
+TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {
+  const Path path = example("circle.yaml");
+  sim::SimConfig c;
+  c.control_rate_hz = 300.0;  // does not divide 1000 Hz
+  CHECK_THROWS_AS(sim::Simulator(path, Vehicle{}, c), InputError);
 }

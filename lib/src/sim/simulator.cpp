@@ -10,6 +10,7 @@
 #include "qpath/sim/path_projection.hpp"
 #include "qpath/sim/plant.hpp"
 #include "qpath/sim/rate_loop.hpp"
+#include "qpath/sim/rk4.hpp"
 #include "qpath/source_location.hpp"
 
 namespace qpath::sim {
@@ -24,12 +25,6 @@ bool is_integer_ratio(double a, double b) {
 void require(bool ok, const std::string& message) {
   if (!ok) throw InputError(message);
 }
-
-// The continuous part of the loop, integrated together by RK4.
-struct ContinuousState {
-  PlantState plant;
-  RateLoopState rate;
-};
 
 }  // namespace
 
@@ -110,207 +105,305 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
           "vehicle thrust-rate limit must be > 0");
 }
 
-SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& config,
-                    const SampleSink& sink) {
-  check_config(config, vehicle, path);
-  const Plant plant(vehicle);
-  const RateLoop rate_loop(vehicle, config.yaw.rate_max_radps);
-  WindModel wind(config.wind);
-  PathProjector projector(path);
-  const double length = path.length_m();
-  PathReferenceModel reference(config.reference, length * config.laps);
+namespace {
 
-  const Eigen::Vector3d T0 = path.samples.front().T();
-  const double heading = std::hypot(T0.x(), T0.y()) > 1e-6 ? std::atan2(T0.y(), T0.x()) : 0.0;
-  ContinuousState x{plant.hover(path.samples.front().r_N + config.initial_offset_N, heading), {}};
-  NdiController controller(vehicle, x.plant.delta_T, config.limit_thrust_rate);
+// The continuous state's time derivative, combined by rk4_step.
+struct ContinuousDerivative {
+  PlantDerivative plant;
+  RateLoopState rate;
+};
 
-  const long control_every = std::lround(config.plant_rate_hz / config.control_rate_hz);
-  const long log_every = std::lround(config.plant_rate_hz / config.log_rate_hz);
-  const double dt = 1.0 / config.plant_rate_hz;
-  const double dt_control = static_cast<double>(control_every) * dt;
-  const long last_step = config.duration_s
-                             ? std::lround(*config.duration_s * config.plant_rate_hz)
-                             : std::lround(config.max_duration_s * config.plant_rate_hz);
+ContinuousDerivative operator+(const ContinuousDerivative& a, const ContinuousDerivative& b) {
+  return {
+      {a.plant.r_dot + b.plant.r_dot, a.plant.v_dot + b.plant.v_dot, a.plant.q_dot + b.plant.q_dot,
+       a.plant.omega_dot + b.plant.omega_dot, a.plant.delta_T_dot + b.plant.delta_T_dot},
+      {a.rate.integral + b.rate.integral}};
+}
 
+ContinuousDerivative operator*(double c, const ContinuousDerivative& a) {
+  return {{c * a.plant.r_dot, c * a.plant.v_dot, c * a.plant.q_dot, c * a.plant.omega_dot,
+           c * a.plant.delta_T_dot},
+          {c * a.rate.integral}};
+}
+
+// The flight's figures: observes every plant step's sample and the control steps until the
+// reference arrives.
+class FlightStatistics {
+ public:
+  // A control step before the arrival: thrust saturated, rates limited, reference speed after.
+  void control_step(bool saturated, bool rate_limited, double reference_speed_mps) {
+    ++control_steps_;
+    if (saturated) ++saturated_steps_;
+    if (rate_limited) ++limited_steps_;
+    max_reference_speed_mps_ = std::max(max_reference_speed_mps_, reference_speed_mps);
+  }
+  // A plant step's sample (its errors against the path filled in).
+  void plant_step(const SimSample& s, bool arrived) {
+    final_distance_m_ = (s.r_N - s.reference.r_N).norm();
+    const double speed = s.v_N.norm();
+    max_cross_track_m_ = std::max(max_cross_track_m_, s.cross_track_m);
+    max_along_track_m_ = std::max(max_along_track_m_, std::abs(s.along_track_m));
+    max_speed_mps_ = std::max(max_speed_mps_, speed);
+    // z_B . down = 1 - 2 (qx^2 + qy^2); the tilt is its arccos, taken once at the end.
+    min_z_down_ =
+        std::min(min_z_down_, 1.0 - 2.0 * (s.q_NB.x() * s.q_NB.x() + s.q_NB.y() * s.q_NB.y()));
+    sum_cross2_ += s.cross_track_m * s.cross_track_m;
+    ++plant_steps_;
+    if (!arrived) {
+      sum_speed_ += speed;
+      ++n_speed_;
+    }
+  }
+  // The summary's figures (the rest of it is the simulator's).
+  void fill(SimSummary& summary) const {
+    summary.final_distance_m = final_distance_m_;
+    summary.max_cross_track_m = max_cross_track_m_;
+    summary.max_along_track_m = max_along_track_m_;
+    summary.max_speed_mps = max_speed_mps_;
+    summary.max_reference_speed_mps = max_reference_speed_mps_;
+    summary.plant_steps = plant_steps_;
+    summary.max_tilt_deg = std::acos(std::clamp(min_z_down_, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+    summary.rms_cross_track_m =
+        plant_steps_ ? std::sqrt(sum_cross2_ / static_cast<double>(plant_steps_)) : 0.0;
+    summary.mean_speed_mps = n_speed_ ? sum_speed_ / static_cast<double>(n_speed_) : 0.0;
+    summary.saturated_share = share(saturated_steps_);
+    summary.rate_limited_share = share(limited_steps_);
+  }
+
+ private:
+  double share(std::size_t steps) const {
+    return control_steps_ ? static_cast<double>(steps) / static_cast<double>(control_steps_) : 0.0;
+  }
+  double final_distance_m_ = 0.0, max_cross_track_m_ = 0.0, max_along_track_m_ = 0.0;
+  double max_speed_mps_ = 0.0, max_reference_speed_mps_ = 0.0;
+  double sum_cross2_ = 0.0, sum_speed_ = 0.0, min_z_down_ = 1.0;
+  std::size_t n_speed_ = 0, plant_steps_ = 0, control_steps_ = 0, saturated_steps_ = 0,
+              limited_steps_ = 0;
+};
+
+}  // namespace
+
+// The parts of the loop and the flight's state, from the start.
+struct Simulator::Loop {
+  Loop(const Path& path, const Vehicle& vehicle, const SimConfig& config)
+      : plant(vehicle),
+        rate_loop(vehicle, config.yaw.rate_max_radps),
+        wind(config.wind),
+        projector(path),
+        reference(config.reference, path.length_m() * config.laps),
+        x{plant.hover(path.samples.front().r_N + config.initial_offset_N, start_heading(path)), {}},
+        controller(vehicle, x.plant.delta_T, config.limit_thrust_rate),
+        control_every(std::lround(config.plant_rate_hz / config.control_rate_hz)),
+        log_every(std::lround(config.plant_rate_hz / config.log_rate_hz)),
+        dt(1.0 / config.plant_rate_hz),
+        dt_control(static_cast<double>(control_every) * dt),
+        last_step(config.duration_s ? std::lround(*config.duration_s * config.plant_rate_hz)
+                                    : std::lround(config.max_duration_s * config.plant_rate_hz)),
+        thrust_start(x.plant.delta_T) {}
+
+  static double start_heading(const Path& path) {
+    const Eigen::Vector3d T0 = path.samples.front().T();
+    return std::hypot(T0.x(), T0.y()) > 1e-6 ? std::atan2(T0.y(), T0.x()) : 0.0;
+  }
+
+  // The continuous state: plant and rate loop, integrated together by RK4.
+  struct ContinuousState {
+    PlantState plant;
+    RateLoopState rate;
+  };
+
+  const Plant plant;
+  const RateLoop rate_loop;
+  WindModel wind;
+  PathProjector projector;
+  PathReferenceModel reference;
+  ContinuousState x;
+  NdiController controller;
+  const long control_every, log_every;
+  const double dt, dt_control;
+  const long last_step;
+
+  long k = 0;         // the plant step to evaluate next
+  bool over = false;  // step() returns false from now on
   // Held between control steps.
   double p_h_previous = 0.0;
   Eigen::Vector3d omega_cmd = Eigen::Vector3d::Zero();
-  double thrust_start = x.plant.delta_T, thrust_rate = 0.0, t_control = 0.0;
-  SimSample sample;
-
-  SimSummary summary;
-  summary.pch = config.pch;
+  double thrust_start, thrust_rate = 0.0, t_control = 0.0;
   std::optional<double> t_arrived;
-  double sum_cross2 = 0.0, sum_speed = 0.0, min_z_down = 1.0;
-  std::size_t n_speed = 0, control_steps = 0, saturated_steps = 0, limited_steps = 0;
+  FlightStatistics statistics;
+  std::string stopped;
+  double duration_s = 0.0;
+};
 
-  for (long k = 0; k <= last_step; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (!config.duration_s && t_arrived && t >= *t_arrived + config.settle_s) break;
-    const Eigen::Vector3d wind_N = wind.at(t);
-    const Eigen::Vector3d a_N = plant.acceleration(x.plant, wind_N);
+Simulator::Simulator(const Path& path, const Vehicle& vehicle, const SimConfig& config)
+    : path_(path), vehicle_(vehicle), config_(config) {
+  check_config(config_, vehicle_, path_);
+  reset();
+}
 
-    if (k % control_every == 0) {
-      const ReferenceState rs = reference.state();
-      const double l = wrap_arclength(path, rs.l_m);
-      const SpeedCommand command = commanded_motion(config.speed, t, l);
-      const double l_dddot = reference.jerk(command, p_h_previous);  // eq 18, p_h of step k-1
-      const TrajectoryPoint ref = path_reference(path, l, rs.l_dot_mps, rs.l_ddot_mps2, l_dddot);
-      const NdiOutput out =
-          controller.step(ref, {x.plant.r_N, x.plant.v_N, a_N, x.plant.q_NB}, dt_control);
-      const Eigen::Vector3d raw(out.p_cmd_radps, out.q_cmd_radps,
-                                yaw_rate_command(config.yaw, x.plant.q_NB, ref.T_N));
-      omega_cmd = rate_loop.limit(raw);
-      const double p_h = config.pch ? hedging_signal(ref.T_N, x.plant.q_NB, out.delta_T_dot_cmd_1ps,
-                                                     out.thrust.delta_T_dot_est_1ps,
-                                                     vehicle.a_z_mps2)
-                                    : 0.0;  // eq 19
+Simulator::~Simulator() = default;
 
-      // Clamped as a double: a runaway reference must not overflow the int (UBSan).
-      const double lap = path.closed ? std::floor(rs.l_m / length) : 0.0;
-      sample.lap =
-          std::isfinite(lap)
-              ? static_cast<int>(std::clamp(lap, 0.0, static_cast<double>(config.laps - 1)))
-              : 0;
-      sample.l_m = l;
-      sample.l_dot_mps = rs.l_dot_mps;
-      sample.l_ddot_mps2 = rs.l_ddot_mps2;
-      sample.l_dddot_mps3 = l_dddot;
-      sample.p_h_mps3 = p_h_previous;
-      sample.speed_cmd_mps = command.speed_mps;
-      sample.reference = ref;
-      sample.delta_T_dot_cmd_1ps = out.delta_T_dot_cmd_1ps;
-      sample.delta_T_dot_est_1ps = out.thrust.delta_T_dot_est_1ps;
-      sample.omega_cmd_B = omega_cmd;
-      sample.saturated = out.thrust.saturated;
+void Simulator::reset() {
+  loop_ = std::make_unique<Loop>(path_, vehicle_, config_);
+  sample_ = SimSample{};
+  on_log_step_ = false;
+}
 
-      reference.step(command, p_h_previous, dt_control);
-      p_h_previous = p_h;
-      thrust_start = out.thrust.delta_T_start;
-      thrust_rate = out.thrust.delta_T_dot_est_1ps;
-      t_control = t;
-      if (!t_arrived) {
-        ++control_steps;
-        if (out.thrust.saturated) ++saturated_steps;
-        if (rate_loop.limited(raw)) ++limited_steps;
-        summary.max_reference_speed_mps =
-            std::max(summary.max_reference_speed_mps, reference.state().l_dot_mps);
-        if (reference.state().arrived) t_arrived = t + dt_control;
-      }
+bool Simulator::step() {
+  Loop& m = *loop_;
+  if (m.over) return false;
+  const SimConfig& config = config_;
+  const Path& path = path_;
+  SimSample& sample = sample_;
+  const double t = static_cast<double>(m.k) * m.dt;
+  if (!config.duration_s && m.t_arrived && t >= *m.t_arrived + config.settle_s) {
+    m.over = true;
+    return false;
+  }
+  const Eigen::Vector3d wind_N = m.wind.at(t);
+  const Eigen::Vector3d a_N = m.plant.acceleration(m.x.plant, wind_N);
+  const double length = path.length_m();
+
+  if (m.k % m.control_every == 0) {
+    const ReferenceState rs = m.reference.state();
+    const double l = wrap_arclength(path, rs.l_m);
+    const SpeedCommand command = commanded_motion(config.speed, t, l);
+    const double l_dddot = m.reference.jerk(command, m.p_h_previous);  // eq 18, p_h of step k-1
+    const TrajectoryPoint ref = path_reference(path, l, rs.l_dot_mps, rs.l_ddot_mps2, l_dddot);
+    const NdiOutput out =
+        m.controller.step(ref, {m.x.plant.r_N, m.x.plant.v_N, a_N, m.x.plant.q_NB}, m.dt_control);
+    const Eigen::Vector3d raw(out.p_cmd_radps, out.q_cmd_radps,
+                              yaw_rate_command(config.yaw, m.x.plant.q_NB, ref.T_N));
+    m.omega_cmd = m.rate_loop.limit(raw);
+    const double p_h = config.pch ? hedging_signal(ref.T_N, m.x.plant.q_NB, out.delta_T_dot_cmd_1ps,
+                                                   out.thrust.delta_T_dot_est_1ps,
+                                                   vehicle_.a_z_mps2)
+                                  : 0.0;  // eq 19
+
+    // Clamped as a double: a runaway reference must not overflow the int (UBSan).
+    const double lap = path.closed ? std::floor(rs.l_m / length) : 0.0;
+    sample.lap = std::isfinite(lap)
+                     ? static_cast<int>(std::clamp(lap, 0.0, static_cast<double>(config.laps - 1)))
+                     : 0;
+    sample.l_m = l;
+    sample.l_dot_mps = rs.l_dot_mps;
+    sample.l_ddot_mps2 = rs.l_ddot_mps2;
+    sample.l_dddot_mps3 = l_dddot;
+    sample.p_h_mps3 = m.p_h_previous;
+    sample.speed_cmd_mps = command.speed_mps;
+    sample.reference = ref;
+    sample.delta_T_dot_cmd_1ps = out.delta_T_dot_cmd_1ps;
+    sample.delta_T_dot_est_1ps = out.thrust.delta_T_dot_est_1ps;
+    sample.omega_cmd_B = m.omega_cmd;
+    sample.saturated = out.thrust.saturated;
+
+    m.reference.step(command, m.p_h_previous, m.dt_control);
+    m.p_h_previous = p_h;
+    m.thrust_start = out.thrust.delta_T_start;
+    m.thrust_rate = out.thrust.delta_T_dot_est_1ps;
+    m.t_control = t;
+    if (!m.t_arrived) {
+      m.statistics.control_step(out.thrust.saturated, m.rate_loop.limited(raw),
+                                m.reference.state().l_dot_mps);
+      if (m.reference.state().arrived) m.t_arrived = t + m.dt_control;
     }
-
-    // A flight whose state is no longer a number stops here (before the projection, which would
-    // search the whole path for it).
-    if (!(x.plant.r_N.allFinite() && x.plant.v_N.allFinite() && x.plant.q_NB.coeffs().allFinite() &&
-          x.plant.omega_B.allFinite() && std::isfinite(x.plant.delta_T) && a_N.allFinite() &&
-          std::isfinite(sample.l_m + sample.l_dot_mps))) {
-      summary.stopped = fmt::format("diverged at t = {:.3f} s: the state is not finite", t);
-      break;
-    }
-    // Errors against the path at this plant step (reference advanced linearly since the control
-    // step, for the along-track error).
-    const double l_ref = sample.l_m + sample.l_dot_mps * (t - t_control);
-    const Projection proj = projector.project(x.plant.r_N, l_ref);
-    if (proj.distance_m > config.divergence_m) {
-      summary.stopped =
-          fmt::format("diverged at t = {:.3f} s: {} off the path (more than {:.6g} m)", t,
-                      std::isfinite(proj.distance_m) ? fmt::format("{:.1f} m", proj.distance_m)
-                                                     : std::string("too far to measure"),
-                      config.divergence_m);
-      break;
-    }
-    summary.final_distance_m = (x.plant.r_N - sample.reference.r_N).norm();
-    double along = l_ref - proj.l_m;
-    if (path.closed) along -= length * std::round(along / length);
-    const double speed = x.plant.v_N.norm();
-    summary.max_cross_track_m = std::max(summary.max_cross_track_m, proj.distance_m);
-    summary.max_along_track_m = std::max(summary.max_along_track_m, std::abs(along));
-    summary.max_speed_mps = std::max(summary.max_speed_mps, speed);
-    // z_B . down = 1 - 2 (qx^2 + qy^2); the tilt is its arccos, taken once at the end.
-    min_z_down = std::min(min_z_down, 1.0 - 2.0 * (x.plant.q_NB.x() * x.plant.q_NB.x() +
-                                                   x.plant.q_NB.y() * x.plant.q_NB.y()));
-    sum_cross2 += proj.distance_m * proj.distance_m;
-    ++summary.plant_steps;
-    if (!t_arrived) {
-      sum_speed += speed;
-      ++n_speed;
-    }
-
-    if (sink && k % log_every == 0) {
-      sample.t_s = t;
-      sample.r_N = x.plant.r_N;
-      sample.v_N = x.plant.v_N;
-      sample.a_N = a_N;
-      sample.cross_track_m = proj.distance_m;
-      sample.along_track_m = along;
-      sample.l_closest_m = proj.l_m;
-      sample.delta_T_cmd = thrust_start + thrust_rate * (t - t_control);
-      sample.delta_T = x.plant.delta_T;
-      sample.omega_B = x.plant.omega_B;
-      sample.q_NB = x.plant.q_NB;
-      sample.rpm = plant.rpm(x.plant.delta_T);
-      sample.wind_N = wind_N;
-      sink(sample);
-    }
-    summary.duration_s = t;
-    if (k == last_step) break;
-
-    // RK4 over one plant step; controller outputs held, thrust command ramped, gusts evaluated
-    // at the stage times, turbulence held.
-    const auto f = [&](double tau, const ContinuousState& s) {
-      PlantInput u;
-      u.omega_dot_B = rate_loop.angular_acceleration(s.rate, omega_cmd, s.plant.omega_B);
-      u.delta_T_cmd = thrust_start + thrust_rate * (tau - t_control);
-      u.wind_N = wind.at(tau);
-      return std::make_pair(plant.derivative(s.plant, u),
-                            RateLoop::derivative(omega_cmd, s.plant.omega_B));
-    };
-    const auto add = [](const ContinuousState& s,
-                        const std::pair<PlantDerivative, RateLoopState>& d, double h,
-                        bool normalize = false) {
-      return ContinuousState{Plant::add(s.plant, d.first, h, normalize),
-                             RateLoop::add(s.rate, d.second, h)};
-    };
-    const auto k1 = f(t, x);
-    const auto k2 = f(t + 0.5 * dt, add(x, k1, 0.5 * dt));
-    const auto k3 = f(t + 0.5 * dt, add(x, k2, 0.5 * dt));
-    const auto k4 = f(t + dt, add(x, k3, dt));
-    PlantDerivative d;
-    d.r_dot = k1.first.r_dot + 2.0 * (k2.first.r_dot + k3.first.r_dot) + k4.first.r_dot;
-    d.v_dot = k1.first.v_dot + 2.0 * (k2.first.v_dot + k3.first.v_dot) + k4.first.v_dot;
-    d.q_dot = k1.first.q_dot + 2.0 * (k2.first.q_dot + k3.first.q_dot) + k4.first.q_dot;
-    d.omega_dot =
-        k1.first.omega_dot + 2.0 * (k2.first.omega_dot + k3.first.omega_dot) + k4.first.omega_dot;
-    d.delta_T_dot = k1.first.delta_T_dot + 2.0 * (k2.first.delta_T_dot + k3.first.delta_T_dot) +
-                    k4.first.delta_T_dot;
-    const RateLoopState dr{k1.second.integral + 2.0 * (k2.second.integral + k3.second.integral) +
-                           k4.second.integral};
-    x = add(x, {d, dr}, dt / 6.0, true);
-    wind.advance(dt);
   }
 
-  summary.max_tilt_deg = std::acos(std::clamp(min_z_down, -1.0, 1.0)) * 180.0 / std::numbers::pi;
-  if (summary.stopped.empty() && !config.duration_s && !t_arrived) {
+  // A flight whose state is no longer a number stops here (before the projection, which would
+  // search the whole path for it).
+  const PlantState& xp = m.x.plant;
+  if (!(xp.r_N.allFinite() && xp.v_N.allFinite() && xp.q_NB.coeffs().allFinite() &&
+        xp.omega_B.allFinite() && std::isfinite(xp.delta_T) && a_N.allFinite() &&
+        std::isfinite(sample.l_m + sample.l_dot_mps))) {
+    m.stopped = fmt::format("diverged at t = {:.3f} s: the state is not finite", t);
+    m.over = true;
+    return false;
+  }
+  // Errors against the path at this plant step (reference advanced linearly since the control
+  // step, for the along-track error).
+  const double l_ref = sample.l_m + sample.l_dot_mps * (t - m.t_control);
+  const Projection proj = m.projector.project(xp.r_N, l_ref);
+  if (proj.distance_m > config.divergence_m) {
+    m.stopped =
+        fmt::format("diverged at t = {:.3f} s: {} off the path (more than {:.6g} m)", t,
+                    std::isfinite(proj.distance_m) ? fmt::format("{:.1f} m", proj.distance_m)
+                                                   : std::string("too far to measure"),
+                    config.divergence_m);
+    m.over = true;
+    return false;
+  }
+  double along = l_ref - proj.l_m;
+  if (path.closed) along -= length * std::round(along / length);
+
+  sample.t_s = t;
+  sample.r_N = xp.r_N;
+  sample.v_N = xp.v_N;
+  sample.a_N = a_N;
+  sample.cross_track_m = proj.distance_m;
+  sample.along_track_m = along;
+  sample.l_closest_m = proj.l_m;
+  sample.delta_T_cmd = m.thrust_start + m.thrust_rate * (t - m.t_control);
+  sample.delta_T = xp.delta_T;
+  sample.omega_B = xp.omega_B;
+  sample.q_NB = xp.q_NB;
+  sample.rpm = m.plant.rpm(xp.delta_T);
+  sample.wind_N = wind_N;
+  m.statistics.plant_step(sample, m.t_arrived.has_value());
+  on_log_step_ = m.k % m.log_every == 0;
+  m.duration_s = t;
+  if (m.k == m.last_step) {
+    m.over = true;
+    return true;
+  }
+
+  // RK4 over one plant step; controller outputs held, thrust command ramped, gusts evaluated
+  // at the stage times, turbulence held.
+  using State = Loop::ContinuousState;
+  const auto f = [&m](double tau, const State& s) {
+    PlantInput u;
+    u.omega_dot_B = m.rate_loop.angular_acceleration(s.rate, m.omega_cmd, s.plant.omega_B);
+    u.delta_T_cmd = m.thrust_start + m.thrust_rate * (tau - m.t_control);
+    u.wind_N = m.wind.at(tau);
+    return ContinuousDerivative{m.plant.derivative(s.plant, u),
+                                RateLoop::derivative(m.omega_cmd, s.plant.omega_B)};
+  };
+  const auto add = [](const State& s, const ContinuousDerivative& d, double h, bool last) {
+    return State{Plant::add(s.plant, d.plant, h, last), RateLoop::add(s.rate, d.rate, h)};
+  };
+  m.x = rk4_step(m.x, t, m.dt, f, add);
+  m.wind.advance(m.dt);
+  ++m.k;
+  return true;
+}
+
+SimSummary Simulator::summary() const {
+  const Loop& m = *loop_;
+  SimSummary summary;
+  summary.pch = config_.pch;
+  m.statistics.fill(summary);
+  summary.duration_s = m.duration_s;
+  summary.stopped = m.stopped;
+  if (summary.stopped.empty() && !config_.duration_s && !m.t_arrived && m.over) {
     summary.stopped = fmt::format(
         "stopped at the time limit of {:.6g} s before the end "
         "(pathsim --max-duration)",
-        config.max_duration_s);
+        config_.max_duration_s);
   }
   // The vehicle, not only the reference, has to be there.
-  summary.reached_end = t_arrived.has_value() && summary.stopped.empty() &&
-                        summary.final_distance_m <= config.arrival_tolerance_m;
-  summary.time_of_flight_s = t_arrived ? *t_arrived : summary.duration_s;
-  summary.distance_m = reference.state().l_m;
-  summary.rms_cross_track_m =
-      summary.plant_steps ? std::sqrt(sum_cross2 / static_cast<double>(summary.plant_steps)) : 0.0;
-  summary.mean_speed_mps = n_speed ? sum_speed / static_cast<double>(n_speed) : 0.0;
-  summary.saturated_share =
-      control_steps ? static_cast<double>(saturated_steps) / static_cast<double>(control_steps)
-                    : 0.0;
-  summary.rate_limited_share =
-      control_steps ? static_cast<double>(limited_steps) / static_cast<double>(control_steps) : 0.0;
+  summary.reached_end = m.t_arrived.has_value() && summary.stopped.empty() &&
+                        summary.final_distance_m <= config_.arrival_tolerance_m;
+  summary.time_of_flight_s = m.t_arrived ? *m.t_arrived : summary.duration_s;
+  summary.distance_m = m.reference.state().l_m;
   return summary;
+}
+
+SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& config,
+                    const SampleSink& sink) {
+  Simulator simulator(path, vehicle, config);
+  while (simulator.step()) {
+    if (sink && simulator.on_log_step()) sink(simulator.sample());
+  }
+  return simulator.summary();
 }
 
 namespace {

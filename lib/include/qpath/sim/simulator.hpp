@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -109,7 +110,45 @@ struct SimSummary {
   std::size_t plant_steps = 0;
 };
 
-//! Flies path with vehicle; calls sink (if any) with a sample every 1 / log_rate_hz.
+//! The closed loop one plant step at a time, for programs that drive it themselves (Python,
+//! a GUI, a co-simulation): construct (checks the config and hovers at the start), then call
+//! step() until it returns false; between steps, sample() is the step just evaluated and
+//! summary() the flight so far. The path must outlive the simulator. simulate() is this loop.
+class Simulator {
+ public:
+  //! Checks the config (check_config) and starts the flight (reset()).
+  Simulator(const Path& path, const Vehicle& vehicle, const SimConfig& config);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  //! Back to the start: hovering at r(0) (plus the initial offset), the reference at rest, the
+  //! wind from its seed, the statistics empty.
+  void reset();
+  //! Evaluates the current plant step (the controller and reference model when due, the errors
+  //! against the path, the statistics) and integrates the plant, rate loop and motor to the
+  //! next; false once the flight is over (its end plus settle_s, duration_s, the time limit,
+  //! or a divergence), and then nothing more happens.
+  bool step();
+  //! The step step() evaluated last, with everything the log holds.
+  const SimSample& sample() const { return sample_; }
+  //! Whether that step is one of the log's (every plant_rate_hz / log_rate_hz steps).
+  bool on_log_step() const { return on_log_step_; }
+  //! The flight's figures so far (final once step() returned false).
+  SimSummary summary() const;
+
+ private:
+  struct Loop;  // the parts and their state, wired in simulator.cpp
+  const Path& path_;
+  Vehicle vehicle_;
+  SimConfig config_;
+  std::unique_ptr<Loop> loop_;
+  SimSample sample_;
+  bool on_log_step_ = false;
+};
+
+//! Flies path with vehicle; calls sink (if any) with a sample every 1 / log_rate_hz: a loop over
+//! Simulator::step().
 SimSummary simulate(const Path& path, const Vehicle& vehicle, const SimConfig& config,
                     const SampleSink& sink = {});
 

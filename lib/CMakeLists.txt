@@ -44,3 +44,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/mcap.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mission.cmake)
 # cmake --install: the library, its headers, the CMake package and qpath.pc.
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
+# The Python bindings.
+include(${CMAKE_CURRENT_SOURCE_DIR}/python.cmake)

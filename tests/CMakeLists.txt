@@ -42,3 +42,16 @@ endif()
 add_test(NAME install_and_consume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
+
+# The Python module (lib/python.cmake): pytest of tests/python, and the notebook-style example
+# share/python/fly_race_track.py drawing its figure (matplotlib, Agg).
+if(TARGET qpath_python)
+  set(QPATH_PYTHON_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/lib/python"
+                       "QPATH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg")
+  add_test(NAME python_bindings
+           COMMAND ${QPATH_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_example
+           COMMAND sh -c "d=$(mktemp -d) && '${QPATH_PYTHON}' '${PROJECT_SOURCE_DIR}/share/python/fly_race_track.py' \"$d\" && test -s \"$d/race_track_python.png\"; rc=$?; rm -rf \"$d\"; exit $rc")
+  set_tests_properties(python_bindings python_example PROPERTIES ENVIRONMENT "${QPATH_PYTHON_ENV}")
+endif()

@@ -3,7 +3,8 @@
 # -dev packages of Eigen, CLI11, yaml-cpp, fmt, Catch2 v2, Ceres, Google Benchmark, zlib, zstd,
 # lz4 and GeographicLib, gnuplot for plots, help2man and bash-completion for the man pages and
 # completions, clang 14 with its sanitizer and libFuzzer runtimes, dpkg-dev for the Debian
-# package, and Node.js with the MCAP reader used by the tests.
+# package, pybind11 with Debian's python3, numpy, pytest and matplotlib for the Python module,
+# and Node.js with the MCAP reader used by the tests.
 # Uses sudo for apt-get when not run as root.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -13,7 +14,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev l
           libgeographiclib-dev  # WGS-84 for QGroundControl missions
           help2man bash-completion  # man pages (built with help2man); bash completion (and its tests)
           clang-14 libclang-rt-14-dev  # clang: the sanitizer and libFuzzer tree (sanitize.sh)
-          dpkg-dev)  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
+          dpkg-dev  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)  # Python module
 
 missing=()
 for p in "${packages[@]}"; do

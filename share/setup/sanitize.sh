@@ -7,11 +7,17 @@ top=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-30}
 cmake -S "$top" -B "$top/build-san" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
       -DQPATH_SANITIZE=address,undefined -DQPATH_BUILD_FUZZERS=ON -DQPATH_BUILD_BENCHMARKS=OFF \
-      -DBUILD_SHARED_LIBS=OFF \
+      -DBUILD_SHARED_LIBS=OFF -DQPATH_BUILD_PYTHON=OFF \
       -DCMAKE_CXX_FLAGS="-g1" >/dev/null
 cmake --build "$top/build-san" -j"$(nproc)"
 # The Node reader of the MCAP fixtures needs nothing from the sanitizers, and the install check
-# needs the shared library of the main build: the main suite runs both.
+# needs the shared library of the main build: the main suite runs both. The five slowest cases
+# (60 to 110 s each under ASan, over a third of the sanitizer run; measured 2026-12-17) also run only in the
+# main suite: each repeats, at scale, code that faster cases here cover too (progress on a pty,
+# the design velocity's brute-force bisection, the fit of every example and of the 3D example,
+# the end-to-end mission waypoints).
+skip='mcap_node_check|install_and_consume|progress on a terminal only|agrees with a brute-force'
+skip+='|every example keeps its geometry|a 3D path with ramps and a helix|legs within the chord'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "mcap_node_check|install_and_consume"
+  ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$skip"
 "$top/share/setup/fuzz.sh" "$seconds"

@@ -64,6 +64,14 @@ fi
   --vehicle "$prefix/share/qpath/vehicles/hummingbird.yaml" --speed 8 \
   || fail "installed pathcheck failed"
 
+# The Python module from the prefix (it finds libqpath by its RPATH), and the installed example.
+if [ -d "$libdir/python3/dist-packages" ]; then
+  out=$(cd "$work" && PYTHONPATH="$libdir/python3/dist-packages" MPLBACKEND=Agg \
+        /usr/bin/python3 "$prefix/share/qpath/python/fly_race_track.py" "$work")
+  [[ "$out" == *"max cross-track: 0.452 m with PCH"* ]] || fail "installed python example: $out"
+  [ -s "$work/race_track_python.png" ] || fail "installed python example drew nothing"
+fi
+
 # The Debian package: what it holds and that every package it depends on exists in Debian.
 if command -v cpack >/dev/null && command -v dpkg-deb >/dev/null; then
   (cd "$work" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/deb" >/dev/null)
@@ -74,6 +82,8 @@ if command -v cpack >/dev/null && command -v dpkg-deb >/dev/null; then
            usr/share/qpath/paths/race_track.yaml usr/share/man/man1/pathc.1; do
     [[ "$contents" == *"./$f"* ]] || fail "the .deb has no $f"
   done
+  grep -q "usr/lib/python3/dist-packages/qpath\.cpython-.*\.so" <<<"$contents" ||
+    fail "the .deb has no Python module"
   depends=$(dpkg-deb --field "$deb" Depends)
   for lib in libyaml-cpp0.7 libfmt9 libzstd1 liblz4-1 zlib1g libgeographiclib23 libedit2; do
     [[ "$depends" == *"$lib"* ]] || fail "the .deb does not depend on $lib: $depends"

@@ -1,0 +1,258 @@
+// The Python module `qpath` (pybind11): compile a script, load a vehicle, check, derive the
+// design velocity, fit, and fly, with samples and logs as numpy arrays keyed by the CSV's
+// column names. Input errors raise qpath.InputError (a ValueError) with the file:line:column
+// message. Bindings only: every computation is the library's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "qpath/curvature_fit.hpp"
+#include "qpath/design_velocity.hpp"
+#include "qpath/feasibility.hpp"
+#include "qpath/io/path_csv.hpp"
+#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/path_generator.hpp"
+#include "qpath/sim/simulator.hpp"
+#include "qpath/version.hpp"
+
+namespace py = pybind11;
+using namespace qpath;
+
+namespace {
+
+// A script from a file name (an existing file) or from YAML text.
+Script script_from(const std::string& text_or_file) {
+  std::error_code error;
+  if (text_or_file.find('\n') == std::string::npos &&
+      std::filesystem::is_regular_file(text_or_file, error)) {
+    return load_script(text_or_file);
+  }
+  return parse_script(text_or_file, "<string>");
+}
+
+// Columns of rows as numpy arrays: names[i] -> the i-th value of every row.
+template <std::size_t N>
+py::dict columns(const std::array<const char*, N>& names,
+                 const std::vector<std::array<double, N>>& rows) {
+  py::dict out;
+  for (std::size_t c = 0; c < N; ++c) {
+    py::array_t<double> column(static_cast<py::ssize_t>(rows.size()));
+    auto data = column.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < rows.size(); ++i) data(static_cast<py::ssize_t>(i)) = rows[i][c];
+    out[names[c]] = column;
+  }
+  return out;
+}
+
+template <std::size_t N>
+std::array<const char*, N> c_names(const std::array<std::string_view, N>& names) {
+  std::array<const char*, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = names[i].data();  // literals: NUL-terminated
+  return out;
+}
+
+py::dict path_samples(const Path& path) {
+  std::vector<std::array<double, kPathColumnCount>> rows;
+  rows.reserve(path.samples.size());
+  for (const PathSample& s : path.samples) rows.push_back(path_row(s));
+  return columns(path_columns(), rows);
+}
+
+py::dict sim_summary(const sim::SimSummary& s) {
+  py::dict d;
+  d["pch"] = s.pch;
+  d["reached_end"] = s.reached_end;
+  d["stopped"] = s.stopped;
+  d["final_distance_m"] = s.final_distance_m;
+  d["time_of_flight_s"] = s.time_of_flight_s;
+  d["duration_s"] = s.duration_s;
+  d["distance_m"] = s.distance_m;
+  d["max_cross_track_m"] = s.max_cross_track_m;
+  d["rms_cross_track_m"] = s.rms_cross_track_m;
+  d["max_along_track_m"] = s.max_along_track_m;
+  d["mean_speed_mps"] = s.mean_speed_mps;
+  d["max_speed_mps"] = s.max_speed_mps;
+  d["max_reference_speed_mps"] = s.max_reference_speed_mps;
+  d["saturated_share"] = s.saturated_share;
+  d["rate_limited_share"] = s.rate_limited_share;
+  d["max_tilt_deg"] = s.max_tilt_deg;
+  d["plant_steps"] = s.plant_steps;
+  return d;
+}
+
+py::dict sim_sample(const sim::SimSample& s) {
+  py::dict d;
+  const SimLogRow row = sim_log_row(s);
+  const auto& names = sim_log_columns();
+  for (std::size_t i = 0; i < row.size(); ++i) d[py::str(std::string(names[i]))] = row[i];
+  return d;
+}
+
+// The simulation settings of the keyword arguments simulate() and Simulator() share.
+sim::SimConfig sim_config(double speed_mps, bool pch, std::optional<double> duration_s, int laps,
+                          const std::array<double, 3>& wind_N_mps, double log_rate_hz) {
+  sim::SimConfig c;
+  c.speed = sim::ConstantSpeed{speed_mps};
+  c.pch = pch;
+  c.duration_s = duration_s;
+  c.laps = laps;
+  c.wind.constant_N_mps = Eigen::Vector3d(wind_N_mps[0], wind_N_mps[1], wind_N_mps[2]);
+  c.log_rate_hz = log_rate_hz;
+  return c;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(qpath, m) {
+  m.doc() =
+      "qpath: curvature-continuous multirotor paths (compile a script), their feasibility for a "
+      "vehicle (check, vmax, fit) and closed-loop flight (simulate, Simulator). NED frame, SI "
+      "units; arrays are keyed by the CSV column names (x_m, delta_T, cross_track_m, ...).";
+  m.attr("__version__") = kVersion;
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<Vehicle>(m, "Vehicle", "A multirotor's parameters (qpath/vehicle.hpp, SI units).")
+      .def(py::init<>(), "The paper's vehicle (hummingbird).")
+      .def_readwrite("name", &Vehicle::name)
+      .def_readwrite("a_z_mps2", &Vehicle::a_z_mps2)
+      .def_readwrite("delta_T_min", &Vehicle::delta_T_min)
+      .def_readwrite("delta_T_max", &Vehicle::delta_T_max)
+      .def_readwrite("c_d_1ps", &Vehicle::c_d_1ps)
+      .def_readwrite("body_rate_max_radps", &Vehicle::body_rate_max_radps)
+      .def_readwrite("thrust_rate_max_1ps", &Vehicle::thrust_rate_max_1ps)
+      .def_readwrite("motor_time_constant_s", &Vehicle::motor_time_constant_s)
+      .def("__repr__", [](const Vehicle& v) { return format_vehicle(v); });
+  m.def(
+      "load_vehicle",
+      [](std::optional<std::string> file) { return file ? load_vehicle(*file) : Vehicle{}; },
+      py::arg("file") = py::none(),
+      "A vehicle from a YAML file (share/vehicles/*.yaml); none: the built-in hummingbird.");
+
+  py::class_<Path>(m, "Path", "A sampled, arclength-parameterized path.")
+      .def_readonly("name", &Path::name)
+      .def_readonly("closed", &Path::closed)
+      .def_readonly("step_m", &Path::step_m)
+      .def_property_readonly("length_m", &Path::length_m)
+      .def_property_readonly("samples", &path_samples,
+                             "The samples as numpy arrays by path CSV column (l_m, x_m, ...).")
+      .def("__len__", [](const Path& p) { return p.samples.size(); });
+
+  m.def(
+      "compile_script",
+      [](const std::string& text_or_file, std::optional<double> step_m) {
+        GenerateOptions options;
+        options.step_m = step_m;
+        return generate_path(script_from(text_or_file), options);
+      },
+      py::arg("text_or_file"), py::arg("step_m") = py::none(),
+      "The path of a script: a file name, or the YAML text itself (as pathc).");
+
+  m.def(
+      "check",
+      [](const Path& path, const Vehicle& vehicle, double speed_mps, double margin) {
+        CheckOptions options;
+        options.margin = margin;
+        const CheckReport r = check_constant_speed(path, vehicle, speed_mps, options);
+        py::dict d;
+        d["feasible"] = r.feasible;
+        d["worst_margin"] = r.worst_margin;
+        d["report"] = format_check_report(r, path);
+        std::vector<std::array<double, 5>> rows;
+        for (const Requirement& q : r.samples) {
+          rows.push_back({q.l_m, q.speed_mps, q.delta_T, q.tilt_rate_radps, q.thrust_rate_1ps});
+        }
+        d["samples"] = columns(std::array<const char*, 5>{"l_m", "speed_mps", "delta_T",
+                                                          "tilt_rate_radps", "thrust_rate_1ps"},
+                               rows);
+        return d;
+      },
+      py::arg("path"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,
+      "Checks the path at a constant speed (as pathcheck --speed): feasible, worst_margin, the "
+      "report text and the per-sample requirements.");
+
+  m.def(
+      "vmax",
+      [](const Path& path, const Vehicle& vehicle, double margin) {
+        DesignVelocityOptions options;
+        options.margin = margin;
+        const DesignVelocityReport r = design_velocity(path, vehicle, options);
+        py::dict d;
+        d["v_max_mps"] = r.v_max_mps;
+        py::list intervals;
+        for (const SpeedInterval& i : r.intervals)
+          intervals.append(py::make_tuple(i.lo_mps, i.hi_mps));
+        d["intervals"] = intervals;
+        d["report"] = format_design_velocity(r, path);
+        return d;
+      },
+      py::arg("path"), py::arg("vehicle"), py::arg("margin") = 0.0,
+      "The feasible speeds of the path (as pathcheck --vmax): v_max_mps and the intervals.");
+
+  m.def(
+      "fit",
+      [](const std::string& text_or_file, const Vehicle& vehicle, double speed_mps, double margin) {
+        FitOptions options;
+        options.speed_mps = speed_mps;
+        options.margin = margin;
+        const FitReport r = fit_curvature(script_from(text_or_file), vehicle, options);
+        py::dict d;
+        d["feasible"] = r.feasible;
+        d["worst_margin"] = r.worst_margin;
+        d["script"] = format_script(r.script);
+        d["path"] = generate_path(r.script);
+        d["report"] = format_fit_report(r);
+        return d;
+      },
+      py::arg("text_or_file"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,
+      "Fits the script's curvature limits for a target speed (as pathc --speed): feasible, "
+      "worst_margin, the fitted script (YAML) and its path.");
+
+  m.def(
+      "simulate",
+      [](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
+         std::optional<double> duration_s, int laps, std::array<double, 3> wind_N_mps,
+         double log_rate_hz) {
+        const sim::SimConfig config =
+            sim_config(speed_mps, pch, duration_s, laps, wind_N_mps, log_rate_hz);
+        std::vector<SimLogRow> rows;
+        const sim::SimSummary s =
+            sim::simulate(path, vehicle, config,
+                          [&rows](const sim::SimSample& x) { rows.push_back(sim_log_row(x)); });
+        return py::make_tuple(sim_summary(s), columns(c_names(sim_log_columns()), rows));
+      },
+      py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
+      py::arg("duration_s") = py::none(), py::arg("laps") = 1,
+      py::arg("wind_N_mps") = std::array<double, 3>{0.0, 0.0, 0.0}, py::arg("log_rate_hz") = 100.0,
+      "Flies the path in closed loop (as pathsim): (summary, log), the log as numpy arrays by "
+      "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...).");
+
+  py::class_<sim::Simulator>(m, "Simulator",
+                             "The closed loop one plant step (1 ms) at a time: step() until it "
+                             "returns False; sample and summary between steps.")
+      .def(py::init([](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
+                       std::optional<double> duration_s, int laps,
+                       std::array<double, 3> wind_N_mps) {
+             return std::make_unique<sim::Simulator>(
+                 path, vehicle, sim_config(speed_mps, pch, duration_s, laps, wind_N_mps, 100.0));
+           }),
+           py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
+           py::arg("duration_s") = py::none(), py::arg("laps") = 1,
+           py::arg("wind_N_mps") = std::array<double, 3>{0.0, 0.0, 0.0},
+           py::keep_alive<1, 2>())  // the simulator holds on to the path
+      .def("reset", &sim::Simulator::reset, "Back to the start (hover at r(0)).")
+      .def("step", &sim::Simulator::step,
+           "Evaluates the current plant step and integrates to the next; False once over.")
+      .def_property_readonly(
+          "sample", [](const sim::Simulator& s) { return sim_sample(s.sample()); },
+          "The step evaluated last, by sim CSV column.")
+      .def_property_readonly(
+          "summary", [](const sim::Simulator& s) { return sim_summary(s.summary()); },
+          "The flight's figures so far.");
+}

@@ -1,0 +1,107 @@
+"""The Python module qpath (lib/python/qpath_module.cpp) against what is known exactly: unit
+frames and unit speed along the path, a commanded turn's heading, the hover thrust, the design
+velocity against the check on both sides of it, and the bindings against the C++ tools' numbers
+(simulate and Simulator agree; PCH keeps the race track at 12 m/s, no PCH does not)."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+import qpath
+
+SOURCE = os.environ.get("QPATH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+RACE_TRACK = os.path.join(SOURCE, "paths", "race_track.yaml")
+
+
+@pytest.fixture(scope="module")
+def race_track():
+    return qpath.compile_script(RACE_TRACK)
+
+
+def test_version():
+    assert qpath.__version__.count(".") == 2
+
+
+def test_samples_are_unit_and_arclength_parameterized(race_track):
+    s = race_track.samples
+    assert len(race_track) == len(s["l_m"]) == 21426
+    q = np.stack([s["qw"], s["qx"], s["qy"], s["qz"]])
+    assert np.max(np.abs(np.linalg.norm(q, axis=0) - 1.0)) < 1e-12
+    r = np.stack([s["x_m"], s["y_m"], s["z_m"]])
+    speed = np.linalg.norm(np.diff(r, axis=1), axis=0) / np.diff(s["l_m"])
+    assert np.max(np.abs(speed - 1.0)) < 1e-5  # chords of a curve with radius >= 15 m
+    assert race_track.closed and math.isclose(race_track.length_m, s["l_m"][-1])
+
+
+def test_a_commanded_turn_turns_by_its_angle():
+    for angle in (30.0, 90.0, 135.0):
+        path = qpath.compile_script(
+            f"commands:\n  - turn: {{angle_deg: {angle}, radius_m: 12}}\n"
+            "  - straight: {length_m: 25}\n")
+        s = path.samples
+        heading = math.degrees(math.atan2(s["ty"][-1], s["tx"][-1]))
+        assert heading == pytest.approx(angle, abs=1e-6)
+
+
+def test_errors_name_the_place():
+    with pytest.raises(qpath.InputError, match=r"<string>:2:23: expected a number"):
+        qpath.compile_script("commands:\n  - turn: {angle_deg: x}\n")
+    with pytest.raises(ValueError):  # InputError is a ValueError
+        qpath.load_vehicle("/nonexistent/vehicle.yaml")
+
+
+def test_vmax_agrees_with_the_check_on_both_sides(race_track):
+    vehicle = qpath.load_vehicle()
+    d = qpath.vmax(race_track, vehicle)
+    v = d["v_max_mps"]
+    assert v == pytest.approx(9.3965, abs=1e-3)
+    assert d["intervals"][-1][1] == pytest.approx(v)
+    assert qpath.check(race_track, vehicle, 0.995 * v)["feasible"]
+    over = qpath.check(race_track, vehicle, 1.005 * v)
+    assert not over["feasible"] and "INFEASIBLE" in over["report"]
+    assert over["samples"]["delta_T"].max() > vehicle.delta_T_max
+
+
+def test_fit_keeps_the_limits_at_its_speed():
+    vehicle = qpath.load_vehicle(os.path.join(SOURCE, "share", "vehicles", "hummingbird.yaml"))
+    f = qpath.fit(os.path.join(SOURCE, "paths", "figure_eight.yaml"), vehicle, 8.0)
+    assert f["feasible"] and f["worst_margin"] >= 0.0
+    assert qpath.check(f["path"], vehicle, 8.0)["feasible"]
+    assert "commands:" in f["script"]
+
+
+def test_hover_thrust_is_g_over_a_z():
+    # At rest on a straight the controller holds delta_T = g / |a_z|.
+    path = qpath.compile_script("commands:\n  - straight: {length_m: 50}\n")
+    vehicle = qpath.load_vehicle()
+    sim = qpath.Simulator(path, vehicle, speed_mps=0.0, duration_s=2.0)
+    while sim.step():
+        pass
+    assert sim.sample["delta_T"] == pytest.approx(9.80665 / -vehicle.a_z_mps2, abs=1e-9)
+    assert sim.summary["max_cross_track_m"] < 1e-9
+
+
+def test_simulate_and_the_simulator_fly_the_same_flight(race_track):
+    vehicle = qpath.load_vehicle()
+    summary, log = qpath.simulate(race_track, vehicle, speed_mps=12.0, duration_s=3.0)
+    sim = qpath.Simulator(race_track, vehicle, speed_mps=12.0, duration_s=3.0)
+    cross = []
+    while sim.step():
+        cross.append(sim.sample["cross_track_m"])
+    assert sim.summary == summary
+    assert len(log["t_s"]) == 301 and log["t_s"][-1] == pytest.approx(3.0)
+    assert max(cross) == summary["max_cross_track_m"]
+    sim.reset()
+    assert sim.summary["plant_steps"] == 0
+
+
+def test_pch_keeps_the_race_track_at_12_mps(race_track):
+    # The paper's result (pathsim --compare): 0.45 m with PCH, 11.4 m without.
+    vehicle = qpath.load_vehicle()
+    on, log = qpath.simulate(race_track, vehicle, speed_mps=12.0)
+    off, _ = qpath.simulate(race_track, vehicle, speed_mps=12.0, pch=False)
+    assert on["reached_end"]
+    assert on["max_cross_track_m"] == pytest.approx(0.4523, abs=1e-3)
+    assert off["max_cross_track_m"] > 10.0
+    assert np.max(log["cross_track_m"]) == on["max_cross_track_m"]

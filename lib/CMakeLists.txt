@@ -3,20 +3,20 @@
 include(GNUInstallDirs)
 add_library(qpath
   src/source_location.cpp
-  src/script.cpp
-  src/curvature_filter.cpp
-  src/path.cpp
-  src/frame_integration.cpp
-  src/command_geometry.cpp
-  src/path_generator.cpp
-  src/path_closure.cpp
-  src/path_constraints.cpp
-  src/path_solver.cpp
-  src/path_summary.cpp
-  src/design_session.cpp
-  src/io/script_yaml.cpp
+  src/path/script.cpp
+  src/path/curvature_filter.cpp
+  src/path/path.cpp
+  src/path/frame_integration.cpp
+  src/path/command_geometry.cpp
+  src/path/path_generator.cpp
+  src/path/path_closure.cpp
+  src/path/path_constraints.cpp
+  src/path/path_solver.cpp
+  src/path/path_summary.cpp
+  src/path/design_session.cpp
+  src/io/yaml/script_yaml.cpp
   src/io/output_file.cpp
-  src/io/path_csv.cpp
+  src/io/csv/path_csv.cpp
   src/io/path_input.cpp
 )
 add_library(qpath::qpath ALIAS qpath)

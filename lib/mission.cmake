@@ -4,7 +4,7 @@
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/LocalCartesian.hpp REQUIRED)
 find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
 target_sources(qpath PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/src/mission.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/flight/mission.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/mission_qgc.cpp
 )
 target_include_directories(qpath PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})

@@ -10,7 +10,7 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/yaw.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/path_projection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/simulator.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/io/sim_log_csv.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/trajectory.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/io/trajectory_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/csv/sim_log_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/flight/trajectory.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/io/csv/trajectory_csv.cpp
 )

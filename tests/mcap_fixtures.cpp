@@ -12,17 +12,17 @@
 
 #include <fmt/format.h>
 
-#include "qpath/io/foxglove.hpp"
-#include "qpath/io/foxglove_cdr.hpp"
-#include "qpath/io/json_message.hpp"
-#include "qpath/io/mcap_writer.hpp"
-#include "qpath/io/path_mcap.hpp"
-#include "qpath/io/ros2msg.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_cdr.hpp"
-#include "qpath/io/sim_log_csv.hpp"
-#include "qpath/io/sim_log_mcap.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/mcap/foxglove.hpp"
+#include "qpath/io/mcap/foxglove_cdr.hpp"
+#include "qpath/io/mcap/json_message.hpp"
+#include "qpath/io/mcap/mcap_writer.hpp"
+#include "qpath/io/mcap/path_mcap.hpp"
+#include "qpath/io/mcap/ros2msg.hpp"
+#include "qpath/io/mcap/sim_log_cdr.hpp"
+#include "qpath/io/mcap/sim_log_mcap.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 
 using namespace qpath;

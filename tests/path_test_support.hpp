@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace qpath::test {
 

@@ -1,7 +1,7 @@
 // The curvature filter (eq 11) against its analytic solutions.
 #include <catch2/catch.hpp>
 
-#include "qpath/curvature_filter.hpp"
+#include "qpath/path/curvature_filter.hpp"
 
 using namespace qpath;
 

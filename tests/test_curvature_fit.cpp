@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "qpath/curvature_fit.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/vehicle_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/feasibility/curvature_fit.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

@@ -4,9 +4,9 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
-#include "qpath/design_session.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_constraints.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/design_session.hpp"
+#include "qpath/path/path_constraints.hpp"
 
 using namespace qpath;
 

@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
-#include "qpath/design_velocity.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/vehicle_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/feasibility/design_velocity.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

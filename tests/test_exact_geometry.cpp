@@ -10,7 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "path_test_support.hpp"
-#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 
 using namespace qpath;
 using Eigen::Vector3d;

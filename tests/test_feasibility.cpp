@@ -7,12 +7,12 @@
 
 #include <fmt/format.h>
 
-#include "qpath/feasibility.hpp"
-#include "qpath/io/feasibility_csv.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/jerk_limit.hpp"
-#include "qpath/path_generator.hpp"
-#include "qpath/speed_profile.hpp"
+#include "qpath/feasibility/feasibility.hpp"
+#include "qpath/feasibility/jerk_limit.hpp"
+#include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/io/csv/feasibility_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

@@ -8,9 +8,9 @@
 #include "cdr_test_reader.hpp"
 #include "mcap_test_reader.hpp"
 #include "path_test_support.hpp"
-#include "qpath/io/feasibility_csv.hpp"
-#include "qpath/io/feasibility_mcap.hpp"
-#include "qpath/io/path_mcap.hpp"
+#include "qpath/io/csv/feasibility_csv.hpp"
+#include "qpath/io/mcap/feasibility_mcap.hpp"
+#include "qpath/io/mcap/path_mcap.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath;

@@ -12,14 +12,14 @@
 
 #include "cdr_test_reader.hpp"
 #include "mcap_test_reader.hpp"
-#include "qpath/io/cdr.hpp"
-#include "qpath/io/foxglove.hpp"
-#include "qpath/io/json_message.hpp"
-#include "qpath/io/mcap_writer.hpp"
-#include "qpath/io/path_csv.hpp"
-#include "qpath/io/path_mcap.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/mcap/cdr.hpp"
+#include "qpath/io/mcap/foxglove.hpp"
+#include "qpath/io/mcap/json_message.hpp"
+#include "qpath/io/mcap/mcap_writer.hpp"
+#include "qpath/io/mcap/path_mcap.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 using namespace qpath;
 using qpath::test::McapFile;

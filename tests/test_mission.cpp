@@ -5,10 +5,10 @@
 
 #include <catch2/catch.hpp>
 
+#include "qpath/flight/trajectory.hpp"
 #include "qpath/io/mission_qgc.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
-#include "qpath/trajectory.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "path_test_support.hpp"
-#include "qpath/io/path_csv.hpp"
+#include "qpath/io/csv/path_csv.hpp"
 
 using namespace qpath;
 

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
-#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 
 using namespace qpath;
 using qpath::test::compile;

@@ -8,10 +8,10 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
-#include "qpath/io/path_csv.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_design.hpp"
-#include "qpath/path_solver.hpp"
+#include "qpath/feasibility/path_design.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_solver.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath::test;

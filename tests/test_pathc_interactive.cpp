@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
-#include "qpath/io/path_csv.hpp"
+#include "qpath/io/csv/path_csv.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath::test;

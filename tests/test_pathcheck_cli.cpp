@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "qpath/io/feasibility_csv.hpp"
-#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/csv/feasibility_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 
 namespace {
 

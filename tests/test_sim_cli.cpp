@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include "qpath/io/csv/sim_log_csv.hpp"
 #include "qpath/io/output_file.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 #include "tool_runner.hpp"
 
 using qpath::test::run_tool;

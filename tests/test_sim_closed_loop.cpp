@@ -7,10 +7,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
-#include "qpath/speed_profile.hpp"
 
 namespace {
 

@@ -6,9 +6,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "qpath/io/feasibility_csv.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/feasibility_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/ndi_controller.hpp"
 #include "qpath/sim/path_projection.hpp"
 #include "qpath/sim/plant.hpp"

@@ -9,8 +9,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 
 namespace {

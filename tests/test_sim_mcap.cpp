@@ -17,13 +17,13 @@
 
 #include "cdr_test_reader.hpp"
 #include "mcap_test_reader.hpp"
-#include "qpath/io/foxglove.hpp"
-#include "qpath/io/path_mcap.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_cdr.hpp"
-#include "qpath/io/sim_log_csv.hpp"
-#include "qpath/io/sim_log_mcap.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/mcap/foxglove.hpp"
+#include "qpath/io/mcap/path_mcap.hpp"
+#include "qpath/io/mcap/sim_log_cdr.hpp"
+#include "qpath/io/mcap/sim_log_mcap.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath;

@@ -11,9 +11,9 @@
 
 #include <fmt/format.h>
 
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_csv.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 
 using namespace qpath;

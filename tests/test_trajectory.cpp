@@ -7,9 +7,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
-#include "qpath/trajectory.hpp"
+#include "qpath/flight/trajectory.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

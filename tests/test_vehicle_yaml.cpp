@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
 
 namespace {
 

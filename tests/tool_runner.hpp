@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 
 namespace qpath::test {
 

@@ -13,7 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "flag_checks.hpp"
-#include "qpath/io/vehicle_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/source_location.hpp"
 #include "qpath/vehicle.hpp"
 

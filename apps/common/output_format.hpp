@@ -9,7 +9,7 @@
 
 #include "flag_checks.hpp"
 
-#include "qpath/io/mcap_writer.hpp"
+#include "qpath/io/mcap/mcap_writer.hpp"
 #include "qpath/source_location.hpp"
 
 namespace qpath::apps {

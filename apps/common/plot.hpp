@@ -13,8 +13,8 @@
 
 #include "share_dir.hpp"
 
-#include "qpath/io/path_csv.hpp"
-#include "qpath/path.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/path/path.hpp"
 
 namespace qpath::apps {
 

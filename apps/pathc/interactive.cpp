@@ -10,9 +10,9 @@
 
 #include "../common/messages.hpp"
 #include "../common/plot.hpp"
-#include "qpath/io/path_csv.hpp"
-#include "qpath/io/path_mcap.hpp"
-#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/mcap/path_mcap.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 
 namespace qpath::apps {
 

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "qpath/design_session.hpp"
-#include "qpath/io/mcap_writer.hpp"
+#include "qpath/io/mcap/mcap_writer.hpp"
+#include "qpath/path/design_session.hpp"
 
 namespace qpath::apps {
 

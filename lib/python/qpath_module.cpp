@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "qpath/curvature_fit.hpp"
-#include "qpath/design_velocity.hpp"
-#include "qpath/feasibility.hpp"
-#include "qpath/io/path_csv.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_csv.hpp"
-#include "qpath/io/vehicle_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/feasibility/curvature_fit.hpp"
+#include "qpath/feasibility/design_velocity.hpp"
+#include "qpath/feasibility/feasibility.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 #include "qpath/version.hpp"
 

@@ -4,11 +4,11 @@
 
 #include <string>
 
-#include "qpath/curvature_fit.hpp"
-#include "qpath/design_velocity.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/vehicle_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/feasibility/curvature_fit.hpp"
+#include "qpath/feasibility/design_velocity.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

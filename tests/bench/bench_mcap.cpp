@@ -24,15 +24,15 @@
 
 #include <fmt/format.h>
 
-#include "qpath/io/json_message.hpp"
-#include "qpath/io/mcap_writer.hpp"
-#include "qpath/io/path_csv.hpp"
-#include "qpath/io/path_mcap.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_cdr.hpp"
-#include "qpath/io/sim_log_csv.hpp"
-#include "qpath/io/sim_log_mcap.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/mcap/json_message.hpp"
+#include "qpath/io/mcap/mcap_writer.hpp"
+#include "qpath/io/mcap/path_mcap.hpp"
+#include "qpath/io/mcap/sim_log_cdr.hpp"
+#include "qpath/io/mcap/sim_log_mcap.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 
 namespace {

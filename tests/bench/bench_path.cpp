@@ -7,8 +7,8 @@
 #include <unistd.h>
 #include <cstdio>
 
-#include "qpath/io/path_csv.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace {
 

@@ -8,10 +8,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include "qpath/io/csv/sim_log_csv.hpp"
 #include "qpath/io/output_file.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/io/sim_log_csv.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 
 namespace {

@@ -2,9 +2,9 @@
 // <= 1 s). Run: build/tests/bench/bench_solver
 #include <benchmark/benchmark.h>
 
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_design.hpp"
-#include "qpath/path_solver.hpp"
+#include "qpath/feasibility/path_design.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_solver.hpp"
 
 namespace {
 

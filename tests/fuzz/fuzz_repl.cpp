@@ -2,7 +2,7 @@
 #include <sstream>
 
 #include "fuzz_input.hpp"
-#include "qpath/design_session.hpp"
+#include "qpath/path/design_session.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return qpath::fuzz::run_one(data, size, [](const std::string& text) {

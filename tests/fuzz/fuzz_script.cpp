@@ -1,7 +1,7 @@
 // Fuzz target: the script parser and the path generator on what it accepts (bounded in size).
 #include "fuzz_input.hpp"
-#include "qpath/io/script_yaml.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return qpath::fuzz::run_one(data, size, [](const std::string& text) {

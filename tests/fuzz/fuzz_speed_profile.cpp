@@ -1,6 +1,6 @@
 // Fuzz target: the speed-profile CSV reader and the --speed-steps parser.
 #include "fuzz_input.hpp"
-#include "qpath/io/feasibility_csv.hpp"
+#include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/sim/speed_schedule.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

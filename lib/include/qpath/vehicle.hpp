@@ -2,7 +2,7 @@
 // A multirotor's parameters for feasibility checks and simulation (paper, section 4). Defaults are
 // the paper's vehicle (an AscTec Hummingbird, c_d = 2, 0.2 <= delta_T <= 1, a_z = -22 m/s^2) and
 // stated values where the paper leaves them open (see share/vehicles/hummingbird.yaml, which
-// holds exactly these defaults). Reading and writing vehicle files: io/vehicle_yaml.hpp.
+// holds exactly these defaults). Reading and writing vehicle files: io/yaml/vehicle_yaml.hpp.
 
 #include <string>
 

@@ -1,7 +1,7 @@
 #include "qpath/io/path_input.hpp"
 
-#include "qpath/io/path_csv.hpp"
-#include "qpath/io/script_yaml.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
 
 namespace qpath {
 

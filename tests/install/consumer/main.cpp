@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include <qpath/io/script_yaml.hpp>
-#include <qpath/path_generator.hpp>
+#include <qpath/io/yaml/script_yaml.hpp>
+#include <qpath/path/path_generator.hpp>
 #include <qpath/version.hpp>
 
 int main() {

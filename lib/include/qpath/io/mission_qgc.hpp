@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "qpath/flight/mission.hpp"
 #include "qpath/io/output_file.hpp"
-#include "qpath/mission.hpp"
 
 namespace qpath {
 

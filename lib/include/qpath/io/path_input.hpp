@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "qpath/path.hpp"
-#include "qpath/path_generator.hpp"
+#include "qpath/path/path.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace qpath {
 

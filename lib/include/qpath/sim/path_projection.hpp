@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "qpath/path.hpp"
+#include "qpath/path/path.hpp"
 
 namespace qpath::sim {
 

@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "qpath/path.hpp"
+#include "qpath/path/path.hpp"
 #include "qpath/sim/speed_schedule.hpp"
 
 namespace qpath::sim {

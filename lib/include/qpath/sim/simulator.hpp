@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "qpath/path.hpp"
+#include "qpath/path/path.hpp"
 #include "qpath/sim/reference_model.hpp"
 #include "qpath/sim/speed_schedule.hpp"
 #include "qpath/sim/wind.hpp"
@@ -54,7 +54,7 @@ struct SimConfig {
 //! simulation cannot use, e.g. a_z >= 0 or a motor time constant <= 0).
 void check_config(const SimConfig& config, const Vehicle& vehicle, const Path& path);
 
-//! Everything logged at one instant (columns: io/sim_log_csv.hpp).
+//! Everything logged at one instant (columns: io/csv/sim_log_csv.hpp).
 struct SimSample {
   double t_s = 0.0;
   int lap = 0;                 //!< lap of the reference, from 0

@@ -7,7 +7,7 @@
 #include <variant>
 #include <vector>
 
-#include "qpath/speed_profile.hpp"
+#include "qpath/feasibility/speed_profile.hpp"
 
 namespace qpath::sim {
 

@@ -1,0 +1,50 @@
+#pragma once
+// From a script to the script pathc compiles: its free values solved for its constraints
+// (path_solver.hpp) and, given a vehicle and a speed, its curvature limits fitted
+// (curvature_fit.hpp). With free values the fit comes first (on the path of their starts, a
+// little above the asked margin), then the solve; fit and solve alternate until the solved path
+// keeps the margin (one round, usually). The path that results is checked at the fit's speed.
+
+#include <optional>
+#include <string>
+
+#include "qpath/feasibility/curvature_fit.hpp"
+#include "qpath/path/path_solver.hpp"
+#include "qpath/path/script.hpp"
+#include "qpath/vehicle.hpp"
+
+namespace qpath {
+
+//! A fit to do: the vehicle and the fit's options (target speed, margin).
+struct FitTarget {
+  Vehicle vehicle;
+  FitOptions options;
+};
+
+//! The designed path checked at the fit's speed and margin (after the last solve).
+struct DesignCheck {
+  bool feasible = false;      //!< every limit keeps the margin everywhere
+  double worst_margin = 0.0;  //!< smallest margin on the path [-]
+};
+
+//! What design_path did.
+struct DesignResult {
+  Script script;                     //!< to compile: solved and fitted
+  std::optional<SolveReport> solve;  //!< when the script has constraints (the last solve)
+  std::optional<FitReport> fit;      //!< when a fit was asked for (the last fit)
+  std::optional<DesignCheck> check;  //!< when a fit was asked for: of the path of `script`
+  int rounds = 0;                    //!< fit-and-solve rounds
+  double fit_slack = 0.0;  //!< how far above the asked margin the fit aimed (free values) [-]
+  //! The constraints are met (if any) and the designed path keeps the margin (if asked for).
+  bool ok() const { return (!solve || solve->solved) && (!check || check->feasible); }
+};
+
+//! Solves and fits the script. Throws InputError for an ill-posed set of constraints.
+DesignResult design_path(const Script& script, const SolveOptions& solve,
+                         const std::optional<FitTarget>& fit = std::nullopt);
+
+//! The reports of a design: the fit's, the solve's, the rounds and the check of the designed
+//! path (lines end in '\n').
+std::string format_design_report(const DesignResult& result);
+
+}  // namespace qpath

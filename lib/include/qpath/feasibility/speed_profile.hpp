@@ -1,0 +1,75 @@
+#pragma once
+// Beyond the paper: the largest speed along the path, as a function of arclength, that keeps
+// every limit (with a margin) and changes with a bounded tangential acceleration, so that the
+// profile is flyable: a time-optimal path parameterization (TOPP) along the fixed path by a
+// forward and a backward pass. The pointwise limit at each sample is the top of the lowest
+// feasible constant-speed interval there (eq 5, 8, 12-15); the passes bound l_ddot by
+// accel_max_mps2 and, in closed form, by the maximum thrust with the acceleration included.
+// With jerk_max_mps3 the profile is also third order (bounded jerk, jerk_limit.hpp): the limits
+// are first eroded by the distance the averaging window spans, the passes run under them, and
+// the motion is averaged in time; a profile from hover then starts moving, with its planned
+// acceleration and jerk, which pathsim's reference follows. Without it, where the acceleration
+// switches, l_dddot is large (pathsim's reference model, eq 18, smooths the schedule).
+
+#include <optional>
+#include <vector>
+
+#include "qpath/feasibility/feasibility.hpp"
+#include "qpath/path/path.hpp"
+#include "qpath/vehicle.hpp"
+
+namespace qpath {
+
+//! Largest speed any speed input may ask for: faster than anything that flies; beyond it the
+//! checks' numbers overflow [m/s].
+inline constexpr double kMaxSpeedMps = 1000.0;
+
+//! Options of speed_profile.
+struct SpeedProfileOptions {
+  double accel_max_mps2 = 2.0;  //!< tangential acceleration limit |l_ddot|, > 0 [m/s^2]
+  double margin = 0.0;          //!< required relative margin on every limit, [0, 1) [-]
+  double speed_max_mps = 40.0;  //!< cap on the speed [m/s]
+  //! Speed at l = 0 (e.g. 0 to start from hover); unset: free (periodic for closed paths).
+  std::optional<double> start_speed_mps;
+  //! Speed at the end; unset: free (periodic for closed paths).
+  std::optional<double> end_speed_mps;
+  double scan_step_mps = 0.25;  //!< step of the pointwise search before bisection [m/s]
+  //! Jerk limit |l_dddot| [m/s^3]; unset: none (the acceleration switches at once).
+  std::optional<double> jerk_max_mps3;
+};
+
+//! A speed schedule: speed as a function of arclength, piecewise linear between the points;
+//! a planned motion (jerk-limited) also gives its acceleration and jerk there.
+struct SpeedProfile {
+  std::vector<double> l_m;         //!< increasing [m]
+  std::vector<double> speed_mps;   //!< >= 0 [m/s]
+  std::vector<double> accel_mps2;  //!< l_ddot at l_m, or empty [m/s^2]
+  std::vector<double> jerk_mps3;   //!< l_dddot at l_m, or empty [m/s^3]
+  //! Speed at l (linear interpolation, clamped to the ends) [m/s].
+  double speed_at(double l_m) const;
+  //! Whether the profile plans acceleration and jerk (accel_mps2, jerk_mps3 given).
+  bool planned() const { return !accel_mps2.empty() && accel_mps2.size() == l_m.size(); }
+  //! Planned acceleration and jerk at l (linear interpolation, clamped; 0 when not planned).
+  double accel_at(double l_m) const;
+  double jerk_at(double l_m) const;
+};
+
+//! The result of speed_profile: the profile and the pointwise limits it stays under.
+struct SpeedProfileResult {
+  SpeedProfile profile;                 //!< at every path sample
+  std::vector<double> limit_speed_mps;  //!< pointwise constant-speed limit per sample [m/s]
+  std::vector<Limit> limit;             //!< which limit sets it (kThrustMax if only the cap)
+  double lap_time_s = 0.0;              //!< time to fly the profile [s] (inf if it stops)
+  double constant_speed_time_s = 0.0;   //!< at its largest constant speed (inf if none) [s]
+  double min_speed_mps = 0.0;           //!< [m/s]
+};
+
+//! Maximum speed vs arclength under the vehicle limits and an acceleration limit.
+SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
+                                 const SpeedProfileOptions& options = {});
+
+//! The motion along a path flown with a profile: at each sample l_dot = v(l),
+//! l_ddot = v dv/dl and l_dddot = v d(l_ddot)/dl (central differences on the path's grid).
+std::vector<Progression> progression_along(const Path& path, const SpeedProfile& profile);
+
+}  // namespace qpath

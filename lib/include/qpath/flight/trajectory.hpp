@@ -1,0 +1,58 @@
+#pragma once
+// Beyond the paper: the path as a function of time, for the stacks that fly it. The path flown
+// with a speed profile (or a constant speed) is sampled at a fixed rate: position, velocity,
+// acceleration and jerk in NED (eq 3, 5, 8 with the progression l(t)), and the differential
+// flatness feed-forward that the NDI controller inverts (eq 12-14): the specific thrust
+// t = a - g + c_d v sets the body z axis (z_B = -t/|t|, a_z < 0) and delta_T = |t| / |a_z|,
+// the yaw mode sets body x, and the attitude's rate gives the body rates.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/path/path.hpp"
+#include "qpath/sim/yaw.hpp"
+#include "qpath/vehicle.hpp"
+
+namespace qpath {
+
+//! Options of time_parameterize.
+struct TrajectoryOptions {
+  double rate_hz = 100.0;  //!< samples per second, > 0 [Hz]
+  //! Yaw: zero yaw rate from body x along the start's direction, or body x kept along the path.
+  sim::YawMode yaw = sim::YawMode::kZeroRate;
+};
+
+//! The trajectory at one instant.
+struct TrajectorySample {
+  double t_s = 0.0;
+  double l_m = 0.0;                                          //!< arclength reached [m]
+  double l_dot_mps = 0.0;                                    //!< path speed [m/s]
+  double l_ddot_mps2 = 0.0;                                  //!< its rate [m/s^2]
+  double l_dddot_mps3 = 0.0;                                 //!< and jerk [m/s^3]
+  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();             //!< position [m]
+  Eigen::Vector3d v_N = Eigen::Vector3d::Zero();             //!< velocity [m/s]
+  Eigen::Vector3d a_N = Eigen::Vector3d::Zero();             //!< acceleration [m/s^2]
+  Eigen::Vector3d j_N = Eigen::Vector3d::Zero();             //!< jerk [m/s^3]
+  Eigen::Quaterniond q_NB = Eigen::Quaterniond::Identity();  //!< attitude, B -> N (FRD body)
+  double yaw_rad = 0.0;                                      //!< heading of body x (ZYX yaw) [rad]
+  double delta_T = 0.0;                                      //!< normalized thrust [-]
+  double delta_T_dot_1ps = 0.0;                              //!< its rate [1/s]
+  Eigen::Vector3d omega_B_radps = Eigen::Vector3d::Zero();   //!< body rates p, q, r [rad/s]
+};
+
+//! The path flown with the profile from l = 0 (t = 0) to its end, sampled at options.rate_hz
+//! (and at the end). The progression runs at constant acceleration between the profile's points
+//! (v^2 linear in l); a planned profile's acceleration and jerk are its own, an unplanned one's
+//! jerk is the central difference of the acceleration over a sample. Throws InputError where the
+//! profile stops before the end (zero speed between its ends) or would take over 1e7 samples.
+std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle& vehicle,
+                                                const SpeedProfile& profile,
+                                                const TrajectoryOptions& options = {});
+
+//! A profile of one constant speed over the whole path [m/s].
+SpeedProfile constant_speed_profile(const Path& path, double speed_mps);
+
+}  // namespace qpath

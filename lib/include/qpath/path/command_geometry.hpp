@@ -1,0 +1,70 @@
+#pragma once
+// What each script command becomes: the desired-curvature segments that make its geometry exact
+// once the curvature filter (eq 11) is taken into account (share/doc/path-generation.md, "Exact
+// geometry"). A turn turns its direction by its angle, a climb reaches its climb angle and a helix
+// settles on the cylinder and cone it asks for, whatever omega_n, ramps, kmax and neighbours.
+
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "qpath/path/frame_integration.hpp"
+#include "qpath/path/script.hpp"
+
+namespace qpath {
+
+//! A command resolved into desired-curvature segments.
+struct ResolvedCommand {
+  std::vector<Segment> segments;
+  double kmax_1pm = 0.0;     //!< held curvature (a helix: its settled curvature) [1/m]
+  double omega_n_1pm = 0.0;  //!< the filter's natural frequency on this command [1/m]
+  double turn_rad = 0.0;     //!< a turn's or climb's angle in its plane (its area) [rad]
+  //! For the first command of a script with start.settled: the filter state to start in.
+  std::optional<CurvatureState> settled_state;
+  double length_m() const;  //!< [m]
+};
+
+//! Where a command starts.
+struct CommandStart {
+  FrameState state;             //!< frame and filter state at the command's start
+  double omega_before_1pm = 1;  //!< the filter's frequency up to here [1/m]
+  double l_m = 0.0;             //!< arclength of the start, for messages [m]
+  bool settled_start = false;   //!< first command of a script with start.settled
+  //! Steps of the frame integrations that resolve the command, relative to the exact ones
+  //! (integrate_frame); > 1 only for a search that polishes at 1 afterwards.
+  double step_scale = 1.0;
+};
+
+//! The settings of one command after applying the script's defaults.
+struct CommandSettings {
+  double kmax_1pm, omega_n_1pm, ramp_m;
+};
+CommandSettings settings_for(const Command& command, const Defaults& defaults);
+
+//! Resolves a command so that its geometry holds exactly once the filter has settled (closed
+//! form where the transient it inherits lies in its plane, Newton on the frame otherwise).
+//! Throws InputError at the command for geometry that cannot be built.
+ResolvedCommand resolve_command(const Command& command, const Defaults& defaults,
+                                const CommandStart& start);
+
+//! A memo of resolve_command by its exact inputs, for callers that generate many paths which
+//! differ in a few commands (the path solver): a command whose inputs are bit for bit those of
+//! an earlier call gets that call's result without solving again. Holds at most `capacity`
+//! results (then starts over).
+class ResolveCache {
+ public:
+  explicit ResolveCache(std::size_t capacity = 4096) : capacity_(capacity) {}
+  //! resolve_command, or the result of an earlier call with the same inputs.
+  ResolvedCommand resolve(const Command& command, const Defaults& defaults,
+                          const CommandStart& start);
+  std::size_t hits() const { return hits_; }
+  std::size_t misses() const { return misses_; }
+
+ private:
+  std::unordered_map<std::string, ResolvedCommand> entries_;
+  std::size_t capacity_;
+  std::size_t hits_ = 0, misses_ = 0;
+};
+
+}  // namespace qpath

@@ -1,0 +1,35 @@
+#pragma once
+// Keeping a closed path closed when something else changed it (e.g. the curvature fit, which
+// changes turn radii and so where each turn ends): the straights' lengths, and if need be the
+// turns' kmax and omega_n, are changed as little as possible so that the path ends where it
+// starts again. The directions need nothing: every command turns by exactly its angle.
+
+#include <string>
+#include <vector>
+
+#include "qpath/path/path_generator.hpp"
+#include "qpath/path/script.hpp"
+
+namespace qpath {
+
+//! What close_path changed.
+struct ClosureAdjustment {
+  double error_before_m = 0.0;       //!< |r(L) - r(0)| before [m]
+  double error_after_m = 0.0;        //!< and after [m]
+  double direction_after_rad = 0.0;  //!< angle between the end and start directions after [rad]
+  bool closed = false;               //!< error_after_m within the tolerance
+  std::vector<std::string> changes;  //!< e.g. "command 0 straight: length_m 30 -> 29.87"
+};
+
+//! The position closure tolerance of a path of the given length: 1e-9 m per km (and at least
+//! 1e-10 m) [m].
+double closure_tolerance_m(double length_m);
+
+//! Closes the script's path again: Gauss-Newton on the end position, with the smallest weighted
+//! relative changes (pseudo-inverse) of every straight's length and of kmax and omega_n of the
+//! given commands (100 and 30 times costlier than a straight's length), the Jacobian by finite
+//! differences of the generated path. Straights stay at least 1 % of their length.
+ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
+                             const GenerateOptions& options = {});
+
+}  // namespace qpath

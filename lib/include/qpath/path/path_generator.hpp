@@ -1,0 +1,63 @@
+#pragma once
+// Turn a script into a sampled path (share/doc/path-generation.md): piecewise desired curvature
+// -> critically damped curvature filter (eq 11, exact) -> parallel-transport frame (eq 10) ->
+// position (eq 9), both integrated with RK4 on the exact filtered curvature.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "qpath/path/command_geometry.hpp"
+#include "qpath/path/frame_integration.hpp"
+#include "qpath/path/path.hpp"
+#include "qpath/path/script.hpp"
+
+namespace qpath {
+
+//! The integrator's state while walking along the path.
+struct GeneratorState {
+  double l_m = 0.0;  //!< arclength reached [m]
+  Eigen::Vector3d r_N = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r_rounding = Eigen::Vector3d::Zero();  //!< what the compensated sum of r owes
+  Eigen::Quaterniond q_NF = Eigen::Quaterniond::Identity();
+  FilterState filter;
+};
+
+//! Where generate_path stood at the start of each command, so that a script that differs from
+//! one command on can be generated from there (generate_path_from).
+struct PathCheckpoints {
+  struct At {
+    GeneratorState state;
+    long long grid_index = 0;  //!< the next sample's index on the grid l = i * step
+  };
+  std::vector<At> at_command;  //!< one per command
+};
+
+struct GenerateOptions {
+  //! Sample spacing [m]; unset: the script's defaults.step_m.
+  std::optional<double> step_m;
+  //! Refuse paths with more samples than this (each sample takes about 120 bytes).
+  std::size_t max_samples = 50'000'000;
+  //! Where to remember resolved commands across calls (see ResolveCache); none by default.
+  ResolveCache* cache = nullptr;
+  //! Steps of the integrations that resolve the commands, relative to the exact ones (see
+  //! CommandStart::step_scale): 1, unless a search polishes at 1 afterwards.
+  double resolve_step_scale = 1.0;
+  //! Where to record the state at the start of every command; none by default.
+  PathCheckpoints* checkpoints = nullptr;
+};
+
+//! Compile a script into a path. Throws InputError (pointing at the command) for geometry that
+//! cannot be built, e.g. a turn axis parallel to the direction, or too many samples.
+Path generate_path(const Script& script, const GenerateOptions& options = {});
+
+//! The same path as generate_path(script, options), computed from command `from` on only: base
+//! is the path of a script whose commands before `from` are script's, generated with the same
+//! options and its checkpoints recorded in base_checkpoints. Records script's checkpoints if
+//! options ask for them. For solvers that change one command at a time.
+Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
+                        const PathCheckpoints& base_checkpoints, std::size_t from);
+
+}  // namespace qpath

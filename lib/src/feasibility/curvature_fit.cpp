@@ -1,0 +1,493 @@
+#include "qpath/feasibility/curvature_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "qpath/path/path_generator.hpp"
+
+namespace qpath {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// Commands of history regenerated before the fitted one (their transients reach into it).
+constexpr std::size_t kHistory = 2;
+// A kmax fitted to the settled turn sits this much (relative) below its limit.
+constexpr double kSettledSlack = 1e-4;
+// The fit aims this much (absolute, in margin) above the required margin.
+constexpr double kTargetSlack = 1e-5;
+
+// The curvature filter has (nearly) settled to zero at the start of command i of a path.
+bool settled_at(const Path& path, std::size_t i) {
+  const PathSample s = path.at(path.commands[i].l_start_m);
+  return std::hypot(s.k1, s.k2) < 1e-7 && std::hypot(s.dk1, s.dk2) < 1e-7;
+}
+
+// Turns and climbs, unless their curvature limit is a free value (the path solver's to choose).
+bool is_fitted_kind(const Command& c) {
+  const bool free_limit = std::any_of(c.free.begin(), c.free.end(), [](const FreeRange& f) {
+    return f.key == "radius_m" || f.key == "kmax_1pm";
+  });
+  return (std::holds_alternative<Turn>(c.kind) || std::holds_alternative<Climb>(c.kind)) &&
+         !free_limit;
+}
+
+double kmax_of(const Command& c, const Defaults& d) {
+  return c.overrides.kmax_1pm.value_or(d.kmax_1pm);
+}
+double omega_of(const Command& c, const Defaults& d) {
+  return c.overrides.omega_n_1pm.value_or(d.omega_n_1pm);
+}
+
+// The largest curvature a turn with clothoid ramps allows: the held part must not be negative
+// (a hair inside, so that the same script compiles at any step).
+double ramp_ceiling(const Command& c, const Defaults& d, const Path& path, std::size_t index) {
+  const double ramp = c.overrides.ramp_m.value_or(d.ramp_m);
+  if (ramp <= 0.0) return INFINITY;
+  return path.commands[index].turn_rad / ramp * (1.0 - 1e-6);
+}
+
+// The path around one fitted command, regenerated for trial values of its kmax and omega_n: the
+// fitted command, up to kHistory commands before it and the unfitted ones after it.
+class LocalModel {
+ public:
+  LocalModel(const Script& script, const Path& full, std::size_t fitted, const Vehicle& vehicle,
+             const FitOptions& options)
+      : vehicle_(vehicle), options_(options) {
+    // History: previous commands only while the curvature at the window's start is unsettled.
+    std::size_t first = fitted;
+    while (first > 0 && fitted - first < kHistory && !settled_at(full, first)) --first;
+    std::size_t last = fitted;
+    while (last + 1 < script.commands.size() && !is_fitted_kind(script.commands[last + 1])) ++last;
+    local_.name = script.name;
+    local_.defaults = script.defaults;
+    local_.where = script.where;
+    step_m_ = options.step_m.value_or(script.defaults.step_m);
+    const double l_first = full.commands[first].l_start_m;
+    const PathSample at = full.at(l_first);
+    const Eigen::Vector3d T = at.T();
+    local_.start.heading_deg = std::atan2(T.y(), T.x()) * kRadToDeg;
+    local_.start.climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * kRadToDeg;
+    local_.start.settled = first == 0 && script.start.settled;
+    // The window is sampled where the whole path is (on its grid l = i * step): the largest
+    // tilt rate sits at a kink of the desired curvature, and a grid shifted by a fraction of a
+    // step moves the sampled maximum by tenths of a percent. So the window starts with the
+    // straight from the grid point before the first command (its start is taken as settled).
+    const double lead_m = l_first - std::floor(l_first / step_m_ + 1e-9) * step_m_;
+    const bool lead = lead_m > 1e-9 * step_m_ && !local_.start.settled;
+    local_.start.position_m = lead ? Eigen::Vector3d(at.r_N - lead_m * T) : at.r_N;
+    if (lead) {
+      Command straight;
+      straight.kind = Straight{lead_m};
+      straight.where = script.commands[first].where;
+      local_.commands.push_back(straight);
+    }
+    for (std::size_t i = first; i <= last; ++i) {
+      Command c = script.commands[i];
+      // After the fitted command only its exit transient matters: e^(-w s)(1 + w s) < 1e-5.
+      if (auto* straight = std::get_if<Straight>(&c.kind); straight && i > fitted) {
+        straight->length_m = std::min(straight->length_m, 15.0 / omega_of(c, script.defaults));
+      }
+      local_.commands.push_back(c);
+    }
+    fitted_local_ = static_cast<int>(local_.commands.size() - 1 - (last - fitted));
+  }
+
+  // Smallest margin over the fitted command's and the following unfitted commands' samples.
+  double worst(double kmax_1pm, double omega_n_1pm) const {
+    Command& c = local_.commands[fitted_local_];
+    c.overrides.kmax_1pm = kmax_1pm;
+    c.overrides.omega_n_1pm = omega_n_1pm;
+    GenerateOptions generate;
+    generate.step_m = step_m_;
+    Path path;
+    try {
+      path = generate_path(local_, generate);
+    } catch (const InputError&) {
+      return -1.0;  // geometry that cannot be built counts as infeasible
+    }
+    double worst = INFINITY;
+    const Progression p{options_.speed_mps, 0.0, 0.0};
+    for (const PathSample& s : path.samples) {
+      if (s.command < fitted_local_) continue;
+      const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
+      SampleGeometry g;
+      g.T_N = R_NF.col(0);
+      g.kappa_N = s.k1 * R_NF.col(1) + s.k2 * R_NF.col(2);
+      g.eta_N = s.dk1 * R_NF.col(1) + s.dk2 * R_NF.col(2) - (s.k1 * s.k1 + s.k2 * s.k2) * g.T_N;
+      worst = std::min(worst, requirement_at(g, p, vehicle_).worst_margin());
+    }
+    return worst;
+  }
+
+ private:
+  const Vehicle& vehicle_;
+  const FitOptions& options_;
+  mutable Script local_;
+  int fitted_local_ = 0;
+  double step_m_ = 0.01;
+};
+
+// The directions a planar turn or climb sweeps from T0, and which way it curves: T(phi) = T0
+// rotated by phi in [0, angle] about the unit normal n of the turn plane; kappa = K n x T.
+struct Sweep {
+  Eigen::Vector3d T0 = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  double angle_rad = 0.0;
+};
+
+std::optional<Sweep> sweep_of(const Command& c, const Eigen::Vector3d& T0) {
+  Sweep s;
+  s.T0 = T0.normalized();
+  Eigen::Vector3d axis;
+  if (const auto* t = std::get_if<Turn>(&c.kind)) {
+    axis = t->axis_N;
+    s.angle_rad = t->angle_deg / kRadToDeg;
+  } else if (const auto* climb = std::get_if<Climb>(&c.kind)) {
+    axis = Eigen::Vector3d(-T0.y(), T0.x(), 0.0);  // down x T: + pitches up
+    const double now = std::asin(std::clamp(-T0.z(), -1.0, 1.0));
+    s.angle_rad = climb->by_deg ? *climb->by_deg / kRadToDeg : *climb->to_deg / kRadToDeg - now;
+  } else {
+    return std::nullopt;
+  }
+  Eigen::Vector3d n = axis - axis.dot(s.T0) * s.T0;
+  if (n.norm() < 1e-9) return std::nullopt;
+  s.n = n.normalized();
+  if (s.angle_rad < 0.0) s.n = -s.n, s.angle_rad = -s.angle_rad;
+  return s;
+}
+
+// Smallest margin of the settled turn (constant curvature K, eta = -K^2 T) over its directions.
+double steady_margin(const Sweep& s, double K, double speed, const Vehicle& vehicle) {
+  constexpr int kDirections = 180;
+  double worst = INFINITY;
+  const Eigen::Vector3d m = s.n.cross(s.T0);
+  for (int i = 0; i <= kDirections; ++i) {
+    const double phi = s.angle_rad * i / kDirections;
+    SampleGeometry g;
+    g.T_N = std::cos(phi) * s.T0 + std::sin(phi) * m;
+    g.kappa_N = K * s.n.cross(g.T_N);
+    g.eta_N = -K * K * g.T_N;
+    worst = std::min(worst, requirement_at(g, {speed, 0.0, 0.0}, vehicle).worst_margin());
+  }
+  return worst;
+}
+
+// Residual of a 1-D fit: margin(x) - required margin.
+struct MarginResidual {
+  const std::function<double(double)>* margin;
+  double required;
+  bool operator()(const double* x, double* residual) const {
+    residual[0] = (*margin)(x[0]) - required;
+    return std::isfinite(residual[0]);
+  }
+};
+
+// "kmax" for "command 3 (turn) kmax_1pm (settled)".
+std::string label(const std::string& what) {
+  if (what.find("kmax") != std::string::npos) return "kmax";
+  if (what.find("omega_n") != std::string::npos) return "omega_n";
+  return what;
+}
+
+struct Largest {
+  double value = 0.0;
+  bool feasible = true;  // margin(value) >= required
+  std::string note;
+};
+
+// The largest x in [lo, hi] with margin(x) >= required, for margin decreasing in x: bracket by
+// doubling or halving from x0, then a bounded Ceres solve of margin(x) = required.
+Largest solve_largest(const std::function<double(double)>& margin, double required, double lo,
+                      double hi, double x0, const std::string& what, int max_iterations,
+                      SolverReport& solver) {
+  x0 = std::clamp(x0, lo, hi);
+  double a = x0, b = x0, fa = margin(x0) - required, fb = fa;
+  if (fa >= 0.0) {
+    while (true) {
+      if (a >= hi) return {hi, true, fmt::format("{} at its ceiling {:.6g}", label(what), hi)};
+      b = std::min(hi, 2.0 * a);
+      fb = margin(b) - required;
+      if (fb < 0.0) break;
+      a = b, fa = fb;
+    }
+  } else {
+    while (true) {
+      if (b <= lo) return {lo, false, fmt::format("no {} keeps the margin", label(what))};
+      a = std::max(lo, 0.5 * b);
+      fa = margin(a) - required;
+      if (fa >= 0.0) break;
+      b = a, fb = fa;
+    }
+  }
+  // Narrow the bracket to 5 % so that the solve starts where the binding limit is the one at
+  // the root (the smallest margin is only piecewise smooth).
+  while (b - a > 0.05 * b) {
+    const double mid = 0.5 * (a + b);
+    const double fm = margin(mid) - required;
+    if (fm >= 0.0) {
+      a = mid, fa = fm;
+    } else {
+      b = mid, fb = fm;
+    }
+  }
+  double x = a + (b - a) * fa / (fa - fb);
+  ceres::Problem problem;
+  problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MarginResidual, ceres::CENTRAL, 1, 1>(
+                               new MarginResidual{&margin, required}),
+                           nullptr, &x);
+  problem.SetParameterLowerBound(&x, 0, a);
+  problem.SetParameterUpperBound(&x, 0, b);
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = max_iterations;
+  options.function_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-30;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  ++solver.problems;
+  ++solver.parameters;
+  solver.iterations += static_cast<int>(summary.iterations.size());
+  solver.usable = solver.usable && summary.IsSolutionUsable();
+  solver.brief_report += fmt::format("{}: {}\n", what, summary.BriefReport());
+  double fx = margin(x) - required;
+  if (!summary.IsSolutionUsable() || !(std::abs(fx) < 1e-7)) {
+    ++solver.fallbacks;  // bisection on the bracket
+    for (int i = 0; i < 60 && b - a > 1e-12 * b; ++i) {
+      const double mid = 0.5 * (a + b);
+      (margin(mid) - required >= 0.0 ? a : b) = mid;
+    }
+    x = a;
+    fx = margin(x) - required;
+  }
+  // Step inside if the root sits a rounding error beyond the margin.
+  for (int k = 0; fx < 0.0 && k < 30; ++k) {
+    x = a + (x - a) * (1.0 - 1e-9 * std::pow(4.0, k));
+    fx = margin(x) - required;
+  }
+  return {x, fx >= 0.0, ""};
+}
+
+// Closes the fitted path again when the script's own path was closed, records both end poses
+// and regenerates the path.
+void keep_closed(const Script& script, const GenerateOptions& generate, FitReport& report,
+                 Path& path) {
+  const Path original = generate_path(script, generate);
+  report.script_end_m = original.samples.back().r_N;
+  // As for a path read from CSV: closed when the script says so and its ends meet to 1e-6 m/km.
+  // (A script with free values is kept closed by the path solver instead.)
+  const bool was_closed =
+      script.closed && script.free_count() == 0 &&
+      closure_error(original).position_m <= 1e-6 * std::max(original.length_m(), 1.0) / 1e3;
+  if (was_closed) {
+    std::vector<int> fitted;
+    for (const CommandFit& f : report.commands) {
+      if (f.kmax_fitted) fitted.push_back(f.command);
+    }
+    report.closure = close_path(report.script, fitted, generate);
+    report.closure_kept = report.closure.closed;
+    path = generate_path(report.script, generate);
+  }
+  const Eigen::Vector3d T = path.samples.back().T();
+  report.end_m = path.samples.back().r_N;
+  report.end_heading_deg = std::atan2(T.y(), T.x()) * kRadToDeg;
+  report.end_climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * kRadToDeg;
+}
+
+}  // namespace
+
+FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitOptions& o) {
+  if (!(o.speed_mps > 0.0) || !std::isfinite(o.speed_mps)) {
+    throw InputError(fmt::format("fit: expected a target speed > 0 m/s, got {}", o.speed_mps));
+  }
+  if (!(o.margin >= 0.0 && o.margin < 1.0)) {
+    throw InputError(fmt::format("fit: expected a margin in [0, 1), got {}", o.margin));
+  }
+  if (!(0.0 < o.kmax_min_1pm && o.kmax_min_1pm < o.kmax_max_1pm) ||
+      !(0.0 < o.omega_n_min_1pm && o.omega_n_min_1pm <= o.omega_n_max_1pm)) {
+    throw InputError("fit: expected 0 < kmax_min < kmax_max and 0 < omega_n_min <= omega_n_max");
+  }
+  // Fit to a hair above the required margin: the local windows reproduce the whole path only
+  // to rounding, and the whole path is what is checked.
+  FitOptions inner = o;
+  inner.margin = o.margin + kTargetSlack;
+  FitReport report;
+  report.speed_mps = o.speed_mps;
+  report.margin = o.margin;
+  report.vehicle = vehicle.name;
+  report.script = script;
+  Script& fitted = report.script;
+  const Defaults& d = script.defaults;
+  GenerateOptions generate;
+  generate.step_m = o.step_m;
+  generate.max_samples = o.max_samples;
+
+  for (std::size_t i = 0; i < script.commands.size(); ++i) {
+    const Command& c = script.commands[i];
+    CommandFit f;
+    f.command = static_cast<int>(i);
+    f.name = command_name(c.kind);
+    f.where = c.where;
+    f.kmax_fitted = is_fitted_kind(c);
+    f.omega_fitted = f.kmax_fitted && !c.overrides.omega_n_1pm;
+    f.kmax_before_1pm = f.kmax_fitted ? kmax_of(c, d) : 0.0;
+    f.kmax_1pm = f.kmax_before_1pm;
+    f.omega_before_1pm = f.omega_n_1pm = omega_of(c, d);
+    if (!f.kmax_fitted) {
+      f.note = std::holds_alternative<Helix>(c.kind)      ? "helix: curvature set by its geometry"
+               : std::holds_alternative<Straight>(c.kind) ? "not fitted"
+                                                          : "curvature limit free: solved";
+    }
+    report.commands.push_back(f);
+  }
+
+  Path path = generate_path(fitted, generate);
+  CheckReport check;
+  std::vector<bool> hopeless(fitted.commands.size(), false);
+  for (int pass = 0; pass < o.max_passes; ++pass) {
+    ++report.passes;
+    double change = 0.0;
+    for (std::size_t i = 0; i < fitted.commands.size(); ++i) {
+      CommandFit& f = report.commands[i];
+      if (!f.kmax_fitted || hopeless[i]) continue;
+      Command& c = fitted.commands[i];
+      const LocalModel model(fitted, path, i, vehicle, inner);
+      const double ceiling = std::min(o.kmax_max_1pm, ramp_ceiling(c, d, path, i));
+      const std::string name = fmt::format("command {} ({})", i, f.name);
+      double kmax = 0.0, omega = omega_of(c, d);
+      std::string note;
+      bool done = false;
+      if (f.omega_fitted) {
+        // kmax: the settled turn's limit; then omega_n as large as the real path allows.
+        const std::optional<Sweep> sweep = sweep_of(c, path.at(path.commands[i].l_start_m).T());
+        if (sweep) {
+          const std::function<double(double)> steady = [&](double k) {
+            return steady_margin(*sweep, k, o.speed_mps, vehicle);
+          };
+          const Largest k =
+              solve_largest(steady, inner.margin, o.kmax_min_1pm, ceiling, f.kmax_1pm,
+                            name + " kmax_1pm (settled)", o.max_iterations, report.solver);
+          // Just inside the settled limit, so that omega_n is fitted against what the
+          // transients need (the filter never overshoots K).
+          const double k_fit = k.value * (1.0 - kSettledSlack);
+          if (k.feasible && model.worst(k_fit, o.omega_n_min_1pm) >= inner.margin) {
+            const std::function<double(double)> by_omega = [&](double w) {
+              return model.worst(k_fit, w);
+            };
+            const Largest w =
+                solve_largest(by_omega, inner.margin, o.omega_n_min_1pm, o.omega_n_max_1pm,
+                              std::max(f.omega_n_1pm, o.omega_n_min_1pm), name + " omega_n_1pm",
+                              o.max_iterations, report.solver);
+            kmax = k_fit, omega = w.value, note = k.note, done = true;
+            if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
+          }
+        }
+        if (!done) omega = o.omega_n_min_1pm;  // else: kmax for the real path at the floor
+      }
+      if (!done) {
+        const double w = omega;
+        const std::function<double(double)> by_kmax = [&](double k) { return model.worst(k, w); };
+        const Largest k = solve_largest(by_kmax, inner.margin, o.kmax_min_1pm, ceiling, f.kmax_1pm,
+                                        name + " kmax_1pm", o.max_iterations, report.solver);
+        kmax = k.value, note = k.note;
+        if (!k.feasible) {
+          // Nothing in the range keeps the margin (e.g. a loop whose descending side needs too
+          // little thrust, which a tighter loop would help): keep the script's values.
+          kmax = f.kmax_1pm;
+          omega = f.omega_n_1pm;
+          note += "; kept the script's values";
+          hopeless[i] = true;  // later passes would not find one either
+        } else if (f.omega_fitted) {
+          note += (note.empty() ? "" : "; ") + std::string("omega_n at its floor");
+        }
+      }
+      change = std::max(
+          {change, std::abs(kmax / f.kmax_1pm - 1.0), std::abs(omega / f.omega_n_1pm - 1.0)});
+      f.kmax_1pm = kmax;
+      f.omega_n_1pm = omega;
+      f.note = note;
+      const bool changed =
+          c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
+      c.overrides.kmax_1pm = kmax;
+      if (f.omega_fitted) c.overrides.omega_n_1pm = omega;
+      // The directions at the commands' starts do not depend on the fitted values (each
+      // turn's angle is fixed), but where the later commands start on the sample grid does.
+      if (changed) path = generate_path(fitted, generate);
+    }
+    check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
+    if (check.feasible || change < 1e-9) break;
+    // Only unfitted commands fall short: another pass cannot help.
+    bool fixable = false;
+    for (const WorstPlace& v : check.violations) {
+      const auto k = static_cast<std::size_t>(v.command);
+      fixable = fixable || (report.commands[k].kmax_fitted && !hopeless[k]);
+    }
+    if (!fixable) break;
+  }
+  keep_closed(script, generate, report, path);
+  check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
+  report.feasible = check.feasible;
+  report.worst_margin = check.worst_margin;
+  for (const Requirement& r : check.samples) {
+    CommandFit& f = report.commands[static_cast<std::size_t>(r.command)];
+    if (r.worst_margin() < f.worst_margin) {
+      f.worst_margin = r.worst_margin();
+      f.binding = r.worst_limit();
+      f.binding_l_m = r.l_m;
+    }
+  }
+  return report;
+}
+
+std::string format_fit_report(const FitReport& r) {
+  std::string out = fmt::format(
+      "fit for {} m/s with margin {:.3g} % (vehicle {}): {}, worst margin {:.2f} %, {} pass{}\n",
+      r.speed_mps, 100.0 * r.margin, r.vehicle, r.feasible ? "FEASIBLE" : "INFEASIBLE",
+      100.0 * r.worst_margin, r.passes, r.passes == 1 ? "" : "es");
+  for (const CommandFit& f : r.commands) {
+    const std::string where = f.where.str();
+    std::vector<std::string> parts;
+    if (f.kmax_fitted) {
+      parts.push_back(fmt::format("kmax {:.6g} -> {:.6g} 1/m (radius {:.4g} m)", f.kmax_before_1pm,
+                                  f.kmax_1pm, 1.0 / f.kmax_1pm));
+      parts.push_back(f.omega_fitted ? fmt::format("omega_n {:.6g} -> {:.6g} 1/m",
+                                                   f.omega_before_1pm, f.omega_n_1pm)
+                                     : fmt::format("omega_n {:.6g} 1/m (given)", f.omega_n_1pm));
+    }
+    if (std::isfinite(f.worst_margin)) {
+      parts.push_back(fmt::format("worst margin {:.2f} % ({} at l = {:.2f} m)",
+                                  100.0 * f.worst_margin, limit_name(f.binding), f.binding_l_m));
+    }
+    if (!f.note.empty()) parts.push_back(f.note);
+    out += fmt::format("  command {} {}{}: {}\n", f.command, f.name,
+                       where.empty() ? "" : " (" + where + ")", fmt::join(parts, "; "));
+  }
+  out += fmt::format(
+      "  end of the fitted path: [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb {:.6f} "
+      "deg (the script's path ends at [{:.6f}, {:.6f}, {:.6f}] m)\n",
+      r.end_m.x(), r.end_m.y(), r.end_m.z(), r.end_heading_deg, r.end_climb_deg, r.script_end_m.x(),
+      r.script_end_m.y(), r.script_end_m.z());
+  if (!r.closure.changes.empty() || r.closure.error_before_m > 0.0) {
+    out +=
+        fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",
+                    r.closure_kept ? "kept closed" : "NOT closed again", r.closure.error_before_m,
+                    r.closure.error_after_m, r.closure.changes.empty() ? "" : " by changing ",
+                    fmt::join(r.closure.changes, "; "));
+    if (r.closure.direction_after_rad > 1e-6) {
+      out += fmt::format(
+          "  the end direction is {:.3g} deg off the start: the last transient has "
+          "not settled when the path ends; a longer last straight would close it\n",
+          r.closure.direction_after_rad * kRadToDeg);
+    }
+  }
+  return out;
+}
+
+}  // namespace qpath

@@ -1,0 +1,112 @@
+#include "qpath/feasibility/path_design.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace qpath {
+
+namespace {
+
+// The fit and the solve have settled when no free value moves by more than this (relative)
+// from one round to the next.
+constexpr double kSettledChange = 1e-9;
+// Rounds of fit and solve at most (one or two suffice: the fit hardly depends on the free values).
+constexpr int kMaxRounds = 4;
+// With free values the fit aims this much (absolute) above the required margin: the solve after
+// it moves the commands' ends by fractions of a step along the sample grid, and the sampled
+// largest tilt rate, at a kink of the desired curvature, with them (by up to about 0.35 %).
+constexpr double kDesignSlack = 5e-3;
+
+// Largest relative change of a free value between two versions of a script.
+double free_value_change(const Script& a, const Script& b) {
+  double change = 0.0;
+  for (std::size_t i = 0; i < a.commands.size(); ++i) {
+    for (const FreeRange& f : a.commands[i].free) {
+      const double x = free_value(a.commands[i], f.key), y = free_value(b.commands[i], f.key);
+      change = std::max(change, std::abs(x - y) / std::max(std::abs(x), 1e-12));
+    }
+  }
+  return change;
+}
+
+// The script as written, with the free values of `solved` (a version of it).
+Script with_free_values_of(const Script& script, const Script& solved) {
+  Script out = script;
+  for (std::size_t i = 0; i < out.commands.size(); ++i) {
+    for (const FreeRange& f : out.commands[i].free) {
+      set_free_value(out.commands[i], f.key, free_value(solved.commands[i], f.key));
+    }
+  }
+  return out;
+}
+
+// The designed path checked at the fit's speed and margin.
+DesignCheck check_design(const Script& script, const GenerateOptions& generate,
+                         const FitTarget& fit) {
+  const CheckReport check =
+      check_constant_speed(generate_path(script, generate), fit.vehicle, fit.options.speed_mps,
+                           {fit.options.margin, false});
+  return {check.feasible, check.worst_margin};
+}
+
+}  // namespace
+
+DesignResult design_path(const Script& script, const SolveOptions& solve,
+                         const std::optional<FitTarget>& fit) {
+  DesignResult result;
+  result.script = script;
+  const bool free = script.has_constraints() && script.free_count() > 0;
+  // Without a fit, or with nothing for the fit to move, one solve (or evaluation) is all.
+  if (script.has_constraints() && (!fit || !free)) {
+    result.solve = solve_path(script, solve);
+    result.script = result.solve->script;
+  }
+  if (!fit) return result;
+  FitOptions options = fit->options;
+  options.step_m = solve.generate.step_m;
+  options.max_samples = solve.generate.max_samples;
+  result.fit_slack = free ? kDesignSlack : 0.0;
+  options.margin += result.fit_slack;
+  // The fit moves where the turns end, so the free values are solved after it, and the fit
+  // redone on the solved path, until the solved path keeps the margin. The first fit is made on
+  // the path of the free values' starts (the fit hardly depends on them). Every fit starts from
+  // the script's own curvature settings (an omega_n the script leaves free stays free), with
+  // the free values of the last solve.
+  for (result.rounds = 1; result.rounds <= kMaxRounds; ++result.rounds) {
+    result.fit = fit_curvature(with_free_values_of(script, result.script), fit->vehicle, options);
+    result.fit->margin = fit->options.margin;  // as asked (the slack is reported apart)
+    result.script = result.fit->script;
+    if (!free) break;
+    result.solve = solve_path(result.script, solve);
+    const double change = free_value_change(result.script, result.solve->script);
+    result.script = result.solve->script;
+    result.check = check_design(result.script, solve.generate, *fit);
+    if (!result.solve->solved || result.check->feasible || change < kSettledChange) break;
+  }
+  result.rounds = std::min(result.rounds, kMaxRounds);
+  if (!result.check) result.check = check_design(result.script, solve.generate, *fit);
+  return result;
+}
+
+std::string format_design_report(const DesignResult& r) {
+  std::string out;
+  if (r.fit) out += format_fit_report(*r.fit);
+  if (r.solve) out += format_solve_report(*r.solve);
+  if (r.fit_slack > 0.0) {
+    out += fmt::format(
+        "  (the fit aimed {:.3g} % above the margin: the solve after it moves the "
+        "turns' ends along the sample grid)\n",
+        100.0 * r.fit_slack);
+  }
+  if (r.rounds > 1) out += fmt::format("  (fit and solve alternated {} times)\n", r.rounds);
+  if (r.check && r.solve && !r.solve->values.empty()) {
+    out +=
+        fmt::format("designed path at {} m/s: worst margin {:.2f} %, {}\n", r.fit->speed_mps,
+                    100.0 * r.check->worst_margin, r.check->feasible ? "FEASIBLE" : "INFEASIBLE");
+  }
+  return out;
+}
+
+}  // namespace qpath

@@ -1,0 +1,259 @@
+#include "qpath/feasibility/speed_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include "qpath/feasibility/jerk_limit.hpp"
+
+namespace qpath {
+
+namespace {
+
+// A column of the profile at l: linear between its points, clamped to the ends.
+double interpolate(const std::vector<double>& l_m, const std::vector<double>& column, double l) {
+  if (l_m.empty() || column.size() != l_m.size()) return 0.0;
+  if (l <= l_m.front()) return column.front();
+  if (l >= l_m.back()) return column.back();
+  const auto it = std::upper_bound(l_m.begin(), l_m.end(), l);
+  const std::size_t i = static_cast<std::size_t>(it - l_m.begin());
+  const double s = (l - l_m[i - 1]) / (l_m[i] - l_m[i - 1]);
+  return column[i - 1] + s * (column[i] - column[i - 1]);
+}
+
+}  // namespace
+
+double SpeedProfile::speed_at(double l) const {
+  return interpolate(l_m, speed_mps, l);
+}
+double SpeedProfile::accel_at(double l) const {
+  return interpolate(l_m, accel_mps2, l);
+}
+double SpeedProfile::jerk_at(double l) const {
+  return interpolate(l_m, jerk_mps3, l);
+}
+
+namespace {
+
+using Eigen::Vector3d;
+
+// The profile stays this much (relative) inside every limit, so that checking it, with
+// l_ddot and l_dddot from finite differences, passes.
+constexpr double kSlack = 1e-5;
+
+// Worst margin and limit of one sample at constant speed.
+std::pair<double, Limit> worst_at(const SampleGeometry& g, double V, const Vehicle& v) {
+  const Requirement r = requirement_at(g, {V, 0.0, 0.0}, v);
+  return {r.worst_margin(), r.worst_limit()};
+}
+
+// Top of the lowest feasible speed interval of one sample: step up from hover, then bisect.
+std::pair<double, Limit> pointwise_limit(const SampleGeometry& g, const Vehicle& v,
+                                         const SpeedProfileOptions& o) {
+  if (worst_at(g, 0.0, v).first < o.margin) return {0.0, worst_at(g, 0.0, v).second};
+  double ok = 0.0;
+  double bad = -1.0;
+  for (double V = o.scan_step_mps; V < o.speed_max_mps + o.scan_step_mps; V += o.scan_step_mps) {
+    const double speed = std::min(V, o.speed_max_mps);
+    if (worst_at(g, speed, v).first < o.margin) {
+      bad = speed;
+      break;
+    }
+    ok = speed;
+    if (speed >= o.speed_max_mps) break;
+  }
+  if (bad < 0.0) return {o.speed_max_mps, Limit::kThrustMax};
+  for (int i = 0; i < 40 && bad - ok > 1e-6; ++i) {
+    const double mid = 0.5 * (ok + bad);
+    (worst_at(g, mid, v).first >= o.margin ? ok : bad) = mid;
+  }
+  return {ok, worst_at(g, bad, v).second};
+}
+
+// Largest forward acceleration and largest deceleration (both >= 0) at speed V that keep the
+// thrust within its maximum: |t0 + a T| <= R, with t0 the thrust at constant speed.
+std::pair<double, double> thrust_accel_bounds(const SampleGeometry& g, double V, const Vehicle& v,
+                                              double margin) {
+  const Vector3d gravity(0.0, 0.0, v.gravity_mps2);
+  const Vector3d t0 = V * V * g.kappa_N + v.c_d_1ps * V * g.T_N - gravity;
+  const double R = (1.0 - margin) * v.delta_T_max * std::abs(v.a_z_mps2);
+  const double b = t0.dot(g.T_N);
+  const double disc = b * b - t0.squaredNorm() + R * R;
+  if (disc < 0.0) return {0.0, 0.0};
+  const double root = std::sqrt(disc);
+  return {std::max(0.0, -b + root), std::max(0.0, b + root)};
+}
+
+// The lowest of v within w metres of each point l (around the lap on a closed path): a limit
+// that holds wherever a window of that reach is averaged (a sliding minimum, O(n)).
+std::vector<double> lowest_within(const std::vector<double>& l, const std::vector<double>& v,
+                                  double w, bool closed) {
+  const std::size_t n = l.size();
+  const double length = l.back() - l.front();
+  std::vector<std::pair<double, double>> points;  // (l, v), increasing l
+  for (std::size_t i = 0; closed && i < n; ++i) {
+    if (l[i] - length >= l.front() - w && i + 1 < n) points.emplace_back(l[i] - length, v[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) points.emplace_back(l[i], v[i]);
+  for (std::size_t i = 1; closed && i < n; ++i) {
+    if (l[i] + length <= l.back() + w) points.emplace_back(l[i] + length, v[i]);
+  }
+  std::deque<std::size_t> window;  // indices of points, their v increasing
+  std::vector<double> out(n);
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (; next < points.size() && points[next].first <= l[i] + w; ++next) {
+      while (!window.empty() && points[window.back()].second >= points[next].second) {
+        window.pop_back();
+      }
+      window.push_back(next);
+    }
+    while (points[window.front()].first < l[i] - w) window.pop_front();
+    out[i] = points[window.front()].second;
+  }
+  return out;
+}
+
+// The forward and backward passes under the speeds `top`, with the acceleration at most
+// accel_max and within the thrust's bounds at accel_margin; periodic: round a closed lap.
+std::vector<double> accel_limited_passes(const std::vector<SampleGeometry>& geometry,
+                                         std::vector<double> v, const Vehicle& vehicle,
+                                         double accel_max, double accel_margin, bool periodic) {
+  const std::size_t n = geometry.size();
+  const auto accel = [&](std::size_t i, double V) {
+    return std::min(accel_max, thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).first);
+  };
+  const auto decel = [&](std::size_t i, double V) {
+    return std::min(accel_max, thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).second);
+  };
+  const auto forward = [&] {
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double ds = geometry[i + 1].l_m - geometry[i].l_m;
+      // The step's acceleration must suit both of its ends.
+      const double reach = std::sqrt(v[i] * v[i] + 2.0 * accel(i, v[i]) * ds);
+      const double a = std::min(accel(i, v[i]), accel(i + 1, reach));
+      v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
+    }
+  };
+  const auto backward = [&] {
+    for (std::size_t i = n - 1; i > 0; --i) {
+      const double ds = geometry[i].l_m - geometry[i - 1].l_m;
+      const double reach = std::sqrt(v[i] * v[i] + 2.0 * decel(i, v[i]) * ds);
+      const double a = std::min(decel(i, v[i]), decel(i - 1, reach));
+      v[i - 1] = std::min(v[i - 1], std::sqrt(v[i] * v[i] + 2.0 * a * ds));
+    }
+  };
+  if (!periodic || n < 2) {
+    forward();
+    backward();
+  } else {
+    // l = 0 and l = L are one place: each pass goes round until its value there is the same at
+    // both ends. A forward lap only lowers v.back() if its chain from v.front() never meets a
+    // limit, and then (accelerations >= 0) v.back() >= v.front(); likewise backward. So a pass
+    // settles in two or three laps; the cap only guards against rounding.
+    constexpr int kMaxLaps = 8;
+    for (int lap = 0; lap < kMaxLaps; ++lap) {
+      v.front() = std::min(v.front(), v.back());
+      forward();
+      if (v.back() >= v.front()) break;
+    }
+    // Lowering the end keeps every forward step; the backward pass then brakes into it.
+    v.back() = std::min(v.back(), v.front());
+    for (int lap = 0; lap < kMaxLaps; ++lap) {
+      v.back() = std::min(v.back(), v.front());
+      backward();
+      if (v.front() >= v.back()) break;
+    }
+    // Braking only lowers v.front() (v.front() <= v.back() after a lap): exactly periodic.
+    v.front() = v.back() = std::min(v.front(), v.back());
+  }
+  return v;
+}
+
+}  // namespace
+
+SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
+                                 const SpeedProfileOptions& options) {
+  SpeedProfileOptions o = options;
+  o.margin += kSlack;
+  SpeedProfileResult result;
+  const std::vector<SampleGeometry> geometry = sample_geometry(path);
+  const std::size_t n = geometry.size();
+  result.limit_speed_mps.resize(n);
+  result.limit.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [speed, limit] = pointwise_limit(geometry[i], vehicle, o);
+    result.limit_speed_mps[i] = speed;
+    result.limit[i] = limit;
+  }
+  if (n == 0) return result;
+  std::vector<double> l(n);
+  for (std::size_t i = 0; i < n; ++i) l[i] = geometry[i].l_m;
+  const double slowest =
+      *std::min_element(result.limit_speed_mps.begin(), result.limit_speed_mps.end());
+  result.constant_speed_time_s = slowest > 0.0 ? path.length_m() / slowest : INFINITY;
+  // The speeds the profile stays under. Averaging over window_s mixes the speeds of places up
+  // to the fastest times window_s apart.
+  std::vector<double> top = result.limit_speed_mps;
+  const double window_s = o.jerk_max_mps3 ? 2.0 * o.accel_max_mps2 / *o.jerk_max_mps3 : 0.0;
+  if (o.jerk_max_mps3) {
+    top = lowest_within(l, top, *std::max_element(top.begin(), top.end()) * window_s, path.closed);
+  }
+  if (o.start_speed_mps) top.front() = std::min(top.front(), *o.start_speed_mps);
+  if (o.end_speed_mps) top.back() = std::min(top.back(), *o.end_speed_mps);
+  const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
+  // The passes under `top`, with the thrust's acceleration bounds at accel_margin, and the
+  // jerk limit's average of them.
+  const auto plan = [&](double accel_margin) {
+    const std::vector<double> v =
+        accel_limited_passes(geometry, top, vehicle, o.accel_max_mps2, accel_margin, periodic);
+    AveragedMotion planned{{l, v, {}, {}}, 0.0};
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const double mean = 0.5 * (v[i] + v[i + 1]);
+      planned.duration_s += mean > 0.0 ? (geometry[i + 1].l_m - geometry[i].l_m) / mean : INFINITY;
+    }
+    if (o.jerk_max_mps3 && std::isfinite(planned.duration_s)) {
+      planned = average_in_time(planned.profile, window_s, periodic);
+    }
+    return planned;
+  };
+  AveragedMotion planned = plan(o.margin);
+  // Averaging mixes the thrust's acceleration bounds of neighbouring speeds, so where they bind
+  // the mean may pass them by a little: the passes then keep a wider margin there, doubled
+  // until the averaged profile keeps the margin asked for (on the race track, the helix: at most
+  // one round).
+  for (double extra = 1e-3; o.jerk_max_mps3 && planned.profile.planned() && extra < 0.2;
+       extra *= 2.0) {
+    const CheckReport check = check_progression(
+        path, vehicle, progression_along(path, planned.profile), {options.margin, false});
+    if (check.feasible) break;
+    planned = plan(o.margin + extra);
+  }
+  result.profile = planned.profile;
+  result.lap_time_s = planned.duration_s;
+  result.min_speed_mps =
+      *std::min_element(result.profile.speed_mps.begin(), result.profile.speed_mps.end());
+  return result;
+}
+
+std::vector<Progression> progression_along(const Path& path, const SpeedProfile& profile) {
+  const std::size_t n = path.samples.size();
+  std::vector<Progression> out(n);
+  std::vector<double> half_v2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].speed_mps = profile.speed_at(path.samples[i].l_m);
+    half_v2[i] = 0.5 * out[i].speed_mps * out[i].speed_mps;
+  }
+  if (n < 3) return out;
+  const auto derivative = [&](const std::vector<double>& f, std::size_t i) {
+    const std::size_t a = i == 0 ? 0 : i - 1;
+    const std::size_t b = i + 1 == n ? n - 1 : i + 1;
+    return (f[b] - f[a]) / (path.samples[b].l_m - path.samples[a].l_m);
+  };
+  std::vector<double> accel(n);
+  for (std::size_t i = 0; i < n; ++i) accel[i] = out[i].accel_mps2 = derivative(half_v2, i);
+  for (std::size_t i = 0; i < n; ++i) out[i].jerk_mps3 = out[i].speed_mps * derivative(accel, i);
+  return out;
+}
+
+}  // namespace qpath

@@ -1,0 +1,178 @@
+#include "qpath/flight/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "qpath/sim/reference_model.hpp"
+#include "qpath/source_location.hpp"
+
+namespace qpath {
+
+namespace {
+
+using Eigen::Vector3d;
+
+// Most samples a trajectory may have (10^7: a day at 100 Hz).
+constexpr double kMaxSamples = 1e7;
+
+// The progression at one instant.
+struct Progress {
+  double t_s = 0.0, l_m = 0.0, l_dot = 0.0, l_ddot = 0.0, l_dddot = 0.0;
+};
+
+// Distance covered from a point of the profile after u seconds: constant acceleration a for an
+// unplanned profile (v^2 linear in l), constant jerk j from the point's own acceleration for a
+// planned one.
+struct Motion {
+  double v = 0.0, a = 0.0, j = 0.0;
+  double distance(double u) const { return u * (v + u * (a / 2.0 + u * j / 6.0)); }
+  double speed(double u) const { return v + u * (a + u * j / 2.0); }
+  double accel(double u) const { return a + u * j; }
+};
+
+// The motion from point i of the profile to the next.
+Motion motion_at(const SpeedProfile& p, std::size_t i) {
+  if (p.planned()) return {p.speed_mps[i], p.accel_mps2[i], p.jerk_mps3[i]};
+  const double v0 = p.speed_mps[i], v1 = p.speed_mps[i + 1];
+  return {v0, (v1 * v1 - v0 * v0) / (2.0 * (p.l_m[i + 1] - p.l_m[i])), 0.0};
+}
+
+// The time the motion takes over ds: the root of distance(u) = ds, bracketed from the mean of
+// the two speeds and bisected (from rest under a jerk: (6 ds / j)^(1/3)).
+double time_over(const Motion& m, double ds, double v_next, double l_m) {
+  const double mean = 0.5 * (m.v + v_next);
+  double lo = 0.0, hi = mean > 0.0 ? ds / mean : 1.0;
+  for (int i = 0; i < 80 && !(m.distance(hi) >= ds); ++i) hi *= 2.0;
+  if (!(m.distance(hi) >= ds) || !(hi > 0.0)) {
+    throw InputError(
+        fmt::format("the speed profile stops at l = {:.3f} m before the end; a "
+                    "trajectory in time cannot pass it",
+                    l_m));
+  }
+  for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (m.distance(mid) < ds ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// The progression through the profile at t = 0, 1/rate, ... and at its end.
+std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
+  const std::size_t n = p.l_m.size();
+  std::vector<double> t(n, 0.0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    t[i + 1] =
+        t[i] + time_over(motion_at(p, i), p.l_m[i + 1] - p.l_m[i], p.speed_mps[i + 1], p.l_m[i]);
+  }
+  const double total = t.back();
+  if (total * rate_hz + 2.0 > kMaxSamples) {
+    throw InputError(
+        fmt::format("the trajectory would take {:.4g} samples ({:.6g} s at {} Hz), "
+                    "more than the limit of {:g}; expected a lower --rate",
+                    total * rate_hz + 2.0, total, rate_hz, kMaxSamples));
+  }
+  std::vector<double> times;
+  for (long k = 0; static_cast<double>(k) / rate_hz < total; ++k) {
+    times.push_back(static_cast<double>(k) / rate_hz);
+  }
+  times.push_back(total);
+  std::vector<Progress> out;
+  std::size_t i = 0;
+  for (const double tk : times) {
+    while (i + 2 < n && t[i + 1] <= tk) ++i;
+    const Motion m = motion_at(p, i);
+    const double u = std::clamp(tk - t[i], 0.0, t[i + 1] - t[i]);
+    out.push_back({tk, std::clamp(p.l_m[i] + m.distance(u), p.l_m[i], p.l_m[i + 1]),
+                   std::max(0.0, m.speed(u)), m.accel(u), m.j});
+  }
+  if (!p.planned() && out.size() > 2) {
+    // An unplanned profile's acceleration steps: its jerk over a sample, as the vehicle meets it.
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == out.size() ? k : k + 1;
+      out[k].l_dddot = (out[b].l_ddot - out[a].l_ddot) / (out[b].t_s - out[a].t_s);
+    }
+  }
+  return out;
+}
+
+// A unit vector along the part of u across the unit z, or nothing when u is (nearly) along z.
+bool across(const Vector3d& u, const Vector3d& z, Vector3d& out) {
+  const Vector3d w = u - u.dot(z) * z;
+  if (w.norm() < 1e-9 * std::max(1.0, u.norm())) return false;
+  out = w.normalized();
+  return true;
+}
+
+}  // namespace
+
+SpeedProfile constant_speed_profile(const Path& path, double speed_mps) {
+  SpeedProfile p;
+  p.l_m = {0.0, std::max(path.length_m(), 1e-9)};
+  p.speed_mps = {speed_mps, speed_mps};
+  return p;
+}
+
+std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle& vehicle,
+                                                const SpeedProfile& profile,
+                                                const TrajectoryOptions& options) {
+  std::vector<TrajectorySample> out;
+  if (path.samples.empty() || profile.l_m.size() < 2) return out;
+  const Vector3d gravity(0.0, 0.0, vehicle.gravity_mps2);
+  const double a_z = std::abs(vehicle.a_z_mps2);
+  // (z_B starts as at hover, the first sample sets it; x_B along the start's direction.)
+  Vector3d x_B = path.samples.front().T(), z_B(0.0, 0.0, 1.0);
+  for (const Progress& g : progress_in_time(profile, options.rate_hz)) {
+    const double l = std::clamp(g.l_m, 0.0, path.length_m());
+    const sim::TrajectoryPoint k = sim::path_reference(path, l, g.l_dot, g.l_ddot, g.l_dddot);
+    TrajectorySample s;
+    s.t_s = g.t_s;
+    s.l_m = l;
+    s.l_dot_mps = g.l_dot;
+    s.l_ddot_mps2 = g.l_ddot;
+    s.l_dddot_mps3 = g.l_dddot;
+    s.r_N = k.r_N;
+    s.v_N = k.v_N;
+    s.a_N = k.a_N;
+    s.j_N = k.j_N;
+    // eq 12-14: the specific thrust and its rate set z_B, delta_T and the tilt rates.
+    const Vector3d t = k.a_N - gravity + vehicle.c_d_1ps * k.v_N;
+    const Vector3d t_dot = k.j_N + vehicle.c_d_1ps * k.a_N;
+    const double thrust = t.norm();
+    const Vector3d z_before = z_B;
+    if (thrust > 1e-9) z_B = -t / thrust;  // (in free fall z_B is kept)
+    s.delta_T = thrust / a_z;
+    s.delta_T_dot_1ps = thrust > 1e-9 ? -z_B.dot(t_dot) / a_z : 0.0;
+    const Vector3d z_dot =
+        thrust > 1e-9 ? Vector3d(-(t_dot - z_B.dot(t_dot) * z_B) / thrust) : Vector3d::Zero();
+    // Body x: along the path, or carried without yaw rate from the sample before (turned by the
+    // smallest rotation that takes z_B there, whose axis is across z_B: no yaw).
+    const Vector3d toward = options.yaw == sim::YawMode::kAlignWithPath
+                                ? k.T_N
+                                : Vector3d(Eigen::Quaterniond::FromTwoVectors(z_before, z_B) * x_B);
+    Vector3d x_new;
+    if (across(toward, z_B, x_new) || across(x_B, z_B, x_new)) x_B = x_new;
+    const Vector3d y_B = z_B.cross(x_B);
+    Eigen::Matrix3d R;
+    R << x_B, y_B, z_B;
+    s.q_NB = Eigen::Quaterniond(R).normalized();
+    s.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+    // z_dot = omega x z_B = q x_B - p y_B; x_dot . y_B = r.
+    s.omega_B_radps.x() = -z_dot.dot(y_B);
+    s.omega_B_radps.y() = z_dot.dot(x_B);
+    if (options.yaw == sim::YawMode::kAlignWithPath) {
+      // x_B = P T / |P T| with P = I - z z^T: r = (T_dot . y - (z . T)(z_dot . y)) / |P T|.
+      const PathSample p = path.at(l);
+      const Vector3d T_dot = g.l_dot * (p.k1 * p.N1() + p.k2 * p.N2());
+      const double across_norm = (k.T_N - k.T_N.dot(z_B) * z_B).norm();
+      if (across_norm > 1e-9) {
+        s.omega_B_radps.z() = (T_dot.dot(y_B) - z_B.dot(k.T_N) * z_dot.dot(y_B)) / across_norm;
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace qpath

@@ -1,0 +1,152 @@
+#include "qpath/io/csv/feasibility_csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <iterator>
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "qpath/io/yaml/script_yaml.hpp"
+
+namespace qpath {
+
+std::string requirements_csv_header() {
+  std::string header = "l_m,command,speed_mps,accel_mps2,delta_T,tilt_rate_radps,thrust_rate_1ps";
+  for (const Limit limit : kAllLimits) header += ",margin_" + limit_name(limit);
+  return header + ",worst_limit";
+}
+
+void write_requirements_csv(const CheckReport& report, OutputFile& out) {
+  fmt::memory_buffer buffer;
+  fmt::format_to(std::back_inserter(buffer), "{}\n", requirements_csv_header());
+  for (const Requirement& r : report.samples) {
+    fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{}", r.l_m, r.command,
+                   r.speed_mps, r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps);
+    for (const double m : r.margins) fmt::format_to(std::back_inserter(buffer), ",{}", m);
+    fmt::format_to(std::back_inserter(buffer), ",{}\n", limit_name(r.worst_limit()));
+    if (buffer.size() > (1 << 20)) {
+      out.write({buffer.data(), buffer.size()});
+      buffer.clear();
+    }
+  }
+  out.write({buffer.data(), buffer.size()});
+}
+
+std::string speed_profile_csv_header() {
+  return "l_m,speed_mps";
+}
+
+void write_speed_profile_csv(const SpeedProfile& profile, OutputFile& out) {
+  fmt::memory_buffer buffer;
+  const bool planned = profile.planned();
+  fmt::format_to(std::back_inserter(buffer), "{}{}\n", speed_profile_csv_header(),
+                 planned ? ",accel_mps2,jerk_mps3" : "");
+  for (std::size_t i = 0; i < profile.l_m.size(); ++i) {
+    fmt::format_to(std::back_inserter(buffer), "{},{}", profile.l_m[i], profile.speed_mps[i]);
+    if (planned) {
+      fmt::format_to(std::back_inserter(buffer), ",{},{}", profile.accel_mps2[i],
+                     profile.jerk_mps3[i]);
+    }
+    buffer.push_back('\n');
+  }
+  out.write({buffer.data(), buffer.size()});
+}
+
+namespace {
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    out.push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (comma == std::string_view::npos) return out;
+    start = comma + 1;
+  }
+}
+
+}  // namespace
+
+SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string& file) {
+  SpeedProfile profile;
+  std::size_t pos = 0;
+  int line_number = 0;
+  int l_column = -1, v_column = -1, a_column = -1, j_column = -1;
+  std::size_t columns = 0;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    std::string_view line = std::string_view(text).substr(
+        pos, end == std::string::npos ? std::string::npos : end - pos);
+    pos = end == std::string::npos ? text.size() : end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    const std::vector<std::string_view> fields = split(line);
+    const auto column_of = [&](std::string_view f) {
+      return static_cast<int>(f.data() - line.data()) + 1;
+    };
+    if (l_column < 0 && v_column < 0 && columns == 0) {
+      columns = fields.size();
+      for (std::size_t c = 0; c < fields.size(); ++c) {
+        if (fields[c] == "l_m") l_column = static_cast<int>(c);
+        if (fields[c] == "speed_mps") v_column = static_cast<int>(c);
+        if (fields[c] == "accel_mps2") a_column = static_cast<int>(c);
+        if (fields[c] == "jerk_mps3") j_column = static_cast<int>(c);
+      }
+      if (l_column < 0 || v_column < 0 || (a_column < 0) != (j_column < 0)) {
+        throw InputError(
+            {file, line_number, 1},
+            fmt::format("expected a speed profile CSV with header {} (and, planned, both of "
+                        "accel_mps2,jerk_mps3)",
+                        speed_profile_csv_header()));
+      }
+      continue;
+    }
+    if (fields.size() != columns) {
+      throw InputError({file, line_number, 1},
+                       fmt::format("expected {} fields, got {}", columns, fields.size()));
+    }
+    double values[4] = {0.0, 0.0, 0.0, 0.0};
+    const int which[4] = {l_column, v_column, a_column, j_column};
+    const char* names[4] = {"l_m", "speed_mps", "accel_mps2", "jerk_mps3"};
+    for (int k = 0; k < 4; ++k) {
+      if (which[k] < 0) continue;
+      const std::string_view f = fields[which[k]];
+      const auto [ptr, error] = std::from_chars(f.data(), f.data() + f.size(), values[k]);
+      if (error != std::errc() || ptr != f.data() + f.size() || !std::isfinite(values[k])) {
+        throw InputError(
+            {file, line_number, column_of(f)},
+            fmt::format("expected a finite number in column {}, got '{}'", names[k], f));
+      }
+    }
+    if (values[1] < 0.0 || values[1] > kMaxSpeedMps) {
+      throw InputError(
+          {file, line_number, column_of(fields[v_column])},
+          fmt::format("expected speed_mps in [0, {:g}], got {}", kMaxSpeedMps, values[1]));
+    }
+    if (!profile.l_m.empty() && !(values[0] > profile.l_m.back())) {
+      throw InputError({file, line_number, column_of(fields[l_column])},
+                       "expected l_m to increase from row to row");
+    }
+    profile.l_m.push_back(values[0]);
+    profile.speed_mps.push_back(values[1]);
+    if (a_column >= 0) {
+      profile.accel_mps2.push_back(values[2]);
+      profile.jerk_mps3.push_back(values[3]);
+    }
+  }
+  if (l_column < 0) throw InputError({file, 1, 1}, "empty file; expected a speed profile CSV");
+  if (profile.l_m.empty()) throw InputError({file, line_number, 1}, "expected at least one row");
+  return profile;
+}
+
+SpeedProfile load_speed_profile(const std::string& path) {
+  const std::string name = path == "-" ? "<stdin>" : path;
+  const std::string text = read_text_file(path);
+  reject_binary_input(text, name);
+  return parse_speed_profile_csv(text, name);
+}
+
+}  // namespace qpath

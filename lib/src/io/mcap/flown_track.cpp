@@ -1,0 +1,23 @@
+#include "qpath/io/mcap/flown_track.hpp"
+
+namespace qpath {
+
+void FlownTrack::add(const Eigen::Vector3d& position) {
+  if (!points_.empty() && (position - points_.back()).norm() < spacing_m_) return;
+  points_.push_back(position);
+  if (points_.size() > kSimTrackMaxPoints) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points_.size(); i += 2) points_[kept++] = points_[i];
+    if ((points_.size() - 1) % 2 != 0) points_[kept++] = points_.back();
+    points_.resize(kept);
+    spacing_m_ *= 2.0;
+  }
+}
+
+std::vector<Eigen::Vector3d> FlownTrack::line_to(const Eigen::Vector3d& newest) const {
+  std::vector<Eigen::Vector3d> line = points_;
+  if (line.empty() || line.back() != newest) line.push_back(newest);
+  return line;
+}
+
+}  // namespace qpath

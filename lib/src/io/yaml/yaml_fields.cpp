@@ -1,0 +1,280 @@
+#include "io/yaml/yaml_fields.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
+namespace qpath {
+
+namespace {
+
+// Where flow brackets ([ and {) first nest deeper than depth: the place to name when yaml-cpp
+// gives up on deep nesting (its own mark is then at the end of the text).
+SourceLocation deep_nesting_place(const std::string& text, const std::string& file, int depth) {
+  int line = 1, column = 1, open = 0;
+  for (const char c : text) {
+    if (c == '[' || c == '{') ++open;
+    if (c == ']' || c == '}') --open;
+    if (open > depth) return {file, line, column};
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {file, 1, 1};
+}
+
+// Where each document of a YAML stream starts, and where its root node is (the parser's other
+// events are not needed).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts, roots;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
+}  // namespace
+
+YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
+  try {
+    // The documents are counted first, two at most: yaml-cpp 0.7's LoadAll never returns (and
+    // allocates without end) on a stream whose next token no document takes, such as ",": its
+    // parser then reports one empty document after another at the same place.
+    std::istringstream stream(yaml_text);
+    YAML::Parser parser(stream);
+    DocumentStarts starts;
+    for (int d = 0; d < 2 && parser.HandleNextDocument(starts); ++d) {
+    }
+    if (starts.starts.size() > 1) {
+      const YAML::Mark at = starts.starts[1];
+      if (at.pos == starts.starts[0].pos && at.pos >= 0 &&
+          static_cast<std::size_t>(at.pos) < yaml_text.size()) {
+        throw InputError({file_name, at.line + 1, at.column + 1},
+                         fmt::format("invalid YAML: unexpected '{}'", yaml_text[at.pos]));
+      }
+      const YAML::Mark root = starts.roots.size() > 1 ? starts.roots[1] : at;
+      throw InputError({file_name, root.line + 1, root.column + 1},
+                       "a second YAML document; expected one per file (no '---' in between)");
+    }
+    return starts.starts.empty() ? YAML::Node() : YAML::Load(yaml_text);
+  } catch (const YAML::DeepRecursion& e) {
+    constexpr int kDepth = 100;  // far deeper than any script or vehicle file, far below 2000
+    throw InputError(deep_nesting_place(yaml_text, file_name, kDepth),
+                     fmt::format("nesting deeper than {} levels; expected a script or vehicle "
+                                 "file's few levels",
+                                 kDepth));
+  } catch (const YAML::ParserException& e) {
+    throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
+                     fmt::format("invalid YAML: {}", e.msg));
+  }
+}
+
+YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string what,
+                       std::set<std::string> allowed)
+    : node_(node), file_(std::move(file)), what_(std::move(what)) {
+  if (!node_.IsMap()) fail(node_, fmt::format("expected a mapping for {}", what_));
+  std::set<std::string> seen;
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    if (allowed.count(key) == 0) {
+      fail(entry.first, fmt::format("unknown key '{}' in {}; expected one of: {}", key, what_,
+                                    fmt::join(allowed, ", ")));
+    }
+    if (!seen.insert(key).second) fail(entry.first, fmt::format("duplicate key '{}'", key));
+  }
+}
+
+SourceLocation YamlFields::location(const YAML::Node& at) const {
+  const YAML::Node& node = at.IsDefined() ? at : node_;
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return {file_, 0, 0};
+  return {file_, mark.line + 1, mark.column + 1};
+}
+
+void YamlFields::fail(const YAML::Node& at, const std::string& message) const {
+  throw InputError(location(at), message);
+}
+
+void YamlFields::fail_at(const std::string& key, const std::string& message) const {
+  fail(node_[key], message);
+}
+
+double YamlFields::to_number(const YAML::Node& value, const std::string& key) const {
+  double result = 0.0;
+  if (!value.IsScalar() || !YAML::convert<double>::decode(value, result)) {
+    fail(value, fmt::format("expected a number for {}{}", key,
+                            value.IsScalar() ? fmt::format(", got '{}'", value.Scalar()) : ""));
+  }
+  if (!std::isfinite(result)) {
+    fail(value, fmt::format("expected a finite number for {}, got '{}'", key, value.Scalar()));
+  }
+  return result;
+}
+
+double YamlFields::number(const std::string& key) const {
+  const YAML::Node value = node_[key];
+  if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
+  return to_number(value, key);
+}
+
+std::optional<double> YamlFields::optional_number(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return number(key);
+}
+
+double YamlFields::number_in(const std::string& key, double lo, double hi, bool open_lo,
+                             bool open_hi) const {
+  const double value = number(key);
+  const bool above = open_lo ? value > lo : value >= lo;
+  const bool below = open_hi ? value < hi : value <= hi;
+  if (!above || !below) {
+    // An unbounded side reads as a comparison ("expected x >= 0"), never as "inf".
+    const char* lo_op = open_lo ? ">" : ">=";
+    const char* hi_op = open_hi ? "<" : "<=";
+    const std::string range = std::isinf(hi) ? fmt::format("{} {} {:g}", key, lo_op, lo)
+                              : std::isinf(lo)
+                                  ? fmt::format("{} {} {:g}", key, hi_op, hi)
+                                  : fmt::format("{} in {}{:g}, {:g}{}", key, open_lo ? "(" : "[",
+                                                lo, hi, open_hi ? ")" : "]");
+    fail_at(key, fmt::format("expected {}, got {:g}", range, value));
+  }
+  return value;
+}
+
+double YamlFields::positive(const std::string& key) const {
+  const double value = number(key);
+  if (!(value > 0.0)) fail_at(key, fmt::format("expected {} > 0, got {}", key, value));
+  return value;
+}
+
+std::optional<double> YamlFields::optional_positive(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return positive(key);
+}
+
+double YamlFields::nonzero(const std::string& key) const {
+  const double value = number(key);
+  if (value == 0.0) fail_at(key, fmt::format("expected a nonzero {}", key));
+  return value;
+}
+
+Eigen::Vector3d YamlFields::direction(const std::string& key) const {
+  const Eigen::Vector3d v = vector(key);
+  if (v.norm() < 1e-12) fail_at(key, fmt::format("expected a nonzero vector for {}", key));
+  return v;
+}
+
+void YamlFields::exclusive(const std::string& a, const std::string& b) const {
+  if (has(a) && has(b)) fail_at(b, fmt::format("give either {} or {}, not both", a, b));
+}
+
+std::string YamlFields::text(const std::string& key) const {
+  const YAML::Node value = node_[key];
+  if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
+  if (!value.IsScalar()) fail(value, fmt::format("expected a string for {}", key));
+  // Texts are echoed in reports and on terminals: one short line without control characters.
+  constexpr std::size_t kMaxLength = 200;
+  const std::string& text = value.Scalar();
+  if (text.size() > kMaxLength) {
+    fail(value, fmt::format("expected at most {} characters for {}, got {}", kMaxLength, key,
+                            text.size()));
+  }
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      fail(value, fmt::format("expected {} on one line without control characters", key));
+    }
+  }
+  return text;
+}
+
+bool YamlFields::boolean(const std::string& key, bool fallback) const {
+  const YAML::Node value = node_[key];
+  if (!value) return fallback;
+  bool result = false;
+  if (!value.IsScalar() || !YAML::convert<bool>::decode(value, result)) {
+    fail(value, fmt::format("expected true or false for {}", key));
+  }
+  return result;
+}
+
+Eigen::Vector3d YamlFields::vector(const std::string& key) const {
+  const YAML::Node value = node_[key];
+  if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
+  if (!value.IsSequence() || value.size() != 3) {
+    fail(value, fmt::format("expected a list of three numbers [x, y, z] for {}", key));
+  }
+  return {to_number(value[0], key), to_number(value[1], key), to_number(value[2], key)};
+}
+
+std::pair<FreeRange, double> YamlFields::free_range(const std::string& key,
+                                                    const std::function<bool(double)>& valid,
+                                                    const std::string& expected) const {
+  const YAML::Node node = node_[key];
+  const YamlFields f(node, file_, "a free value (" + key + ")", {"free", "start"});
+  const YAML::Node range = f.get("free");
+  if (!range) f.fail(node, fmt::format("missing key 'free' in the free value {}", key));
+  if (!range.IsSequence() || range.size() != 2) {
+    f.fail(range, fmt::format("expected [MIN, MAX] for the free {}", key));
+  }
+  FreeRange out;
+  out.key = key;
+  out.where = location(node);
+  out.min = to_number(range[0], key);
+  out.max = to_number(range[1], key);
+  for (const auto& [value, at] : {std::pair{out.min, range[0]}, std::pair{out.max, range[1]}}) {
+    if (!valid(value)) {
+      f.fail(at, fmt::format("expected {} for the free {}, got {:g}", expected, key, value));
+    }
+  }
+  if (out.min > out.max) {
+    f.fail(range, fmt::format("expected MIN <= MAX for the free {}, got [{:g}, {:g}]", key, out.min,
+                              out.max));
+  }
+  double start = 0.5 * (out.min + out.max);
+  if (f.has("start")) {
+    start = f.number("start");
+    if (start < out.min || start > out.max) {
+      f.fail_at("start", fmt::format("expected start within [{:g}, {:g}], got {:g}", out.min,
+                                     out.max, start));
+    }
+  }
+  return {out, start};
+}
+
+std::set<std::string> YamlFields::missing(const std::set<std::string>& required) const {
+  std::set<std::string> out;
+  for (const std::string& key : required) {
+    if (!has(key)) out.insert(key);
+  }
+  return out;
+}
+
+}  // namespace qpath

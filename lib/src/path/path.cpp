@@ -1,0 +1,56 @@
+#include "qpath/path/path.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qpath {
+
+double PathSample::curvature() const {
+  return std::hypot(k1, k2);
+}
+
+PathSample Path::at(double l_m) const {
+  if (samples.empty()) return {};
+  l_m = std::clamp(l_m, 0.0, length_m());
+  const std::size_t last = samples.size() - 1;
+  std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(std::lround(l_m / step_m)), last);
+  // The final sample may sit off the grid: pick whichever neighbour is nearest.
+  if (i < last && std::abs(samples[i + 1].l_m - l_m) < std::abs(samples[i].l_m - l_m)) ++i;
+  if (i > 0 && std::abs(samples[i - 1].l_m - l_m) < std::abs(samples[i].l_m - l_m)) --i;
+  const PathSample& p = samples[i];
+  const double s = l_m - p.l_m;
+
+  PathSample out = p;
+  out.l_m = l_m;
+  out.k1 = p.k1 + s * (p.dk1 + 0.5 * s * p.ddk1);
+  out.k2 = p.k2 + s * (p.dk2 + 0.5 * s * p.ddk2);
+  out.dk1 = p.dk1 + s * p.ddk1;
+  out.dk2 = p.dk2 + s * p.ddk2;
+  // Rotation of F over s: the integral of (0, -k2, k1), to third order in s.
+  const double s2 = s * s / 2.0, s3 = s * s * s / 6.0;
+  const double turn1 = p.k1 * s + p.dk1 * s2 + p.ddk1 * s3;
+  const double turn2 = p.k2 * s + p.dk2 * s2 + p.ddk2 * s3;
+  const Eigen::Vector3d rotation(0.0, -turn2, turn1);
+  const double angle = rotation.norm();
+  if (angle > 0.0) {
+    out.q_NF =
+        (p.q_NF * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))).normalized();
+  }
+  // r(l + s) = r + T s + T' s^2/2 + T'' s^3/6 with T' = k1 N1 + k2 N2 and
+  // T'' = k1' N1 + k2' N2 - |k|^2 T (eq 2).
+  const Eigen::Vector3d T = p.T(), N1 = p.N1(), N2 = p.N2();
+  const Eigen::Vector3d dT = p.k1 * N1 + p.k2 * N2;
+  const Eigen::Vector3d ddT = p.dk1 * N1 + p.dk2 * N2 - (p.k1 * p.k1 + p.k2 * p.k2) * T;
+  out.r_N = p.r_N + s * T + s2 * dT + s3 * ddT;
+  return out;
+}
+
+ClosureError closure_error(const Path& path) {
+  if (path.samples.empty()) return {};
+  const PathSample& first = path.samples.front();
+  const PathSample& last = path.samples.back();
+  const Eigen::Vector3d t0 = first.T(), t1 = last.T();
+  return {(last.r_N - first.r_N).norm(), std::atan2(t0.cross(t1).norm(), t0.dot(t1))};
+}
+
+}  // namespace qpath

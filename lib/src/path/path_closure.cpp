@@ -1,0 +1,107 @@
+#include "qpath/path/path_closure.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <Eigen/Dense>
+
+namespace qpath {
+
+namespace {
+
+// One value the closure may change, with the cost of changing it by 100 %.
+struct Unknown {
+  int command = 0;
+  enum Kind { kLength, kKmax, kOmega } kind = kLength;
+  double weight = 1.0;
+  double original = 0.0;
+};
+
+double& value_of(Script& script, const Unknown& u) {
+  Command& c = script.commands[static_cast<std::size_t>(u.command)];
+  if (u.kind == Unknown::kLength) return std::get<Straight>(c.kind).length_m;
+  std::optional<double>& setting =
+      u.kind == Unknown::kKmax ? c.overrides.kmax_1pm : c.overrides.omega_n_1pm;
+  if (!setting) {
+    setting = u.kind == Unknown::kKmax ? script.defaults.kmax_1pm : script.defaults.omega_n_1pm;
+  }
+  return *setting;
+}
+
+Eigen::Vector3d closure_residual(const Script& script, const GenerateOptions& options) {
+  const Path path = generate_path(script, options);
+  return path.samples.back().r_N - path.samples.front().r_N;
+}
+
+}  // namespace
+
+double closure_tolerance_m(double length_m) {
+  return std::max(1e-10, 1e-9 * length_m / 1000.0);
+}
+
+ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
+                             const GenerateOptions& options) {
+  std::vector<Unknown> unknowns;
+  for (std::size_t i = 0; i < script.commands.size(); ++i) {
+    if (const auto* s = std::get_if<Straight>(&script.commands[i].kind)) {
+      unknowns.push_back({static_cast<int>(i), Unknown::kLength, 1.0, s->length_m});
+    }
+  }
+  for (const int i : adjustable_commands) {
+    for (const auto kind : {Unknown::kKmax, Unknown::kOmega}) {
+      Unknown u{i, kind, kind == Unknown::kKmax ? 100.0 : 30.0, 0.0};
+      u.original = value_of(script, u);
+      unknowns.push_back(u);
+    }
+  }
+  ClosureAdjustment result;
+  const double tolerance = closure_tolerance_m(generate_path(script, options).length_m());
+  Eigen::Vector3d r = closure_residual(script, options);
+  result.error_before_m = r.norm();
+  const auto n = static_cast<Eigen::Index>(unknowns.size());
+  for (int iteration = 0; iteration < 8 && r.norm() > tolerance && n > 0; ++iteration) {
+    // Columns: d(residual) / d(relative change / weight), so the pseudo-inverse gives the
+    // smallest weighted change.
+    Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian(3, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Unknown& u = unknowns[static_cast<std::size_t>(j)];
+      Script probe = script;
+      constexpr double kStep = 1e-7;
+      value_of(probe, u) += kStep * u.original / u.weight;
+      jacobian.col(j) = (closure_residual(probe, options) - r) / kStep;
+    }
+    const Eigen::VectorXd step = jacobian.completeOrthogonalDecomposition().solve(-r);
+    Script next = script;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Unknown& u = unknowns[static_cast<std::size_t>(j)];
+      double& value = value_of(next, u);
+      value = std::max(value + step[j] * u.original / u.weight, 0.01 * u.original);
+    }
+    Eigen::Vector3d r_next;
+    try {
+      r_next = closure_residual(next, options);
+    } catch (const InputError&) {
+      break;  // a change the geometry does not allow (e.g. ramps no longer fit)
+    }
+    if (!(r_next.norm() < r.norm())) break;
+    script = std::move(next);
+    r = r_next;
+  }
+  result.error_after_m = r.norm();
+  result.direction_after_rad = closure_error(generate_path(script, options)).direction_rad;
+  result.closed = r.norm() <= tolerance;
+  for (const Unknown& u : unknowns) {
+    const double value = value_of(script, u);
+    if (value == u.original) continue;
+    const Command& c = script.commands[static_cast<std::size_t>(u.command)];
+    const char* name = u.kind == Unknown::kLength ? "length_m"
+                       : u.kind == Unknown::kKmax ? "kmax_1pm"
+                                                  : "omega_n_1pm";
+    result.changes.push_back(fmt::format("command {} {}: {} {:.9g} -> {:.9g}", u.command,
+                                         command_name(c.kind), name, u.original, value));
+  }
+  return result;
+}
+
+}  // namespace qpath

@@ -1,0 +1,150 @@
+#include "qpath/path/path_constraints.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace qpath {
+
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+// Met to these (the solver gets far closer on a problem it can solve).
+constexpr double kPositionTolerance_m = 1e-6;
+constexpr double kDirectionTolerance_rad = 1e-6;
+
+std::vector<double> components(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+double wrapped(double angle_rad) {
+  return std::remainder(angle_rad, 2.0 * M_PI);
+}
+
+// The arclength in [from, L] where the path passes nearest to point: the nearest sample, then
+// Newton steps on (r(l) - point) . T(l) = 0.
+double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
+  std::size_t best = 0;
+  double best_d2 = INFINITY;
+  for (std::size_t i = 0; i < path.samples.size(); ++i) {
+    if (path.samples[i].l_m < from_m) continue;
+    const double d2 = (path.samples[i].r_N - point).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  const double length = path.length_m();
+  double l = path.samples[best].l_m;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const PathSample s = path.at(l);
+    l = std::clamp(l + (point - s.r_N).dot(s.T()), from_m, length);
+  }
+  return l;
+}
+
+// How far direction t is from the unit direction d, as two components across d (along e1 and
+// e2, a basis perpendicular to d): about the angle in each, so that a heading error and a climb
+// error are separate equations. Pointing backwards (t . d < 0) counts as 2 - |sin| so that it is
+// never met.
+std::vector<double> direction_miss(const Eigen::Vector3d& t, const Eigen::Vector3d& d,
+                                   const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  double a = t.dot(e1), b = t.dot(e2);
+  if (t.dot(d) < 0.0) {
+    const double s = std::max(std::hypot(a, b), 1e-12);
+    a *= (2.0 - s) / s;
+    b *= (2.0 - s) / s;
+  }
+  return {a, b};
+}
+
+// A basis across direction d: e2 the part of "down" across d (north if d is vertical), e1 = e2 x d
+// (to the right of d for a level d).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> across(const Eigen::Vector3d& d) {
+  Eigen::Vector3d e2 = Eigen::Vector3d::UnitZ() - d.z() * d;
+  if (e2.norm() < 1e-6) e2 = Eigen::Vector3d::UnitX() - d.x() * d;
+  e2.normalize();
+  return {e2.cross(d), e2};
+}
+
+std::vector<double> direction_miss(const Eigen::Vector3d& t, const Eigen::Vector3d& d) {
+  const auto [e1, e2] = across(d);
+  return direction_miss(t, d, e1, e2);
+}
+
+}  // namespace
+
+double ConstraintResidual::error() const {
+  double sum = 0.0;
+  for (const double v : values) sum += v * v;
+  return std::sqrt(sum);
+}
+
+std::string ConstraintResidual::text() const {
+  const double scale = angular ? 180.0 / M_PI : 1.0;
+  return fmt::format("residual {:.3g} {} (tolerance {:.3g}){}", error() * scale,
+                     angular ? "deg" : "m", tolerance * scale, met() ? "" : " NOT MET");
+}
+
+std::vector<ConstraintResidual> constraint_residuals(const Script& script, const Path& path) {
+  std::vector<ConstraintResidual> out;
+  if (path.samples.empty()) return out;
+  const PathSample& first = path.samples.front();
+  const PathSample& last = path.samples.back();
+  if (script.closed && script.free_count() > 0) {
+    const double tolerance = std::max(1e-9, kPositionTolerance_m * path.length_m() / 1000.0);
+    out.push_back({"closure position", script.closed_where, components(last.r_N - first.r_N), 3,
+                   tolerance, false, path.length_m()});
+    out.push_back({"closure direction", script.closed_where, direction_miss(last.T(), first.T()), 2,
+                   kDirectionTolerance_rad, true, path.length_m()});
+  }
+  double from = 0.0;
+  for (std::size_t i = 0; i < script.gates.size(); ++i) {
+    const Gate& gate = script.gates[i];
+    const double l = passage(path, gate.position_m, from);
+    from = l;
+    const PathSample s = path.at(l);
+    const Eigen::Vector3d miss = s.r_N - gate.position_m;
+    // Across the path (two equations); the along-track part is zero unless the gate lies beyond
+    // an end of the path, where it says by how much.
+    out.push_back({fmt::format("gate {} position", i + 1),
+                   gate.where,
+                   {miss.dot(s.N1()), miss.dot(s.N2()), miss.dot(s.T())},
+                   2,
+                   gate.tolerance_m,
+                   false,
+                   l});
+    if (gate.direction) {
+      out.push_back({fmt::format("gate {} direction", i + 1), gate.where,
+                     direction_miss(s.T(), *gate.direction), 2, kDirectionTolerance_rad, true, l});
+    }
+  }
+  const EndPose& end = script.end;
+  const Eigen::Vector3d t = last.T();
+  if (end.position_m) {
+    out.push_back({"end position", end.where, components(last.r_N - *end.position_m), 3,
+                   kPositionTolerance_m, false, path.length_m()});
+  }
+  if (end.heading_deg) {
+    out.push_back({"end heading",
+                   end.where,
+                   {wrapped(std::atan2(t.y(), t.x()) - *end.heading_deg * kDegToRad)},
+                   1,
+                   kDirectionTolerance_rad,
+                   true,
+                   path.length_m()});
+  }
+  if (end.climb_deg) {
+    out.push_back({"end climb",
+                   end.where,
+                   {std::asin(std::clamp(-t.z(), -1.0, 1.0)) - *end.climb_deg * kDegToRad},
+                   1,
+                   kDirectionTolerance_rad,
+                   true,
+                   path.length_m()});
+  }
+  return out;
+}
+
+}  // namespace qpath

@@ -1,0 +1,300 @@
+#include "qpath/path/path_generator.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <sys/mman.h>
+
+#include <fmt/format.h>
+
+#include "qpath/path/command_geometry.hpp"
+#include "qpath/path/curvature_filter.hpp"
+#include "qpath/path/frame_integration.hpp"
+
+namespace qpath {
+
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+// Initial frame: heading about down, then climb about the new right axis (no roll).
+Quaterniond start_frame(const StartPose& start) {
+  const Eigen::AngleAxisd heading(start.heading_deg * kDegToRad, Vector3d::UnitZ());
+  const Eigen::AngleAxisd climb(start.climb_deg * kDegToRad, Vector3d::UnitY());
+  return Quaterniond(heading * climb).normalized();
+}
+
+// dr/dl = q o (0,1,0,0) o q* (eq 9), written for a not necessarily unit q as in the paper.
+Vector3d tangent(const Quaterniond& q) {
+  return {q.w() * q.w() + q.x() * q.x() - q.y() * q.y() - q.z() * q.z(),
+          2.0 * (q.x() * q.y() + q.w() * q.z()), 2.0 * (q.x() * q.z() - q.w() * q.y())};
+}
+
+using Cursor = GeneratorState;
+
+// One RK4 step of eq 9 and 10 over ds, with the exact filtered curvature at the start (k0),
+// middle (km) and end (k1) of the step: the frame's stages also give the position's.
+void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
+  Vector3d dr = Vector3d::Zero();
+  c.q_NF = frame_rk4_step(c.q_NF, k0, km, k1, ds, [&dr](const Quaterniond& q, double weight) {
+    dr += weight * tangent(q);
+  });
+  // Compensated (Kahan) summation keeps the rounding of long paths at the level of one step.
+  const Vector3d increment = ds / 6.0 * dr - c.r_rounding;
+  const Vector3d sum = c.r_N + increment;
+  c.r_rounding = (sum - c.r_N) - increment;
+  c.r_N = sum;
+}
+
+PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega,
+                       int command) {
+  // Usually the active filter alone (no transient of another omega_n still running).
+  const bool alone = c.filter.inherited.empty();
+  const Complex ddk = alone ? curvature_second_derivative(c.filter.active, kd.at(s_m), omega)
+                            : c.filter.ddk(kd.at(s_m), omega);
+  const Complex k = alone ? c.filter.active.k : c.filter.k();
+  const Complex dk = alone ? c.filter.active.dk : c.filter.dk();
+  PathSample sample;
+  sample.l_m = c.l_m;
+  sample.r_N = c.r_N;
+  sample.q_NF = c.q_NF;
+  sample.k1 = k.real();
+  sample.k2 = k.imag();
+  sample.dk1 = dk.real();
+  sample.dk2 = dk.imag();
+  sample.ddk1 = ddk.real();
+  sample.ddk2 = ddk.imag();
+  sample.command = command;
+  return sample;
+}
+
+// Walks the segments, integrating in steps that end on the sample grid l = i * step or on a
+// segment boundary, and records a sample at every grid point.
+class Integrator {
+ public:
+  Integrator(const Cursor& start, long long grid_index, double step_m, std::vector<PathSample>& out)
+      : cursor_(start), step_(step_m), out_(out), grid_index_(grid_index) {}
+
+  const Cursor& cursor() const { return cursor_; }
+  long long grid_index() const { return grid_index_; }
+  // Starts the curvature filter in the given state (a settled start).
+  void set_filter(const CurvatureState& k) { cursor_.filter.active = k; }
+  // Switches the filter's natural frequency for the next command (see hand_over).
+  void hand_over(double omega_before, double omega_new) {
+    cursor_.filter = qpath::hand_over(std::move(cursor_.filter), omega_before, omega_new);
+  }
+
+  void run(const Segment& segment, double omega, int command) {
+    const FilterStep half_step(omega, 0.5 * step_);
+    const std::vector<FilterStep> inherited_half_step = inherited_half_steps(cursor_.filter, step_);
+    const SteadyResponse steady(segment.kd, omega);
+    CurvatureState p_start = steady.at(0.0);
+    const double l_begin = cursor_.l_m;
+    const double l_end = l_begin + segment.length_m;
+    double s = 0.0;
+    while (true) {
+      // A grid point on the boundary belongs to the next segment (or to finish()).
+      const bool at_end = cursor_.l_m >= l_end - 1e-9 * step_;
+      if (at_end) break;
+      const bool on_grid = static_cast<double>(grid_index_) * step_ <= cursor_.l_m + 1e-9 * step_;
+      if (on_grid) {
+        out_.push_back(make_sample(cursor_, segment.kd, s, omega, command));
+        ++grid_index_;
+      }
+      const double grid_l = static_cast<double>(grid_index_) * step_;
+      const double next_l = std::min(grid_l, l_end);
+      const double ds = next_l - cursor_.l_m;
+      // From one grid point to the next: the precomputed step (up to rounding, ds = step).
+      const bool regular = on_grid && next_l == grid_l;
+      const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * ds);
+      FilterState& filter = cursor_.filter;
+      const CurvatureState p_middle = steady.at(s + 0.5 * ds);
+      const CurvatureState p_end = steady.at(s + ds);
+      const CurvatureState middle = half.advance(filter.active, p_start, p_middle);
+      const CurvatureState end = half.advance(middle, p_middle, p_end);
+      p_start = p_end;
+      if (filter.inherited.empty()) {
+        frame_step(cursor_, filter.active.k, middle.k, end.k, ds);
+        filter.active = end;
+      } else {
+        // Transients of earlier commands at other omega_n decay alongside (zero input).
+        const Complex k0 = filter.k();
+        filter.active = end;
+        const Complex km = advance_inherited(
+            filter, regular ? inherited_half_step : inherited_half_steps(filter, ds), middle.k);
+        frame_step(cursor_, k0, km, filter.k(), ds);
+      }
+      cursor_.l_m = next_l;
+      s += ds;
+    }
+    last_ = {segment.kd, s, omega, command};
+  }
+
+  // Records the final sample at the very end of the path.
+  void finish() {
+    if (out_.empty() || out_.back().l_m < cursor_.l_m - 1e-9 * step_) {
+      out_.push_back(make_sample(cursor_, last_.kd, last_.s, last_.omega, last_.command));
+    }
+  }
+
+ private:
+  struct Last {
+    DesiredCurvature kd;
+    double s = 0.0, omega = 1.0;
+    int command = 0;
+  };
+  Cursor cursor_;
+  double step_;
+  std::vector<PathSample>& out_;
+  long long grid_index_ = 0;
+  Last last_;
+};
+
+// Asks the kernel to back a large, not yet touched buffer with huge pages and to map it at once:
+// on virtual machines a page fault per 4 KiB can cost more than generating the samples in it.
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::uintptr_t kHugePage = 2u << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHugePage - 1);
+  if (end <= begin) return;
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#ifdef MADV_POPULATE_WRITE
+  // Fault the pages in with one call instead of one fault per page (Linux >= 5.14; a no-op
+  // failure elsewhere).
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#endif
+}
+
+// Arclength that can be known before integrating (straights and turns), for reserving memory.
+// A lower bound of a command's length, known before it is resolved [m]: a turn's or climb's
+// angle at its held curvature plus a ramp, a helix's angle on its cylinder.
+double least_length_m(const Command& command, const Defaults& defaults) {
+  const CommandSettings settings = settings_for(command, defaults);
+  if (const auto* straight = std::get_if<Straight>(&command.kind)) return straight->length_m;
+  if (const auto* turn = std::get_if<Turn>(&command.kind)) {
+    return std::abs(turn->angle_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
+  }
+  if (const auto* climb = std::get_if<Climb>(&command.kind); climb && climb->by_deg) {
+    return std::abs(*climb->by_deg) * kDegToRad / settings.kmax_1pm + settings.ramp_m;
+  }
+  if (const auto* helix = std::get_if<Helix>(&command.kind)) {
+    return std::abs(helix->angle_deg) * kDegToRad * helix->cylinder_radius_m;
+  }
+  return 0.0;
+}
+
+double known_length_m(const Script& script) {
+  double length = 0.0;
+  for (const Command& command : script.commands) length += least_length_m(command, script.defaults);
+  return length;
+}
+
+// The step of a script's path, checked.
+double path_step_m(const Script& script, const GenerateOptions& options) {
+  const double step_m = options.step_m.value_or(script.defaults.step_m);
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) {
+    throw InputError(script.where,
+                     fmt::format("step must be a positive length in m, not {}", step_m));
+  }
+  return step_m;
+}
+
+// Generates script's commands from `first` on into path (which holds those before), from the
+// integrator's state at the start of command `first`.
+void continue_path(const Script& script, const GenerateOptions& options, std::size_t first,
+                   Integrator& integrator, Path& path) {
+  const double step_m = path.step_m;
+  if (options.checkpoints) options.checkpoints->at_command.resize(first);
+  for (std::size_t i = first; i < script.commands.size(); ++i) {
+    const Command& command = script.commands[i];
+    const Cursor& at = integrator.cursor();
+    if (options.checkpoints) {
+      options.checkpoints->at_command.push_back({at, integrator.grid_index()});
+    }
+    CommandStart command_start;
+    command_start.state = {at.q_NF, at.filter};
+    command_start.omega_before_1pm =
+        path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
+    command_start.l_m = at.l_m;
+    command_start.settled_start = i == 0 && script.start.settled;
+    command_start.step_scale = options.resolve_step_scale;
+    const auto refuse_beyond = [&](double l_end) {
+      const double samples_needed = l_end / step_m + 2.0;
+      if (samples_needed > static_cast<double>(options.max_samples)) {
+        throw InputError(command.where,
+                         fmt::format("the path would need {:.4g} samples at step {} m, more than "
+                                     "the limit of {}; expected a larger step_m or a shorter path",
+                                     samples_needed, step_m, options.max_samples));
+      }
+    };
+    refuse_beyond(at.l_m + least_length_m(command, script.defaults));  // before solving it
+    const ResolvedCommand resolved =
+        options.cache ? options.cache->resolve(command, script.defaults, command_start)
+                      : resolve_command(command, script.defaults, command_start);
+    const double l_end = at.l_m + resolved.length_m();
+    refuse_beyond(l_end);
+    path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
+                             resolved.omega_n_1pm, command.where, resolved.turn_rad});
+    integrator.hand_over(command_start.omega_before_1pm, resolved.omega_n_1pm);
+    if (resolved.settled_state) integrator.set_filter(*resolved.settled_state);
+    for (const Segment& segment : resolved.segments) {
+      integrator.run(segment, resolved.omega_n_1pm, static_cast<int>(i));
+    }
+  }
+  integrator.finish();
+}
+
+// An empty path of the script, its samples reserved for the length known beforehand.
+Path empty_path(const Script& script, double step_m, const GenerateOptions& options) {
+  Path path;
+  path.name = script.name;
+  path.closed = script.closed;
+  path.step_m = step_m;
+  const double known_samples = known_length_m(script) / step_m + 2.0;
+  if (known_samples <= static_cast<double>(options.max_samples)) {
+    path.samples.reserve(static_cast<std::size_t>(known_samples));
+    advise_huge_pages(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
+  }
+  return path;
+}
+
+}  // namespace
+
+Path generate_path(const Script& script, const GenerateOptions& options) {
+  const double step_m = path_step_m(script, options);
+  Path path = empty_path(script, step_m, options);
+  Cursor start;
+  start.r_N = script.start.position_m;
+  start.q_NF = start_frame(script.start);
+  Integrator integrator(start, 0, step_m, path.samples);
+  continue_path(script, options, 0, integrator, path);
+  return path;
+}
+
+Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
+                        const PathCheckpoints& base_checkpoints, std::size_t from) {
+  if (from == 0 || from >= script.commands.size() || from >= base_checkpoints.at_command.size() ||
+      from >= base.commands.size()) {
+    return generate_path(script, options);
+  }
+  const double step_m = path_step_m(script, options);
+  Path path = empty_path(script, step_m, options);
+  const PathCheckpoints::At& at = base_checkpoints.at_command[from];
+  const auto before = base.samples.begin() + static_cast<std::ptrdiff_t>(at.grid_index);
+  path.samples.insert(path.samples.end(), base.samples.begin(), before);
+  path.commands.assign(base.commands.begin(),
+                       base.commands.begin() + static_cast<std::ptrdiff_t>(from));
+  if (options.checkpoints) {
+    options.checkpoints->at_command.assign(
+        base_checkpoints.at_command.begin(),
+        base_checkpoints.at_command.begin() + static_cast<std::ptrdiff_t>(from));
+  }
+  Integrator integrator(at.state, at.grid_index, step_m, path.samples);
+  continue_path(script, options, from, integrator, path);
+  return path;
+}
+
+}  // namespace qpath

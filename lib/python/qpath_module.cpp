@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "qpath/feasibility/curvature_fit.hpp"
@@ -95,15 +96,37 @@ py::dict sim_sample(const sim::SimSample& s) {
   return d;
 }
 
+using Vector = std::array<double, 3>;
+// A gust as Python gives it: (start_s, duration_s, (x, y, z) amplitude in N [m/s]).
+using GustTuple = std::tuple<double, double, Vector>;
+
+// The wind of the keyword arguments: steady, 1 - cos gusts, turbulence of sigma [m/s] (0: none)
+// with its seed.
+sim::WindConfig wind_config(const Vector& wind_N_mps, const std::vector<GustTuple>& gusts,
+                            double turbulence_sigma_mps, std::uint64_t seed) {
+  sim::WindConfig w;
+  w.constant_N_mps = Eigen::Vector3d(wind_N_mps[0], wind_N_mps[1], wind_N_mps[2]);
+  for (const auto& [start, duration, a] : gusts) {
+    w.gusts.push_back({start, duration, Eigen::Vector3d(a[0], a[1], a[2])});
+  }
+  if (turbulence_sigma_mps > 0.0) {
+    sim::Turbulence t;
+    t.sigma_mps = turbulence_sigma_mps;
+    t.seed = seed;
+    w.turbulence = t;
+  }
+  return w;
+}
+
 // The simulation settings of the keyword arguments simulate() and Simulator() share.
 sim::SimConfig sim_config(double speed_mps, bool pch, std::optional<double> duration_s, int laps,
-                          const std::array<double, 3>& wind_N_mps, double log_rate_hz) {
+                          const sim::WindConfig& wind, double log_rate_hz) {
   sim::SimConfig c;
   c.speed = sim::ConstantSpeed{speed_mps};
   c.pch = pch;
   c.duration_s = duration_s;
   c.laps = laps;
-  c.wind.constant_N_mps = Eigen::Vector3d(wind_N_mps[0], wind_N_mps[1], wind_N_mps[2]);
+  c.wind = wind;
   c.log_rate_hz = log_rate_hz;
   return c;
 }
@@ -217,10 +240,12 @@ PYBIND11_MODULE(qpath, m) {
   m.def(
       "simulate",
       [](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
-         std::optional<double> duration_s, int laps, std::array<double, 3> wind_N_mps,
+         std::optional<double> duration_s, int laps, Vector wind_N_mps,
+         std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
          double log_rate_hz) {
         const sim::SimConfig config =
-            sim_config(speed_mps, pch, duration_s, laps, wind_N_mps, log_rate_hz);
+            sim_config(speed_mps, pch, duration_s, laps,
+                       wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), log_rate_hz);
         std::vector<SimLogRow> rows;
         const sim::SimSummary s =
             sim::simulate(path, vehicle, config,
@@ -229,23 +254,29 @@ PYBIND11_MODULE(qpath, m) {
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
-      py::arg("wind_N_mps") = std::array<double, 3>{0.0, 0.0, 0.0}, py::arg("log_rate_hz") = 100.0,
+      py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
+      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("log_rate_hz") = 100.0,
       "Flies the path in closed loop (as pathsim): (summary, log), the log as numpy arrays by "
-      "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...).");
+      "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). Wind: steady wind_N_mps, gusts "
+      "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded.");
 
   py::class_<sim::Simulator>(m, "Simulator",
                              "The closed loop one plant step (1 ms) at a time: step() until it "
                              "returns False; sample and summary between steps.")
       .def(py::init([](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
-                       std::optional<double> duration_s, int laps,
-                       std::array<double, 3> wind_N_mps) {
+                       std::optional<double> duration_s, int laps, Vector wind_N_mps,
+                       std::vector<GustTuple> gusts, double turbulence_sigma_mps,
+                       std::uint64_t seed) {
              return std::make_unique<sim::Simulator>(
-                 path, vehicle, sim_config(speed_mps, pch, duration_s, laps, wind_N_mps, 100.0));
+                 path, vehicle,
+                 sim_config(speed_mps, pch, duration_s, laps,
+                            wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), 100.0));
            }),
            py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
            py::arg("duration_s") = py::none(), py::arg("laps") = 1,
-           py::arg("wind_N_mps") = std::array<double, 3>{0.0, 0.0, 0.0},
-           py::keep_alive<1, 2>())  // the simulator holds on to the path
+           py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0},
+           py::arg("gusts") = std::vector<GustTuple>{}, py::arg("turbulence_sigma_mps") = 0.0,
+           py::arg("seed") = 1, py::keep_alive<1, 2>())  // the simulator holds on to the path
       .def("reset", &sim::Simulator::reset, "Back to the start (hover at r(0)).")
       .def("step", &sim::Simulator::step,
            "Evaluates the current plant step and integrates to the next; False once over.")
@@ -254,5 +285,19 @@ PYBIND11_MODULE(qpath, m) {
           "The step evaluated last, by sim CSV column.")
       .def_property_readonly(
           "summary", [](const sim::Simulator& s) { return sim_summary(s.summary()); },
-          "The flight's figures so far.");
+          "The flight's figures so far.")
+      .def_property_readonly(
+          "state",
+          [](const sim::Simulator& s) {
+            const sim::PlantState& x = s.state();
+            py::dict d;
+            d["r_N_m"] = Vector{x.r_N.x(), x.r_N.y(), x.r_N.z()};
+            d["v_N_mps"] = Vector{x.v_N.x(), x.v_N.y(), x.v_N.z()};
+            d["q_NB"] = std::array<double, 4>{x.q_NB.w(), x.q_NB.x(), x.q_NB.y(), x.q_NB.z()};
+            d["omega_B_radps"] = Vector{x.omega_B.x(), x.omega_B.y(), x.omega_B.z()};
+            d["delta_T"] = x.delta_T;
+            return d;
+          },
+          "The plant's state at the next step: r_N_m, v_N_mps, q_NB (w, x, y, z), omega_B_radps, "
+          "delta_T.");
 }

@@ -105,3 +105,35 @@ def test_pch_keeps_the_race_track_at_12_mps(race_track):
     assert on["max_cross_track_m"] == pytest.approx(0.4523, abs=1e-3)
     assert off["max_cross_track_m"] > 10.0
     assert np.max(log["cross_track_m"]) == on["max_cross_track_m"]
+
+
+def test_wind_gusts_and_turbulence_reach_the_flight(race_track):
+    vehicle = qpath.load_vehicle()
+    calm, _ = qpath.simulate(race_track, vehicle, speed_mps=8.0, duration_s=6.0)
+    blown, gusty = qpath.simulate(race_track, vehicle, speed_mps=8.0, duration_s=6.0,
+                                  wind_N_mps=(0.0, 2.0, 0.0), gusts=[(1.0, 2.0, (0.0, 4.0, 0.0))])
+    assert blown["max_cross_track_m"] > 2.0 * calm["max_cross_track_m"]
+    # 1 - cos gust: at its middle (2 s) the air moves at the steady 2 m/s plus its full 4 m/s.
+    middle = np.argmin(np.abs(gusty["t_s"] - 2.0))
+    assert gusty["wind_y_mps"][middle] == pytest.approx(6.0, abs=1e-9)
+    a, log_a = qpath.simulate(race_track, vehicle, speed_mps=8.0, duration_s=3.0,
+                              turbulence_sigma_mps=1.0, seed=3)
+    b, log_b = qpath.simulate(race_track, vehicle, speed_mps=8.0, duration_s=3.0,
+                              turbulence_sigma_mps=1.0, seed=3)
+    c, _ = qpath.simulate(race_track, vehicle, speed_mps=8.0, duration_s=3.0,
+                          turbulence_sigma_mps=1.0, seed=4)
+    assert np.array_equal(log_a["wind_x_mps"], log_b["wind_x_mps"]) and a == b  # seeded
+    assert a["max_cross_track_m"] != c["max_cross_track_m"]
+
+
+def test_simulator_state_is_the_plant_after_the_step(race_track):
+    vehicle = qpath.load_vehicle()
+    sim = qpath.Simulator(race_track, vehicle, speed_mps=6.0, duration_s=1.0)
+    assert sim.step()
+    x = sim.state
+    assert len(x["q_NB"]) == 4 and abs(np.linalg.norm(x["q_NB"]) - 1.0) < 1e-12
+    while sim.step():
+        pass
+    # The last step evaluated is t = 1 s, and it is not integrated past: state == sample.
+    assert sim.sample["t_s"] == pytest.approx(1.0)
+    assert sim.state["r_N_m"][0] == sim.sample["x_m"]

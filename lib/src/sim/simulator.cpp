@@ -376,6 +376,10 @@ bool Simulator::step() {
   return true;
 }
 
+const PlantState& Simulator::state() const {
+  return loop_->x.plant;
+}
+
 SimSummary Simulator::summary() const {
   const Loop& m = *loop_;
   SimSummary summary;

@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "qpath/path/path.hpp"
+#include "qpath/sim/plant.hpp"
 #include "qpath/sim/reference_model.hpp"
 #include "qpath/sim/speed_schedule.hpp"
 #include "qpath/sim/wind.hpp"
@@ -136,6 +137,8 @@ class Simulator {
   bool on_log_step() const { return on_log_step_; }
   //! The flight's figures so far (final once step() returned false).
   SimSummary summary() const;
+  //! The plant's continuous state at the next step to evaluate (after the last integration).
+  const PlantState& state() const;
 
  private:
   struct Loop;  // the parts and their state, wired in simulator.cpp

@@ -30,11 +30,13 @@ target_include_directories(qpath
 target_link_libraries(qpath
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp Ceres::ceres ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
-# libqpath.so.0 -> libqpath.so.0.1.0; calls inside the library need not go through the PLT.
+# libqpath.so.0 -> libqpath.so.0.1.0; calls inside the library bind inside it (no PLT, no
+# interposition), as fast as the static library's.
 set_target_properties(qpath PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                        EXPORT_NAME qpath)
 if(BUILD_SHARED_LIBS)
   target_compile_options(qpath PRIVATE -fno-semantic-interposition)
+  target_link_options(qpath PRIVATE -Wl,-Bsymbolic-functions)
 endif()
 
 # Each module lists its own sources (one file per module, so that work on modules stays apart).

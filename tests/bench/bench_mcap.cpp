@@ -143,7 +143,7 @@ void BM_RawMcapWriter(benchmark::State& state) {
   qpath::JsonWriter json;
   for (std::size_t i = 0; i < path.samples.size(); i += 10) {
     json.clear();
-    qpath::write_path_sample_json(json, path.samples[i]);
+    qpath::write_path_sample(json, path.samples[i]);
     messages.emplace_back(json.view());
   }
   std::uint64_t data_bytes = 0;

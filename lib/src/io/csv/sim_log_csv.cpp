@@ -1,5 +1,9 @@
 #include "qpath/io/csv/sim_log_csv.hpp"
 
+#include <algorithm>
+
+#include "qpath/source_location.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -66,6 +70,12 @@ constexpr double kMaxRounded = 9e12;  // |v| * kScale stays well inside int64
 
 const std::array<std::string_view, kSimLogColumnCount>& sim_log_columns() {
   return kColumns;
+}
+
+std::size_t sim_log_column(std::string_view name) {
+  const auto it = std::find(kColumns.begin(), kColumns.end(), name);
+  if (it == kColumns.end()) throw InputError(fmt::format("sim log: no column '{}'", name));
+  return static_cast<std::size_t>(it - kColumns.begin());
 }
 
 SimLogRow sim_log_row(const sim::SimSample& s) {

@@ -12,7 +12,7 @@ constexpr std::string_view kRequirementsTopic = "/check/requirements";
 constexpr std::string_view kRequirementSchema = "qpath.Requirement";
 constexpr std::string_view kRos2RequirementSchema = "qpath_msgs/msg/Requirement";
 
-void write_requirement_json(JsonWriter& json, const Requirement& r) {
+void write_requirement(JsonWriter& json, const Requirement& r) {
   json.begin_object();
   json.number("l_m", r.l_m).integer("command", r.command).number("speed_mps", r.speed_mps);
   json.number("accel_mps2", r.accel_mps2).number("delta_T", r.delta_T);
@@ -25,7 +25,7 @@ void write_requirement_json(JsonWriter& json, const Requirement& r) {
 }
 
 // In the order of requirement_ros2msg().
-void write_requirement_cdr(CdrWriter& w, const Requirement& r) {
+void write_requirement(CdrWriter& w, const Requirement& r) {
   w.f64(r.l_m);
   w.i32(r.command);
   for (double v : {r.speed_mps, r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps}) {
@@ -80,19 +80,9 @@ McapStatistics write_requirements_mcap(const Path& path, const CheckReport& repo
                                     requirement_ros2msg};
   const std::uint16_t requirements = channels.add(kRequirementsTopic, schema);
   write_path_scene(channels, path);
-  JsonWriter json;
-  CdrWriter cdr;
   for (const Requirement& r : report.samples) {
-    const std::uint64_t t = path_log_time_ns(r.l_m);
-    if (options.message_encoding == MessageEncoding::cdr) {
-      cdr.clear();
-      write_requirement_cdr(cdr, r);
-      mcap.write_message(requirements, t, cdr.bytes());
-    } else {
-      json.clear();
-      write_requirement_json(json, r);
-      mcap.write_message(requirements, t, json.view());
-    }
+    channels.write(requirements, path_log_time_ns(r.l_m),
+                   [&r](auto& w) { write_requirement(w, r); });
   }
   mcap.finish();
   return mcap.statistics();

@@ -20,4 +20,16 @@ std::vector<Eigen::Vector3d> FlownTrack::line_to(const Eigen::Vector3d& newest) 
   return line;
 }
 
+foxglove::SceneEntity track_scene_entity(const FlownTrack& track, const Eigen::Vector3d& newest,
+                                         std::uint64_t timestamp_ns) {
+  foxglove::SceneEntity entity;
+  entity.timestamp_ns = timestamp_ns;
+  entity.id = "track";
+  foxglove::Line line;
+  line.color = {1.0, 0.45, 0.0, 1.0};
+  line.points = track.line_to(newest);
+  entity.lines.push_back(std::move(line));
+  return entity;
+}
+
 }  // namespace qpath

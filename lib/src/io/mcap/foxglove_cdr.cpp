@@ -121,4 +121,8 @@ ros2::StampedTransform ned_in_enu(std::uint64_t timestamp_ns) {
   return t;
 }
 
+void write_ned_in_enu(CdrWriter& w, std::uint64_t timestamp_ns) {
+  ros2::write_tf_message(w, {ned_in_enu(timestamp_ns)});
+}
+
 }  // namespace qpath::foxglove

@@ -17,41 +17,19 @@ std::uint16_t LogChannels::add(std::string_view topic, const ChannelSchema& sche
 
 void LogChannels::write_scene(std::uint16_t channel, std::uint64_t t_ns,
                               const std::vector<foxglove::SceneEntity>& entities) {
-  if (encoding_ == MessageEncoding::cdr) {
-    cdr_.clear();
-    foxglove::write_scene_update(cdr_, entities);
-    mcap_.write_message(channel, t_ns, cdr_.bytes());
-  } else {
-    json_.clear();
-    foxglove::write_scene_update(json_, entities);
-    mcap_.write_message(channel, t_ns, json_.view());
-  }
+  write(channel, t_ns, [&](auto& w) { foxglove::write_scene_update(w, entities); });
 }
 
 void LogChannels::write_ned_in_enu(std::uint16_t channel, std::uint64_t t_ns) {
-  if (encoding_ == MessageEncoding::cdr) {
-    cdr_.clear();
-    ros2::write_tf_message(cdr_, {foxglove::ned_in_enu(t_ns)});
-    mcap_.write_message(channel, t_ns, cdr_.bytes());
-  } else {
-    json_.clear();
-    foxglove::write_ned_in_enu(json_, t_ns);
-    mcap_.write_message(channel, t_ns, json_.view());
-  }
+  write(channel, t_ns, [&](auto& w) { foxglove::write_ned_in_enu(w, t_ns); });
 }
 
 void LogChannels::write_pose(std::uint16_t channel, std::uint64_t t_ns,
                              const Eigen::Vector3d& position,
                              const Eigen::Quaterniond& orientation) {
-  if (encoding_ == MessageEncoding::cdr) {
-    cdr_.clear();
-    foxglove::write_pose_in_frame(cdr_, t_ns, foxglove::kNedFrame, position, orientation);
-    mcap_.write_message(channel, t_ns, cdr_.bytes());
-  } else {
-    json_.clear();
-    foxglove::write_pose_in_frame(json_, t_ns, foxglove::kNedFrame, position, orientation);
-    mcap_.write_message(channel, t_ns, json_.view());
-  }
+  write(channel, t_ns, [&](auto& w) {
+    foxglove::write_pose_in_frame(w, t_ns, foxglove::kNedFrame, position, orientation);
+  });
 }
 
 const ChannelSchema& scene_schema() {

@@ -71,13 +71,13 @@ std::string path_sample_ros2msg() {
   return ros2::flat_definition(fields);
 }
 
-void write_path_sample_cdr(CdrWriter& w, const PathSample& s) {
+void write_path_sample(CdrWriter& w, const PathSample& s) {
   const std::array<double, kPathColumnCount> row = path_row(s);
   for (std::size_t i = 0; i + 1 < row.size(); ++i) w.f64(row[i]);
   w.i32(s.command);
 }
 
-void write_path_sample_json(JsonWriter& w, const PathSample& s) {
+void write_path_sample(JsonWriter& w, const PathSample& s) {
   const auto& columns = path_columns();
   const std::array<double, kPathColumnCount> row = path_row(s);
   w.begin_object();
@@ -114,28 +114,17 @@ std::uint16_t write_path_scene(LogChannels& channels, const Path& path) {
 McapStatistics write_path_mcap(const Path& path, OutputFile& out, const McapOptions& options) {
   McapWriter mcap(out, options);
   LogChannels channels(mcap, options.message_encoding);
-  const bool cdr = options.message_encoding == MessageEncoding::cdr;
   static const ChannelSchema sample_schema{kPathSampleSchema, path_sample_schema,
                                            kRos2PathSampleSchema, path_sample_ros2msg};
   const std::uint16_t samples = channels.add(kPathSamplesTopic, sample_schema);
   const std::uint16_t pose = channels.add(kPathPoseTopic, pose_schema());
   write_path_scene(channels, path);
 
-  JsonWriter json;
-  CdrWriter cdr_sample;
   const std::size_t stride = path_pose_stride(path);
   for (std::size_t i = 0; i < path.samples.size(); ++i) {
     const PathSample& s = path.samples[i];
     const std::uint64_t t = path_log_time_ns(s.l_m);
-    if (cdr) {
-      cdr_sample.clear();
-      write_path_sample_cdr(cdr_sample, s);
-      mcap.write_message(samples, t, cdr_sample.bytes());
-    } else {
-      json.clear();
-      write_path_sample_json(json, s);
-      mcap.write_message(samples, t, json.view());
-    }
+    channels.write(samples, t, [&s](auto& w) { write_path_sample(w, s); });
     if (i % stride == 0 || i + 1 == path.samples.size()) {
       channels.write_pose(pose, t, s.r_N, s.q_NF);
     }

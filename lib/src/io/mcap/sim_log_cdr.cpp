@@ -14,21 +14,12 @@ namespace qpath {
 
 namespace {
 
-const foxglove::Color kTrackColor{1.0, 0.45, 0.0, 1.0};
-
 // "qpath.SimVehicle" -> "qpath_msgs/SimVehicle"; the group's field in SimLog: "vehicle".
 std::string ros2_type(std::string_view json_schema) {
   return "qpath_msgs/" + std::string(json_schema.substr(json_schema.find('.') + 1));
 }
 std::string group_name(std::string_view topic) {
   return std::string(topic.substr(topic.rfind('/') + 1));
-}
-
-std::size_t column_index(std::string_view name) {
-  const auto& columns = sim_log_columns();
-  const auto it = std::find(columns.begin(), columns.end(), name);
-  if (it == columns.end()) throw InputError(fmt::format("sim log: no column '{}'", name));
-  return static_cast<std::size_t>(it - columns.begin());
 }
 
 // The rates group carries the commands; the measured rates are the vehicle's (the JSON log's
@@ -120,11 +111,11 @@ std::string sim_log_ros2msg() {
 
 SimLogCdrWriter::SimLogCdrWriter(OutputFile& out, const Path& path, const McapOptions& options)
     : path_(path), mcap_(out, options) {
-  columns_.push_back({column_index("t_s"), sim_log_cdr_field_type("t_s"), 0});
+  columns_.push_back({sim_log_column("t_s"), sim_log_cdr_field_type("t_s"), 0});
   for (const SimLogTopic& topic : sim_log_topics()) {
     for (std::string_view name : topic.fields) {
       if (in_cdr_log(topic, name)) {
-        columns_.push_back({column_index(name), sim_log_cdr_field_type(name), 0});
+        columns_.push_back({sim_log_column(name), sim_log_cdr_field_type(name), 0});
       }
     }
   }
@@ -176,13 +167,7 @@ void SimLogCdrWriter::finish() {
   std::vector<foxglove::SceneEntity> entities = {path_scene_entity(path_)};
   for (Eigen::Vector3d& p : entities.front().lines.front().points) p = quantized(p);
   if (last_position_) {
-    foxglove::SceneEntity track;
-    track.id = "track";
-    foxglove::Line line;
-    line.color = kTrackColor;
-    line.points = track_.line_to(*last_position_);
-    track.lines.push_back(std::move(line));
-    entities.push_back(std::move(track));
+    entities.push_back(track_scene_entity(track_, *last_position_, 0));
   }
   cdr_.clear();
   foxglove::write_scene_update(cdr_, entities);

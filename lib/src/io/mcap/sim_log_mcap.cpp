@@ -15,18 +15,10 @@ namespace qpath {
 namespace {
 
 constexpr std::uint64_t kTrackUpdateNs = 1'000'000'000u;
-const foxglove::Color kTrackColor{1.0, 0.45, 0.0, 1.0};
 
 // Columns whose values are whole numbers (schema type integer).
 bool integer_column(std::string_view name) {
   return name == "lap" || name == "saturated";
-}
-
-std::size_t column_index(std::string_view name) {
-  const auto& columns = sim_log_columns();
-  const auto it = std::find(columns.begin(), columns.end(), name);
-  if (it == columns.end()) throw InputError(fmt::format("sim log: no column '{}'", name));
-  return static_cast<std::size_t>(it - columns.begin());
 }
 
 // Positions and orientations rounded as the CSV rounds them: the same numbers, and short JSON.
@@ -76,7 +68,7 @@ SimLogMcapWriter::SimLogMcapWriter(OutputFile& out, const Path& path, const Mcap
     std::vector<JsonSchemaField> fields;
     for (std::string_view name : t.fields) {
       flat.prefixes.push_back(fmt::format("{}\"{}\":", flat.columns.empty() ? '{' : ',', name));
-      flat.columns.push_back(column_index(name));
+      flat.columns.push_back(sim_log_column(name));
       fields.push_back(
           {std::string(name), integer_column(name) ? JsonType::integer : JsonType::number, ""});
     }
@@ -149,15 +141,8 @@ void SimLogMcapWriter::finish() {
 }
 
 void SimLogMcapWriter::write_track_update(std::uint64_t t_ns, const Eigen::Vector3d& position) {
-  foxglove::SceneEntity track;
-  track.timestamp_ns = t_ns;
-  track.id = "track";
-  foxglove::Line line;
-  line.color = kTrackColor;
-  line.points = track_.line_to(position);
-  track.lines.push_back(std::move(line));
   json_.clear();
-  foxglove::write_scene_update(json_, {track});
+  foxglove::write_scene_update(json_, {track_scene_entity(track_, position, t_ns)});
   mcap_.write_message(scene_, t_ns, json_.view());
   // Again with every update, so that a viewer that seeks finds "ned" within a second.
   json_.clear();

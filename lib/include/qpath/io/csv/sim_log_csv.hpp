@@ -47,6 +47,9 @@ using SimLogRow = std::array<double, kSimLogColumnCount>;
 //! The column names, in order (the CSV header; the field names of the MCAP topics).
 const std::array<std::string_view, kSimLogColumnCount>& sim_log_columns();
 
+//! The index of a column in sim_log_columns(); throws InputError for an unknown name.
+std::size_t sim_log_column(std::string_view name);
+
 //! The values of one sample in column order (lap and saturated as 0, 1, ...).
 SimLogRow sim_log_row(const sim::SimSample& sample);
 

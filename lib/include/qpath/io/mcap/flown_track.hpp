@@ -5,9 +5,12 @@
 // doubled, so that a long flight keeps its whole shape in at most that many points.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "qpath/io/mcap/foxglove.hpp"
 
 namespace qpath {
 
@@ -27,5 +30,10 @@ class FlownTrack {
   std::vector<Eigen::Vector3d> points_;
   double spacing_m_ = kSimTrackSpacing_m;
 };
+
+//! The track as the scene entity "track": an orange line strip in "ned" through its points and
+//! `newest`, at log time timestamp_ns.
+foxglove::SceneEntity track_scene_entity(const FlownTrack& track, const Eigen::Vector3d& newest,
+                                         std::uint64_t timestamp_ns);
 
 }  // namespace qpath

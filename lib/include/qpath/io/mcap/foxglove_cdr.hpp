@@ -36,4 +36,8 @@ void write_pose_in_frame(CdrWriter& w, std::uint64_t timestamp_ns, std::string_v
 //! The fixed transform of "ned" (child) in "enu" (parent) at t, for a tf2_msgs/TFMessage.
 ros2::StampedTransform ned_in_enu(std::uint64_t timestamp_ns);
 
+//! Writes a tf2_msgs/msg/TFMessage holding ned_in_enu(t) alone (the CDR twin of the JSON
+//! write_ned_in_enu).
+void write_ned_in_enu(CdrWriter& w, std::uint64_t timestamp_ns);
+
 }  // namespace qpath::foxglove

@@ -49,6 +49,21 @@ class LogChannels {
   void write_pose(std::uint16_t channel, std::uint64_t t_ns, const Eigen::Vector3d& position,
                   const Eigen::Quaterniond& orientation);
 
+  //! Writes one message on channel at t: write(w) fills the writer of the file's encoding (it
+  //! takes a CdrWriter& or a JsonWriter&, e.g. a generic lambda over overloads).
+  template <class Write>
+  void write(std::uint16_t channel, std::uint64_t t_ns, const Write& write_message) {
+    if (encoding_ == MessageEncoding::cdr) {
+      cdr_.clear();
+      write_message(cdr_);
+      mcap_.write_message(channel, t_ns, cdr_.bytes());
+    } else {
+      json_.clear();
+      write_message(json_);
+      mcap_.write_message(channel, t_ns, json_.view());
+    }
+  }
+
  private:
   McapWriter& mcap_;
   MessageEncoding encoding_;

@@ -47,10 +47,10 @@ std::string path_sample_schema();
 std::string path_sample_ros2msg();
 
 //! Writes one sample as a qpath_msgs/msg/PathSample (CDR; the numbers of its CSV row).
-void write_path_sample_cdr(CdrWriter& w, const PathSample& s);
+void write_path_sample(CdrWriter& w, const PathSample& s);
 
 //! Writes one sample as a qpath.PathSample JSON object (same numbers as its CSV row).
-void write_path_sample_json(JsonWriter& w, const PathSample& s);
+void write_path_sample(JsonWriter& w, const PathSample& s);
 
 //! The path as a scene entity: a line strip through its positions in "ned", at log time 0.
 foxglove::SceneEntity path_scene_entity(const Path& path, std::string id = "path",

@@ -10,6 +10,7 @@
 #                the profile -> race_track_profile.csv, _trajectory.csv and .mcap (a ROS 2
 #                bag), race_track.plan, race_track_flight_profile.csv
 #   5. plots (PNG and SVG) of all of it                  -> plots/
+#   6. the same flight from Python (module qpath, matplotlib) -> plots/race_track_python.png
 # into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
 # summary.txt.
 set -euo pipefail
@@ -68,6 +69,12 @@ say "plots"
   "race track, 12 m/s commanded, hummingbird" "$out/race_track_flight_nopch.csv" "PCH" "no PCH"
 "$plot" trajectory "$out/race_track_trajectory.csv" "$out/plots/race_track" \
   "race track from hover, jerk <= 4 m/s^3, hummingbird"
+
+if ls "$top"/build/lib/python/qpath*.so >/dev/null 2>&1; then
+  say "python: compile, check, fly and plot from the module qpath"
+  PYTHONPATH="$top/build/lib/python" MPLBACKEND=Agg /usr/bin/python3 \
+    "$top/share/python/fly_race_track.py" "$out/plots" 2>&1 | tee -a "$summary" >&2
+fi
 
 say "wrote $(cd "$out" && pwd):"
 (cd "$out" && ls -1 . plots) | tee -a "$summary" >&2

@@ -257,6 +257,24 @@ double column_value(const sim::SimSample& s, std::string_view column) {
   return sim_log_row(s).at(i);
 }
 
+// Flies the short flight logging it with Writer into file; returns its samples and notes the
+// chunk count in e.
+template <class Writer>
+std::vector<sim::SimSample> fly_short_flight(const std::string& file, const Path& path,
+                                             const McapOptions& options, Expectation& e) {
+  std::vector<sim::SimSample> samples;
+  OutputFile out(file);
+  Writer log(out, path, options);
+  sim::simulate(path, Vehicle{}, short_flight(), [&](const sim::SimSample& s) {
+    samples.push_back(s);
+    log.write(s);
+  });
+  log.finish();
+  out.commit();
+  e.min_chunks = log.statistics().chunk_count;
+  return samples;
+}
+
 // The JSON log of the short flight (--encoding json).
 void sim_flight(const std::string& dir, const Path& path, McapCompression compression) {
   Expectation e;
@@ -266,19 +284,8 @@ void sim_flight(const std::string& dir, const Path& path, McapCompression compre
   options.compression = compression;
   options.chunk_size_bytes = 64 * 1024;
   options.message_encoding = MessageEncoding::json;
-  const sim::SimConfig config = short_flight();
-  std::vector<sim::SimSample> samples;
-  {
-    OutputFile out(dir + "/" + e.file);
-    SimLogMcapWriter log(out, path, options);
-    sim::simulate(path, Vehicle{}, config, [&](const sim::SimSample& s) {
-      samples.push_back(s);
-      log.write(s);
-    });
-    log.finish();
-    out.commit();
-    e.min_chunks = log.statistics().chunk_count;
-  }
+  const std::vector<sim::SimSample> samples =
+      fly_short_flight<SimLogMcapWriter>(dir + "/" + e.file, path, options, e);
   const std::uint64_t n = samples.size();
   const std::uint64_t updates = 4;  // track at 1, 2, 3 s and at the last row (3.5 s)
   for (const SimLogTopic& t : sim_log_topics()) {
@@ -344,18 +351,8 @@ void sim_flight_cdr(const std::string& dir, const Path& path, McapCompression co
   McapOptions options;
   options.compression = compression;
   options.chunk_size_bytes = 64 * 1024;
-  std::vector<sim::SimSample> samples;
-  {
-    OutputFile out(dir + "/" + e.file);
-    SimLogCdrWriter log(out, path, options);
-    sim::simulate(path, Vehicle{}, short_flight(), [&](const sim::SimSample& s) {
-      samples.push_back(s);
-      log.write(s);
-    });
-    log.finish();
-    out.commit();
-    e.min_chunks = log.statistics().chunk_count;
-  }
+  const std::vector<sim::SimSample> samples =
+      fly_short_flight<SimLogCdrWriter>(dir + "/" + e.file, path, options, e);
   const std::uint64_t n = samples.size();
   // Transforms: at the first row at or after every 100 ms, and at the last row.
   std::uint64_t transforms = 0, next_ns = 0;

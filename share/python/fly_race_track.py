@@ -48,7 +48,7 @@ top.plot(log["y_m"], log["x_m"], label="PCH")
 top.plot(log_off["y_m"], log_off["x_m"], label="no PCH")
 top.set(xlabel="east [m]", ylabel="north [m]", title="race track at 12 m/s, from above")
 top.set_aspect("equal")
-top.legend(loc="center")
+top.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0))  # beside the track, not on it
 cross.plot(log["t_s"], log["cross_track_m"], label="PCH")
 cross.plot(log_off["t_s"], log_off["cross_track_m"], label="no PCH")
 cross.set(xlabel="t [s]", ylabel="cross-track [m]")

@@ -223,6 +223,67 @@ TEST_CASE("solve_path: constraints no free value can move are reported as such")
   CHECK_THAT(qpath::format_solve_report(r), Catch::Contains("do not move the residuals"));
 }
 
+TEST_CASE("residual_component_count: the size of constraint_residuals, known without a path") {
+  const std::string yaml =
+      "closed: true\n"
+      "commands:\n"
+      "  - straight: {length_m: {free: [5, 50], start: 20}}\n"
+      "  - turn: {angle_deg: 90}\n"
+      "  - straight: {length_m: 10}\n"
+      "gates:\n"
+      "  - {position_m: [10, 0, 0]}\n"
+      "  - {position_m: [30, 10, 0], heading_deg: 90}\n"
+      "end: {position_m: [30, 20, 0], heading_deg: 90, climb_deg: 0}\n";
+  std::vector<qpath::Script> scripts = {qpath::parse_script(yaml, "all.yaml"),
+                                        script_file("paths/gate_course.yaml"),
+                                        script_file("paths/figure_eight_free.yaml"),
+                                        script_file("paths/race_track.yaml")};
+  for (const qpath::Script& script : scripts) {
+    std::size_t components = 0;
+    for (const qpath::ConstraintResidual& c :
+         qpath::constraint_residuals(script, qpath::generate_path(script))) {
+      components += c.values.size();
+    }
+    CHECK(qpath::residual_component_count(script) == components);
+  }
+  CHECK(qpath::residual_component_count(scripts[0]) == 5 + 3 + 5 + 5);
+}
+
+TEST_CASE("solve_path: a lap's held heading is not counted, on seeded random laps") {
+  // Level laps whose fixed turn angles sum to 360 deg, with random radii and omega_n and free
+  // straights, ending on a straight long enough for the last turn's transient to settle: the
+  // closing heading and climb and the height hold whatever the lengths are, so closure is 2
+  // equations (north, east). Freeing one turn's angle makes the heading move: 3.
+  std::mt19937 random(1717);
+  std::uniform_real_distribution<double> angle(60.0, 110.0), radius(8.0, 40.0), omega(0.8, 4.0),
+      length(5.0, 30.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    std::string yaml = "closed: true\ncommands:\n";
+    double turned = 0.0, second = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      // Angles to 1e-3 deg, the last one closing the lap: their sum is 360 in decimal.
+      const double a = i < 3 ? std::round(1e3 * angle(random)) / 1e3 : 360.0 - turned;
+      turned += a;
+      if (i == 1) second = a;
+      yaml += fmt::format("  - straight: {{length_m: {{free: [1, 80], start: {:.3f}}}}}\n",
+                          length(random));
+      yaml += fmt::format("  - turn: {{angle_deg: {}, radius_m: {:.3f}, omega_n_1pm: {:.3f}}}\n",
+                          i == 1 ? "ANGLE" : fmt::format("{:.3f}", a), radius(random),
+                          omega(random));
+    }
+    yaml += "  - straight: {length_m: 40}\n";
+    INFO(yaml);
+    std::string held = yaml;
+    held.replace(held.find("ANGLE"), 5, fmt::format("{:.3f}", second));
+    const qpath::SolveReport fixed = solve_path(qpath::parse_script(held, "lap.yaml"));
+    CHECK(fixed.equations == 2);
+    std::string moving = yaml;
+    moving.replace(moving.find("ANGLE"), 5, "{free: [30, 150], start: 90}");
+    const qpath::SolveReport freed = solve_path(qpath::parse_script(moving, "lap.yaml"));
+    CHECK(freed.equations == 3);
+  }
+}
+
 TEST_CASE("solve_path: more equations than free values is an error at the constraint") {
   const std::string yaml =
       "closed: true\n"

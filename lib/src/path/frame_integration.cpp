@@ -42,6 +42,14 @@ double transient_size(const CurvatureState& x, double omega) {
   return std::abs(x.k) / omega + std::abs(x.dk) / (omega * omega);
 }
 
+// Whether a transient is below kSettledArea: transient_size, with its hypot only where the cheap
+// lower bound max(|re|, |im|) <= |z| leaves the question open (the same answer, bit for bit).
+bool settled(const CurvatureState& x, double omega) {
+  const auto lower = [](Complex z) { return std::max(std::abs(z.real()), std::abs(z.imag())); };
+  if (lower(x.k) / omega + lower(x.dk) / (omega * omega) >= kSettledArea) return false;
+  return transient_size(x, omega) < kSettledArea;
+}
+
 // The part of a transient across the unit complex direction, as a rotation [rad].
 double off_direction(const CurvatureState& x, double omega, Complex direction) {
   return std::abs((x.k * std::conj(direction)).imag()) / omega +
@@ -141,7 +149,7 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
     double s = 0.0;
     for (long long i = 0; i < steps; ++i) {
       if (constant && f.inherited.empty() &&
-          transient_size({f.active.k - segment.kd.offset, f.active.dk}, omega) < kSettledArea) {
+          settled({f.active.k - segment.kd.offset, f.active.dk}, omega)) {
         // Settled on a constant input: the rest is a rotation about a fixed axis.
         x.q_NF = rotate_by_constant_curvature(x.q_NF, segment.kd.offset, segment.length_m - s);
         f.active = {segment.kd.offset, 0.0};

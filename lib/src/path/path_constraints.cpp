@@ -25,15 +25,23 @@ double wrapped(double angle_rad) {
 // The arclength in [from, L] where the path passes nearest to point: the nearest sample, then
 // Newton steps on (r(l) - point) . T(l) = 0.
 double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
-  std::size_t best = 0;
+  const auto first = std::lower_bound(
+      path.samples.begin(), path.samples.end(), from_m,
+      [](const PathSample& s, double l) { return s.l_m < l; });
+  std::size_t best = static_cast<std::size_t>(first - path.samples.begin());
+  if (best == path.samples.size()) best = path.samples.size() - 1;
   double best_d2 = INFINITY;
-  for (std::size_t i = 0; i < path.samples.size(); ++i) {
-    if (path.samples[i].l_m < from_m) continue;
+  // |dr/dl| = 1: a sample dl further on is at most dl nearer, so the samples within
+  // (distance - best distance) of one are no nearer than the best and are skipped.
+  const double samples_per_m = 1.0 / path.step_m;
+  for (std::size_t i = best; i < path.samples.size();) {
     const double d2 = (path.samples[i].r_N - point).squaredNorm();
     if (d2 < best_d2) {
       best_d2 = d2;
       best = i;
     }
+    const double skip = (std::sqrt(d2) - std::sqrt(best_d2)) * samples_per_m - 2.0;
+    i += skip >= 1.0 ? static_cast<std::size_t>(skip) : 1;
   }
   const double length = path.length_m();
   double l = path.samples[best].l_m;
@@ -145,6 +153,14 @@ std::vector<ConstraintResidual> constraint_residuals(const Script& script, const
                    path.length_m()});
   }
   return out;
+}
+
+std::size_t residual_component_count(const Script& script) {
+  std::size_t count = script.closed && script.free_count() > 0 ? 3 + 2 : 0;
+  for (const Gate& gate : script.gates) count += gate.direction ? 3 + 2 : 3;
+  const EndPose& end = script.end;
+  count += (end.position_m ? 3 : 0) + (end.heading_deg ? 1 : 0) + (end.climb_deg ? 1 : 0);
+  return count;
 }
 
 }  // namespace qpath

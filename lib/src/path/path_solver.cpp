@@ -38,14 +38,13 @@ Met how_met(const std::vector<ConstraintResidual>& blocks) {
 // The constraints' residuals as one vector of a script whose free values are x.
 class PathResiduals {
  public:
-  PathResiduals(const Script& script, GenerateOptions generate)
-      : script_(script), generate_(generate) {
+  PathResiduals(const Script& script, GenerateOptions generate, double relative_probe = 1e-5)
+      : script_(script), generate_(generate), relative_probe_(relative_probe) {
     generate_.cache = &cache_;  // commands before a changed value resolve as before
     for (std::size_t c = 0; c < script.commands.size(); ++c) {
       for (std::size_t r = 0; r < script.commands[c].free.size(); ++r) unknowns_.push_back({c, r});
     }
-    size_ = 0;
-    for (const ConstraintResidual& block : blocks(script)) size_ += block.values.size();
+    size_ = residual_component_count(script);
   }
 
   std::size_t unknowns() const { return unknowns_.size(); }
@@ -76,6 +75,7 @@ class PathResiduals {
   //! also how far the constraints are met. Keeps the path at x for the probes of jacobian(x).
   bool evaluate(const double* x, double* out, Met* met = nullptr) const {
     base_.valid = false;
+    base_.blocks.clear();
     const Script s = with(x);
     GenerateOptions generate = generate_;
     generate.checkpoints = &base_.checkpoints;
@@ -87,8 +87,12 @@ class PathResiduals {
     ++evaluations_;
     base_.x.assign(x, x + unknowns_.size());
     base_.valid = true;
-    return weigh(constraint_residuals(s, base_.path), out, met);
+    base_.blocks = constraint_residuals(s, base_.path);
+    return weigh(base_.blocks, out, met);
   }
+
+  //! The constraints of the last evaluate() (empty where its path could not be built).
+  const std::vector<ConstraintResidual>& evaluated_blocks() const { return base_.blocks; }
 
   //! evaluate at a probe that differs from the last evaluated x in free value j alone: the path
   //! is the same up to j's command, so only the rest is generated (generate_path_from).
@@ -117,7 +121,7 @@ class PathResiduals {
     std::vector<double> probe(x, x + n), moved(size_);
     for (std::size_t j = 0; j < n; ++j) {
       const FreeRange& b = range(j);
-      const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
+      const double h = relative_probe_ * std::max(1.0, std::abs(x[j]));
       double to = std::min(x[j] + h, b.max);
       probe[j] = to;
       bool ok = to > x[j] && evaluate_probe(probe.data(), j, moved.data());
@@ -150,10 +154,12 @@ class PathResiduals {
     std::vector<double> x;
     Path path;
     PathCheckpoints checkpoints;
+    std::vector<ConstraintResidual> blocks;
   };
 
   Script script_;
   GenerateOptions generate_;
+  double relative_probe_ = 1e-5;
   std::vector<Unknown> unknowns_;
   std::size_t size_ = 0;
   mutable int evaluations_ = 0;
@@ -179,12 +185,13 @@ class SolveCost : public ceres::CostFunction {
 
 // How many independent equations the constraints stand for at x: per constraint its dimension,
 // less the components that hold whatever the free values are (zero and with zero derivatives).
-int count_equations(const PathResiduals& p, const std::vector<ConstraintResidual>& blocks,
-                    const std::vector<double>& x, SourceLocation& past_count) {
+int count_equations(const PathResiduals& p, const std::vector<double>& x,
+                    SourceLocation& past_count) {
   const std::size_t n = p.unknowns();
   std::vector<double> r(p.size()), jac(p.size() * std::max<std::size_t>(n, 1), 0.0);
   const bool have_jacobian =
       p.evaluate(x.data(), r.data()) && (n == 0 || p.jacobian(x.data(), r.data(), jac.data()));
+  const std::vector<ConstraintResidual> blocks = p.evaluated_blocks();
   int equations = 0;
   std::size_t row = 0;
   for (const ConstraintResidual& block : blocks) {
@@ -194,7 +201,7 @@ int count_equations(const PathResiduals& p, const std::vector<ConstraintResidual
       for (std::size_t j = 0; j < n; ++j) slope = std::max(slope, std::abs(jac[row * n + j]));
       // (Derivatives by differences carry noise of about 1e-8 where the true one is 0.)
       const bool held =
-          have_jacobian && std::abs(block.values[i]) <= block.tolerance && slope < 1e-6;
+          have_jacobian && std::abs(block.values[i]) <= block.tolerance && slope < 1e-4;
       if (!held) ++moving;
     }
     equations += std::min(moving, block.dimension);
@@ -385,10 +392,8 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     // equation. The commands may be resolved as coarsely as in the search: that moves the
     // residuals by about 1e-12 rad per radian, far below the count's 1e-6.
     SourceLocation past_count;
-    GenerateOptions count_generate = options.generate;
-    count_generate.resolve_step_scale = search_generate.resolve_step_scale;
-    const PathResiduals counting(script, count_generate);
-    report.equations = count_equations(counting, final.blocks(script), x, past_count);
+    const PathResiduals counting(script, search_generate, 1e-2);
+    report.equations = count_equations(counting, x, past_count);
     if (report.equations > static_cast<int>(n)) {
       throw InputError(past_count,
                        fmt::format("the constraints ask for {} equations but the script has "

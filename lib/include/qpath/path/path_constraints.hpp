@@ -35,4 +35,8 @@ struct ConstraintResidual {
 //! A gate's passage is the point nearest to it after the previous gate's.
 std::vector<ConstraintResidual> constraint_residuals(const Script& script, const Path& path);
 
+//! How many residual components constraint_residuals gives for the script's (non-empty) paths,
+//! known without a path.
+std::size_t residual_component_count(const Script& script);
+
 }  // namespace qpath

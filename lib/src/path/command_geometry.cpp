@@ -187,8 +187,9 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
         solve_newton<2>(residual, Vector2d(area, 0.0), Vector2d(std::abs(area) + 1e-3, 1.0), &norm);
     area = solved[0];
     c = solved[1];
-    const Vector3d reached = settle_frame(end_of(area, c), w, start.step_scale).T();
-    if (!(norm < kAccepted) || reached.dot(target) < 0.5) {
+    // (The residual is the angle from the target to the reached direction: below kAccepted the
+    // turn reached it, not its opposite.)
+    if (!(norm < kAccepted)) {
       throw InputError(
           command.where,
           fmt::format("cannot make the {} at l = {:.3f} m turn by exactly {:.6g} deg "

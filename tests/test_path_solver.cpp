@@ -57,6 +57,16 @@ TEST_CASE("solve_path: the gate course passes its five gates at different height
     previous_l = c.l_m;
   }
   CHECK(gates == 5);
+  // The Jacobian's probes in parallel: the same solution, bit for bit, on 1, 2 or 3 threads.
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    qpath::SolveOptions options;
+    options.threads = threads;
+    const qpath::SolveReport again = solve_path(script_file("paths/gate_course.yaml"), options);
+    REQUIRE(again.values.size() == r.values.size());
+    for (std::size_t j = 0; j < r.values.size(); ++j)
+      CHECK(again.values[j].value == r.values[j].value);
+    CHECK(again.path_evaluations == r.path_evaluations);
+  }
 }
 
 TEST_CASE(
@@ -234,10 +244,9 @@ TEST_CASE("residual_component_count: the size of constraint_residuals, known wit
       "  - {position_m: [10, 0, 0]}\n"
       "  - {position_m: [30, 10, 0], heading_deg: 90}\n"
       "end: {position_m: [30, 20, 0], heading_deg: 90, climb_deg: 0}\n";
-  std::vector<qpath::Script> scripts = {qpath::parse_script(yaml, "all.yaml"),
-                                        script_file("paths/gate_course.yaml"),
-                                        script_file("paths/figure_eight_free.yaml"),
-                                        script_file("paths/race_track.yaml")};
+  std::vector<qpath::Script> scripts = {
+      qpath::parse_script(yaml, "all.yaml"), script_file("paths/gate_course.yaml"),
+      script_file("paths/figure_eight_free.yaml"), script_file("paths/race_track.yaml")};
   for (const qpath::Script& script : scripts) {
     std::size_t components = 0;
     for (const qpath::ConstraintResidual& c :
@@ -267,9 +276,9 @@ TEST_CASE("solve_path: a lap's held heading is not counted, on seeded random lap
       if (i == 1) second = a;
       yaml += fmt::format("  - straight: {{length_m: {{free: [1, 80], start: {:.3f}}}}}\n",
                           length(random));
-      yaml += fmt::format("  - turn: {{angle_deg: {}, radius_m: {:.3f}, omega_n_1pm: {:.3f}}}\n",
-                          i == 1 ? "ANGLE" : fmt::format("{:.3f}", a), radius(random),
-                          omega(random));
+      yaml +=
+          fmt::format("  - turn: {{angle_deg: {}, radius_m: {:.3f}, omega_n_1pm: {:.3f}}}\n",
+                      i == 1 ? "ANGLE" : fmt::format("{:.3f}", a), radius(random), omega(random));
     }
     yaml += "  - straight: {length_m: 40}\n";
     INFO(yaml);

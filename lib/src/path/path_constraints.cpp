@@ -25,9 +25,8 @@ double wrapped(double angle_rad) {
 // The arclength in [from, L] where the path passes nearest to point: the nearest sample, then
 // Newton steps on (r(l) - point) . T(l) = 0.
 double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
-  const auto first = std::lower_bound(
-      path.samples.begin(), path.samples.end(), from_m,
-      [](const PathSample& s, double l) { return s.l_m < l; });
+  const auto first = std::lower_bound(path.samples.begin(), path.samples.end(), from_m,
+                                      [](const PathSample& s, double l) { return s.l_m < l; });
   std::size_t best = static_cast<std::size_t>(first - path.samples.begin());
   if (best == path.samples.size()) best = path.samples.size() - 1;
   double best_d2 = INFINITY;

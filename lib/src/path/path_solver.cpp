@@ -1,11 +1,14 @@
 #include "qpath/path/path_solver.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 #include <Eigen/Dense>
+
+#include "qpath/parallel_for.hpp"
 
 namespace qpath {
 
@@ -38,9 +41,15 @@ Met how_met(const std::vector<ConstraintResidual>& blocks) {
 // The constraints' residuals as one vector of a script whose free values are x.
 class PathResiduals {
  public:
-  PathResiduals(const Script& script, GenerateOptions generate, double relative_probe = 1e-5)
-      : script_(script), generate_(generate), relative_probe_(relative_probe) {
-    generate_.cache = &cache_;  // commands before a changed value resolve as before
+  PathResiduals(const Script& script, GenerateOptions generate, unsigned threads,
+                double relative_probe = 1e-5)
+      : script_(script),
+        generate_(generate),
+        probe_generate_(generate),
+        threads_(threads),
+        relative_probe_(relative_probe) {
+    generate_.cache = &cache_;        // commands before a changed value resolve as before
+    probe_generate_.cache = nullptr;  // (probes run in parallel; they start at the change)
     for (std::size_t c = 0; c < script.commands.size(); ++c) {
       for (std::size_t r = 0; r < script.commands[c].free.size(); ++r) unknowns_.push_back({c, r});
     }
@@ -104,7 +113,7 @@ class PathResiduals {
     std::vector<ConstraintResidual> b;
     try {
       b = constraint_residuals(
-          s, generate_path_from(s, generate_, base_.path, base_.checkpoints, command(j)));
+          s, generate_path_from(s, probe_generate_, base_.path, base_.checkpoints, command(j)));
     } catch (const InputError&) {
       return false;
     }
@@ -118,23 +127,26 @@ class PathResiduals {
   //! 1e-5 relative; plenty for Levenberg-Marquardt and Gauss-Newton, at one path per free value.
   bool jacobian(const double* x, const double* r, double* jac /* row-major size x n */) const {
     const std::size_t n = unknowns_.size();
-    std::vector<double> probe(x, x + n), moved(size_);
-    for (std::size_t j = 0; j < n; ++j) {
+    const bool from_base = base_.valid && std::equal(x, x + n, base_.x.begin());
+    // The probes start from the path at x: with it, they are independent and run in parallel.
+    std::vector<char> ok(n, 0);
+    const auto column = [&](std::size_t j) {
+      std::vector<double> probe(x, x + n), moved(size_);
       const FreeRange& b = range(j);
       const double h = relative_probe_ * std::max(1.0, std::abs(x[j]));
       double to = std::min(x[j] + h, b.max);
       probe[j] = to;
-      bool ok = to > x[j] && evaluate_probe(probe.data(), j, moved.data());
-      if (!ok) {
+      ok[j] = to > x[j] && evaluate_probe(probe.data(), j, moved.data());
+      if (!ok[j]) {
         to = std::max(x[j] - h, b.min);
         probe[j] = to;
-        ok = to < x[j] && evaluate_probe(probe.data(), j, moved.data());
+        ok[j] = to < x[j] && evaluate_probe(probe.data(), j, moved.data());
       }
-      probe[j] = x[j];
-      if (!ok) return false;
+      if (!ok[j]) return;
       for (std::size_t i = 0; i < size_; ++i) jac[i * n + j] = (moved[i] - r[i]) / (to - x[j]);
-    }
-    return true;
+    };
+    parallel_for(n, from_base ? threads_ : 1, column);
+    return std::all_of(ok.begin(), ok.end(), [](char c) { return c != 0; });
   }
 
  private:
@@ -159,10 +171,12 @@ class PathResiduals {
 
   Script script_;
   GenerateOptions generate_;
+  GenerateOptions probe_generate_;  // generate_ without the cache
+  unsigned threads_ = 1;
   double relative_probe_ = 1e-5;
   std::vector<Unknown> unknowns_;
   std::size_t size_ = 0;
-  mutable int evaluations_ = 0;
+  mutable std::atomic<int> evaluations_ = 0;
   mutable ResolveCache cache_;
   mutable Base base_;
 };
@@ -373,7 +387,7 @@ int directions_at(const PathResiduals& p, const std::vector<double>& x) {
 }  // namespace
 
 SolveReport solve_path(const Script& script, const SolveOptions& options) {
-  const PathResiduals final(script, options.generate);
+  const PathResiduals final(script, options.generate, options.threads);
   const std::size_t n = final.unknowns();
   std::vector<double> x;
   for (std::size_t j = 0; j < n; ++j) {
@@ -385,14 +399,14 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   search_generate.step_m = std::max(final_step, options.search_step_m);
   search_generate.resolve_step_scale = options.search_resolve_step_scale;
   if (n > 0) {
-    const PathResiduals search(script, search_generate);
+    const PathResiduals search(script, search_generate, options.threads);
     // The count on paths sampled at the final step: at the search's step the sampling's error
     // in a constraint that holds whatever the values are (the direction of a lap of turns)
     // moves with them as the commands' ends slide along the grid, and would count as an
     // equation. The commands may be resolved as coarsely as in the search: that moves the
     // residuals by about 1e-12 rad per radian, far below the count's 1e-6.
     SourceLocation past_count;
-    const PathResiduals counting(script, search_generate, 1e-2);
+    const PathResiduals counting(script, search_generate, options.threads, 1e-2);
     report.equations = count_equations(counting, x, past_count);
     if (report.equations > static_cast<int>(n)) {
       throw InputError(past_count,

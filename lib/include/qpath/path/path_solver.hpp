@@ -33,6 +33,9 @@ struct SolveOptions {
   //! Then Gauss-Newton iterations with held bounds and Broyden's secant Jacobian: the local
   //! part (LM under bounds crawls once a value nears its bound).
   int gauss_newton_iterations = 30;
+  //! Threads for the Jacobian's probes (one path per free value, independent): 0 means every
+  //! core. The result does not depend on it.
+  unsigned threads = 0;
 };
 
 //! The solution of one free value.

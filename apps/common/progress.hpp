@@ -29,11 +29,14 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
   //! Erases the progress line if one was shown.
   ~Progress() {
-    if (shown_) qpath::apps::message("\r{:{}}\r", "", label_.size() + 24);
+    if (shown_) qpath::apps::message("\r{:{}}\r", "", std::max(width_, label_.size() + 24));
   }
 
   //! Reports how far the run is, fraction in [0, 1].
-  void update(double fraction) {
+  void update(double fraction) { update(fraction, ""); }
+
+  //! The same with a detail after the percentage, e.g. "37/160 flights".
+  void update(double fraction, const std::string& detail) {
     if (!terminal_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - start_ < delay_ || now - last_ < std::chrono::milliseconds(200)) {
@@ -41,8 +44,17 @@ class Progress {
     }
     last_ = now;
     shown_ = true;
-    qpath::apps::message("\r{}: {:3.0f} %", label_, 100.0 * std::clamp(fraction, 0.0, 1.0));
+    const std::string line = fmt::format("\r{}: {:3.0f} %{}{}", label_,
+                                         100.0 * std::clamp(fraction, 0.0, 1.0),
+                                         detail.empty() ? "" : ", ", detail);
+    width_ = std::max(width_, line.size());
+    qpath::apps::message("{:{}}", line, width_);
     std::fflush(stderr);
+  }
+
+  //! Seconds since the run began.
+  double elapsed_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
  private:
@@ -58,6 +70,7 @@ class Progress {
   bool terminal_;
   std::chrono::duration<double> delay_;
   bool shown_ = false;
+  std::size_t width_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

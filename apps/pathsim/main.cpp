@@ -10,6 +10,7 @@
 #include "../common/output_format.hpp"
 #include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
+#include "sweep_command.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/io/mcap/sim_log_mcap.hpp"
 #include "qpath/io/output_file.hpp"
@@ -17,6 +18,7 @@
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/sim/wind_spec.hpp"
 #include "qpath/vehicle.hpp"
 
 namespace {
@@ -46,6 +48,7 @@ struct Options {
   double max_duration_s = qpath::sim::SimConfig{}.max_duration_s;
   bool limit_thrust_rate = false;
   bool quiet = false;
+  qpath::apps::SweepRequest sweep;
 };
 
 void setup(CLI::App& app, Options& o) {
@@ -60,12 +63,17 @@ void setup(CLI::App& app, Options& o) {
       "--compare\n"
       "  pathsim track.csv --vehicle v.yaml --speed-steps 0:5,20:12 -o log.csv\n"
       "  pathsim paths/race_track.yaml --vehicle v.yaml --speed 8 --gust 5:2:0,5,0 --laps 2\n"
-      "  pathsim paths/race_track.yaml --speed 12 -o flight.mcap     (MCAP for Foxglove)\n\n"
+      "  pathsim paths/race_track.yaml --speed 12 -o flight.mcap     (MCAP for Foxglove)\n"
+      "  pathsim paths/race_track.yaml --turbulence 1 --sweep speed=6:13:0.5 --sweep seed=1:10 \\\n"
+      "      --sweep pch=on,off -o sweep.csv --envelope envelope.csv --plot plots\n"
+      "                                     (many flights in parallel; the flight envelope)\n"
+      "  pathsim track.csv --sweep speed=4:12:1 --shard 2/8 -o shard2.csv   (a slice of it)\n\n"
       "Exit codes: 0 ok, 1 the flight did not reach the end (stopped at the time limit, diverged,\n"
-      "or the vehicle ended more than 5 m from the end), 2 usage or input error, 3 internal "
-      "error.");
-  app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin")
-      ->required();
+      "or the vehicle ended more than 5 m from the end), 2 usage or input error, 3 internal\n"
+      "error. A sweep exits 0 once every flight has flown (whatever each did: see its row), and\n"
+      "130 when Ctrl-C stopped it: its table then has the finished flights and a last line\n"
+      "\"# incomplete: ...\" (a second Ctrl-C ends it at once).");
+  app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin");
   qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to fly");
   auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")
                     ->check(qpath::apps::within(0.0, 1e3, "m/s"));
@@ -128,51 +136,42 @@ void setup(CLI::App& app, Options& o) {
   app.add_flag("--limit-thrust-rate", o.limit_thrust_rate,
                "The thrust model also limits |d delta_T/dt| to the vehicle's thrust-rate limit");
   app.add_flag("-q,--quiet", o.quiet, "No summary and no progress on stderr");
-}
-
-std::vector<double> parse_numbers(const std::string& text, char sep, const std::string& what) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = text.find(sep, start);
-    const std::string part = text.substr(start, end == std::string::npos ? end : end - start);
-    try {
-      std::size_t used = 0;
-      if (part.find_first_not_of("0123456789+-.eE") != std::string::npos) {
-        throw std::invalid_argument(part);  // (std::stod would read hexadecimal too)
-      }
-      out.push_back(std::stod(part, &used));
-      if (used != part.size() || !std::isfinite(out.back())) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw qpath::InputError(
-          fmt::format("{}: expected a number, got '{}' in '{}'", what, part, text));
-    }
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
-
-Eigen::Vector3d parse_vector(const std::string& text, const std::string& what) {
-  const std::vector<double> v = parse_numbers(text, ',', what);
-  if (v.size() != 3) {
-    throw qpath::InputError(fmt::format("{}: expected \"N,E,D\", got '{}'", what, text));
-  }
-  return {v[0], v[1], v[2]};
-}
-
-qpath::sim::Gust parse_gust(const std::string& text) {
-  const std::size_t a = text.find(':');
-  const std::size_t b = a == std::string::npos ? a : text.find(':', a + 1);
-  if (b == std::string::npos) {
-    throw qpath::InputError(fmt::format("--gust: expected \"t0:duration:N,E,D\", got '{}'", text));
-  }
-  qpath::sim::Gust g;
-  g.start_s = parse_numbers(text.substr(0, a), ':', "--gust start").at(0);
-  g.duration_s = parse_numbers(text.substr(a + 1, b - a - 1), ':', "--gust duration").at(0);
-  g.amplitude_N_mps = parse_vector(text.substr(b + 1), "--gust amplitude");
-  if (!(g.duration_s > 0.0)) throw qpath::InputError("--gust: duration must be > 0 s");
-  return g;
+  qpath::apps::SweepRequest& w = o.sweep;
+  app.add_option("--sweep", w.axes,
+                 "Fly the product of the swept values, one flight each, in parallel; -o gets one "
+                 "row per flight (columns: qpath/io/csv/sweep_csv.hpp). NAME=VALUES: "
+                 "speed=A:B:STEP or V,V,.. [m/s]; seed=A:B or S,S,.. (the turbulence's); "
+                 "pch=on,off; vehicle=FILE,FILE,..; turbulence=A:B:STEP or SIGMA,.. [m/s]; "
+                 "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s]. Repeatable; the last varies "
+                 "fastest")
+      ->group("Sweeps");
+  app.add_option("--jobs,-j", w.jobs, "Threads for a sweep (0: every core)")
+      ->check(qpath::apps::count_within(0, 4096))
+      ->capture_default_str()
+      ->group("Sweeps");
+  app.add_option("--shard", w.shard,
+                 "Fly only the I-th of N contiguous slices of the sweep, I from 0 (\"I/N\"): the "
+                 "N tables, concatenated without their repeated headers, are the whole sweep's "
+                 "(share/cluster/merge-sweep)")
+      ->group("Sweeps");
+  app.add_option("--log-dir", w.log_dir,
+                 "With --sweep: also write each flight's log into this folder, "
+                 "flight_NNNN.csv (or .mcap with --format mcap), synced once at the end")
+      ->group("Sweeps");
+  app.add_option("--envelope", w.envelope,
+                 "With --sweep or --envelope-of: write the flight envelope here (CSV: per "
+                 "vehicle, PCH and speed, the median, 95th percentile and max of the max "
+                 "cross-track over the other values, and v_max)")
+      ->check(qpath::apps::non_empty_name())
+      ->group("Sweeps");
+  app.add_option("--envelope-of", w.envelope_of,
+                 "Take the envelope of this sweep table (e.g. merged shards) instead of flying; "
+                 "no path argument then; '-' = stdin")
+      ->group("Sweeps");
+  app.add_option("--plot", w.plot_dir,
+                 "With --sweep or --envelope-of: draw the envelope into this folder "
+                 "(NAME_envelope.png/.svg), with gnuplot")
+      ->group("Sweeps");
 }
 
 qpath::sim::SimConfig make_config(const Options& o) {
@@ -181,21 +180,9 @@ qpath::sim::SimConfig make_config(const Options& o) {
   if (!o.profile_in.empty()) c.speed = qpath::load_speed_profile(o.profile_in);
   if (o.speed_steps) c.speed = qpath::sim::parse_speed_steps(*o.speed_steps);
   c.pch = o.pch == "on";
-  if (o.wind) c.wind.constant_N_mps = parse_vector(*o.wind, "--wind");
-  for (const std::string& g : o.gusts) c.wind.gusts.push_back(parse_gust(g));
-  if (o.turbulence) {
-    const std::vector<double> t = parse_numbers(*o.turbulence, ':', "--turbulence");
-    if (t.size() > 2 || t[0] < 0.0 || (t.size() == 2 && !(t[1] > 0.0))) {
-      throw qpath::InputError(fmt::format(
-          "--turbulence: expected \"SIGMA[:L]\" with SIGMA >= 0 m/s and L > 0 m, got '{}'",
-          *o.turbulence));
-    }
-    qpath::sim::Turbulence turbulence;
-    turbulence.sigma_mps = t[0];
-    if (t.size() == 2) turbulence.length_scale_m = t[1];
-    turbulence.seed = o.seed;
-    c.wind.turbulence = turbulence;
-  }
+  if (o.wind) c.wind.constant_N_mps = qpath::sim::parse_wind_vector(*o.wind, "--wind");
+  for (const std::string& g : o.gusts) c.wind.gusts.push_back(qpath::sim::parse_gust(g));
+  if (o.turbulence) c.wind.turbulence = qpath::sim::parse_turbulence(*o.turbulence, o.seed);
   c.laps = o.laps;
   c.yaw.mode = *qpath::sim::parse_yaw_mode(o.yaw);
   c.log_rate_hz = o.log_rate_hz;
@@ -245,7 +232,35 @@ qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicl
   return qpath::simulate_with_log(path, vehicle, config, *out, log, show);
 }
 
+// Refuses the sweep flags without a sweep, and the single flight's flags with one.
+void check_sweep_flags(const Options& o) {
+  const qpath::apps::SweepRequest& w = o.sweep;
+  const bool sweep = !w.axes.empty();
+  if (!sweep && !w.envelope_of.empty()) {
+    if (!o.path.empty()) throw qpath::InputError("--envelope-of takes no path; it reads a table");
+    return;
+  }
+  if (o.path.empty()) throw qpath::InputError("a path is required (see --help)");
+  if (!sweep) {
+    for (const auto& [flag, given] : {std::pair{"--shard", !w.shard.empty()},
+                                      {"--log-dir", !w.log_dir.empty()},
+                                      {"--envelope", !w.envelope.empty()},
+                                      {"--plot", !w.plot_dir.empty()}}) {
+      if (given) throw qpath::InputError(fmt::format("{} is only meaningful with --sweep", flag));
+    }
+    return;
+  }
+  if (!w.envelope_of.empty()) {
+    throw qpath::InputError("--envelope-of reads a table instead of flying; not with --sweep");
+  }
+  if (o.compare || !o.output_off.empty()) {
+    throw qpath::InputError("--compare flies two flights; in a sweep, use --sweep pch=on,off");
+  }
+}
+
 int run(const Options& o) {
+  check_sweep_flags(o);
+  if (!o.sweep.envelope_of.empty()) return qpath::apps::run_envelope_of(o.sweep);
   if (!o.output_off.empty() && !o.compare) {
     throw qpath::InputError("--output-off is only meaningful with --compare");
   }
@@ -257,6 +272,12 @@ int run(const Options& o) {
                               "standard output");
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::sim::SimConfig config = make_config(o);
+  if (!o.sweep.axes.empty()) {
+    qpath::apps::SweepRequest request = o.sweep;
+    request.output = o.output;
+    request.quiet = o.quiet;
+    return qpath::apps::run_sweep_command(request, path, o.path, o.vehicle, config, o.format);
+  }
   qpath::sim::check_config(config, vehicle, path);
   const std::string& name = path.name;
   // Every output is opened before the first flight and committed after the last, so that a

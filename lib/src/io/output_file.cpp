@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -24,20 +25,32 @@ std::string system_error(const std::string& what, const std::string& path) {
 }
 
 // Temporary files to remove if a signal ends the process. The one piece of process-wide state in
-// the library, as a signal handler needs it: fixed slots, filled before they are marked used, so
-// that the handler (async-signal-safe: only unlink and the previous handler) reads whole paths.
-constexpr std::size_t kSlots = 16;
+// the library, as a signal handler needs it: fixed slots, claimed by one thread (free -> filling)
+// and marked used once filled, so that the handler (async-signal-safe: only unlink, atomics and
+// the previous handler) reads whole paths.
+constexpr std::size_t kSlots = 64;
+enum SlotState : int { kFree, kFilling, kUsed };
 struct TemporarySlot {
   std::array<char, 4096> path{};
-  std::atomic<bool> used{false};
+  std::atomic<int> state{kFree};
 };
 std::array<TemporarySlot, kSlots> g_temporaries;
 std::array<struct sigaction, 3> g_previous{};
 constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+std::mutex g_install_mutex;
+// defer_interrupts: the flag the first SIGINT or SIGTERM sets instead of ending the process.
+std::atomic<std::atomic<bool>*> g_deferred{nullptr};
 
 void remove_temporaries_and_chain(int signal) {
+  if (signal != SIGHUP) {
+    std::atomic<bool>* deferred = g_deferred.exchange(nullptr);
+    if (deferred) {
+      deferred->store(true);
+      return;  // the program finishes cleanly; a second signal ends it
+    }
+  }
   for (TemporarySlot& slot : g_temporaries) {
-    if (slot.used.load()) ::unlink(slot.path.data());
+    if (slot.state.load() == kUsed) ::unlink(slot.path.data());
   }
   for (std::size_t i = 0; i < kSignals.size(); ++i) {
     if (kSignals[i] != signal) continue;
@@ -55,6 +68,7 @@ void remove_temporaries_and_chain(int signal) {
 // Puts remove_temporaries_and_chain in front of whatever handles each signal now (unless it is
 // there already), remembering that handler to chain to.
 void install_handlers() {
+  const std::lock_guard lock(g_install_mutex);
   for (std::size_t i = 0; i < kSignals.size(); ++i) {
     struct sigaction current {};
     ::sigaction(kSignals[i], nullptr, &current);
@@ -73,16 +87,18 @@ int register_temporary(const std::string& path) {
   install_handlers();
   for (std::size_t i = 0; i < kSlots; ++i) {
     TemporarySlot& slot = g_temporaries[i];
-    if (slot.used.load() || path.size() >= slot.path.size()) continue;
+    int expected = kFree;
+    if (path.size() >= slot.path.size() || !slot.state.compare_exchange_strong(expected, kFilling))
+      continue;
     std::memcpy(slot.path.data(), path.c_str(), path.size() + 1);
-    slot.used.store(true);
+    slot.state.store(kUsed);
     return static_cast<int>(i);
   }
   return -1;  // more than kSlots at once: removed on destruction only
 }
 
 void unregister_temporary(int slot) {
-  if (slot >= 0) g_temporaries[static_cast<std::size_t>(slot)].used.store(false);
+  if (slot >= 0) g_temporaries[static_cast<std::size_t>(slot)].state.store(kFree);
 }
 
 // The file a path finally names, following symbolic links (also dangling ones, whose target is
@@ -125,7 +141,8 @@ mode_t process_umask() {
 
 }  // namespace
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+OutputFile::OutputFile(std::string path, Durability durability)
+    : path_(std::move(path)), durability_(durability) {
   if (path_.empty()) throw InputError("an output file name is empty");
   const int descriptor = open_descriptor(path_);
   if (descriptor == STDOUT_FILENO) {
@@ -212,7 +229,8 @@ void OutputFile::commit() {
     return;
   }
   const bool in_place = temporary_path_.empty();
-  const bool flushed = std::fflush(stream_) == 0 && (in_place || ::fsync(::fileno(stream_)) == 0);
+  const bool sync = !in_place && durability_ == Durability::synced;
+  const bool flushed = std::fflush(stream_) == 0 && (!sync || ::fsync(::fileno(stream_)) == 0);
   const bool closed = std::fclose(stream_) == 0;
   stream_ = nullptr;
   if (!flushed || !closed) throw InputError(system_error("write error", path_));
@@ -220,6 +238,18 @@ void OutputFile::commit() {
     throw InputError(system_error("cannot replace output file", path_));
   }
   committed_ = true;
+}
+
+void defer_interrupts(std::atomic<bool>* requested) {
+  install_handlers();
+  g_deferred.store(requested);
+}
+
+void sync_file_system(const std::string& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::syncfs(fd) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw InputError(system_error("cannot sync the files in", folder));
 }
 
 bool same_file(const std::string& a, const std::string& b) {

@@ -7,8 +7,16 @@
 //   followed: the file it points at is replaced and the link kept. A replaced file keeps its mode
 //   (and its owner where the process may set it); a new file gets 0666 less the umask.
 // The temporary file is removed when the OutputFile is destroyed uncommitted, and when SIGINT,
-// SIGTERM or SIGHUP ends the process (the previous handler then runs as before).
+// SIGTERM or SIGHUP ends the process (the previous handler then runs as before). A program that
+// can stop cleanly (pathsim's sweeps) asks for the first SIGINT or SIGTERM to set a flag instead
+// (defer_interrupts).
+//
+// Durability: commit() fsyncs the file before the rename by default, so that a crash after it
+// leaves the new file whole. Many files written together (a sweep's per-flight logs) may skip it
+// (Durability::unsynced) and sync once at the end (sync_file_system); a crash before that can
+// leave those files empty or short under their final names.
 
+#include <atomic>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -16,10 +24,13 @@
 
 namespace qpath {
 
+//! Whether commit() fsyncs a file before renaming it over the target.
+enum class Durability { synced, unsynced };
+
 class OutputFile {
  public:
   //! Opens path for writing. Throws InputError if it cannot.
-  explicit OutputFile(std::string path);
+  explicit OutputFile(std::string path, Durability durability = Durability::synced);
   //! Removes the temporary file unless commit() succeeded.
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
@@ -43,7 +54,17 @@ class OutputFile {
   int temporary_slot_ = -1;  // in the signal handler's list
   bool committed_ = false;
   std::size_t bytes_written_ = 0;
+  Durability durability_ = Durability::synced;
 };
+
+//! From now on the first SIGINT or SIGTERM sets *requested (and nothing else: the temporary files
+//! stay, for the program to finish or drop); the next one removes them and ends the process as
+//! before. For programs that check *requested and stop cleanly.
+void defer_interrupts(std::atomic<bool>* requested);
+
+//! Flushes every file of the file system that holds folder to the disk (syncfs). Throws
+//! InputError if it cannot.
+void sync_file_system(const std::string& folder);
 
 //! Whether two paths name the same existing file (after links); "-" is never a file.
 bool same_file(const std::string& a, const std::string& b);

@@ -1,0 +1,220 @@
+#include "sweep_command.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "../common/inputs.hpp"
+#include "../common/messages.hpp"
+#include "../common/plot.hpp"
+#include "../common/progress.hpp"
+#include "qpath/feasibility/design_velocity.hpp"
+#include "qpath/io/csv/sweep_csv.hpp"
+#include "qpath/io/mcap/sim_log_mcap.hpp"
+#include "qpath/io/output_file.hpp"
+#include "qpath/parallel_for.hpp"
+#include "qpath/sim/envelope.hpp"
+#include "qpath/sim/sweep.hpp"
+
+namespace qpath::apps {
+
+namespace {
+
+// Thrown by a logged flight's observer to stop it when the sweep is interrupted.
+struct FlightInterrupted {};
+
+// The vehicles of the sweep: one per value of its vehicle axis, or the one of --vehicle.
+std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& vehicle_file) {
+  const sim::SweepAxis* axis = sweep.axis(sim::SweepKind::vehicle);
+  if (!axis) return {vehicle_or_default(vehicle_file)};
+  if (!vehicle_file.empty()) {
+    throw InputError("--vehicle and --sweep vehicle=... both name the vehicle; expected one");
+  }
+  std::vector<Vehicle> vehicles;
+  for (const std::string& file : axis->texts) vehicles.push_back(load_vehicle(file));
+  return vehicles;
+}
+
+// Where flight i's log goes: DIR/flight_<i>.csv (or .mcap), numbered with as many digits as the
+// sweep's last flight so that the names sort.
+std::string log_name(const std::string& dir, std::size_t flight, std::size_t flights,
+                     bool mcap) {
+  const std::size_t digits = std::max<std::size_t>(4, fmt::format("{}", flights - 1).size());
+  return fmt::format("{}/flight_{:0{}}.{}", dir, flight, digits, mcap ? "mcap" : "csv");
+}
+
+// Writes the envelope table (--envelope) and draws it (--plot), one plot per vehicle.
+void envelope_outputs(const SweepRequest& request, const std::vector<sim::EnvelopePoint>& points,
+                      const std::string& name) {
+  if (!request.envelope.empty()) {
+    OutputFile out(request.envelope);
+    write_envelope_csv(points, out);
+    out.commit();
+  }
+  if (request.plot_dir.empty()) return;
+  std::vector<std::string> vehicles;
+  for (const sim::EnvelopePoint& p : points) {
+    if (std::find(vehicles.begin(), vehicles.end(), p.vehicle) == vehicles.end()) {
+      vehicles.push_back(p.vehicle);
+    }
+  }
+  for (std::size_t v = 0; v < vehicles.size(); ++v) {
+    const std::string stem = fmt::format("{}/{}_envelope{}", request.plot_dir, name,
+                                         vehicles.size() > 1 ? fmt::format("_{}", v + 1) : "");
+    std::vector<sim::EnvelopePoint> own;
+    for (const sim::EnvelopePoint& p : points) {
+      if (p.vehicle == vehicles[v]) own.push_back(p);
+    }
+    {
+      OutputFile out(stem + ".csv");
+      write_envelope_csv(own, out);
+      out.commit();
+    }
+    const std::string title =
+        vehicles[v].empty() ? name : fmt::format("{}, {}", name, vehicles[v]);
+    if (plot_csv("envelope", stem + ".csv", stem, title) != 0) {
+      throw InputError("plotting failed (is gnuplot installed?)");
+    }
+  }
+}
+
+// "median 0.31 m, 95 % 0.52 m" of the maximum cross-track over the flights flown.
+std::string cross_track_spread(const sim::SweepResult& result) {
+  std::vector<double> values;
+  for (const auto& s : result.summaries) {
+    if (s) values.push_back(s->max_cross_track_m);
+  }
+  return fmt::format("max cross-track over the flights: median {:.3f} m, 95th percentile {:.3f} m",
+                     sim::quantile(values, 0.5), sim::quantile(values, 0.95));
+}
+
+}  // namespace
+
+int run_sweep_command(const SweepRequest& request, const Path& path, const std::string& path_file,
+                      const std::string& vehicle_file, const sim::SimConfig& base,
+                      const FormatOptions& format) {
+  std::vector<sim::SweepAxis> axes;
+  for (const std::string& text : request.axes) axes.push_back(sim::parse_sweep_axis(text));
+  const sim::Sweep sweep(std::move(axes));
+  const sim::Shard shard = request.shard.empty() ? sim::Shard{} : sim::parse_shard(request.shard);
+  const std::vector<Vehicle> vehicles = sweep_vehicles(sweep, vehicle_file);
+  if (!request.output.empty() && resolve_format({}, request.output) == Format::kMcap) {
+    throw InputError(fmt::format(
+        "{}: the sweep's table is CSV; expected a .csv name (per-flight MCAP logs: --log-dir with "
+        "--format mcap)",
+        request.output));
+  }
+  std::vector<std::string> inputs = {path_file, vehicle_file};
+  if (const sim::SweepAxis* v = sweep.axis(sim::SweepKind::vehicle)) {
+    inputs.insert(inputs.end(), v->texts.begin(), v->texts.end());
+  }
+  refuse_overwriting_inputs({request.output.empty() ? "-" : request.output, request.envelope},
+                            inputs);
+  // The outputs are opened (and the folders made) before the first flight.
+  OutputFile table(request.output.empty() ? "-" : request.output);
+  if (!request.log_dir.empty()) make_plot_folder(request.log_dir);
+  if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
+  // The design velocity of each vehicle on the path, for the table and the envelope.
+  std::vector<double> vmax_mps;
+  for (const Vehicle& v : vehicles) vmax_mps.push_back(design_velocity(path, v).v_max_mps);
+
+  std::atomic<bool> stop{false};
+  defer_interrupts(&stop);  // Ctrl-C: finish cleanly with the flights done so far
+  Progress progress(fmt::format("pathsim sweep {}", path.name), !request.quiet);
+  const std::size_t begin = shard.begin(sweep.flights()), end = shard.end(sweep.flights());
+  const unsigned threads = thread_count(request.jobs);
+  if (!request.quiet) {
+    message("pathsim: sweep of {} ({:.2f} m): {} flight{}{} on {} thread{}\n", path.name,
+            path.length_m(), end - begin, end - begin == 1 ? "" : "s",
+            request.shard.empty()
+                ? ""
+                : fmt::format(" (shard {}: flights {} to {} of {})", request.shard, begin,
+                              end == begin ? begin : end - 1, sweep.flights()),
+            threads, threads == 1 ? "" : "s");
+  }
+  sim::SweepOptions options;
+  options.threads = threads;
+  options.stop = &stop;
+  options.on_flight = [&](std::size_t done, std::size_t total) {
+    const double elapsed = progress.elapsed_s();
+    const double left = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
+    progress.update(static_cast<double>(done) / static_cast<double>(total),
+                    fmt::format("{}/{} flights, {:.0f} s left", done, total, std::ceil(left)));
+  };
+  const bool mcap_logs = format.format == "mcap";
+  if (!request.log_dir.empty()) {
+    options.fly = [&](const sim::SweepFlight& flight, const Vehicle& vehicle,
+                      const std::atomic<bool>* interrupted) -> std::optional<sim::SimSummary> {
+      OutputFile out(log_name(request.log_dir, flight.index, sweep.flights(), mcap_logs),
+                     Durability::unsynced);
+      SimLogFormat log;
+      if (mcap_logs) log.mcap = mcap_options(format);
+      std::size_t rows = 0;
+      const auto observe = [&](const sim::SimSample&) {
+        if (++rows % 100 == 0 && interrupted->load()) throw FlightInterrupted{};
+      };
+      try {
+        const sim::SimSummary summary =
+            simulate_with_log(path, vehicle, flight.config, out, log, observe);
+        out.commit();
+        return summary;
+      } catch (const FlightInterrupted&) {
+        return std::nullopt;  // (the unfinished log is removed with its OutputFile)
+      }
+    };
+  }
+  const sim::SweepResult result = sim::run_sweep(path, vehicles, sweep, shard, base, options);
+  const double seconds = progress.elapsed_s();
+  write_sweep_csv(sweep, result, base, vmax_mps, table);
+  table.commit();
+  if (!request.log_dir.empty()) sync_file_system(request.log_dir);
+  if (result.complete() && (!request.envelope.empty() || !request.plot_dir.empty())) {
+    envelope_outputs(request, sim::flight_envelope(envelope_flights(sweep, result, base, vmax_mps)),
+                     path.name);
+  }
+  if (!request.quiet) {
+    std::size_t reached = 0;
+    for (const auto& s : result.summaries) reached += s && s->reached_end ? 1 : 0;
+    message("pathsim: {} of {} flights flown in {:.2f} s ({:.1f} flights/s), {} reached the end; "
+            "{}\n",
+            result.flown(), result.summaries.size(), seconds,
+            static_cast<double>(result.flown()) / std::max(seconds, 1e-9), reached,
+            result.flown() > 0 ? cross_track_spread(result) : "no flights");
+  }
+  if (!result.complete()) {
+    message("pathsim: interrupted: the table has the {} finished flights and says it is "
+            "incomplete{}\n",
+            result.flown(),
+            request.envelope.empty() && request.plot_dir.empty() ? "" : "; no envelope");
+    return 130;
+  }
+  return 0;
+}
+
+int run_envelope_of(const SweepRequest& request) {
+  if (request.envelope.empty() && request.plot_dir.empty()) {
+    throw InputError("--envelope-of needs --envelope FILE.csv or --plot DIR for its output");
+  }
+  refuse_overwriting_inputs({request.envelope}, {request.envelope_of});
+  if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
+  std::vector<sim::EnvelopeFlight> flights;
+  if (request.envelope_of == "-") {
+    flights = read_sweep_table(std::cin, "<stdin>");
+  } else {
+    std::ifstream in(request.envelope_of);
+    if (!in) throw InputError(fmt::format("{}: cannot read the sweep table", request.envelope_of));
+    flights = read_sweep_table(in, request.envelope_of);
+  }
+  const std::string name = std::filesystem::path(request.envelope_of).stem().string();
+  envelope_outputs(request, sim::flight_envelope(flights), name == "-" ? "sweep" : name);
+  if (!request.quiet) {
+    message("pathsim: envelope of {} flights of {}\n", flights.size(), request.envelope_of);
+  }
+  return 0;
+}
+
+}  // namespace qpath::apps

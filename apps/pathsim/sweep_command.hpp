@@ -1,0 +1,37 @@
+#pragma once
+// pathsim --sweep: many flights of one path in parallel, a table of their summaries, the flight
+// envelope and its plot; pathsim --envelope-of: the envelope of a (merged) sweep table.
+
+#include <string>
+#include <vector>
+
+#include "../common/output_format.hpp"
+#include "qpath/path/path.hpp"
+#include "qpath/sim/simulator.hpp"
+
+namespace qpath::apps {
+
+//! The sweep's flags.
+struct SweepRequest {
+  std::vector<std::string> axes;  //!< --sweep NAME=VALUES, in order
+  unsigned jobs = 0;              //!< --jobs (0: every core)
+  std::string shard;              //!< --shard I/N ("" = the whole sweep)
+  std::string log_dir;            //!< --log-dir: one log per flight there
+  std::string envelope;           //!< --envelope: the envelope table's file
+  std::string envelope_of;        //!< --envelope-of: a sweep table to take the envelope of
+  std::string plot_dir;           //!< --plot: the envelope's plot into this folder
+  std::string output;             //!< -o: the sweep table ("" = standard output)
+  bool quiet = false;
+};
+
+//! Flies the sweep of path with base's settings (the vehicle file unless the sweep has a vehicle
+//! axis); returns the exit code: 0 every flight flown, 130 interrupted (the finished flights'
+//! rows written, marked incomplete). Throws InputError for bad flags and inputs.
+int run_sweep_command(const SweepRequest& request, const Path& path, const std::string& path_file,
+                      const std::string& vehicle_file, const sim::SimConfig& base,
+                      const FormatOptions& format);
+
+//! The envelope (--envelope, --plot) of the sweep table request.envelope_of; returns 0.
+int run_envelope_of(const SweepRequest& request);
+
+}  // namespace qpath::apps

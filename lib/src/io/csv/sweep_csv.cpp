@@ -1,0 +1,225 @@
+#include "qpath/io/csv/sweep_csv.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "qpath/source_location.hpp"
+
+namespace qpath {
+
+namespace {
+
+using sim::SweepKind;
+
+// The summary's columns, after the swept values and vmax_mps.
+constexpr const char* kSummaryColumns =
+    "reached_end,stopped,max_cross_track_m,rms_cross_track_m,max_along_track_m,time_of_flight_s,"
+    "duration_s,distance_m,mean_speed_mps,max_speed_mps,max_reference_speed_mps,saturated_share,"
+    "rate_limited_share,max_tilt_deg,final_distance_m,plant_steps";
+
+// A field as CSV: quoted when it holds a comma, a quote or a line break.
+std::string field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// The axes other than speed and pch, which always have columns.
+bool own_column(SweepKind kind) { return kind != SweepKind::speed && kind != SweepKind::pch; }
+
+// The fields of a CSV line (quotes as field() writes them); false for a malformed line.
+bool split_fields(const std::string& line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string current;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        current += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        current += c;
+      }
+    } else if (c == '"' && current.empty()) {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  fields.push_back(current);
+  return !quoted;
+}
+
+// The constant speed of a config, or nothing for a schedule.
+std::string speed_text(const sim::SimConfig& config) {
+  if (const auto* c = std::get_if<sim::ConstantSpeed>(&config.speed)) {
+    return fmt::format("{}", c->speed_mps);
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string sweep_csv_header(const sim::Sweep& sweep) {
+  std::string header = "flight,speed_mps,pch";
+  for (const sim::SweepAxis& axis : sweep.axes()) {
+    if (!own_column(axis.kind)) continue;
+    header += ',';
+    header += axis.column();
+  }
+  return header + ",vmax_mps," + kSummaryColumns + "\n";
+}
+
+std::string sweep_csv_row(const sim::Sweep& sweep, const sim::SweepFlight& flight,
+                          const sim::SimSummary& s, double vmax_mps) {
+  const std::vector<std::size_t> values = sweep.values_of(flight.index);
+  std::string row = fmt::format("{},{},{}", flight.index, speed_text(flight.config),
+                                flight.config.pch ? "on" : "off");
+  for (std::size_t i = 0; i < sweep.axes().size(); ++i) {
+    const sim::SweepAxis& axis = sweep.axes()[i];
+    if (!own_column(axis.kind)) continue;
+    row += ',';
+    row += field(axis.texts[values[i]]);
+  }
+  row += fmt::format(",{},{},{}", vmax_mps, s.reached_end ? 1 : 0, field(s.stopped));
+  for (const double v : {s.max_cross_track_m, s.rms_cross_track_m, s.max_along_track_m,
+                         s.time_of_flight_s, s.duration_s, s.distance_m, s.mean_speed_mps,
+                         s.max_speed_mps, s.max_reference_speed_mps, s.saturated_share,
+                         s.rate_limited_share, s.max_tilt_deg, s.final_distance_m}) {
+    row += fmt::format(",{}", v);
+  }
+  return row + fmt::format(",{}\n", s.plant_steps);
+}
+
+std::string sweep_csv_incomplete_note(std::size_t flown, std::size_t flights) {
+  return fmt::format(
+      "# incomplete: {} of {} flights; the sweep was interrupted, the rows are the flights that "
+      "finished\n",
+      flown, flights);
+}
+
+void write_sweep_csv(const sim::Sweep& sweep, const sim::SweepResult& result,
+                     const sim::SimConfig& base, const std::vector<double>& vmax_mps,
+                     OutputFile& out) {
+  out.write(sweep_csv_header(sweep));
+  for (std::size_t i = 0; i < result.summaries.size(); ++i) {
+    if (!result.summaries[i]) continue;
+    const sim::SweepFlight flight = sim::sweep_flight(sweep, result.begin + i, base);
+    out.write(sweep_csv_row(sweep, flight, *result.summaries[i], vmax_mps.at(flight.vehicle)));
+  }
+  if (!result.complete()) {
+    out.write(sweep_csv_incomplete_note(result.flown(), result.summaries.size()));
+  }
+}
+
+std::vector<sim::EnvelopeFlight> envelope_flights(const sim::Sweep& sweep,
+                                                  const sim::SweepResult& result,
+                                                  const sim::SimConfig& base,
+                                                  const std::vector<double>& vmax_mps) {
+  std::vector<sim::EnvelopeFlight> flights;
+  const sim::SweepAxis* vehicles = sweep.axis(SweepKind::vehicle);
+  for (std::size_t i = 0; i < result.summaries.size(); ++i) {
+    if (!result.summaries[i]) continue;
+    const sim::SweepFlight flight = sim::sweep_flight(sweep, result.begin + i, base);
+    const auto* speed = std::get_if<sim::ConstantSpeed>(&flight.config.speed);
+    if (!speed) throw InputError("the envelope needs a constant speed (--speed or a speed axis)");
+    flights.push_back({vehicles ? vehicles->texts[flight.vehicle] : "", flight.config.pch,
+                       std::stod(speed_text(flight.config)), result.summaries[i]->max_cross_track_m,
+                       result.summaries[i]->reached_end, vmax_mps.at(flight.vehicle)});
+    (void)speed;
+  }
+  return flights;
+}
+
+std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::string& name) {
+  std::string line, header;
+  std::vector<std::string> fields;
+  std::map<std::string, std::size_t> column;
+  std::vector<sim::EnvelopeFlight> flights;
+  const auto need = [&](const char* key, int line_number) {
+    const auto found = column.find(key);
+    if (found == column.end()) {
+      throw InputError(SourceLocation{name, line_number, 1},
+                       fmt::format("expected a sweep table (pathsim --sweep -o) with a column {}",
+                                   key));
+    }
+    return found->second;
+  };
+  const auto number = [&](const std::string& text, int line_number, const char* key) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (text.empty() || used != text.size()) {
+      throw InputError(SourceLocation{name, line_number, 1},
+                       fmt::format("expected a number in column {}, got '{}'", key, text));
+    }
+    return v;
+  };
+  for (int line_number = 1; std::getline(in, line); ++line_number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line.rfind("# incomplete", 0) == 0) {
+      throw InputError(SourceLocation{name, line_number, 1},
+                       "the sweep table is incomplete (an interrupted sweep); expected every "
+                       "flight: run the sweep or the missing shard again");
+    }
+    if (line[0] == '#') continue;
+    if (!split_fields(line, fields)) {
+      throw InputError(SourceLocation{name, line_number, 1}, "unterminated quote");
+    }
+    if (header.empty() || line == header) {
+      if (header.empty()) {
+        header = line;
+        for (std::size_t i = 0; i < fields.size(); ++i) column[fields[i]] = i;
+      }
+      continue;
+    }
+    if (fields.size() != column.size()) {
+      throw InputError(SourceLocation{name, line_number, 1},
+                       fmt::format("expected {} fields as in the header, got {}", column.size(),
+                                   fields.size()));
+    }
+    sim::EnvelopeFlight f;
+    const auto vehicle = column.find("vehicle");
+    if (vehicle != column.end()) f.vehicle = fields[vehicle->second];
+    f.pch = fields[need("pch", line_number)] == "on";
+    f.speed_mps = number(fields[need("speed_mps", line_number)], line_number, "speed_mps");
+    f.max_cross_track_m =
+        number(fields[need("max_cross_track_m", line_number)], line_number, "max_cross_track_m");
+    f.reached_end = fields[need("reached_end", line_number)] == "1";
+    f.vmax_mps = number(fields[need("vmax_mps", line_number)], line_number, "vmax_mps");
+    flights.push_back(f);
+  }
+  if (header.empty()) throw InputError(fmt::format("{}: an empty sweep table", name));
+  return flights;
+}
+
+void write_envelope_csv(const std::vector<sim::EnvelopePoint>& points, OutputFile& out) {
+  out.write(
+      "vehicle,pch,speed_mps,flights,reached,median_cross_track_m,p95_cross_track_m,"
+      "max_cross_track_m,vmax_mps\n");
+  for (const sim::EnvelopePoint& p : points) {
+    out.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", field(p.vehicle), p.pch ? "on" : "off",
+                          p.speed_mps, p.flights, p.reached, p.median_cross_track_m,
+                          p.p95_cross_track_m, p.max_cross_track_m, p.vmax_mps));
+  }
+}
+
+}  // namespace qpath

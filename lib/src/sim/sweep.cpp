@@ -1,0 +1,332 @@
+#include "qpath/sim/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "qpath/parallel_for.hpp"
+#include "qpath/sim/wind_spec.hpp"
+#include "qpath/source_location.hpp"
+
+namespace qpath::sim {
+
+namespace {
+
+constexpr std::size_t kMaxFlights = std::size_t{1} << 40;
+
+struct KindName {
+  SweepKind kind;
+  const char* name;
+  const char* column;
+};
+constexpr KindName kKinds[] = {
+    {SweepKind::speed, "speed", "speed_mps"},
+    {SweepKind::seed, "seed", "seed"},
+    {SweepKind::pch, "pch", "pch"},
+    {SweepKind::vehicle, "vehicle", "vehicle"},
+    {SweepKind::turbulence, "turbulence", "turbulence_mps"},
+    {SweepKind::gust, "gust", "gust"},
+    {SweepKind::wind, "wind", "wind_mps"},
+};
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find(sep, start);
+    parts.push_back(text.substr(start, end == std::string::npos ? end : end - start));
+    if (end == std::string::npos) return parts;
+    start = end + 1;
+  }
+}
+
+// A number as the table writes it, and the value that text stands for (so that a flight flown
+// alone with the text as its flag is the same flight).
+void add_number(SweepAxis& axis, double value) {
+  axis.texts.push_back(fmt::format("{:.12g}", value));
+  axis.numbers.push_back(std::stod(axis.texts.back()));
+}
+
+// "A:B:STEP" (what: the axis, for messages) as its values, or "V,V,..." as written.
+void add_numbers(SweepAxis& axis, const std::string& values, const std::string& what,
+                 double least) {
+  if (values.find(':') != std::string::npos) {
+    const std::vector<double> range = parse_number_list(values, ':', what);
+    if (range.size() != 3 || !(range[2] > 0.0) || range[1] < range[0]) {
+      throw InputError(fmt::format("{}: expected A:B:STEP with A <= B and STEP > 0, got '{}'",
+                                   what, values));
+    }
+    const double count = std::floor((range[1] - range[0]) / range[2] + 1e-9) + 1.0;
+    if (count > static_cast<double>(kMaxFlights)) {
+      throw InputError(fmt::format("{}: '{}' has too many values", what, values));
+    }
+    for (double i = 0.0; i < count; i += 1.0) add_number(axis, range[0] + i * range[2]);
+  } else {
+    for (const double v : parse_number_list(values, ',', what)) add_number(axis, v);
+  }
+  for (const double v : axis.numbers) {
+    if (v < least) throw InputError(fmt::format("{}: {} is below {}", what, v, least));
+  }
+}
+
+void add_seeds(SweepAxis& axis, const std::string& values) {
+  const auto parse = [&values](const std::string& part) {
+    if (part.empty() || part.size() > 19 || part.find_first_not_of("0123456789") != std::string::npos) {
+      throw InputError(fmt::format("--sweep seed: expected A:B or S,S,... of whole numbers up to "
+                                   "19 digits, got '{}'",
+                                   values));
+    }
+    return std::stoull(part);
+  };
+  const std::vector<std::string> range = split(values, ':');
+  if (range.size() == 2) {
+    const unsigned long long a = parse(range[0]), b = parse(range[1]);
+    if (b < a || b - a >= kMaxFlights) {
+      throw InputError(fmt::format("--sweep seed: expected A:B with A <= B, got '{}'", values));
+    }
+    for (unsigned long long s = a;; ++s) {
+      axis.texts.push_back(std::to_string(s));
+      axis.numbers.push_back(static_cast<double>(axis.numbers.size()));
+      if (s == b) break;
+    }
+    return;
+  }
+  if (range.size() != 1) {
+    throw InputError(fmt::format("--sweep seed: expected A:B or S,S,..., got '{}'", values));
+  }
+  for (const std::string& part : split(values, ',')) {
+    axis.texts.push_back(std::to_string(parse(part)));
+    axis.numbers.push_back(static_cast<double>(axis.numbers.size()));
+  }
+}
+
+// The texts of a list axis (vehicle files, gusts, winds), each checked by check.
+template <class Check>
+void add_texts(SweepAxis& axis, const std::string& values, char sep, const Check& check) {
+  for (const std::string& part : split(values, sep)) {
+    check(part);
+    axis.texts.push_back(part);
+    axis.numbers.push_back(static_cast<double>(axis.numbers.size()));
+  }
+}
+
+}  // namespace
+
+std::string SweepAxis::column() const {
+  for (const KindName& k : kKinds) {
+    if (k.kind == kind) return k.column;
+  }
+  return "";
+}
+
+SweepAxis parse_sweep_axis(const std::string& text) {
+  const std::size_t equals = text.find('=');
+  const std::string name = text.substr(0, equals);
+  const KindName* kind = nullptr;
+  for (const KindName& k : kKinds) {
+    if (name == k.name) kind = &k;
+  }
+  if (equals == std::string::npos || !kind || equals + 1 == text.size()) {
+    throw InputError(fmt::format(
+        "--sweep: expected NAME=VALUES with NAME one of speed, seed, pch, vehicle, turbulence, "
+        "gust, wind (e.g. speed=4:12:0.5, seed=1:50, pch=on,off), got '{}'",
+        text));
+  }
+  const std::string values = text.substr(equals + 1);
+  const std::string what = "--sweep " + name;
+  SweepAxis axis;
+  axis.kind = kind->kind;
+  switch (axis.kind) {
+    case SweepKind::speed:
+      add_numbers(axis, values, what, 0.0);
+      break;
+    case SweepKind::turbulence:
+      add_numbers(axis, values, what, 0.0);
+      break;
+    case SweepKind::seed:
+      add_seeds(axis, values);
+      break;
+    case SweepKind::pch:
+      add_texts(axis, values, ',', [&](const std::string& v) {
+        if (v != "on" && v != "off") {
+          throw InputError(fmt::format("{}: expected on and/or off, got '{}'", what, v));
+        }
+      });
+      for (std::size_t i = 0; i < axis.size(); ++i) axis.numbers[i] = axis.texts[i] == "on";
+      break;
+    case SweepKind::vehicle:
+      add_texts(axis, values, ',', [&](const std::string& v) {
+        if (v.empty()) throw InputError(fmt::format("{}: an empty file name in '{}'", what, values));
+      });
+      break;
+    case SweepKind::gust:
+      add_texts(axis, values, ';', [&](const std::string& v) {
+        if (v != "none") parse_gust(v, what);
+      });
+      break;
+    case SweepKind::wind:
+      add_texts(axis, values, ';', [&](const std::string& v) { parse_wind_vector(v, what); });
+      break;
+  }
+  return axis;
+}
+
+Sweep::Sweep(std::vector<SweepAxis> axes) : axes_(std::move(axes)) {
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (axes_[i].kind == axes_[j].kind) {
+        throw InputError(fmt::format("--sweep: {} is swept twice; give its values once",
+                                     axes_[i].column()));
+      }
+    }
+    if (axes_[i].size() == 0) throw InputError("--sweep: an axis without values");
+    if (flights_ > kMaxFlights / axes_[i].size()) {
+      throw InputError("--sweep: more than 2^40 flights; expected fewer values");
+    }
+    flights_ *= axes_[i].size();
+  }
+}
+
+const SweepAxis* Sweep::axis(SweepKind kind) const {
+  for (const SweepAxis& a : axes_) {
+    if (a.kind == kind) return &a;
+  }
+  return nullptr;
+}
+
+std::vector<std::size_t> Sweep::values_of(std::size_t flight) const {
+  std::vector<std::size_t> values(axes_.size());
+  for (std::size_t i = axes_.size(); i-- > 0;) {
+    values[i] = flight % axes_[i].size();
+    flight /= axes_[i].size();
+  }
+  return values;
+}
+
+std::size_t Shard::begin(std::size_t flights) const {
+  // (128-bit products: index * flights fits, as flights <= 2^40 and count < 2^24.)
+  return static_cast<std::size_t>(static_cast<unsigned __int128>(flights) * index / count);
+}
+
+std::size_t Shard::end(std::size_t flights) const {
+  return static_cast<std::size_t>(static_cast<unsigned __int128>(flights) * (index + 1) / count);
+}
+
+Shard parse_shard(const std::string& text) {
+  const std::vector<std::string> parts = split(text, '/');
+  const auto whole = [](const std::string& s) {
+    return !s.empty() && s.size() <= 7 && s.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (parts.size() != 2 || !whole(parts[0]) || !whole(parts[1]) ||
+      std::stoul(parts[0]) >= std::stoul(parts[1])) {
+    throw InputError(fmt::format(
+        "--shard: expected I/N with 0 <= I < N <= 9999999 (e.g. 0/4 for the first of four), got "
+        "'{}'",
+        text));
+  }
+  return {std::stoul(parts[0]), std::stoul(parts[1])};
+}
+
+SweepFlight sweep_flight(const Sweep& sweep, std::size_t index, const SimConfig& base) {
+  SweepFlight flight{index, base, 0};
+  SimConfig& c = flight.config;
+  const std::vector<std::size_t> values = sweep.values_of(index);
+  const std::vector<SweepAxis>& axes = sweep.axes();
+  // The turbulence first: a seed axis applies to it.
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    if (axes[i].kind != SweepKind::turbulence) continue;
+    Turbulence t = c.wind.turbulence.value_or(Turbulence{});
+    t.sigma_mps = axes[i].numbers[values[i]];
+    c.wind.turbulence = t;
+  }
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    const SweepAxis& axis = axes[i];
+    const std::size_t v = values[i];
+    switch (axis.kind) {
+      case SweepKind::speed:
+        c.speed = ConstantSpeed{axis.numbers[v]};
+        break;
+      case SweepKind::seed:
+        if (!c.wind.turbulence) {
+          throw InputError(
+              "--sweep seed: the seed is the turbulence's; expected --turbulence SIGMA[:L] or a "
+              "turbulence axis");
+        }
+        c.wind.turbulence->seed = std::stoull(axis.texts[v]);
+        break;
+      case SweepKind::pch:
+        c.pch = axis.numbers[v] != 0.0;
+        break;
+      case SweepKind::vehicle:
+        flight.vehicle = v;
+        break;
+      case SweepKind::turbulence:
+        break;
+      case SweepKind::gust:
+        c.wind.gusts.clear();
+        if (axis.texts[v] != "none") c.wind.gusts.push_back(parse_gust(axis.texts[v]));
+        break;
+      case SweepKind::wind:
+        c.wind.constant_N_mps = parse_wind_vector(axis.texts[v], "--sweep wind");
+        break;
+    }
+  }
+  return flight;
+}
+
+std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& vehicle,
+                                             const SimConfig& config,
+                                             const std::atomic<bool>* stop,
+                                             const SampleSink& sink) {
+  Simulator simulator(path, vehicle, config);
+  for (std::size_t steps = 0; simulator.step(); ++steps) {
+    if (sink && simulator.on_log_step()) sink(simulator.sample());
+    if (stop && steps % 1000 == 0 && stop->load()) return std::nullopt;
+  }
+  return simulator.summary();
+}
+
+bool SweepResult::complete() const {
+  return std::all_of(summaries.begin(), summaries.end(), [](const auto& s) { return s.has_value(); });
+}
+
+std::size_t SweepResult::flown() const {
+  return static_cast<std::size_t>(
+      std::count_if(summaries.begin(), summaries.end(), [](const auto& s) { return s.has_value(); }));
+}
+
+SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
+                      const Shard& shard, const SimConfig& base, const SweepOptions& options) {
+  SweepResult result;
+  result.begin = shard.begin(sweep.flights());
+  const std::size_t count = shard.end(sweep.flights()) - result.begin;
+  result.summaries.resize(count);
+  const std::size_t needed = sweep.axis(SweepKind::vehicle) ? sweep.axis(SweepKind::vehicle)->size() : 1;
+  if (vehicles.size() != needed) {
+    throw InputError(fmt::format("a sweep over {} vehicle{} was given {}", needed,
+                                 needed == 1 ? "" : "s", vehicles.size()));
+  }
+  // Every flight's config checked before the first flight: a bad value fails the sweep at once.
+  for (std::size_t i = 0; i < count; ++i) {
+    const SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
+    check_config(flight.config, vehicles[flight.vehicle], path);
+  }
+  std::mutex done_mutex;
+  std::size_t done = 0;
+  parallel_for(count, options.threads, [&](std::size_t i) {
+    if (options.stop && options.stop->load()) return;
+    const SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
+    const Vehicle& vehicle = vehicles[flight.vehicle];
+    result.summaries[i] = options.fly ? options.fly(flight, vehicle, options.stop)
+                                      : fly_unless_stopped(path, vehicle, flight.config,
+                                                           options.stop);
+    if (!result.summaries[i] || !options.on_flight) return;
+    const std::lock_guard lock(done_mutex);
+    options.on_flight(++done, count);
+  });
+  return result;
+}
+
+}  // namespace qpath::sim

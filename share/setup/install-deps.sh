@@ -15,7 +15,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev l
           help2man bash-completion  # man pages (built with help2man); bash completion (and its tests)
           clang-14 libclang-rt-14-dev  # clang: the sanitizer and libFuzzer tree (sanitize.sh)
           dpkg-dev  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)  # Python module
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # Python module
+          parallel)  # GNU parallel: running a sweep's shards (share/cluster, and its test)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,225 @@
+// pathsim --sweep on the command line: a row per flight, the same flight's row alone, shards that
+// merge into the whole table (by hand, with GNU parallel and through the Slurm script), Ctrl-C
+// that keeps the finished flights in a table marked incomplete, per-flight logs equal to
+// single-flight logs, the envelope of a merged table, and bad flags as exit 2.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "tool_runner.hpp"
+
+using qpath::read_text_file;
+using qpath::test::run_tool;
+using qpath::test::tool;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scratch folder of this process (ctest runs tests in parallel), removed at the end.
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(fs::temp_directory_path() / fmt::format("qpath_sweep_{}_{}", ::getpid(), name)) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string operator/(const std::string& file) const { return (dir / file).string(); }
+};
+
+std::string src(const std::string& relative) {
+  return std::string(QPATH_SOURCE_DIR) + "/" + relative;
+}
+
+// A short path (flights of a few ms) written into the scratch folder.
+std::string short_path(const Scratch& s) {
+  const std::string file = s / "short.yaml";
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  std::fputs(
+      "name: short\ncommands:\n  - straight: {length_m: 15}\n"
+      "  - turn: {angle_deg: 90, radius_m: 8}\n  - straight: {length_m: 15}\n",
+      f);
+  std::fclose(f);
+  return file;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+const char* kSweep = " --turbulence 0.5 --sweep speed=6,8,10 --sweep seed=1:3 --sweep pch=on,off";
+
+}  // namespace
+
+TEST_CASE("pathsim --sweep: a row per flight, and a flight's row is the same alone") {
+  const Scratch s("rows");
+  const std::string path = short_path(s);
+  const auto r = run_tool(tool("pathsim") + " " + path + kSweep + " -o " + (s / "t.csv"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("18 of 18 flights flown"));
+  const std::vector<std::string> rows = lines_of(read_text_file(s / "t.csv"));
+  REQUIRE(rows.size() == 19);
+  CHECK(rows[0].rfind("flight,speed_mps,pch,seed,vmax_mps,reached_end,", 0) == 0);
+  // Flight 9: 8 m/s, seed 2, PCH off; alone, as a one-flight sweep with the plain flags.
+  CHECK(rows[10].rfind("9,8,off,2,", 0) == 0);
+  const auto alone =
+      run_tool(tool("pathsim") + " " + path + " --turbulence 0.5 --seed 2 --pch off " +
+               "--sweep speed=8 -q");
+  REQUIRE(alone.exit_code == 0);
+  const std::vector<std::string> alone_rows = lines_of(alone.out);
+  REQUIRE(alone_rows.size() == 2);
+  // (Its row has no seed column, the seed not being swept there.)
+  CHECK(alone_rows[1] == "0,8,off," + rows[10].substr(std::string("9,8,off,2,").size()));
+  // The same sweep on one thread: the same bytes.
+  const auto one = run_tool(tool("pathsim") + " " + path + kSweep + " --jobs 1 -q");
+  CHECK(one.out == read_text_file(s / "t.csv"));
+}
+
+TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU parallel, Slurm") {
+  const Scratch s("shards");
+  const std::string path = short_path(s);
+  const std::string sweep = tool("pathsim") + " " + path + kSweep + " -q";
+  REQUIRE(run_tool(sweep + " -o " + (s / "whole.csv")).exit_code == 0);
+  const std::string whole = read_text_file(s / "whole.csv");
+  const std::string merge = src("share/cluster/merge-sweep");
+  // By hand, 4 shards of 18 flights (4 or 5 each).
+  std::string shards;
+  for (int i = 0; i < 4; ++i) {
+    const std::string out = s / fmt::format("hand_{}.csv", i);
+    REQUIRE(run_tool(sweep + fmt::format(" --shard {}/4 -o ", i) + out).exit_code == 0);
+    shards += " " + out;
+  }
+  const auto merged = run_tool(merge + shards);
+  INFO(merged.err);
+  REQUIRE(merged.exit_code == 0);
+  CHECK(merged.out == whole);
+  // With GNU parallel, two at a time.
+  const auto parallel = run_tool(fmt::format(
+      "parallel -j2 {} --shard {{}}/5 -o {}/par_{{}}.csv ::: 0 1 2 3 4 && {} -o {} {}/par_0.csv "
+      "{}/par_1.csv {}/par_2.csv {}/par_3.csv {}/par_4.csv",
+      sweep, s.dir.string(), merge, s / "par.csv", s.dir.string(), s.dir.string(), s.dir.string(),
+      s.dir.string(), s.dir.string()));
+  INFO(parallel.err);
+  REQUIRE(parallel.exit_code == 0);
+  CHECK(read_text_file(s / "par.csv") == whole);
+  // The Slurm array script, as three array tasks 1-3 would run it.
+  std::string slurm;
+  for (int task = 1; task <= 3; ++task) {
+    slurm += fmt::format(
+        "SLURM_ARRAY_TASK_ID={} SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3 "
+        "SLURM_CPUS_PER_TASK=1 PATHSIM={} {} {} {}{} && ",
+        task, tool("pathsim"), src("share/cluster/sweep.sbatch"), s / "campaign", path, kSweep);
+  }
+  const auto array = run_tool(slurm + merge + " " + (s / "campaign") + "/shard_*.csv");
+  INFO(array.err);
+  REQUIRE(array.exit_code == 0);
+  CHECK(array.out == whole);
+  // merge-sweep refuses shards out of order, an incomplete one and a missing one.
+  const auto reversed = run_tool(merge + " " + (s / "hand_1.csv") + " " + (s / "hand_0.csv"));
+  CHECK(reversed.exit_code == 1);
+  CHECK_THAT(reversed.err, Catch::Contains("out of order"));
+  const auto missing = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "nope.csv"));
+  CHECK(missing.exit_code == 1);
+  CHECK_THAT(missing.err, Catch::Contains("missing or empty"));
+  std::FILE* f = std::fopen((s / "hand_3.csv").c_str(), "a");
+  std::fputs("# incomplete: 3 of 4 flights\n", f);
+  std::fclose(f);
+  const auto incomplete = run_tool(merge + " -o " + (s / "m.csv") + shards);
+  CHECK(incomplete.exit_code == 1);
+  CHECK_THAT(incomplete.err, Catch::Contains("incomplete"));
+  CHECK_FALSE(fs::exists(s / "m.csv"));
+  // The envelope of the merged table is the whole sweep's.
+  REQUIRE(run_tool(sweep + " -o /dev/null --envelope " + (s / "env.csv")).exit_code == 0);
+  const auto of = run_tool(tool("pathsim") + " --envelope-of " + (s / "par.csv") +
+                           " --envelope " + (s / "env_of.csv"));
+  INFO(of.err);
+  REQUIRE(of.exit_code == 0);
+  CHECK(read_text_file(s / "env_of.csv") == read_text_file(s / "env.csv"));
+  CHECK(lines_of(read_text_file(s / "env.csv")).size() == 1 + 3 * 2);
+}
+
+TEST_CASE("pathsim --sweep: Ctrl-C keeps the finished flights in a table marked incomplete") {
+  const Scratch s("interrupt");
+  // 240 race-track flights on one thread take several seconds; the stop comes after 1.5 s. It is
+  // SIGTERM, which pathsim treats as Ctrl-C's SIGINT: a shell script's background job ignores
+  // SIGINT (POSIX), and pathsim leaves an ignored signal ignored.
+  const std::string command = fmt::format(
+      "{} {} --turbulence 0.5 --sweep speed=6:13:0.5 --sweep seed=1:8 --sweep pch=on,off "
+      "--jobs 1 -o {} & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo rc=$?",
+      tool("pathsim"), src("paths/race_track.yaml"), s / "t.csv");
+  const auto r = run_tool("sh -c '" + command + "'");
+  INFO(r.err);
+  CHECK_THAT(r.out, Catch::Contains("rc=130"));
+  CHECK_THAT(r.err, Catch::Contains("interrupted"));
+  const std::vector<std::string> lines = lines_of(read_text_file(s / "t.csv"));
+  REQUIRE(lines.size() >= 2);
+  CHECK(lines.front().rfind("flight,speed_mps,", 0) == 0);
+  CHECK(lines.back().rfind("# incomplete: ", 0) == 0);
+  const std::size_t rows = lines.size() - 2;
+  CHECK(rows >= 1);
+  CHECK(rows < 240);
+  CHECK_THAT(lines.back(), Catch::Contains(fmt::format("{} of 240 flights", rows)));
+  // The rows are the first flights in order, whole.
+  for (std::size_t i = 0; i < rows; ++i) CHECK(lines[i + 1].rfind(fmt::format("{},", i), 0) == 0);
+  // No temporary file is left behind.
+  for (const auto& entry : fs::directory_iterator(s.dir)) {
+    CHECK(entry.path().filename().string().rfind(".t.csv", 0) != 0);
+  }
+}
+
+TEST_CASE("pathsim --sweep --log-dir: each flight's log is the single flight's") {
+  const Scratch s("logs");
+  const std::string path = short_path(s);
+  const auto r = run_tool(tool("pathsim") + " " + path +
+                          " --sweep speed=6,9 --sweep pch=on,off -q -o /dev/null --log-dir " +
+                          (s / "logs"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto single = run_tool(tool("pathsim") + " " + path + " --speed 9 --pch on -q -o " +
+                               (s / "single.csv"));
+  REQUIRE(single.exit_code == 0);
+  CHECK(read_text_file(s / "logs/flight_0002.csv") == read_text_file(s / "single.csv"));
+  CHECK(fs::exists(s / "logs/flight_0003.csv"));
+  const auto mcap = run_tool(tool("pathsim") + " " + path +
+                             " --sweep speed=6 -q -o /dev/null --format mcap --log-dir " +
+                             (s / "mcap"));
+  REQUIRE(mcap.exit_code == 0);
+  CHECK(read_text_file(s / "mcap/flight_0000.mcap").substr(1, 4) == "MCAP");
+}
+
+TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
+  const Scratch s("errors");
+  const std::string path = short_path(s);
+  const std::string pathsim = tool("pathsim") + " " + path;
+  const auto expect = [](const qpath::test::ToolResult& r, const std::string& text) {
+    INFO(r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(text));
+  };
+  expect(run_tool(pathsim + " --sweep velocity=1:2:1"), "NAME one of speed");
+  expect(run_tool(pathsim + " --sweep seed=1:3"), "--turbulence");
+  expect(run_tool(pathsim + " --sweep speed=5 --shard 4/4"), "0 <= I < N");
+  expect(run_tool(pathsim + " --shard 0/2"), "only meaningful with --sweep");
+  expect(run_tool(pathsim + " --sweep pch=on,off --compare"), "--sweep pch=on,off");
+  expect(run_tool(pathsim + " --sweep speed=5 -o " + (s / "t.mcap")), "table is CSV");
+  expect(run_tool(pathsim + " --sweep speed=5 --vehicle " + src("share/vehicles/hummingbird.yaml") +
+                  " --sweep vehicle=" + src("share/vehicles/hummingbird.yaml")),
+         "both name the vehicle");
+  expect(run_tool(tool("pathsim") + " --envelope-of " + (s / "none.csv") + " --envelope x.csv"),
+         "cannot read");
+  expect(run_tool(tool("pathsim") + " --envelope-of " + path), "--envelope FILE.csv or --plot");
+  // A bad value fails before any flight, and the table is not written.
+  expect(run_tool(pathsim + " --sweep speed=5,2000 -o " + (s / "t.csv")), "2000");
+  CHECK_FALSE(fs::exists(s / "t.csv"));
+}

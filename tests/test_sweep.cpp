@@ -21,12 +21,12 @@ namespace {
 
 // A short path, so that a flight takes milliseconds: a straight, a turn, a straight.
 qpath::Path short_path() {
-  return qpath::generate_path(qpath::parse_script(
-      "commands:\n"
-      "  - straight: {length_m: 15}\n"
-      "  - turn: {angle_deg: 90, radius_m: 8}\n"
-      "  - straight: {length_m: 15}\n",
-      "short.yaml"));
+  return qpath::generate_path(
+      qpath::parse_script("commands:\n"
+                          "  - straight: {length_m: 15}\n"
+                          "  - turn: {angle_deg: 90, radius_m: 8}\n"
+                          "  - straight: {length_m: 15}\n",
+                          "short.yaml"));
 }
 
 qpath::sim::Sweep sweep_of(const std::vector<std::string>& axes) {
@@ -209,8 +209,7 @@ TEST_CASE("run_sweep: shards fly their own flights; a stop keeps the finished on
   options.on_flight = [&stop](std::size_t done, std::size_t) {
     if (done == 3) stop = true;
   };
-  const qpath::sim::SweepResult stopped =
-      qpath::sim::run_sweep(path, {{}}, sweep, {}, {}, options);
+  const qpath::sim::SweepResult stopped = qpath::sim::run_sweep(path, {{}}, sweep, {}, {}, options);
   CHECK_FALSE(stopped.complete());
   CHECK(stopped.flown() == 3);
   for (std::size_t k = 0; k < 3; ++k) require_same(*stopped.summaries[k], *whole.summaries[k]);

@@ -73,9 +73,8 @@ TEST_CASE("pathsim --sweep: a row per flight, and a flight's row is the same alo
   CHECK(rows[0].rfind("flight,speed_mps,pch,seed,vmax_mps,reached_end,", 0) == 0);
   // Flight 9: 8 m/s, seed 2, PCH off; alone, as a one-flight sweep with the plain flags.
   CHECK(rows[10].rfind("9,8,off,2,", 0) == 0);
-  const auto alone =
-      run_tool(tool("pathsim") + " " + path + " --turbulence 0.5 --seed 2 --pch off " +
-               "--sweep speed=8 -q");
+  const auto alone = run_tool(tool("pathsim") + " " + path +
+                              " --turbulence 0.5 --seed 2 --pch off " + "--sweep speed=8 -q");
   REQUIRE(alone.exit_code == 0);
   const std::vector<std::string> alone_rows = lines_of(alone.out);
   REQUIRE(alone_rows.size() == 2);
@@ -141,8 +140,8 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
   CHECK_FALSE(fs::exists(s / "m.csv"));
   // The envelope of the merged table is the whole sweep's.
   REQUIRE(run_tool(sweep + " -o /dev/null --envelope " + (s / "env.csv")).exit_code == 0);
-  const auto of = run_tool(tool("pathsim") + " --envelope-of " + (s / "par.csv") +
-                           " --envelope " + (s / "env_of.csv"));
+  const auto of = run_tool(tool("pathsim") + " --envelope-of " + (s / "par.csv") + " --envelope " +
+                           (s / "env_of.csv"));
   INFO(of.err);
   REQUIRE(of.exit_code == 0);
   CHECK(read_text_file(s / "env_of.csv") == read_text_file(s / "env.csv"));
@@ -181,19 +180,19 @@ TEST_CASE("pathsim --sweep: Ctrl-C keeps the finished flights in a table marked 
 TEST_CASE("pathsim --sweep --log-dir: each flight's log is the single flight's") {
   const Scratch s("logs");
   const std::string path = short_path(s);
-  const auto r = run_tool(tool("pathsim") + " " + path +
-                          " --sweep speed=6,9 --sweep pch=on,off -q -o /dev/null --log-dir " +
-                          (s / "logs"));
+  const auto r =
+      run_tool(tool("pathsim") + " " + path +
+               " --sweep speed=6,9 --sweep pch=on,off -q -o /dev/null --log-dir " + (s / "logs"));
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  const auto single = run_tool(tool("pathsim") + " " + path + " --speed 9 --pch on -q -o " +
-                               (s / "single.csv"));
+  const auto single =
+      run_tool(tool("pathsim") + " " + path + " --speed 9 --pch on -q -o " + (s / "single.csv"));
   REQUIRE(single.exit_code == 0);
   CHECK(read_text_file(s / "logs/flight_0002.csv") == read_text_file(s / "single.csv"));
   CHECK(fs::exists(s / "logs/flight_0003.csv"));
-  const auto mcap = run_tool(tool("pathsim") + " " + path +
-                             " --sweep speed=6 -q -o /dev/null --format mcap --log-dir " +
-                             (s / "mcap"));
+  const auto mcap =
+      run_tool(tool("pathsim") + " " + path +
+               " --sweep speed=6 -q -o /dev/null --format mcap --log-dir " + (s / "mcap"));
   REQUIRE(mcap.exit_code == 0);
   CHECK(read_text_file(s / "mcap/flight_0000.mcap").substr(1, 4) == "MCAP");
 }

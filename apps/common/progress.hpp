@@ -44,9 +44,9 @@ class Progress {
     }
     last_ = now;
     shown_ = true;
-    const std::string line = fmt::format("\r{}: {:3.0f} %{}{}", label_,
-                                         100.0 * std::clamp(fraction, 0.0, 1.0),
-                                         detail.empty() ? "" : ", ", detail);
+    const std::string line =
+        fmt::format("\r{}: {:3.0f} %{}{}", label_, 100.0 * std::clamp(fraction, 0.0, 1.0),
+                    detail.empty() ? "" : ", ", detail);
     width_ = std::max(width_, line.size());
     qpath::apps::message("{:{}}", line, width_);
     std::fflush(stderr);

@@ -10,7 +10,6 @@
 #include "../common/output_format.hpp"
 #include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
-#include "sweep_command.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/io/mcap/sim_log_mcap.hpp"
 #include "qpath/io/output_file.hpp"
@@ -20,6 +19,7 @@
 #include "qpath/sim/simulator.hpp"
 #include "qpath/sim/wind_spec.hpp"
 #include "qpath/vehicle.hpp"
+#include "sweep_command.hpp"
 
 namespace {
 
@@ -143,35 +143,28 @@ void setup(CLI::App& app, Options& o) {
                  "speed=A:B:STEP or V,V,.. [m/s]; seed=A:B or S,S,.. (the turbulence's); "
                  "pch=on,off; vehicle=FILE,FILE,..; turbulence=A:B:STEP or SIGMA,.. [m/s]; "
                  "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s]. Repeatable; the last varies "
-                 "fastest")
-      ->group("Sweeps");
+                 "fastest");
   app.add_option("--jobs,-j", w.jobs, "Threads for a sweep (0: every core)")
       ->check(qpath::apps::count_within(0, 4096))
-      ->capture_default_str()
-      ->group("Sweeps");
+      ->capture_default_str();
   app.add_option("--shard", w.shard,
                  "Fly only the I-th of N contiguous slices of the sweep, I from 0 (\"I/N\"): the "
                  "N tables, concatenated without their repeated headers, are the whole sweep's "
-                 "(share/cluster/merge-sweep)")
-      ->group("Sweeps");
+                 "(share/cluster/merge-sweep)");
   app.add_option("--log-dir", w.log_dir,
                  "With --sweep: also write each flight's log into this folder, "
-                 "flight_NNNN.csv (or .mcap with --format mcap), synced once at the end")
-      ->group("Sweeps");
+                 "flight_NNNN.csv (or .mcap with --format mcap), synced once at the end");
   app.add_option("--envelope", w.envelope,
                  "With --sweep or --envelope-of: write the flight envelope here (CSV: per "
                  "vehicle, PCH and speed, the median, 95th percentile and max of the max "
                  "cross-track over the other values, and v_max)")
-      ->check(qpath::apps::non_empty_name())
-      ->group("Sweeps");
+      ->check(qpath::apps::non_empty_name());
   app.add_option("--envelope-of", w.envelope_of,
                  "Take the envelope of this sweep table (e.g. merged shards) instead of flying; "
-                 "no path argument then; '-' = stdin")
-      ->group("Sweeps");
+                 "no path argument then; '-' = stdin");
   app.add_option("--plot", w.plot_dir,
                  "With --sweep or --envelope-of: draw the envelope into this folder "
-                 "(NAME_envelope.png/.svg), with gnuplot")
-      ->group("Sweeps");
+                 "(NAME_envelope.png/.svg), with gnuplot");
 }
 
 qpath::sim::SimConfig make_config(const Options& o) {

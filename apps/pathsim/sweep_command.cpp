@@ -41,8 +41,7 @@ std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& 
 
 // Where flight i's log goes: DIR/flight_<i>.csv (or .mcap), numbered with as many digits as the
 // sweep's last flight so that the names sort.
-std::string log_name(const std::string& dir, std::size_t flight, std::size_t flights,
-                     bool mcap) {
+std::string log_name(const std::string& dir, std::size_t flight, std::size_t flights, bool mcap) {
   const std::size_t digits = std::max<std::size_t>(4, fmt::format("{}", flights - 1).size());
   return fmt::format("{}/flight_{:0{}}.{}", dir, flight, digits, mcap ? "mcap" : "csv");
 }
@@ -74,8 +73,7 @@ void envelope_outputs(const SweepRequest& request, const std::vector<sim::Envelo
       write_envelope_csv(own, out);
       out.commit();
     }
-    const std::string title =
-        vehicles[v].empty() ? name : fmt::format("{}, {}", name, vehicles[v]);
+    const std::string title = vehicles[v].empty() ? name : fmt::format("{}, {}", name, vehicles[v]);
     if (plot_csv("envelope", stem + ".csv", stem, title) != 0) {
       throw InputError("plotting failed (is gnuplot installed?)");
     }
@@ -179,17 +177,19 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   if (!request.quiet) {
     std::size_t reached = 0;
     for (const auto& s : result.summaries) reached += s && s->reached_end ? 1 : 0;
-    message("pathsim: {} of {} flights flown in {:.2f} s ({:.1f} flights/s), {} reached the end; "
-            "{}\n",
-            result.flown(), result.summaries.size(), seconds,
-            static_cast<double>(result.flown()) / std::max(seconds, 1e-9), reached,
-            result.flown() > 0 ? cross_track_spread(result) : "no flights");
+    message(
+        "pathsim: {} of {} flights flown in {:.2f} s ({:.1f} flights/s), {} reached the end; "
+        "{}\n",
+        result.flown(), result.summaries.size(), seconds,
+        static_cast<double>(result.flown()) / std::max(seconds, 1e-9), reached,
+        result.flown() > 0 ? cross_track_spread(result) : "no flights");
   }
   if (!result.complete()) {
-    message("pathsim: interrupted: the table has the {} finished flights and says it is "
-            "incomplete{}\n",
-            result.flown(),
-            request.envelope.empty() && request.plot_dir.empty() ? "" : "; no envelope");
+    message(
+        "pathsim: interrupted: the table has the {} finished flights and says it is "
+        "incomplete{}\n",
+        result.flown(),
+        request.envelope.empty() && request.plot_dir.empty() ? "" : "; no envelope");
     return 130;
   }
   return 0;

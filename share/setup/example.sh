@@ -9,8 +9,10 @@
 #                QGroundControl mission (origin: the PX4 SITL default, Zurich); pathsim flies
 #                the profile -> race_track_profile.csv, _trajectory.csv and .mcap (a ROS 2
 #                bag), race_track.plan, race_track_flight_profile.csv
-#   5. plots (PNG and SVG) of all of it                  -> plots/
-#   6. the same flight from Python (module qpath, matplotlib) -> plots/race_track_python.png
+#   5. pathsim   the flight envelope: 300 flights (6 to 13 m/s, PCH on and off, 10 seeds of
+#                0.2 m/s turbulence) in parallel -> race_track_sweep.csv, _envelope.csv
+#   6. plots (PNG and SVG) of all of it                  -> plots/
+#   7. the same flight from Python (module qpath, matplotlib) -> plots/race_track_python.png
 # into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
 # summary.txt.
 set -euo pipefail
@@ -60,6 +62,11 @@ run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --start-spe
 say "pathsim: fly the profile from hover"
 run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" \
   --profile-in "$out/race_track_profile.csv" -o "$out/race_track_flight_profile.csv"
+
+say "pathsim: the flight envelope, 6 to 13 m/s, PCH on and off, 10 turbulence seeds (300 flights)"
+run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" --turbulence 0.2 \
+  --sweep speed=6:13:0.5 --sweep pch=on,off --sweep seed=1:10 -o "$out/race_track_sweep.csv" \
+  --envelope "$out/race_track_envelope.csv" --plot "$out/plots"
 
 say "plots"
 "$plot" path "$out/race_track_path.csv" "$out/plots/race_track_path" "race track"

@@ -39,9 +39,8 @@ void BM_Sweep(benchmark::State& state) {
     const auto result = qpath::sim::run_sweep(path, {{}}, sweep, {}, {}, options);
     benchmark::DoNotOptimize(result.summaries.back()->max_cross_track_m);
   }
-  state.counters["flights_per_s"] =
-      benchmark::Counter(kFlights * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["flights_per_s"] = benchmark::Counter(
+      kFlights * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 // Runs a command and waits for it; false unless it exits 0.
@@ -65,14 +64,18 @@ void BM_Processes(benchmark::State& state) {
       }
     }
   }
-  state.counters["flights_per_s"] =
-      benchmark::Counter(kFlights * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["flights_per_s"] = benchmark::Counter(
+      kFlights * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
 
-BENCHMARK(BM_Sweep)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Sweep)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Processes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

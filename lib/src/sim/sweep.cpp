@@ -55,8 +55,8 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
   if (values.find(':') != std::string::npos) {
     const std::vector<double> range = parse_number_list(values, ':', what);
     if (range.size() != 3 || !(range[2] > 0.0) || range[1] < range[0]) {
-      throw InputError(fmt::format("{}: expected A:B:STEP with A <= B and STEP > 0, got '{}'",
-                                   what, values));
+      throw InputError(
+          fmt::format("{}: expected A:B:STEP with A <= B and STEP > 0, got '{}'", what, values));
     }
     const double count = std::floor((range[1] - range[0]) / range[2] + 1e-9) + 1.0;
     if (count > static_cast<double>(kMaxFlights)) {
@@ -73,10 +73,12 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
 
 void add_seeds(SweepAxis& axis, const std::string& values) {
   const auto parse = [&values](const std::string& part) {
-    if (part.empty() || part.size() > 19 || part.find_first_not_of("0123456789") != std::string::npos) {
-      throw InputError(fmt::format("--sweep seed: expected A:B or S,S,... of whole numbers up to "
-                                   "19 digits, got '{}'",
-                                   values));
+    if (part.empty() || part.size() > 19 ||
+        part.find_first_not_of("0123456789") != std::string::npos) {
+      throw InputError(
+          fmt::format("--sweep seed: expected A:B or S,S,... of whole numbers up to "
+                      "19 digits, got '{}'",
+                      values));
     }
     return std::stoull(part);
   };
@@ -158,7 +160,8 @@ SweepAxis parse_sweep_axis(const std::string& text) {
       break;
     case SweepKind::vehicle:
       add_texts(axis, values, ',', [&](const std::string& v) {
-        if (v.empty()) throw InputError(fmt::format("{}: an empty file name in '{}'", what, values));
+        if (v.empty())
+          throw InputError(fmt::format("{}: an empty file name in '{}'", what, values));
       });
       break;
     case SweepKind::gust:
@@ -177,8 +180,8 @@ Sweep::Sweep(std::vector<SweepAxis> axes) : axes_(std::move(axes)) {
   for (std::size_t i = 0; i < axes_.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (axes_[i].kind == axes_[j].kind) {
-        throw InputError(fmt::format("--sweep: {} is swept twice; give its values once",
-                                     axes_[i].column()));
+        throw InputError(
+            fmt::format("--sweep: {} is swept twice; give its values once", axes_[i].column()));
       }
     }
     if (axes_[i].size() == 0) throw InputError("--sweep: an axis without values");
@@ -277,8 +280,7 @@ SweepFlight sweep_flight(const Sweep& sweep, std::size_t index, const SimConfig&
 }
 
 std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& vehicle,
-                                             const SimConfig& config,
-                                             const std::atomic<bool>* stop,
+                                             const SimConfig& config, const std::atomic<bool>* stop,
                                              const SampleSink& sink) {
   Simulator simulator(path, vehicle, config);
   for (std::size_t steps = 0; simulator.step(); ++steps) {
@@ -289,12 +291,13 @@ std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& ve
 }
 
 bool SweepResult::complete() const {
-  return std::all_of(summaries.begin(), summaries.end(), [](const auto& s) { return s.has_value(); });
+  return std::all_of(summaries.begin(), summaries.end(),
+                     [](const auto& s) { return s.has_value(); });
 }
 
 std::size_t SweepResult::flown() const {
-  return static_cast<std::size_t>(
-      std::count_if(summaries.begin(), summaries.end(), [](const auto& s) { return s.has_value(); }));
+  return static_cast<std::size_t>(std::count_if(summaries.begin(), summaries.end(),
+                                                [](const auto& s) { return s.has_value(); }));
 }
 
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
@@ -303,7 +306,8 @@ SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, co
   result.begin = shard.begin(sweep.flights());
   const std::size_t count = shard.end(sweep.flights()) - result.begin;
   result.summaries.resize(count);
-  const std::size_t needed = sweep.axis(SweepKind::vehicle) ? sweep.axis(SweepKind::vehicle)->size() : 1;
+  const std::size_t needed =
+      sweep.axis(SweepKind::vehicle) ? sweep.axis(SweepKind::vehicle)->size() : 1;
   if (vehicles.size() != needed) {
     throw InputError(fmt::format("a sweep over {} vehicle{} was given {}", needed,
                                  needed == 1 ? "" : "s", vehicles.size()));
@@ -319,9 +323,9 @@ SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, co
     if (options.stop && options.stop->load()) return;
     const SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
     const Vehicle& vehicle = vehicles[flight.vehicle];
-    result.summaries[i] = options.fly ? options.fly(flight, vehicle, options.stop)
-                                      : fly_unless_stopped(path, vehicle, flight.config,
-                                                           options.stop);
+    result.summaries[i] = options.fly
+                              ? options.fly(flight, vehicle, options.stop)
+                              : fly_unless_stopped(path, vehicle, flight.config, options.stop);
     if (!result.summaries[i] || !options.on_flight) return;
     const std::lock_guard lock(done_mutex);
     options.on_flight(++done, count);

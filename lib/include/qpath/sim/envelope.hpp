@@ -25,9 +25,9 @@ struct EnvelopeFlight {
 struct EnvelopePoint {
   std::string vehicle;
   bool pch = true;
-  double speed_mps = 0.0;   //!< [m/s]
-  std::size_t flights = 0;  //!< how many flights it pools
-  std::size_t reached = 0;  //!< of which reached the end
+  double speed_mps = 0.0;             //!< [m/s]
+  std::size_t flights = 0;            //!< how many flights it pools
+  std::size_t reached = 0;            //!< of which reached the end
   double median_cross_track_m = 0.0;  //!< [m]
   double p95_cross_track_m = 0.0;     //!< 95th percentile [m]
   double max_cross_track_m = 0.0;     //!< [m]

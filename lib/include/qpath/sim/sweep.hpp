@@ -89,13 +89,12 @@ SweepFlight sweep_flight(const Sweep& sweep, std::size_t index, const SimConfig&
 //! The flight of simulate(), stopped early (nullopt) once *stop is set (checked every 1000 plant
 //! steps); sink gets the log samples.
 std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& vehicle,
-                                             const SimConfig& config,
-                                             const std::atomic<bool>* stop,
+                                             const SimConfig& config, const std::atomic<bool>* stop,
                                              const SampleSink& sink = {});
 
 //! How run_sweep flies.
 struct SweepOptions {
-  unsigned threads = 0;                    //!< 0: every core
+  unsigned threads = 0;                     //!< 0: every core
   const std::atomic<bool>* stop = nullptr;  //!< set: no new flights, running ones stop
   //! Flies one flight (default: fly_unless_stopped without a log), e.g. to log it; called from
   //! several threads at once.

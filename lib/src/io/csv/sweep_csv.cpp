@@ -32,7 +32,9 @@ std::string field(const std::string& text) {
 }
 
 // The axes other than speed and pch, which always have columns.
-bool own_column(SweepKind kind) { return kind != SweepKind::speed && kind != SweepKind::pch; }
+bool own_column(SweepKind kind) {
+  return kind != SweepKind::speed && kind != SweepKind::pch;
+}
 
 // The fields of a CSV line (quotes as field() writes them); false for a malformed line.
 bool split_fields(const std::string& line, std::vector<std::string>& fields) {
@@ -95,10 +97,10 @@ std::string sweep_csv_row(const sim::Sweep& sweep, const sim::SweepFlight& fligh
     row += field(axis.texts[values[i]]);
   }
   row += fmt::format(",{},{},{}", vmax_mps, s.reached_end ? 1 : 0, field(s.stopped));
-  for (const double v : {s.max_cross_track_m, s.rms_cross_track_m, s.max_along_track_m,
-                         s.time_of_flight_s, s.duration_s, s.distance_m, s.mean_speed_mps,
-                         s.max_speed_mps, s.max_reference_speed_mps, s.saturated_share,
-                         s.rate_limited_share, s.max_tilt_deg, s.final_distance_m}) {
+  for (const double v :
+       {s.max_cross_track_m, s.rms_cross_track_m, s.max_along_track_m, s.time_of_flight_s,
+        s.duration_s, s.distance_m, s.mean_speed_mps, s.max_speed_mps, s.max_reference_speed_mps,
+        s.saturated_share, s.rate_limited_share, s.max_tilt_deg, s.final_distance_m}) {
     row += fmt::format(",{}", v);
   }
   return row + fmt::format(",{}\n", s.plant_steps);
@@ -152,9 +154,9 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
   const auto need = [&](const char* key, int line_number) {
     const auto found = column.find(key);
     if (found == column.end()) {
-      throw InputError(SourceLocation{name, line_number, 1},
-                       fmt::format("expected a sweep table (pathsim --sweep -o) with a column {}",
-                                   key));
+      throw InputError(
+          SourceLocation{name, line_number, 1},
+          fmt::format("expected a sweep table (pathsim --sweep -o) with a column {}", key));
     }
     return found->second;
   };
@@ -192,9 +194,9 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
       continue;
     }
     if (fields.size() != column.size()) {
-      throw InputError(SourceLocation{name, line_number, 1},
-                       fmt::format("expected {} fields as in the header, got {}", column.size(),
-                                   fields.size()));
+      throw InputError(
+          SourceLocation{name, line_number, 1},
+          fmt::format("expected {} fields as in the header, got {}", column.size(), fields.size()));
     }
     sim::EnvelopeFlight f;
     const auto vehicle = column.find("vehicle");

@@ -37,12 +37,13 @@ inline int plot_csv(const std::string& kind, const std::string& csv, const std::
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
 }
 
-//! Makes the plot folder (and its parents) if need be; throws InputError if it cannot.
-inline void make_plot_folder(const std::string& dir) {
+//! Makes the plot folder (or another output folder: what) and its parents if need be; throws
+//! InputError if it cannot.
+inline void make_plot_folder(const std::string& dir, const std::string& what = "plot folder") {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error || !std::filesystem::is_directory(dir)) {
-    throw InputError(fmt::format("{}: cannot make the plot folder: {}", dir,
+    throw InputError(fmt::format("{}: cannot make the {}: {}", dir, what,
                                  error ? error.message() : "not a folder"));
   }
 }

@@ -1,6 +1,7 @@
 #include "sweep_command.hpp"
 
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -46,9 +47,21 @@ std::string log_name(const std::string& dir, std::size_t flight, std::size_t fli
   return fmt::format("{}/flight_{:0{}}.{}", dir, flight, digits, mcap ? "mcap" : "csv");
 }
 
+// A name for plot files from a path's name (a script's name, or a CSV's file name): the file
+// name without folder and extension, with any character other than letters, digits, '_', '-'
+// and '.' as '_'.
+std::string file_stem(const std::string& name) {
+  std::string stem = std::filesystem::path(name).stem().string();
+  for (char& c : stem) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') c = '_';
+  }
+  return stem.empty() ? "sweep" : stem;
+}
+
 // Writes the envelope table (--envelope) and draws it (--plot), one plot per vehicle.
+// vehicle_label names the vehicle of points without one (a sweep without a vehicle axis).
 void envelope_outputs(const SweepRequest& request, const std::vector<sim::EnvelopePoint>& points,
-                      const std::string& name) {
+                      const std::string& name, const std::string& vehicle_label) {
   if (!request.envelope.empty()) {
     OutputFile out(request.envelope);
     write_envelope_csv(points, out);
@@ -62,7 +75,7 @@ void envelope_outputs(const SweepRequest& request, const std::vector<sim::Envelo
     }
   }
   for (std::size_t v = 0; v < vehicles.size(); ++v) {
-    const std::string stem = fmt::format("{}/{}_envelope{}", request.plot_dir, name,
+    const std::string stem = fmt::format("{}/{}_envelope{}", request.plot_dir, file_stem(name),
                                          vehicles.size() > 1 ? fmt::format("_{}", v + 1) : "");
     std::vector<sim::EnvelopePoint> own;
     for (const sim::EnvelopePoint& p : points) {
@@ -73,14 +86,16 @@ void envelope_outputs(const SweepRequest& request, const std::vector<sim::Envelo
       write_envelope_csv(own, out);
       out.commit();
     }
-    const std::string title = vehicles[v].empty() ? name : fmt::format("{}, {}", name, vehicles[v]);
+    const std::string vehicle = vehicles[v].empty() ? vehicle_label : vehicles[v];
+    const std::string title =
+        vehicle.empty() ? file_stem(name) : fmt::format("{}, {}", file_stem(name), vehicle);
     if (plot_csv("envelope", stem + ".csv", stem, title) != 0) {
       throw InputError("plotting failed (is gnuplot installed?)");
     }
   }
 }
 
-// "median 0.31 m, 95 % 0.52 m" of the maximum cross-track over the flights flown.
+// "median 0.31 m, 95th percentile 0.52 m" of the maximum cross-track over the flights flown.
 std::string cross_track_spread(const sim::SweepResult& result) {
   std::vector<double> values;
   for (const auto& s : result.summaries) {
@@ -114,7 +129,7 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
                             inputs);
   // The outputs are opened (and the folders made) before the first flight.
   OutputFile table(request.output.empty() ? "-" : request.output);
-  if (!request.log_dir.empty()) make_plot_folder(request.log_dir);
+  if (!request.log_dir.empty()) make_plot_folder(request.log_dir, "log folder");
   if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
   // The design velocity of each vehicle on the path, for the table and the envelope.
   std::vector<double> vmax_mps;
@@ -172,7 +187,7 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   if (result.complete() && (!request.envelope.empty() || !request.plot_dir.empty())) {
     envelope_outputs(request, sim::flight_envelope(envelope_flights(sweep, result, base, vmax_mps)),
-                     path.name);
+                     path.name, vehicle_label(vehicle_file, vehicles.front()));
   }
   if (!request.quiet) {
     std::size_t reached = 0;
@@ -209,8 +224,8 @@ int run_envelope_of(const SweepRequest& request) {
     if (!in) throw InputError(fmt::format("{}: cannot read the sweep table", request.envelope_of));
     flights = read_sweep_table(in, request.envelope_of);
   }
-  const std::string name = std::filesystem::path(request.envelope_of).stem().string();
-  envelope_outputs(request, sim::flight_envelope(flights), name == "-" ? "sweep" : name);
+  envelope_outputs(request, sim::flight_envelope(flights),
+                   request.envelope_of == "-" ? "sweep" : request.envelope_of, "");
   if (!request.quiet) {
     message("pathsim: envelope of {} flights of {}\n", flights.size(), request.envelope_of);
   }

@@ -21,3 +21,18 @@ TEST_CASE("pathsim: progress on a terminal only, erased at the end") {
   CHECK(terminal.out.find(std::string(20, ' ') + "\r") != std::string::npos);  // erased
   CHECK(terminal.out.find("max cross-track") != std::string::npos);
 }
+
+TEST_CASE("pathsim --sweep: flights done and the time left on a terminal only") {
+  const std::string sweep = "QPATH_PROGRESS_DELAY=0 " + tool("pathsim") + " " +
+                            source_path("paths/race_track.yaml") +
+                            " --sweep speed=6:13:0.5 --sweep pch=on,off --jobs 1 -o /dev/null";
+  const ToolResult piped = run_tool(sweep);
+  CHECK(piped.exit_code == 0);
+  CHECK(piped.err.find('\r') == std::string::npos);
+  const ToolResult terminal = run_tool("script -qec '" + sweep + "' /dev/null");
+  CHECK(terminal.exit_code == 0);
+  CHECK(terminal.out.find("\rpathsim sweep race_track: ") != std::string::npos);
+  CHECK(terminal.out.find("/30 flights, ") != std::string::npos);
+  CHECK(terminal.out.find(" s left") != std::string::npos);
+  CHECK(terminal.out.find("30 of 30 flights flown") != std::string::npos);
+}

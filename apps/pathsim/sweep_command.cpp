@@ -182,9 +182,10 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   }
   const sim::SweepResult result = sim::run_sweep(path, vehicles, sweep, shard, base, options);
   const double seconds = progress.elapsed_s();
+  // The logs reach the disk before the table that lists them.
+  if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   write_sweep_csv(sweep, result, base, vmax_mps, table);
   table.commit();
-  if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   if (result.complete() && (!request.envelope.empty() || !request.plot_dir.empty())) {
     envelope_outputs(request, sim::flight_envelope(envelope_flights(sweep, result, base, vmax_mps)),
                      path.name, vehicle_label(vehicle_file, vehicles.front()));

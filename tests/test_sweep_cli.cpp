@@ -103,15 +103,24 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
   INFO(merged.err);
   REQUIRE(merged.exit_code == 0);
   CHECK(merged.out == whole);
-  // With GNU parallel, two at a time.
+  // With GNU parallel, two at a time; through --sshlogin, as over machines (':' is this one, so
+  // no ssh is needed here).
   const auto parallel = run_tool(fmt::format(
-      "parallel -j2 {} --shard {{}}/5 -o {}/par_{{}}.csv ::: 0 1 2 3 4 && {} -o {} {}/par_0.csv "
+      "parallel --sshlogin 2/: {} --shard {{}}/5 -o {}/par_{{}}.csv ::: 0 1 2 3 4 && {} -o {} "
+      "{}/par_0.csv "
       "{}/par_1.csv {}/par_2.csv {}/par_3.csv {}/par_4.csv",
       sweep, s.dir.string(), merge, s / "par.csv", s.dir.string(), s.dir.string(), s.dir.string(),
       s.dir.string(), s.dir.string()));
   INFO(parallel.err);
   REQUIRE(parallel.exit_code == 0);
   CHECK(read_text_file(s / "par.csv") == whole);
+  const auto local = run_tool(
+      fmt::format("parallel -j2 {} --shard {{}}/3 -o {}/loc_{{}}.csv ::: 0 1 2 && {} {}/loc_0.csv "
+                  "{}/loc_1.csv {}/loc_2.csv",
+                  sweep, s.dir.string(), merge, s.dir.string(), s.dir.string(), s.dir.string()));
+  INFO(local.err);
+  REQUIRE(local.exit_code == 0);
+  CHECK(local.out == whole);
   // The Slurm array script, as three array tasks 1-3 would run it.
   std::string slurm;
   for (int task = 1; task <= 3; ++task) {

@@ -1,11 +1,14 @@
 // Speed of path generation and of writing the path CSV.
 //   bench_path --benchmark_filter=Generate   samples per second, and growth with the length
 //   bench_path --benchmark_filter=Csv        MB/s of CSV written (to /dev/null)
+//   bench_path --benchmark_filter=ToChars    MB/s of std::to_chars on the same numbers (yardstick)
 #include <benchmark/benchmark.h>
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <charconv>
 #include <cstdio>
+#include <vector>
 
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/path/path_generator.hpp"
@@ -68,6 +71,34 @@ void BM_WritePathCsv(benchmark::State& state) {
   state.counters["MB_per_pass"] = static_cast<double>(bytes) / 1e6;
 }
 BENCHMARK(BM_WritePathCsv)->Unit(benchmark::kMillisecond);
+
+// The yardstick of BM_WritePathCsv: the same numbers of the same path formatted with
+// std::to_chars (shortest round trip) into a buffer, separators included, nothing written out.
+// Issue target: the CSV at >= 0.6 of this rate, both measured in the same run.
+void BM_ToCharsSameNumbers(benchmark::State& state) {
+  const qpath::Path path = qpath::generate_path(course(10'000.0));
+  std::vector<char> buffer(1 << 20);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    char* p = buffer.data();
+    for (const qpath::PathSample& s : path.samples) {
+      for (const double v : qpath::path_row(s)) {
+        p = std::to_chars(p, buffer.data() + buffer.size(), v).ptr;
+        *p++ = ',';
+      }
+      if (p - buffer.data() > static_cast<std::ptrdiff_t>(buffer.size()) - 1024) {
+        bytes += static_cast<std::size_t>(p - buffer.data());
+        benchmark::DoNotOptimize(buffer.data());
+        p = buffer.data();
+      }
+    }
+    bytes += static_cast<std::size_t>(p - buffer.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_ToCharsSameNumbers)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <string_view>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 namespace qpath {
@@ -36,18 +37,26 @@ std::string path_csv_header() {
 }
 
 void write_path_csv(const Path& path, OutputFile& out) {
-  fmt::memory_buffer buffer;
-  buffer.reserve(1 << 20);
-  fmt::format_to(std::back_inserter(buffer), "{}\n", path_csv_header());
+  // Rows are formatted straight into a buffer (fmt's compiled "{}": the shortest text that reads
+  // back as the same double, as fmt::join writes it), and the buffer goes out when nearly full.
+  constexpr std::size_t kBuffer = 1 << 20, kLongestRow = kPathColumnCount * 32;
+  std::string buffer(kBuffer, '\0');
+  const std::string header = path_csv_header() + "\n";
+  out.write(header);
+  char* const begin = buffer.data();
+  char* p = begin;
   for (const PathSample& s : path.samples) {
     const std::array<double, kPathColumnCount> row = path_row(s);
-    fmt::format_to(std::back_inserter(buffer), "{}\n", fmt::join(row, ","));
-    if (buffer.size() > (1 << 20) - 1024) {
-      out.write({buffer.data(), buffer.size()});
-      buffer.clear();
+    for (std::size_t c = 0; c < kPathColumnCount; ++c) {
+      p = fmt::format_to(p, FMT_COMPILE("{}"), row[c]);
+      *p++ = c + 1 < kPathColumnCount ? ',' : '\n';
+    }
+    if (static_cast<std::size_t>(p - begin) > kBuffer - kLongestRow) {
+      out.write({begin, static_cast<std::size_t>(p - begin)});
+      p = begin;
     }
   }
-  out.write({buffer.data(), buffer.size()});
+  out.write({begin, static_cast<std::size_t>(p - begin)});
 }
 
 namespace {

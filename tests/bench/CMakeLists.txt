@@ -7,6 +7,8 @@ function(qpath_benchmark name)
 endfunction()
 
 qpath_benchmark(bench_path bench_path.cpp)
+qpath_benchmark(bench_memory bench_memory.cpp)
+target_compile_definitions(bench_memory PRIVATE QPATH_BINARY_DIR_BENCH="${PROJECT_BINARY_DIR}")
 qpath_benchmark(bench_solver bench_solver.cpp)
 target_compile_definitions(bench_solver PRIVATE QPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

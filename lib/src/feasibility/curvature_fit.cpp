@@ -348,6 +348,11 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     report.commands.push_back(f);
   }
 
+  // Each fitted command changes the path from its own start on only: the path is regenerated
+  // from there (generate_path_from, the same path as a whole generation), from the checkpoints of
+  // the last generation.
+  PathCheckpoints checkpoints, next_checkpoints;
+  generate.checkpoints = &checkpoints;
   Path path = generate_path(fitted, generate);
   CheckReport check;
   std::vector<bool> hopeless(fitted.commands.size(), false);
@@ -419,7 +424,12 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       if (f.omega_fitted) c.overrides.omega_n_1pm = omega;
       // The directions at the commands' starts do not depend on the fitted values (each
       // turn's angle is fixed), but where the later commands start on the sample grid does.
-      if (changed) path = generate_path(fitted, generate);
+      if (changed) {
+        generate.checkpoints = &next_checkpoints;
+        path = generate_path_from(fitted, generate, path, checkpoints, i);
+        std::swap(checkpoints, next_checkpoints);
+        generate.checkpoints = &checkpoints;
+      }
     }
     check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
     if (check.feasible || change < 1e-9) break;
@@ -431,6 +441,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     }
     if (!fixable) break;
   }
+  generate.checkpoints = nullptr;
   keep_closed(script, generate, report, path);
   check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
   report.feasible = check.feasible;

@@ -107,15 +107,15 @@ double full_margin(const std::vector<SampleGeometry>& geometry, SampleRange r, d
   return worst_margin_at_speed(geometry, r.begin, r.end, V, vehicle).margin;
 }
 
-double worst_over(const std::vector<SampleGeometry>& geometry,
-                  const std::vector<std::size_t>& indices, double V, const Vehicle& vehicle) {
-  double worst = INFINITY;
+// Whether every sample of indices keeps the margin at speed V (stops at the first that does
+// not: the scan's speeds above v_max are decided by the first few samples).
+bool all_keep(const std::vector<SampleGeometry>& geometry, const std::vector<std::size_t>& indices,
+              double V, const Vehicle& vehicle, double margin) {
   const Progression p{V, 0.0, 0.0};
   for (const std::size_t i : indices) {
-    const Requirement r = requirement_at(geometry[i], p, vehicle);
-    worst = std::min(worst, r.worst_margin());
+    if (requirement_at(geometry[i], p, vehicle).worst_margin() < margin) return false;
   }
-  return worst;
+  return true;
 }
 
 // Root of full_margin - margin in [lo, hi] by bisection (the fallback, and what tests compare).
@@ -239,7 +239,7 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
     feasible_at[c].resize(scan_points + 1);
     for (int j = 0; j <= scan_points; ++j) {
       feasible_at[c][j] =
-          thin.empty() || worst_over(geometry, thin, j * h, vehicle) >= options.margin;
+          thin.empty() || all_keep(geometry, thin, j * h, vehicle, options.margin);
       if (j > 0 && feasible_at[c][j] != feasible_at[c][j - 1]) {
         crossings.push_back({c, (j - 1) * h, j * h, feasible_at[c][j], 0.0});
       }

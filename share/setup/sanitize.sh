@@ -18,6 +18,7 @@ cmake --build "$top/build-san" -j"$(nproc)"
 # the end-to-end mission waypoints).
 skip='mcap_node_check|install_and_consume|progress on a terminal only|agrees with a brute-force'
 skip+='|every example keeps its geometry|a 3D path with ramps and a helix|legs within the chord'
+skip+='|flights done and the time left'  # the sweep's progress on a pty: 60 s under ASan
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$skip"
 "$top/share/setup/fuzz.sh" "$seconds"

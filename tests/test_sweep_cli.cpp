@@ -159,13 +159,16 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
 
 TEST_CASE("pathsim --sweep: Ctrl-C keeps the finished flights in a table marked incomplete") {
   const Scratch s("interrupt");
-  // 240 race-track flights on one thread take several seconds; the stop comes after 1.5 s. It is
-  // SIGTERM, which pathsim treats as Ctrl-C's SIGINT: a shell script's background job ignores
-  // SIGINT (POSIX), and pathsim leaves an ignored signal ignored.
+  // 240 race-track flights on one thread, each logged into logs/ when it finishes; the stop comes
+  // once the second log is there (however fast the machine or the build). It is SIGTERM, which
+  // pathsim treats as Ctrl-C's SIGINT: a shell script's background job ignores SIGINT (POSIX),
+  // and pathsim leaves an ignored signal ignored.
+  const std::string logs = s / "logs";
   const std::string command = fmt::format(
       "{} {} --turbulence 0.5 --sweep speed=6:13:0.5 --sweep seed=1:8 --sweep pch=on,off "
-      "--jobs 1 -o {} & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo rc=$?",
-      tool("pathsim"), src("paths/race_track.yaml"), s / "t.csv");
+      "--jobs 1 -o {} --log-dir {} & pid=$!; i=0; while [ ! -e {}/flight_0001.csv ] && "
+      "[ $i -lt 3000 ]; do sleep 0.1; i=$((i+1)); done; kill -TERM $pid; wait $pid; echo rc=$?",
+      tool("pathsim"), src("paths/race_track.yaml"), s / "t.csv", logs, logs);
   const auto r = run_tool("sh -c '" + command + "'");
   INFO(r.err);
   CHECK_THAT(r.out, Catch::Contains("rc=130"));
@@ -175,12 +178,18 @@ TEST_CASE("pathsim --sweep: Ctrl-C keeps the finished flights in a table marked 
   CHECK(lines.front().rfind("flight,speed_mps,", 0) == 0);
   CHECK(lines.back().rfind("# incomplete: ", 0) == 0);
   const std::size_t rows = lines.size() - 2;
-  CHECK(rows >= 1);
+  CHECK(rows >= 2);
   CHECK(rows < 240);
   CHECK_THAT(lines.back(), Catch::Contains(fmt::format("{} of 240 flights", rows)));
-  // The rows are the first flights in order, whole.
+  // The rows are the first flights in order, whole; each has its log, and the flight that was
+  // stopped left none (nor any temporary file).
   for (std::size_t i = 0; i < rows; ++i) CHECK(lines[i + 1].rfind(fmt::format("{},", i), 0) == 0);
-  // No temporary file is left behind.
+  std::size_t log_files = 0;
+  for (const auto& entry : fs::directory_iterator(logs)) {
+    CHECK(entry.path().filename().string().rfind("flight_", 0) == 0);
+    ++log_files;
+  }
+  CHECK(log_files == rows);
   for (const auto& entry : fs::directory_iterator(s.dir)) {
     CHECK(entry.path().filename().string().rfind(".t.csv", 0) != 0);
   }

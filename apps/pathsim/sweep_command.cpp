@@ -59,9 +59,9 @@ std::string file_stem(const std::string& name) {
 }
 
 // Writes the envelope table (--envelope) and draws it (--plot), one plot per vehicle.
-// vehicle_label names the vehicle of points without one (a sweep without a vehicle axis).
+// default_vehicle names the vehicle of points without one (a sweep without a vehicle axis).
 void envelope_outputs(const SweepRequest& request, const std::vector<sim::EnvelopePoint>& points,
-                      const std::string& name, const std::string& vehicle_label) {
+                      const std::string& name, const std::string& default_vehicle) {
   if (!request.envelope.empty()) {
     OutputFile out(request.envelope);
     write_envelope_csv(points, out);
@@ -86,7 +86,7 @@ void envelope_outputs(const SweepRequest& request, const std::vector<sim::Envelo
       write_envelope_csv(own, out);
       out.commit();
     }
-    const std::string vehicle = vehicles[v].empty() ? vehicle_label : vehicles[v];
+    const std::string vehicle = vehicles[v].empty() ? default_vehicle : vehicles[v];
     const std::string title =
         vehicle.empty() ? file_stem(name) : fmt::format("{}, {}", file_stem(name), vehicle);
     if (plot_csv("envelope", stem + ".csv", stem, title) != 0) {

@@ -139,9 +139,8 @@ std::vector<sim::EnvelopeFlight> envelope_flights(const sim::Sweep& sweep,
     const auto* speed = std::get_if<sim::ConstantSpeed>(&flight.config.speed);
     if (!speed) throw InputError("the envelope needs a constant speed (--speed or a speed axis)");
     flights.push_back({vehicles ? vehicles->texts[flight.vehicle] : "", flight.config.pch,
-                       std::stod(speed_text(flight.config)), result.summaries[i]->max_cross_track_m,
+                       speed->speed_mps, result.summaries[i]->max_cross_track_m,
                        result.summaries[i]->reached_end, vmax_mps.at(flight.vehicle)});
-    (void)speed;
   }
   return flights;
 }

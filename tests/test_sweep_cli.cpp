@@ -233,6 +233,9 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   expect(run_tool(pathsim + " --sweep speed=5 --vehicle " + src("share/vehicles/hummingbird.yaml") +
                   " --sweep vehicle=" + src("share/vehicles/hummingbird.yaml")),
          "both name the vehicle");
+  expect(run_tool(pathsim + " --speed 5 --sweep speed=6,7"), "replaces --speed");
+  expect(run_tool(pathsim + " --gust 1:1:0,1,0 --sweep gust=none"), "replaces --gust");
+  expect(run_tool(pathsim + " --wind 1,0,0 --sweep wind=0,1,0"), "replaces --wind");
   expect(run_tool(tool("pathsim") + " --envelope-of " + (s / "none.csv") + " --envelope x.csv"),
          "cannot read");
   expect(run_tool(tool("pathsim") + " --envelope-of " + path), "--envelope FILE.csv or --plot");

@@ -1,6 +1,8 @@
 // pathsim: fly a path in closed-loop simulation (NDI trajectory control, path reference model with
 // pseudo control hedging) and write a CSV or MCAP log and a summary.
+#include <algorithm>
 #include <optional>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -248,6 +250,21 @@ void check_sweep_flags(const Options& o) {
   }
   if (o.compare || !o.output_off.empty()) {
     throw qpath::InputError("--compare flies two flights; in a sweep, use --sweep pch=on,off");
+  }
+  // An axis replaces its flag: both at once would leave one silently unused.
+  const auto swept = [&w](const std::string& name) {
+    return std::any_of(w.axes.begin(), w.axes.end(),
+                       [&name](const std::string& a) { return a.rfind(name + "=", 0) == 0; });
+  };
+  for (const auto& [axis, flag, given] :
+       {std::tuple{"speed", "--speed, --profile-in or --speed-steps",
+                   o.speed_mps || !o.profile_in.empty() || o.speed_steps},
+        {"gust", "--gust", !o.gusts.empty()},
+        {"wind", "--wind", o.wind.has_value()}}) {
+    if (given && swept(axis)) {
+      throw qpath::InputError(fmt::format(
+          "--sweep {}=... replaces {}; expected one of them", axis, flag));
+    }
   }
 }
 

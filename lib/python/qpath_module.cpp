@@ -21,6 +21,7 @@
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/sim/sweep.hpp"
 #include "qpath/version.hpp"
 
 namespace py = pybind11;
@@ -129,6 +130,61 @@ sim::SimConfig sim_config(double speed_mps, bool pch, std::optional<double> dura
   c.wind = wind;
   c.log_rate_hz = log_rate_hz;
   return c;
+}
+
+
+// A sweep's flights as columns: flight, each axis's values (numbers for speed_mps, seed and
+// turbulence_mps, True/False for pch, text for vehicle, gust and wind_mps), vmax_mps, and every
+// summary figure as a numpy array, as the columns of pathsim's sweep table.
+py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
+                       const std::vector<double>& vmax_mps) {
+  py::dict out;
+  std::vector<std::size_t> flights;
+  for (std::size_t i = 0; i < result.summaries.size(); ++i) {
+    if (result.summaries[i]) flights.push_back(result.begin + i);
+  }
+  out["flight"] = flights;
+  for (std::size_t a = 0; a < sweep.axes().size(); ++a) {
+    const sim::SweepAxis& axis = sweep.axes()[a];
+    py::list values;
+    for (const std::size_t f : flights) {
+      const std::size_t v = sweep.values_of(f)[a];
+      switch (axis.kind) {
+        case sim::SweepKind::speed:
+        case sim::SweepKind::turbulence:
+          values.append(axis.numbers[v]);
+          break;
+        case sim::SweepKind::seed:
+          values.append(std::stoull(axis.texts[v]));
+          break;
+        case sim::SweepKind::pch:
+          values.append(axis.numbers[v] != 0.0);
+          break;
+        default:
+          values.append(axis.texts[v]);
+      }
+    }
+    out[py::str(axis.column())] = values;
+  }
+  // The vehicle of a flight: its value on the vehicle axis, or the one vehicle.
+  std::optional<std::size_t> vehicle_axis;
+  for (std::size_t a = 0; a < sweep.axes().size(); ++a) {
+    if (sweep.axes()[a].kind == sim::SweepKind::vehicle) vehicle_axis = a;
+  }
+  std::vector<py::dict> summaries;
+  std::vector<double> vmax;
+  for (const std::size_t f : flights) {
+    summaries.push_back(sim_summary(*result.summaries[f - result.begin]));
+    vmax.push_back(vmax_mps.at(vehicle_axis ? sweep.values_of(f)[*vehicle_axis] : 0));
+  }
+  out["vmax_mps"] = vmax;
+  if (summaries.empty()) return out;
+  for (const auto& item : summaries.front()) {
+    py::list column;
+    for (const py::dict& d : summaries) column.append(d[item.first]);
+    out[item.first] = column;
+  }
+  return out;
 }
 
 }  // namespace
@@ -259,6 +315,45 @@ PYBIND11_MODULE(qpath, m) {
       "Flies the path in closed loop (as pathsim): (summary, log), the log as numpy arrays by "
       "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). Wind: steady wind_N_mps, gusts "
       "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded.");
+
+
+  m.def(
+      "sweep",
+      [](const Path& path, const std::vector<std::string>& axes, const Vehicle& vehicle,
+         double speed_mps, bool pch, int laps, Vector wind_N_mps, std::vector<GustTuple> gusts,
+         double turbulence_sigma_mps, std::uint64_t seed, unsigned threads) {
+        std::vector<sim::SweepAxis> parsed;
+        for (const std::string& a : axes) parsed.push_back(sim::parse_sweep_axis(a));
+        const sim::Sweep sweep(std::move(parsed));
+        std::vector<Vehicle> vehicles = {vehicle};
+        if (const sim::SweepAxis* v = sweep.axis(sim::SweepKind::vehicle)) {
+          vehicles.clear();
+          for (const std::string& file : v->texts) vehicles.push_back(load_vehicle(file));
+        }
+        const sim::SimConfig base =
+            sim_config(speed_mps, pch, std::nullopt, laps,
+                       wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), 100.0);
+        std::vector<double> vmax_mps;
+        sim::SweepOptions options;
+        options.threads = threads;
+        sim::SweepResult result;
+        {
+          const py::gil_scoped_release release;  // the flights run on threads without Python
+          for (const Vehicle& v : vehicles) vmax_mps.push_back(design_velocity(path, v).v_max_mps);
+          result = sim::run_sweep(path, vehicles, sweep, {}, base, options);
+        }
+        return sweep_columns(sweep, result, vmax_mps);
+      },
+      py::arg("path"), py::arg("axes"), py::arg("vehicle") = Vehicle{}, py::arg("speed_mps") = 5.0,
+      py::arg("pch") = true, py::arg("laps") = 1, py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0},
+      py::arg("gusts") = std::vector<GustTuple>{}, py::arg("turbulence_sigma_mps") = 0.0,
+      py::arg("seed") = 1, py::arg("threads") = 0,
+      "Flies the product of the swept values (as pathsim --sweep), in parallel on `threads` "
+      "threads (0: every core): axes like ['speed=6:13:0.5', 'seed=1:10', 'pch=on,off']. The "
+      "other arguments are every flight's settings (as simulate's). Returns the sweep table as "
+      "columns: flight, the axes (speed_mps, seed, pch, vehicle, turbulence_mps, gust, "
+      "wind_mps), vmax_mps and the summary's figures (max_cross_track_m, reached_end, ...); "
+      "pandas.DataFrame(result) is the table. Each flight is simulate()'s with its values.");
 
   py::class_<sim::Simulator>(m, "Simulator",
                              "The closed loop one plant step (1 ms) at a time: step() until it "

@@ -137,3 +137,26 @@ def test_simulator_state_is_the_plant_after_the_step(race_track):
     # The last step evaluated is t = 1 s, and it is not integrated past: state == sample.
     assert sim.sample["t_s"] == pytest.approx(1.0)
     assert sim.state["r_N_m"][0] == sim.sample["x_m"]
+
+
+SHORT = ("commands:\n  - straight: {length_m: 15}\n  - turn: {angle_deg: 90, radius_m: 8}\n"
+         "  - straight: {length_m: 15}\n")
+
+
+def test_sweep_is_simulate_per_flight_in_parallel():
+    track = qpath.compile_script(SHORT)
+    vehicle = qpath.Vehicle()
+    table = qpath.sweep(track, ["speed=6,9", "seed=1:2", "pch=on,off"], vehicle,
+                        turbulence_sigma_mps=0.5, threads=2)
+    assert table["flight"] == list(range(8))
+    assert table["speed_mps"] == [6.0] * 4 + [9.0] * 4
+    assert table["seed"][:4] == [1, 1, 2, 2]
+    assert table["pch"][:2] == [True, False]
+    assert all(v == pytest.approx(table["vmax_mps"][0]) for v in table["vmax_mps"])
+    # Flight 5 (9 m/s, seed 1, PCH off) is simulate()'s flight with those values.
+    alone, _ = qpath.simulate(track, vehicle, speed_mps=9.0, pch=False, turbulence_sigma_mps=0.5,
+                              seed=1)
+    assert table["max_cross_track_m"][5] == alone["max_cross_track_m"]
+    assert table["plant_steps"][5] == alone["plant_steps"]
+    with pytest.raises(qpath.InputError, match="turbulence"):
+        qpath.sweep(track, ["seed=1:2"], vehicle)

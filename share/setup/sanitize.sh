@@ -19,6 +19,11 @@ cmake --build "$top/build-san" -j"$(nproc)"
 skip='mcap_node_check|install_and_consume|progress on a terminal only|agrees with a brute-force'
 skip+='|every example keeps its geometry|a 3D path with ramps and a helix|legs within the chord'
 skip+='|flights done and the time left'  # the sweep's progress on a pty: 60 s under ASan
+# The sweep's command-line cases that start dozens of pathsim processes (40 s and 22 s under
+# ASan; test_sweep runs the same sweeps in-process on several threads here), and the seeded fit
+# of commands between samples (43 s; the other fit cases run here).
+skip+='|shards merge into the whole table|a flight.s row is the same alone'
+skip+='|commands that start between samples keep the margin'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$skip"
 "$top/share/setup/fuzz.sh" "$seconds"

@@ -239,6 +239,20 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   expect(run_tool(tool("pathsim") + " --envelope-of " + (s / "none.csv") + " --envelope x.csv"),
          "cannot read");
   expect(run_tool(tool("pathsim") + " --envelope-of " + path), "--envelope FILE.csv or --plot");
+  // An envelope that cannot be written fails before any flight, and the table is not replaced.
+  std::FILE* f = std::fopen((s / "old.csv").c_str(), "w");
+  std::fputs("old\n", f);
+  std::fclose(f);
+  expect(run_tool(pathsim + " --sweep speed=5 -o " + (s / "old.csv") + " --envelope " +
+                  (s / "no/such/folder/e.csv")),
+         "e.csv");
+  CHECK(read_text_file(s / "old.csv") == "old\n");
+  // A sweep at scheduled speeds has a table but no envelope.
+  const auto steps = run_tool(pathsim + " --speed-steps 0:5 --sweep pch=on,off -q");
+  CHECK(steps.exit_code == 0);
+  CHECK(lines_of(steps.out).size() == 3);
+  expect(run_tool(pathsim + " --speed-steps 0:5 --sweep pch=on,off -q --envelope " + (s / "e.csv")),
+         "over constant speeds");
   // A bad value fails before any flight, and the table is not written.
   expect(run_tool(pathsim + " --sweep speed=5,2000 -o " + (s / "t.csv")), "2000");
   CHECK_FALSE(fs::exists(s / "t.csv"));

@@ -2,8 +2,8 @@
 // pseudo control hedging) and write a CSV or MCAP log and a summary.
 #include <algorithm>
 #include <optional>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "../common/flag_checks.hpp"
@@ -262,8 +262,8 @@ void check_sweep_flags(const Options& o) {
         {"gust", "--gust", !o.gusts.empty()},
         {"wind", "--wind", o.wind.has_value()}}) {
     if (given && swept(axis)) {
-      throw qpath::InputError(fmt::format(
-          "--sweep {}=... replaces {}; expected one of them", axis, flag));
+      throw qpath::InputError(
+          fmt::format("--sweep {}=... replaces {}; expected one of them", axis, flag));
     }
   }
 }

@@ -58,15 +58,10 @@ std::string file_stem(const std::string& name) {
   return stem.empty() ? "sweep" : stem;
 }
 
-// Writes the envelope table (--envelope) and draws it (--plot), one plot per vehicle.
+// Draws the envelope (--plot), one plot per vehicle, each from its own CSV in the plot folder.
 // default_vehicle names the vehicle of points without one (a sweep without a vehicle axis).
-void envelope_outputs(const SweepRequest& request, const std::vector<sim::EnvelopePoint>& points,
-                      const std::string& name, const std::string& default_vehicle) {
-  if (!request.envelope.empty()) {
-    OutputFile out(request.envelope);
-    write_envelope_csv(points, out);
-    out.commit();
-  }
+void plot_envelope(const SweepRequest& request, const std::vector<sim::EnvelopePoint>& points,
+                   const std::string& name, const std::string& default_vehicle) {
   if (request.plot_dir.empty()) return;
   std::vector<std::string> vehicles;
   for (const sim::EnvelopePoint& p : points) {
@@ -121,14 +116,24 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
         "--format mcap)",
         request.output));
   }
+  const bool wants_envelope = !request.envelope.empty() || !request.plot_dir.empty();
+  if (wants_envelope && !sweep.axis(sim::SweepKind::speed) &&
+      !std::holds_alternative<sim::ConstantSpeed>(base.speed)) {
+    throw InputError(
+        "the envelope is over constant speeds; expected --speed or --sweep speed=... with "
+        "--envelope or --plot");
+  }
   std::vector<std::string> inputs = {path_file, vehicle_file};
   if (const sim::SweepAxis* v = sweep.axis(sim::SweepKind::vehicle)) {
     inputs.insert(inputs.end(), v->texts.begin(), v->texts.end());
   }
   refuse_overwriting_inputs({request.output.empty() ? "-" : request.output, request.envelope},
                             inputs);
-  // The outputs are opened (and the folders made) before the first flight.
+  // The outputs are opened (and the folders made) before the first flight, and committed
+  // together after the last: a failure replaces none of them.
   OutputFile table(request.output.empty() ? "-" : request.output);
+  std::optional<OutputFile> envelope;
+  if (!request.envelope.empty()) envelope.emplace(request.envelope);
   if (!request.log_dir.empty()) make_plot_folder(request.log_dir, "log folder");
   if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
   // The design velocity of each vehicle on the path, for the table and the envelope.
@@ -185,10 +190,16 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   // The logs reach the disk before the table that lists them.
   if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   write_sweep_csv(sweep, result, base, vmax_mps, table);
+  // An interrupted sweep has no envelope: its file is left as it was.
+  std::vector<sim::EnvelopePoint> points;
+  if (result.complete() && wants_envelope) {
+    points = sim::flight_envelope(envelope_flights(sweep, result, base, vmax_mps));
+    if (envelope) write_envelope_csv(points, *envelope);
+  }
   table.commit();
-  if (result.complete() && (!request.envelope.empty() || !request.plot_dir.empty())) {
-    envelope_outputs(request, sim::flight_envelope(envelope_flights(sweep, result, base, vmax_mps)),
-                     path.name, vehicle_label(vehicle_file, vehicles.front()));
+  if (envelope && result.complete()) envelope->commit();
+  if (result.complete() && wants_envelope) {
+    plot_envelope(request, points, path.name, vehicle_label(vehicle_file, vehicles.front()));
   }
   if (!request.quiet) {
     std::size_t reached = 0;
@@ -225,8 +236,13 @@ int run_envelope_of(const SweepRequest& request) {
     if (!in) throw InputError(fmt::format("{}: cannot read the sweep table", request.envelope_of));
     flights = read_sweep_table(in, request.envelope_of);
   }
-  envelope_outputs(request, sim::flight_envelope(flights),
-                   request.envelope_of == "-" ? "sweep" : request.envelope_of, "");
+  const std::vector<sim::EnvelopePoint> points = sim::flight_envelope(flights);
+  if (!request.envelope.empty()) {
+    OutputFile out(request.envelope);
+    write_envelope_csv(points, out);
+    out.commit();
+  }
+  plot_envelope(request, points, request.envelope_of == "-" ? "sweep" : request.envelope_of, "");
   if (!request.quiet) {
     message("pathsim: envelope of {} flights of {}\n", flights.size(), request.envelope_of);
   }

@@ -132,7 +132,6 @@ sim::SimConfig sim_config(double speed_mps, bool pch, std::optional<double> dura
   return c;
 }
 
-
 // A sweep's flights as columns: flight, each axis's values (numbers for speed_mps, seed and
 // turbulence_mps, True/False for pch, text for vehicle, gust and wind_mps), vmax_mps, and every
 // summary figure as a numpy array, as the columns of pathsim's sweep table.
@@ -315,7 +314,6 @@ PYBIND11_MODULE(qpath, m) {
       "Flies the path in closed loop (as pathsim): (summary, log), the log as numpy arrays by "
       "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). Wind: steady wind_N_mps, gusts "
       "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded.");
-
 
   m.def(
       "sweep",

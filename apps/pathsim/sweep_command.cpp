@@ -28,6 +28,17 @@ namespace {
 // Thrown by a logged flight's observer to stop it when the sweep is interrupted.
 struct FlightInterrupted {};
 
+// While it lives, the first SIGINT or SIGTERM sets the flag instead of ending the process (see
+// defer_interrupts); after it, signals end the process again, and never reach a flag gone out of
+// scope.
+class DeferredInterrupts {
+ public:
+  explicit DeferredInterrupts(std::atomic<bool>& flag) { defer_interrupts(&flag); }
+  ~DeferredInterrupts() { defer_interrupts(nullptr); }
+  DeferredInterrupts(const DeferredInterrupts&) = delete;
+  DeferredInterrupts& operator=(const DeferredInterrupts&) = delete;
+};
+
 // The vehicles of the sweep: one per value of its vehicle axis, or the one of --vehicle.
 std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& vehicle_file) {
   const sim::SweepAxis* axis = sweep.axis(sim::SweepKind::vehicle);
@@ -141,7 +152,7 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   for (const Vehicle& v : vehicles) vmax_mps.push_back(design_velocity(path, v).v_max_mps);
 
   std::atomic<bool> stop{false};
-  defer_interrupts(&stop);  // Ctrl-C: finish cleanly with the flights done so far
+  const DeferredInterrupts deferred(stop);  // Ctrl-C: finish cleanly with the flights done so far
   Progress progress(fmt::format("pathsim sweep {}", path.name), !request.quiet);
   const std::size_t begin = shard.begin(sweep.flights()), end = shard.end(sweep.flights());
   const unsigned threads = thread_count(request.jobs);

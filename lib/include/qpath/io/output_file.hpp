@@ -59,7 +59,7 @@ class OutputFile {
 
 //! From now on the first SIGINT or SIGTERM sets *requested (and nothing else: the temporary files
 //! stay, for the program to finish or drop); the next one removes them and ends the process as
-//! before. For programs that check *requested and stop cleanly.
+//! before. For programs that check *requested and stop cleanly; nullptr ends the deferral.
 void defer_interrupts(std::atomic<bool>* requested);
 
 //! Flushes every file of the file system that holds folder to the disk (syncfs). Throws

@@ -7,6 +7,7 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/dryden.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/wind_spec.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/speed_schedule.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim/speed_preview.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/reference_model.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/ndi_controller.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/hedging.cpp

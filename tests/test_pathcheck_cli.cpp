@@ -36,6 +36,7 @@ Run run(const std::string& args) {
   Run r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = qpath::read_text_file(err_file);
+  std::remove(err_file.c_str());
   return r;
 }
 

@@ -122,6 +122,8 @@ TEST_CASE("pathsim: bad input exits 2 with a message", "[sim]") {
         Case{track + " --limit-thrust-rate --no-limit-thrust-rate", "excludes"},
         Case{track + " --wind-estimator maybe", "wind-estimator"},
         Case{track + " --turbulence dryden:stormy", "unknown severity"},
+        Case{track + " --preview-jerk-max 8", "requires --preview"},
+        Case{track + " --preview --preview-margin 1", "--preview-margin"},
         Case{" /nonexistent/path.yaml", "nonexistent"}}) {
     const auto r = run_tool(tool("pathsim") + c.args + " -q");
     INFO(c.args << "\n" << r.err);
@@ -169,6 +171,26 @@ TEST_CASE("pathsim: the paper's loop, the wind estimate in the log", "[sim]") {
   std::filesystem::remove(paper_log);
 }
 
+TEST_CASE("pathsim: --preview flies the tight flip loop at 6 m/s on the path", "[sim]") {
+  const std::string loop =
+      fmt::format("{} {} --speed 6", tool("pathsim"), src("tests/data/sim_loop_tight.yaml"));
+  const auto blind = run_tool(loop);
+  const auto previewed = run_tool(loop + " --preview --compare");
+  INFO(blind.err << previewed.err);
+  REQUIRE(blind.exit_code == 0);
+  REQUIRE(previewed.exit_code == 0);
+  CHECK(previewed.err.find("previewed: at most 2.431 to 6.000 m/s") != std::string::npos);
+  // Hedging alone: 0.97 m (the rate limit binds over the top); the preview: 0.03 m, PCH or not.
+  CHECK(summary_value(blind.err, "max cross-track") > 0.7);
+  const std::size_t at = previewed.err.find("max cross-track");
+  REQUIRE(at != std::string::npos);
+  std::size_t used = 0;
+  const double on = std::stod(previewed.err.substr(at + 15), &used);
+  const double off = std::stod(previewed.err.substr(at + 15 + used));
+  CHECK(on < 0.1);
+  CHECK(off < 0.1);
+}
+
 TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   const std::string circle = std::string(QPATH_SOURCE_DIR) + "/paths/circle.yaml";
   // The time limit cuts the flight.
@@ -189,7 +211,8 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
     out.commit();
   }
   // (In the paper's loop: today's thrust-rate limit and hedge bounds keep it finite, 6 m off.)
-  const auto nan = run_tool(tool("pathsim") + " " + circle + " --vehicle " + stiff + " --paper-loop");
+  const auto nan =
+      run_tool(tool("pathsim") + " " + circle + " --vehicle " + stiff + " --paper-loop");
   CHECK(nan.exit_code == 1);
   CHECK(nan.err.find("diverged at t = ") != std::string::npos);
   CHECK(nan.err.find("nan") == std::string::npos);

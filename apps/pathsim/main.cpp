@@ -19,6 +19,7 @@
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/sim/speed_preview.hpp"
 #include "qpath/sim/wind_spec.hpp"
 #include "qpath/vehicle.hpp"
 #include "sweep_command.hpp"
@@ -54,6 +55,8 @@ struct Options {
   bool two_sided = false;
   std::string wind_estimator = "on";
   bool paper_loop = false;
+  bool preview = false;
+  qpath::sim::PreviewConfig preview_config;
   bool quiet = false;
   qpath::apps::SweepRequest sweep;
 };
@@ -184,6 +187,27 @@ void setup(CLI::App& app, Options& o) {
       ->excludes(two_sided_option)
       ->excludes(estimator)
       ->excludes(limit_rate);
+  auto* preview =
+      app.add_flag("--preview", o.preview,
+                   "Look ahead: never command more than the path's flyable speed ahead (the "
+                   "jerk-limited maximum-speed profile of the vehicle's limits, as pathcheck "
+                   "--profile-out --jerk-max plans it), so the reference slows before a loop or "
+                   "turn it could not fly, not in it");
+  app.add_option("--preview-accel-max", o.preview_config.accel_max_mps2,
+                 "Tangential acceleration limit of the preview's slowing [m/s^2]")
+      ->check(qpath::apps::within(1e-3, 1e3, "m/s^2"))
+      ->capture_default_str()
+      ->needs(preview);
+  app.add_option("--preview-jerk-max", o.preview_config.jerk_max_mps3,
+                 "Jerk limit of the preview's slowing [m/s^3]")
+      ->check(qpath::apps::within(1e-3, 1e6, "m/s^3"))
+      ->capture_default_str()
+      ->needs(preview);
+  app.add_option("--preview-margin", o.preview_config.margin,
+                 "Relative margin the preview keeps on every limit (0.1: at most 90 % of each)")
+      ->check(qpath::apps::within(0.0, 0.99))
+      ->capture_default_str()
+      ->needs(preview);
   app.add_flag("-q,--quiet", o.quiet, "No summary and no progress on stderr");
   qpath::apps::SweepRequest& w = o.sweep;
   app.add_option("--sweep", w.axes,
@@ -250,7 +274,7 @@ double flight_fraction(const qpath::sim::SimSample& s, const qpath::Path& path,
 }
 
 // What the flight is commanded to fly, for the summary's first line.
-std::string describe_speed(const Options& o, const qpath::sim::SimConfig& config) {
+std::string describe_command(const Options& o, const qpath::sim::SimConfig& config) {
   if (o.speed_steps) return fmt::format("speed steps {} [s:m/s]", *o.speed_steps);
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed)) {
     const auto [lo, hi] = std::minmax_element(p->speed_mps.begin(), p->speed_mps.end());
@@ -259,6 +283,15 @@ std::string describe_speed(const Options& o, const qpath::sim::SimConfig& config
   }
   return fmt::format("constant speed {:g} m/s",
                      std::get<qpath::sim::ConstantSpeed>(config.speed).speed_mps);
+}
+
+// The command and, with --preview, the range of its speed limit.
+std::string describe_speed(const Options& o, const qpath::sim::SimConfig& config) {
+  if (!config.speed_limit) return describe_command(o, config);
+  const std::vector<double>& v = config.speed_limit->speed_mps;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return fmt::format("{}, previewed: at most {:.3f} to {:.3f} m/s along the path",
+                     describe_command(o, config), *lo, *hi);
 }
 
 // One flight, logged into out when there is one (committed by the caller with the others).
@@ -337,7 +370,13 @@ int run(const Options& o) {
     qpath::apps::SweepRequest request = o.sweep;
     request.output = o.output;
     request.quiet = o.quiet;
+    if (o.preview) request.preview = o.preview_config;
     return qpath::apps::run_sweep_command(request, path, o.path, o.vehicle, config, o.format);
+  }
+  if (o.preview) {
+    config.speed_limit =
+        std::make_shared<const qpath::SpeedProfile>(qpath::sim::preview_speed_limit(
+            path, vehicle, o.preview_config, qpath::sim::fastest_commanded_speed(config.speed)));
   }
   qpath::sim::check_config(config, vehicle, path);
   const std::string& name = path.name;

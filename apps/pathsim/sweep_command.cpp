@@ -168,6 +168,7 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   sim::SweepOptions options;
   options.threads = threads;
   options.stop = &stop;
+  options.preview = request.preview;
   options.on_flight = [&](std::size_t done, std::size_t total) {
     const double elapsed = progress.elapsed_s();
     const double left = elapsed / static_cast<double>(done) * static_cast<double>(total - done);

@@ -2,12 +2,14 @@
 // pathsim --sweep: many flights of one path in parallel, a table of their summaries, the flight
 // envelope and its plot; pathsim --envelope-of: the envelope of a (merged) sweep table.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "../common/output_format.hpp"
 #include "qpath/path/path.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/sim/speed_preview.hpp"
 
 namespace qpath::apps {
 
@@ -22,6 +24,7 @@ struct SweepRequest {
   std::string plot_dir;           //!< --plot: the envelope's plot into this folder
   std::string output;             //!< -o: the sweep table ("" = standard output)
   bool quiet = false;
+  std::optional<sim::PreviewConfig> preview;  //!< --preview: each flight's, as alone
 };
 
 //! Flies the sweep of path with base's settings (the vehicle file unless the sweep has a vehicle

@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -21,6 +22,7 @@
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/sim/speed_preview.hpp"
 #include "qpath/sim/sweep.hpp"
 #include "qpath/version.hpp"
 
@@ -300,10 +302,14 @@ PYBIND11_MODULE(qpath, m) {
       [](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
          std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
-         double log_rate_hz, bool paper_loop) {
-        const sim::SimConfig config = sim_config(
+         double log_rate_hz, bool paper_loop, bool preview) {
+        sim::SimConfig config = sim_config(
             speed_mps, pch, duration_s, laps,
             wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), log_rate_hz, paper_loop);
+        if (preview) {
+          config.speed_limit = std::make_shared<const SpeedProfile>(
+              sim::preview_speed_limit(path, vehicle, {}, speed_mps));
+        }
         std::vector<SimLogRow> rows;
         const sim::SimSummary s =
             sim::simulate(path, vehicle, config,
@@ -314,17 +320,18 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
       py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("log_rate_hz") = 100.0,
-      py::arg("paper_loop") = false,
+      py::arg("paper_loop") = false, py::arg("preview") = false,
       "Flies the path in closed loop (as pathsim): (summary, log), the log as numpy arrays by "
       "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). Wind: steady wind_N_mps, gusts "
       "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded. "
-      "paper_loop: the paper's closed loop (pathsim --paper-loop) instead of today's defaults.");
+      "paper_loop: the paper's closed loop (pathsim --paper-loop) instead of today's defaults. "
+      "preview: never command more than the path's flyable speed ahead (pathsim --preview).");
 
   m.def(
       "sweep",
       [](const Path& path, const std::vector<std::string>& axes, const Vehicle& vehicle,
          double speed_mps, bool pch, int laps, Vector wind_N_mps, std::vector<GustTuple> gusts,
-         double turbulence_sigma_mps, std::uint64_t seed, unsigned threads) {
+         double turbulence_sigma_mps, std::uint64_t seed, unsigned threads, bool preview) {
         std::vector<sim::SweepAxis> parsed;
         for (const std::string& a : axes) parsed.push_back(sim::parse_sweep_axis(a));
         const sim::Sweep sweep(std::move(parsed));
@@ -339,6 +346,7 @@ PYBIND11_MODULE(qpath, m) {
         std::vector<double> vmax_mps;
         sim::SweepOptions options;
         options.threads = threads;
+        if (preview) options.preview = sim::PreviewConfig{};
         sim::SweepResult result;
         {
           const py::gil_scoped_release release;  // the flights run on threads without Python
@@ -350,13 +358,14 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("path"), py::arg("axes"), py::arg("vehicle") = Vehicle{}, py::arg("speed_mps") = 5.0,
       py::arg("pch") = true, py::arg("laps") = 1, py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0},
       py::arg("gusts") = std::vector<GustTuple>{}, py::arg("turbulence_sigma_mps") = 0.0,
-      py::arg("seed") = 1, py::arg("threads") = 0,
+      py::arg("seed") = 1, py::arg("threads") = 0, py::arg("preview") = false,
       "Flies the product of the swept values (as pathsim --sweep), in parallel on `threads` "
       "threads (0: every core): axes like ['speed=6:13:0.5', 'seed=1:10', 'pch=on,off']. The "
       "other arguments are every flight's settings (as simulate's). Returns the sweep table as "
       "columns: flight, the axes (speed_mps, seed, pch, vehicle, turbulence_mps, gust, "
       "wind_mps), vmax_mps and the summary's figures (max_cross_track_m, reached_end, ...); "
-      "pandas.DataFrame(result) is the table. Each flight is simulate()'s with its values.");
+      "pandas.DataFrame(result) is the table. Each flight is simulate()'s with its values "
+      "(preview: each previews, as simulate(preview=True)).");
 
   py::class_<sim::Simulator>(m, "Simulator",
                              "The closed loop one plant step (1 ms) at a time: step() until it "

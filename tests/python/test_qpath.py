@@ -110,6 +110,19 @@ def test_pch_keeps_the_race_track_at_12_mps(race_track):
     assert np.max(log["cross_track_m"]) == on["max_cross_track_m"]  # every plant step logged
 
 
+def test_preview_flies_the_tight_flip_loop_on_the_path():
+    # pathsim --preview: 0.03 m at 6 m/s (2.5 v_max), where hedging alone is 0.97 m off.
+    loop = qpath.compile_script(os.path.join(SOURCE, "tests", "data", "sim_loop_tight.yaml"))
+    vehicle = qpath.load_vehicle()
+    blind, _ = qpath.simulate(loop, vehicle, speed_mps=6.0)
+    ahead, _ = qpath.simulate(loop, vehicle, speed_mps=6.0, preview=True)
+    assert blind["max_cross_track_m"] > 0.7
+    assert ahead["reached_end"]
+    assert ahead["max_cross_track_m"] < 0.1
+    table = qpath.sweep(loop, ["speed=6"], vehicle=vehicle, preview=True, threads=1)
+    assert table["max_cross_track_m"][0] == ahead["max_cross_track_m"]
+
+
 def test_wind_gusts_and_turbulence_reach_the_flight(race_track):
     vehicle = qpath.load_vehicle()
     calm, _ = qpath.simulate(race_track, vehicle, speed_mps=8.0, duration_s=6.0)

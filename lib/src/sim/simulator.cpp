@@ -11,6 +11,7 @@
 #include "qpath/sim/plant.hpp"
 #include "qpath/sim/rate_loop.hpp"
 #include "qpath/sim/rk4.hpp"
+#include "qpath/sim/speed_preview.hpp"
 #include "qpath/sim/wind_estimator.hpp"
 #include "qpath/source_location.hpp"
 
@@ -99,6 +100,13 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   if (const auto* s = std::get_if<ConstantSpeed>(&c.speed)) {
     require(std::isfinite(s->speed_mps) && s->speed_mps >= 0.0 && s->speed_mps <= 1000.0,
             fmt::format("speed must be within [0, 1000] m/s, got {:.6g} m/s", s->speed_mps));
+  }
+  if (c.speed_limit) {
+    const SpeedProfile& p = *c.speed_limit;
+    require(!p.l_m.empty() && p.speed_mps.size() == p.l_m.size() &&
+                std::all_of(p.speed_mps.begin(), p.speed_mps.end(),
+                            [](double s) { return std::isfinite(s) && s >= 0.0; }),
+            "the preview's speed limit needs a finite speed >= 0 m/s at each of its points");
   }
   require(v.a_z_mps2 < 0.0, "vehicle a_z must be < 0 (thrust along -z_B)");
   require(v.delta_T_min > 0.0 && v.delta_T_max > v.delta_T_min,
@@ -280,7 +288,8 @@ bool Simulator::step() {
   if (m.k % m.control_every == 0) {
     const ReferenceState rs = m.reference.state();
     const double l = wrap_arclength(path, rs.l_m);
-    const SpeedCommand command = commanded_motion(config.speed, t, l);
+    SpeedCommand command = commanded_motion(config.speed, t, l);
+    if (config.speed_limit) command = capped_command(command, *config.speed_limit, l);
     const double l_dddot = m.reference.jerk(command, m.p_h_previous);  // eq 18, p_h of step k-1
     const TrajectoryPoint ref = path_reference(path, l, rs.l_dot_mps, rs.l_ddot_mps2, l_dddot);
     const PlantState& x = m.x.plant;

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -305,6 +308,34 @@ std::size_t SweepResult::flown() const {
                                                 [](const auto& s) { return s.has_value(); }));
 }
 
+namespace {
+
+// A flight's preview depends on its vehicle and its fastest commanded speed only.
+using PreviewKey = std::pair<std::size_t, double>;
+using PreviewPlans = std::map<PreviewKey, std::shared_ptr<const SpeedProfile>>;
+
+PreviewKey preview_key(const SweepFlight& flight) {
+  return {flight.vehicle, fastest_commanded_speed(flight.config.speed)};
+}
+
+// The previews of flights [begin, begin + count), each planned once, in parallel.
+PreviewPlans plan_previews(const Path& path, const std::vector<Vehicle>& vehicles,
+                           const Sweep& sweep, std::size_t begin, std::size_t count,
+                           const SimConfig& base, const PreviewConfig& preview, unsigned threads) {
+  PreviewPlans plans;
+  for (std::size_t i = 0; i < count; ++i) plans[preview_key(sweep_flight(sweep, begin + i, base))];
+  std::vector<std::pair<const PreviewKey, std::shared_ptr<const SpeedProfile>>*> todo;
+  for (auto& entry : plans) todo.push_back(&entry);
+  parallel_for(todo.size(), threads, [&](std::size_t i) {
+    const auto& [vehicle, speed] = todo[i]->first;
+    todo[i]->second = std::make_shared<const SpeedProfile>(
+        preview_speed_limit(path, vehicles[vehicle], preview, speed));
+  });
+  return plans;
+}
+
+}  // namespace
+
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
                       const Shard& shard, const SimConfig& base, const SweepOptions& options) {
   SweepResult result;
@@ -322,11 +353,16 @@ SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, co
     const SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
     check_config(flight.config, vehicles[flight.vehicle], path);
   }
+  const PreviewPlans previews = options.preview
+                                    ? plan_previews(path, vehicles, sweep, result.begin, count,
+                                                    base, *options.preview, options.threads)
+                                    : PreviewPlans{};
   std::mutex done_mutex;
   std::size_t done = 0;
   parallel_for(count, options.threads, [&](std::size_t i) {
     if (options.stop && options.stop->load()) return;
-    const SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
+    SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
+    if (options.preview) flight.config.speed_limit = previews.at(preview_key(flight));
     const Vehicle& vehicle = vehicles[flight.vehicle];
     result.summaries[i] = options.fly
                               ? options.fly(flight, vehicle, options.stop)

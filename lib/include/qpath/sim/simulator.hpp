@@ -39,11 +39,15 @@ struct SimConfig {
   bool pch = true;                 //!< pseudo control hedging on (what it hedges: hedging)
   HedgingConfig hedging;           //!< the limits PCH hedges, one- or two-sided
   SpeedSchedule speed = ConstantSpeed{5.0};  //!< commanded path speed
-  ReferenceModelConfig reference;            //!< eq 18
-  YawConfig yaw;                             //!< yaw mode and its gains
-  WindConfig wind;                           //!< still air by default
-  int laps = 1;                              //!< laps of a closed path (open paths: 1)
-  bool limit_thrust_rate = true;  //!< the thrust model also limits |delta_T_dot| (as pathcheck)
+  //! The preview: the command never exceeds this profile at the reference's arclength, whose
+  //! planned motion it follows where it is the slower (preview_speed_limit); null: no preview.
+  //! Shared: the flights of a sweep with the same vehicle and speed share one.
+  std::shared_ptr<const SpeedProfile> speed_limit;
+  ReferenceModelConfig reference;  //!< eq 18
+  YawConfig yaw;                   //!< yaw mode and its gains
+  WindConfig wind;                 //!< still air by default
+  int laps = 1;                    //!< laps of a closed path (open paths: 1)
+  bool limit_thrust_rate = true;   //!< the thrust model also limits |delta_T_dot| (as pathcheck)
   //! The controller estimates the wind (bandwidth: vehicle.wind_estimator_radps) and cancels the
   //! drag with the air velocity; off: the paper's eq 16 with the ground velocity.
   bool wind_estimator = true;

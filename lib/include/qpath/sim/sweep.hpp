@@ -14,6 +14,7 @@
 
 #include "qpath/path/path.hpp"
 #include "qpath/sim/simulator.hpp"
+#include "qpath/sim/speed_preview.hpp"
 #include "qpath/vehicle.hpp"
 
 namespace qpath::sim {
@@ -103,6 +104,9 @@ struct SweepOptions {
       fly;
   //! Called after each finished flight with how many of the shard are done, one call at a time.
   std::function<void(std::size_t done, std::size_t total)> on_flight;
+  //! Each flight previews (SimConfig::speed_limit) with its vehicle and its fastest commanded
+  //! speed, as pathsim --preview alone: planned once per vehicle and speed, before the flights.
+  std::optional<PreviewConfig> preview;
 };
 
 //! The flights of a shard and what each gave.
@@ -116,7 +120,7 @@ struct SweepResult {
 
 //! Flies the shard's flights of the sweep on options.threads threads. vehicles holds one vehicle
 //! per value of the vehicle axis (or one, without it). Checks every flight's config first
-//! (check_config), so that a bad value fails before any flight.
+//! (check_config), so that a bad value fails before any flight; plans the previews next.
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
                       const Shard& shard, const SimConfig& base, const SweepOptions& options);
 

@@ -173,7 +173,7 @@ TEST_CASE("pathsim: the paper's loop, the wind estimate in the log", "[sim]") {
 
 TEST_CASE("pathsim: --preview flies the tight flip loop at 6 m/s on the path", "[sim]") {
   const std::string loop =
-      fmt::format("{} {} --speed 6", tool("pathsim"), src("tests/data/sim_loop_tight.yaml"));
+      fmt::format("{} {} --speed 6", tool("pathsim"), src("paths/flip_loop.yaml"));
   const auto blind = run_tool(loop);
   const auto previewed = run_tool(loop + " --preview --compare");
   INFO(blind.err << previewed.err);

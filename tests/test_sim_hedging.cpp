@@ -281,7 +281,7 @@ TEST_CASE("simulate: the reference never exceeds the commanded speed unless two-
   std::mt19937_64 rng(1717);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const std::vector<std::string> paths = {"paths/vertical_loop.yaml", "paths/mixed_3d.yaml",
-                                          "tests/data/sim_loop_tight.yaml",
+                                          "paths/flip_loop.yaml",
                                           "paths/race_track.yaml"};
   for (int trial = 0; trial < 8; ++trial) {
     const std::string& path = paths[trial % paths.size()];
@@ -305,7 +305,7 @@ TEST_CASE("simulate: the tight flip loop with every limit hedged", "[sim]") {
   for (const char* hedge : {"thrust", "thrust,rates", "thrust,motor", "thrust,rates,motor"}) {
     SimConfig config;
     config.hedging = parse_hedging(hedge);
-    const SimSummary s = fly("tests/data/sim_loop_tight.yaml", 6.0, config);
+    const SimSummary s = fly("paths/flip_loop.yaml", 6.0, config);
     WARN("tight flip loop at 6 m/s, hedging " << hedge << ": max cross-track "
                                               << s.max_cross_track_m << " m, rates limited "
                                               << 100 * s.rate_limited_share << " %");

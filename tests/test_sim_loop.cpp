@@ -65,7 +65,7 @@ TEST_CASE("vertical loop, slow: ordinary attitudes and on the path", "[sim]") {
 TEST_CASE("vertical loop, fast with a flip, paper's drag: only a tight loop", "[sim]") {
   // R = 2.5 m commanded 7 m/s: PCH slows the reference at the bottom (thrust saturated), the top
   // is still passed with k V^2 > g.
-  const LoopFlight f = fly_loop("tests/data/sim_loop_tight.yaml", qpath::Vehicle{}, 7.0);
+  const LoopFlight f = fly_loop("paths/flip_loop.yaml", qpath::Vehicle{}, 7.0);
   WARN("tight loop (R = 2.5 m, 7 m/s commanded, c_d = 2): max cross-track "
        << f.summary.max_cross_track_m << " m (RMS " << f.summary.rms_cross_track_m
        << "), min z_B.down " << f.min_z_down << ", k V^2 at the top " << f.top_k_v2

@@ -63,7 +63,7 @@ TEST_CASE("fastest_commanded_speed: of a constant, steps and a profile", "[sim][
 TEST_CASE("preview_speed_limit: under the cap and v_max's pointwise limit, planned",
           "[sim][preview]") {
   const qpath::Path loop = qpath::generate_path(
-      qpath::load_script(qpath::test::source_path("tests/data/sim_loop_tight.yaml")));
+      qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
   const double vmax = qpath::design_velocity(loop, qpath::Vehicle{}).v_max_mps;
   const qpath::SpeedProfile limit = preview_speed_limit(loop, qpath::Vehicle{}, {}, 6.0);
   REQUIRE(limit.planned());
@@ -130,7 +130,7 @@ TEST_CASE("simulate: with the preview, loops and turns flown far beyond v_max st
 TEST_CASE("simulate: the tight flip loop at 6 m/s with the preview (issue 16's figure)",
           "[sim][preview]") {
   const qpath::Path loop = qpath::generate_path(
-      qpath::load_script(qpath::test::source_path("tests/data/sim_loop_tight.yaml")));
+      qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
   const SimSummary with_pch = simulate(loop, qpath::Vehicle{}, previewed(loop, 6.0));
   SimConfig off = previewed(loop, 6.0);
   off.pch = false;
@@ -146,7 +146,7 @@ TEST_CASE("simulate: the tight flip loop at 6 m/s with the preview (issue 16's f
 
 TEST_CASE("run_sweep: a previewed flight is the same alone and in a sweep", "[sim][preview]") {
   const qpath::Path loop = qpath::generate_path(
-      qpath::load_script(qpath::test::source_path("tests/data/sim_loop_tight.yaml")));
+      qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
   const Sweep sweep({parse_sweep_axis("speed=5,7"), parse_sweep_axis("pch=on,off")});
   SweepOptions options;
   options.threads = 2;

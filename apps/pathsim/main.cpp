@@ -79,6 +79,8 @@ void setup(CLI::App& app, Options& o) {
       "  pathsim paths/race_track.yaml --speed 12 --gust 10:3:0,5,0 --paper-loop   (the paper's\n"
       "      loop in a gust: 2.7 m off the path; with the defaults 0.23 m)\n"
       "  pathsim paths/race_track.yaml --speed 8 --turbulence dryden:moderate:20 --seed 3\n"
+      "  pathsim paths/flip_loop.yaml --speed 6 --preview   (slow down before the\n"
+      "      loop, which 6 m/s cannot fly: 0.03 m off the path; without --preview 0.97 m)\n"
       "  pathsim paths/race_track.yaml --turbulence 1 --sweep speed=6:13:0.5 --sweep seed=1:10 \\\n"
       "      --sweep pch=on,off -o sweep.csv --envelope envelope.csv --plot plots\n"
       "                                     (many flights in parallel; the flight envelope)\n"

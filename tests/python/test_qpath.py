@@ -112,7 +112,7 @@ def test_pch_keeps_the_race_track_at_12_mps(race_track):
 
 def test_preview_flies_the_tight_flip_loop_on_the_path():
     # pathsim --preview: 0.03 m at 6 m/s (2.5 v_max), where hedging alone is 0.97 m off.
-    loop = qpath.compile_script(os.path.join(SOURCE, "tests", "data", "sim_loop_tight.yaml"))
+    loop = qpath.compile_script(os.path.join(SOURCE, "paths", "flip_loop.yaml"))
     vehicle = qpath.load_vehicle()
     blind, _ = qpath.simulate(loop, vehicle, speed_mps=6.0)
     ahead, _ = qpath.simulate(loop, vehicle, speed_mps=6.0, preview=True)

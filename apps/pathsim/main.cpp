@@ -396,6 +396,13 @@ int run(const Options& o) {
                     : "",
         qpath::apps::vehicle_label(o.vehicle, vehicle), describe_speed(o, config));
   }
+  const auto* profile = std::get_if<qpath::SpeedProfile>(&config.speed);
+  if (!o.quiet && profile && !profile->planned() && !o.preview) {
+    qpath::apps::message(
+        "pathsim: note: the profile plans no acceleration and jerk, so eq 18 follows it about "
+        "{:.3g} s late (2 / --omega-v); plan it with pathcheck --jerk-max, or add --preview\n",
+        2.0 / config.reference.omega_v_radps);
+  }
   // A fixed --duration only has to fly without a stop; otherwise the vehicle has to get there.
   const auto flown = [&](const qpath::sim::SimSummary& s) {
     return s.stopped.empty() && (config.duration_s || s.reached_end);

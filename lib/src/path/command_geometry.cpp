@@ -37,21 +37,29 @@ std::pair<Vector3d, Vector3d> perpendicular_basis(const Vector3d& v) {
   return {a, v.cross(a)};
 }
 
-// Newton's method on a residual of N components in N unknowns, with a forward-difference
-// Jacobian (steps of 1e-7 * scale) and step halving. Returns the solution; *norm is |residual|.
+// Newton's method on a residual of N components in N unknowns, with step halving. The Jacobian
+// is a forward difference at the start (steps of 1e-7 * scale) and Broyden's rank-one secant
+// update after each step, so that a step costs one residual instead of N + 1; where a step with
+// an updated Jacobian does not lower the residual, the Jacobian is differenced again. Returns the
+// solution; *norm is |residual|.
 template <int N, class Residual>
 Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix<double, N, 1> x,
                                          const Eigen::Matrix<double, N, 1>& scale, double* norm) {
   using Vector = Eigen::Matrix<double, N, 1>;
   Vector r = residual(x);
-  for (int iteration = 0; iteration < 20 && r.norm() > kExact; ++iteration) {
-    Eigen::Matrix<double, N, N> jacobian;
+  Eigen::Matrix<double, N, N> jacobian;
+  bool differenced = false;
+  const auto difference = [&] {
     for (int j = 0; j < N; ++j) {
       Vector probe = x;
       const double h = 1e-7 * scale[j];
       probe[j] += h;
       jacobian.col(j) = (residual(probe) - r) / h;
     }
+    differenced = true;
+  };
+  if (r.norm() > kExact) difference();
+  for (int iteration = 0; iteration < 20 && r.norm() > kExact; ++iteration) {
     const Vector dx = jacobian.fullPivLu().solve(-r);
     double t = 1.0;
     Vector next = x + dx, r_next = residual(next);
@@ -60,7 +68,14 @@ Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix
       next = x + t * dx;
       r_next = residual(next);
     }
-    if (!(r_next.norm() < r.norm())) break;
+    if (!(r_next.norm() < r.norm())) {
+      if (differenced) break;
+      difference();  // the secant Jacobian led astray: a true one, and the step again
+      continue;
+    }
+    const Vector step = next - x;
+    jacobian += ((r_next - r) - jacobian * step) * step.transpose() / step.squaredNorm();
+    differenced = false;
     x = next;
     r = r_next;
   }

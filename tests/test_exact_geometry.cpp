@@ -384,3 +384,60 @@ commands:
 )"),
                     Catch::Contains("test.yaml:4:5") && Catch::Contains("expected ramp_m <= 1.74"));
 }
+
+TEST_CASE("generate_path: a neighbouring path's Newton hints give the same path and geometry",
+          "[path][exact]") {
+  // A climb straight into a level turn: the climb's transient is out of the turn's plane, so
+  // the turn needs its Newton. The solver's probes start it where the base path's ended.
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int warm_differs = 0;  // trials whose hinted path is not bit for bit the cold one
+  for (int trial = 0; trial < 6; ++trial) {
+    const double omega = 0.3 + 1.2 * u(rng), climb = 5.0 + 20.0 * u(rng);
+    const double turn = 40.0 + 140.0 * u(rng), radius = 10.0 + 20.0 * u(rng);
+    const auto script_of = [&](double climb_deg) {
+      return parse_script(fmt::format("defaults: {{omega_n_1pm: {:.4f}}}\n"
+                                      "commands:\n"
+                                      "  - straight: {{length_m: 10}}\n"
+                                      "  - climb: {{by_deg: {:.12g}, radius_m: 20}}\n"
+                                      "  - turn: {{angle_deg: {:.4f}, radius_m: {:.4f}}}\n"
+                                      "  - straight: {{length_m: {:.1f}}}\n",
+                                      omega, climb_deg, turn, radius, settling_m(omega)),
+                          "hint.yaml");
+    };
+    PathCheckpoints base_checkpoints;
+    GenerateOptions recording;
+    recording.checkpoints = &base_checkpoints;
+    const Path base = generate_path(script_of(climb), recording);
+    INFO("omega " << omega << ", climb " << climb << ", turn " << turn << ", radius " << radius);
+    REQUIRE(base_checkpoints.at_command.size() == 4);
+    REQUIRE(base_checkpoints.at_command[2].hint.has_value());  // the turn had a Newton
+    // A probe of the climb angle, as the solver's: cold and started from the base's Newton.
+    const Script probe = script_of(climb * (1.0 + 1e-5));
+    const Path cold = generate_path(probe);
+    GenerateOptions hinted_options;
+    hinted_options.hints = &base_checkpoints;
+    const Path hinted = generate_path(probe, hinted_options);
+    REQUIRE(hinted.samples.size() == cold.samples.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < cold.samples.size(); ++i) {
+      worst = std::max(worst, (hinted.samples[i].r_N - cold.samples[i].r_N).norm());
+    }
+    CHECK(worst < 1e-9);
+    // The turn still turns exactly (the cold path's exactness is tested above): the same
+    // direction at the end, to the Newton's tolerance.
+    CHECK(angle_between(hinted.samples.back().T(), cold.samples.back().T()) < 1e-10);
+    warm_differs += worst > 0.0 ? 1 : 0;
+    // A hint that is far off (a wrong kick, no Jacobian) costs iterations, not exactness.
+    PathCheckpoints wrong = base_checkpoints;
+    wrong.at_command[2].hint->solution += Eigen::Vector2d(0.01, 0.05);
+    wrong.at_command[2].hint->jacobian.setZero();
+    GenerateOptions wrong_options;
+    wrong_options.hints = &wrong;
+    const Path misled = generate_path(probe, wrong_options);
+    REQUIRE(misled.samples.size() == cold.samples.size());
+    CHECK((misled.samples.back().r_N - cold.samples.back().r_N).norm() < 1e-9);
+    CHECK(angle_between(misled.samples.back().T(), cold.samples.back().T()) < 1e-10);
+  }
+  CHECK(warm_differs > 0);  // the hints were used
+}

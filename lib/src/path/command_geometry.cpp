@@ -38,16 +38,18 @@ std::pair<Vector3d, Vector3d> perpendicular_basis(const Vector3d& v) {
 }
 
 // Newton's method on a residual of N components in N unknowns, with step halving. The Jacobian
-// is a forward difference at the start (steps of 1e-7 * scale) and Broyden's rank-one secant
-// update after each step, so that a step costs one residual instead of N + 1; where a step with
-// an updated Jacobian does not lower the residual, the Jacobian is differenced again. Returns the
-// solution; *norm is |residual|.
+// is a forward difference at the start (steps of 1e-7 * scale), or *jacobian if given, and
+// Broyden's rank-one secant update after each step, so that a step costs one residual instead
+// of N + 1; where a step with a guessed or updated Jacobian does not lower the residual, the
+// Jacobian is differenced again. Returns the solution; *norm is |residual|, and *jacobian (if
+// given) the last Jacobian.
 template <int N, class Residual>
 Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix<double, N, 1> x,
-                                         const Eigen::Matrix<double, N, 1>& scale, double* norm) {
+                                         const Eigen::Matrix<double, N, 1>& scale, double* norm,
+                                         Eigen::Matrix<double, N, N>* guess = nullptr) {
   using Vector = Eigen::Matrix<double, N, 1>;
   Vector r = residual(x);
-  Eigen::Matrix<double, N, N> jacobian;
+  Eigen::Matrix<double, N, N> jacobian = guess ? *guess : Eigen::Matrix<double, N, N>::Zero();
   bool differenced = false;
   const auto difference = [&] {
     for (int j = 0; j < N; ++j) {
@@ -58,7 +60,7 @@ Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix
     }
     differenced = true;
   };
-  if (r.norm() > kExact) difference();
+  if (!guess && r.norm() > kExact) difference();
   for (int iteration = 0; iteration < 20 && r.norm() > kExact; ++iteration) {
     const Vector dx = jacobian.fullPivLu().solve(-r);
     double t = 1.0;
@@ -80,6 +82,7 @@ Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix
     r = r_next;
   }
   *norm = r.norm();
+  if (guess) *guess = jacobian;
   return x;
 }
 
@@ -170,6 +173,7 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
   // every command's transient decays at its own omega_n), so in the plane the area is the angle.
   double area = angle_rad;
   double kick_m = 0.0, c = 0.0;
+  std::optional<ResolveHint> resolved_hint;
   check_ramps(area, s, command);
   if (out_of_plane(x.filter, w, d) > kCoplanar) {
     const Vector3d target = Eigen::AngleAxisd(angle_rad, u) * T_ref;
@@ -198,8 +202,16 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
       return Vector2d(rotation.dot(e1), rotation.dot(e2));
     };
     double norm = 0.0;
-    const Vector2d solved =
-        solve_newton<2>(residual, Vector2d(area, 0.0), Vector2d(std::abs(area) + 1e-3, 1.0), &norm);
+    ResolveHint hint;
+    Vector2d first(area, 0.0);
+    if (start.hint) {
+      first += start.hint->solution;
+      hint.jacobian = start.hint->jacobian;
+    }
+    const Vector2d solved = solve_newton<2>(residual, first, Vector2d(std::abs(area) + 1e-3, 1.0),
+                                            &norm, start.hint ? &hint.jacobian : nullptr);
+    hint.solution = Vector2d(solved[0] - area, solved[1]);
+    resolved_hint = hint;
     area = solved[0];
     c = solved[1];
     // (The residual is the angle from the target to the reached direction: below kAccepted the
@@ -214,8 +226,12 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
     }
   }
   check_ramps(area, s, command);
-  ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c), s.kmax_1pm, w, std::abs(area),
-                           std::nullopt};
+  ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c),
+                           s.kmax_1pm,
+                           w,
+                           std::abs(area),
+                           std::nullopt,
+                           resolved_hint};
   if (start.settled_start)
     resolved.settled_state = steady_response(resolved.segments[0].kd, w, 0.0);
   return resolved;
@@ -250,7 +266,8 @@ ResolvedCommand resolve_climb(const Climb& climb, const CommandSettings& s, cons
                                  degrees(target)));
   }
   // Nothing to do: an empty command that passes the filter frequency on unchanged.
-  if (change_rad == 0.0) return {{}, s.kmax_1pm, start.omega_before_1pm, 0.0, std::nullopt};
+  if (change_rad == 0.0)
+    return {{}, s.kmax_1pm, start.omega_before_1pm, 0.0, std::nullopt, std::nullopt};
   return resolve_planar(change_rad, axis_N, s, command, start, reference);
 }
 
@@ -282,7 +299,7 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const double nominal_length = std::abs(angle_rad / rate);
   if (start.settled_start) {
     const Segment only{{0.0, 0.0, phasor, torsion}, nominal_length};
-    return {{only}, curvature, w, 0.0, steady_response(only.kd, w, 0.0)};
+    return {{only}, curvature, w, 0.0, steady_response(only.kd, w, 0.0), std::nullopt};
   }
 
   const double edge_m = std::min(2.0 / w, nominal_length / 3.0);
@@ -350,7 +367,7 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
                                  "m at omega_n_1pm {}; expected a larger angle or omega_n_1pm",
                                  helix.angle_deg, helix.cylinder_radius_m, w));
   }
-  return {law(entry, exit[0], exit[1]), curvature, w, 0.0, std::nullopt};
+  return {law(entry, exit[0], exit[1]), curvature, w, 0.0, std::nullopt, std::nullopt};
 }
 
 // Settings beyond anything flown make the numbers overflow or the path vanish: refused.
@@ -397,7 +414,8 @@ ResolvedCommand resolve_command(const Command& command, const Defaults& defaults
                        "there (the transient it carries keeps the omega_n of the command before "
                        "it); expected omega_n_1pm on turns, climbs and helices only");
     }
-    return {{{{}, straight->length_m}}, 0.0, start.omega_before_1pm, 0.0, std::nullopt};
+    return {
+        {{{}, straight->length_m}}, 0.0, start.omega_before_1pm, 0.0, std::nullopt, std::nullopt};
   }
   const CommandSettings s = settings_for(command, defaults);
   check_settings(s, command);

@@ -212,7 +212,7 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     const Command& command = script.commands[i];
     const Cursor& at = integrator.cursor();
     if (options.checkpoints) {
-      options.checkpoints->at_command.push_back({at, integrator.grid_index()});
+      options.checkpoints->at_command.push_back({at, integrator.grid_index(), std::nullopt});
     }
     CommandStart command_start;
     command_start.state = {at.q_NF, at.filter};
@@ -221,6 +221,10 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     command_start.l_m = at.l_m;
     command_start.settled_start = i == 0 && script.start.settled;
     command_start.step_scale = options.resolve_step_scale;
+    if (options.hints && !options.cache && i < options.hints->at_command.size() &&
+        options.hints->at_command[i].hint) {
+      command_start.hint = &*options.hints->at_command[i].hint;
+    }
     const auto refuse_beyond = [&](double l_end) {
       const double samples_needed = l_end / step_m + 2.0;
       if (samples_needed > static_cast<double>(options.max_samples)) {
@@ -234,6 +238,7 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     const ResolvedCommand resolved =
         options.cache ? options.cache->resolve(command, script.defaults, command_start)
                       : resolve_command(command, script.defaults, command_start);
+    if (options.checkpoints) options.checkpoints->at_command.back().hint = resolved.hint;
     const double l_end = at.l_m + resolved.length_m();
     refuse_beyond(l_end);
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,

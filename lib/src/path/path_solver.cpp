@@ -111,9 +111,11 @@ class PathResiduals {
     }
     const Script s = with(x);
     std::vector<ConstraintResidual> b;
+    GenerateOptions probe = probe_generate_;
+    probe.hints = &base_.checkpoints;  // each Newton starts where the base's ended
     try {
       b = constraint_residuals(
-          s, generate_path_from(s, probe_generate_, base_.path, base_.checkpoints, command(j)));
+          s, generate_path_from(s, probe, base_.path, base_.checkpoints, command(j)));
     } catch (const InputError&) {
       return false;
     }

@@ -14,6 +14,15 @@
 
 namespace qpath {
 
+//! Where a turn's or climb's Newton ended (command_geometry.cpp, resolve_planar): the area's
+//! correction to the angle and the exit kick it found, and the secant Jacobian there. A search
+//! that changes a value before the command starts the same command's Newton of a neighbouring
+//! path here (CommandStart::hint).
+struct ResolveHint {
+  Eigen::Vector2d solution = Eigen::Vector2d::Zero();  //!< (area - angle [rad], kick [-])
+  Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero();  //!< of the residual [rad per unit]
+};
+
 //! A command resolved into desired-curvature segments.
 struct ResolvedCommand {
   std::vector<Segment> segments;
@@ -22,6 +31,8 @@ struct ResolvedCommand {
   double turn_rad = 0.0;     //!< a turn's or climb's angle in its plane (its area) [rad]
   //! For the first command of a script with start.settled: the filter state to start in.
   std::optional<CurvatureState> settled_state;
+  //! Where its Newton ended, if it needed one (a turn or climb after an out-of-plane transient).
+  std::optional<ResolveHint> hint;
   double length_m() const;  //!< [m]
 };
 
@@ -34,6 +45,10 @@ struct CommandStart {
   //! Steps of the frame integrations that resolve the command, relative to the exact ones
   //! (integrate_frame); > 1 only for a search that polishes at 1 afterwards.
   double step_scale = 1.0;
+  //! Start a turn's or climb's Newton from a neighbouring path's (the same command's, with a
+  //! slightly different start): fewer iterations, and a result that differs from the cold
+  //! start's in its last bits, within the Newton's tolerance. Only for searches; null: cold.
+  const ResolveHint* hint = nullptr;
 };
 
 //! The settings of one command after applying the script's defaults.

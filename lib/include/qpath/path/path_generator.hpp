@@ -30,7 +30,8 @@ struct GeneratorState {
 struct PathCheckpoints {
   struct At {
     GeneratorState state;
-    long long grid_index = 0;  //!< the next sample's index on the grid l = i * step
+    long long grid_index = 0;         //!< the next sample's index on the grid l = i * step
+    std::optional<ResolveHint> hint;  //!< where the command's Newton ended, if it had one
   };
   std::vector<At> at_command;  //!< one per command
 };
@@ -47,6 +48,11 @@ struct GenerateOptions {
   double resolve_step_scale = 1.0;
   //! Where to record the state at the start of every command; none by default.
   PathCheckpoints* checkpoints = nullptr;
+  //! A neighbouring path's checkpoints (the same script but for a value or two, e.g. a solver's
+  //! probe of its base): each command's Newton starts where that path's ended (CommandStart::
+  //! hint). Faster; the path then differs from a cold one in the last bits of the commands that
+  //! needed a Newton. Not with the cache (whose results do not depend on hints); none: cold.
+  const PathCheckpoints* hints = nullptr;
 };
 
 //! Compile a script into a path. Throws InputError (pointing at the command) for geometry that

@@ -3,7 +3,8 @@
 // constraints hold (closure, gates in order, end pose; path_constraints.hpp). A bounded
 // nonlinear least-squares problem solved with Ceres (Levenberg-Marquardt) over the exact path
 // generator: the residuals are those of the generated path, their derivatives forward
-// differences of it (with the commands before a changed value remembered, not solved again), at
+// differences of it (with the commands before a changed value remembered, not solved again, and
+// the Newton of each command after it started where the base path's ended), at
 // a coarser step during the search and polished at the script's step. Ceres's
 // Levenberg-Marquardt starts, Gauss-Newton with the smallest steps finishes.
 

@@ -62,8 +62,8 @@ TEST_CASE("fastest_commanded_speed: of a constant, steps and a profile", "[sim][
 
 TEST_CASE("preview_speed_limit: under the cap and v_max's pointwise limit, planned",
           "[sim][preview]") {
-  const qpath::Path loop = qpath::generate_path(
-      qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
+  const qpath::Path loop =
+      qpath::generate_path(qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
   const double vmax = qpath::design_velocity(loop, qpath::Vehicle{}).v_max_mps;
   const qpath::SpeedProfile limit = preview_speed_limit(loop, qpath::Vehicle{}, {}, 6.0);
   REQUIRE(limit.planned());
@@ -74,7 +74,11 @@ TEST_CASE("preview_speed_limit: under the cap and v_max's pointwise limit, plann
   CHECK(top > 5.9);  // on the straights it flies the cap
   CHECK(low <= vmax + 1e-6);
   CHECK(low > 0.5 * vmax);
-  // A vehicle that cannot hover cannot fly the path at any speed.
+  // A flight commanded to hover is not limited; a vehicle that cannot hover cannot fly the path
+  // at any speed.
+  const qpath::SpeedProfile hover = preview_speed_limit(loop, qpath::Vehicle{}, {}, 0.0);
+  CHECK(capped_command(SpeedCommand{0.0}, hover, 40.0).speed_mps == 0.0);
+  CHECK(capped_command(SpeedCommand{0.0}, hover, 40.0).accel_mps2 == 0.0);
   qpath::Vehicle weak;
   weak.delta_T_max = 0.5 * weak.delta_T_max * 9.81 / -weak.a_z_mps2;
   weak.delta_T_min = 0.1 * weak.delta_T_max;
@@ -129,8 +133,8 @@ TEST_CASE("simulate: with the preview, loops and turns flown far beyond v_max st
 
 TEST_CASE("simulate: the tight flip loop at 6 m/s with the preview (issue 16's figure)",
           "[sim][preview]") {
-  const qpath::Path loop = qpath::generate_path(
-      qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
+  const qpath::Path loop =
+      qpath::generate_path(qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
   const SimSummary with_pch = simulate(loop, qpath::Vehicle{}, previewed(loop, 6.0));
   SimConfig off = previewed(loop, 6.0);
   off.pch = false;
@@ -145,8 +149,8 @@ TEST_CASE("simulate: the tight flip loop at 6 m/s with the preview (issue 16's f
 }
 
 TEST_CASE("run_sweep: a previewed flight is the same alone and in a sweep", "[sim][preview]") {
-  const qpath::Path loop = qpath::generate_path(
-      qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
+  const qpath::Path loop =
+      qpath::generate_path(qpath::load_script(qpath::test::source_path("paths/flip_loop.yaml")));
   const Sweep sweep({parse_sweep_axis("speed=5,7"), parse_sweep_axis("pch=on,off")});
   SweepOptions options;
   options.threads = 2;

@@ -11,6 +11,11 @@ namespace qpath::sim {
 
 SpeedProfile preview_speed_limit(const Path& path, const Vehicle& vehicle,
                                  const PreviewConfig& config, double speed_cap_mps) {
+  // A flight commanded to hover needs no limit: a profile of zeros caps nothing.
+  if (!(speed_cap_mps > 0.0)) {
+    const double end = path.length_m();
+    return SpeedProfile{{0.0, end}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+  }
   SpeedProfileOptions options;
   options.accel_max_mps2 = config.accel_max_mps2;
   options.jerk_max_mps3 = config.jerk_max_mps3;

@@ -26,7 +26,8 @@ struct PreviewConfig {
 
 //! The speed limit ahead: the jerk-limited maximum-speed profile of path under vehicle's
 //! limits, no faster than speed_cap_mps (the fastest speed the flight commands), periodic on a
-//! closed path. Throws InputError if the path cannot be flown at any speed.
+//! closed path (zero everywhere for a cap of 0). Throws InputError if the path cannot be flown
+//! at any speed.
 SpeedProfile preview_speed_limit(const Path& path, const Vehicle& vehicle,
                                  const PreviewConfig& config, double speed_cap_mps);
 

@@ -1,14 +1,18 @@
 // The path CSV: written exactly, read back exactly, malformed input rejected with a location.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include <unistd.h>
 
 #include "path_test_support.hpp"
 #include "qpath/io/csv/path_csv.hpp"
+#include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_generator.hpp"
 
 using namespace qpath;
 
@@ -37,6 +41,29 @@ TEST_CASE("write_path_csv: header and one row per sample") {
   CHECK(text.substr(0, text.find('\n')) == path_csv_header());
   CHECK(std::count(text.begin(), text.end(), '\n') == 102);
   CHECK(text.find("\n0.5,0.5,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n") != std::string::npos);
+}
+
+TEST_CASE("PathCsvWriter: the same bytes in chunks as write_path_csv at once") {
+  const Path path = generate_path(load_script(test::source_path("paths/helix.yaml")));
+  const std::string whole = csv_of(path);
+  for (const std::size_t chunk : {std::size_t{1}, std::size_t{333}, std::size_t{50000}}) {
+    const std::string file = (std::filesystem::temp_directory_path() /
+                              ("qpath_test_path_csv_chunks_" + std::to_string(::getpid()) + ".csv"))
+                                 .string();
+    {
+      OutputFile out(file);
+      PathCsvWriter writer(out);
+      const std::span<const PathSample> all(path.samples);
+      for (std::size_t at = 0; at < all.size(); at += chunk) {
+        writer.write(all.subspan(at, std::min(chunk, all.size() - at)));
+      }
+      writer.finish();
+      out.commit();
+    }
+    INFO("chunks of " << chunk);
+    CHECK(read_text_file(file) == whole);
+    std::filesystem::remove(file);
+  }
 }
 
 TEST_CASE("parse_path_csv: reads back exactly what was written") {

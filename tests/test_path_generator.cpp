@@ -1,12 +1,15 @@
 // Path generation (eq 9-11) against what is known exactly.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <numbers>
+#include <span>
 
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_summary.hpp"
 
 using namespace qpath;
 using qpath::test::compile;
@@ -240,4 +243,46 @@ commands:
   CHECK(std::abs(test::heading_rad(path.samples.back()) - pi / 2.0) < 1e-6);
   CHECK(path.commands[2].omega_n_1pm == 3.0);
   CHECK(path.commands[4].omega_n_1pm == 0.6);
+}
+
+TEST_CASE("generate_path_streamed: the held path's samples, in chunks of any size") {
+  for (const std::string& script_text :
+       {std::string(kMixed3d), read_text_file(test::source_path("paths/race_track.yaml")),
+        read_text_file(test::source_path("paths/flip_loop.yaml"))}) {
+    const Script script = parse_script(script_text, "streamed.yaml");
+    const Path held = generate_path(script);
+    for (const std::size_t chunk : {std::size_t{1}, std::size_t{7}, std::size_t{16384},
+                                    held.samples.size(), held.samples.size() + 5}) {
+      INFO(script.name << ", chunks of " << chunk);
+      std::vector<PathSample> streamed;
+      std::size_t largest = 0;
+      PathSummarizer summarizer;
+      const std::vector<CommandSpan> commands = generate_path_streamed(
+          script, {},
+          [&](std::span<const PathSample> samples) {
+            largest = std::max(largest, samples.size());
+            summarizer.add(samples);
+            streamed.insert(streamed.end(), samples.begin(), samples.end());
+          },
+          chunk);
+      CHECK(largest <= chunk);
+      REQUIRE(streamed.size() == held.samples.size());
+      for (std::size_t i = 0; i < streamed.size(); ++i) {
+        REQUIRE(streamed[i].l_m == held.samples[i].l_m);
+        REQUIRE(streamed[i].r_N == held.samples[i].r_N);
+        REQUIRE(streamed[i].q_NF.coeffs() == held.samples[i].q_NF.coeffs());
+        REQUIRE(streamed[i].ddk2 == held.samples[i].ddk2);
+        REQUIRE(streamed[i].command == held.samples[i].command);
+      }
+      REQUIRE(commands.size() == held.commands.size());
+      CHECK(commands.back().l_end_m == held.commands.back().l_end_m);
+      // The summary of the chunks is the held path's.
+      const PathSummary a = summarizer.summary(commands.size(), script.closed);
+      const PathSummary b = summarize(held);
+      CHECK(format_summary(a, "p") == format_summary(b, "p"));
+      CHECK(a.samples == b.samples);
+      CHECK(a.max_curvature_rate_1pm2 == b.max_curvature_rate_1pm2);
+      CHECK(a.closure.position_m == b.closure.position_m);
+    }
+  }
 }

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "path_test_support.hpp"
+#include "qpath/io/csv/path_csv.hpp"
+#include "qpath/path/path_summary.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath::test;
@@ -82,6 +84,22 @@ TEST_CASE("pathc: an unwritable output is exit code 2 and leaves nothing behind"
 TEST_CASE("pathc: the same script gives byte-identical output") {
   const std::string command = tool("pathc") + " -q " + source_path("paths/mixed_3d.yaml");
   CHECK(run_tool(command).out == run_tool(command).out);
+}
+
+TEST_CASE("pathc: the streamed CSV is the held path's, byte for byte") {
+  // -o CSV streams the path (pathc never holds it whole); the library writes the held one.
+  const fs::path streamed = scratch("streamed.csv"), held = scratch("held.csv");
+  const std::string script = source_path("paths/mixed_3d.yaml");
+  const ToolResult r = run_tool(tool("pathc") + " " + script + " -o " + streamed.string());
+  REQUIRE(r.exit_code == 0);
+  const qpath::Path path = qpath::generate_path(qpath::load_script(script));
+  {
+    qpath::OutputFile out(held.string());
+    qpath::write_path_csv(path, out);
+    out.commit();
+  }
+  CHECK(qpath::read_text_file(streamed.string()) == qpath::read_text_file(held.string()));
+  CHECK(r.err == qpath::format_summary(qpath::summarize(path), "mixed_3d"));
 }
 
 TEST_CASE("pathc: MCAP by extension or --format, with the chosen compression") {

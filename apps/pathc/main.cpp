@@ -76,8 +76,10 @@ void setup(CLI::App& app, Options& o) {
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
       ->check(qpath::apps::within(1e-6, 1e3, "m"));
-  app.add_option("--max-samples", o.max_samples,
-                 "Refuse paths with more samples than this (about 120 bytes each in memory)")
+  app.add_option(
+         "--max-samples", o.max_samples,
+         "Refuse paths with more samples than this (about 120 bytes each in memory where the "
+         "whole path is held: MCAP, --plot; a CSV is streamed)")
       ->check(qpath::apps::count_within(1, 1000000000))
       ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
@@ -167,22 +169,36 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   generate.max_samples = o.max_samples;
-  const qpath::Path path = qpath::generate_path(script, generate);
   const std::string name = display_name(script);
   const bool mcap = qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
-  if (out) {
-    if (mcap) {
-      qpath::write_path_mcap(path, *out, qpath::apps::mcap_options(o.format));
-    } else {
-      qpath::write_path_csv(path, *out);
-    }
+  // A CSV (or no output) needs one sample at a time: the path is streamed, never held whole, so
+  // pathc's memory does not grow with it. MCAP, plots and checks take the whole path.
+  const bool whole = mcap || !o.plot_dir.empty() || (check.speed_mps && !fit_mode);
+  qpath::Path path;
+  qpath::PathSummary summary;
+  if (whole) {
+    path = qpath::generate_path(script, generate);
+    if (out && mcap) qpath::write_path_mcap(path, *out, qpath::apps::mcap_options(o.format));
+    if (out && !mcap) qpath::write_path_csv(path, *out);
+    summary = qpath::summarize(path);
+  } else {
+    qpath::PathSummarizer summarizer;
+    std::optional<qpath::PathCsvWriter> csv;
+    if (out) csv.emplace(*out);
+    const auto commands = qpath::generate_path_streamed(
+        script, generate, [&](std::span<const qpath::PathSample> samples) {
+          summarizer.add(samples);
+          if (csv) csv->write(samples);
+        });
+    if (csv) csv->finish();
+    summary = summarizer.summary(commands.size(), script.closed);
   }
   // The plot folder before any commit: if it cannot be made, no output is replaced.
   if (!o.plot_dir.empty()) qpath::apps::make_plot_folder(o.plot_dir);
   if (fitted) fitted->commit();
   if (solved) solved->commit();
   if (out) out->commit();
-  if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(qpath::summarize(path), name));
+  if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(summary, name));
   if (check.speed_mps && !fit_mode) {
     const qpath::CheckReport report =
         qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {o.margin, false});

@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <charconv>
 #include <cstdio>
+#include <span>
 #include <vector>
 
 #include "qpath/io/csv/path_csv.hpp"
@@ -48,6 +49,30 @@ BENCHMARK(BM_GeneratePath)
     ->Arg(10'000'000)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
+
+// The same courses streamed, as pathc -o CSV generates them: chunks of samples handed on (here
+// only looked at), no path held, no fresh memory to touch.
+void BM_GeneratePathStreamed(benchmark::State& state) {
+  const double length_m = static_cast<double>(state.range(0)) * 0.01;
+  const qpath::Script script = course(length_m);
+  std::size_t samples = 0;
+  for (auto _ : state) {
+    samples = 0;
+    double last_x = 0.0;
+    qpath::generate_path_streamed(script, {}, [&](std::span<const qpath::PathSample> chunk) {
+      samples += chunk.size();
+      last_x = chunk.back().r_N.x();
+    });
+    benchmark::DoNotOptimize(last_x);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * samples));
+  state.counters["samples"] = static_cast<double>(samples);
+}
+BENCHMARK(BM_GeneratePathStreamed)
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Arg(10'000'000)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_WritePathCsv(benchmark::State& state) {
   const qpath::Path path = qpath::generate_path(course(10'000.0));  // 10 km, 1e6 samples

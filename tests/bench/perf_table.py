@@ -61,6 +61,12 @@ def figures(build, min_time):
                  11.0, "<="))
     rows.append(("growth 1e6 -> 1e7 samples (cold memory included)", times[2] / times[1], "x",
                  11.0, "<="))
+    streamed = {n: path[f"BM_GeneratePathStreamed/{n}"] for n in (100000, 1000000, 10000000)}
+    rows.append(("path generation streamed (pathc -o CSV), 1e6 samples",
+                 streamed[1000000]["items_per_second"] / 1e6, "M samples/s", 30.0, ">="))
+    times = [milliseconds(streamed[n]) for n in (100000, 1000000, 10000000)]
+    rows.append(("growth streamed 1e5 -> 1e6 samples", times[1] / times[0], "x", 11.0, "<="))
+    rows.append(("growth streamed 1e6 -> 1e7 samples", times[2] / times[1], "x", 11.0, "<="))
     memory = run_benchmark(build, "bench_memory", "MemoryPerSample", min_time)
     rows.append(("memory per path sample held, pathc",
                  memory["BM_MemoryPerSample/pathc/iterations:1"]["B_per_sample"], "B", 64.0,

@@ -47,8 +47,10 @@ PathSample Path::at(double l_m) const {
 
 ClosureError closure_error(const Path& path) {
   if (path.samples.empty()) return {};
-  const PathSample& first = path.samples.front();
-  const PathSample& last = path.samples.back();
+  return closure_error(path.samples.front(), path.samples.back());
+}
+
+ClosureError closure_error(const PathSample& first, const PathSample& last) {
   const Eigen::Vector3d t0 = first.T(), t1 = last.T();
   return {(last.r_N - first.r_N).norm(), std::atan2(t0.cross(t1).norm(), t0.dot(t1))};
 }

@@ -1,5 +1,6 @@
 #include "qpath/path/path_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -71,11 +72,41 @@ PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, 
   return sample;
 }
 
+// Where the integrator's samples go: into the path's vector, and with a sink, out to it in
+// chunks whenever `chunk` of them have gathered (the vector then holds one chunk at most).
+class SampleOutput {
+ public:
+  explicit SampleOutput(std::vector<PathSample>& samples, const SampleChunkSink* sink = nullptr,
+                        std::size_t chunk = 0)
+      : samples_(samples), sink_(sink), chunk_(chunk) {}
+  void push_back(const PathSample& sample) {
+    samples_.push_back(sample);
+    if (sink_ && samples_.size() >= chunk_) flush();
+  }
+  bool empty() const { return samples_.empty() && !handed_out_; }
+  const PathSample& back() const { return samples_.empty() ? last_handed_out_ : samples_.back(); }
+  // Hands the gathered samples to the sink (none without one).
+  void flush() {
+    if (!sink_ || samples_.empty()) return;
+    last_handed_out_ = samples_.back();
+    handed_out_ = true;
+    (*sink_)(samples_);
+    samples_.clear();
+  }
+
+ private:
+  std::vector<PathSample>& samples_;
+  const SampleChunkSink* sink_;
+  std::size_t chunk_;
+  bool handed_out_ = false;
+  PathSample last_handed_out_;
+};
+
 // Walks the segments, integrating in steps that end on the sample grid l = i * step or on a
 // segment boundary, and records a sample at every grid point.
 class Integrator {
  public:
-  Integrator(const Cursor& start, long long grid_index, double step_m, std::vector<PathSample>& out)
+  Integrator(const Cursor& start, long long grid_index, double step_m, SampleOutput& out)
       : cursor_(start), step_(step_m), out_(out), grid_index_(grid_index) {}
 
   const Cursor& cursor() const { return cursor_; }
@@ -148,7 +179,7 @@ class Integrator {
   };
   Cursor cursor_;
   double step_;
-  std::vector<PathSample>& out_;
+  SampleOutput& out_;
   long long grid_index_ = 0;
   Last last_;
 };
@@ -274,9 +305,27 @@ Path generate_path(const Script& script, const GenerateOptions& options) {
   Cursor start;
   start.r_N = script.start.position_m;
   start.q_NF = start_frame(script.start);
-  Integrator integrator(start, 0, step_m, path.samples);
+  SampleOutput out(path.samples);
+  Integrator integrator(start, 0, step_m, out);
   continue_path(script, options, 0, integrator, path);
   return path;
+}
+
+std::vector<CommandSpan> generate_path_streamed(const Script& script,
+                                                const GenerateOptions& options,
+                                                const SampleChunkSink& sink,
+                                                std::size_t chunk_samples) {
+  Path path;
+  path.step_m = path_step_m(script, options);
+  path.samples.reserve(std::max<std::size_t>(chunk_samples, 1));
+  Cursor start;
+  start.r_N = script.start.position_m;
+  start.q_NF = start_frame(script.start);
+  SampleOutput out(path.samples, &sink, std::max<std::size_t>(chunk_samples, 1));
+  Integrator integrator(start, 0, path.step_m, out);
+  continue_path(script, options, 0, integrator, path);
+  out.flush();
+  return path.commands;
 }
 
 Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
@@ -297,7 +346,8 @@ Path generate_path_from(const Script& script, const GenerateOptions& options, co
         base_checkpoints.at_command.begin(),
         base_checkpoints.at_command.begin() + static_cast<std::ptrdiff_t>(from));
   }
-  Integrator integrator(at.state, at.grid_index, step_m, path.samples);
+  SampleOutput out(path.samples);
+  Integrator integrator(at.state, at.grid_index, step_m, out);
   continue_path(script, options, from, integrator, path);
   return path;
 }

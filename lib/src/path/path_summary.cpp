@@ -1,5 +1,6 @@
 #include "qpath/path/path_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -7,23 +8,37 @@
 namespace qpath {
 
 PathSummary summarize(const Path& path) {
-  PathSummary s;
-  s.length_m = path.length_m();
-  s.samples = path.samples.size();
-  s.commands = path.commands.size();
-  s.closed = path.closed;
-  for (const PathSample& p : path.samples) {
-    s.max_curvature_1pm = std::max(s.max_curvature_1pm, p.curvature());
-    s.max_curvature_rate_1pm2 = std::max(s.max_curvature_rate_1pm2, std::hypot(p.dk1, p.dk2));
+  PathSummarizer summarizer;
+  summarizer.add(path.samples);
+  return summarizer.summary(path.commands.size(), path.closed);
+}
+
+void PathSummarizer::add(std::span<const PathSample> samples) {
+  if (samples.empty()) return;
+  if (samples_ == 0) first_ = samples.front();
+  for (const PathSample& p : samples) {
+    max_curvature_1pm_ = std::max(max_curvature_1pm_, p.curvature());
+    max_curvature_rate_1pm2_ = std::max(max_curvature_rate_1pm2_, std::hypot(p.dk1, p.dk2));
   }
-  if (!path.samples.empty()) {
-    const PathSample& end = path.samples.back();
-    const Eigen::Vector3d T = end.T();
-    s.end_position_m = end.r_N;
+  samples_ += samples.size();
+  last_ = samples.back();
+}
+
+PathSummary PathSummarizer::summary(std::size_t commands, bool closed) const {
+  PathSummary s;
+  s.samples = samples_;
+  s.commands = commands;
+  s.closed = closed;
+  s.max_curvature_1pm = max_curvature_1pm_;
+  s.max_curvature_rate_1pm2 = max_curvature_rate_1pm2_;
+  if (samples_ > 0) {
+    const Eigen::Vector3d T = last_.T();
+    s.length_m = last_.l_m;
+    s.end_position_m = last_.r_N;
     s.end_heading_deg = std::atan2(T.y(), T.x()) * 180.0 / M_PI;
     s.end_climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    s.closure = closure_error(first_, last_);
   }
-  s.closure = closure_error(path);
   return s;
 }
 

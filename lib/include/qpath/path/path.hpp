@@ -63,5 +63,7 @@ struct ClosureError {
 
 //! Closure error of a path (meaningful for closed paths).
 ClosureError closure_error(const Path& path);
+//! Closure error between a path's first and last samples.
+ClosureError closure_error(const PathSample& first, const PathSample& last);
 
 }  // namespace qpath

@@ -4,6 +4,8 @@
 // position (eq 9), both integrated with RK4 on the exact filtered curvature.
 
 #include <cstddef>
+#include <functional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -58,6 +60,17 @@ struct GenerateOptions {
 //! Compile a script into a path. Throws InputError (pointing at the command) for geometry that
 //! cannot be built, e.g. a turn axis parallel to the direction, or too many samples.
 Path generate_path(const Script& script, const GenerateOptions& options = {});
+
+//! Where generate_path_streamed hands the samples: the next ones in order.
+using SampleChunkSink = std::function<void(std::span<const PathSample>)>;
+
+//! The path of generate_path(script, options), sample for sample, handed to sink in chunks of
+//! chunk_samples (the last one shorter) instead of held: its memory does not grow with the
+//! path (pathc writing CSV). Returns the path's commands (its samples went to sink).
+std::vector<CommandSpan> generate_path_streamed(const Script& script,
+                                                const GenerateOptions& options,
+                                                const SampleChunkSink& sink,
+                                                std::size_t chunk_samples = 16384);
 
 //! The same path as generate_path(script, options), computed from command `from` on only: base
 //! is the path of a script whose commands before `from` are script's, generated with the same

@@ -1,6 +1,7 @@
 #pragma once
 // A few numbers that describe a path, for the tools' summaries on stderr.
 
+#include <span>
 #include <string>
 
 #include "qpath/path/path.hpp"
@@ -22,6 +23,21 @@ struct PathSummary {
 
 //! Summary of a path.
 PathSummary summarize(const Path& path);
+
+//! The summary of a path whose samples come in chunks (a streamed path, generate_path_streamed),
+//! the same as summarize's of the whole path.
+class PathSummarizer {
+ public:
+  //! Takes the next samples, in order.
+  void add(std::span<const PathSample> samples);
+  //! The summary of the samples added, for a path of these commands.
+  PathSummary summary(std::size_t commands, bool closed) const;
+
+ private:
+  std::size_t samples_ = 0;
+  double max_curvature_1pm_ = 0.0, max_curvature_rate_1pm2_ = 0.0;
+  PathSample first_, last_;
+};
 
 //! v rounded to `decimals` places, without a minus sign on a value that prints as zero (for
 //! messages: "-0.000" reads as an error).

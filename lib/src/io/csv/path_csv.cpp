@@ -37,26 +37,41 @@ std::string path_csv_header() {
 }
 
 void write_path_csv(const Path& path, OutputFile& out) {
-  // Rows are formatted straight into a buffer (fmt's compiled "{}": the shortest text that reads
-  // back as the same double, as fmt::join writes it), and the buffer goes out when nearly full.
-  constexpr std::size_t kBuffer = 1 << 20, kLongestRow = kPathColumnCount * 32;
-  std::string buffer(kBuffer, '\0');
-  const std::string header = path_csv_header() + "\n";
-  out.write(header);
-  char* const begin = buffer.data();
-  char* p = begin;
-  for (const PathSample& s : path.samples) {
+  PathCsvWriter writer(out);
+  writer.write(path.samples);
+  writer.finish();
+}
+
+namespace {
+// Rows are formatted straight into a buffer (fmt's compiled "{}": the shortest text that reads
+// back as the same double, as fmt::join writes it), and the buffer goes out when nearly full.
+constexpr std::size_t kCsvBuffer = 1 << 20, kLongestRow = kPathColumnCount * 32;
+}  // namespace
+
+PathCsvWriter::PathCsvWriter(OutputFile& out) : out_(out), buffer_(kCsvBuffer, '\0') {
+  out_.write(path_csv_header() + "\n");
+}
+
+void PathCsvWriter::write(std::span<const PathSample> samples) {
+  char* const begin = buffer_.data();
+  char* p = begin + used_;
+  for (const PathSample& s : samples) {
     const std::array<double, kPathColumnCount> row = path_row(s);
     for (std::size_t c = 0; c < kPathColumnCount; ++c) {
       p = fmt::format_to(p, FMT_COMPILE("{}"), row[c]);
       *p++ = c + 1 < kPathColumnCount ? ',' : '\n';
     }
-    if (static_cast<std::size_t>(p - begin) > kBuffer - kLongestRow) {
-      out.write({begin, static_cast<std::size_t>(p - begin)});
+    if (static_cast<std::size_t>(p - begin) > kCsvBuffer - kLongestRow) {
+      out_.write({begin, static_cast<std::size_t>(p - begin)});
       p = begin;
     }
   }
-  out.write({begin, static_cast<std::size_t>(p - begin)});
+  used_ = static_cast<std::size_t>(p - begin);
+}
+
+void PathCsvWriter::finish() {
+  out_.write({buffer_.data(), used_});
+  used_ = 0;
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // The path as CSV: one header row, then one row per sample (columns: README, "Path CSV").
 
 #include <array>
+#include <span>
 #include <string>
 
 #include "qpath/io/output_file.hpp"
@@ -25,6 +26,22 @@ std::string path_csv_header();
 
 //! Writes the header and every sample, numbers in their shortest exact form.
 void write_path_csv(const Path& path, OutputFile& out);
+
+//! write_path_csv for samples that come in chunks (a streamed path): the header on
+//! construction, rows as they come, the rest of the buffer at finish(). The same bytes.
+class PathCsvWriter {
+ public:
+  explicit PathCsvWriter(OutputFile& out);
+  //! Formats the samples' rows, writing the buffer out whenever it is nearly full.
+  void write(std::span<const PathSample> samples);
+  //! Writes what the buffer still holds.
+  void finish();
+
+ private:
+  OutputFile& out_;
+  std::string buffer_;
+  std::size_t used_ = 0;
+};
 
 //! Reads a path CSV written by write_path_csv (columns matched by name). The path counts as
 //! closed when its end pose equals its start pose (within 1e-6 m per km and 1e-6 rad).

@@ -103,6 +103,13 @@ class PathResiduals {
   //! The constraints of the last evaluate() (empty where its path could not be built).
   const std::vector<ConstraintResidual>& evaluated_blocks() const { return base_.blocks; }
 
+  //! The constraint residuals at x: the last evaluate()'s if it was at x (the same path, bit
+  //! for bit: it was generated cold), else those of a path generated now.
+  std::vector<ConstraintResidual> blocks_at(const std::vector<double>& x) const {
+    if (base_.valid && base_.x == x) return base_.blocks;
+    return blocks(with(x.data()));
+  }
+
   //! evaluate at a probe that differs from the last evaluated x in free value j alone: the path
   //! is the same up to j's command, so only the rest is generated (generate_path_from).
   bool evaluate_probe(const double* x, std::size_t j, double* out) const {
@@ -451,7 +458,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     report.path_evaluations = search.evaluations() + counting.evaluations();
   }
   report.script = final.with(x.data());
-  report.residuals = final.blocks(report.script);
+  report.residuals = final.blocks_at(x);  // (the polish's last path, if it ended at x)
   for (std::size_t j = 0; j < n; ++j) {
     const FreeRange& range = final.range(j);
     const double start = free_value(script.commands[final.command(j)], range.key);

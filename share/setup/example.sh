@@ -10,7 +10,9 @@
 #                the profile -> race_track_profile.csv, _trajectory.csv and .mcap (a ROS 2
 #                bag), race_track.plan, race_track_flight_profile.csv
 #   5. pathsim   the flight envelope: 300 flights (6 to 13 m/s, PCH on and off, 10 seeds of
-#                0.2 m/s turbulence) in parallel -> race_track_sweep.csv, _envelope.csv
+#                0.2 m/s turbulence) in parallel -> race_track_sweep.csv, _envelope.csv;
+#                and a 2.5 m flip loop (paths/flip_loop.yaml) at 6 m/s, 2.5 times its v_max,
+#                hedged alone and with the preview -> flip_loop_hedged.csv, _preview.csv
 #   6. plots (PNG and SVG) of all of it                  -> plots/
 #   7. the same flight from Python (module qpath, matplotlib) -> plots/race_track_python.png
 # into the folder qpath-out/ (or the folder given as the first argument), with the summaries in
@@ -68,12 +70,20 @@ run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" --turbulence 
   --sweep speed=6:13:0.5 --sweep pch=on,off --sweep seed=1:10 -o "$out/race_track_sweep.csv" \
   --envelope "$out/race_track_envelope.csv" --plot "$out/plots"
 
+say "pathsim: a flip loop at 2.5 times its v_max, hedging alone, then with the preview"
+run "$bin/pathsim" "$top/paths/flip_loop.yaml" --vehicle "$vehicle" --speed 6 \
+  -o "$out/flip_loop_hedged.csv"
+run "$bin/pathsim" "$top/paths/flip_loop.yaml" --vehicle "$vehicle" --speed 6 --preview \
+  -o "$out/flip_loop_preview.csv"
+
 say "plots"
 "$plot" path "$out/race_track_path.csv" "$out/plots/race_track_path" "race track"
 "$plot" check "$out/race_track_check_9mps.csv" "$out/plots/race_track_check_9mps" \
   "race track at 9 m/s, hummingbird"
 "$plot" sim "$out/race_track_flight_pch.csv" "$out/plots/race_track_flight" \
   "race track, 12 m/s commanded, hummingbird" "$out/race_track_flight_nopch.csv" "PCH" "no PCH"
+"$plot" sim "$out/flip_loop_preview.csv" "$out/plots/flip_loop_flight" \
+  "flip loop, 6 m/s commanded, hummingbird" "$out/flip_loop_hedged.csv" "preview" "hedging alone"
 "$plot" trajectory "$out/race_track_trajectory.csv" "$out/plots/race_track" \
   "race track from hover, jerk <= 4 m/s^3, hummingbird"
 

@@ -78,7 +78,7 @@ struct SimSample {
   double l_ddot_mps2 = 0.0;    //!< [m/s^2]
   double l_dddot_mps3 = 0.0;   //!< eq 18 [m/s^3]
   double p_h_mps3 = 0.0;       //!< hedging signal used in this step (previous step's eq 19)
-  double speed_cmd_mps = 0.0;  //!< l_dot_des from the schedule [m/s]
+  double speed_cmd_mps = 0.0;  //!< l_dot_des: the schedule's, capped by the preview if any [m/s]
   TrajectoryPoint reference;   //!< r, v, a, j of the reference
   Eigen::Vector3d r_N = Eigen::Vector3d::Zero();  //!< [m]
   Eigen::Vector3d v_N = Eigen::Vector3d::Zero();  //!< [m/s]

@@ -7,7 +7,7 @@
 //   lap                         lap of the reference (from 0)
 //   l_m, ldot_mps, lddot_mps2, ldddot_mps3   reference progression on the path (l wrapped), eq 18
 //   p_h_mps3                    hedging signal used in eq 18 at this step (eq 19)
-//   speed_cmd_mps               commanded path speed l_dot_des
+//   speed_cmd_mps               commanded path speed l_dot_des (capped by --preview)
 //   x_ref_m ... z_ref_m         reference position r(l)
 //   vx_ref_mps ... vz_ref_mps   reference velocity (eq 3)
 //   ax_ref_mps2 ... az_ref_mps2 reference acceleration (eq 5)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <span>
 #include <string>
 
 #include <fmt/format.h>
@@ -299,4 +300,37 @@ TEST_CASE(
         return std::string("no error");
       }(),
       Catch::StartsWith("p.csv:1:1: expected a speed profile CSV"));
+}
+
+TEST_CASE("CheckAccumulator: a streamed path's check is check_constant_speed's", "[feasibility]") {
+  const qpath::Script script =
+      qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/paths/mixed_3d.yaml");
+  const qpath::Path path = qpath::generate_path(script);
+  const qpath::Vehicle vehicle;
+  for (const double speed : {4.0, 7.0, 11.0}) {
+    const qpath::CheckOptions options{0.05, true};
+    const qpath::CheckReport held = qpath::check_constant_speed(path, vehicle, speed, options);
+    qpath::CheckAccumulator check(vehicle, options);
+    qpath::generate_path_streamed(
+        script, {},
+        [&](std::span<const qpath::PathSample> samples) {
+          for (const qpath::PathSample& s : samples) {
+            check.add(qpath::geometry_of(s), {speed, 0.0, 0.0});
+          }
+        },
+        1000);
+    const qpath::CheckReport streamed = check.finish();
+    INFO("at " << speed << " m/s");
+    CHECK(streamed.feasible == held.feasible);
+    CHECK(streamed.worst_margin == held.worst_margin);
+    REQUIRE(streamed.violations.size() == held.violations.size());
+    for (std::size_t i = 0; i < held.violations.size(); ++i) {
+      CHECK(streamed.violations[i].l_m == held.violations[i].l_m);
+      CHECK(streamed.violations[i].margin == held.violations[i].margin);
+    }
+    REQUIRE(streamed.samples.size() == held.samples.size());
+    CHECK(streamed.samples.back().thrust_rate_1ps == held.samples.back().thrust_rate_1ps);
+    CHECK(qpath::format_check_report(streamed, path, 5) ==
+          qpath::format_check_report(held, path, 5));
+  }
 }

@@ -106,6 +106,34 @@ TEST_CASE("pathcheck: path CSV from stdin, -o requirements, --profile", "[pathch
   CHECK_THAT(back.err, Catch::Contains("FEASIBLE"));
 }
 
+TEST_CASE("pathcheck: a script checked streamed is the held path's check, byte for byte",
+          "[pathcheck]") {
+  // A script at one speed is streamed (pathcheck never holds the path). With --vmax too, or as
+  // a path CSV from pathc, the path is held. The requirements and the check are the same.
+  const std::string dir = QPATH_BINARY_DIR;
+  const std::string pid = std::to_string(::getpid());
+  const std::string script = kSource + "/paths/mixed_3d.yaml";
+  const std::string csv = dir + "/pathcheck_cli_mixed_" + pid + ".csv";
+  REQUIRE(std::system((dir + "/apps/pathc " + script + " -q -o " + csv).c_str()) == 0);
+  const std::string streamed = dir + "/pathcheck_cli_streamed_" + pid + ".csv";
+  const std::string held = dir + "/pathcheck_cli_held_" + pid + ".csv";
+  const std::string from_csv = dir + "/pathcheck_cli_from_csv_" + pid + ".csv";
+  const Run a = run(script + " --speed 7 --margin 0.05 -o " + streamed);
+  const Run b = run(script + " --speed 7 --margin 0.05 --vmax -o " + held);
+  const Run c = run(csv + " --speed 7 --margin 0.05 -o " + from_csv);
+  INFO(a.err << b.err);
+  CHECK(a.code == 1);
+  CHECK(b.code == 1);
+  CHECK(c.code == 1);
+  CHECK(qpath::read_text_file(streamed) == qpath::read_text_file(held));
+  CHECK(qpath::read_text_file(streamed) == qpath::read_text_file(from_csv));
+  const auto check_part = [](const std::string& err) { return err.substr(err.find("check at")); };
+  CHECK(check_part(a.err) == check_part(b.err));
+  CHECK_THAT(a.err, Catch::Contains("command 7 (turn, " + script));  // labels from the script
+  CHECK_THAT(a.err, Catch::Contains("pathcheck: mixed_3d (408.17 m, 11 commands)"));
+  for (const std::string& f : {csv, streamed, held, from_csv}) std::remove(f.c_str());
+}
+
 TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", "[pathcheck]") {
   const std::string dir = QPATH_BINARY_DIR;
   const std::string pid = std::to_string(::getpid());

@@ -3,6 +3,7 @@
 // intervals) and a flyable maximum-speed profile.
 #include <algorithm>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "../common/flag_checks.hpp"
@@ -177,6 +178,33 @@ std::string resolved_trajectory_format(const Options& o) {
   return "csv";
 }
 
+// The check of a script at one constant speed with its path streamed (never held whole): the
+// requirements go to out (CSV) as they come. Fills outline with the path's name, commands and
+// last sample (its length): what the report needs of the path.
+qpath::CheckReport check_streamed(const qpath::Script& script,
+                                  const qpath::GenerateOptions& generate,
+                                  const qpath::Vehicle& vehicle, double speed_mps,
+                                  const qpath::CheckOptions& options, qpath::OutputFile* out,
+                                  qpath::Path& outline) {
+  qpath::CheckAccumulator check(vehicle, options);
+  std::optional<qpath::RequirementsCsvWriter> csv;
+  if (out) csv.emplace(*out);
+  const qpath::Progression motion{speed_mps, 0.0, 0.0};
+  outline = {};
+  outline.commands = qpath::generate_path_streamed(
+      script, generate, [&](std::span<const qpath::PathSample> samples) {
+        for (const qpath::PathSample& sample : samples) {
+          const qpath::Requirement& r = check.add(qpath::geometry_of(sample), motion);
+          if (csv) csv->write(r);
+        }
+        outline.samples.assign(1, samples.back());
+      });
+  if (csv) csv->finish();
+  outline.name = script.name;
+  outline.closed = script.closed;
+  return check.finish();
+}
+
 int run(const Options& o) {
   if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
     throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile-out");
@@ -205,7 +233,14 @@ int run(const Options& o) {
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
-  const qpath::Path path = qpath::load_path_input(o.input, generate);
+  qpath::PathInput input = qpath::read_path_input(o.input);
+  // A check of a script at one constant speed needs one sample at a time: its path is streamed,
+  // never held whole (pathcheck's memory does not grow with it). The rest takes the whole path.
+  const bool stream = input.script && o.speed_mps && !o.vmax && o.profile_out.empty() &&
+                      o.profile_in.empty() && o.trajectory.empty() &&
+                      (o.output.empty() || qpath::apps::resolve_format(o.format, o.output) !=
+                                               qpath::apps::Format::kMcap);
+  qpath::Path path = stream ? qpath::Path{} : qpath::path_of(std::move(input), generate);
   // Outputs are opened first and committed together at the end: a failure changes none of them.
   qpath::refuse_overwriting_inputs({o.output, o.profile_out, o.trajectory},
                                    {o.input, o.vehicle, o.profile_in});
@@ -216,6 +251,14 @@ int run(const Options& o) {
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
   if (!o.profile_in.empty()) profile_in = qpath::load_speed_profile(o.profile_in);
+  std::optional<qpath::CheckReport> streamed;
+  if (stream) {
+    qpath::CheckOptions options;
+    options.margin = o.margin;
+    options.keep_samples = false;
+    streamed = check_streamed(*input.script, generate, vehicle, *o.speed_mps, options,
+                              requirements_file ? &*requirements_file : nullptr, path);
+  }
   // The report is printed once every output is committed, so that a failure is the only line.
   std::string report_text;
   const auto say = [&report_text](const std::string& text) { report_text += text; };
@@ -282,7 +325,10 @@ int run(const Options& o) {
     options.margin = o.margin;
     options.keep_samples = !o.output.empty();
     qpath::CheckReport report;
-    if (o.speed_mps) {
+    if (streamed) {
+      report = std::move(*streamed);  // (its requirements are written already)
+      motion = fmt::format("constant speed {} m/s", *o.speed_mps);
+    } else if (o.speed_mps) {
       report = qpath::check_constant_speed(path, vehicle, *o.speed_mps, options);
       motion = fmt::format("constant speed {} m/s", *o.speed_mps);
     } else {
@@ -290,7 +336,7 @@ int run(const Options& o) {
                                         options);
     }
     say(fmt::format("check at {}:\n{}", motion, qpath::format_check_report(report, path, o.worst)));
-    if (requirements_file) {
+    if (requirements_file && !stream) {
       if (qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap) {
         qpath::write_requirements_mcap(path, report, *requirements_file,
                                        qpath::apps::mcap_options(o.format));

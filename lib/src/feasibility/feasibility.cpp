@@ -49,19 +49,21 @@ Limit Requirement::worst_limit() const {
   return static_cast<Limit>(std::min_element(margins.begin(), margins.end()) - margins.begin());
 }
 
+SampleGeometry geometry_of(const PathSample& s) {
+  const Vector3d T = s.T(), N1 = s.N1(), N2 = s.N2();
+  SampleGeometry g;
+  g.l_m = s.l_m;
+  g.command = s.command;
+  g.T_N = T;
+  g.kappa_N = s.k1 * N1 + s.k2 * N2;
+  g.eta_N = s.dk1 * N1 + s.dk2 * N2 - (s.k1 * s.k1 + s.k2 * s.k2) * T;
+  return g;
+}
+
 std::vector<SampleGeometry> sample_geometry(const Path& path) {
   std::vector<SampleGeometry> out;
   out.reserve(path.samples.size());
-  for (const PathSample& s : path.samples) {
-    const Vector3d T = s.T(), N1 = s.N1(), N2 = s.N2();
-    SampleGeometry g;
-    g.l_m = s.l_m;
-    g.command = s.command;
-    g.T_N = T;
-    g.kappa_N = s.k1 * N1 + s.k2 * N2;
-    g.eta_N = s.dk1 * N1 + s.dk2 * N2 - (s.k1 * s.k1 + s.k2 * s.k2) * T;
-    out.push_back(g);
-  }
+  for (const PathSample& s : path.samples) out.push_back(geometry_of(s));
   return out;
 }
 
@@ -164,40 +166,51 @@ double limit_bound(const Vehicle& v, Limit limit) {
   return 0.0;
 }
 
-CheckReport check_progression(const Path& path, const Vehicle& vehicle,
-                              const std::vector<Progression>& progression,
-                              const CheckOptions& options) {
-  const std::vector<SampleGeometry> geometry = sample_geometry(path);
-  CheckReport report;
-  report.required_margin = options.margin;
-  if (options.keep_samples) report.samples.reserve(geometry.size());
-  // Worst place per (command, limit) among the violations.
-  std::map<std::pair<int, int>, WorstPlace> short_of;
-  const std::size_t n = std::min(geometry.size(), progression.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Requirement r = requirement_at(geometry[i], progression[i], vehicle);
-    for (const Limit limit : kAllLimits) {
-      const int k = static_cast<int>(limit);
-      const double m = r.margins[k];
-      const auto place = [&] {
-        return WorstPlace{
-            limit, r.l_m,      r.command, requirement_value(r, limit), limit_bound(vehicle, limit),
-            m,     r.speed_mps};
-      };
-      if (!report.worst[k] || m < report.worst[k]->margin) report.worst[k] = place();
-      if (m < options.margin) {
-        auto [it, inserted] = short_of.try_emplace({r.command, k}, place());
-        if (!inserted && m < it->second.margin) it->second = place();
-      }
-      report.worst_margin = std::min(report.worst_margin, m);
+CheckAccumulator::CheckAccumulator(const Vehicle& vehicle, const CheckOptions& options)
+    : vehicle_(vehicle), options_(options) {
+  report_.required_margin = options.margin;
+}
+
+const Requirement& CheckAccumulator::add(const SampleGeometry& geometry,
+                                         const Progression& progression) {
+  last_ = requirement_at(geometry, progression, vehicle_);
+  const Requirement& r = last_;
+  for (const Limit limit : kAllLimits) {
+    const int k = static_cast<int>(limit);
+    const double m = r.margins[k];
+    const auto place = [&] {
+      return WorstPlace{
+          limit, r.l_m,      r.command, requirement_value(r, limit), limit_bound(vehicle_, limit),
+          m,     r.speed_mps};
+    };
+    if (!report_.worst[k] || m < report_.worst[k]->margin) report_.worst[k] = place();
+    if (m < options_.margin) {
+      auto [it, inserted] = short_of_.try_emplace({r.command, k}, place());
+      if (!inserted && m < it->second.margin) it->second = place();
     }
-    if (options.keep_samples) report.samples.push_back(r);
+    report_.worst_margin = std::min(report_.worst_margin, m);
   }
-  for (const auto& entry : short_of) report.violations.push_back(entry.second);
+  if (options_.keep_samples) report_.samples.push_back(r);
+  return last_;
+}
+
+CheckReport CheckAccumulator::finish() {
+  CheckReport report = std::move(report_);
+  for (const auto& entry : short_of_) report.violations.push_back(entry.second);
   std::stable_sort(report.violations.begin(), report.violations.end(),
                    [](const WorstPlace& a, const WorstPlace& b) { return a.margin < b.margin; });
   report.feasible = report.violations.empty();
   return report;
+}
+
+CheckReport check_progression(const Path& path, const Vehicle& vehicle,
+                              const std::vector<Progression>& progression,
+                              const CheckOptions& options) {
+  CheckAccumulator check(vehicle, options);
+  const std::size_t n = std::min(path.samples.size(), progression.size());
+  check.reserve(options.keep_samples ? n : 0);
+  for (std::size_t i = 0; i < n; ++i) check.add(geometry_of(path.samples[i]), progression[i]);
+  return check.finish();
 }
 
 CheckReport check_constant_speed(const Path& path, const Vehicle& vehicle, double speed_mps,

@@ -1,5 +1,7 @@
 #include "qpath/io/path_input.hpp"
 
+#include <utility>
+
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 
@@ -12,17 +14,30 @@ bool looks_like_path_csv(const std::string& file, const std::string& text) {
   return text.compare(first, 4, "l_m,") == 0 || text.compare(first, 6, "\"l_m\",") == 0;
 }
 
-Path load_path_input(const std::string& file, const GenerateOptions& options) {
+PathInput read_path_input(const std::string& file) {
   const std::string name = file == "-" ? "<stdin>" : file;
   // A path CSV may be large; anything else is held to the limit of scripts.
   const std::string text = read_text_file(file, [&file](const std::string& head) {
     return looks_like_path_csv(file, head) ? kMaxPathCsvBytes : kMaxTextFileBytes;
   });
   reject_binary_input(text, name);
-  if (looks_like_path_csv(file, text)) return parse_path_csv(text, name);
-  Path path = generate_path(parse_script(text, name), options);
-  if (path.name.empty()) path.name = name;
-  return path;
+  PathInput input;
+  if (looks_like_path_csv(file, text)) {
+    input.path = parse_path_csv(text, name);
+  } else {
+    input.script = parse_script(text, name);
+    if (input.script->name.empty()) input.script->name = name;
+  }
+  return input;
+}
+
+Path path_of(PathInput input, const GenerateOptions& options) {
+  if (input.path) return std::move(*input.path);
+  return generate_path(*input.script, options);
+}
+
+Path load_path_input(const std::string& file, const GenerateOptions& options) {
+  return path_of(read_path_input(file), options);
 }
 
 }  // namespace qpath

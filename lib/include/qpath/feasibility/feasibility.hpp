@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,8 @@ struct SampleGeometry {
   Eigen::Vector3d eta_N = Eigen::Vector3d::Zero();    //!< [1/m^2]
 };
 
+//! The geometry of one sample.
+SampleGeometry geometry_of(const PathSample& sample);
 //! The geometry of every sample of a path.
 std::vector<SampleGeometry> sample_geometry(const Path& path);
 
@@ -113,6 +116,27 @@ struct CheckReport {
   //! sorted from the worst margin up.
   std::vector<WorstPlace> violations;
   double worst_margin = INFINITY;  //!< smallest margin of all [-]
+};
+
+//! A check one sample after another, for samples that come in chunks (a streamed path,
+//! generate_path_streamed): check_progression is this over every sample. Memory: the
+//! requirements only if options.keep_samples.
+class CheckAccumulator {
+ public:
+  CheckAccumulator(const Vehicle& vehicle, const CheckOptions& options);
+  //! Room for n kept requirements.
+  void reserve(std::size_t n) { report_.samples.reserve(n); }
+  //! Checks the next sample, flown with the given motion; returns what it requires.
+  const Requirement& add(const SampleGeometry& geometry, const Progression& progression);
+  //! The report of the samples added (moved out: call it once, at the end).
+  CheckReport finish();
+
+ private:
+  Vehicle vehicle_;
+  CheckOptions options_;
+  CheckReport report_;
+  std::map<std::pair<int, int>, WorstPlace> short_of_;  // worst violation per (command, limit)
+  Requirement last_;
 };
 
 //! Checks a path flown at constant speed (l_ddot = l_dddot = 0).

@@ -19,19 +19,29 @@ std::string requirements_csv_header() {
 }
 
 void write_requirements_csv(const CheckReport& report, OutputFile& out) {
-  fmt::memory_buffer buffer;
-  fmt::format_to(std::back_inserter(buffer), "{}\n", requirements_csv_header());
-  for (const Requirement& r : report.samples) {
-    fmt::format_to(std::back_inserter(buffer), "{},{},{},{},{},{},{}", r.l_m, r.command,
-                   r.speed_mps, r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps);
-    for (const double m : r.margins) fmt::format_to(std::back_inserter(buffer), ",{}", m);
-    fmt::format_to(std::back_inserter(buffer), ",{}\n", limit_name(r.worst_limit()));
-    if (buffer.size() > (1 << 20)) {
-      out.write({buffer.data(), buffer.size()});
-      buffer.clear();
-    }
+  RequirementsCsvWriter writer(out);
+  for (const Requirement& r : report.samples) writer.write(r);
+  writer.finish();
+}
+
+RequirementsCsvWriter::RequirementsCsvWriter(OutputFile& out) : out_(out) {
+  fmt::format_to(std::back_inserter(buffer_), "{}\n", requirements_csv_header());
+}
+
+void RequirementsCsvWriter::write(const Requirement& r) {
+  fmt::format_to(std::back_inserter(buffer_), "{},{},{},{},{},{},{}", r.l_m, r.command, r.speed_mps,
+                 r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps);
+  for (const double m : r.margins) fmt::format_to(std::back_inserter(buffer_), ",{}", m);
+  fmt::format_to(std::back_inserter(buffer_), ",{}\n", limit_name(r.worst_limit()));
+  if (buffer_.size() > (1 << 20)) {
+    out_.write({buffer_.data(), buffer_.size()});
+    buffer_.clear();
   }
-  out.write({buffer.data(), buffer.size()});
+}
+
+void RequirementsCsvWriter::finish() {
+  out_.write({buffer_.data(), buffer_.size()});
+  buffer_.clear();
 }
 
 std::string speed_profile_csv_header() {

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <fmt/format.h>
+
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
 #include "qpath/io/output_file.hpp"
@@ -16,6 +18,21 @@ std::string requirements_csv_header();
 
 //! Writes the header and one row per sample of a check (needs keep_samples).
 void write_requirements_csv(const CheckReport& report, OutputFile& out);
+
+//! write_requirements_csv one requirement at a time (a streamed check): the header on
+//! construction, the rows as they come, the rest at finish(). The same bytes.
+class RequirementsCsvWriter {
+ public:
+  explicit RequirementsCsvWriter(OutputFile& out);
+  //! Adds one row, writing the buffer out whenever it passes 1 MiB.
+  void write(const Requirement& r);
+  //! Writes what the buffer still holds.
+  void finish();
+
+ private:
+  OutputFile& out_;
+  fmt::memory_buffer buffer_;
+};
 
 //! Header of a speed profile CSV: "l_m,speed_mps".
 std::string speed_profile_csv_header();

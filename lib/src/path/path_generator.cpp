@@ -297,17 +297,22 @@ Path empty_path(const Script& script, double step_m, const GenerateOptions& opti
   return path;
 }
 
-}  // namespace
-
-Path generate_path(const Script& script, const GenerateOptions& options) {
-  const double step_m = path_step_m(script, options);
-  Path path = empty_path(script, step_m, options);
+// Generates the whole script from its start pose into path (its commands, its step) and out.
+void generate_from_start(const Script& script, const GenerateOptions& options, Path& path,
+                         SampleOutput& out) {
   Cursor start;
   start.r_N = script.start.position_m;
   start.q_NF = start_frame(script.start);
-  SampleOutput out(path.samples);
-  Integrator integrator(start, 0, step_m, out);
+  Integrator integrator(start, 0, path.step_m, out);
   continue_path(script, options, 0, integrator, path);
+}
+
+}  // namespace
+
+Path generate_path(const Script& script, const GenerateOptions& options) {
+  Path path = empty_path(script, path_step_m(script, options), options);
+  SampleOutput out(path.samples);
+  generate_from_start(script, options, path, out);
   return path;
 }
 
@@ -315,15 +320,12 @@ std::vector<CommandSpan> generate_path_streamed(const Script& script,
                                                 const GenerateOptions& options,
                                                 const SampleChunkSink& sink,
                                                 std::size_t chunk_samples) {
-  Path path;
+  const std::size_t chunk = std::max<std::size_t>(chunk_samples, 1);
+  Path path;  // the commands, and one chunk of samples at a time
   path.step_m = path_step_m(script, options);
-  path.samples.reserve(std::max<std::size_t>(chunk_samples, 1));
-  Cursor start;
-  start.r_N = script.start.position_m;
-  start.q_NF = start_frame(script.start);
-  SampleOutput out(path.samples, &sink, std::max<std::size_t>(chunk_samples, 1));
-  Integrator integrator(start, 0, path.step_m, out);
-  continue_path(script, options, 0, integrator, path);
+  path.samples.reserve(chunk);
+  SampleOutput out(path.samples, &sink, chunk);
+  generate_from_start(script, options, path, out);
   out.flush();
   return path.commands;
 }

@@ -68,6 +68,38 @@ TEST_CASE("OutputFile: a regular file is replaced whole, and kept when not commi
   CHECK(entries(dir) == 1);
 }
 
+TEST_CASE("OutputFile: atomic for a regular file or a link to one; /dev/null discards") {
+  const fs::path dir = scratch("atomic");
+  write_text(dir / "target.csv", "old\n");
+  fs::create_symlink(dir / "target.csv", dir / "link.csv");
+  fs::create_symlink("/dev/null", dir / "null");
+  REQUIRE(::mkfifo((dir / "pipe").c_str(), 0600) == 0);
+  for (const fs::path& file : {dir / "new.csv", dir / "target.csv", dir / "link.csv"}) {
+    OutputFile out(file.string());
+    INFO(file);
+    CHECK(out.atomic());
+    CHECK_FALSE(out.discards());
+  }
+  for (const fs::path& file : {fs::path("/dev/null"), dir / "null"}) {
+    OutputFile out(file.string());
+    INFO(file);
+    CHECK_FALSE(out.atomic());
+    CHECK(out.discards());
+  }
+  {
+    OutputFile out("-");
+    CHECK_FALSE(out.atomic());
+    CHECK_FALSE(out.discards());
+  }
+  std::thread reader([&] { slurp(dir / "pipe"); });
+  {
+    OutputFile out((dir / "pipe").string());
+    CHECK_FALSE(out.atomic());
+    CHECK_FALSE(out.discards());
+  }
+  reader.join();
+}
+
 TEST_CASE("OutputFile: /dev/null and other devices are written into, never replaced") {
   write_and_commit("/dev/null", "nothing\n");
   struct stat st {};

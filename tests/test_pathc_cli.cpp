@@ -48,6 +48,28 @@ TEST_CASE("pathc: reads the script from stdin and writes CSV to stdout") {
   CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 6);  // header + l = 0, 0.5, ..., 2
 }
 
+TEST_CASE("pathc: a script that fails half-way writes nothing, not even to a pipe") {
+  // 20 km of straight (two million samples: the stream would have written chunks of them)
+  // before a turn that cannot be built.
+  const fs::path script = scratch("late.yaml");
+  write(script,
+        "commands:\n  - straight: {length_m: 20000}\n"
+        "  - turn: {angle_deg: 90, axis: [1, 0, 0]}\n");
+  const fs::path out = scratch("late.csv");
+  write(out, "previous content\n");
+  const ToolResult file = run_tool(tool("pathc") + " " + script.string() + " -o " + out.string());
+  CHECK(file.exit_code == 2);
+  CHECK(qpath::read_text_file(out.string()) == "previous content\n");
+  const ToolResult piped = run_tool(tool("pathc") + " " + script.string());  // to stdout
+  CHECK(piped.exit_code == 2);
+  CHECK(piped.out.empty());
+  CHECK(piped.err.find("late.yaml:3:5: turn axis is parallel") != std::string::npos);
+  const ToolResult checked =
+      run_tool(tool("pathcheck") + " " + script.string() + " --speed 5 -o -");
+  CHECK(checked.exit_code == 2);
+  CHECK(checked.out.empty());
+}
+
 TEST_CASE("pathc: a bad script is exit code 2 with file:line:column, and the old output stays") {
   const fs::path script = scratch("bad.yaml");
   const fs::path out = scratch("keep.csv");

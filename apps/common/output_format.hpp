@@ -10,11 +10,20 @@
 #include "flag_checks.hpp"
 
 #include "qpath/io/mcap/mcap_writer.hpp"
+#include "qpath/io/output_file.hpp"
 #include "qpath/source_location.hpp"
 
 namespace qpath::apps {
 
 enum class Format { kCsv, kMcap };
+
+//! Whether a tool may stream into out (write it while the data is still being computed): no
+//! output, a regular file (renamed into place only on commit) or /dev/null. Not standard
+//! output, a FIFO or another device, whose reader would get half the data if the tool failed
+//! half-way.
+inline bool streams_safely(const OutputFile* out) {
+  return !out || out->atomic() || out->discards();
+}
 
 struct FormatOptions {
   std::string format = "auto";       //!< "auto" (by extension), "csv" or "mcap"

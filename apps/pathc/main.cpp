@@ -172,8 +172,11 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   const std::string name = display_name(script);
   const bool mcap = qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
   // A CSV (or no output) needs one sample at a time: the path is streamed, never held whole, so
-  // pathc's memory does not grow with it. MCAP, plots and checks take the whole path.
-  const bool whole = mcap || !o.plot_dir.empty() || (check.speed_mps && !fit_mode);
+  // pathc's memory does not grow with it. MCAP, plots and checks take the whole path, and so
+  // does standard output, a FIFO or a device: there a script that fails half-way would have
+  // sent half a path to a reader.
+  const bool whole = mcap || !o.plot_dir.empty() || (check.speed_mps && !fit_mode) ||
+                     !qpath::apps::streams_safely(out ? &*out : nullptr);
   qpath::Path path;
   qpath::PathSummary summary;
   if (whole) {

@@ -234,13 +234,6 @@ int run(const Options& o) {
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   qpath::PathInput input = qpath::read_path_input(o.input);
-  // A check of a script at one constant speed needs one sample at a time: its path is streamed,
-  // never held whole (pathcheck's memory does not grow with it). The rest takes the whole path.
-  const bool stream = input.script && o.speed_mps && !o.vmax && o.profile_out.empty() &&
-                      o.profile_in.empty() && o.trajectory.empty() &&
-                      (o.output.empty() || qpath::apps::resolve_format(o.format, o.output) !=
-                                               qpath::apps::Format::kMcap);
-  qpath::Path path = stream ? qpath::Path{} : qpath::path_of(std::move(input), generate);
   // Outputs are opened first and committed together at the end: a failure changes none of them.
   qpath::refuse_overwriting_inputs({o.output, o.profile_out, o.trajectory},
                                    {o.input, o.vehicle, o.profile_in});
@@ -248,6 +241,17 @@ int run(const Options& o) {
   if (!o.profile_out.empty()) profile_file.emplace(o.profile_out);
   if (!o.output.empty()) requirements_file.emplace(o.output);
   if (!o.trajectory.empty()) trajectory_file.emplace(o.trajectory);
+  // A check of a script at one constant speed needs one sample at a time: its path is streamed,
+  // never held whole (pathcheck's memory does not grow with it). The rest takes the whole path,
+  // and so does a CSV -o to standard output, a FIFO or a device: a script that fails half-way
+  // would have sent half the requirements to a reader.
+  const bool stream =
+      input.script && o.speed_mps && !o.vmax && o.profile_out.empty() && o.profile_in.empty() &&
+      o.trajectory.empty() &&
+      (o.output.empty() ||
+       qpath::apps::resolve_format(o.format, o.output) != qpath::apps::Format::kMcap) &&
+      qpath::apps::streams_safely(requirements_file ? &*requirements_file : nullptr);
+  qpath::Path path = stream ? qpath::Path{} : qpath::path_of(std::move(input), generate);
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
   if (!o.profile_in.empty()) profile_in = qpath::load_speed_profile(o.profile_in);

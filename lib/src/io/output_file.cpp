@@ -252,6 +252,14 @@ void sync_file_system(const std::string& folder) {
   if (!synced) throw InputError(system_error("cannot sync the files in", folder));
 }
 
+bool OutputFile::discards() const {
+  struct stat target {
+  }, null{};
+  return !atomic() && path_ != "-" && ::stat(path_.c_str(), &target) == 0 &&
+         ::stat("/dev/null", &null) == 0 && S_ISCHR(target.st_mode) &&
+         target.st_rdev == null.st_rdev;
+}
+
 bool same_file(const std::string& a, const std::string& b) {
   if (a == "-" || b == "-" || a.empty() || b.empty()) return false;
   struct stat sa {

@@ -41,6 +41,12 @@ class OutputFile {
   //! Flushes, closes and renames the temporary file to the target. Throws InputError on failure.
   void commit();
   const std::string& path() const { return path_; }
+  //! Whether the bytes reach the target only at commit() (a regular file, written under a
+  //! temporary name): a failure before then leaves the target as it was. False for standard
+  //! output, a FIFO or a device, which get every byte as it is written.
+  bool atomic() const { return !temporary_path_.empty(); }
+  //! Whether the target is /dev/null (what is written there is never read).
+  bool discards() const;
   //! Bytes written so far.
   std::size_t bytes_written() const { return bytes_written_; }
 

@@ -1,12 +1,15 @@
 // design_velocity: closed forms, vertical loop intervals, agreement with a brute-force bisection
 // over the sampled check.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "path_test_support.hpp"
 #include "qpath/feasibility/design_velocity.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
@@ -186,4 +189,82 @@ TEST_CASE("design_velocity: Ceres agrees with a brute-force bisection within 0.5
       CHECK_FALSE(qpath::check_constant_speed(path, v, 1.05 * report.v_max_mps, {margin}).feasible);
     }
   }
+}
+
+TEST_CASE("design_velocity: seeded random paths and vehicles agree with brute force",
+          "[design_velocity]") {
+  // Turns about tilted axes, with and without ramps, climbs and straights of random lengths at
+  // random omega_n, each checked by vehicles with random limits: every interval end the solver
+  // finds is the brute-force root, and its binding place is the first worst sample along the
+  // path there, whose limit is exceeded just beyond it.
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto in = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  int ends = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::string yaml = fmt::format("defaults: {{radius_m: {}, omega_n_1pm: {}, ramp_m: {}}}\n",
+                                   in(8.0, 40.0), in(0.4, 4.0), trial % 2 ? in(0.0, 1.5) : 0.0);
+    yaml += "commands:\n";
+    for (int k = 0; k < 4; ++k) {
+      yaml += fmt::format("  - straight: {{length_m: {}}}\n", in(2.0, 25.0));
+      if (k % 2 == 0) {
+        yaml += fmt::format("  - turn: {{angle_deg: {}, axis: [{}, {}, 1], omega_n_1pm: {}}}\n",
+                            in(-300.0, 300.0), in(-0.6, 0.6), in(-0.6, 0.6), in(0.3, 5.0));
+      } else {
+        const double by = in(10.0, 40.0);
+        yaml += fmt::format("  - climb: {{by_deg: {}, radius_m: {}}}\n", k % 4 == 1 ? by : -by,
+                            in(10.0, 50.0));
+      }
+    }
+    yaml += "  - straight: {length_m: 20}\n";
+    qpath::Vehicle v = hummingbird();
+    v.delta_T_max *= in(0.8, 1.5);
+    v.body_rate_max_radps *= in(0.3, 1.5);
+    v.thrust_rate_max_1ps *= in(0.3, 1.5);
+    v.c_d_1ps *= in(0.0, 2.0);
+    qpath::DesignVelocityOptions o;
+    o.margin = in(0.0, 0.2);
+    const qpath::Path path = qpath::test::compile(yaml);
+    const auto report = qpath::design_velocity(path, v, o);
+    INFO("trial " << trial << ", margin " << o.margin << "\n"
+                  << yaml << qpath::format_design_velocity(report, path));
+    CHECK(report.solver.fallbacks == 0);
+    const auto g = qpath::sample_geometry(path);
+    for (const auto& c : report.commands) {
+      std::size_t begin = g.size(), end = 0;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        if (g[i].command == c.command) begin = std::min(begin, i), end = i + 1;
+      }
+      for (const auto& s : c.intervals) {
+        for (const auto* bound : {&s.lo_bound, &s.hi_bound}) {
+          if (!*bound) continue;
+          ++ends;
+          const double V = (*bound)->speed_mps;
+          const bool above = bound == &s.hi_bound;  // infeasible above the end
+          // The margin crosses the required one at V, on the full samples of the command.
+          const auto at = [&](double speed) {
+            return qpath::worst_margin_at_speed(g, begin, end, speed, v).margin;
+          };
+          CHECK(std::abs(at(V) - o.margin) < 1e-9);
+          CHECK((at(V * (above ? 1.0 + 1e-6 : 1.0 - 1e-6)) < o.margin));
+          CHECK((at(V * (above ? 1.0 - 1e-6 : 1.0 + 1e-6)) >= o.margin));
+          // Binding place: the first sample along the path as bad as the worst at V; its limit
+          // is exceeded just beyond V.
+          const double worst = at(V);
+          std::size_t first = end;
+          for (std::size_t i = begin; i < end && first == end; ++i) {
+            if (qpath::requirement_at(g[i], {V, 0.0, 0.0}, v).worst_margin() <= worst + 1e-12) {
+              first = i;
+            }
+          }
+          REQUIRE(first < end);
+          CHECK((*bound)->place.l_m == g[first].l_m);
+          const double beyond = V * (above ? 1.0 + 1e-6 : 1.0 - 1e-6);
+          const auto r = qpath::requirement_at(g[first], {beyond, 0.0, 0.0}, v);
+          CHECK(r.margins[static_cast<int>((*bound)->place.limit)] < o.margin);
+        }
+      }
+    }
+  }
+  CHECK(ends >= 20);  // the trials exercise the solver
 }

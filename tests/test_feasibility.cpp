@@ -110,6 +110,35 @@ TEST_CASE("margins_at_speed: values match requirement_at, derivatives match cent
   CHECK(compared > 100);
 }
 
+TEST_CASE("constant_speed_margin: bit for bit requirement_at's worst margin (seeded)",
+          "[feasibility]") {
+  // Random geometry (straights, turns, dives, zero vectors), speeds and vehicles with and
+  // without drag: the searches over speed must decide exactly what the check decides.
+  std::mt19937 rng(1217);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), speed(0.0, 40.0);
+  const auto vector = [&](double scale, bool zero) {
+    return zero ? Eigen::Vector3d::Zero().eval()
+                : Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * scale;
+  };
+  int compared = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    qpath::Vehicle v;
+    v.c_d_1ps = trial % 3 == 0 ? 0.0 : 0.5 * (1.0 + unit(rng));
+    v.delta_T_max *= 1.0 + 0.5 * unit(rng);
+    qpath::SampleGeometry g;
+    g.T_N = vector(1.0, false).normalized();
+    if (trial % 5 == 0) g.T_N = Eigen::Vector3d::UnitX();
+    g.kappa_N = vector(0.5, trial % 4 == 0);
+    g.eta_N = vector(0.2, trial % 6 == 0);
+    const double V = trial % 7 == 0 ? 0.0 : speed(rng);
+    const double expected = qpath::requirement_at(g, {V, 0.0, 0.0}, v).worst_margin();
+    const double got = qpath::constant_speed_margin(g, V, v);
+    if (got != expected) FAIL_CHECK(fmt::format("trial {}: {} != {}", trial, got, expected));
+    ++compared;
+  }
+  CHECK(compared == 20000);
+}
+
 TEST_CASE("check_constant_speed: worst places name the command and the limit", "[feasibility]") {
   const qpath::Vehicle v;
   const qpath::Path path = compile_file("tests/data/level_turn.yaml");

@@ -112,7 +112,6 @@ class LocalModel {
       return -1.0;  // geometry that cannot be built counts as infeasible
     }
     double worst = INFINITY;
-    const Progression p{options_.speed_mps, 0.0, 0.0};
     for (const PathSample& s : path.samples) {
       if (s.command < fitted_local_) continue;
       const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
@@ -120,7 +119,7 @@ class LocalModel {
       g.T_N = R_NF.col(0);
       g.kappa_N = s.k1 * R_NF.col(1) + s.k2 * R_NF.col(2);
       g.eta_N = s.dk1 * R_NF.col(1) + s.dk2 * R_NF.col(2) - (s.k1 * s.k1 + s.k2 * s.k2) * g.T_N;
-      worst = std::min(worst, requirement_at(g, p, vehicle_).worst_margin());
+      worst = std::min(worst, constant_speed_margin(g, options_.speed_mps, vehicle_));
     }
     return worst;
   }
@@ -173,7 +172,7 @@ double steady_margin(const Sweep& s, double K, double speed, const Vehicle& vehi
     g.T_N = std::cos(phi) * s.T0 + std::sin(phi) * m;
     g.kappa_N = K * s.n.cross(g.T_N);
     g.eta_N = -K * K * g.T_N;
-    worst = std::min(worst, requirement_at(g, {speed, 0.0, 0.0}, vehicle).worst_margin());
+    worst = std::min(worst, constant_speed_margin(g, speed, vehicle));
   }
   return worst;
 }

@@ -62,22 +62,22 @@ class WorstMarginCost final : public ceres::SizedCostFunction<1, 1> {
   double margin_;
 };
 
-// Candidates for the residual: the samples of a range with the smallest margins at speed lo and
-// at hi (at most `count` of each), and the smallest margins there.
+// Candidates for the residual: the samples with the smallest margins at speed lo and at hi
+// (at most `count` of each) among those of `pool`, and the smallest margins there.
 struct Candidates {
   std::vector<std::size_t> samples;
   double min_lo = INFINITY, min_hi = INFINITY;
 };
 
-Candidates candidates(const std::vector<SampleGeometry>& geometry, std::size_t begin,
-                      std::size_t end, double lo, double hi, const Vehicle& vehicle,
-                      std::size_t count) {
+Candidates candidates(const std::vector<SampleGeometry>& geometry,
+                      const std::vector<std::size_t>& pool, double lo, double hi,
+                      const Vehicle& vehicle, std::size_t count) {
   std::vector<std::pair<double, std::size_t>> at_lo, at_hi;
-  at_lo.reserve(end - begin);
-  at_hi.reserve(end - begin);
-  for (std::size_t i = begin; i < end; ++i) {
-    at_lo.emplace_back(requirement_at(geometry[i], {lo, 0.0, 0.0}, vehicle).worst_margin(), i);
-    at_hi.emplace_back(requirement_at(geometry[i], {hi, 0.0, 0.0}, vehicle).worst_margin(), i);
+  at_lo.reserve(pool.size());
+  at_hi.reserve(pool.size());
+  for (const std::size_t i : pool) {
+    at_lo.emplace_back(constant_speed_margin(geometry[i], lo, vehicle), i);
+    at_hi.emplace_back(constant_speed_margin(geometry[i], hi, vehicle), i);
   }
   Candidates out;
   for (auto* list : {&at_lo, &at_hi}) {
@@ -91,15 +91,55 @@ Candidates candidates(const std::vector<SampleGeometry>& geometry, std::size_t b
   return out;
 }
 
+// Every sample of a range, as a pool for candidates.
+std::vector<std::size_t> all_samples(SampleRange r) {
+  std::vector<std::size_t> pool(r.end - r.begin);
+  for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = r.begin + i;
+  return pool;
+}
+
+// The samples within `radius` of the `seeds` thinned samples with the smallest margins at speed
+// lo and at hi: where the full-resolution minimum lies when the margins are smooth along the
+// path (the thinned samples are `radius` apart).
+std::vector<std::size_t> near_worst_thinned(const std::vector<SampleGeometry>& geometry,
+                                            const std::vector<std::size_t>& thin, SampleRange r,
+                                            std::size_t radius, double lo, double hi,
+                                            const Vehicle& vehicle, std::size_t seeds) {
+  const Candidates worst = candidates(geometry, thin, lo, hi, vehicle, seeds);
+  std::vector<std::size_t> pool;
+  std::size_t covered = r.begin;                  // samples below this are in the pool already
+  for (const std::size_t seed : worst.samples) {  // sorted
+    const std::size_t first = std::max({covered, r.begin, seed - std::min(seed, radius)});
+    const std::size_t end = std::min(r.end, seed + radius + 1);
+    for (std::size_t i = first; i < end; ++i) pool.push_back(i);
+    covered = std::max(covered, end);
+  }
+  return pool;
+}
+
 // Samples per bracket end that the residual follows (the rest is checked after the solve).
 constexpr std::size_t kCandidates = 32;
+// Thinned samples per bracket end whose neighbourhoods the candidates are first chosen from.
+constexpr std::size_t kSeeds = 4;
+// The samples whose margin at a solved end is within this of the smallest there join the
+// candidates when the end fails its check.
+constexpr double kNearBinding = 1e-4;
+// Solves with the candidates grown by the samples binding at the solved speed, before all
+// samples are taken.
+constexpr int kRounds = 3;
 
 // A bracketed end of a feasible interval: the margin crosses the required one in [lo, hi].
 struct Crossing {
   std::size_t command = 0;
   double lo = 0.0, hi = 0.0;
-  bool rising = false;  // infeasible below, feasible above
-  double speed = 0.0;   // the solved speed
+  bool rising = false;                  // infeasible below, feasible above
+  double speed = 0.0;                   // the solved speed
+  double scan_lo = 0.0, scan_hi = 0.0;  // the bracket as the scan found it
+  std::vector<std::size_t> candidates;  // the samples the residual follows (sorted)
+  // Set by check_end at the solved speed:
+  double residual = INFINITY;     // smallest margin over all samples minus the required one
+  std::vector<std::size_t> near;  // the samples within kNearBinding of that smallest margin
+  SpeedBound bound;               // the binding place
 };
 
 double full_margin(const std::vector<SampleGeometry>& geometry, SampleRange r, double V,
@@ -111,9 +151,8 @@ double full_margin(const std::vector<SampleGeometry>& geometry, SampleRange r, d
 // not: the scan's speeds above v_max are decided by the first few samples).
 bool all_keep(const std::vector<SampleGeometry>& geometry, const std::vector<std::size_t>& indices,
               double V, const Vehicle& vehicle, double margin) {
-  const Progression p{V, 0.0, 0.0};
   for (const std::size_t i : indices) {
-    if (requirement_at(geometry[i], p, vehicle).worst_margin() < margin) return false;
+    if (constant_speed_margin(geometry[i], V, vehicle) < margin) return false;
   }
   return true;
 }
@@ -155,22 +194,85 @@ ceres::Solver::Options solver_options(int max_iterations) {
   return o;
 }
 
-// The binding place at an interval end: the worst sample just on the infeasible side.
-SpeedBound bound_at(const std::vector<SampleGeometry>& geometry, SampleRange r, double V,
-                    bool infeasible_above, const Vehicle& vehicle) {
-  const double probe = V * (infeasible_above ? 1.0 + 1e-9 : 1.0 - 1e-9);
-  const WorstMargin w = worst_margin_at_speed(geometry, r.begin, r.end, probe, vehicle);
-  const Requirement req = requirement_at(geometry[w.sample], {V, 0.0, 0.0}, vehicle);
-  SpeedBound b;
-  b.speed_mps = V;
-  b.place = {w.limit,
-             req.l_m,
-             req.command,
-             requirement_value(req, w.limit),
-             limit_bound(vehicle, w.limit),
-             req.margins[static_cast<int>(w.limit)],
-             V};
-  return b;
+// Margins this close count as a tie (a settled turn's samples differ by rounding only).
+constexpr double kTie = 1e-12;
+
+// Checks a solved interval end against every sample of its command: sets its residual (the
+// smallest margin there minus the required one), the samples near that smallest margin and the
+// binding place: the sample and limit with the smallest margin at the end's speed, of ties the
+// first along the path (a settled turn's plateau: where it starts).
+void check_end(const std::vector<SampleGeometry>& geometry, SampleRange r, const Vehicle& vehicle,
+               double margin, Crossing& x) {
+  const double V = x.speed;
+  std::vector<double> margins(r.end - r.begin);
+  double smallest = INFINITY;
+  for (std::size_t i = r.begin; i < r.end; ++i) {
+    margins[i - r.begin] = constant_speed_margin(geometry[i], V, vehicle);
+    smallest = std::min(smallest, margins[i - r.begin]);
+  }
+  x.near.clear();
+  std::size_t binding = r.end;
+  for (std::size_t i = r.begin; i < r.end; ++i) {
+    if (margins[i - r.begin] <= smallest + kNearBinding) x.near.push_back(i);
+    if (binding == r.end && margins[i - r.begin] <= smallest + kTie) binding = i;
+  }
+  x.residual = smallest - margin;
+  x.bound = {};
+  x.bound.speed_mps = V;
+  if (binding == r.end) return;  // no finite margin: the check fails
+  const Requirement req = requirement_at(geometry[binding], {V, 0.0, 0.0}, vehicle);
+  const Limit limit = req.worst_limit();
+  x.bound.place = {limit,
+                   req.l_m,
+                   req.command,
+                   requirement_value(req, limit),
+                   limit_bound(vehicle, limit),
+                   req.margins[static_cast<int>(limit)],
+                   V};
+}
+
+// Widens the crossing's bracket until the candidates' smallest margins change sign across it
+// (the thinned scan can be off by a little) and sets its candidates; pool(lo, hi) gives the
+// samples they come from.
+template <class Pool>
+void bracket(Crossing& x, const std::vector<SampleGeometry>& geometry, const Pool& pool,
+             double step, double speed_max, double margin, const Vehicle& vehicle) {
+  Candidates c;
+  for (int k = 0; k < 8; ++k) {
+    c = candidates(geometry, pool(x.lo, x.hi), x.lo, x.hi, vehicle, kCandidates);
+    const bool lo_ok = c.min_lo >= margin, hi_ok = c.min_hi >= margin;
+    if (lo_ok == !x.rising && hi_ok == x.rising) break;
+    if (lo_ok != !x.rising) x.lo = std::max(0.0, x.lo - step);
+    if (hi_ok != x.rising) x.hi = std::min(speed_max, x.hi + step);
+  }
+  x.speed = 0.5 * (x.lo + x.hi);
+  x.candidates = std::move(c.samples);
+}
+
+// Solves the crossings' speeds in one bounded Ceres problem (a parameter each, with the residual
+// over its candidates), adds the run to the report and says whether its solution is usable.
+bool solve_crossings(const std::vector<Crossing*>& crossings,
+                     const std::vector<SampleGeometry>& geometry, const Vehicle& vehicle,
+                     double margin, int max_iterations, SolverReport& report) {
+  if (crossings.empty()) return true;
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  for (std::size_t k = 0; k < crossings.size(); ++k) {
+    Crossing& x = *crossings[k];
+    problem.AddResidualBlock(new WorstMarginCost(geometry, x.candidates, vehicle, margin), nullptr,
+                             &x.speed);
+    problem.SetParameterLowerBound(&x.speed, 0, x.lo);
+    problem.SetParameterUpperBound(&x.speed, 0, x.hi);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(max_iterations), &problem, &summary);
+  ++report.problems;
+  report.parameters += static_cast<int>(crossings.size());
+  report.iterations += static_cast<int>(summary.iterations.size());
+  report.usable = report.usable && summary.IsSolutionUsable();
+  report.brief_report += summary.BriefReport() + "\n";
+  return summary.IsSolutionUsable();
 }
 
 // Intersection of two sorted lists of disjoint intervals.
@@ -231,64 +333,84 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
       std::max(1.0, std::floor(options.scan_spacing_m / std::max(path.step_m, 1e-12))));
   std::vector<Crossing> crossings;
   std::vector<std::vector<bool>> feasible_at(commands);  // per command, per scan speed
+  std::vector<std::vector<std::size_t>> thinned(commands);
   for (std::size_t c = 0; c < commands; ++c) {
     const SampleRange r = ranges[c];
-    std::vector<std::size_t> thin;
+    std::vector<std::size_t>& thin = thinned[c];
     for (std::size_t i = r.begin; i < r.end; i += stride) thin.push_back(i);
     if (r.end > r.begin && thin.back() != r.end - 1) thin.push_back(r.end - 1);
     feasible_at[c].resize(scan_points + 1);
     for (int j = 0; j <= scan_points; ++j) {
-      feasible_at[c][j] =
-          thin.empty() || all_keep(geometry, thin, j * h, vehicle, options.margin);
+      feasible_at[c][j] = thin.empty() || all_keep(geometry, thin, j * h, vehicle, options.margin);
       if (j > 0 && feasible_at[c][j] != feasible_at[c][j - 1]) {
-        crossings.push_back({c, (j - 1) * h, j * h, feasible_at[c][j], 0.0});
+        crossings.push_back({c,
+                             (j - 1) * h,
+                             j * h,
+                             feasible_at[c][j],
+                             0.0,
+                             (j - 1) * h,
+                             j * h,
+                             {},
+                             INFINITY,
+                             {},
+                             {}});
       }
     }
   }
 
-  // 2. Make each bracket hold a sign change of the full-sample margin (the thinned scan can be
-  // off by a little), then solve all interval ends in one bounded Ceres problem.
-  std::vector<Candidates> chosen;
+  // 2. Make each bracket hold a sign change of the candidates' margin and solve all interval
+  // ends in one bounded Ceres problem; then check every end against all samples of its command.
+  // The candidates first come from near the thinned samples with the smallest margins. An end
+  // that fails the check gets the samples that bind at its solved speed as candidates too and
+  // is solved again; one that still fails is bracketed and solved with candidates from all
+  // samples, and bisected if even that fails (a fallback).
+  std::vector<Crossing*> pending;
   for (Crossing& x : crossings) {
     const SampleRange r = ranges[x.command];
-    Candidates c;
-    for (int k = 0; k < 8; ++k) {
-      c = candidates(geometry, r.begin, r.end, x.lo, x.hi, vehicle, kCandidates);
-      const bool lo_ok = c.min_lo >= options.margin, hi_ok = c.min_hi >= options.margin;
-      if (lo_ok == !x.rising && hi_ok == x.rising) break;
-      if (lo_ok != !x.rising) x.lo = std::max(0.0, x.lo - h);
-      if (hi_ok != x.rising) x.hi = std::min(options.speed_max_mps, x.hi + h);
-    }
-    x.speed = 0.5 * (x.lo + x.hi);
-    chosen.push_back(std::move(c));
+    const auto near = [&](double lo, double hi) {
+      return near_worst_thinned(geometry, thinned[x.command], r, stride, lo, hi, vehicle, kSeeds);
+    };
+    bracket(x, geometry, near, h, options.speed_max_mps, options.margin, vehicle);
+    pending.push_back(&x);
   }
-  if (!crossings.empty()) {
-    ceres::Problem::Options problem_options;
-    problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    for (std::size_t k = 0; k < crossings.size(); ++k) {
-      Crossing& x = crossings[k];
-      problem.AddResidualBlock(
-          new WorstMarginCost(geometry, std::move(chosen[k].samples), vehicle, options.margin),
-          nullptr, &x.speed);
-      problem.SetParameterLowerBound(&x.speed, 0, x.lo);
-      problem.SetParameterUpperBound(&x.speed, 0, x.hi);
+  // Solves the ends and checks each against all samples of its command; returns those that fail.
+  const auto solve_and_check = [&](const std::vector<Crossing*>& ends) {
+    const bool usable = solve_crossings(ends, geometry, vehicle, options.margin,
+                                        options.max_iterations, report.solver);
+    std::vector<Crossing*> failed;
+    for (Crossing* x : ends) {
+      check_end(geometry, ranges[x->command], vehicle, options.margin, *x);
+      if (!usable || !(std::abs(x->residual) < 1e-9)) failed.push_back(x);
     }
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options(options.max_iterations), &problem, &summary);
-    report.solver.problems = 1;
-    report.solver.parameters = static_cast<int>(crossings.size());
-    report.solver.iterations = static_cast<int>(summary.iterations.size());
-    report.solver.usable = summary.IsSolutionUsable();
-    report.solver.brief_report = summary.BriefReport() + "\n";
-    // Verify each root against the sampled check; bisect where Ceres fell short.
-    for (Crossing& x : crossings) {
-      const SampleRange r = ranges[x.command];
-      const double residual = full_margin(geometry, r, x.speed, vehicle) - options.margin;
-      if (!summary.IsSolutionUsable() || !(std::abs(residual) < 1e-9)) {
-        x.speed = bisect(geometry, r, vehicle, options.margin, x.lo, x.hi, x.rising);
-        ++report.solver.fallbacks;
-      }
+    return failed;
+  };
+  std::vector<Crossing*> exhaustive;
+  for (int round = 0; round < kRounds && !pending.empty(); ++round) {
+    std::vector<Crossing*> again;
+    for (Crossing* x : solve_and_check(pending)) {
+      // The samples that bind at the solved speed join the candidates (an end that had them
+      // all would be solved the same again).
+      std::vector<std::size_t> merged;
+      std::set_union(x->candidates.begin(), x->candidates.end(), x->near.begin(), x->near.end(),
+                     std::back_inserter(merged));
+      const bool grew = merged.size() > x->candidates.size();
+      x->candidates = std::move(merged);
+      (grew && round + 1 < kRounds ? again : exhaustive).push_back(x);
+    }
+    pending = std::move(again);
+  }
+  if (!exhaustive.empty()) {
+    for (Crossing* x : exhaustive) {
+      x->lo = x->scan_lo, x->hi = x->scan_hi;
+      const std::vector<std::size_t> every = all_samples(ranges[x->command]);
+      const auto pool = [&every](double, double) { return every; };
+      bracket(*x, geometry, pool, h, options.speed_max_mps, options.margin, vehicle);
+    }
+    for (Crossing* x : solve_and_check(exhaustive)) {
+      x->speed =
+          bisect(geometry, ranges[x->command], vehicle, options.margin, x->lo, x->hi, x->rising);
+      check_end(geometry, ranges[x->command], vehicle, options.margin, *x);
+      ++report.solver.fallbacks;
     }
   }
 
@@ -298,17 +420,15 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
     CommandVelocity cv;
     cv.command = static_cast<int>(c);
     cv.name = c < path.commands.size() ? path.commands[c].name : fmt::format("command {}", c);
-    const SampleRange r = ranges[c];
     std::optional<SpeedInterval> open;
     if (feasible_at[c][0]) open = SpeedInterval{0.0, 0.0, std::nullopt, std::nullopt};
     for (; next < crossings.size() && crossings[next].command == c; ++next) {
       const Crossing& x = crossings[next];
       if (x.rising) {
-        open = SpeedInterval{x.speed, 0.0, bound_at(geometry, r, x.speed, false, vehicle),
-                             std::nullopt};
+        open = SpeedInterval{x.speed, 0.0, x.bound, std::nullopt};
       } else if (open) {
         open->hi_mps = x.speed;
-        open->hi_bound = bound_at(geometry, r, x.speed, true, vehicle);
+        open->hi_bound = x.bound;
         cv.intervals.push_back(*open);
         open.reset();
       }

@@ -102,6 +102,20 @@ Requirement requirement_at(const SampleGeometry& g, const Progression& p, const 
   return r;
 }
 
+double constant_speed_margin(const SampleGeometry& g, double V, const Vehicle& v) {
+  // requirement_at's expressions in its order: with A = J = 0 the terms left out are zeros,
+  // which change no sum (at most the sign of a zero, which no margin sees).
+  const Vector3d gravity(0.0, 0.0, v.gravity_mps2);
+  const Vector3d a = V * V * g.kappa_N;
+  const Vector3d t = a - gravity + v.c_d_1ps * V * g.T_N;
+  const Vector3d t_dot = V * V * V * g.eta_N + v.c_d_1ps * a;
+  const double t_norm = std::max(t.norm(), kThrustFloor);
+  const double az = std::abs(v.a_z_mps2);
+  const Margins m = margins_of(t.norm() / az, t.cross(t_dot).norm() / (t_norm * t_norm),
+                               t.dot(t_dot) / (t_norm * az), v);
+  return *std::min_element(m.begin(), m.end());
+}
+
 MarginsAtSpeed margins_at_speed(const SampleGeometry& g, double V, const Vehicle& v) {
   const Vector3d gravity(0.0, 0.0, v.gravity_mps2);
   const double c = v.c_d_1ps, az = std::abs(v.a_z_mps2);

@@ -41,21 +41,20 @@ using Eigen::Vector3d;
 // l_ddot and l_dddot from finite differences, passes.
 constexpr double kSlack = 1e-5;
 
-// Worst margin and limit of one sample at constant speed.
-std::pair<double, Limit> worst_at(const SampleGeometry& g, double V, const Vehicle& v) {
-  const Requirement r = requirement_at(g, {V, 0.0, 0.0}, v);
-  return {r.worst_margin(), r.worst_limit()};
+// The limit with the smallest margin at one sample at constant speed.
+Limit worst_limit_at(const SampleGeometry& g, double V, const Vehicle& v) {
+  return requirement_at(g, {V, 0.0, 0.0}, v).worst_limit();
 }
 
 // Top of the lowest feasible speed interval of one sample: step up from hover, then bisect.
 std::pair<double, Limit> pointwise_limit(const SampleGeometry& g, const Vehicle& v,
                                          const SpeedProfileOptions& o) {
-  if (worst_at(g, 0.0, v).first < o.margin) return {0.0, worst_at(g, 0.0, v).second};
+  if (constant_speed_margin(g, 0.0, v) < o.margin) return {0.0, worst_limit_at(g, 0.0, v)};
   double ok = 0.0;
   double bad = -1.0;
   for (double V = o.scan_step_mps; V < o.speed_max_mps + o.scan_step_mps; V += o.scan_step_mps) {
     const double speed = std::min(V, o.speed_max_mps);
-    if (worst_at(g, speed, v).first < o.margin) {
+    if (constant_speed_margin(g, speed, v) < o.margin) {
       bad = speed;
       break;
     }
@@ -65,9 +64,9 @@ std::pair<double, Limit> pointwise_limit(const SampleGeometry& g, const Vehicle&
   if (bad < 0.0) return {o.speed_max_mps, Limit::kThrustMax};
   for (int i = 0; i < 40 && bad - ok > 1e-6; ++i) {
     const double mid = 0.5 * (ok + bad);
-    (worst_at(g, mid, v).first >= o.margin ? ok : bad) = mid;
+    (constant_speed_margin(g, mid, v) >= o.margin ? ok : bad) = mid;
   }
-  return {ok, worst_at(g, bad, v).second};
+  return {ok, worst_limit_at(g, bad, v)};
 }
 
 // Largest forward acceleration and largest deceleration (both >= 0) at speed V that keep the

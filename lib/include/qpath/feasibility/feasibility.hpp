@@ -77,6 +77,11 @@ struct Requirement {
 //! Requirements at one sample (t = a - g + c_d v, t_dot = j + c_d a, eq 12-15).
 Requirement requirement_at(const SampleGeometry& g, const Progression& p, const Vehicle& vehicle);
 
+//! The smallest margin of a sample flown at constant speed V: the same number as
+//! requirement_at(g, {V, 0, 0}, vehicle).worst_margin(), without the terms of zero acceleration
+//! and jerk, for the searches over speed (eq 5, 8, 12-15).
+double constant_speed_margin(const SampleGeometry& g, double speed_mps, const Vehicle& vehicle);
+
 //! Relative margins of given requirements (see the top of this file).
 Margins margins_of(double delta_T, double tilt_rate_radps, double thrust_rate_1ps,
                    const Vehicle& vehicle);

@@ -93,8 +93,11 @@ TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin, omeg
     o.speed_mps = 12.0;
     o.margin = margin;
     const qpath::FitReport r = qpath::fit_curvature(script, v, o);
-    INFO(qpath::format_fit_report(r));
+    INFO(qpath::format_fit_report(r) << r.solver.brief_report);
     CHECK(r.feasible);
+    // Ceres finds every root (it starts at the bracket's infeasible end; from the feasible end,
+    // on the settled thrust's plateau, it had found no slope and bisection did the work).
+    CHECK(r.solver.fallbacks == 0);
     // Independent check of the fitted script, through YAML.
     const qpath::Script back = qpath::parse_script(qpath::format_script(r.script), "fitted.yaml");
     const qpath::Path path = qpath::generate_path(back);
@@ -112,6 +115,24 @@ TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin, omeg
     }
     CHECK(path_margin(back, 1, 1.01 * turn.kmax_1pm, turn.omega_n_1pm, v, 12.0) < margin);
   }
+}
+
+TEST_CASE("fit_curvature: Ceres finds omega_n past the settled thrust's plateau", "[fit]") {
+  // The race track at 8 m/s for the hummingbird: at the fitted kmax the settled turn's thrust
+  // sits just inside its limit for every omega_n up to where the tilt rate takes over, so the
+  // margin is flat on the feasible side of omega_n's bracket. Started there, Ceres found no slope
+  // and every solve fell back to bisection (36 paths each); from the infeasible end it converges.
+  const qpath::Script script = script_file("paths/race_track.yaml");
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  qpath::FitOptions o;
+  o.speed_mps = 8.0;
+  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  INFO(qpath::format_fit_report(r) << r.solver.brief_report);
+  CHECK(r.feasible);
+  CHECK(r.commands[1].omega_fitted);
+  CHECK(r.solver.fallbacks == 0);
+  CHECK(r.worst_margin >= 0.0);
+  CHECK(r.worst_margin < 1e-4);
 }
 
 TEST_CASE("fit_curvature: commands that start between samples keep the margin (seeded)", "[fit]") {
@@ -142,6 +163,7 @@ TEST_CASE("fit_curvature: commands that start between samples keep the margin (s
     const qpath::FitReport r = qpath::fit_curvature(qpath::parse_script(yaml, "random.yaml"), v, o);
     INFO("trial " << trial << "\n" << yaml << qpath::format_fit_report(r));
     CHECK(r.feasible);
+    CHECK(r.solver.fallbacks == 0);
     const auto check =
         qpath::check_constant_speed(qpath::generate_path(r.script), v, o.speed_mps, {0.0, false});
     CHECK(check.worst_margin >= 0.0);

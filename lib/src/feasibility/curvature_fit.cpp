@@ -1,9 +1,11 @@
 #include "qpath/feasibility/curvature_fit.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <span>
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -17,6 +19,8 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // Commands of history regenerated before the fitted one (their transients reach into it).
 constexpr std::size_t kHistory = 2;
+// Samples per chunk of a streamed trial path (a few hundred KiB: stays in the cache).
+constexpr std::size_t kTrialChunk = 2048;
 // A kmax fitted to the settled turn sits this much (relative) below its limit.
 constexpr double kSettledSlack = 1e-4;
 // The fit aims this much (absolute, in margin) above the required margin.
@@ -105,21 +109,23 @@ class LocalModel {
     c.overrides.omega_n_1pm = omega_n_1pm;
     GenerateOptions generate;
     generate.step_m = step_m_;
-    Path path;
+    // Streamed in small chunks: a trial path is only looked at once, sample by sample.
+    double worst = INFINITY;
+    const auto look_at = [&](std::span<const PathSample> chunk) {
+      for (const PathSample& s : chunk) {
+        if (s.command < fitted_local_) continue;
+        const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
+        SampleGeometry g;
+        g.T_N = R_NF.col(0);
+        g.kappa_N = s.k1 * R_NF.col(1) + s.k2 * R_NF.col(2);
+        g.eta_N = s.dk1 * R_NF.col(1) + s.dk2 * R_NF.col(2) - (s.k1 * s.k1 + s.k2 * s.k2) * g.T_N;
+        worst = std::min(worst, constant_speed_margin(g, options_.speed_mps, vehicle_));
+      }
+    };
     try {
-      path = generate_path(local_, generate);
+      generate_path_streamed(local_, generate, look_at, kTrialChunk);
     } catch (const InputError&) {
       return -1.0;  // geometry that cannot be built counts as infeasible
-    }
-    double worst = INFINITY;
-    for (const PathSample& s : path.samples) {
-      if (s.command < fitted_local_) continue;
-      const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
-      SampleGeometry g;
-      g.T_N = R_NF.col(0);
-      g.kappa_N = s.k1 * R_NF.col(1) + s.k2 * R_NF.col(2);
-      g.eta_N = s.dk1 * R_NF.col(1) + s.dk2 * R_NF.col(2) - (s.k1 * s.k1 + s.k2 * s.k2) * g.T_N;
-      worst = std::min(worst, constant_speed_margin(g, options_.speed_mps, vehicle_));
     }
     return worst;
   }
@@ -177,9 +183,31 @@ double steady_margin(const Sweep& s, double K, double speed, const Vehicle& vehi
   return worst;
 }
 
+// A margin function that remembers its last values: Ceres asks for the same point more than
+// once (the cost at a step, then the Jacobian there), and each value costs a path.
+class RememberedMargin {
+ public:
+  explicit RememberedMargin(const std::function<double(double)>& margin) : margin_(margin) {}
+  double operator()(double x) const {
+    for (const auto& [at, value] : recent_) {
+      if (at == x) return value;
+    }
+    const double value = margin_(x);
+    recent_[next_] = {x, value};
+    next_ = (next_ + 1) % recent_.size();
+    return value;
+  }
+
+ private:
+  const std::function<double(double)>& margin_;
+  mutable std::array<std::pair<double, double>, 4> recent_{
+      {{NAN, 0.0}, {NAN, 0.0}, {NAN, 0.0}, {NAN, 0.0}}};  // NaN equals nothing
+  mutable std::size_t next_ = 0;
+};
+
 // Residual of a 1-D fit: margin(x) - required margin.
 struct MarginResidual {
-  const std::function<double(double)>* margin;
+  const RememberedMargin* margin;
   double required;
   bool operator()(const double* x, double* residual) const {
     residual[0] = (*margin)(x[0]) - required;
@@ -201,10 +229,12 @@ struct Largest {
 };
 
 // The largest x in [lo, hi] with margin(x) >= required, for margin decreasing in x: bracket by
-// doubling or halving from x0, then a bounded Ceres solve of margin(x) = required.
-Largest solve_largest(const std::function<double(double)>& margin, double required, double lo,
+// doubling or halving from x0, then a bounded Ceres solve of margin(x) = required from the
+// bracket's infeasible end.
+Largest solve_largest(const std::function<double(double)>& margin_of, double required, double lo,
                       double hi, double x0, const std::string& what, int max_iterations,
                       SolverReport& solver) {
+  const RememberedMargin margin(margin_of);
   x0 = std::clamp(x0, lo, hi);
   double a = x0, b = x0, fa = margin(x0) - required, fb = fa;
   if (fa >= 0.0) {
@@ -235,7 +265,10 @@ Largest solve_largest(const std::function<double(double)>& margin, double requir
       b = mid, fb = fm;
     }
   }
-  double x = a + (b - a) * fa / (fa - fb);
+  // Start where the margin is below the required one: the limit binding there is the one that
+  // crosses it. (The feasible end may sit on a plateau of another limit, e.g. the settled turn's
+  // thrust, where the margin has no slope to follow.)
+  double x = b;
   ceres::Problem problem;
   problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MarginResidual, ceres::CENTRAL, 1, 1>(
                                new MarginResidual{&margin, required}),
@@ -274,25 +307,24 @@ Largest solve_largest(const std::function<double(double)>& margin, double requir
   return {x, fx >= 0.0, ""};
 }
 
-// Closes the fitted path again when the script's own path was closed, records both end poses
-// and regenerates the path.
-void keep_closed(const Script& script, const GenerateOptions& generate, FitReport& report,
-                 Path& path) {
-  const Path original = generate_path(script, generate);
-  report.script_end_m = original.samples.back().r_N;
-  // As for a path read from CSV: closed when the script says so and its ends meet to 1e-6 m/km.
-  // (A script with free values is kept closed by the path solver instead.)
-  const bool was_closed =
-      script.closed && script.free_count() == 0 &&
-      closure_error(original).position_m <= 1e-6 * std::max(original.length_m(), 1.0) / 1e3;
+// Whether the script's own path (`original`) is closed: as for a path read from CSV, when the
+// script says so and its ends meet to 1e-6 m/km. (A script with free values is kept closed by
+// the path solver instead.)
+bool is_closed(const Script& script, const Path& original) {
+  return script.closed && script.free_count() == 0 &&
+         closure_error(original).position_m <= 1e-6 * std::max(original.length_m(), 1.0) / 1e3;
+}
+
+// Closes the fitted path again when the script's own path was closed and records the fitted
+// path's end pose; `path` is the fitted path, and the closed one afterwards.
+void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& report, Path& path) {
   if (was_closed) {
     std::vector<int> fitted;
     for (const CommandFit& f : report.commands) {
       if (f.kmax_fitted) fitted.push_back(f.command);
     }
-    report.closure = close_path(report.script, fitted, generate);
+    report.closure = close_path(report.script, fitted, generate, &path);
     report.closure_kept = report.closure.closed;
-    path = generate_path(report.script, generate);
   }
   const Eigen::Vector3d T = path.samples.back().T();
   report.end_m = path.samples.back().r_N;
@@ -353,6 +385,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   PathCheckpoints checkpoints, next_checkpoints;
   generate.checkpoints = &checkpoints;
   Path path = generate_path(fitted, generate);
+  report.script_end_m = path.samples.back().r_N;
+  const bool was_closed = is_closed(script, path);
   CheckReport check;
   std::vector<bool> hopeless(fitted.commands.size(), false);
   for (int pass = 0; pass < o.max_passes; ++pass) {
@@ -441,7 +475,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     if (!fixable) break;
   }
   generate.checkpoints = nullptr;
-  keep_closed(script, generate, report, path);
+  keep_closed(was_closed, generate, report, path);
   check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
   report.feasible = check.feasible;
   report.worst_margin = check.worst_margin;

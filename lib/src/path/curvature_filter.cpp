@@ -26,30 +26,9 @@ SteadyResponse::SteadyResponse(const DesiredCurvature& kd, double omega)
       gain_phasor_(kd.phasor == Complex(0.0, 0.0) ? Complex(0.0, 0.0)
                                                   : filter_gain(omega, kd.rate_1pm) * kd.phasor) {}
 
-CurvatureState SteadyResponse::at(double s) const {
-  CurvatureState p{kd_.offset + kd_.slope * (s - two_over_omega_), kd_.slope};
-  if (gain_phasor_ != Complex(0.0, 0.0)) {
-    const Complex rotating = gain_phasor_ * std::polar(1.0, kd_.rate_1pm * s);
-    p.k += rotating;
-    p.dk += Complex(0.0, kd_.rate_1pm) * rotating;
-  }
-  return p;
-}
-
-Complex DesiredCurvature::at(double s_m) const {
-  Complex k = offset + slope * s_m;
-  if (phasor != Complex(0.0, 0.0)) k += phasor * std::polar(1.0, rate_1pm * s_m);
-  return k;
-}
-
 Complex filter_gain(double omega_n_1pm, double rate_1pm) {
   const Complex denominator = Complex(omega_n_1pm, rate_1pm);
   return omega_n_1pm * omega_n_1pm / (denominator * denominator);
-}
-
-Complex curvature_second_derivative(const CurvatureState& x, Complex k_desired,
-                                    double omega_n_1pm) {
-  return omega_n_1pm * omega_n_1pm * (k_desired - x.k) - 2.0 * omega_n_1pm * x.dk;
 }
 
 FilterStep::FilterStep(double omega_n_1pm, double ds_m) : omega_(omega_n_1pm), ds_(ds_m) {
@@ -64,13 +43,6 @@ FilterStep::FilterStep(double omega_n_1pm, double ds_m) : omega_(omega_n_1pm), d
 CurvatureState FilterStep::advance(const CurvatureState& x, const DesiredCurvature& kd,
                                    double s0_m) const {
   return advance(x, steady_response(kd, omega_, s0_m), steady_response(kd, omega_, s0_m + ds_));
-}
-
-CurvatureState FilterStep::advance(const CurvatureState& x, const CurvatureState& p0,
-                                   const CurvatureState& p1) const {
-  const Complex e = x.k - p0.k;
-  const Complex de = x.dk - p0.dk;
-  return {p1.k + phi_[0][0] * e + phi_[0][1] * de, p1.dk + phi_[1][0] * e + phi_[1][1] * de};
 }
 
 }  // namespace qpath

@@ -29,8 +29,7 @@ double& value_of(Script& script, const Unknown& u) {
   return *setting;
 }
 
-Eigen::Vector3d closure_residual(const Script& script, const GenerateOptions& options) {
-  const Path path = generate_path(script, options);
+Eigen::Vector3d closure_residual(const Path& path) {
   return path.samples.back().r_N - path.samples.front().r_N;
 }
 
@@ -41,7 +40,7 @@ double closure_tolerance_m(double length_m) {
 }
 
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options) {
+                             const GenerateOptions& options, Path* closed) {
   std::vector<Unknown> unknowns;
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     if (const auto* s = std::get_if<Straight>(&script.commands[i].kind)) {
@@ -55,9 +54,17 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
       unknowns.push_back(u);
     }
   }
+  // The path of the current script, with its checkpoints: a probe changes one command and is
+  // generated from that command on (the same path as a whole generation).
+  PathCheckpoints checkpoints;
+  GenerateOptions recorded = options;
+  recorded.checkpoints = &checkpoints;
+  GenerateOptions probing = options;
+  probing.checkpoints = nullptr;
+  Path path = generate_path(script, recorded);
   ClosureAdjustment result;
-  const double tolerance = closure_tolerance_m(generate_path(script, options).length_m());
-  Eigen::Vector3d r = closure_residual(script, options);
+  const double tolerance = closure_tolerance_m(path.length_m());
+  Eigen::Vector3d r = closure_residual(path);
   result.error_before_m = r.norm();
   const auto n = static_cast<Eigen::Index>(unknowns.size());
   for (int iteration = 0; iteration < 8 && r.norm() > tolerance && n > 0; ++iteration) {
@@ -69,7 +76,9 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
       Script probe = script;
       constexpr double kStep = 1e-7;
       value_of(probe, u) += kStep * u.original / u.weight;
-      jacobian.col(j) = (closure_residual(probe, options) - r) / kStep;
+      const Path probed = generate_path_from(probe, probing, path, checkpoints,
+                                             static_cast<std::size_t>(u.command));
+      jacobian.col(j) = (closure_residual(probed) - r) / kStep;
     }
     const Eigen::VectorXd step = jacobian.completeOrthogonalDecomposition().solve(-r);
     Script next = script;
@@ -78,18 +87,24 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
       double& value = value_of(next, u);
       value = std::max(value + step[j] * u.original / u.weight, 0.01 * u.original);
     }
-    Eigen::Vector3d r_next;
+    PathCheckpoints next_checkpoints;
+    GenerateOptions recording_next = options;
+    recording_next.checkpoints = &next_checkpoints;
+    Path next_path;
     try {
-      r_next = closure_residual(next, options);
+      next_path = generate_path(next, recording_next);
     } catch (const InputError&) {
       break;  // a change the geometry does not allow (e.g. ramps no longer fit)
     }
+    const Eigen::Vector3d r_next = closure_residual(next_path);
     if (!(r_next.norm() < r.norm())) break;
     script = std::move(next);
+    path = std::move(next_path);
+    checkpoints = std::move(next_checkpoints);
     r = r_next;
   }
   result.error_after_m = r.norm();
-  result.direction_after_rad = closure_error(generate_path(script, options)).direction_rad;
+  result.direction_after_rad = closure_error(path).direction_rad;
   result.closed = r.norm() <= tolerance;
   for (const Unknown& u : unknowns) {
     const double value = value_of(script, u);
@@ -101,6 +116,7 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
     result.changes.push_back(fmt::format("command {} {}: {} {:.9g} -> {:.9g}", u.command,
                                          command_name(c.kind), name, u.original, value));
   }
+  if (closed) *closed = std::move(path);
   return result;
 }
 

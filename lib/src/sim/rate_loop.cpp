@@ -28,19 +28,4 @@ bool RateLoop::limited(const Eigen::Vector3d& omega_cmd_B) const {
          std::abs(omega_cmd_B.z()) > yaw_rate_max_;
 }
 
-Eigen::Vector3d RateLoop::angular_acceleration(const RateLoopState& x,
-                                               const Eigen::Vector3d& omega_cmd_B,
-                                               const Eigen::Vector3d& omega_B) const {
-  return kp_ * (omega_cmd_B - omega_B) + ki_ * x.integral;
-}
-
-RateLoopState RateLoop::derivative(const Eigen::Vector3d& omega_cmd_B,
-                                   const Eigen::Vector3d& omega_B) {
-  return {omega_cmd_B - omega_B};
-}
-
-RateLoopState RateLoop::add(const RateLoopState& x, const RateLoopState& dx, double h) {
-  return {x.integral + h * dx.integral};
-}
-
 }  // namespace qpath::sim

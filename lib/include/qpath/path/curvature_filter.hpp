@@ -68,4 +68,35 @@ class FilterStep {
   double phi_[2][2];  // state transition of the homogeneous solution over ds
 };
 
+// The functions evaluated at every sample, inline: out of line, their complex arguments and
+// results went through the stack (store-forwarding stalls).
+
+inline Complex DesiredCurvature::at(double s_m) const {
+  Complex k = offset + slope * s_m;
+  if (phasor != Complex(0.0, 0.0)) k += phasor * std::polar(1.0, rate_1pm * s_m);
+  return k;
+}
+
+inline CurvatureState SteadyResponse::at(double s) const {
+  CurvatureState p{kd_.offset + kd_.slope * (s - two_over_omega_), kd_.slope};
+  if (gain_phasor_ != Complex(0.0, 0.0)) {
+    const Complex rotating = gain_phasor_ * std::polar(1.0, kd_.rate_1pm * s);
+    p.k += rotating;
+    p.dk += Complex(0.0, kd_.rate_1pm) * rotating;
+  }
+  return p;
+}
+
+inline Complex curvature_second_derivative(const CurvatureState& x, Complex k_desired,
+                                           double omega_n_1pm) {
+  return omega_n_1pm * omega_n_1pm * (k_desired - x.k) - 2.0 * omega_n_1pm * x.dk;
+}
+
+inline CurvatureState FilterStep::advance(const CurvatureState& x, const CurvatureState& p0,
+                                          const CurvatureState& p1) const {
+  const Complex e = x.k - p0.k;
+  const Complex de = x.dk - p0.dk;
+  return {p1.k + phi_[0][0] * e + phi_[0][1] * de, p1.dk + phi_[1][0] * e + phi_[1][1] * de};
+}
+
 }  // namespace qpath

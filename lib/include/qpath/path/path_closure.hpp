@@ -28,8 +28,10 @@ double closure_tolerance_m(double length_m);
 //! Closes the script's path again: Gauss-Newton on the end position, with the smallest weighted
 //! relative changes (pseudo-inverse) of every straight's length and of kmax and omega_n of the
 //! given commands (100 and 30 times costlier than a straight's length), the Jacobian by finite
-//! differences of the generated path. Straights stay at least 1 % of their length.
+//! differences of the generated path (each probe generated from the command it changes on).
+//! Straights stay at least 1 % of their length. With `closed`, hands back the script's path as
+//! it ends (what generate_path(script, options) gives).
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options = {});
+                             const GenerateOptions& options = {}, Path* closed = nullptr);
 
 }  // namespace qpath

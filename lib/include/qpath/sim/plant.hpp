@@ -7,6 +7,8 @@
 // Like Drake's plants, Plant holds parameters only: it evaluates derivatives of a given state for
 // a given input; the simulator integrates them.
 
+#include <algorithm>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -62,5 +64,40 @@ class Plant {
  private:
   double a_z_, c_d_, g_, delta_min_, delta_max_, tau_, rpm_max_;
 };
+
+// Evaluated at every RK4 stage: inline, so that the states stay in registers.
+
+inline double Plant::clamp_thrust(double delta_T) const {
+  return std::clamp(delta_T, delta_min_, delta_max_);
+}
+
+inline Eigen::Vector3d Plant::acceleration(const PlantState& x,
+                                           const Eigen::Vector3d& wind_N) const {
+  const Eigen::Vector3d thrust_N = x.q_NB * Eigen::Vector3d(0.0, 0.0, x.delta_T * a_z_);
+  return thrust_N - c_d_ * (x.v_N - wind_N) + Eigen::Vector3d(0.0, 0.0, g_);
+}
+
+inline PlantDerivative Plant::derivative(const PlantState& x, const PlantInput& u) const {
+  PlantDerivative d;
+  d.r_dot = x.v_N;
+  d.v_dot = acceleration(x, u.wind_N);
+  const Eigen::Quaterniond w(0.0, x.omega_B.x(), x.omega_B.y(), x.omega_B.z());
+  d.q_dot = 0.5 * (x.q_NB * w).coeffs();
+  d.omega_dot = u.omega_dot_B;
+  d.delta_T_dot = (clamp_thrust(u.delta_T_cmd) - x.delta_T) / tau_;
+  return d;
+}
+
+inline PlantState Plant::add(const PlantState& x, const PlantDerivative& dx, double h,
+                             bool normalize) {
+  PlantState y;
+  y.r_N = x.r_N + h * dx.r_dot;
+  y.v_N = x.v_N + h * dx.v_dot;
+  y.q_NB.coeffs() = x.q_NB.coeffs() + h * dx.q_dot;
+  if (normalize) y.q_NB.normalize();
+  y.omega_B = x.omega_B + h * dx.omega_dot;
+  y.delta_T = x.delta_T + h * dx.delta_T_dot;
+  return y;
+}
 
 }  // namespace qpath::sim

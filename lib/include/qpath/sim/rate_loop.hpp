@@ -43,4 +43,21 @@ class RateLoop {
   double kp_, ki_, tilt_rate_max_, yaw_rate_max_;
 };
 
+// Evaluated at every RK4 stage: inline, so that the states stay in registers.
+
+inline Eigen::Vector3d RateLoop::angular_acceleration(const RateLoopState& x,
+                                                      const Eigen::Vector3d& omega_cmd_B,
+                                                      const Eigen::Vector3d& omega_B) const {
+  return kp_ * (omega_cmd_B - omega_B) + ki_ * x.integral;
+}
+
+inline RateLoopState RateLoop::derivative(const Eigen::Vector3d& omega_cmd_B,
+                                          const Eigen::Vector3d& omega_B) {
+  return {omega_cmd_B - omega_B};
+}
+
+inline RateLoopState RateLoop::add(const RateLoopState& x, const RateLoopState& dx, double h) {
+  return {x.integral + h * dx.integral};
+}
+
 }  // namespace qpath::sim

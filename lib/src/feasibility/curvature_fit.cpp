@@ -270,7 +270,7 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   // thrust, where the margin has no slope to follow.)
   double x = b;
   ceres::Problem problem;
-  problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MarginResidual, ceres::CENTRAL, 1, 1>(
+  problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MarginResidual, ceres::FORWARD, 1, 1>(
                                new MarginResidual{&margin, required}),
                            nullptr, &x);
   problem.SetParameterLowerBound(&x, 0, a);
@@ -316,14 +316,17 @@ bool is_closed(const Script& script, const Path& original) {
 }
 
 // Closes the fitted path again when the script's own path was closed and records the fitted
-// path's end pose; `path` is the fitted path, and the closed one afterwards.
-void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& report, Path& path) {
+// path's end pose; `path` is the fitted path (its checkpoints given), and the closed one
+// afterwards.
+void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& report, Path& path,
+                 const PathCheckpoints& checkpoints) {
   if (was_closed) {
     std::vector<int> fitted;
     for (const CommandFit& f : report.commands) {
       if (f.kmax_fitted) fitted.push_back(f.command);
     }
-    report.closure = close_path(report.script, fitted, generate, &path);
+    const GeneratedPath fitted_path{path, checkpoints};
+    report.closure = close_path(report.script, fitted, generate, &path, &fitted_path);
     report.closure_kept = report.closure.closed;
   }
   const Eigen::Vector3d T = path.samples.back().T();
@@ -475,7 +478,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     if (!fixable) break;
   }
   generate.checkpoints = nullptr;
-  keep_closed(was_closed, generate, report, path);
+  keep_closed(was_closed, generate, report, path, checkpoints);
   check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
   report.feasible = check.feasible;
   report.worst_margin = check.worst_margin;

@@ -40,7 +40,8 @@ double closure_tolerance_m(double length_m) {
 }
 
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options, Path* closed) {
+                             const GenerateOptions& options, Path* closed,
+                             const GeneratedPath* start) {
   std::vector<Unknown> unknowns;
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     if (const auto* s = std::get_if<Straight>(&script.commands[i].kind)) {
@@ -61,7 +62,13 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
   recorded.checkpoints = &checkpoints;
   GenerateOptions probing = options;
   probing.checkpoints = nullptr;
-  Path path = generate_path(script, recorded);
+  Path path;
+  if (start) {
+    path = start->path;
+    checkpoints = start->checkpoints;
+  } else {
+    path = generate_path(script, recorded);
+  }
   ClosureAdjustment result;
   const double tolerance = closure_tolerance_m(path.length_m());
   Eigen::Vector3d r = closure_residual(path);

@@ -12,6 +12,12 @@
 
 namespace qpath {
 
+//! A script's path as generate_path gives it, with the checkpoints it recorded.
+struct GeneratedPath {
+  const Path& path;
+  const PathCheckpoints& checkpoints;
+};
+
 //! What close_path changed.
 struct ClosureAdjustment {
   double error_before_m = 0.0;       //!< |r(L) - r(0)| before [m]
@@ -30,8 +36,10 @@ double closure_tolerance_m(double length_m);
 //! given commands (100 and 30 times costlier than a straight's length), the Jacobian by finite
 //! differences of the generated path (each probe generated from the command it changes on).
 //! Straights stay at least 1 % of their length. With `closed`, hands back the script's path as
-//! it ends (what generate_path(script, options) gives).
+//! it ends (what generate_path(script, options) gives); with `start`, begins from the script's
+//! path as given instead of generating it.
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options = {}, Path* closed = nullptr);
+                             const GenerateOptions& options = {}, Path* closed = nullptr,
+                             const GeneratedPath* start = nullptr);
 
 }  // namespace qpath

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
+
+#include "qpath/path/command_geometry.hpp"
+#include "qpath/path/frame_integration.hpp"
 
 namespace qpath {
 
@@ -31,6 +35,31 @@ double& value_of(Script& script, const Unknown& u) {
 
 Eigen::Vector3d closure_residual(const Path& path) {
   return path.samples.back().r_N - path.samples.front().r_N;
+}
+
+// Below this remaining rotation [rad] a straight's end is settled: what follows it has the shape
+// it would have after a longer straight, to rounding.
+constexpr double kSettledRotation = 1e-15;
+
+// The direction of straight `command` where it ends, if the curvature filter has settled there:
+// then a longer straight moves the rest of the path rigidly along it, and d r(L) / d length is
+// that direction exactly. None for the last command (no checkpoint after it).
+std::optional<Eigen::Vector3d> settled_end_direction(const Script& script,
+                                                     const PathCheckpoints& checkpoints,
+                                                     int command) {
+  const auto next = static_cast<std::size_t>(command) + 1;
+  if (next >= checkpoints.at_command.size()) return std::nullopt;
+  const GeneratorState& end = checkpoints.at_command[next].state;
+  const double omega =
+      settings_for(script.commands[static_cast<std::size_t>(command)], script.defaults).omega_n_1pm;
+  double rotation =
+      std::abs(end.filter.active.k) / omega + std::abs(end.filter.active.dk) / (omega * omega);
+  for (const Transient& t : end.filter.inherited) {
+    rotation +=
+        std::abs(t.x.k) / t.omega_n_1pm + std::abs(t.x.dk) / (t.omega_n_1pm * t.omega_n_1pm);
+  }
+  if (!(rotation < kSettledRotation)) return std::nullopt;
+  return end.q_NF * Eigen::Vector3d::UnitX();
 }
 
 }  // namespace
@@ -80,6 +109,12 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
     Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian(3, n);
     for (Eigen::Index j = 0; j < n; ++j) {
       const Unknown& u = unknowns[static_cast<std::size_t>(j)];
+      if (u.kind == Unknown::kLength) {
+        if (const auto T = settled_end_direction(script, checkpoints, u.command)) {
+          jacobian.col(j) = *T * (u.original / u.weight);
+          continue;
+        }
+      }
       Script probe = script;
       constexpr double kStep = 1e-7;
       value_of(probe, u) += kStep * u.original / u.weight;

@@ -50,15 +50,16 @@ void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
   c.r_N = sum;
 }
 
-PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega,
-                       int command) {
+// The sample at the cursor, written into `sample` (in place: a sample built on the stack and
+// copied stalled on its partly written halves).
+void make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega, int command,
+                 PathSample& sample) {
   // Usually the active filter alone (no transient of another omega_n still running).
   const bool alone = c.filter.inherited.empty();
   const Complex ddk = alone ? curvature_second_derivative(c.filter.active, kd.at(s_m), omega)
                             : c.filter.ddk(kd.at(s_m), omega);
   const Complex k = alone ? c.filter.active.k : c.filter.k();
   const Complex dk = alone ? c.filter.active.dk : c.filter.dk();
-  PathSample sample;
   sample.l_m = c.l_m;
   sample.r_N = c.r_N;
   sample.q_NF = c.q_NF;
@@ -69,7 +70,6 @@ PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, 
   sample.ddk1 = ddk.real();
   sample.ddk2 = ddk.imag();
   sample.command = command;
-  return sample;
 }
 
 // Where the integrator's samples go: into the path's vector, and with a sink, out to it in
@@ -79,8 +79,10 @@ class SampleOutput {
   explicit SampleOutput(std::vector<PathSample>& samples, const SampleChunkSink* sink = nullptr,
                         std::size_t chunk = 0)
       : samples_(samples), sink_(sink), chunk_(chunk) {}
-  void push_back(const PathSample& sample) {
-    samples_.push_back(sample);
+  //! Appends the sample make(sample) writes.
+  template <class Make>
+  void append(const Make& make) {
+    make(samples_.emplace_back());
     if (sink_ && samples_.size() >= chunk_) flush();
   }
   bool empty() const { return samples_.empty() && !handed_out_; }
@@ -132,7 +134,7 @@ class Integrator {
       if (at_end) break;
       const bool on_grid = static_cast<double>(grid_index_) * step_ <= cursor_.l_m + 1e-9 * step_;
       if (on_grid) {
-        out_.push_back(make_sample(cursor_, segment.kd, s, omega, command));
+        out_.append([&](PathSample& p) { make_sample(cursor_, segment.kd, s, omega, command, p); });
         ++grid_index_;
       }
       const double grid_l = static_cast<double>(grid_index_) * step_;
@@ -167,7 +169,9 @@ class Integrator {
   // Records the final sample at the very end of the path.
   void finish() {
     if (out_.empty() || out_.back().l_m < cursor_.l_m - 1e-9 * step_) {
-      out_.push_back(make_sample(cursor_, last_.kd, last_.s, last_.omega, last_.command));
+      out_.append([&](PathSample& p) {
+        make_sample(cursor_, last_.kd, last_.s, last_.omega, last_.command, p);
+      });
     }
   }
 

@@ -467,7 +467,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         generate.checkpoints = &checkpoints;
       }
     }
-    check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
+    check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, false});
     if (check.feasible || change < 1e-9) break;
     // Only unfitted commands fall short: another pass cannot help.
     bool fixable = false;

@@ -147,12 +147,20 @@ double full_margin(const std::vector<SampleGeometry>& geometry, SampleRange r, d
   return worst_margin_at_speed(geometry, r.begin, r.end, V, vehicle).margin;
 }
 
-// Whether every sample of indices keeps the margin at speed V (stops at the first that does
-// not: the scan's speeds above v_max are decided by the first few samples).
+// Whether every sample of indices keeps the margin at speed V. Stops at the first that does not,
+// trying first the one that did not at the last call (`suspect`, a position in indices, updated):
+// the scan's speeds above v_max are then decided by one sample each.
 bool all_keep(const std::vector<SampleGeometry>& geometry, const std::vector<std::size_t>& indices,
-              double V, const Vehicle& vehicle, double margin) {
-  for (const std::size_t i : indices) {
-    if (constant_speed_margin(geometry[i], V, vehicle) < margin) return false;
+              double V, const Vehicle& vehicle, double margin, std::size_t& suspect) {
+  const auto keeps = [&](std::size_t k) {
+    return constant_speed_margin(geometry[indices[k]], V, vehicle) >= margin;
+  };
+  if (suspect < indices.size() && !keeps(suspect)) return false;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (k != suspect && !keeps(k)) {
+      suspect = k;
+      return false;
+    }
   }
   return true;
 }
@@ -340,8 +348,10 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
     for (std::size_t i = r.begin; i < r.end; i += stride) thin.push_back(i);
     if (r.end > r.begin && thin.back() != r.end - 1) thin.push_back(r.end - 1);
     feasible_at[c].resize(scan_points + 1);
+    std::size_t suspect = 0;
     for (int j = 0; j <= scan_points; ++j) {
-      feasible_at[c][j] = thin.empty() || all_keep(geometry, thin, j * h, vehicle, options.margin);
+      feasible_at[c][j] =
+          thin.empty() || all_keep(geometry, thin, j * h, vehicle, options.margin, suspect);
       if (j > 0 && feasible_at[c][j] != feasible_at[c][j - 1]) {
         crossings.push_back({c,
                              (j - 1) * h,

@@ -57,10 +57,13 @@ void PathCsvWriter::write(std::span<const PathSample> samples) {
   char* p = begin + used_;
   for (const PathSample& s : samples) {
     const std::array<double, kPathColumnCount> row = path_row(s);
-    for (std::size_t c = 0; c < kPathColumnCount; ++c) {
+    for (std::size_t c = 0; c + 1 < kPathColumnCount; ++c) {
       p = fmt::format_to(p, FMT_COMPILE("{}"), row[c]);
-      *p++ = c + 1 < kPathColumnCount ? ',' : '\n';
+      *p++ = ',';
     }
+    // The command last, as the integer it is (the same text as the double's).
+    p = fmt::format_to(p, FMT_COMPILE("{}"), s.command);
+    *p++ = '\n';
     if (static_cast<std::size_t>(p - begin) > kCsvBuffer - kLongestRow) {
       out_.write({begin, static_cast<std::size_t>(p - begin)});
       p = begin;

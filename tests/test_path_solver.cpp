@@ -350,7 +350,9 @@ TEST_CASE("pathc: solves free values, writes --solved, exit 1 out of reach and 2
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("generate_path_from: the path from a command on equals the whole path, byte for byte") {
+TEST_CASE(
+    "generate_path_from: the path from a command on equals the whole path, byte for byte; its "
+    "end alone too") {
   // The solver's probes change one free value and generate from its command on; seeded random
   // values across the gate course's ranges, each command in turn, two steps (the search's and
   // the exact one), with and without inherited filter transients (omega_n differs by command).
@@ -399,6 +401,10 @@ TEST_CASE("generate_path_from: the path from a command on equals the whole path,
               whole_checkpoints.at_command.back().grid_index);
         // The change shows: the path differs from the base after the command's start.
         CHECK(whole.samples.back().r_N != base.samples.back().r_N);
+        // The end alone, streamed from the checkpoint, is the whole path's last sample.
+        const qpath::PathSample end =
+            qpath::generate_path_end_from(changed, options, base, base_checkpoints, c);
+        CHECK(qpath::path_row(end) == qpath::path_row(whole.samples.back()));
         ++compared;
       }
     }

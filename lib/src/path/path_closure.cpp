@@ -118,9 +118,9 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
       Script probe = script;
       constexpr double kStep = 1e-7;
       value_of(probe, u) += kStep * u.original / u.weight;
-      const Path probed = generate_path_from(probe, probing, path, checkpoints,
-                                             static_cast<std::size_t>(u.command));
-      jacobian.col(j) = (closure_residual(probed) - r) / kStep;
+      const PathSample end = generate_path_end_from(probe, probing, path, checkpoints,
+                                                    static_cast<std::size_t>(u.command));
+      jacobian.col(j) = ((end.r_N - path.samples.front().r_N) - r) / kStep;
     }
     const Eigen::VectorXd step = jacobian.completeOrthogonalDecomposition().solve(-r);
     Script next = script;

@@ -358,4 +358,30 @@ Path generate_path_from(const Script& script, const GenerateOptions& options, co
   return path;
 }
 
+PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,
+                                  const Path& base, const PathCheckpoints& base_checkpoints,
+                                  std::size_t from) {
+  GenerateOptions unrecorded = options;
+  unrecorded.checkpoints = nullptr;
+  constexpr std::size_t kChunk = 1024;  // samples held at a time
+  const SampleChunkSink ignore = [](std::span<const PathSample>) {};
+  Path path;  // the commands, and one chunk of samples at a time
+  path.step_m = path_step_m(script, options);
+  path.samples.reserve(kChunk);
+  SampleOutput out(path.samples, &ignore, kChunk);
+  if (from == 0 || from >= script.commands.size() || from >= base_checkpoints.at_command.size() ||
+      from >= base.commands.size()) {
+    generate_from_start(script, unrecorded, path, out);
+  } else {
+    const PathCheckpoints::At& at = base_checkpoints.at_command[from];
+    path.commands.assign(base.commands.begin(),
+                         base.commands.begin() + static_cast<std::ptrdiff_t>(from));
+    Integrator integrator(at.state, at.grid_index, path.step_m, out);
+    continue_path(script, unrecorded, from, integrator, path);
+  }
+  out.flush();
+  if (out.empty()) return generate_path(script, unrecorded).samples.back();
+  return out.back();
+}
+
 }  // namespace qpath

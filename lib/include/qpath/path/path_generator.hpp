@@ -79,4 +79,10 @@ std::vector<CommandSpan> generate_path_streamed(const Script& script,
 Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
                         const PathCheckpoints& base_checkpoints, std::size_t from);
 
+//! The last sample of generate_path_from(script, options, base, base_checkpoints, from), without
+//! holding the path (streamed; records no checkpoints). For solvers that need the end only.
+PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,
+                                  const Path& base, const PathCheckpoints& base_checkpoints,
+                                  std::size_t from);
+
 }  // namespace qpath

@@ -353,17 +353,12 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
       feasible_at[c][j] =
           thin.empty() || all_keep(geometry, thin, j * h, vehicle, options.margin, suspect);
       if (j > 0 && feasible_at[c][j] != feasible_at[c][j - 1]) {
-        crossings.push_back({c,
-                             (j - 1) * h,
-                             j * h,
-                             feasible_at[c][j],
-                             0.0,
-                             (j - 1) * h,
-                             j * h,
-                             {},
-                             INFINITY,
-                             {},
-                             {}});
+        Crossing x;
+        x.command = c;
+        x.lo = x.scan_lo = (j - 1) * h;
+        x.hi = x.scan_hi = j * h;
+        x.rising = feasible_at[c][j];
+        crossings.push_back(std::move(x));
       }
     }
   }

@@ -25,6 +25,19 @@ double lower_margin(double value, double bound) {
   return bound > 0.0 ? value / bound - 1.0 : INFINITY;
 }
 
+// What a specific thrust t and its rate t_dot ask of the vehicle (eq 13, 14).
+struct ThrustAndRates {
+  double delta_T;          // |t| / |a_z| [-]
+  double tilt_rate_radps;  // |t x t_dot| / |t|^2 = sqrt(p^2 + q^2) [rad/s]
+  double thrust_rate_1ps;  // t . t_dot / (|t| |a_z|) = d delta_T / dt [1/s]
+};
+
+ThrustAndRates thrust_and_rates(const Vector3d& t, const Vector3d& t_dot, const Vehicle& v) {
+  const double t_norm = std::max(t.norm(), kThrustFloor);
+  const double az = std::abs(v.a_z_mps2);
+  return {t.norm() / az, t.cross(t_dot).norm() / (t_norm * t_norm), t.dot(t_dot) / (t_norm * az)};
+}
+
 }  // namespace
 
 std::string limit_name(Limit limit) {
@@ -88,16 +101,15 @@ Requirement requirement_at(const SampleGeometry& g, const Progression& p, const 
   // eq 12, 13, 15: specific thrust t = a - g + c_d v and its rate t_dot = j + c_d a.
   const Vector3d t = a - gravity + v.c_d_1ps * V * g.T_N;
   const Vector3d t_dot = j + v.c_d_1ps * a;
-  const double t_norm = std::max(t.norm(), kThrustFloor);
-  const double az = std::abs(v.a_z_mps2);
+  const ThrustAndRates x = thrust_and_rates(t, t_dot, v);
   Requirement r;
   r.l_m = g.l_m;
   r.command = g.command;
   r.speed_mps = V;
   r.accel_mps2 = A;
-  r.delta_T = t.norm() / az;
-  r.tilt_rate_radps = t.cross(t_dot).norm() / (t_norm * t_norm);  // eq 14: sqrt(p^2 + q^2)
-  r.thrust_rate_1ps = t.dot(t_dot) / (t_norm * az);               // eq 14: d delta_T / dt
+  r.delta_T = x.delta_T;
+  r.tilt_rate_radps = x.tilt_rate_radps;
+  r.thrust_rate_1ps = x.thrust_rate_1ps;
   r.margins = margins_of(r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps, v);
   return r;
 }
@@ -109,10 +121,8 @@ double constant_speed_margin(const SampleGeometry& g, double V, const Vehicle& v
   const Vector3d a = V * V * g.kappa_N;
   const Vector3d t = a - gravity + v.c_d_1ps * V * g.T_N;
   const Vector3d t_dot = V * V * V * g.eta_N + v.c_d_1ps * a;
-  const double t_norm = std::max(t.norm(), kThrustFloor);
-  const double az = std::abs(v.a_z_mps2);
-  const Margins m = margins_of(t.norm() / az, t.cross(t_dot).norm() / (t_norm * t_norm),
-                               t.dot(t_dot) / (t_norm * az), v);
+  const ThrustAndRates x = thrust_and_rates(t, t_dot, v);
+  const Margins m = margins_of(x.delta_T, x.tilt_rate_radps, x.thrust_rate_1ps, v);
   return *std::min_element(m.begin(), m.end());
 }
 

@@ -334,12 +334,21 @@ std::vector<CommandSpan> generate_path_streamed(const Script& script,
   return path.commands;
 }
 
+namespace {
+
+// Whether a script's path can be generated from command `from` on, from a base path and its
+// checkpoints (else it is generated from the start).
+bool resumes(const Script& script, const Path& base, const PathCheckpoints& base_checkpoints,
+             std::size_t from) {
+  return from > 0 && from < script.commands.size() && from < base_checkpoints.at_command.size() &&
+         from < base.commands.size();
+}
+
+}  // namespace
+
 Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
                         const PathCheckpoints& base_checkpoints, std::size_t from) {
-  if (from == 0 || from >= script.commands.size() || from >= base_checkpoints.at_command.size() ||
-      from >= base.commands.size()) {
-    return generate_path(script, options);
-  }
+  if (!resumes(script, base, base_checkpoints, from)) return generate_path(script, options);
   const double step_m = path_step_m(script, options);
   Path path = empty_path(script, step_m, options);
   const PathCheckpoints::At& at = base_checkpoints.at_command[from];
@@ -369,8 +378,7 @@ PathSample generate_path_end_from(const Script& script, const GenerateOptions& o
   path.step_m = path_step_m(script, options);
   path.samples.reserve(kChunk);
   SampleOutput out(path.samples, &ignore, kChunk);
-  if (from == 0 || from >= script.commands.size() || from >= base_checkpoints.at_command.size() ||
-      from >= base.commands.size()) {
+  if (!resumes(script, base, base_checkpoints, from)) {
     generate_from_start(script, unrecorded, path, out);
   } else {
     const PathCheckpoints::At& at = base_checkpoints.at_command[from];
@@ -380,8 +388,7 @@ PathSample generate_path_end_from(const Script& script, const GenerateOptions& o
     continue_path(script, unrecorded, from, integrator, path);
   }
   out.flush();
-  if (out.empty()) return generate_path(script, unrecorded).samples.back();
-  return out.back();
+  return out.back();  // (the integrator's finish() records a final sample)
 }
 
 }  // namespace qpath

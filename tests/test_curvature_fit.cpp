@@ -79,9 +79,11 @@ TEST_CASE("fit_curvature: race track, hummingbird at 8 m/s, omega_n given", "[fi
       std::sqrt(std::pow(0.9 * 22.0, 2) - std::pow(2.0 * V, 2) - std::pow(v.gravity_mps2, 2)) /
       (V * V);
   CHECK(r.commands[1].kmax_1pm == Approx(k_closed).epsilon(2e-3));
-  // The straights are not fitted.
+  // The straights are not fitted (keeping the path closed may move their lengths by rounding
+  // errors of the turns' fitted values: the closure tolerance is 1e-10 m).
   CHECK_FALSE(r.commands[0].kmax_fitted);
-  CHECK(std::get<qpath::Straight>(r.script.commands[0].kind).length_m == 30.0);
+  CHECK(std::get<qpath::Straight>(r.script.commands[0].kind).length_m ==
+        Approx(30.0).margin(1e-8));
 }
 
 TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin, omega_n fitted",

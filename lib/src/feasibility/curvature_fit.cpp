@@ -25,6 +25,8 @@ constexpr std::size_t kTrialChunk = 2048;
 constexpr double kSettledSlack = 1e-4;
 // The fit aims this much (absolute, in margin) above the required margin.
 constexpr double kTargetSlack = 1e-5;
+// Margins this close count as equal when the report names where a command binds.
+constexpr double kTie = 1e-12;
 
 // The curvature filter has (nearly) settled to zero at the start of command i of a path.
 bool settled_at(const Path& path, std::size_t i) {
@@ -205,14 +207,42 @@ class RememberedMargin {
   mutable std::size_t next_ = 0;
 };
 
-// Residual of a 1-D fit: margin(x) - required margin.
-struct MarginResidual {
-  const RememberedMargin* margin;
-  double required;
-  bool operator()(const double* x, double* residual) const {
-    residual[0] = (*margin)(x[0]) - required;
-    return std::isfinite(residual[0]);
+// Residual of a 1-D fit, margin(x) - required margin. Its derivative is the secant through the
+// point evaluated before x, and at the start a forward difference: each later Ceres step costs
+// one margin (one path), where a difference quotient costs two. Secant steps converge with
+// order 1.6 per margin, Newton's with 2 per two. (The secant starts from the solve's start, not
+// across the bracket: the bracket's feasible end may sit on another limit's plateau.)
+class SecantMarginResidual : public ceres::SizedCostFunction<1, 1> {
+ public:
+  SecantMarginResidual(const RememberedMargin& margin, double required)
+      : margin_(margin), required_(required) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double x = parameters[0][0];
+    const double f = margin_(x) - required_;
+    if (!(x == last_.x)) before_ = last_, last_ = {x, f};
+    residuals[0] = f;
+    if (jacobians && jacobians[0]) {
+      Point other = before_;
+      // The secant only between points on one side of the root, that is on the side of one
+      // binding limit: across the root, a step may have landed on another limit's plateau,
+      // where a secant from the far side promises a root that is not there.
+      if (!std::isfinite(other.x) || (f < 0.0) != (other.f < 0.0)) {
+        const double h = 1e-6 * (x == 0.0 ? 1.0 : std::abs(x));  // Ceres' forward difference
+        other = {x + h, margin_(x + h) - required_};
+      }
+      jacobians[0][0] = (f - other.f) / (x - other.x);
+    }
+    return std::isfinite(f);
   }
+
+ private:
+  struct Point {
+    double x = NAN, f = NAN;
+  };
+  const RememberedMargin& margin_;
+  double required_;
+  mutable Point last_, before_;
 };
 
 // "kmax" for "command 3 (turn) kmax_1pm (settled)".
@@ -270,9 +300,7 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   // thrust, where the margin has no slope to follow.)
   double x = b;
   ceres::Problem problem;
-  problem.AddResidualBlock(new ceres::NumericDiffCostFunction<MarginResidual, ceres::FORWARD, 1, 1>(
-                               new MarginResidual{&margin, required}),
-                           nullptr, &x);
+  problem.AddResidualBlock(new SecantMarginResidual(margin, required), nullptr, &x);
   problem.SetParameterLowerBound(&x, 0, a);
   problem.SetParameterUpperBound(&x, 0, b);
   ceres::Solver::Options options;
@@ -280,7 +308,7 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   options.max_num_iterations = max_iterations;
   options.function_tolerance = 1e-14;
   options.parameter_tolerance = 1e-12;
-  options.gradient_tolerance = 1e-30;
+  options.gradient_tolerance = 1e-14;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
@@ -482,10 +510,18 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
   report.feasible = check.feasible;
   report.worst_margin = check.worst_margin;
+  // Each command's smallest margin, and where it binds: the first sample within kTie of it, so
+  // that a settled turn's plateau reports where it starts, not a rounding error's pick.
   for (const Requirement& r : check.samples) {
     CommandFit& f = report.commands[static_cast<std::size_t>(r.command)];
-    if (r.worst_margin() < f.worst_margin) {
-      f.worst_margin = r.worst_margin();
+    f.worst_margin = std::min(f.worst_margin, r.worst_margin());
+  }
+  std::vector<bool> placed(report.commands.size(), false);
+  for (const Requirement& r : check.samples) {
+    const auto i = static_cast<std::size_t>(r.command);
+    CommandFit& f = report.commands[i];
+    if (!placed[i] && r.worst_margin() <= f.worst_margin + kTie) {
+      placed[i] = true;
       f.binding = r.worst_limit();
       f.binding_l_m = r.l_m;
     }

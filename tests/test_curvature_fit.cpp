@@ -82,8 +82,7 @@ TEST_CASE("fit_curvature: race track, hummingbird at 8 m/s, omega_n given", "[fi
   // The straights are not fitted (keeping the path closed may move their lengths by rounding
   // errors of the turns' fitted values: the closure tolerance is 1e-10 m).
   CHECK_FALSE(r.commands[0].kmax_fitted);
-  CHECK(std::get<qpath::Straight>(r.script.commands[0].kind).length_m ==
-        Approx(30.0).margin(1e-8));
+  CHECK(std::get<qpath::Straight>(r.script.commands[0].kind).length_m == Approx(30.0).margin(1e-8));
 }
 
 TEST_CASE("fit_curvature: fitted path at the target speed keeps the margin, omega_n fitted",
@@ -135,6 +134,58 @@ TEST_CASE("fit_curvature: Ceres finds omega_n past the settled thrust's plateau"
   CHECK(r.solver.fallbacks == 0);
   CHECK(r.worst_margin >= 0.0);
   CHECK(r.worst_margin < 1e-4);
+}
+
+TEST_CASE("fit_curvature: a Newton step onto the plateau beyond the root needs no bisection",
+          "[fit]") {
+  // The figure eight at 8 m/s for the racer, no margin: omega_n's first Newton step from the
+  // bracket's infeasible end lands on the settled thrust's plateau, 8e-5 above the required
+  // margin. A secant from there, through the infeasible start, promises a root just beside it
+  // that is not there; Ceres shrank its steps towards it and bisection did the work. Across the
+  // root the derivative is a forward difference.
+  const qpath::Script script = script_file("paths/figure_eight.yaml");
+  const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");
+  qpath::FitOptions o;
+  o.speed_mps = 8.0;
+  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  INFO(qpath::format_fit_report(r) << r.solver.brief_report);
+  CHECK(r.solver.fallbacks == 0);
+  CHECK(r.solver.usable);
+}
+
+TEST_CASE("fit_curvature: a command binds where its smallest margin is first reached", "[fit]") {
+  // Where the margin is flat to rounding (a settled straight or turn), the report names the
+  // plateau's start: the first sample within 1e-12 of the command's smallest margin, not a
+  // rounding error's pick (the circle's used to be l = 14 m of a plateau from 0).
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  // The race track's first straight and the circle's turn start settled: plateaus from l = 0.
+  for (const std::string file : {"paths/race_track.yaml", "paths/circle.yaml"}) {
+    qpath::FitOptions o;
+    o.speed_mps = 8.0;
+    const qpath::FitReport r = qpath::fit_curvature(script_file(file), v, o);
+    INFO(qpath::format_fit_report(r));
+    const qpath::Path path = qpath::generate_path(r.script);
+    const qpath::CheckReport check = qpath::check_constant_speed(path, v, o.speed_mps, {0.0, true});
+    for (const qpath::CommandFit& f : r.commands) {
+      double smallest = INFINITY, first_l = NAN, last_l = NAN;
+      for (const qpath::Requirement& q : check.samples) {
+        if (q.command == f.command) smallest = std::min(smallest, q.worst_margin());
+      }
+      for (const qpath::Requirement& q : check.samples) {
+        if (q.command != f.command || q.worst_margin() > smallest + 1e-12) continue;
+        if (std::isnan(first_l)) first_l = q.l_m;
+        last_l = q.l_m;
+      }
+      INFO(file << " command " << f.command << ": within 1e-12 from " << first_l << " to " << last_l
+                << " m");
+      CHECK(f.worst_margin == Approx(smallest).margin(1e-9));
+      CHECK(f.binding_l_m == Approx(first_l).margin(1e-9));
+      if (f.command == 0) {
+        CHECK(first_l == 0.0);
+        CHECK(last_l - first_l > 10.0);
+      }
+    }
+  }
 }
 
 TEST_CASE("fit_curvature: commands that start between samples keep the margin (seeded)", "[fit]") {

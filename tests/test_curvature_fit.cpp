@@ -24,6 +24,13 @@ qpath::Vehicle vehicle_file(const std::string& relative) {
 }
 
 // Smallest margin of the whole path with command i's kmax (and omega_n) set.
+// The fit of a script file for a vehicle file at a speed, with no margin.
+qpath::FitReport fit_file(const std::string& script, const std::string& vehicle, double speed) {
+  qpath::FitOptions o;
+  o.speed_mps = speed;
+  return qpath::fit_curvature(script_file(script), vehicle_file(vehicle), o);
+}
+
 double path_margin(qpath::Script s, std::size_t i, double kmax, double omega,
                    const qpath::Vehicle& v, double speed) {
   s.commands[i].overrides.kmax_1pm = kmax;
@@ -123,11 +130,8 @@ TEST_CASE("fit_curvature: Ceres finds omega_n past the settled thrust's plateau"
   // sits just inside its limit for every omega_n up to where the tilt rate takes over, so the
   // margin is flat on the feasible side of omega_n's bracket. Started there, Ceres found no slope
   // and every solve fell back to bisection (36 paths each); from the infeasible end it converges.
-  const qpath::Script script = script_file("paths/race_track.yaml");
-  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
-  qpath::FitOptions o;
-  o.speed_mps = 8.0;
-  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  const qpath::FitReport r =
+      fit_file("paths/race_track.yaml", "share/vehicles/hummingbird.yaml", 8.0);
   INFO(qpath::format_fit_report(r) << r.solver.brief_report);
   CHECK(r.feasible);
   CHECK(r.commands[1].omega_fitted);
@@ -143,11 +147,7 @@ TEST_CASE("fit_curvature: a Newton step onto the plateau beyond the root needs n
   // margin. A secant from there, through the infeasible start, promises a root just beside it
   // that is not there; Ceres shrank its steps towards it and bisection did the work. Across the
   // root the derivative is a forward difference.
-  const qpath::Script script = script_file("paths/figure_eight.yaml");
-  const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");
-  qpath::FitOptions o;
-  o.speed_mps = 8.0;
-  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  const qpath::FitReport r = fit_file("paths/figure_eight.yaml", "share/vehicles/racer.yaml", 8.0);
   INFO(qpath::format_fit_report(r) << r.solver.brief_report);
   CHECK(r.solver.fallbacks == 0);
   CHECK(r.solver.usable);
@@ -160,12 +160,10 @@ TEST_CASE("fit_curvature: a command binds where its smallest margin is first rea
   const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
   // The race track's first straight and the circle's turn start settled: plateaus from l = 0.
   for (const std::string file : {"paths/race_track.yaml", "paths/circle.yaml"}) {
-    qpath::FitOptions o;
-    o.speed_mps = 8.0;
-    const qpath::FitReport r = qpath::fit_curvature(script_file(file), v, o);
+    const qpath::FitReport r = fit_file(file, "share/vehicles/hummingbird.yaml", 8.0);
     INFO(qpath::format_fit_report(r));
     const qpath::Path path = qpath::generate_path(r.script);
-    const qpath::CheckReport check = qpath::check_constant_speed(path, v, o.speed_mps, {0.0, true});
+    const qpath::CheckReport check = qpath::check_constant_speed(path, v, 8.0, {0.0, true});
     for (const qpath::CommandFit& f : r.commands) {
       double smallest = INFINITY, first_l = NAN, last_l = NAN;
       for (const qpath::Requirement& q : check.samples) {

@@ -132,14 +132,15 @@ struct ContinuousDerivative {
   RateLoopState rate;
 };
 
-ContinuousDerivative operator+(const ContinuousDerivative& a, const ContinuousDerivative& b) {
+inline ContinuousDerivative operator+(const ContinuousDerivative& a,
+                                      const ContinuousDerivative& b) {
   return {
       {a.plant.r_dot + b.plant.r_dot, a.plant.v_dot + b.plant.v_dot, a.plant.q_dot + b.plant.q_dot,
        a.plant.omega_dot + b.plant.omega_dot, a.plant.delta_T_dot + b.plant.delta_T_dot},
       {a.rate.integral + b.rate.integral}};
 }
 
-ContinuousDerivative operator*(double c, const ContinuousDerivative& a) {
+inline ContinuousDerivative operator*(double c, const ContinuousDerivative& a) {
   return {{c * a.plant.r_dot, c * a.plant.v_dot, c * a.plant.q_dot, c * a.plant.omega_dot,
            c * a.plant.delta_T_dot},
           {c * a.rate.integral}};

@@ -77,12 +77,21 @@ inline Eigen::Vector3d Plant::acceleration(const PlantState& x,
   return thrust_N - c_d_ * (x.v_N - wind_N) + Eigen::Vector3d(0.0, 0.0, g_);
 }
 
+//! q o (0, w) for a pure quaternion (0, w): Eigen's SSE quaternion product, operation for
+//! operation (the same bits, zero terms included). Built by Eigen, the (w_z, 0) half of (0, w)
+//! went through the stack and stalled the load that read it back.
+inline Eigen::Vector4d times_pure(const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
+  const double ax = q.x(), ay = q.y(), az = q.z(), aw = q.w();
+  const double bx = w.x(), by = w.y(), bz = w.z(), bw = 0.0;
+  return {(aw * bx + ay * bz) - (az * by - ax * bw), (aw * by + ay * bw) + (az * bx - ax * bz),
+          (aw * bz - ay * bx) + (az * bw + ax * by), (aw * bw - ay * by) - (az * bz + ax * bx)};
+}
+
 inline PlantDerivative Plant::derivative(const PlantState& x, const PlantInput& u) const {
   PlantDerivative d;
   d.r_dot = x.v_N;
   d.v_dot = acceleration(x, u.wind_N);
-  const Eigen::Quaterniond w(0.0, x.omega_B.x(), x.omega_B.y(), x.omega_B.z());
-  d.q_dot = 0.5 * (x.q_NB * w).coeffs();
+  d.q_dot = 0.5 * times_pure(x.q_NB, x.omega_B);  // dq/dt = 1/2 q o (0, omega)
   d.omega_dot = u.omega_dot_B;
   d.delta_T_dot = (clamp_thrust(u.delta_T_cmd) - x.delta_T) / tau_;
   return d;

@@ -32,7 +32,9 @@ struct ThrustAndRates {
   double thrust_rate_1ps;  // t . t_dot / (|t| |a_z|) = d delta_T / dt [1/s]
 };
 
-ThrustAndRates thrust_and_rates(const Vector3d& t, const Vector3d& t_dot, const Vehicle& v) {
+// (Inline: out of line, t and t_dot went through the stack and the loads that read them back
+// stalled; it is evaluated at every sample of every trial of the fit.)
+inline ThrustAndRates thrust_and_rates(const Vector3d& t, const Vector3d& t_dot, const Vehicle& v) {
   const double t_norm = std::max(t.norm(), kThrustFloor);
   const double az = std::abs(v.a_z_mps2);
   return {t.norm() / az, t.cross(t_dot).norm() / (t_norm * t_norm), t.dot(t_dot) / (t_norm * az)};

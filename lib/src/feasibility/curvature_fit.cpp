@@ -208,10 +208,10 @@ class RememberedMargin {
 };
 
 // Residual of a 1-D fit, margin(x) - required margin. Its derivative is the secant through the
-// point evaluated before x, and at the start a forward difference: each later Ceres step costs
-// one margin (one path), where a difference quotient costs two. Secant steps converge with
-// order 1.6 per margin, Newton's with 2 per two. (The secant starts from the solve's start, not
-// across the bracket: the bracket's feasible end may sit on another limit's plateau.)
+// point evaluated before x, and a forward difference at the start and across the root: a
+// secant step costs one margin (one path), where a difference quotient costs two. Secant steps
+// converge with order 1.6 per margin, Newton's with 2 per two. (Not the bracket's secant: the
+// bracket's feasible end may sit on another limit's plateau.)
 class SecantMarginResidual : public ceres::SizedCostFunction<1, 1> {
  public:
   SecantMarginResidual(const RememberedMargin& margin, double required)

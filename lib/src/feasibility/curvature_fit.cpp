@@ -212,14 +212,54 @@ class RememberedMargin {
 // secant step costs one margin (one path), where a difference quotient costs two. Secant steps
 // converge with order 1.6 per margin, Newton's with 2 per two. (Not the bracket's secant: the
 // bracket's feasible end may sit on another limit's plateau.)
+// A bracket [a, b] of the root with its residuals: fa = margin(a) - required >= 0 > fb.
+struct Bracket {
+  double a, fa, b, fb;
+  // Narrowed by a residual f at x inside it.
+  void narrow(double x, double f) {
+    if (!(a < x && x < b)) return;
+    if (f >= 0.0) {
+      a = x, fa = f;
+    } else {
+      b = x, fb = f;
+    }
+  }
+};
+
+// The root of residual in the bracket to 1e-12 (relative), its feasible end: the Illinois
+// method, regula falsi that halves the residual kept at an end that stayed twice. It keeps the
+// bracket as bisection does, and once both ends lie on the limit that crosses (the margin is
+// piecewise smooth) it converges superlinearly: on the race track at a 10 % margin from a
+// settled thrust's plateau in about 10 margins, where bisection took 35.
+double illinois_root(const std::function<double(double)>& residual, Bracket r) {
+  double fa = r.fa, fb = r.fb;  // the values the next point is drawn from
+  int kept = 0;                 // +1: a moved last, -1: b moved last
+  for (int i = 0; i < 60 && r.b - r.a > 1e-12 * r.b; ++i) {
+    double x = (r.a * fb - r.b * fa) / (fb - fa);
+    if (!(r.a < x && x < r.b)) x = 0.5 * (r.a + r.b);
+    const double f = residual(x);
+    if (f >= 0.0) {
+      r.a = x, fa = f;
+      if (kept == 1) fb *= 0.5;
+      kept = 1;
+    } else {
+      r.b = x, fb = f;
+      if (kept == -1) fa *= 0.5;
+      kept = -1;
+    }
+  }
+  return r.a;
+}
+
 class SecantMarginResidual : public ceres::SizedCostFunction<1, 1> {
  public:
-  SecantMarginResidual(const RememberedMargin& margin, double required)
-      : margin_(margin), required_(required) {}
+  //! bracket is narrowed by every margin the solve evaluates (for a fallback to start from).
+  SecantMarginResidual(const RememberedMargin& margin, double required, Bracket& bracket)
+      : margin_(margin), required_(required), bracket_(bracket) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const double x = parameters[0][0];
-    const double f = margin_(x) - required_;
+    const double f = residual(x);
     if (!(x == last_.x)) before_ = last_, last_ = {x, f};
     residuals[0] = f;
     if (jacobians && jacobians[0]) {
@@ -229,7 +269,7 @@ class SecantMarginResidual : public ceres::SizedCostFunction<1, 1> {
       // where a secant from the far side promises a root that is not there.
       if (!std::isfinite(other.x) || (f < 0.0) != (other.f < 0.0)) {
         const double h = 1e-6 * (x == 0.0 ? 1.0 : std::abs(x));  // Ceres' forward difference
-        other = {x + h, margin_(x + h) - required_};
+        other = {x + h, residual(x + h)};
       }
       jacobians[0][0] = (f - other.f) / (x - other.x);
     }
@@ -240,8 +280,14 @@ class SecantMarginResidual : public ceres::SizedCostFunction<1, 1> {
   struct Point {
     double x = NAN, f = NAN;
   };
+  double residual(double x) const {
+    const double f = margin_(x) - required_;
+    bracket_.narrow(x, f);
+    return f;
+  }
   const RememberedMargin& margin_;
   double required_;
+  Bracket& bracket_;
   mutable Point last_, before_;
 };
 
@@ -300,7 +346,8 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   // thrust, where the margin has no slope to follow.)
   double x = b;
   ceres::Problem problem;
-  problem.AddResidualBlock(new SecantMarginResidual(margin, required), nullptr, &x);
+  Bracket tightest{a, fa, b, fb};
+  problem.AddResidualBlock(new SecantMarginResidual(margin, required, tightest), nullptr, &x);
   problem.SetParameterLowerBound(&x, 0, a);
   problem.SetParameterUpperBound(&x, 0, b);
   ceres::Solver::Options options;
@@ -319,12 +366,9 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   solver.brief_report += fmt::format("{}: {}\n", what, summary.BriefReport());
   double fx = margin(x) - required;
   if (!summary.IsSolutionUsable() || !(std::abs(fx) < 1e-7)) {
-    ++solver.fallbacks;  // bisection on the bracket
-    for (int i = 0; i < 60 && b - a > 1e-12 * b; ++i) {
-      const double mid = 0.5 * (a + b);
-      (margin(mid) - required >= 0.0 ? a : b) = mid;
-    }
-    x = a;
+    ++solver.fallbacks;  // the Illinois method on the tightest bracket the solve found
+    a = tightest.a;
+    x = illinois_root([&](double v) { return margin(v) - required; }, tightest);
     fx = margin(x) - required;
   }
   // Step inside if the root sits a rounding error beyond the margin.

@@ -23,7 +23,6 @@ qpath::Vehicle vehicle_file(const std::string& relative) {
   return qpath::load_vehicle(std::string(QPATH_SOURCE_DIR) + "/" + relative);
 }
 
-// Smallest margin of the whole path with command i's kmax (and omega_n) set.
 // The fit of a script file for a vehicle file at a speed, with no margin.
 qpath::FitReport fit_file(const std::string& script, const std::string& vehicle, double speed) {
   qpath::FitOptions o;
@@ -31,6 +30,7 @@ qpath::FitReport fit_file(const std::string& script, const std::string& vehicle,
   return qpath::fit_curvature(script_file(script), vehicle_file(vehicle), o);
 }
 
+// Smallest margin of the whole path with command i's kmax (and omega_n) set.
 double path_margin(qpath::Script s, std::size_t i, double kmax, double omega,
                    const qpath::Vehicle& v, double speed) {
   s.commands[i].overrides.kmax_1pm = kmax;
@@ -151,6 +151,38 @@ TEST_CASE("fit_curvature: a Newton step onto the plateau beyond the root needs n
   INFO(qpath::format_fit_report(r) << r.solver.brief_report);
   CHECK(r.solver.fallbacks == 0);
   CHECK(r.solver.usable);
+}
+
+TEST_CASE("fit_curvature: a solve that stops on a plateau is finished at the largest root",
+          "[fit]") {
+  // Race track, hummingbird, 8 m/s, 10 % margin: the settled thrust's plateau sits 9e-6 above
+  // the fit's target (the margin plus 1e-5), and Ceres' first step for omega_n lands on it. The
+  // fallback (the Illinois method on the bracket) must still give the largest omega_n that keeps
+  // the target, as brute-force bisection over the turn's and the next straight's samples does.
+  qpath::Script script = script_file("paths/race_track.yaml");
+  script.closed = false;  // not closed again after the fit: the script keeps the fitted values
+  const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");
+  qpath::FitOptions o;
+  o.speed_mps = 8.0;
+  o.margin = 0.1;
+  const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+  INFO(qpath::format_fit_report(r) << r.solver.brief_report);
+  CHECK(r.feasible);
+  REQUIRE(r.solver.fallbacks >= 1);  // the case is here for its fallback
+  const qpath::CommandFit& turn = r.commands[1];
+  const auto margin_near_turn = [&](double omega) {
+    qpath::Script s = r.script;
+    s.commands[1].overrides.omega_n_1pm = omega;
+    const qpath::Path path = qpath::generate_path(s);
+    double worst = INFINITY;
+    for (const qpath::Requirement& q : qpath::check_constant_speed(path, v, 8.0, {}).samples) {
+      if (q.command == 1 || q.command == 2) worst = std::min(worst, q.worst_margin());
+    }
+    return worst;
+  };
+  const double brute = bisect_largest(margin_near_turn, 0.99 * turn.omega_n_1pm,
+                                      1.01 * turn.omega_n_1pm, o.margin + 1e-5);
+  CHECK(std::abs(turn.omega_n_1pm - brute) <= 1e-9 * brute);
 }
 
 TEST_CASE("fit_curvature: a command binds where its smallest margin is first reached", "[fit]") {

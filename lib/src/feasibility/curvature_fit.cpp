@@ -207,11 +207,6 @@ class RememberedMargin {
   mutable std::size_t next_ = 0;
 };
 
-// Residual of a 1-D fit, margin(x) - required margin. Its derivative is the secant through the
-// point evaluated before x, and a forward difference at the start and across the root: a
-// secant step costs one margin (one path), where a difference quotient costs two. Secant steps
-// converge with order 1.6 per margin, Newton's with 2 per two. (Not the bracket's secant: the
-// bracket's feasible end may sit on another limit's plateau.)
 // A bracket [a, b] of the root with its residuals: fa = margin(a) - required >= 0 > fb.
 struct Bracket {
   double a, fa, b, fb;
@@ -227,9 +222,9 @@ struct Bracket {
 };
 
 // The root of residual in the bracket to 1e-12 (relative), its feasible end: the Illinois
-// method, regula falsi that halves the residual kept at an end that stayed twice. It keeps the
-// bracket as bisection does, and once both ends lie on the limit that crosses (the margin is
-// piecewise smooth) it converges superlinearly: on the race track at a 10 % margin from a
+// method: regula falsi that halves the residual at an end the last two steps left in place. It
+// keeps the bracket as bisection does, and once both ends lie on the limit that crosses (the margin
+// is piecewise smooth) it converges superlinearly: on the race track at a 10 % margin from a
 // settled thrust's plateau in about 10 margins, where bisection took 35.
 double illinois_root(const std::function<double(double)>& residual, Bracket r) {
   double fa = r.fa, fb = r.fb;  // the values the next point is drawn from
@@ -251,6 +246,11 @@ double illinois_root(const std::function<double(double)>& residual, Bracket r) {
   return r.a;
 }
 
+// Residual of a 1-D fit, margin(x) - required margin. Its derivative is the secant through the
+// point evaluated before x, and a forward difference at the start and across the root: a
+// secant step costs one margin (one path), where a difference quotient costs two. Secant steps
+// converge with order 1.6 per margin, Newton's with 2 per two. (Not the bracket's secant: the
+// bracket's feasible end may sit on another limit's plateau.)
 class SecantMarginResidual : public ceres::SizedCostFunction<1, 1> {
  public:
   //! bracket is narrowed by every margin the solve evaluates (for a fallback to start from).

@@ -332,24 +332,20 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   }
   // Narrow the bracket to 5 % so that the solve starts where the binding limit is the one at
   // the root (the smallest margin is only piecewise smooth).
-  while (b - a > 0.05 * b) {
-    const double mid = 0.5 * (a + b);
-    const double fm = margin(mid) - required;
-    if (fm >= 0.0) {
-      a = mid, fa = fm;
-    } else {
-      b = mid, fb = fm;
-    }
+  Bracket bracket{a, fa, b, fb};
+  while (bracket.b - bracket.a > 0.05 * bracket.b) {
+    const double mid = 0.5 * (bracket.a + bracket.b);
+    bracket.narrow(mid, margin(mid) - required);
   }
   // Start where the margin is below the required one: the limit binding there is the one that
   // crosses it. (The feasible end may sit on a plateau of another limit, e.g. the settled turn's
   // thrust, where the margin has no slope to follow.)
-  double x = b;
+  double x = bracket.b;
   ceres::Problem problem;
-  Bracket tightest{a, fa, b, fb};
+  Bracket tightest = bracket;
   problem.AddResidualBlock(new SecantMarginResidual(margin, required, tightest), nullptr, &x);
-  problem.SetParameterLowerBound(&x, 0, a);
-  problem.SetParameterUpperBound(&x, 0, b);
+  problem.SetParameterLowerBound(&x, 0, bracket.a);
+  problem.SetParameterUpperBound(&x, 0, bracket.b);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = max_iterations;
@@ -365,15 +361,16 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   solver.usable = solver.usable && summary.IsSolutionUsable();
   solver.brief_report += fmt::format("{}: {}\n", what, summary.BriefReport());
   double fx = margin(x) - required;
+  double inside = bracket.a;  // a feasible x
   if (!summary.IsSolutionUsable() || !(std::abs(fx) < 1e-7)) {
     ++solver.fallbacks;  // the Illinois method on the tightest bracket the solve found
-    a = tightest.a;
+    inside = tightest.a;
     x = illinois_root([&](double v) { return margin(v) - required; }, tightest);
     fx = margin(x) - required;
   }
   // Step inside if the root sits a rounding error beyond the margin.
   for (int k = 0; fx < 0.0 && k < 30; ++k) {
-    x = a + (x - a) * (1.0 - 1e-9 * std::pow(4.0, k));
+    x = inside + (x - inside) * (1.0 - 1e-9 * std::pow(4.0, k));
     fx = margin(x) - required;
   }
   return {x, fx >= 0.0, ""};

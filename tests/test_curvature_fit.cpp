@@ -145,8 +145,8 @@ TEST_CASE("fit_curvature: a Newton step onto the plateau beyond the root needs n
   // The figure eight at 8 m/s for the racer, no margin: omega_n's first Newton step from the
   // bracket's infeasible end lands on the settled thrust's plateau, 8e-5 above the required
   // margin. A secant from there, through the infeasible start, promises a root just beside it
-  // that is not there; Ceres shrank its steps towards it and bisection did the work. Across the
-  // root the derivative is a forward difference.
+  // that is not there; Ceres shrank its steps towards it and the fallback did the work. Across
+  // the root the derivative is a forward difference.
   const qpath::FitReport r = fit_file("paths/figure_eight.yaml", "share/vehicles/racer.yaml", 8.0);
   INFO(qpath::format_fit_report(r) << r.solver.brief_report);
   CHECK(r.solver.fallbacks == 0);

@@ -44,16 +44,23 @@ std::size_t PathProjector::descend(const Eigen::Vector3d& r_N, std::size_t i) co
 
 Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) const {
   const auto& s = path_.samples;
-  Projection best{s[i].l_m, (s[i].r_N - r_N).norm()};
+  double best2 = (s[i].r_N - r_N).squaredNorm();  // best.distance_m squared
+  Projection best{s[i].l_m, std::sqrt(best2)};
   // Chords to both neighbours (on a closed path the chord after the last distinct sample ends in
-  // the repeated first sample, which sits at l = length).
+  // the repeated first sample, which sits at l = length). A chord that is not nearer squared is
+  // not nearer (sqrt is monotonic): its root is taken only when it may win.
   const auto chord = [&](std::size_t a, std::size_t b) {
     const Eigen::Vector3d ab = s[b].r_N - s[a].r_N;
     const double len2 = ab.squaredNorm();
     if (len2 <= 0.0) return;
     const double u = std::clamp((r_N - s[a].r_N).dot(ab) / len2, 0.0, 1.0);
-    const double d = (s[a].r_N + u * ab - r_N).norm();
-    if (d < best.distance_m) best = {s[a].l_m + u * (s[b].l_m - s[a].l_m), d};
+    const double d2 = (s[a].r_N + u * ab - r_N).squaredNorm();
+    if (d2 >= best2) return;
+    const double d = std::sqrt(d2);
+    if (d < best.distance_m) {
+      best = {s[a].l_m + u * (s[b].l_m - s[a].l_m), d};
+      best2 = d2;
+    }
   };
   if (i + 1 < s.size()) chord(i, i + 1);
   if (i > 0)

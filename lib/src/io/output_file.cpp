@@ -204,7 +204,7 @@ OutputFile::OutputFile(std::string path, Durability durability)
   owns_stream_ = true;
   temporary_path_ = pattern;
   temporary_slot_ = register_temporary(temporary_path_);
-  buffer_.resize(1 << 20);
+  buffer_.resize(kOutputChunkBytes);
   std::setvbuf(stream_, buffer_.data(), _IOFBF, buffer_.size());
 }
 

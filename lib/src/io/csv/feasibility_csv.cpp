@@ -33,7 +33,7 @@ void RequirementsCsvWriter::write(const Requirement& r) {
                  r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps);
   for (const double m : r.margins) fmt::format_to(std::back_inserter(buffer_), ",{}", m);
   fmt::format_to(std::back_inserter(buffer_), ",{}\n", limit_name(r.worst_limit()));
-  if (buffer_.size() > (1 << 20)) {
+  if (buffer_.size() > kOutputChunkBytes) {
     out_.write({buffer_.data(), buffer_.size()});
     buffer_.clear();
   }

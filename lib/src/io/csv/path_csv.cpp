@@ -45,7 +45,7 @@ void write_path_csv(const Path& path, OutputFile& out) {
 namespace {
 // Rows are formatted straight into a buffer (fmt's compiled "{}": the shortest text that reads
 // back as the same double, as fmt::join writes it), and the buffer goes out when nearly full.
-constexpr std::size_t kCsvBuffer = 1 << 20, kLongestRow = kPathColumnCount * 32;
+constexpr std::size_t kCsvBuffer = kOutputChunkBytes, kLongestRow = kPathColumnCount * 32;
 }  // namespace
 
 PathCsvWriter::PathCsvWriter(OutputFile& out) : out_(out), buffer_(kCsvBuffer, '\0') {

@@ -65,7 +65,6 @@ constexpr std::array<std::string_view, kSimLogColumnCount> kColumns = {"t_s",
                                                                        "wind_est_x_mps",
                                                                        "wind_est_y_mps",
                                                                        "wind_est_z_mps"};
-constexpr std::size_t kFlushBytes = 1 << 20;
 constexpr double kScale = 1e6;        // six decimals
 constexpr double kMaxRounded = 9e12;  // |v| * kScale stays well inside int64
 
@@ -183,7 +182,7 @@ std::string sim_log_csv_header() {
 }
 
 SimLogCsvWriter::SimLogCsvWriter(OutputFile& out) : out_(out) {
-  buffer_.reserve(kFlushBytes + 4096);
+  buffer_.reserve(kOutputChunkBytes + 4096);
   fmt::format_to(std::back_inserter(buffer_), "{}\n", sim_log_csv_header());
 }
 
@@ -195,7 +194,7 @@ void SimLogCsvWriter::write(const sim::SimSample& s) {
     append_log_number(buffer_, row[i]);
   }
   buffer_.push_back('\n');
-  if (buffer_.size() >= kFlushBytes) {
+  if (buffer_.size() >= kOutputChunkBytes) {
     out_.write({buffer_.data(), buffer_.size()});
     buffer_.clear();
   }

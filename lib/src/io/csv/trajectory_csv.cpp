@@ -28,7 +28,7 @@ void write_trajectory_csv(const std::vector<TrajectorySample>& samples, OutputFi
                    s.q_NB.w(), s.q_NB.x(), s.q_NB.y(), s.q_NB.z(), s.delta_T, s.delta_T_dot_1ps);
     vector(s.omega_B_radps);
     buffer.push_back('\n');
-    if (buffer.size() > (1 << 20)) {
+    if (buffer.size() > kOutputChunkBytes) {
       out.write({buffer.data(), buffer.size()});
       buffer.clear();
     }

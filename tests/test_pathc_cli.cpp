@@ -49,11 +49,11 @@ TEST_CASE("pathc: reads the script from stdin and writes CSV to stdout") {
 }
 
 TEST_CASE("pathc: a script that fails half-way writes nothing, not even to a pipe") {
-  // 20 km of straight (two million samples: the stream would have written chunks of them)
-  // before a turn that cannot be built.
+  // 2 km of straight (200,000 samples: a stream would have written twelve chunks of 16,384, some
+  // 12 MB, far beyond a pipe's buffer) before a turn that cannot be built.
   const fs::path script = scratch("late.yaml");
   write(script,
-        "commands:\n  - straight: {length_m: 20000}\n"
+        "commands:\n  - straight: {length_m: 2000}\n"
         "  - turn: {angle_deg: 90, axis: [1, 0, 0]}\n");
   const fs::path out = scratch("late.csv");
   write(out, "previous content\n");

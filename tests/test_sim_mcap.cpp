@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -187,6 +188,32 @@ TEST_CASE("append_log_number: six decimals, trailing zeros trimmed", "[sim][mcap
   CHECK(text(-2.1234567) == "-2.123457");
   CHECK(text(12.0000001) == "12");
   CHECK(text(100.25) == "100.25");
+}
+
+TEST_CASE("append_log_number: llround's micro-units of seeded random numbers of every size",
+          "[sim][mcap]") {
+  // The oracle: the C library's llround of v * 1e6, written as whole.fraction, zeros trimmed.
+  const auto expected = [](double v) {
+    const long long n = std::llround(v * 1e6);
+    const unsigned long long a = n < 0 ? 0ull - static_cast<unsigned long long>(n) : n;
+    std::string text = fmt::format("{}{}.{:06d}", n < 0 ? "-" : "", a / 1000000, a % 1000000);
+    while (text.back() == '0') text.pop_back();
+    if (text.back() == '.') text.pop_back();
+    return text;
+  };
+  std::mt19937_64 random(20261217);
+  std::uniform_real_distribution<double> exponent(-9.0, 12.9), unit(-1.0, 1.0);
+  std::uniform_int_distribution<long long> micro(-5'000'000'000, 5'000'000'000);
+  for (int i = 0; i < 200'000; ++i) {
+    double v = unit(random) * std::pow(10.0, exponent(random));
+    if (i % 4 == 1) v = (static_cast<double>(micro(random)) + 0.5) / 1e6;  // halves of 1e-6
+    if (i % 4 == 2) v = std::nextafter(static_cast<double>(micro(random)) / 1e6 + 5e-7, 0.0);
+    fmt::memory_buffer b;
+    append_log_number(b, v);
+    INFO(fmt::format("{}", v));
+    REQUIRE(fmt::to_string(b) == expected(v));
+    REQUIRE(log_rounded(v) == static_cast<double>(std::llround(v * 1e6)) / 1e6);
+  }
 }
 
 TEST_CASE("SimLogMcapWriter: every field of the flat topics equals the CSV of the same flight",

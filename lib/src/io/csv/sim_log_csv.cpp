@@ -138,21 +138,16 @@ SimLogRow sim_log_row(const sim::SimSample& s) {
 // A number with (at most) six decimals, trailing zeros trimmed: micrometres, microseconds and
 // 1e-6 of the other units, written by integer arithmetic (several times faster than the shortest
 // round-trip form, and just as deterministic). Very large or non-finite values use "{}".
-void append_log_number(fmt::memory_buffer& out, double v) {
-  if (!std::isfinite(v) || std::abs(v) >= kMaxRounded) {
-    fmt::format_to(std::back_inserter(out), "{}", v);
-    return;
-  }
+char* write_log_number(char* p, double v) {
+  if (!std::isfinite(v) || std::abs(v) >= kMaxRounded) return fmt::format_to(p, "{}", v);
   std::int64_t n = std::llround(v * kScale);
-  char text[32];
-  char* p = text;
   if (n < 0) {
     *p++ = '-';
     n = -n;
   }
   const std::int64_t whole = n / 1000000;
   std::int64_t frac = n % 1000000;
-  p = std::to_chars(p, text + sizeof text, whole).ptr;
+  p = std::to_chars(p, p + 20, whole).ptr;
   if (frac != 0) {
     char digits[6];
     for (int i = 5; i >= 0; --i) {
@@ -164,7 +159,12 @@ void append_log_number(fmt::memory_buffer& out, double v) {
     *p++ = '.';
     for (int i = 0; i <= last; ++i) *p++ = digits[i];
   }
-  out.append(text, p);
+  return p;
+}
+
+void append_log_number(fmt::memory_buffer& out, double v) {
+  char text[kLongestLogNumber];
+  out.append(text, write_log_number(text, v));
 }
 
 double log_rounded(double v) {
@@ -188,12 +188,17 @@ SimLogCsvWriter::SimLogCsvWriter(OutputFile& out) : out_(out) {
 
 void SimLogCsvWriter::write(const sim::SimSample& s) {
   const SimLogRow row = sim_log_row(s);
-  append_log_number(buffer_, row[0]);
+  // Written straight into room for the longest row (a copy per number was a tenth of a log).
+  const std::size_t used = buffer_.size();
+  buffer_.resize(used + row.size() * (kLongestLogNumber + 1) + 1);
+  char* const begin = buffer_.data();
+  char* p = write_log_number(begin + used, row[0]);
   for (std::size_t i = 1; i < row.size(); ++i) {
-    buffer_.push_back(',');
-    append_log_number(buffer_, row[i]);
+    *p++ = ',';
+    p = write_log_number(p, row[i]);
   }
-  buffer_.push_back('\n');
+  *p++ = '\n';
+  buffer_.resize(static_cast<std::size_t>(p - begin));
   if (buffer_.size() >= kOutputChunkBytes) {
     out_.write({buffer_.data(), buffer_.size()});
     buffer_.clear();

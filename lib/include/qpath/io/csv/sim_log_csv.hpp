@@ -54,8 +54,15 @@ std::size_t sim_log_column(std::string_view name);
 //! The values of one sample in column order (lap and saturated as 0, 1, ...).
 SimLogRow sim_log_row(const sim::SimSample& sample);
 
-//! Appends v as the log writes numbers: at most six decimals, trailing zeros trimmed (integer
-//! arithmetic); very large or non-finite values in fmt's "{}" form.
+//! The most characters write_log_number writes (fmt's "{}" of a double: 24).
+inline constexpr std::size_t kLongestLogNumber = 32;
+
+//! Writes v as the log writes numbers at p, which has kLongestLogNumber chars of room: at most six
+//! decimals, trailing zeros trimmed (integer arithmetic); very large or non-finite values in fmt's
+//! "{}" form. Returns the end of what it wrote.
+char* write_log_number(char* p, double v);
+
+//! Appends v as write_log_number writes it.
 void append_log_number(fmt::memory_buffer& out, double v);
 
 //! The number the log's text of v stands for: v rounded to six decimals (v itself when very

@@ -43,6 +43,13 @@ add_test(NAME install_and_consume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 
+# share/cluster/sweep.sbatch as an array job on a single-node Slurm the test starts on its own
+# (skipped, exit 77, without Slurm or root: share/setup/install-deps.sh --test installs it).
+add_test(NAME slurm_array_check
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/check_slurm.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_array_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The Python module (lib/python.cmake): pytest of tests/python, and the notebook-style example
 # share/python/fly_race_track.py drawing its figure (matplotlib, Agg).
 if(TARGET qpath_python)

@@ -5,6 +5,8 @@
 # completions, clang 14 with its sanitizer and libFuzzer runtimes, dpkg-dev for the Debian
 # package, pybind11 with Debian's python3, numpy, pytest and matplotlib for the Python module,
 # and Node.js with the MCAP reader used by the tests.
+# With --test, also a single-node Slurm (slurmctld, slurmd, its client and munge), which the test
+# suite starts on its own to run the sweep's array-job script (tests/cluster/check_slurm.sh).
 # Uses sudo for apt-get when not run as root.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -17,6 +19,9 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev l
           dpkg-dev  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # Python module
           parallel)  # GNU parallel: running a sweep's shards (share/cluster, and its test)
+if [ "${1:-}" = --test ]; then
+  packages+=(slurmctld slurmd slurm-client munge)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

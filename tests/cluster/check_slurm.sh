@@ -79,10 +79,10 @@ done
 path=$src/paths/circle.yaml
 sweep=(--sweep speed=4:7:1 --sweep pch=on,off)
 "$build/apps/pathsim" "$path" "${sweep[@]}" -q -o "$dir/whole.csv"
-sbatch --quiet --wait --array=0-2 --cpus-per-task=1 --output="$dir/task-%a.log" \
+timeout 180 sbatch --quiet --wait --array=0-2 --cpus-per-task=1 --output="$dir/task-%a.log" \
   --export=ALL,PATHSIM="$build/apps/pathsim" \
   "$src/share/cluster/sweep.sbatch" "$dir/campaign" "$path" "${sweep[@]}" ||
-  fail "the array job failed"
+  fail "the array job failed or took more than 3 minutes"
 "$src/share/cluster/merge-sweep" -o "$dir/merged.csv" "$dir"/campaign/shard_*.csv
 [ "$(ls "$dir"/campaign/shard_*.csv | wc -l)" -eq 3 ] || fail "expected 3 shard tables"
 cmp "$dir/whole.csv" "$dir/merged.csv" || fail "the merged shards differ from the whole sweep"

@@ -20,14 +20,6 @@ ThrustModel::ThrustModel(const Vehicle& vehicle, double delta_T_initial, bool li
       delta_T_(std::clamp(delta_T_initial, vehicle.delta_T_min, vehicle.delta_T_max)),
       motor_delta_T_(delta_T_) {}
 
-double ThrustModel::motor_decay(double dt_s) {
-  if (dt_s != decay_dt_s_) {
-    decay_dt_s_ = dt_s;
-    decay_ = std::exp(-dt_s / tau_);
-  }
-  return decay_;
-}
-
 ThrustStep ThrustModel::step(double delta_T_dot_cmd_1ps, double dt_s) {
   ThrustStep s;
   s.delta_T_start = delta_T_;
@@ -47,7 +39,7 @@ ThrustStep ThrustModel::step(double delta_T_dot_cmd_1ps, double dt_s) {
   // x' = (u0 + r t - x) / tau from x0: x(t) = u0 + r (t - tau) + (x0 - u0 + r tau) e^(-t/tau).
   const double u0 = s.delta_T_start, r = s.delta_T_dot_est_1ps;
   const double motor_end =
-      u0 + r * (dt_s - tau_) + (motor_delta_T_ - u0 + r * tau_) * motor_decay(dt_s);
+      u0 + r * (dt_s - tau_) + (motor_delta_T_ - u0 + r * tau_) * std::exp(-dt_s / tau_);
   s.delta_T_dot_motor_1ps = (motor_end - motor_delta_T_) / dt_s;
   motor_delta_T_ = motor_end;
   return s;

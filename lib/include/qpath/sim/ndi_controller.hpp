@@ -59,13 +59,9 @@ class ThrustModel {
   double motor_delta_T() const { return motor_delta_T_; }
 
  private:
-  //! exp(-dt / tau), remembered for the last dt (the control step is the same every time).
-  double motor_decay(double dt_s);
-
   double min_, max_, rate_max_, tau_;
   bool limit_rate_;
   double delta_T_, motor_delta_T_;
-  double decay_dt_s_ = -1.0, decay_ = 0.0;  // motor_decay's last dt and its value
 };
 
 //! One control step's output.

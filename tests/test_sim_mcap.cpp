@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -213,6 +214,15 @@ TEST_CASE("append_log_number: llround's micro-units of seeded random numbers of 
     INFO(fmt::format("{}", v));
     REQUIRE(fmt::to_string(b) == expected(v));
     REQUIRE(log_rounded(v) == static_cast<double>(std::llround(v * 1e6)) / 1e6);
+  }
+  // From 9e12 on, and not finite: fmt's shortest form, at most kLongestLogNumber characters.
+  for (const double v :
+       {9e12, -9.000000000000002e12, 1.2345678901234567e200, -std::numeric_limits<double>::max(),
+        -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    char text[kLongestLogNumber];
+    const std::string written(text, write_log_number(text, v));
+    CHECK(written == fmt::format("{}", v));
+    CHECK(written.size() <= 24);
   }
 }
 

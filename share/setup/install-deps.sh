@@ -19,9 +19,11 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev l
           dpkg-dev  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # Python module
           parallel)  # GNU parallel: running a sweep's shards (share/cluster, and its test)
-if [ "${1:-}" = --test ]; then
-  packages+=(slurmctld slurmd slurm-client munge)
-fi
+case "${1:-}" in
+  "") ;;
+  --test) packages+=(slurmctld slurmd slurm-client munge) ;;
+  *) echo "usage: install-deps.sh [--test]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -10,13 +10,12 @@ cmake -S "$top" -B "$top/build-san" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPI
       -DBUILD_SHARED_LIBS=OFF -DQPATH_BUILD_PYTHON=OFF \
       -DCMAKE_CXX_FLAGS="-g1" >/dev/null
 cmake --build "$top/build-san" -j"$(nproc)"
-# The Node reader of the MCAP fixtures and the single-node Slurm need nothing from the
-# sanitizers, and the install check needs the shared library of the main build: the main suite
-# runs them. The five slowest cases
-# (60 to 110 s each under ASan, over a third of the sanitizer run; measured 2026-12-17) also run only in the
-# main suite: each repeats, at scale, code that faster cases here cover too (progress on a pty,
-# the design velocity's brute-force bisection, the fit of every example and of the 3D example,
-# the end-to-end mission waypoints).
+# The Node reader of the MCAP fixtures and the single-node Slurm need nothing from the sanitizers,
+# and the install check needs the shared library of the main build: the main suite runs them. The
+# five slowest cases (60 to 110 s each under ASan, over a third of the sanitizer run; measured
+# 2026-12-17) also run only in the main suite: each repeats, at scale, code that faster cases here
+# cover too (progress on a pty, the design velocity's brute-force bisection, the fit of every
+# example and of the 3D example, the end-to-end mission waypoints).
 skip='mcap_node_check|install_and_consume|slurm_array_check|progress on a terminal only|agrees with a brute-force'
 skip+='|every example keeps its geometry|a 3D path with ramps and a helix|legs within the chord'
 skip+='|flights done and the time left'  # the sweep's progress on a pty: 60 s under ASan

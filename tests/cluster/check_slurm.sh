@@ -5,24 +5,31 @@
 # with share/cluster/merge-sweep and compares the table with the same sweep flown at once.
 # Usage: check_slurm.sh BUILD_DIR SOURCE_DIR
 # Exit 0 when the tables are the same, 1 when not (or when Slurm does not come up within a
-# minute), 77 (skipped) when Slurm is not installed or the test does not run as root (slurmd
+# minute, or the job is not done within two), 77 (skipped) when Slurm is not installed or the test does not run as root (slurmd
 # needs root; share/setup/install-deps.sh --test installs Slurm).
 set -euo pipefail
 build=$1
 src=$2
 export PATH=$PATH:/usr/sbin
-for tool in munged mungekey slurmctld slurmd sbatch sinfo; do
+for tool in munged mungekey slurmctld slurmd sbatch sinfo squeue scancel; do
   command -v "$tool" >/dev/null || { echo "check_slurm: $tool not installed: skipped" >&2; exit 77; }
 done
 [ "$(id -u)" -eq 0 ] || { echo "check_slurm: not root (slurmd needs it): skipped" >&2; exit 77; }
 
 dir=$(mktemp -d /tmp/qpath-slurm.XXXXXX)
 chmod 755 "$dir"
-pids=()
+job=""
+daemons=()  # slurmd, slurmctld, munged: stopped in this order
 finish() {
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
-  rm -rf "$dir"
+  set +e
+  [ -n "$job" ] && timeout 10 scancel "$job" 2>/dev/null
+  for pid in "${daemons[@]}"; do
+    kill "$pid" 2>/dev/null
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -9 "$pid" 2>/dev/null
+  done
+  pkill -9 -f -- "$dir" 2>/dev/null  # a task a stopped controller could not cancel
+  rm -rf "$dir" 2>/dev/null || true
 }
 trap finish EXIT
 fail() {
@@ -30,14 +37,28 @@ fail() {
   tail -n 20 "$dir"/*.log >&2 || true
   exit 1
 }
+# Whether every daemon started is still running.
+alive() {
+  for pid in "${daemons[@]}"; do kill -0 "$pid" 2>/dev/null || return 1; done
+}
 
 mungekey --create --keyfile="$dir/munge.key"
 munged --force --socket="$dir/munge.socket" --key-file="$dir/munge.key" \
   --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$dir/munged.seed"
-pids+=("$(cat "$dir/munged.pid")")
+daemons=("$(cat "$dir/munged.pid")")
 
 host=$(hostname -s)
-port=$((20000 + RANDOM % 20000))
+# Two free ports below the kernel's ephemeral range (32768 and up), so that no connection of
+# another program takes them meanwhile.
+port=""
+for _ in $(seq 20); do
+  try=$((10000 + RANDOM % 20000))
+  if ! ss -Hltn "( sport = :$try or sport = :$((try + 1)) )" 2>/dev/null | grep -q .; then
+    port=$try
+    break
+  fi
+done
+[ -n "$port" ] || fail "no free pair of ports"
 mkdir -p "$dir/state" "$dir/spool"
 cat >"$dir/slurm.conf" <<CONF
 ClusterName=qpathtest
@@ -66,12 +87,14 @@ PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$dir/slurm.conf
 slurmctld -D -f "$SLURM_CONF" >>"$dir/slurmctld.log" 2>&1 &
-pids+=($!)
+daemons=("$!" "${daemons[@]}")
 slurmd -D -f "$SLURM_CONF" >>"$dir/slurmd.log" 2>&1 &
-pids+=($!)
+daemons=("$!" "${daemons[@]}")
 up=no
-for _ in $(seq 60); do
-  if [ "$(sinfo -h -o %T 2>/dev/null)" = idle ]; then up=yes; break; fi
+deadline=$((SECONDS + 60))
+while ((SECONDS < deadline)); do
+  alive || fail "a Slurm daemon stopped"
+  if [ "$(timeout 5 sinfo -h -o %T 2>/dev/null)" = idle ]; then up=yes; break; fi
   sleep 1
 done
 [ $up = yes ] || fail "the node is not idle within a minute"
@@ -79,11 +102,22 @@ done
 path=$src/paths/circle.yaml
 sweep=(--sweep speed=4:7:1 --sweep pch=on,off)
 "$build/apps/pathsim" "$path" "${sweep[@]}" -q -o "$dir/whole.csv"
-timeout 180 sbatch --quiet --wait --array=0-2 --cpus-per-task=1 --output="$dir/task-%a.log" \
+job=$(sbatch --parsable --array=0-2 --cpus-per-task=1 --output="$dir/task-%a.log" \
   --export=ALL,PATHSIM="$build/apps/pathsim" \
-  "$src/share/cluster/sweep.sbatch" "$dir/campaign" "$path" "${sweep[@]}" ||
-  fail "the array job failed or took more than 3 minutes"
-"$src/share/cluster/merge-sweep" -o "$dir/merged.csv" "$dir"/campaign/shard_*.csv
-[ "$(ls "$dir"/campaign/shard_*.csv | wc -l)" -eq 3 ] || fail "expected 3 shard tables"
+  "$src/share/cluster/sweep.sbatch" "$dir/campaign" "$path" "${sweep[@]}") ||
+  fail "sbatch refused the job"
+job=${job%%;*}  # (the cluster's name may follow)
+# Done when the queue no longer has it (2 minutes at most; the three tasks take seconds).
+deadline=$((SECONDS + 120))
+while :; do
+  alive || fail "a Slurm daemon stopped"
+  [ -n "$(timeout 5 squeue -h -j "$job" 2>/dev/null)" ] || break
+  ((SECONDS < deadline)) || fail "the array job is still queued or running after 2 minutes"
+  sleep 1
+done
+alive || fail "a Slurm daemon stopped"
+shards=("$dir"/campaign/shard_*.csv)
+[ ${#shards[@]} -eq 3 ] && [ -s "${shards[2]}" ] || fail "expected 3 shard tables, got ${shards[*]}"
+"$src/share/cluster/merge-sweep" -o "$dir/merged.csv" "${shards[@]}" || fail "merge-sweep failed"
 cmp "$dir/whole.csv" "$dir/merged.csv" || fail "the merged shards differ from the whole sweep"
 echo "check_slurm: 3 array tasks on a single-node Slurm, merged: the whole sweep's $(($(wc -l <"$dir/whole.csv") - 1)) rows"

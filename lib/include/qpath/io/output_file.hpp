@@ -27,7 +27,7 @@ namespace qpath {
 
 //! The bytes a writer gathers before it hands them to OutputFile::write, and the size of the
 //! file's own stdio buffer: 64 KiB, which stay in the cache. Buffers of 1 MiB were fresh memory
-//! for every output, and its first touch cost a third of a 100 Hz flight log's time.
+//! for every output, and their first touch was 40 % of a 100 Hz flight log's time.
 inline constexpr std::size_t kOutputChunkBytes = std::size_t{1} << 16;
 
 //! Whether commit() fsyncs a file before renaming it over the target.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <random>
 #include <span>
 
 #include <fmt/format.h>
@@ -152,6 +153,84 @@ commands:
     REQUIRE(s.k2 == 0.0);
   }
   CHECK(path.samples.size() == 100001);
+}
+
+TEST_CASE("generate_path: a settled turn is the exact circle, sample for sample (seeded)") {
+  // A settled start on a turn about a random axis: the filter holds k = kmax from the first
+  // sample, so the frame turns about a fixed axis by l / R and the path is a circle of radius R
+  // (the generator samples it in closed form, ConstantCurvatureArc).
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double heading = 360.0 * unit(rng) - 180.0, climb = 160.0 * unit(rng) - 80.0;
+    const double radius = 2.0 + 200.0 * unit(rng), angle = 30.0 + 1000.0 * unit(rng);
+    const double step = 0.005 + 0.5 * unit(rng);
+    const Eigen::Vector3d start(100.0 * unit(rng), -50.0 * unit(rng), -30.0 * unit(rng));
+    const Eigen::Vector3d axis(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+    const std::string script = fmt::format(
+        "start: {{position_m: [{}, {}, {}], heading_deg: {}, climb_deg: {}, settled: true}}\n"
+        "defaults: {{radius_m: {}, step_m: {}}}\n"
+        "commands:\n  - turn: {{angle_deg: {}, axis: [{}, {}, {}]}}\n",
+        start.x(), start.y(), start.z(), heading, climb, radius, step, angle, axis.x(), axis.y(),
+        axis.z());
+    INFO(script);
+    Path path;
+    try {
+      path = compile(script.c_str());
+    } catch (const InputError&) {
+      continue;  // an axis along the direction cannot be turned about
+    }
+    const PathSample& first = path.samples.front();
+    const Eigen::Vector3d center =
+        first.r_N + radius * (first.q_NF * Eigen::Vector3d(0.0, first.k1, first.k2) * radius);
+    const Eigen::Vector3d rotation_axis_F(0.0, -first.k2 * radius, first.k1 * radius);
+    double worst_radius = 0.0, worst_frame = 0.0;
+    for (const PathSample& s : path.samples) {
+      REQUIRE(std::hypot(s.k1, s.k2) == Approx(1.0 / radius).epsilon(1e-15));
+      REQUIRE(s.k1 == first.k1);
+      REQUIRE(s.dk1 == 0.0);
+      REQUIRE(s.ddk2 == 0.0);
+      REQUIRE(std::abs(s.q_NF.norm() - 1.0) < 4e-15);
+      worst_radius = std::max(worst_radius, std::abs((s.r_N - center).norm() - radius) / radius);
+      const Eigen::Quaterniond exact =
+          first.q_NF * Eigen::Quaterniond(Eigen::AngleAxisd(s.l_m / radius, rotation_axis_F));
+      worst_frame = std::max(worst_frame, exact.angularDistance(s.q_NF));
+    }
+    INFO("worst radius " << worst_radius << " frame " << worst_frame);
+    CHECK(worst_radius < 5e-14);
+    CHECK(worst_frame < 1e-13);
+    CHECK(path.length_m() == Approx(angle * pi / 180.0 * radius).epsilon(1e-13));
+  }
+}
+
+TEST_CASE("generate_path: where a turn settles, the closed form joins the integration") {
+  // A turn from a straight: RK4 steps through the filter's transient, then the settled rest of
+  // the turn is sampled in closed form. Across the switch the samples stay 1 step apart, |q| = 1
+  // and the curvature continuous; the turn still ends on its angle.
+  const Path path = compile(R"(
+defaults: {radius_m: 10, omega_n_1pm: 2}
+commands:
+  - straight: {length_m: 5}
+  - turn: {angle_deg: 300}
+  - straight: {length_m: 40}
+)");
+  std::size_t settled = 0;
+  for (std::size_t i = 1; i + 1 < path.samples.size(); ++i) {
+    const PathSample& a = path.samples[i - 1];
+    const PathSample& b = path.samples[i];
+    INFO("|q| - 1 = " << b.q_NF.norm() - 1.0);
+    REQUIRE(std::abs(b.q_NF.norm() - 1.0) < 4e-15);  // (a few last bits)
+    // A step's chord is shorter than the step by about h^3 k^2 / 24.
+    const double h = path.step_m, k = std::max(a.curvature(), b.curvature());
+    const double shortfall = h - (b.r_N - a.r_N).norm();
+    INFO("at l = " << b.l_m << " the chord is shorter than the step by " << shortfall);
+    REQUIRE(shortfall > -1e-13);
+    REQUIRE(shortfall < 1.001 * h * h * h * k * k / 24.0 + 1e-13);
+    REQUIRE(std::hypot(b.k1 - a.k1, b.k2 - a.k2) < 1e-3);
+    if (b.command == 1 && b.dk1 == 0.0 && b.dk2 == 0.0) ++settled;
+  }
+  CHECK(settled > 1000);  // most of the 52 m turn
+  CHECK(test::heading_rad(path.samples.back()) == Approx(-60.0 * pi / 180.0).margin(1e-12));
 }
 
 TEST_CASE("generate_path: a settled helix keeps its climb angle and cylinder") {

@@ -22,10 +22,6 @@ constexpr double kMaxStep_m = 0.01;
 // In a decaying transient's tail steps grow up to this many times (settle_frame).
 constexpr double kLongestTailStep = 8.0;
 
-bool is_constant(const DesiredCurvature& kd) {
-  return kd.slope == Complex(0.0, 0.0) && kd.phasor == Complex(0.0, 0.0);
-}
-
 // Largest curvature or rate on the segment, for the step size [1/m].
 double fastest_scale(const Segment& segment, const FilterState& filter, double omega) {
   const DesiredCurvature& kd = segment.kd;
@@ -42,12 +38,12 @@ double transient_size(const CurvatureState& x, double omega) {
   return std::abs(x.k) / omega + std::abs(x.dk) / (omega * omega);
 }
 
-// Whether a transient is below kSettledArea: transient_size, with its hypot only where the cheap
+// Whether a transient is below `area`: transient_size, with its hypot only where the cheap
 // lower bound max(|re|, |im|) <= |z| leaves the question open (the same answer, bit for bit).
-bool settled(const CurvatureState& x, double omega) {
+bool settled(const CurvatureState& x, double omega, double area) {
   const auto lower = [](Complex z) { return std::max(std::abs(z.real()), std::abs(z.imag())); };
-  if (lower(x.k) / omega + lower(x.dk) / (omega * omega) >= kSettledArea) return false;
-  return transient_size(x, omega) < kSettledArea;
+  if (lower(x.k) / omega + lower(x.dk) / (omega * omega) >= area) return false;
+  return transient_size(x, omega) < area;
 }
 
 // The part of a transient across the unit complex direction, as a rotation [rad].
@@ -57,6 +53,15 @@ double off_direction(const CurvatureState& x, double omega, Complex direction) {
 }
 
 }  // namespace
+
+bool is_constant(const DesiredCurvature& kd) {
+  return kd.slope == Complex(0.0, 0.0) && kd.phasor == Complex(0.0, 0.0);
+}
+
+bool settled_on(const FilterState& filter, Complex k_desired, double omega_n_1pm, double area_rad) {
+  return filter.inherited.empty() &&
+         settled({filter.active.k - k_desired, filter.active.dk}, omega_n_1pm, area_rad);
+}
 
 Complex FilterState::k() const {
   Complex total = active.k;
@@ -148,8 +153,7 @@ FrameState integrate_frame(FrameState x, const std::vector<Segment>& segments, d
     CurvatureState p_start = steady.at(0.0);
     double s = 0.0;
     for (long long i = 0; i < steps; ++i) {
-      if (constant && f.inherited.empty() &&
-          settled({f.active.k - segment.kd.offset, f.active.dk}, omega)) {
+      if (constant && settled_on(f, segment.kd.offset, omega, kSettledArea)) {
         // Settled on a constant input: the rest is a rotation about a fixed axis.
         x.q_NF = rotate_by_constant_curvature(x.q_NF, segment.kd.offset, segment.length_m - s);
         f.active = {segment.kd.offset, 0.0};

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "qpath/path/command_geometry.hpp"
+#include "qpath/path/constant_arc.hpp"
 #include "qpath/path/curvature_filter.hpp"
 #include "qpath/path/frame_integration.hpp"
 
@@ -20,6 +21,16 @@ using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Where a constant segment's transient has less than this still to turn, the generator samples
+// the rest in closed form [rad]. Rounding stops the filter's steps short of their limit: the
+// error of k freezes where a step would change it by less than half its last bit, and for
+// |k| = 0.1 1/m, omega_n = 1 1/m at 1 cm that is a transient of some 1e-16 rad, which RK4 would
+// then carry as a wrong curvature for the rest of the segment. Below the frame's own rounding per
+// step (1e-16), far below RK4's error per radian (1e-12).
+constexpr double kSettledForSampling_rad = 1e-15;
+// On a settled arc the half angle is computed afresh every this many samples and advanced by a
+// product in between (whose rounding then stays below 1e-14 rad).
+constexpr long long kArcReseedSamples = 64;
 
 // Initial frame: heading about down, then climb about the new right axis (no roll).
 Quaterniond start_frame(const StartPose& start) {
@@ -124,6 +135,7 @@ class Integrator {
     const FilterStep half_step(omega, 0.5 * step_);
     const std::vector<FilterStep> inherited_half_step = inherited_half_steps(cursor_.filter, step_);
     const SteadyResponse steady(segment.kd, omega);
+    const bool constant = is_constant(segment.kd);
     CurvatureState p_start = steady.at(0.0);
     const double l_begin = cursor_.l_m;
     const double l_end = l_begin + segment.length_m;
@@ -136,6 +148,12 @@ class Integrator {
       if (on_grid) {
         out_.append([&](PathSample& p) { make_sample(cursor_, segment.kd, s, omega, command, p); });
         ++grid_index_;
+      }
+      if (constant &&
+          settled_on(cursor_.filter, segment.kd.offset, omega, kSettledForSampling_rad)) {
+        run_settled(segment.kd, l_end, omega, command);
+        s = l_end - l_begin;
+        break;
       }
       const double grid_l = static_cast<double>(grid_index_) * step_;
       const double next_l = std::min(grid_l, l_end);
@@ -164,6 +182,40 @@ class Integrator {
       s += ds;
     }
     last_ = {segment.kd, s, omega, command};
+  }
+
+  // The rest of a constant segment, up to l_end, once its filter has settled: the exact arc
+  // sampled on the grid (eq 9, 10 in closed form) instead of RK4 steps.
+  void run_settled(const DesiredCurvature& kd, double l_end, double omega, int command) {
+    const Complex k = kd.offset;
+    cursor_.filter.active = {k, 0.0};
+    const double l0 = cursor_.l_m;
+    const ConstantCurvatureArc arc(cursor_.q_NF, cursor_.r_N, k);
+    const Complex per_step = arc.half_turn(step_);
+    Complex half;
+    for (long long n = 0;; ++n, ++grid_index_) {
+      const double l = static_cast<double>(grid_index_) * step_;
+      if (l >= l_end - 1e-9 * step_) break;
+      half = n % kArcReseedSamples == 0 ? arc.half_turn(l - l0) : times(half, per_step);
+      cursor_.l_m = l;
+      cursor_.q_NF = arc.frame(half);
+      cursor_.r_N = arc.position(l - l0, half);
+      // (kd is constant: its value at any s is its offset)
+      out_.append([&](PathSample& p) { make_sample(cursor_, kd, l - l0, omega, command, p); });
+    }
+    const Complex end = arc.half_turn(l_end - l0);
+    cursor_.l_m = l_end;
+    cursor_.q_NF = arc.frame(end);
+    cursor_.r_N = arc.position(l_end - l0, end);
+    cursor_.r_rounding.setZero();  // (the arc's positions are not sums)
+  }
+
+  // The unit complex a * b, brought back to |a * b| = 1 by one Newton step (|a| and |b| are 1 up
+  // to rounding, which the step keeps from accumulating).
+  static Complex times(Complex a, Complex b) {
+    const Complex p(a.real() * b.real() - a.imag() * b.imag(),
+                    a.real() * b.imag() + a.imag() * b.real());
+    return p * (0.5 * (3.0 - std::norm(p)));
   }
 
   // Records the final sample at the very end of the path.

@@ -37,6 +37,13 @@ struct FilterState {
   Complex ddk(Complex k_desired, double omega_n_1pm) const;
 };
 
+//! Whether kd is constant along its segment (no slope, no rotating phasor).
+bool is_constant(const DesiredCurvature& kd);
+
+//! Whether the filter has settled on the constant desired curvature k_desired (at omega_n): no
+//! inherited transient, and what the active one still has to turn below area_rad [rad].
+bool settled_on(const FilterState& filter, Complex k_desired, double omega_n_1pm, double area_rad);
+
 //! The filter for a command at omega_new after one at omega_before: the same state while omega_n
 //! stays; otherwise the running filter becomes an inherited transient and a new one starts at
 //! rest. Transients below double precision are dropped.

@@ -287,6 +287,40 @@ TEST_CASE("Path::at interpolates the samples to high order") {
   CHECK(coarse.at(1e9).l_m == coarse.length_m());
 }
 
+TEST_CASE("Path::at rotates by the curvature integral: its series against the exact rotation") {
+  // Path::at turns the nearest sample's frame by the rotation vector (0, -turn2, turn1), whose
+  // quaternion it takes from a series below 1e-2 rad. Against AngleAxis (sine, cosine) at seeded
+  // random places, at steps from 1 mm to 2 m, where the rotations span both sides of 1e-2 rad.
+  std::mt19937 rng(1223);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const double step : {0.001, 0.01, 0.1, 0.5, 2.0}) {
+    const Path path = compile(kMixed3d, step);
+    for (int trial = 0; trial < 4000; ++trial) {
+      const double l = unit(rng) * path.length_m();
+      const PathSample got = path.at(l);
+      std::size_t i = static_cast<std::size_t>(std::lround(l / step));
+      i = std::min(i, path.samples.size() - 1);
+      if (i + 1 < path.samples.size() &&
+          std::abs(path.samples[i + 1].l_m - l) < std::abs(path.samples[i].l_m - l)) {
+        ++i;
+      }
+      const PathSample& p = path.samples[i];
+      const double s = l - p.l_m;
+      const double turn1 = p.k1 * s + p.dk1 * s * s / 2.0 + p.ddk1 * s * s * s / 6.0;
+      const double turn2 = p.k2 * s + p.dk2 * s * s / 2.0 + p.ddk2 * s * s * s / 6.0;
+      const Eigen::Vector3d rotation(0.0, -turn2, turn1);
+      Eigen::Quaterniond exact = p.q_NF;
+      if (rotation.norm() > 0.0) {
+        exact = p.q_NF *
+                Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation / rotation.norm()));
+      }
+      INFO("step " << step << " l " << l << " rotation " << rotation.norm() << " rad");
+      REQUIRE(got.q_NF.angularDistance(exact) < 2e-15);
+      REQUIRE(std::abs(got.q_NF.norm() - 1.0) < 1e-15);
+    }
+  }
+}
+
 TEST_CASE("generate_path: every example in paths/ compiles") {
   for (const char* name :
        {"paths/race_track.yaml", "paths/figure_eight.yaml", "paths/vertical_loop.yaml",

@@ -153,10 +153,9 @@ TEST_CASE("applied_hedge: hedging never carries the reference past the command, 
     }
   }
   WARN("one-sided reference: the closest approach to the commanded speed (relative) "
-       << closest << "; under slowing hedges the lowest speed " << slowest
-       << " of the command");
+       << closest << "; under slowing hedges the lowest speed " << slowest << " of the command");
   CHECK(closest < 0.05);  // the command is still reached
-  CHECK(slowest < 0.1);  // and hedging still brings it nearly to a stop
+  CHECK(slowest < 0.1);   // and hedging still brings it nearly to a stop
 }
 
 TEST_CASE("ThrustModel: the motor model is the exact first-order lag of the commanded ramp",
@@ -281,8 +280,7 @@ TEST_CASE("simulate: the reference never exceeds the commanded speed unless two-
   std::mt19937_64 rng(1717);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const std::vector<std::string> paths = {"paths/vertical_loop.yaml", "paths/mixed_3d.yaml",
-                                          "paths/flip_loop.yaml",
-                                          "paths/race_track.yaml"};
+                                          "paths/flip_loop.yaml", "paths/race_track.yaml"};
   for (int trial = 0; trial < 8; ++trial) {
     const std::string& path = paths[trial % paths.size()];
     const double speed = 4.0 + 8.0 * u(rng);

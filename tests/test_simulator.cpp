@@ -5,9 +5,10 @@
 // speed steps, two laps to the end and a diverging start. Those flights use the paper's loop
 // (paper_loop_config), which must keep those bits; the flights of today's defaults (every limit's
 // hedging one-sided, the wind estimator, the thrust-rate limit) were recorded on 2026-12-17 too.
-// One log was recorded again on 2026-12-23, when settled arcs began to be sampled in closed form
-// (the path moved by up to 3e-14 m): the gust flight, whose thrust saturates a third of the time
-// and so carries the path's last bits into its log; its summary kept its bits.
+// Two were recorded again on 2026-12-23, when settled arcs began to be sampled in closed form
+// (the path moved by up to 3e-14 m) and Path::at to rotate by a series (within 1e-16): the
+// flights of today's defaults, whose thrust saturates a third of the time and so carries such
+// bits into the log (the gust flight's summary: saturated 36.9 -> 37.0 %, the rest the same).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -101,12 +102,12 @@ std::vector<Flight> flights() {
     c.duration_s = 14.0;
     c.wind.gusts.push_back({10.0, 3.0, Eigen::Vector3d(0.0, 5.0, 0.0)});
     out.push_back({"race track 12 m/s in a gust, defaults (estimator, one-sided)",
-                   "race_track.yaml", c, 0x846bc9278c4777b3, 0x292c91ee5cecf292, 1401});
+                   "race_track.yaml", c, 0x840026d1e699b003, 0x721a025e438bb27e, 1401});
     c.hedging = sim::HedgingConfig{true, true, true};
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0x3f70eaf86697bd5c, 0xe99e1d1432a8ff01, 1401});
+                   c, 0xa03cd3db927089e7, 0xe99e1d1432a8ff01, 1401});
   }
   return out;
 }

@@ -9,6 +9,24 @@ double PathSample::curvature() const {
   return std::hypot(k1, k2);
 }
 
+namespace {
+
+// The unit quaternion of the rotation vector v (angle |v|). Below 1e-2 rad by its series to |v|^4,
+// whose remainder |v|^6 / 46080 is below 1e-16 of the last bit (Path::at's rotations between
+// neighbouring samples are this small), without a sine, cosine, root or division.
+Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& v) {
+  const double t = v.squaredNorm();
+  if (t < 1e-4) {
+    const double cosine = 1.0 - t * (1.0 / 8.0 - t / 384.0);  // cos(|v| / 2)
+    const double sine = 0.5 - t * (1.0 / 48.0 - t / 3840.0);  // sin(|v| / 2) / |v|
+    return Eigen::Quaterniond(cosine, sine * v.x(), sine * v.y(), sine * v.z());
+  }
+  const double angle = std::sqrt(t);
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
+}
+
+}  // namespace
+
 PathSample Path::at(double l_m) const {
   if (samples.empty()) return {};
   l_m = std::clamp(l_m, 0.0, length_m());
@@ -30,15 +48,13 @@ PathSample Path::at(double l_m) const {
   const double s2 = s * s / 2.0, s3 = s * s * s / 6.0;
   const double turn1 = p.k1 * s + p.dk1 * s2 + p.ddk1 * s3;
   const double turn2 = p.k2 * s + p.dk2 * s2 + p.ddk2 * s3;
-  const Eigen::Vector3d rotation(0.0, -turn2, turn1);
-  const double angle = rotation.norm();
-  if (angle > 0.0) {
-    out.q_NF =
-        (p.q_NF * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation / angle))).normalized();
+  if (turn1 != 0.0 || turn2 != 0.0) {
+    out.q_NF = p.q_NF * rotation_quaternion(Eigen::Vector3d(0.0, -turn2, turn1));
   }
   // r(l + s) = r + T s + T' s^2/2 + T'' s^3/6 with T' = k1 N1 + k2 N2 and
   // T'' = k1' N1 + k2' N2 - |k|^2 T (eq 2).
-  const Eigen::Vector3d T = p.T(), N1 = p.N1(), N2 = p.N2();
+  const Eigen::Matrix3d R_NF = p.q_NF.toRotationMatrix();  // columns T, N1, N2
+  const Eigen::Vector3d T = R_NF.col(0), N1 = R_NF.col(1), N2 = R_NF.col(2);
   const Eigen::Vector3d dT = p.k1 * N1 + p.k2 * N2;
   const Eigen::Vector3d ddT = p.dk1 * N1 + p.dk2 * N2 - (p.k1 * p.k1 + p.k2 * p.k2) * T;
   out.r_N = p.r_N + s * T + s2 * dT + s3 * ddT;

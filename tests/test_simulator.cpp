@@ -6,9 +6,10 @@
 // (paper_loop_config), which must keep those bits; the flights of today's defaults (every limit's
 // hedging one-sided, the wind estimator, the thrust-rate limit) were recorded on 2026-12-17 too.
 // Two were recorded again on 2026-12-23, when settled arcs began to be sampled in closed form
-// (the path moved by up to 3e-14 m) and Path::at to rotate by a series (within 1e-16): the
-// flights of today's defaults, whose thrust saturates a third of the time and so carries such
-// bits into the log (the gust flight's summary: saturated 36.9 -> 37.0 %, the rest the same).
+// (the path moved by up to 3e-14 m), Path::at to rotate by a series (within 2e-15 rad) and the
+// plant's thrust to take z_B as a column of R (the same polynomial): the flights of today's
+// defaults, whose thrust saturates a third of the time and so carries such bits into the log
+// (the gust flight's summary: saturated 36.9 -> 37.1 %, the rest the same).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -102,12 +103,12 @@ std::vector<Flight> flights() {
     c.duration_s = 14.0;
     c.wind.gusts.push_back({10.0, 3.0, Eigen::Vector3d(0.0, 5.0, 0.0)});
     out.push_back({"race track 12 m/s in a gust, defaults (estimator, one-sided)",
-                   "race_track.yaml", c, 0x840026d1e699b003, 0x721a025e438bb27e, 1401});
+                   "race_track.yaml", c, 0x97581ab2ba7d9da5, 0xbcf5f2641b3f7ada, 1401});
     c.hedging = sim::HedgingConfig{true, true, true};
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0xa03cd3db927089e7, 0xe99e1d1432a8ff01, 1401});
+                   c, 0x7af43d1d03dbe294, 0xe99e1d1432a8ff01, 1401});
   }
   return out;
 }

@@ -67,13 +67,20 @@ class Plant {
 
 // Evaluated at every RK4 stage: inline, so that the states stay in registers.
 
+//! The body's z axis in N, along which the thrust acts: the third column of R(q_NB) (the same
+//! polynomial as q_NB * e_z, in a third of its operations).
+inline Eigen::Vector3d body_z_N(const Eigen::Quaterniond& q_NB) {
+  const double x = q_NB.x(), y = q_NB.y(), z = q_NB.z(), w = q_NB.w();
+  return {2.0 * (w * y + x * z), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)};
+}
+
 inline double Plant::clamp_thrust(double delta_T) const {
   return std::clamp(delta_T, delta_min_, delta_max_);
 }
 
 inline Eigen::Vector3d Plant::acceleration(const PlantState& x,
                                            const Eigen::Vector3d& wind_N) const {
-  const Eigen::Vector3d thrust_N = x.q_NB * Eigen::Vector3d(0.0, 0.0, x.delta_T * a_z_);
+  const Eigen::Vector3d thrust_N = (x.delta_T * a_z_) * body_z_N(x.q_NB);
   return thrust_N - c_d_ * (x.v_N - wind_N) + Eigen::Vector3d(0.0, 0.0, g_);
 }
 

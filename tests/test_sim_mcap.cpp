@@ -215,6 +215,16 @@ TEST_CASE("append_log_number: llround's micro-units of seeded random numbers of 
     REQUIRE(fmt::to_string(b) == expected(v));
     REQUIRE(log_rounded(v) == static_cast<double>(std::llround(v * 1e6)) / 1e6);
   }
+  // Zeros, halves, the edges of 2^52 micro-units (where the fraction ends) and of 9e12.
+  for (const double v : {0.0, -0.0, 5e-7, -5e-7, 1.5e-6, -1.5e-6, 2.5e-6, -2.5e-6, 1e-300,
+                         -1e-300, 4503599627.3704955, -4503599627.3704955, 4503599627.370497,
+                         4503599627.3704965, 8999999999999.999, -8999999999999.999}) {
+    fmt::memory_buffer b;
+    append_log_number(b, v);
+    INFO(fmt::format("{}", v));
+    CHECK(fmt::to_string(b) == expected(v));
+    CHECK(log_rounded(v) == static_cast<double>(std::llround(v * 1e6)) / 1e6);
+  }
   // From 9e12 on, and not finite: fmt's shortest form, at most kLongestLogNumber characters.
   for (const double v :
        {9e12, -9.000000000000002e12, 1.2345678901234567e200, -std::numeric_limits<double>::max(),

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 
 namespace qpath {
@@ -67,6 +68,30 @@ constexpr std::array<std::string_view, kSimLogColumnCount> kColumns = {"t_s",
                                                                        "wind_est_z_mps"};
 constexpr double kScale = 1e6;        // six decimals
 constexpr double kMaxRounded = 9e12;  // |v| * kScale stays well inside int64
+
+// std::llround(x) for |x| < 2^63, inline (a call into the C library was 8 % of a 1 kHz log):
+// toward zero, then one further where the part cut off is at least a half (halves away from
+// zero, as llround). The cut is exact: below 2^52 it is x's fraction, above x is an integer.
+std::int64_t round_half_away(double x) {
+  const auto toward_zero = static_cast<std::int64_t>(x);
+  const double cut = x - static_cast<double>(toward_zero);
+  return toward_zero + (cut >= 0.5) - (cut <= -0.5);
+}
+
+// "00" to "99", for writing two digits at a time.
+constexpr std::array<char, 200> kDigitPairs = [] {
+  std::array<char, 200> pairs{};
+  for (int i = 0; i < 100; ++i) {
+    pairs[2 * i] = static_cast<char>('0' + i / 10);
+    pairs[2 * i + 1] = static_cast<char>('0' + i % 10);
+  }
+  return pairs;
+}();
+
+// Writes the two digits of 0 <= n < 100 at p.
+void write_two_digits(char* p, std::int64_t n) {
+  std::memcpy(p, &kDigitPairs[static_cast<std::size_t>(2 * n)], 2);
+}
 
 }  // namespace
 
@@ -140,26 +165,24 @@ SimLogRow sim_log_row(const sim::SimSample& s) {
 // round-trip form, and just as deterministic). Very large or non-finite values use "{}".
 char* write_log_number(char* p, double v) {
   if (!std::isfinite(v) || std::abs(v) >= kMaxRounded) return fmt::format_to(p, "{}", v);
-  std::int64_t n = std::llround(v * kScale);
+  std::int64_t n = round_half_away(v * kScale);
   if (n < 0) {
     *p++ = '-';
     n = -n;
   }
   const std::int64_t whole = n / 1000000;
-  std::int64_t frac = n % 1000000;
+  const std::int64_t frac = n % 1000000;
   p = std::to_chars(p, p + 20, whole).ptr;
-  if (frac != 0) {
-    char digits[6];
-    for (int i = 5; i >= 0; --i) {
-      digits[i] = static_cast<char>('0' + frac % 10);
-      frac /= 10;
-    }
-    int last = 5;
-    while (digits[last] == '0') --last;
-    *p++ = '.';
-    for (int i = 0; i <= last; ++i) *p++ = digits[i];
-  }
-  return p;
+  if (frac == 0) return p;
+  // All six decimals, then back over the trailing zeros (at most five, as frac != 0), without
+  // a loop whose length the branch predictor would have to guess.
+  *p = '.';
+  write_two_digits(p + 1, frac / 10000);
+  write_two_digits(p + 3, frac / 100 % 100);
+  write_two_digits(p + 5, frac % 100);
+  const int zeros = (frac % 10 == 0) + (frac % 100 == 0) + (frac % 1000 == 0) +
+                    (frac % 10000 == 0) + (frac % 100000 == 0);
+  return p + 7 - zeros;
 }
 
 void append_log_number(fmt::memory_buffer& out, double v) {
@@ -169,7 +192,7 @@ void append_log_number(fmt::memory_buffer& out, double v) {
 
 double log_rounded(double v) {
   if (!std::isfinite(v) || std::abs(v) >= kMaxRounded) return v;
-  return static_cast<double>(std::llround(v * kScale)) / kScale;
+  return static_cast<double>(round_half_away(v * kScale)) / kScale;
 }
 
 std::string sim_log_csv_header() {

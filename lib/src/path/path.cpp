@@ -11,9 +11,9 @@ double PathSample::curvature() const {
 
 namespace {
 
-// The unit quaternion of the rotation vector v (angle |v|). Below 1e-2 rad by its series to |v|^4,
-// whose remainder |v|^6 / 46080 is below 1e-16 of the last bit (Path::at's rotations between
-// neighbouring samples are this small), without a sine, cosine, root or division.
+// The unit quaternion of the rotation vector v (angle |v|). Below 1e-2 rad (Path::at's rotations
+// between neighbouring samples are this small) by its series to |v|^4, without a sine, cosine,
+// root or division: the remainder, |v|^6 / 46080 < 2.2e-17, is below the last bit of 1.
 Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& v) {
   const double t = v.squaredNorm();
   if (t < 1e-4) {

@@ -25,8 +25,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // the rest in closed form [rad]. Rounding stops the filter's steps short of their limit: the
 // error of k freezes where a step would change it by less than half its last bit, and for
 // |k| = 0.1 1/m, omega_n = 1 1/m at 1 cm that is a transient of some 1e-16 rad, which RK4 would
-// then carry as a wrong curvature for the rest of the segment. Below the frame's own rounding per
-// step (1e-16), far below RK4's error per radian (1e-12).
+// then carry as a wrong curvature for the rest of the segment. Ten times the frame's own rounding
+// in a step (1e-16), far below RK4's error per radian turned (1e-12).
 constexpr double kSettledForSampling_rad = 1e-15;
 // On a settled arc the half angle is computed afresh every this many samples and advanced by a
 // product in between (whose rounding then stays below 1e-14 rad).
@@ -196,7 +196,7 @@ class Integrator {
     for (long long n = 0;; ++n, ++grid_index_) {
       const double l = static_cast<double>(grid_index_) * step_;
       if (l >= l_end - 1e-9 * step_) break;
-      half = n % kArcReseedSamples == 0 ? arc.half_turn(l - l0) : times(half, per_step);
+      half = n % kArcReseedSamples == 0 ? arc.half_turn(l - l0) : unit_product(half, per_step);
       cursor_.l_m = l;
       cursor_.q_NF = arc.frame(half);
       cursor_.r_N = arc.position(l - l0, half);
@@ -212,7 +212,7 @@ class Integrator {
 
   // The unit complex a * b, brought back to |a * b| = 1 by one Newton step (|a| and |b| are 1 up
   // to rounding, which the step keeps from accumulating).
-  static Complex times(Complex a, Complex b) {
+  static Complex unit_product(Complex a, Complex b) {
     const Complex p(a.real() * b.real() - a.imag() * b.imag(),
                     a.real() * b.imag() + a.imag() * b.real());
     return p * (0.5 * (3.0 - std::norm(p)));

@@ -10,6 +10,8 @@
 
 #include "path_test_support.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/constant_arc.hpp"
+#include "qpath/path/frame_integration.hpp"
 #include "qpath/path/path_summary.hpp"
 
 using namespace qpath;
@@ -203,6 +205,52 @@ TEST_CASE("generate_path: a settled turn is the exact circle, sample for sample 
   }
 }
 
+TEST_CASE("PlanarFrame: the quaternion RK4 step in the plane, step for step (seeded)") {
+  // Where the curvature keeps one direction d, the generator integrates in the plane
+  // (PlanarFrame). Against frame_rk4_step on q and eq 9's RK4 on r with the same curvature, from
+  // random frames and directions, at random steps and smoothly varying random curvature.
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Quaterniond q0 =
+        Eigen::Quaterniond(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5)
+            .normalized();
+    const Eigen::Vector3d r0(100.0 * unit(rng), 100.0 * unit(rng), -50.0 * unit(rng));
+    const Complex d = std::polar(1.0, 2.0 * pi * unit(rng));
+    const double ds = trial % 2 ? 0.01 : 0.001 + 0.3 * unit(rng);
+    const double a = 0.3 * unit(rng), b = 0.1 * unit(rng), rate = unit(rng);
+    const auto kappa = [&](double l) { return a * std::sin(rate * l) + b; };
+    PlanarFrame planar(q0, r0, d);
+    Eigen::Quaterniond q = q0;
+    Eigen::Vector3d r = r0, rounding = Eigen::Vector3d::Zero();
+    double worst_q = 0.0, worst_r = 0.0, l = 0.0;
+    for (int i = 0; i < 2000; ++i, l += ds) {
+      const double k0 = kappa(l), km = kappa(l + 0.5 * ds), k1 = kappa(l + ds);
+      Eigen::Vector3d dr = Eigen::Vector3d::Zero();
+      q = frame_rk4_step(
+          q, k0 * d, km * d, k1 * d, ds, [&](const Eigen::Quaterniond& qi, double weight) {
+            // q o e1 o q* (eq 9), for the stages' not quite unit q
+            dr += weight * Eigen::Vector3d(qi.w() * qi.w() + qi.x() * qi.x() - qi.y() * qi.y() -
+                                               qi.z() * qi.z(),
+                                           2.0 * (qi.x() * qi.y() + qi.w() * qi.z()),
+                                           2.0 * (qi.x() * qi.z() - qi.w() * qi.y()));
+          });
+      const Eigen::Vector3d increment = ds / 6.0 * dr - rounding;
+      const Eigen::Vector3d sum = r + increment;
+      rounding = (sum - r) - increment;
+      r = sum;
+      planar.step(k0, km, k1, ds);
+      worst_q = std::max(worst_q, planar.frame().angularDistance(q));
+      worst_r = std::max(worst_r, (planar.position() - r).norm());
+      REQUIRE(std::abs(planar.frame().norm() - 1.0) < 1e-15);  // (a few last bits)
+    }
+    INFO("step " << ds << " m, " << l << " m: frame " << worst_q << " rad, position " << worst_r
+                 << " m apart");
+    CHECK(worst_q < 1e-13);
+    CHECK(worst_r < 1e-12 * std::max(1.0, l));
+  }
+}
+
 TEST_CASE("generate_path: where a turn settles, the closed form joins the integration") {
   // A turn from a straight: RK4 steps through the filter's transient, then the settled rest of
   // the turn is sampled in closed form. Across the switch the samples stay 1 step apart, |q| = 1
@@ -314,7 +362,8 @@ TEST_CASE("Path::at rotates by the curvature integral: its series against the ex
         exact = p.q_NF *
                 Eigen::Quaterniond(Eigen::AngleAxisd(rotation.norm(), rotation / rotation.norm()));
       }
-      INFO("step " << step << " l " << l << " rotation " << rotation.norm() << " rad");
+      INFO("step " << step << " l " << l << " rotation " << rotation.norm() << " rad, |q| - 1 = "
+                   << got.q_NF.norm() - 1.0 << ", the sample's " << p.q_NF.norm() - 1.0);
       REQUIRE(got.q_NF.angularDistance(exact) < 2e-15);
       REQUIRE(std::abs(got.q_NF.norm() - 1.0) < 1e-15);
     }

@@ -6,10 +6,11 @@
 // (paper_loop_config), which must keep those bits; the flights of today's defaults (every limit's
 // hedging one-sided, the wind estimator, the thrust-rate limit) were recorded on 2026-12-17 too.
 // Two were recorded again on 2026-12-23, when settled arcs began to be sampled in closed form
-// (the path moved by up to 3e-14 m), Path::at to rotate by a series (within 2e-15 rad) and the
-// plant's thrust to take z_B as a column of R (the same polynomial): the flights of today's
-// defaults, whose thrust saturates a third of the time and so carries such bits into the log
-// (the gust flight's summary: saturated 36.9 -> 37.1 %, the rest the same).
+// and planar stretches integrated in their plane (the race track moved by up to 2e-13 m),
+// Path::at to rotate by a series (within 2e-15 rad) and the plant's thrust to take z_B as a
+// column of R (the same polynomial): the flights of today's defaults, whose thrust saturates a
+// third of the time and so carries such bits into the log (the gust flight's summary:
+// saturated 36.9 -> 37.3 %, the rest the same).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -103,12 +104,12 @@ std::vector<Flight> flights() {
     c.duration_s = 14.0;
     c.wind.gusts.push_back({10.0, 3.0, Eigen::Vector3d(0.0, 5.0, 0.0)});
     out.push_back({"race track 12 m/s in a gust, defaults (estimator, one-sided)",
-                   "race_track.yaml", c, 0x97581ab2ba7d9da5, 0xbcf5f2641b3f7ada, 1401});
+                   "race_track.yaml", c, 0xb3b6c72cf04529b7, 0x1044da3efa08bb44, 1401});
     c.hedging = sim::HedgingConfig{true, true, true};
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0x7af43d1d03dbe294, 0xe99e1d1432a8ff01, 1401});
+                   c, 0x885a6bb6a9f14e0, 0xe99e1d1432a8ff01, 1401});
   }
   return out;
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
 
 #include <sys/mman.h>
 
@@ -59,6 +61,29 @@ void frame_step(Cursor& c, Complex k0, Complex km, Complex k1, double ds) {
   const Vector3d sum = c.r_N + increment;
   c.r_rounding = (sum - c.r_N) - increment;
   c.r_N = sum;
+}
+
+// The unit direction d along which a segment's desired curvature and the filter's state all
+// lie, so that the path turns in one plane there (PlanarFrame): kd's parts along d to their
+// rounding, and what the filter's transients have still to turn across d below
+// kSettledForSampling_rad. None for a helix's rotating curvature or a transient from another
+// plane.
+std::optional<Complex> turning_direction(const DesiredCurvature& kd, const FilterState& filter,
+                                         double omega) {
+  if (kd.phasor != Complex(0.0, 0.0)) return std::nullopt;
+  const auto unit = [](Complex c) { return c / std::abs(c); };
+  const Complex area = pending_area(filter, omega);
+  const Complex d = kd.offset != Complex(0.0, 0.0)  ? unit(kd.offset)
+                    : kd.slope != Complex(0.0, 0.0) ? unit(kd.slope)
+                    : area != Complex(0.0, 0.0)     ? unit(area)
+                                                    : Complex(1.0, 0.0);
+  const auto along_d = [d](Complex c) {  // |Im(c conj(d))| <= 4 eps |c|
+    return std::abs(c.imag() * d.real() - c.real() * d.imag()) <=
+           4.0 * std::numeric_limits<double>::epsilon() * std::abs(c);
+  };
+  if (!along_d(kd.offset) || !along_d(kd.slope)) return std::nullopt;
+  if (out_of_plane(filter, omega, d) >= kSettledForSampling_rad) return std::nullopt;
+  return d;
 }
 
 // The sample at the cursor, written into `sample` (in place: a sample built on the stack and
@@ -136,6 +161,19 @@ class Integrator {
     const std::vector<FilterStep> inherited_half_step = inherited_half_steps(cursor_.filter, step_);
     const SteadyResponse steady(segment.kd, omega);
     const bool constant = is_constant(segment.kd);
+    // In one plane the frame and position are integrated in it (the same RK4, fewer numbers).
+    const std::optional<Complex> plane = turning_direction(segment.kd, cursor_.filter, omega);
+    std::optional<PlanarFrame> planar;
+    if (plane) planar.emplace(cursor_.q_NF, cursor_.r_N, *plane);
+    const auto advance_frame = [&](Complex k0, Complex km, Complex k1, double ds) {
+      if (!planar) return frame_step(cursor_, k0, km, k1, ds);
+      const Complex d = *plane;
+      const auto along = [d](Complex k) { return k.real() * d.real() + k.imag() * d.imag(); };
+      planar->step(along(k0), along(km), along(k1), ds);
+      cursor_.q_NF = planar->frame();
+      cursor_.r_N = planar->position();
+      cursor_.r_rounding.setZero();  // (kept in the plane's sum)
+    };
     CurvatureState p_start = steady.at(0.0);
     const double l_begin = cursor_.l_m;
     const double l_end = l_begin + segment.length_m;
@@ -167,17 +205,17 @@ class Integrator {
       const CurvatureState middle = half.advance(filter.active, p_start, p_middle);
       const CurvatureState end = half.advance(middle, p_middle, p_end);
       p_start = p_end;
-      if (filter.inherited.empty()) {
-        frame_step(cursor_, filter.active.k, middle.k, end.k, ds);
-        filter.active = end;
-      } else {
+      // The filtered curvature at the step's start, middle and end.
+      Complex k0 = filter.active.k, km = middle.k, k1 = end.k;
+      filter.active = end;
+      if (!filter.inherited.empty()) {
         // Transients of earlier commands at other omega_n decay alongside (zero input).
-        const Complex k0 = filter.k();
-        filter.active = end;
-        const Complex km = advance_inherited(
+        for (const Transient& t : filter.inherited) k0 += t.x.k;
+        km = advance_inherited(
             filter, regular ? inherited_half_step : inherited_half_steps(filter, ds), middle.k);
-        frame_step(cursor_, k0, km, filter.k(), ds);
+        k1 = filter.k();
       }
+      advance_frame(k0, km, k1, ds);
       cursor_.l_m = next_l;
       s += ds;
     }

@@ -302,11 +302,23 @@ commands:
 }
 
 TEST_CASE("generate_path: the integrator converges at fourth order") {
-  // End position against a fine reference; halving the step divides the error by about 16.
-  const Eigen::Vector3d reference = compile(kMixed3d, 0.005).samples.back().r_N;
+  // End position against a fine reference; halving the step divides the error by about 16. On
+  // a slow 3D path (omega_n 0.25 1/m, radii of 20 m and more), where steps up to 0.16 m are not
+  // split into substeps.
+  const char* slow = R"(
+start: {position_m: [1, 2, -3], heading_deg: 20, climb_deg: 5}
+defaults: {radius_m: 25, omega_n_1pm: 0.25, ramp_m: 3}
+commands:
+  - straight: {length_m: 10}
+  - turn: {angle_deg: 70, axis: [0.3, 1, 0.2]}
+  - turn: {angle_deg: 120, axis: [1, -0.5, 1], radius_m: 20}
+  - climb: {to_deg: 0, ramp_m: 0}
+  - straight: {length_m: 5}
+)";
+  const Eigen::Vector3d reference = compile(slow, 0.005).samples.back().r_N;
   double previous = 0.0;
-  for (double step : {0.1, 0.05, 0.025}) {
-    const double error = (compile(kMixed3d, step).samples.back().r_N - reference).norm();
+  for (double step : {0.16, 0.08, 0.04}) {
+    const double error = (compile(slow, step).samples.back().r_N - reference).norm();
     INFO("step " << step << " error " << error);
     if (previous > 0.0) {
       const double order = std::log2(previous / error);
@@ -315,10 +327,39 @@ TEST_CASE("generate_path: the integrator converges at fourth order") {
     }
     previous = error;
   }
-  // At the default step the error is far below 1e-9 m per km.
+  // At the default step the error of the 3D test path is far below 1e-9 m per km.
   const Path fine = compile(kMixed3d, 0.01);
-  const double error = (fine.samples.back().r_N - reference).norm();
+  const double error =
+      (fine.samples.back().r_N - compile(kMixed3d, 0.002).samples.back().r_N).norm();
   CHECK(error < 1e-9 * fine.length_m() / 1000.0);
+}
+
+TEST_CASE("generate_path: a coarse sample grid samples the same path") {
+  // Steps longer than 0.04 of the path's length scales are split (kStepPerScale), so the
+  // samples of a coarse grid lie on the fine grid's path, and the race track still closes.
+  const Script script = load_script(test::source_path("paths/race_track.yaml"));
+  const Path fine = generate_path(script);
+  for (const double step : {0.5, 2.0, 7.0}) {
+    GenerateOptions coarse_grid;
+    coarse_grid.step_m = step;
+    const Path coarse = generate_path(script, coarse_grid);
+    INFO("step " << step << " m");
+    const auto every = static_cast<std::size_t>(std::lround(step / fine.step_m));
+    double worst_r = 0.0, worst_q = 0.0;
+    for (std::size_t i = 0; i + 1 < coarse.samples.size(); ++i) {
+      const PathSample& a = coarse.samples[i];
+      const PathSample& b = fine.samples[i * every];
+      REQUIRE(a.l_m == Approx(b.l_m).margin(1e-9));
+      worst_r = std::max(worst_r, (a.r_N - b.r_N).norm());
+      worst_q = std::max(worst_q, a.q_NF.angularDistance(b.q_NF));
+    }
+    INFO("positions " << worst_r << " m, frames " << worst_q << " rad apart");
+    // (RK4 at 0.04 of the length scale against 0.01 on the fine grid: 3.6e-9 m, 1.2e-10 rad;
+    // without substeps the 2 m grid's race track missed its start by 2 cm.)
+    CHECK(worst_r < 1e-8);
+    CHECK(worst_q < 1e-9);
+    CHECK(closure_error(coarse).position_m < 1e-8);
+  }
 }
 
 TEST_CASE("Path::at interpolates the samples to high order") {

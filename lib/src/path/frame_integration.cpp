@@ -22,7 +22,8 @@ constexpr double kMaxStep_m = 0.01;
 // In a decaying transient's tail steps grow up to this many times (settle_frame).
 constexpr double kLongestTailStep = 8.0;
 
-// Largest curvature or rate on the segment, for the step size [1/m].
+}  // namespace
+
 double fastest_scale(const Segment& segment, const FilterState& filter, double omega) {
   const DesiredCurvature& kd = segment.kd;
   double scale = std::max({omega, std::abs(kd.rate_1pm),
@@ -32,6 +33,8 @@ double fastest_scale(const Segment& segment, const FilterState& filter, double o
   for (const Transient& t : filter.inherited) scale = std::max(scale, t.omega_n_1pm);
   return scale;
 }
+
+namespace {
 
 // Size of a transient as the rotation it still has to give [rad].
 double transient_size(const CurvatureState& x, double omega) {

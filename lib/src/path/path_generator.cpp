@@ -30,6 +30,11 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // then carry as a wrong curvature for the rest of the segment. Ten times the frame's own rounding
 // in a step (1e-16), far below RK4's error per radian turned (1e-12).
 constexpr double kSettledForSampling_rad = 1e-15;
+// RK4 steps are at most this fraction of the segment's shortest length scale (fastest_scale):
+// a sample grid coarser than that is integrated in substeps, so that the path does not depend
+// on how densely it is sampled. 0.04 is what the default 1 cm grid gives at omega_n = 4 1/m,
+// the fastest filter the docs use: no step on that grid is split.
+constexpr double kStepPerScale = 0.04;
 // On a settled arc the half angle is computed afresh every this many samples and advanced by a
 // product in between (whose rounding then stays below 1e-14 rad).
 constexpr long long kArcReseedSamples = 64;
@@ -144,8 +149,9 @@ class SampleOutput {
 // segment boundary, and records a sample at every grid point.
 class Integrator {
  public:
-  Integrator(const Cursor& start, long long grid_index, double step_m, SampleOutput& out)
-      : cursor_(start), step_(step_m), out_(out), grid_index_(grid_index) {}
+  Integrator(const Cursor& start, long long grid_index, double step_m, bool substeps,
+             SampleOutput& out)
+      : cursor_(start), step_(step_m), substeps_(substeps), out_(out), grid_index_(grid_index) {}
 
   const Cursor& cursor() const { return cursor_; }
   long long grid_index() const { return grid_index_; }
@@ -157,8 +163,18 @@ class Integrator {
   }
 
   void run(const Segment& segment, double omega, int command) {
-    const FilterStep half_step(omega, 0.5 * step_);
-    const std::vector<FilterStep> inherited_half_step = inherited_half_steps(cursor_.filter, step_);
+    // Substeps of a grid step, for a grid coarser than the segment's length scales.
+    const double longest_step = substeps_
+                                    ? kStepPerScale / fastest_scale(segment, cursor_.filter, omega)
+                                    : std::numeric_limits<double>::infinity();
+    const auto substeps = [longest_step](double ds) {
+      return std::max(1.0, std::ceil(ds / longest_step - 1e-9));
+    };
+    const double regular_substeps = substeps(step_);
+    const double regular_h = step_ / regular_substeps;
+    const FilterStep half_step(omega, 0.5 * regular_h);
+    const std::vector<FilterStep> inherited_half_step =
+        inherited_half_steps(cursor_.filter, regular_h);
     const SteadyResponse steady(segment.kd, omega);
     const bool constant = is_constant(segment.kd);
     // In one plane the frame and position are integrated in it (the same RK4, fewer numbers).
@@ -198,24 +214,29 @@ class Integrator {
       const double ds = next_l - cursor_.l_m;
       // From one grid point to the next: the precomputed step (up to rounding, ds = step).
       const bool regular = on_grid && next_l == grid_l;
-      const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * ds);
+      const double n = regular ? regular_substeps : substeps(ds);
+      const double h = ds / n;  // (regular: regular_h up to rounding, its filter step exact)
+      const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * h);
       FilterState& filter = cursor_.filter;
-      const CurvatureState p_middle = steady.at(s + 0.5 * ds);
-      const CurvatureState p_end = steady.at(s + ds);
-      const CurvatureState middle = half.advance(filter.active, p_start, p_middle);
-      const CurvatureState end = half.advance(middle, p_middle, p_end);
-      p_start = p_end;
-      // The filtered curvature at the step's start, middle and end.
-      Complex k0 = filter.active.k, km = middle.k, k1 = end.k;
-      filter.active = end;
-      if (!filter.inherited.empty()) {
-        // Transients of earlier commands at other omega_n decay alongside (zero input).
-        for (const Transient& t : filter.inherited) k0 += t.x.k;
-        km = advance_inherited(
-            filter, regular ? inherited_half_step : inherited_half_steps(filter, ds), middle.k);
-        k1 = filter.k();
+      for (double j = 0.0; j < n; ++j) {
+        const double s_j = s + j * h;
+        const CurvatureState p_middle = steady.at(s_j + 0.5 * h);
+        const CurvatureState p_end = steady.at(s_j + h);
+        const CurvatureState middle = half.advance(filter.active, p_start, p_middle);
+        const CurvatureState end = half.advance(middle, p_middle, p_end);
+        p_start = p_end;
+        // The filtered curvature at the step's start, middle and end.
+        Complex k0 = filter.active.k, km = middle.k, k1 = end.k;
+        filter.active = end;
+        if (!filter.inherited.empty()) {
+          // Transients of earlier commands at other omega_n decay alongside (zero input).
+          for (const Transient& t : filter.inherited) k0 += t.x.k;
+          km = advance_inherited(
+              filter, regular ? inherited_half_step : inherited_half_steps(filter, h), middle.k);
+          k1 = filter.k();
+        }
+        advance_frame(k0, km, k1, h);
       }
-      advance_frame(k0, km, k1, ds);
       cursor_.l_m = next_l;
       s += ds;
     }
@@ -273,6 +294,7 @@ class Integrator {
   };
   Cursor cursor_;
   double step_;
+  bool substeps_;
   SampleOutput& out_;
   long long grid_index_ = 0;
   Last last_;
@@ -397,7 +419,7 @@ void generate_from_start(const Script& script, const GenerateOptions& options, P
   Cursor start;
   start.r_N = script.start.position_m;
   start.q_NF = start_frame(script.start);
-  Integrator integrator(start, 0, path.step_m, out);
+  Integrator integrator(start, 0, path.step_m, options.substeps, out);
   continue_path(script, options, 0, integrator, path);
 }
 
@@ -452,7 +474,7 @@ Path generate_path_from(const Script& script, const GenerateOptions& options, co
         base_checkpoints.at_command.begin() + static_cast<std::ptrdiff_t>(from));
   }
   SampleOutput out(path.samples);
-  Integrator integrator(at.state, at.grid_index, step_m, out);
+  Integrator integrator(at.state, at.grid_index, step_m, options.substeps, out);
   continue_path(script, options, from, integrator, path);
   return path;
 }
@@ -474,7 +496,7 @@ PathSample generate_path_end_from(const Script& script, const GenerateOptions& o
     const PathCheckpoints::At& at = base_checkpoints.at_command[from];
     path.commands.assign(base.commands.begin(),
                          base.commands.begin() + static_cast<std::ptrdiff_t>(from));
-    Integrator integrator(at.state, at.grid_index, path.step_m, out);
+    Integrator integrator(at.state, at.grid_index, path.step_m, options.substeps, out);
     continue_path(script, unrecorded, from, integrator, path);
   }
   out.flush();

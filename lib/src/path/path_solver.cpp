@@ -407,6 +407,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   GenerateOptions search_generate = options.generate;
   search_generate.step_m = std::max(final_step, options.search_step_m);
   search_generate.resolve_step_scale = options.search_resolve_step_scale;
+  search_generate.substeps = false;  // the search's grid as coarse as it is; the polish is exact
   if (n > 0) {
     const PathResiduals search(script, search_generate, options.threads);
     // The count on paths sampled at the final step: at the search's step the sampling's error

@@ -37,6 +37,10 @@ struct FilterState {
   Complex ddk(Complex k_desired, double omega_n_1pm) const;
 };
 
+//! The largest curvature or rate on a segment that starts with the filter in `filter` (at
+//! omega_n): what RK4's step must be small against [1/m].
+double fastest_scale(const Segment& segment, const FilterState& filter, double omega_n_1pm);
+
 //! Whether kd is constant along its segment (no slope, no rotating phasor).
 bool is_constant(const DesiredCurvature& kd);
 

@@ -48,6 +48,10 @@ struct GenerateOptions {
   //! Steps of the integrations that resolve the commands, relative to the exact ones (see
   //! CommandStart::step_scale): 1, unless a search polishes at 1 afterwards.
   double resolve_step_scale = 1.0;
+  //! Split the steps of a sample grid coarser than the path's length scales (kStepPerScale in
+  //! path_generator.cpp), so that the path does not depend on how densely it is sampled. Off for
+  //! a search that wants its coarse grid fast and polishes at the fine one afterwards.
+  bool substeps = true;
   //! Where to record the state at the start of every command; none by default.
   PathCheckpoints* checkpoints = nullptr;
   //! A neighbouring path's checkpoints (the same script but for a value or two, e.g. a solver's

@@ -335,7 +335,7 @@ commands:
 }
 
 TEST_CASE("generate_path: a coarse sample grid samples the same path") {
-  // Steps longer than 0.04 of the path's length scales are split (kStepPerScale), so the
+  // Steps longer than 0.04 of the path's length scales are split (kGridStepPerScale), so the
   // samples of a coarse grid lie on the fine grid's path, and the race track still closes.
   const Script script = load_script(test::source_path("paths/race_track.yaml"));
   const Path fine = generate_path(script);

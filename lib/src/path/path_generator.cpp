@@ -34,7 +34,7 @@ constexpr double kSettledForSampling_rad = 1e-15;
 // a sample grid coarser than that is integrated in substeps, so that the path does not depend
 // on how densely it is sampled. 0.04 is what the default 1 cm grid gives at omega_n = 4 1/m,
 // the fastest filter the docs use: no step on that grid is split.
-constexpr double kStepPerScale = 0.04;
+constexpr double kGridStepPerScale = 0.04;
 // On a settled arc the half angle is computed afresh every this many samples and advanced by a
 // product in between (whose rounding then stays below 1e-14 rad).
 constexpr long long kArcReseedSamples = 64;
@@ -164,14 +164,14 @@ class Integrator {
 
   void run(const Segment& segment, double omega, int command) {
     // Substeps of a grid step, for a grid coarser than the segment's length scales.
-    const double longest_step = substeps_
-                                    ? kStepPerScale / fastest_scale(segment, cursor_.filter, omega)
-                                    : std::numeric_limits<double>::infinity();
+    const double longest_step =
+        substeps_ ? kGridStepPerScale / fastest_scale(segment, cursor_.filter, omega)
+                  : std::numeric_limits<double>::infinity();
     const auto substeps = [longest_step](double ds) {
-      return std::max(1.0, std::ceil(ds / longest_step - 1e-9));
+      return std::max(1L, static_cast<long>(std::ceil(ds / longest_step - 1e-9)));
     };
-    const double regular_substeps = substeps(step_);
-    const double regular_h = step_ / regular_substeps;
+    const long regular_substeps = substeps(step_);
+    const double regular_h = step_ / static_cast<double>(regular_substeps);
     const FilterStep half_step(omega, 0.5 * regular_h);
     const std::vector<FilterStep> inherited_half_step =
         inherited_half_steps(cursor_.filter, regular_h);
@@ -214,12 +214,12 @@ class Integrator {
       const double ds = next_l - cursor_.l_m;
       // From one grid point to the next: the precomputed step (up to rounding, ds = step).
       const bool regular = on_grid && next_l == grid_l;
-      const double n = regular ? regular_substeps : substeps(ds);
-      const double h = ds / n;  // (regular: regular_h up to rounding, its filter step exact)
+      const long n = regular ? regular_substeps : substeps(ds);
+      const double h = ds / static_cast<double>(n);  // (regular: regular_h up to rounding)
       const FilterStep half = regular ? half_step : FilterStep(omega, 0.5 * h);
       FilterState& filter = cursor_.filter;
-      for (double j = 0.0; j < n; ++j) {
-        const double s_j = s + j * h;
+      for (long j = 0; j < n; ++j) {
+        const double s_j = s + static_cast<double>(j) * h;
         const CurvatureState p_middle = steady.at(s_j + 0.5 * h);
         const CurvatureState p_end = steady.at(s_j + h);
         const CurvatureState middle = half.advance(filter.active, p_start, p_middle);
@@ -269,12 +269,11 @@ class Integrator {
     cursor_.r_rounding.setZero();  // (the arc's positions are not sums)
   }
 
-  // The unit complex a * b, brought back to |a * b| = 1 by one Newton step (|a| and |b| are 1 up
-  // to rounding, which the step keeps from accumulating).
+  // The unit complex a * b (|a| and |b| are 1 up to rounding, which unit_again keeps from
+  // accumulating).
   static Complex unit_product(Complex a, Complex b) {
-    const Complex p(a.real() * b.real() - a.imag() * b.imag(),
-                    a.real() * b.imag() + a.imag() * b.real());
-    return p * (0.5 * (3.0 - std::norm(p)));
+    return unit_again(
+        {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()});
   }
 
   // Records the final sample at the very end of the path.

@@ -18,6 +18,14 @@
 
 namespace qpath {
 
+//! z brought back to |z| = 1 after a step that kept it near (RK4, a product of unit numbers):
+//! by one Newton step where |z|^2 = 1 + e is within 1e-8 of 1 (its error, 3 e^2 / 4, is then
+//! below the last bit), by the division after a long step.
+inline Complex unit_again(Complex z) {
+  const double norm2 = std::norm(z);
+  return std::abs(norm2 - 1.0) < 1e-8 ? z * (0.5 * (3.0 - norm2)) : z / std::sqrt(norm2);
+}
+
 //! The plane of a path that turns along the unit curvature direction d from the frame q0 at r0.
 class TurningPlane {
  public:
@@ -96,10 +104,7 @@ class PlanarFrame {
     const Complex z4 = z1 + ds * d3, d4 = rate(kappa1, z4);
     const Complex tangents = square(z1) + 2.0 * square(z2) + 2.0 * square(z3) + square(z4);
     const Complex next = z1 + (ds / 6.0) * (d1 + 2.0 * d2 + 2.0 * d3 + d4);
-    // Back to |z| = 1: by one Newton step where |z|^2 = 1 + e is within 1e-8 of 1 (its error,
-    // 3 e^2 / 4, is then below the last bit), by the division after a long step.
-    const double norm2 = std::norm(next);
-    z_ = std::abs(norm2 - 1.0) < 1e-8 ? next * (0.5 * (3.0 - norm2)) : next / std::sqrt(norm2);
+    z_ = unit_again(next);
     // Compensated (Kahan) summation of the position in the plane, as the 3D integration's.
     const Complex increment = (ds / 6.0) * tangents - rounding_;
     const Complex sum = position_ + increment;

@@ -48,7 +48,7 @@ struct GenerateOptions {
   //! Steps of the integrations that resolve the commands, relative to the exact ones (see
   //! CommandStart::step_scale): 1, unless a search polishes at 1 afterwards.
   double resolve_step_scale = 1.0;
-  //! Split the steps of a sample grid coarser than the path's length scales (kStepPerScale in
+  //! Split the steps of a sample grid coarser than the path's length scales (kGridStepPerScale in
   //! path_generator.cpp), so that the path does not depend on how densely it is sampled. Off for
   //! a search that wants its coarse grid fast and polishes at the fine one afterwards.
   bool substeps = true;

@@ -10,9 +10,9 @@
 
 #include "path_test_support.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
-#include "qpath/path/constant_arc.hpp"
 #include "qpath/path/frame_integration.hpp"
 #include "qpath/path/path_summary.hpp"
+#include "qpath/path/turning_plane.hpp"
 
 using namespace qpath;
 using qpath::test::compile;

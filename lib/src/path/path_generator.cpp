@@ -11,9 +11,9 @@
 #include <fmt/format.h>
 
 #include "qpath/path/command_geometry.hpp"
-#include "qpath/path/constant_arc.hpp"
 #include "qpath/path/curvature_filter.hpp"
 #include "qpath/path/frame_integration.hpp"
+#include "qpath/path/turning_plane.hpp"
 
 namespace qpath {
 

@@ -91,26 +91,19 @@ std::optional<Complex> turning_direction(const DesiredCurvature& kd, const Filte
   return d;
 }
 
-// The sample at the cursor, written into `sample` (in place: a sample built on the stack and
-// copied stalled on its partly written halves).
-void make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega, int command,
-                 PathSample& sample) {
+// The sample at the cursor. Returned as a prvalue, it is built where append puts it: every field
+// written once, from registers (a sample built on the stack and copied stalled on its partly
+// written halves, and a default-constructed one was cleared first).
+PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, double omega,
+                       int command) {
   // Usually the active filter alone (no transient of another omega_n still running).
   const bool alone = c.filter.inherited.empty();
   const Complex ddk = alone ? curvature_second_derivative(c.filter.active, kd.at(s_m), omega)
                             : c.filter.ddk(kd.at(s_m), omega);
   const Complex k = alone ? c.filter.active.k : c.filter.k();
   const Complex dk = alone ? c.filter.active.dk : c.filter.dk();
-  sample.l_m = c.l_m;
-  sample.r_N = c.r_N;
-  sample.q_NF = c.q_NF;
-  sample.k1 = k.real();
-  sample.k2 = k.imag();
-  sample.dk1 = dk.real();
-  sample.dk2 = dk.imag();
-  sample.ddk1 = ddk.real();
-  sample.ddk2 = ddk.imag();
-  sample.command = command;
+  return {c.l_m,     c.r_N,     c.q_NF,     k.real(),   k.imag(),
+          dk.real(), dk.imag(), ddk.real(), ddk.imag(), command};
 }
 
 // Where the integrator's samples go: into the path's vector, and with a sink, out to it in
@@ -120,10 +113,10 @@ class SampleOutput {
   explicit SampleOutput(std::vector<PathSample>& samples, const SampleChunkSink* sink = nullptr,
                         std::size_t chunk = 0)
       : samples_(samples), sink_(sink), chunk_(chunk) {}
-  //! Appends the sample make(sample) writes.
+  //! Appends the sample make() returns, constructed in place in the vector.
   template <class Make>
   void append(const Make& make) {
-    make(samples_.emplace_back());
+    samples_.emplace_back(InPlace<Make>{make});
     if (sink_ && samples_.size() >= chunk_) flush();
   }
   bool empty() const { return samples_.empty() && !handed_out_; }
@@ -138,6 +131,13 @@ class SampleOutput {
   }
 
  private:
+  // Converts to the sample make() returns: emplace_back's placement new then initializes the
+  // vector's slot from that prvalue directly (no temporary, no default construction).
+  template <class Make>
+  struct InPlace {
+    const Make& make;
+    operator PathSample() const { return make(); }  // NOLINT(google-explicit-constructor)
+  };
   std::vector<PathSample>& samples_;
   const SampleChunkSink* sink_;
   std::size_t chunk_;
@@ -200,7 +200,7 @@ class Integrator {
       if (at_end) break;
       const bool on_grid = static_cast<double>(grid_index_) * step_ <= cursor_.l_m + 1e-9 * step_;
       if (on_grid) {
-        out_.append([&](PathSample& p) { make_sample(cursor_, segment.kd, s, omega, command, p); });
+        out_.append([&] { return make_sample(cursor_, segment.kd, s, omega, command); });
         ++grid_index_;
       }
       if (constant &&
@@ -260,7 +260,7 @@ class Integrator {
       cursor_.q_NF = arc.frame(half);
       cursor_.r_N = arc.position(l - l0, half);
       // (kd is constant: its value at any s is its offset)
-      out_.append([&](PathSample& p) { make_sample(cursor_, kd, l - l0, omega, command, p); });
+      out_.append([&] { return make_sample(cursor_, kd, l - l0, omega, command); });
     }
     const Complex end = arc.half_turn(l_end - l0);
     cursor_.l_m = l_end;
@@ -279,9 +279,8 @@ class Integrator {
   // Records the final sample at the very end of the path.
   void finish() {
     if (out_.empty() || out_.back().l_m < cursor_.l_m - 1e-9 * step_) {
-      out_.append([&](PathSample& p) {
-        make_sample(cursor_, last_.kd, last_.s, last_.omega, last_.command, p);
-      });
+      out_.append(
+          [&] { return make_sample(cursor_, last_.kd, last_.s, last_.omega, last_.command); });
     }
   }
 

@@ -395,9 +395,10 @@ bool Simulator::step() {
   }
 
   // RK4 over one plant step; controller outputs held, thrust command ramped, gusts evaluated
-  // at the stage times, turbulence held.
+  // at the stage times, turbulence held. f is inlined into each stage (GCC kept it out of line,
+  // and every stage's state then went through memory: 9 % of a flight).
   using State = Loop::ContinuousState;
-  const auto f = [&m](double tau, const State& s) {
+  const auto f = [&m](double tau, const State& s) __attribute__((always_inline)) {
     PlantInput u;
     u.omega_dot_B = m.rate_loop.angular_acceleration(s.rate, m.omega_cmd, s.plant.omega_B);
     u.delta_T_cmd = m.thrust_start + m.thrust_rate * (tau - m.t_control);

@@ -189,6 +189,17 @@ TEST_CASE("append_log_number: six decimals, trailing zeros trimmed", "[sim][mcap
   CHECK(text(-2.1234567) == "-2.123457");
   CHECK(text(12.0000001) == "12");
   CHECK(text(100.25) == "100.25");
+  // Every count of trailing zeros, 0 to 5, and zeros inside the decimals.
+  CHECK(text(0.1) == "0.1");
+  CHECK(text(0.05) == "0.05");
+  CHECK(text(-0.001) == "-0.001");
+  CHECK(text(0.0001) == "0.0001");
+  CHECK(text(7.00001) == "7.00001");
+  CHECK(text(0.000001) == "0.000001");
+  CHECK(text(0.100001) == "0.100001");
+  CHECK(text(3.10203) == "3.10203");
+  CHECK(text(0.120000) == "0.12");
+  CHECK(text(0.001200) == "0.0012");
 }
 
 TEST_CASE("append_log_number: llround's micro-units of seeded random numbers of every size",

@@ -88,6 +88,13 @@ constexpr std::array<char, 200> kDigitPairs = [] {
   return pairs;
 }();
 
+// How many of the two digits of 0 <= n < 100 are trailing zeros ("00": 2, "50": 1, "05": 0).
+constexpr std::array<std::uint8_t, 100> kTrailingZerosOfPair = [] {
+  std::array<std::uint8_t, 100> zeros{};
+  for (int i = 0; i < 100; ++i) zeros[i] = i == 0 ? 2 : i % 10 == 0 ? 1 : 0;
+  return zeros;
+}();
+
 // Writes the two digits of 0 <= n < 100 at p.
 void write_two_digits(char* p, std::int64_t n) {
   std::memcpy(p, &kDigitPairs[static_cast<std::size_t>(2 * n)], 2);
@@ -176,12 +183,18 @@ char* write_log_number(char* p, double v) {
   if (frac == 0) return p;
   // All six decimals, then back over the trailing zeros (at most five, as frac != 0), without
   // a loop whose length the branch predictor would have to guess.
+  // The zeros are counted from the digit pairs, by table: the last pair's, then, where it is
+  // "00", the middle one's, and so on (the first pair is not "00", as frac != 0).
+  const std::int64_t first = frac / 10000, middle = frac / 100 % 100, last = frac % 100;
   *p = '.';
-  write_two_digits(p + 1, frac / 10000);
-  write_two_digits(p + 3, frac / 100 % 100);
-  write_two_digits(p + 5, frac % 100);
-  const int zeros = (frac % 10 == 0) + (frac % 100 == 0) + (frac % 1000 == 0) +
-                    (frac % 10000 == 0) + (frac % 100000 == 0);
+  write_two_digits(p + 1, first);
+  write_two_digits(p + 3, middle);
+  write_two_digits(p + 5, last);
+  const auto zeros_of = [](std::int64_t pair) {
+    return static_cast<int>(kTrailingZerosOfPair[static_cast<std::size_t>(pair)]);
+  };
+  const int zeros =
+      zeros_of(last) + (last == 0) * (zeros_of(middle) + (middle == 0) * zeros_of(first));
   return p + 7 - zeros;
 }
 

@@ -136,7 +136,7 @@ class SampleOutput {
   template <class Make>
   struct InPlace {
     const Make& make;
-    operator PathSample() const { return make(); }  // NOLINT(google-explicit-constructor)
+    operator PathSample() const { return make(); }
   };
   std::vector<PathSample>& samples_;
   const SampleChunkSink* sink_;

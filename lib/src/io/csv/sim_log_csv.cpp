@@ -182,9 +182,9 @@ char* write_log_number(char* p, double v) {
   p = std::to_chars(p, p + 20, whole).ptr;
   if (frac == 0) return p;
   // All six decimals, then back over the trailing zeros (at most five, as frac != 0), without
-  // a loop whose length the branch predictor would have to guess.
-  // The zeros are counted from the digit pairs, by table: the last pair's, then, where it is
-  // "00", the middle one's, and so on (the first pair is not "00", as frac != 0).
+  // a loop whose length the branch predictor would have to guess: they are counted from the
+  // digit pairs by table, the last pair's, then, where it is "00", the middle one's, and so on
+  // (the first pair is not "00", as frac != 0).
   const std::int64_t first = frac / 10000, middle = frac / 100 % 100, last = frac % 100;
   *p = '.';
   write_two_digits(p + 1, first);

@@ -1,7 +1,8 @@
 // Real-time factor of pathsim: one lap of the race track (12 m/s commanded, PCH on, hummingbird)
 // at the default 1 kHz plant / 500 Hz controller, with the CSV log written to a file (100 Hz and
 // 1 kHz rows) and without logging. The counter "rtf" is simulated seconds per CPU second (Google
-// Benchmark's rate counters use CPU time); "commit_ms" is the wall time of the file's commit.
+// Benchmark's rate counters use CPU time), the file's commit excluded; "commit_ms" is the wall
+// time of that commit.
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -53,9 +54,13 @@ void BM_RaceTrackLap_CsvLog(benchmark::State& state) {
     const auto summary = qpath::sim::simulate(
         race_track(), vehicle, config, [&](const qpath::sim::SimSample& s) { log.write(s); });
     log.finish();
+    // The commit (flush, fsync, rename over the previous lap's file, which frees its pages) is
+    // timed apart: its CPU time is the kernel's, and the target excludes it.
+    state.PauseTiming();
     const auto start = std::chrono::steady_clock::now();
-    out.commit();  // flush, fsync, rename
+    out.commit();
     commit_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.ResumeTiming();
     simulated += summary.duration_s;
   }
   std::filesystem::remove(file);

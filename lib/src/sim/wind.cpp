@@ -73,7 +73,7 @@ WindModel::WindModel(const WindConfig& config)
   for (int i = 0; i < 3; ++i) turbulence_[i] = config_.turbulence->sigma_mps * rng_.normal();
 }
 
-Eigen::Vector3d WindModel::at(double t_s) const {
+Eigen::Vector3d WindModel::with_gusts(double t_s) const {
   Eigen::Vector3d w = config_.constant_N_mps + turbulence_;
   for (const Gust& gust : config_.gusts) {
     const double s = t_s - gust.start_s;

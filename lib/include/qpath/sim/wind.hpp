@@ -74,7 +74,11 @@ class WindModel {
   //! The wind of config, its turbulence (if any) drawn from its stationary distribution.
   explicit WindModel(const WindConfig& config);
   //! Air velocity in N at time t: steady + gusts(t) + current turbulence [m/s].
-  Eigen::Vector3d at(double t_s) const;
+  Eigen::Vector3d at(double t_s) const {
+    // Inline where there are no gusts: the simulator asks five times a plant step.
+    return config_.gusts.empty() ? Eigen::Vector3d(config_.constant_N_mps + turbulence_)
+                                 : with_gusts(t_s);
+  }
   //! Advances the turbulence by dt (exact discretization of either model); airspeed_mps is the
   //! vehicle's speed through the air over the step [m/s] (Dryden only; direction held).
   void advance(double dt_s, double airspeed_mps);
@@ -83,6 +87,7 @@ class WindModel {
   void advance(double dt_s, const Eigen::Vector3d& air_velocity_N_mps);
 
  private:
+  Eigen::Vector3d with_gusts(double t_s) const;  // at(t) where there are gusts
   WindConfig config_;
   RandomGenerator rng_;
   Eigen::Vector3d turbulence_ = Eigen::Vector3d::Zero();  // in N

@@ -202,17 +202,44 @@ TEST_CASE("append_log_number: six decimals, trailing zeros trimmed", "[sim][mcap
   CHECK(text(0.001200) == "0.0012");
 }
 
+namespace {
+
+// The log's number by an oracle: the C library's llround of v * 1e6, written as
+// whole.fraction, zeros trimmed.
+std::string expected_log_number(double v) {
+  const long long n = std::llround(v * 1e6);
+  const unsigned long long a = n < 0 ? 0ull - static_cast<unsigned long long>(n) : n;
+  std::string text = fmt::format("{}{}.{:06d}", n < 0 ? "-" : "", a / 1000000, a % 1000000);
+  while (text.back() == '0') text.pop_back();
+  if (text.back() == '.') text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("write_log_number: every six-digit fraction, with whole parts of 0 to 6 digits",
+          "[sim][mcap]") {
+  // The fraction's digit pairs come from one fixed-point product: checked for all 10^6 of them.
+  std::size_t wrong = 0;
+  for (const long long whole : {0LL, 7LL, 42LL, 100LL, 123456LL}) {
+    for (long long frac = 0; frac < 1'000'000; ++frac) {
+      const double v = static_cast<double>(whole * 1'000'000 + frac) / 1e6;
+      for (const double signed_v : {v, -v}) {
+        char text[kLongestLogNumber];
+        const std::string written(text, write_log_number(text, signed_v));
+        if (written != expected_log_number(signed_v) && wrong++ < 5) {
+          FAIL_CHECK(fmt::format("{}: {} (expected {})", signed_v, written,
+                                 expected_log_number(signed_v)));
+        }
+      }
+    }
+  }
+  CHECK(wrong == 0);
+}
+
 TEST_CASE("append_log_number: llround's micro-units of seeded random numbers of every size",
           "[sim][mcap]") {
-  // The oracle: the C library's llround of v * 1e6, written as whole.fraction, zeros trimmed.
-  const auto expected = [](double v) {
-    const long long n = std::llround(v * 1e6);
-    const unsigned long long a = n < 0 ? 0ull - static_cast<unsigned long long>(n) : n;
-    std::string text = fmt::format("{}{}.{:06d}", n < 0 ? "-" : "", a / 1000000, a % 1000000);
-    while (text.back() == '0') text.pop_back();
-    if (text.back() == '.') text.pop_back();
-    return text;
-  };
+  const auto expected = expected_log_number;
   std::mt19937_64 random(20261217);
   std::uniform_real_distribution<double> exponent(-9.0, 12.9), unit(-1.0, 1.0);
   std::uniform_int_distribution<long long> micro(-5'000'000'000, 5'000'000'000);
@@ -227,8 +254,8 @@ TEST_CASE("append_log_number: llround's micro-units of seeded random numbers of 
     REQUIRE(log_rounded(v) == static_cast<double>(std::llround(v * 1e6)) / 1e6);
   }
   // Zeros, halves, the edges of 2^52 micro-units (where the fraction ends) and of 9e12.
-  for (const double v : {0.0, -0.0, 5e-7, -5e-7, 1.5e-6, -1.5e-6, 2.5e-6, -2.5e-6, 1e-300,
-                         -1e-300, 4503599627.3704955, -4503599627.3704955, 4503599627.370497,
+  for (const double v : {0.0, -0.0, 5e-7, -5e-7, 1.5e-6, -1.5e-6, 2.5e-6, -2.5e-6, 1e-300, -1e-300,
+                         4503599627.3704955, -4503599627.3704955, 4503599627.370497,
                          4503599627.3704965, 8999999999999.999, -8999999999999.999}) {
     fmt::memory_buffer b;
     append_log_number(b, v);

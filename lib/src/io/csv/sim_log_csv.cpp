@@ -179,13 +179,30 @@ char* write_log_number(char* p, double v) {
   }
   const std::int64_t whole = n / 1000000;
   const std::int64_t frac = n % 1000000;
-  p = std::to_chars(p, p + 20, whole).ptr;
+  if (whole < 10) {  // (most of a log's numbers: one or two digits before the point)
+    *p++ = static_cast<char>('0' + whole);
+  } else if (whole < 100) {
+    write_two_digits(p, whole);
+    p += 2;
+  } else {
+    p = std::to_chars(p, p + 20, whole).ptr;
+  }
   if (frac == 0) return p;
   // All six decimals, then back over the trailing zeros (at most five, as frac != 0), without
   // a loop whose length the branch predictor would have to guess: they are counted from the
   // digit pairs by table, the last pair's, then, where it is "00", the middle one's, and so on
   // (the first pair is not "00", as frac != 0).
-  const std::int64_t first = frac / 10000, middle = frac / 100 % 100, last = frac % 100;
+  //
+  // The pairs come from one fixed-point number: frac * ceil(2^32 / 10^4) holds frac / 10^4 with
+  // 32 bits after the point, too large by less than 6.3e-5 (frac < 10^6), which no floor below
+  // can see: each pair is the integer part, then the fraction times 100 gives the next.
+  constexpr std::uint64_t kLow32 = 0xFFFFFFFF;
+  std::uint64_t fixed = static_cast<std::uint64_t>(frac) * 429497;  // ceil(2^32 / 10^4)
+  const auto first = static_cast<std::int64_t>(fixed >> 32);
+  fixed = (fixed & kLow32) * 100;
+  const auto middle = static_cast<std::int64_t>(fixed >> 32);
+  fixed = (fixed & kLow32) * 100;
+  const auto last = static_cast<std::int64_t>(fixed >> 32);
   *p = '.';
   write_two_digits(p + 1, first);
   write_two_digits(p + 3, middle);

@@ -164,9 +164,8 @@ class FlightStatistics {
     max_cross_track_m_ = std::max(max_cross_track_m_, s.cross_track_m);
     max_along_track_m_ = std::max(max_along_track_m_, std::abs(s.along_track_m));
     max_speed_mps_ = std::max(max_speed_mps_, speed);
-    // z_B . down = 1 - 2 (qx^2 + qy^2); the tilt is its arccos, taken once at the end.
-    min_z_down_ =
-        std::min(min_z_down_, 1.0 - 2.0 * (s.q_NB.x() * s.q_NB.x() + s.q_NB.y() * s.q_NB.y()));
+    // z_B . down; the tilt is its arccos, taken once at the end.
+    min_z_down_ = std::min(min_z_down_, body_z_N(s.q_NB).z());
     sum_cross2_ += s.cross_track_m * s.cross_track_m;
     ++plant_steps_;
     if (!arrived) {

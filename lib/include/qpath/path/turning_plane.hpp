@@ -31,11 +31,10 @@ class TurningPlane {
  public:
   TurningPlane(const Eigen::Quaterniond& q0_NF, const Eigen::Vector3d& r0_N, Complex d)
       : q0_(q0_NF.coeffs()), r0_(r0_N) {
-    const Eigen::Quaterniond q0 = q0_NF;
-    tangent_ = q0 * Eigen::Vector3d::UnitX();
+    tangent_ = q0_NF * Eigen::Vector3d::UnitX();
     // q0 o (0, u): the part of the frame that grows with the sine of the half angle.
-    q_sine_ = (q0 * Eigen::Quaterniond(0.0, 0.0, -d.imag(), d.real())).coeffs();
-    normal_ = q0 * Eigen::Vector3d(0.0, d.real(), d.imag());  // u x e1, rotated to N
+    q_sine_ = (q0_NF * Eigen::Quaterniond(0.0, 0.0, -d.imag(), d.real())).coeffs();
+    normal_ = q0_NF * Eigen::Vector3d(0.0, d.real(), d.imag());  // u x e1, rotated to N
   }
 
   //! The frame at the half angle z: q0 o (Re z, Im z u) (eq 10 in the plane).

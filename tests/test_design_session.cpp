@@ -304,3 +304,23 @@ TEST_CASE("DesignSession: bad free, gate, end and solve lines say what was expec
   CHECK(DesignSession(Script{}).handle("free 0 length 1 2").text ==
         "error: there are no commands yet\n");
 }
+
+TEST_CASE("DesignSession: a turn at the end says where it settles") {
+  DesignSession session(Script{});
+  const SessionReply turn = session.handle("turn 90 radius 15");
+  REQUIRE(turn.ok);
+  CHECK(turn.text.find("heading 82.36 deg") != std::string::npos);  // the filter's lag
+  CHECK(turn.text.find("still turning at the end: settles at heading 90.00 deg, climb 0.00 deg") !=
+        std::string::npos);
+  const SessionReply climb = session.handle("climb by 10");
+  CHECK(climb.text.find("settles at heading 90.00 deg, climb 10.00 deg") != std::string::npos);
+  const SessionReply straight = session.handle("straight 60");
+  CHECK(straight.text.find("still turning") == std::string::npos);
+  const SessionReply undone = session.handle("undo");
+  CHECK(undone.text.find("settles at heading 90.00 deg, climb 10.00 deg") != std::string::npos);
+  // Due south is 180, never -180 (headings are in (-180, 180]).
+  DesignSession back(Script{});
+  const SessionReply half = back.handle("turn 180 radius 15");
+  CHECK(half.text.find("settles at heading 180.00 deg") != std::string::npos);
+  CHECK(back.handle("straight 60").text.find("heading 180.00 deg") != std::string::npos);
+}

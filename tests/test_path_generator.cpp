@@ -489,3 +489,99 @@ TEST_CASE("generate_path_streamed: the held path's samples, in chunks of any siz
     }
   }
 }
+
+namespace {
+
+// A script's held path, its summary and where its end settles (as pathc prints it).
+PathSummary settled_summary(const Script& script) {
+  PathCheckpoints checkpoints;
+  GenerateOptions options;
+  options.checkpoints = &checkpoints;
+  const Path path = generate_path(script, options);
+  PathSummary summary = summarize(path);
+  REQUIRE(checkpoints.at_end);
+  add_settled_end(summary, *checkpoints.at_end, path.commands.back().omega_n_1pm);
+  return summary;
+}
+
+// The difference of two headings, wrapped into [-180, 180) [deg].
+double heading_difference_deg(double a, double b) {
+  return std::remainder(a - b, 360.0);
+}
+
+}  // namespace
+
+TEST_CASE("PathSummary: a path that ends still turning says where it settles (seeded)") {
+  // Random level turns (and sometimes a climb) with their own radius, omega_n and ramp, the last
+  // command still turning at the end. Oracles: the commanded turns' sum, and the same script with
+  // a long straight appended, whose end points where the settled direction says (its transients
+  // decay below 1e-17 rad there).
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto between = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  int still_turning = 0;
+  for (int trial = 0; trial < 25; ++trial) {
+    const double start_deg = between(-180.0, 180.0);
+    std::string text = fmt::format("start: {{heading_deg: {}}}\ncommands:\n", start_deg);
+    double turned_deg = 0.0;
+    const int turns = 1 + static_cast<int>(unit(rng) * 3.0);
+    for (int i = 0; i < turns; ++i) {
+      const double angle = (unit(rng) < 0.5 ? -1.0 : 1.0) * between(10.0, 170.0);
+      turned_deg += angle;
+      text +=
+          fmt::format("  - turn: {{angle_deg: {}, radius_m: {}, omega_n_1pm: {}, ramp_m: {}}}\n",
+                      angle, between(5.0, 50.0), between(0.5, 4.0), between(0.0, 5.0));
+    }
+    const bool climb = unit(rng) < 0.3;
+    const double climb_deg = climb ? between(-30.0, 30.0) : 0.0;
+    if (climb) {
+      text += fmt::format("  - climb: {{by_deg: {}, radius_m: {}, omega_n_1pm: {}}}\n", climb_deg,
+                          between(10.0, 40.0), between(0.5, 4.0));
+    }
+    INFO(text);
+    const PathSummary summary = settled_summary(parse_script(text, "settles.yaml"));
+    REQUIRE(summary.settled_heading_deg);
+    REQUIRE(summary.settled_climb_deg);
+    CHECK(std::abs(heading_difference_deg(*summary.settled_heading_deg, start_deg + turned_deg)) <
+          1e-7);
+    CHECK(std::abs(*summary.settled_climb_deg - climb_deg) < 1e-7);
+    const Path extended = compile(text + "  - straight: {length_m: 150}\n");
+    const Eigen::Vector3d T = extended.samples.back().T();
+    CHECK(std::abs(heading_difference_deg(*summary.settled_heading_deg,
+                                          std::atan2(T.y(), T.x()) * 180.0 / pi)) < 1e-8);
+    CHECK(std::abs(*summary.settled_climb_deg - std::asin(-T.z()) * 180.0 / pi) < 1e-8);
+    // The line appears exactly where the settled direction prints differently.
+    const bool says = format_summary(summary, "p").find("still turning") != std::string::npos;
+    CHECK(says == settled_end_text(summary, 6).has_value());
+    still_turning += says;
+  }
+  CHECK(still_turning >= 20);  // (a turn's lag is degrees: nearly every trial ends turning)
+}
+
+TEST_CASE("PathSummary: no settled line where the path has settled, or goes on into its start") {
+  // Settled: a straight after the turn long enough for the lag to die out.
+  const PathSummary settled = settled_summary(parse_script(R"(
+commands:
+  - turn: {angle_deg: 90, radius_m: 15}
+  - straight: {length_m: 60}
+)",
+                                                           "settled.yaml"));
+  CHECK(std::abs(*settled.settled_heading_deg - 90.0) < 1e-9);
+  CHECK_FALSE(settled_end_text(settled, 6));
+  CHECK(format_summary(settled, "p").find("still turning") == std::string::npos);
+  // Closed: the race track's end runs on into its start; there is nothing to settle to.
+  const PathSummary closed =
+      settled_summary(load_script(test::source_path("paths/race_track.yaml")));
+  CHECK_FALSE(closed.settled_heading_deg);
+  CHECK(format_summary(closed, "p").find("still turning") == std::string::npos);
+  // A lone turn: the end lags by degrees, and the line says where it settles.
+  const PathSummary lone = settled_summary(parse_script(R"(
+commands:
+  - turn: {angle_deg: 90, radius_m: 15}
+)",
+                                                        "lone.yaml"));
+  CHECK(lone.end_heading_deg < 85.0);
+  CHECK(format_summary(lone, "p").find(
+            "still turning at the end (the curvature filter's lag): settles at heading "
+            "90.000000 deg, climb 0.000000 deg") != std::string::npos);
+}

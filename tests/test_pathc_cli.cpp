@@ -39,6 +39,15 @@ TEST_CASE("pathc: compiles an example to CSV with a summary on stderr") {
   }
 }
 
+TEST_CASE("pathc: a path that ends still turning says where it settles") {
+  const ToolResult r = run_tool(tool("pathc") + " - -o /dev/null",
+                                "commands:\n  - turn: {angle_deg: 90, radius_m: 15}\n");
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("heading 82.360563 deg") != std::string::npos);
+  CHECK(r.err.find("still turning at the end (the curvature filter's lag): settles at heading "
+                   "90.000000 deg, climb 0.000000 deg") != std::string::npos);
+}
+
 TEST_CASE("pathc: reads the script from stdin and writes CSV to stdout") {
   const ToolResult r =
       run_tool(tool("pathc") + " - --step 0.5 -q", "commands:\n  - straight: {length_m: 2}\n");

@@ -169,6 +169,8 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   generate.max_samples = o.max_samples;
+  qpath::PathCheckpoints checkpoints;  // for the state at the end (the summary's settled direction)
+  generate.checkpoints = &checkpoints;
   const std::string name = display_name(script);
   const bool mcap = qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
   // A CSV (or no output) needs one sample at a time: the path is streamed, never held whole, so
@@ -188,13 +190,17 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
     qpath::PathSummarizer summarizer;
     std::optional<qpath::PathCsvWriter> csv;
     if (out) csv.emplace(*out);
-    const auto commands = qpath::generate_path_streamed(
-        script, generate, [&](std::span<const qpath::PathSample> samples) {
-          summarizer.add(samples);
-          if (csv) csv->write(samples);
-        });
+    // (path then holds the commands only)
+    path.commands = qpath::generate_path_streamed(script, generate,
+                                                  [&](std::span<const qpath::PathSample> samples) {
+                                                    summarizer.add(samples);
+                                                    if (csv) csv->write(samples);
+                                                  });
     if (csv) csv->finish();
-    summary = summarizer.summary(commands.size(), script.closed);
+    summary = summarizer.summary(path.commands.size(), script.closed);
+  }
+  if (checkpoints.at_end && !path.commands.empty()) {
+    qpath::add_settled_end(summary, *checkpoints.at_end, path.commands.back().omega_n_1pm);
   }
   // The plot folder before any commit: if it cannot be made, no output is replaced.
   if (!o.plot_dir.empty()) qpath::apps::make_plot_folder(o.plot_dir);

@@ -198,7 +198,7 @@ std::string command_line_to_yaml(const std::string& line) {
 
 DesignSession::DesignSession(Script start, SessionCheck check)
     : script_(std::move(start)), check_(std::move(check)) {
-  if (!script_.commands.empty()) path_ = generate_path(script_);
+  compiled_ = compile(script_);
 }
 
 std::string DesignSession::help() {
@@ -258,7 +258,7 @@ SessionReply DesignSession::handle(const std::string& line) {
       return act(SessionAction::kSave, words[1]);
     }
     if (verb == "plot") {
-      if (path_.samples.empty()) return rejected("nothing to plot yet: add a command first\n");
+      if (path().samples.empty()) return rejected("nothing to plot yet: add a command first\n");
       return act(SessionAction::kPlot, words.size() > 1 ? words[1] : "");
     }
     return add_command(line);
@@ -392,7 +392,7 @@ SessionReply DesignSession::gate(const std::vector<std::string>& words) {
 
 SessionReply DesignSession::gates() const {
   std::string out;
-  const std::vector<ConstraintResidual> residuals = constraint_residuals(script_, path_);
+  const std::vector<ConstraintResidual> residuals = constraint_residuals(script_, path());
   const auto residuals_of = [&](const std::string& prefix, const std::string& indent) {
     std::string lines;
     for (const ConstraintResidual& r : residuals) {
@@ -457,9 +457,9 @@ SessionReply DesignSession::solve(const std::vector<std::string>& words) {
         "('gate', 'end' or 'close on')\n");
   }
   DesignResult result = design_path(script_, SolveOptions{}, fit);
-  Path path = generate_path(result.script);
+  Compiled compiled = compile(result.script);
   const std::string report = design_report(result);
-  commit(std::move(result.script), std::move(path));
+  commit(std::move(result.script), std::move(compiled));
   return answer(fmt::format("+ solve{}\n{}", with_fit ? " fit" : "", report) + status());
 }
 
@@ -467,14 +467,14 @@ SessionReply DesignSession::undo() {
   if (undo_stack_.empty()) return rejected("nothing to undo\n");
   script_ = std::move(undo_stack_.back());
   undo_stack_.pop_back();
-  path_ = script_.commands.empty() ? Path{} : generate_path(script_);
+  compiled_ = compile(script_);
   return answer("undone\n" + status());
 }
 
 SessionReply DesignSession::list() const {
   std::string out;
   for (std::size_t i = 0; i < script_.commands.size(); ++i) {
-    const CommandSpan& span = path_.commands[i];
+    const CommandSpan& span = path().commands[i];
     out += fmt::format("  {:2}  l = {:8.3f} .. {:8.3f} m  {}\n", i, span.l_start_m, span.l_end_m,
                        format_command(script_.commands[i], true));
   }
@@ -482,42 +482,55 @@ SessionReply DesignSession::list() const {
 }
 
 SessionReply DesignSession::adopt(Script candidate, const std::string& what) {
-  Path path = candidate.commands.empty() ? Path{} : generate_path(candidate);
+  Compiled compiled = compile(candidate);
   std::string report;
   if (!candidate.commands.empty() && to_solve(candidate)) {
     // The change is adopted whether or not it can be solved (never lose what was typed).
     try {
       DesignResult result = design_path(candidate, SolveOptions{});
       report = design_report(result);
-      path = generate_path(result.script);
+      compiled = compile(result.script);
       candidate = std::move(result.script);
     } catch (const InputError& e) {
       report = fmt::format(
           "not solved: {}\n  (the change is kept as typed; 'undo' takes it back)\n", e.message());
     }
   }
-  commit(std::move(candidate), std::move(path));
+  commit(std::move(candidate), std::move(compiled));
   return answer(fmt::format("+ {}\n{}", what, report) + status());
 }
 
-void DesignSession::commit(Script candidate, Path path) {
+DesignSession::Compiled DesignSession::compile(const Script& script) {
+  if (script.commands.empty()) return {};
+  PathCheckpoints checkpoints;
+  GenerateOptions options;
+  options.checkpoints = &checkpoints;
+  Path path = generate_path(script, options);
+  return {std::move(path), std::move(checkpoints.at_end)};
+}
+
+void DesignSession::commit(Script candidate, Compiled compiled) {
   undo_stack_.push_back(std::move(script_));
   script_ = std::move(candidate);
-  path_ = std::move(path);
+  compiled_ = std::move(compiled);
 }
 
 std::string DesignSession::status() const {
-  if (path_.samples.empty()) return "  (no commands yet)\n";
-  const PathSummary s = summarize(path_);
+  if (path().samples.empty()) return "  (no commands yet)\n";
+  PathSummary s = summarize(path());
+  if (compiled_.end) add_settled_end(s, *compiled_.end, path().commands.back().omega_n_1pm);
   std::string out = fmt::format(
       "  length {:.3f} m, end [{:.3f}, {:.3f}, {:.3f}] m, heading {:.2f} deg, climb {:.2f} deg, "
       "max curvature {:.4g} 1/m\n",
       s.length_m, display_value(s.end_position_m.x(), 3), display_value(s.end_position_m.y(), 3),
-      display_value(s.end_position_m.z(), 3), display_value(s.end_heading_deg, 2),
+      display_value(s.end_position_m.z(), 3), display_heading(s.end_heading_deg, 2),
       display_value(s.end_climb_deg, 2), s.max_curvature_1pm);
+  if (const auto settled = settled_end_text(s, 2)) {
+    out += fmt::format("  still turning at the end: settles at {}\n", *settled);
+  }
   if (script_.closed) out += fmt::format("  closure error {:.3g} m\n", s.closure.position_m);
   if (!script_.gates.empty() || script_.end.any()) {
-    const std::vector<ConstraintResidual> residuals = constraint_residuals(script_, path_);
+    const std::vector<ConstraintResidual> residuals = constraint_residuals(script_, path());
     const auto met = std::count_if(residuals.begin(), residuals.end(),
                                    [](const ConstraintResidual& r) { return r.met(); });
     const auto worst =
@@ -531,17 +544,17 @@ std::string DesignSession::status() const {
   }
   if (check_.vehicle && check_.speed_mps) {
     const CheckReport check =
-        check_constant_speed(path_, *check_.vehicle, *check_.speed_mps, {check_.margin, false});
+        check_constant_speed(path(), *check_.vehicle, *check_.speed_mps, {check_.margin, false});
     out += fmt::format("  at {} m/s on {}: {}", *check_.speed_mps, check_.vehicle->name,
                        check.feasible ? "feasible" : "INFEASIBLE");
     if (!check.violations.empty()) {
       const WorstPlace& w = check.violations.front();
       out += fmt::format(" ({} at l = {:.2f} m, {}: {:.4g} against {:.4g})", limit_name(w.limit),
-                         w.l_m, command_label(path_, w.command), w.value, w.bound);
+                         w.l_m, command_label(path(), w.command), w.value, w.bound);
     }
     DesignVelocityOptions velocity_options;
     velocity_options.margin = check_.margin;
-    const DesignVelocityReport v = design_velocity(path_, *check_.vehicle, velocity_options);
+    const DesignVelocityReport v = design_velocity(path(), *check_.vehicle, velocity_options);
     out += fmt::format("; max design velocity {:.2f} m/s, feasible speeds {} m/s\n", v.v_max_mps,
                        format_intervals(v.intervals));
   }

@@ -395,6 +395,7 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     }
   }
   integrator.finish();
+  if (options.checkpoints) options.checkpoints->at_end = integrator.cursor();
 }
 
 // An empty path of the script, its samples reserved for the length known beforehand.

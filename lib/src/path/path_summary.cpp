@@ -7,6 +7,18 @@
 
 namespace qpath {
 
+namespace {
+
+// Heading (from north, clockwise seen from above) and climb (up positive) of a direction [deg].
+double heading_deg(const Eigen::Vector3d& T) {
+  return std::atan2(T.y(), T.x()) * 180.0 / M_PI;
+}
+double climb_deg(const Eigen::Vector3d& T) {
+  return std::asin(std::clamp(-T.z(), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+}  // namespace
+
 PathSummary summarize(const Path& path) {
   PathSummarizer summarizer;
   summarizer.add(path.samples);
@@ -35,17 +47,41 @@ PathSummary PathSummarizer::summary(std::size_t commands, bool closed) const {
     const Eigen::Vector3d T = last_.T();
     s.length_m = last_.l_m;
     s.end_position_m = last_.r_N;
-    s.end_heading_deg = std::atan2(T.y(), T.x()) * 180.0 / M_PI;
-    s.end_climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    s.end_heading_deg = heading_deg(T);
+    s.end_climb_deg = climb_deg(T);
     s.closure = closure_error(first_, last_);
   }
   return s;
+}
+
+void add_settled_end(PathSummary& summary, const GeneratorState& end, double omega_n_1pm) {
+  if (summary.closed) return;
+  const FrameState settled = settle_frame({end.q_NF, end.filter}, omega_n_1pm);
+  const Eigen::Vector3d T = settled.T();
+  summary.settled_heading_deg = heading_deg(T);
+  summary.settled_climb_deg = climb_deg(T);
+}
+
+std::optional<std::string> settled_end_text(const PathSummary& s, int decimals) {
+  if (!s.settled_heading_deg || !s.settled_climb_deg) return std::nullopt;
+  const double heading = display_heading(*s.settled_heading_deg, decimals);
+  const double climb = display_value(*s.settled_climb_deg, decimals);
+  if (heading == display_heading(s.end_heading_deg, decimals) &&
+      climb == display_value(s.end_climb_deg, decimals)) {
+    return std::nullopt;
+  }
+  return fmt::format("heading {:.{}f} deg, climb {:.{}f} deg", heading, decimals, climb, decimals);
 }
 
 double display_value(double v, int decimals) {
   const double scale = std::pow(10.0, decimals);
   const double rounded = std::round(v * scale) / scale;
   return rounded == 0.0 ? 0.0 : rounded;
+}
+
+double display_heading(double heading_deg, int decimals) {
+  const double rounded = display_value(heading_deg, decimals);
+  return rounded == -180.0 ? 180.0 : rounded;
 }
 
 std::string format_summary(const PathSummary& s, const std::string& name) {
@@ -60,8 +96,12 @@ std::string format_summary(const PathSummary& s, const std::string& name) {
       "  end position [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb "
       "{:.6f} deg\n",
       display_value(s.end_position_m.x(), 6), display_value(s.end_position_m.y(), 6),
-      display_value(s.end_position_m.z(), 6), display_value(s.end_heading_deg, 6),
+      display_value(s.end_position_m.z(), 6), display_heading(s.end_heading_deg, 6),
       display_value(s.end_climb_deg, 6));
+  if (const auto settled = settled_end_text(s, 6)) {
+    out += fmt::format("  still turning at the end (the curvature filter's lag): settles at {}\n",
+                       *settled);
+  }
   if (s.closed) {
     out += fmt::format(
         "  closed path: closure error {:.3g} m in position, {:.3g} deg in "

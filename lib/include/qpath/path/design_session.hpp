@@ -45,7 +45,7 @@ class DesignSession {
 
   const Script& script() const { return script_; }
   //! The path of the current script (empty while there are no commands).
-  const Path& path() const { return path_; }
+  const Path& path() const { return compiled_.path; }
 
   //! The help text.
   static std::string help();
@@ -65,15 +65,21 @@ class DesignSession {
   // Compiles candidate (solved first when it has free values and constraints); on success it
   // becomes the script (the old one goes on the undo stack).
   SessionReply adopt(Script candidate, const std::string& what);
+  // A script's path (empty without commands) and the generator's state at its end.
+  struct Compiled {
+    Path path;
+    std::optional<GeneratorState> end;
+  };
+  static Compiled compile(const Script& script);
   // Makes candidate and its path the script; the old one goes on the undo stack.
-  void commit(Script candidate, Path path);
+  void commit(Script candidate, Compiled compiled);
   // The fit's options for the session's speed and margin; throws InputError (naming verb) when
   // no vehicle or speed is set.
   FitOptions fit_options(const std::string& verb) const;
   std::string status() const;
 
   Script script_;
-  Path path_;
+  Compiled compiled_;  // the script's
   std::vector<Script> undo_stack_;
   SessionCheck check_;
 };

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -28,14 +29,15 @@ struct GeneratorState {
 };
 
 //! Where generate_path stood at the start of each command, so that a script that differs from
-//! one command on can be generated from there (generate_path_from).
+//! one command on can be generated from there (generate_path_from), and at the path's end.
 struct PathCheckpoints {
   struct At {
     GeneratorState state;
     long long grid_index = 0;         //!< the next sample's index on the grid l = i * step
     std::optional<ResolveHint> hint;  //!< where the command's Newton ended, if it had one
   };
-  std::vector<At> at_command;  //!< one per command
+  std::vector<At> at_command;            //!< one per command
+  std::optional<GeneratorState> at_end;  //!< at the last sample (with the filter still running)
 };
 
 struct GenerateOptions {

@@ -1,10 +1,12 @@
 #pragma once
 // A few numbers that describe a path, for the tools' summaries on stderr.
 
+#include <optional>
 #include <span>
 #include <string>
 
 #include "qpath/path/path.hpp"
+#include "qpath/path/path_generator.hpp"
 
 namespace qpath {
 
@@ -19,6 +21,10 @@ struct PathSummary {
   double end_climb_deg = 0.0;    //!< [deg]
   bool closed = false;
   ClosureError closure;  //!< end pose against start pose
+  //! Where the end direction settles once the curvature filter's lag has been turned off with no
+  //! further turning (where a straight after the path would point): what the commands turn the
+  //! start direction to. Unset where unknown (a path read from a file) and for closed paths.
+  std::optional<double> settled_heading_deg, settled_climb_deg;
 };
 
 //! Summary of a path.
@@ -39,9 +45,22 @@ class PathSummarizer {
   PathSample first_, last_;
 };
 
+//! Adds where the path's end direction settles (settle_frame) to its summary, from the generator's
+//! state at the end (PathCheckpoints::at_end) and the last command's omega_n. Not for closed paths,
+//! which go on into their start.
+void add_settled_end(PathSummary& summary, const GeneratorState& end, double omega_n_1pm);
+
+//! The settled end direction as "heading H deg, climb C deg" to `decimals` places, where it prints
+//! differently from the end direction; none where it does not or is unknown.
+std::optional<std::string> settled_end_text(const PathSummary& summary, int decimals);
+
 //! v rounded to `decimals` places, without a minus sign on a value that prints as zero (for
 //! messages: "-0.000" reads as an error).
 double display_value(double v, int decimals);
+
+//! A heading rounded as display_value rounds it, in (-180, 180] (a heading that rounds to -180
+//! shows as 180) [deg].
+double display_heading(double heading_deg, int decimals);
 
 //! The summary as a few human-readable lines (each ending in '\n').
 std::string format_summary(const PathSummary& summary, const std::string& name);

@@ -357,3 +357,24 @@ TEST_CASE("fit_curvature: every example keeps its geometry, closed ones stay clo
     check_fit_keeps_geometry(script_file(file), 5.0);
   }
 }
+
+TEST_CASE("fit_curvature: near the level-flight limit the turns open up to a radius of 1 km",
+          "[fit]") {
+  // Level flight holds up to 9.847 m/s on the hummingbird; the radius a turn needs grows as
+  // 1/sqrt(9.847 - v). At 9.84 m/s it is about 135 m: past the old floor of 100 m.
+  const qpath::FitReport near =
+      fit_file("paths/race_track.yaml", "share/vehicles/hummingbird.yaml", 9.84);
+  CHECK(near.feasible);
+  CHECK(near.worst_margin >= -1e-9);
+  for (const qpath::CommandFit& c : near.commands) {
+    if (!c.kmax_fitted) continue;
+    CHECK(1.0 / c.kmax_1pm > 120.0);
+    CHECK(1.0 / c.kmax_1pm < 150.0);
+  }
+  // At 9.8465 m/s even 1 km is too tight: the script's values stay, and the report names the floor.
+  const qpath::FitReport beyond =
+      fit_file("paths/race_track.yaml", "share/vehicles/hummingbird.yaml", 9.8465);
+  CHECK_FALSE(beyond.feasible);
+  CHECK(qpath::format_fit_report(beyond).find("no kmax down to 0.001 keeps the margin") !=
+        std::string::npos);
+}

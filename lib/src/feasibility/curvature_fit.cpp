@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "qpath/path/path_generator.hpp"
+#include "qpath/path/path_summary.hpp"
 
 namespace qpath {
 
@@ -323,7 +324,9 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
     }
   } else {
     while (true) {
-      if (b <= lo) return {lo, false, fmt::format("no {} keeps the margin", label(what))};
+      if (b <= lo) {
+        return {lo, false, fmt::format("no {} down to {:.6g} keeps the margin", label(what), lo)};
+      }
       a = std::max(lo, 0.5 * b);
       fa = margin(a) - required;
       if (fa >= 0.0) break;
@@ -593,11 +596,13 @@ std::string format_fit_report(const FitReport& r) {
     out += fmt::format("  command {} {}{}: {}\n", f.command, f.name,
                        where.empty() ? "" : " (" + where + ")", fmt::join(parts, "; "));
   }
+  const auto shown = [](double v) { return display_value(v, 6); };  // (no "-0.000000")
   out += fmt::format(
       "  end of the fitted path: [{:.6f}, {:.6f}, {:.6f}] m, heading {:.6f} deg, climb {:.6f} "
       "deg (the script's path ends at [{:.6f}, {:.6f}, {:.6f}] m)\n",
-      r.end_m.x(), r.end_m.y(), r.end_m.z(), r.end_heading_deg, r.end_climb_deg, r.script_end_m.x(),
-      r.script_end_m.y(), r.script_end_m.z());
+      shown(r.end_m.x()), shown(r.end_m.y()), shown(r.end_m.z()),
+      display_heading(r.end_heading_deg, 6), shown(r.end_climb_deg), shown(r.script_end_m.x()),
+      shown(r.script_end_m.y()), shown(r.script_end_m.z()));
   if (!r.closure.changes.empty() || r.closure.error_before_m > 0.0) {
     out +=
         fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",

@@ -220,6 +220,20 @@ TEST_CASE("conventions: found in the reliability campaign (tests/reliability/cam
                                        " --plot " + kept.string() + "/plots");
   CHECK(bad_plot.exit_code == 2);
   CHECK(qpath::read_text_file(kept.string()) == "old\n");
+  // Outputs may go into the plot folder the run makes (pathc --help shows it; so may a sweep's).
+  const fs::path fresh = scratch("fresh_plots");
+  fs::remove_all(fresh);
+  const ToolResult into = run_tool(tool("pathc") + " " + kCircle + " -q --plot " + fresh.string() +
+                                   " -o " + (fresh / "circle.csv").string());
+  CHECK(into.exit_code == 0);
+  CHECK(fs::file_size(fresh / "circle.csv") > 1000000);
+  const fs::path swept = scratch("fresh_sweep");
+  fs::remove_all(swept);
+  const ToolResult sweep =
+      run_tool(tool("pathsim") + " " + kCircle + " -q --sweep speed=4,5 --plot " + swept.string() +
+               " -o " + (swept / "table.csv").string());
+  CHECK(sweep.exit_code == 0);
+  CHECK(fs::exists(swept / "table.csv"));
   // A signal ignored by the caller (nohup) stays ignored: the output is complete.
   const fs::path out = scratch("hup.csv");
   const ToolResult hup = run_tool("(trap '' HUP; " + tool("pathc") + " " + kCircle + " -q -o " +

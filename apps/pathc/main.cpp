@@ -158,6 +158,9 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   qpath::refuse_overwriting_inputs({output, o.fitted, o.solved}, {o.script, o.vehicle});
   qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}, {"--solved", o.solved}},
                               "standard output");
+  // The plot folder first: the outputs may go into it (--plot plots -o plots/track.csv), and
+  // making a folder replaces nothing.
+  if (!o.plot_dir.empty()) qpath::apps::make_plot_folder(o.plot_dir);
   std::optional<qpath::OutputFile> out, fitted, solved;
   if (!output.empty()) out.emplace(output);
   if (!o.fitted.empty()) fitted.emplace(o.fitted);
@@ -202,8 +205,6 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   if (checkpoints.at_end && !path.commands.empty()) {
     qpath::add_settled_end(summary, *checkpoints.at_end, path.commands.back().omega_n_1pm);
   }
-  // The plot folder before any commit: if it cannot be made, no output is replaced.
-  if (!o.plot_dir.empty()) qpath::apps::make_plot_folder(o.plot_dir);
   if (fitted) fitted->commit();
   if (solved) solved->commit();
   if (out) out->commit();

@@ -140,13 +140,14 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   }
   refuse_overwriting_inputs({request.output.empty() ? "-" : request.output, request.envelope},
                             inputs);
-  // The outputs are opened (and the folders made) before the first flight, and committed
-  // together after the last: a failure replaces none of them.
+  // The folders are made and the outputs opened before the first flight (the folders first: the
+  // outputs may go into them), and the outputs committed together after the last: a failure
+  // replaces none of them.
+  if (!request.log_dir.empty()) make_plot_folder(request.log_dir, "log folder");
+  if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
   OutputFile table(request.output.empty() ? "-" : request.output);
   std::optional<OutputFile> envelope;
   if (!request.envelope.empty()) envelope.emplace(request.envelope);
-  if (!request.log_dir.empty()) make_plot_folder(request.log_dir, "log folder");
-  if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
   // The design velocity of each vehicle on the path, for the table and the envelope.
   std::vector<double> vmax_mps;
   for (const Vehicle& v : vehicles) vmax_mps.push_back(design_velocity(path, v).v_max_mps);

@@ -163,7 +163,8 @@ TEST_CASE("pathc: every kind of bad script is exit code 2 with its one-line erro
        ":2:33: expected a nonzero vector"},
       {"commands:\n  - turn: {angle_deg: 90, axis: [1, 0, 0]}\n", ":2:5: turn axis is parallel"},
       {"commands:\n  - straight: {length_m: 1e12}\n", ":2:26: expected length_m <= 1e+07 m"},
-      {"commands:\n  - straight: {length_m: 1e6}\n", ":2:5: the path would need 1e+08 samples"},
+      {"commands:\n  - straight: {length_m: 1e6}\n",
+       ":2:5: by the end of this command the path would need at least 1e+08 samples"},
       {"commands: [\n", ":2:1: invalid YAML"},
   };
   const fs::path script = scratch("case.yaml");

@@ -144,7 +144,8 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:4:1: a second YAML document; expected one per file"},
       {"not a mapping", "- 1\n- 2\n", "bad.yaml:1:1: expected a mapping with at least"},
       {"too many samples", head + "  - straight: {length_m: 1000}\n  - straight: {length_m: 1e6}\n",
-       "bad.yaml:3:5: the path would need 1.001e+08 samples at step 0.01 m, more than the limit"},
+       "bad.yaml:3:5: by the end of this command the path would need at least 1.001e+08 samples at "
+       "step 0.01 m, more than the limit"},
       {"beyond anything flown", head + "  - straight: {length_m: 1e9}\n",
        "bad.yaml:2:26: expected length_m <= 1e+07 m, got 1e+09"},
       {"gate beyond anything flown",

@@ -370,22 +370,24 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
         options.hints->at_command[i].hint) {
       command_start.hint = &*options.hints->at_command[i].hint;
     }
-    const auto refuse_beyond = [&](double l_end) {
+    // (The count is the path's up to this command's end, where it first exceeds the limit.)
+    const auto refuse_beyond = [&](double l_end, const char* how_many) {
       const double samples_needed = l_end / step_m + 2.0;
       if (samples_needed > static_cast<double>(options.max_samples)) {
         throw InputError(command.where,
-                         fmt::format("the path would need {:.4g} samples at step {} m, more than "
-                                     "the limit of {}; expected a larger step_m or a shorter path",
-                                     samples_needed, step_m, options.max_samples));
+                         fmt::format("by the end of this command the path would need {}{:.4g} "
+                                     "samples at step {} m, more than the limit of {}; expected a "
+                                     "larger step_m or a shorter path",
+                                     how_many, samples_needed, step_m, options.max_samples));
       }
     };
-    refuse_beyond(at.l_m + least_length_m(command, script.defaults));  // before solving it
+    refuse_beyond(at.l_m + least_length_m(command, script.defaults), "at least ");  // unsolved
     const ResolvedCommand resolved =
         options.cache ? options.cache->resolve(command, script.defaults, command_start)
                       : resolve_command(command, script.defaults, command_start);
     if (options.checkpoints) options.checkpoints->at_command.back().hint = resolved.hint;
     const double l_end = at.l_m + resolved.length_m();
-    refuse_beyond(l_end);
+    refuse_beyond(l_end, "");
     path.commands.push_back({command_name(command.kind), at.l_m, l_end, resolved.kmax_1pm,
                              resolved.omega_n_1pm, command.where, resolved.turn_rad});
     integrator.hand_over(command_start.omega_before_1pm, resolved.omega_n_1pm);

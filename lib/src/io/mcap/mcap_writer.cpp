@@ -119,8 +119,11 @@ McapWriter::McapWriter(OutputFile& out, McapOptions options)
     throw InputError(fmt::format("MCAP: zstd level {} is outside [{}, {}]", options_.zstd_level,
                                  ZSTD_minCLevel(), ZSTD_maxCLevel()));
   }
-  // Reserve a little more than a chunk so that the usual message never reallocates.
-  filling_->records.reserve(std::min<std::size_t>(options_.chunk_size_bytes, 64u << 20) + 4096);
+  // Reserve a little more than a chunk in both buffers (they take turns) so that the usual message
+  // never reallocates.
+  const std::size_t room = std::min<std::size_t>(options_.chunk_size_bytes, 64u << 20) + 4096;
+  filling_->records.reserve(room);
+  closed_->records.reserve(room);
   put(kMagic);
   std::string header;
   put_string(header, options_.profile, "profile");

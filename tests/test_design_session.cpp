@@ -240,7 +240,7 @@ TEST_CASE("DesignSession: a change the free values cannot be solved for is kept,
   // One free value, two equations (across the path and its heading, both the angle's): ill-posed.
   const SessionReply reply = session.handle(gate);
   CHECK(reply.ok);
-  CHECK(reply.text.find("not solved: ") != std::string::npos);
+  CHECK(reply.text.find("NOT SOLVED: ") != std::string::npos);
   CHECK(session.script().gates.size() == 1);
   CHECK(value_of(session, 1, "angle_deg") == 80.0);
   CHECK(reply.text.find("constraints: 0 of 2 met; furthest off: gate 1") != std::string::npos);

@@ -42,8 +42,8 @@ std::string perform(const SessionReply& reply, const DesignSession& session,
     OutputFile out(reply.argument);
     out.write(format_script(session.script(), true));  // free ranges kept: it can be solved again
     out.commit();
-    return fmt::format("saved {} commands to {}\n", session.script().commands.size(),
-                       reply.argument);
+    const std::size_t n = session.script().commands.size();
+    return fmt::format("saved {} command{} to {}\n", n, n == 1 ? "" : "s", reply.argument);
   }
   if (reply.action == SessionAction::kPlot) {
     const std::string dir = reply.argument.empty() ? default_plot_dir : reply.argument;

@@ -493,7 +493,7 @@ SessionReply DesignSession::adopt(Script candidate, const std::string& what) {
       candidate = std::move(result.script);
     } catch (const InputError& e) {
       report = fmt::format(
-          "not solved: {}\n  (the change is kept as typed; 'undo' takes it back)\n", e.message());
+          "NOT SOLVED: {}\n  (the change is kept as typed; 'undo' takes it back)\n", e.message());
     }
   }
   commit(std::move(candidate), std::move(compiled));

@@ -478,10 +478,10 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
 std::string format_solve_report(const SolveReport& r) {
   std::string out;
   if (!r.values.empty()) {
-    out += fmt::format("solve: {} free value{}, {} equation{}, {} iterations, {} paths: {}\n",
+    out += fmt::format("solve: {} free value{}, {} equation{}, {} iteration{}, {} paths: {}\n",
                        r.values.size(), r.values.size() == 1 ? "" : "s", r.equations,
-                       r.equations == 1 ? "" : "s", r.iterations, r.path_evaluations,
-                       r.solved ? "SOLVED" : "NOT SOLVED");
+                       r.equations == 1 ? "" : "s", r.iterations, r.iterations == 1 ? "" : "s",
+                       r.path_evaluations, r.solved ? "SOLVED" : "NOT SOLVED");
   } else {
     out += fmt::format("constraints: {}\n", r.solved ? "all met" : "NOT met");
   }

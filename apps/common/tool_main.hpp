@@ -45,7 +45,7 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
   } catch (const CLI::CallForVersion& e) {
     return print_and_exit(app, e);
   } catch (const CLI::ParseError& e) {
-    qpath::apps::message("{}: {} (see --help)\n", app.get_name(), e.what());
+    qpath::apps::message("{}: error: {} (see --help)\n", app.get_name(), e.what());
     return kUsageError;
   }
   try {

@@ -23,7 +23,9 @@ std::vector<double> parse_number_list(const std::string& text, char sep, const s
       out.push_back(std::stod(part, &used));
       if (used != part.size() || !std::isfinite(out.back())) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw InputError(fmt::format("{}: expected a number, got '{}' in '{}'", what, part, text));
+      const std::string got = part.empty() ? "nothing" : fmt::format("'{}'", part);
+      const std::string in = part == text ? "" : fmt::format(" in '{}'", text);
+      throw InputError(fmt::format("{}: expected a number, got {}{}", what, got, in));
     }
     if (end == std::string::npos) break;
     start = end + 1;

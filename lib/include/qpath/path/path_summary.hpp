@@ -21,9 +21,10 @@ struct PathSummary {
   double end_climb_deg = 0.0;    //!< [deg]
   bool closed = false;
   ClosureError closure;  //!< end pose against start pose
-  //! Where the end direction settles once the curvature filter's lag has been turned off with no
-  //! further turning (where a straight after the path would point): what the commands turn the
-  //! start direction to. Unset where unknown (a path read from a file) and for closed paths.
+  //! Where the end direction settles once the curvature filter's remaining lag has been turned,
+  //! with no further turning asked for (where a straight after the path would point): what the
+  //! commands turn the start direction to. Unset where unknown (a path read from a file) and for
+  //! closed paths.
   std::optional<double> settled_heading_deg, settled_climb_deg;
 };
 

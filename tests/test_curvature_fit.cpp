@@ -378,3 +378,39 @@ TEST_CASE("fit_curvature: near the level-flight limit the turns open up to a rad
   CHECK(qpath::format_fit_report(beyond).find("no kmax down to 0.001 keeps the margin") !=
         std::string::npos);
 }
+
+TEST_CASE("fit_curvature: a closed path stays feasible after it is closed again", "[fit]") {
+  // Closing the figure eight again shrinks its straights from 15 m to 3.7 m, which moves the
+  // turns on the sample grid; on the race track it evens out the two turns' kmax. Both used to
+  // leave the closed path a hair (0.005 % and 0.0005 %) over a limit: the fit now aims the
+  // commands that fell short higher and fits again, and the closure never raises a fitted value.
+  struct Case {
+    const char* script;
+    const char* vehicle;
+    double speed_mps, margin;
+  };
+  for (const Case& c :
+       {Case{"paths/figure_eight.yaml", "share/vehicles/hummingbird.yaml", 7.0, 0.0},
+        Case{"paths/figure_eight.yaml", "share/vehicles/racer.yaml", 9.0, 0.1},
+        Case{"paths/race_track.yaml", "share/vehicles/racer.yaml", 6.0, 0.0},
+        Case{"paths/race_track.yaml", "share/vehicles/racer.yaml", 5.0, 0.1}}) {
+    INFO(c.script << " " << c.vehicle << " at " << c.speed_mps << " m/s, margin " << c.margin);
+    qpath::FitOptions o;
+    o.speed_mps = c.speed_mps;
+    o.margin = c.margin;
+    const qpath::FitReport r =
+        qpath::fit_curvature(script_file(c.script), vehicle_file(c.vehicle), o);
+    CHECK(r.closure_kept);
+    CHECK(r.feasible);
+    CHECK(r.worst_margin >= c.margin);
+    // The fitted path as checked on its own (not the fit's bookkeeping).
+    const qpath::Path path = qpath::generate_path(r.script);
+    CHECK(qpath::check_constant_speed(path, vehicle_file(c.vehicle), c.speed_mps, {c.margin, false})
+              .feasible);
+    for (const qpath::ClosureChange& change : r.closure.changes) {
+      if (change.what.find("length_m") != std::string::npos) continue;
+      INFO(qpath::format_closure_change(change));
+      CHECK(change.after <= change.before);
+    }
+  }
+}

@@ -26,6 +26,8 @@ constexpr std::size_t kTrialChunk = 2048;
 constexpr double kSettledSlack = 1e-4;
 // The fit aims this much (absolute, in margin) above the required margin.
 constexpr double kTargetSlack = 1e-5;
+// Rounds of passes and closure at most (see fit_curvature).
+constexpr int kFitRounds = 3;
 // Margins this close count as equal when the report names where a command binds.
 constexpr double kTie = 1e-12;
 
@@ -464,8 +466,12 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   const bool was_closed = is_closed(script, path);
   CheckReport check;
   std::vector<bool> hopeless(fitted.commands.size(), false);
-  for (int pass = 0; pass < o.max_passes; ++pass) {
-    ++report.passes;
+  // The margin each command is fitted to: the required one and a hair (inner), raised by what
+  // the whole path still lacked there where its local window saw enough (they can differ by a
+  // hundredth of a percent, e.g. where a closed path's last transient runs into its start).
+  std::vector<double> aim(fitted.commands.size(), inner.margin);
+  // One pass over the fitted commands; returns the largest relative change of a value.
+  const auto fit_pass = [&] {
     double change = 0.0;
     for (std::size_t i = 0; i < fitted.commands.size(); ++i) {
       CommandFit& f = report.commands[i];
@@ -485,19 +491,18 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
             return steady_margin(*sweep, k, o.speed_mps, vehicle);
           };
           const Largest k =
-              solve_largest(steady, inner.margin, o.kmax_min_1pm, ceiling, f.kmax_1pm,
+              solve_largest(steady, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
                             name + " kmax_1pm (settled)", o.max_iterations, report.solver);
           // Just inside the settled limit, so that omega_n is fitted against what the
           // transients need (the filter never overshoots K).
           const double k_fit = k.value * (1.0 - kSettledSlack);
-          if (k.feasible && model.worst(k_fit, o.omega_n_min_1pm) >= inner.margin) {
+          if (k.feasible && model.worst(k_fit, o.omega_n_min_1pm) >= aim[i]) {
             const std::function<double(double)> by_omega = [&](double w) {
               return model.worst(k_fit, w);
             };
-            const Largest w =
-                solve_largest(by_omega, inner.margin, o.omega_n_min_1pm, o.omega_n_max_1pm,
-                              std::max(f.omega_n_1pm, o.omega_n_min_1pm), name + " omega_n_1pm",
-                              o.max_iterations, report.solver);
+            const Largest w = solve_largest(by_omega, aim[i], o.omega_n_min_1pm, o.omega_n_max_1pm,
+                                            std::max(f.omega_n_1pm, o.omega_n_min_1pm),
+                                            name + " omega_n_1pm", o.max_iterations, report.solver);
             kmax = k_fit, omega = w.value, note = k.note, done = true;
             if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
           }
@@ -507,7 +512,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       if (!done) {
         const double w = omega;
         const std::function<double(double)> by_kmax = [&](double k) { return model.worst(k, w); };
-        const Largest k = solve_largest(by_kmax, inner.margin, o.kmax_min_1pm, ceiling, f.kmax_1pm,
+        const Largest k = solve_largest(by_kmax, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
                                         name + " kmax_1pm", o.max_iterations, report.solver);
         kmax = k.value, note = k.note;
         if (!k.feasible) {
@@ -539,19 +544,46 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         generate.checkpoints = &checkpoints;
       }
     }
-    check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, false});
-    if (check.feasible || change < 1e-9) break;
-    // Only unfitted commands fall short: another pass cannot help.
-    bool fixable = false;
-    for (const WorstPlace& v : check.violations) {
+    return change;
+  };
+  // Whether a fitted command (one not given up) falls short: else another pass cannot help.
+  const auto fixable = [&](const CheckReport& c) {
+    return std::any_of(c.violations.begin(), c.violations.end(), [&](const WorstPlace& v) {
       const auto k = static_cast<std::size_t>(v.command);
-      fixable = fixable || (report.commands[k].kmax_fitted && !hopeless[k]);
+      return report.commands[k].kmax_fitted && !hopeless[k];
+    });
+  };
+  // Raises the aim of each fitted command that falls short by its shortfall (and a hair).
+  const auto raise_aims = [&](const CheckReport& c) {
+    for (const WorstPlace& v : c.violations) {
+      const auto k = static_cast<std::size_t>(v.command);
+      if (!report.commands[k].kmax_fitted || hopeless[k]) continue;
+      aim[k] = std::max(aim[k], aim[k] + (o.margin - v.margin) + kTargetSlack);
     }
-    if (!fixable) break;
+  };
+  // The passes, then the closure. Closing changes the straights, which moves the later commands
+  // on the sample grid and so the sampled maxima (by up to a few tenths of a percent): where the
+  // closed path then falls short, the passes run again on it and it is closed again.
+  for (int round = 0; round < kFitRounds; ++round) {
+    if (round > 0) {
+      generate.checkpoints = &checkpoints;
+      path = generate_path(fitted, generate);
+    }
+    for (int pass = 0; pass < o.max_passes; ++pass) {
+      ++report.passes;
+      const double change = fit_pass();
+      check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, false});
+      if (check.feasible || !fixable(check)) break;
+      if (change < 1e-9) raise_aims(check);  // the windows saw enough: ask them for more
+    }
+    generate.checkpoints = nullptr;
+    const ClosureAdjustment earlier = report.closure;
+    keep_closed(was_closed, generate, report, path, checkpoints);
+    if (round > 0) report.closure = chain_closures(earlier, report.closure);
+    check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
+    if (!was_closed || check.feasible || !fixable(check)) break;
+    raise_aims(check);
   }
-  generate.checkpoints = nullptr;
-  keep_closed(was_closed, generate, report, path, checkpoints);
-  check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
   report.feasible = check.feasible;
   report.worst_margin = check.worst_margin;
   // Each command's smallest margin, and where it binds: the first sample within kTie of it, so
@@ -604,11 +636,12 @@ std::string format_fit_report(const FitReport& r) {
       display_heading(r.end_heading_deg, 6), shown(r.end_climb_deg), shown(r.script_end_m.x()),
       shown(r.script_end_m.y()), shown(r.script_end_m.z()));
   if (!r.closure.changes.empty() || r.closure.error_before_m > 0.0) {
-    out +=
-        fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",
-                    r.closure_kept ? "kept closed" : "NOT closed again", r.closure.error_before_m,
-                    r.closure.error_after_m, r.closure.changes.empty() ? "" : " by changing ",
-                    fmt::join(r.closure.changes, "; "));
+    std::vector<std::string> changes;
+    for (const ClosureChange& c : r.closure.changes) changes.push_back(format_closure_change(c));
+    out += fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",
+                       r.closure_kept ? "kept closed" : "NOT closed again",
+                       r.closure.error_before_m, r.closure.error_after_m,
+                       r.closure.changes.empty() ? "" : " by changing ", fmt::join(changes, "; "));
     if (r.closure.direction_after_rad > 1e-6) {
       out += fmt::format(
           "  the end direction is {:.3g} deg off the start: the last transient has "

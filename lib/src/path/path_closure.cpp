@@ -122,7 +122,28 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
                                                     static_cast<std::size_t>(u.command));
       jacobian.col(j) = ((end.r_N - path.samples.front().r_N) - r) / kStep;
     }
-    const Eigen::VectorXd step = jacobian.completeOrthogonalDecomposition().solve(-r);
+    // kmax and omega_n only come down: the fit set them to the largest that keep the margin. A
+    // step that would raise one past its value before the closure holds it there and solves the
+    // rest again (at most once per unknown).
+    std::vector<bool> held(unknowns.size(), false);
+    Eigen::VectorXd step;
+    for (Eigen::Index round = 0; round <= n; ++round) {
+      Eigen::Matrix<double, 3, Eigen::Dynamic> free_columns = jacobian;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (held[static_cast<std::size_t>(j)]) free_columns.col(j).setZero();
+      }
+      step = free_columns.completeOrthogonalDecomposition().solve(-r);
+      bool raised = false;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Unknown& u = unknowns[static_cast<std::size_t>(j)];
+        if (u.kind == Unknown::kLength || held[static_cast<std::size_t>(j)]) continue;
+        if (value_of(script, u) + step[j] * u.original / u.weight > u.original) {
+          held[static_cast<std::size_t>(j)] = true;
+          raised = true;
+        }
+      }
+      if (!raised) break;
+    }
     Script next = script;
     for (Eigen::Index j = 0; j < n; ++j) {
       const Unknown& u = unknowns[static_cast<std::size_t>(j)];
@@ -155,11 +176,34 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
     const char* name = u.kind == Unknown::kLength ? "length_m"
                        : u.kind == Unknown::kKmax ? "kmax_1pm"
                                                   : "omega_n_1pm";
-    result.changes.push_back(fmt::format("command {} {}: {} {:.9g} -> {:.9g}", u.command,
-                                         command_name(c.kind), name, u.original, value));
+    result.changes.push_back(
+        {u.command, fmt::format("command {} {}: {}", u.command, command_name(c.kind), name),
+         u.original, value});
   }
   if (closed) *closed = std::move(path);
   return result;
+}
+
+std::string format_closure_change(const ClosureChange& change) {
+  return fmt::format("{} {:.9g} -> {:.9g}", change.what, change.before, change.after);
+}
+
+ClosureAdjustment chain_closures(const ClosureAdjustment& first, const ClosureAdjustment& second) {
+  ClosureAdjustment chained = second;
+  chained.error_before_m = first.error_before_m;
+  chained.changes = first.changes;
+  for (const ClosureChange& later : second.changes) {
+    // (The same value, and nothing changed it between the two closures.)
+    const auto same = std::find_if(
+        chained.changes.begin(), chained.changes.end(),
+        [&](const ClosureChange& c) { return c.what == later.what && c.after == later.before; });
+    if (same == chained.changes.end()) {
+      chained.changes.push_back(later);
+    } else {
+      same->after = later.after;
+    }
+  }
+  return chained;
 }
 
 }  // namespace qpath

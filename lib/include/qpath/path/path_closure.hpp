@@ -18,14 +18,29 @@ struct GeneratedPath {
   const PathCheckpoints& checkpoints;
 };
 
+//! One value close_path changed.
+struct ClosureChange {
+  int command = 0;   //!< index in the script, from 0
+  std::string what;  //!< e.g. "command 0 straight: length_m"
+  double before = 0.0, after = 0.0;
+};
+
 //! What close_path changed.
 struct ClosureAdjustment {
   double error_before_m = 0.0;       //!< |r(L) - r(0)| before [m]
   double error_after_m = 0.0;        //!< and after [m]
   double direction_after_rad = 0.0;  //!< angle between the end and start directions after [rad]
   bool closed = false;               //!< error_after_m within the tolerance
-  std::vector<std::string> changes;  //!< e.g. "command 0 straight: length_m 30 -> 29.87"
+  std::vector<ClosureChange> changes;
 };
+
+//! "command 0 straight: length_m 30 -> 29.87".
+std::string format_closure_change(const ClosureChange& change);
+
+//! Two closures one after the other as one: the first's error before and the second's after, and
+//! each value changed from its value before the first to its value after the second (where
+//! something else changed it in between, e.g. a fit, both changes are listed).
+ClosureAdjustment chain_closures(const ClosureAdjustment& first, const ClosureAdjustment& second);
 
 //! The position closure tolerance of a path of the given length: 1e-9 m per km (and at least
 //! 1e-10 m) [m].
@@ -35,9 +50,10 @@ double closure_tolerance_m(double length_m);
 //! relative changes (pseudo-inverse) of every straight's length and of kmax and omega_n of the
 //! given commands (100 and 30 times costlier than a straight's length), the Jacobian by finite
 //! differences of the generated path (each probe generated from the command it changes on).
-//! Straights stay at least 1 % of their length. With `closed`, hands back the script's path as
-//! it ends (what generate_path(script, options) gives); with `start`, begins from the script's
-//! path as given instead of generating it.
+//! Straights stay at least 1 % of their length; kmax and omega_n only come down (the fit, which
+//! asks for this, set them to the largest that keep its margin). With `closed`, hands back the
+//! script's path as it ends (what generate_path(script, options) gives); with `start`, begins from
+//! the script's path as given instead of generating it.
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
                              const GenerateOptions& options = {}, Path* closed = nullptr,
                              const GeneratedPath* start = nullptr);

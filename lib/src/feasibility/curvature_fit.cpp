@@ -555,10 +555,15 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   };
   // Raises the aim of each fitted command that falls short by its shortfall (and a hair).
   const auto raise_aims = [&](const CheckReport& c) {
+    std::vector<double> shortfall(aim.size(), 0.0);
     for (const WorstPlace& v : c.violations) {
       const auto k = static_cast<std::size_t>(v.command);
-      if (!report.commands[k].kmax_fitted || hopeless[k]) continue;
-      aim[k] = std::max(aim[k], aim[k] + (o.margin - v.margin) + kTargetSlack);
+      if (report.commands[k].kmax_fitted && !hopeless[k]) {
+        shortfall[k] = std::max(shortfall[k], o.margin - v.margin);
+      }
+    }
+    for (std::size_t k = 0; k < aim.size(); ++k) {
+      if (shortfall[k] > 0.0) aim[k] += shortfall[k] + kTargetSlack;
     }
   };
   // The passes, then the closure. Closing changes the straights, which moves the later commands

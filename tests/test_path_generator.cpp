@@ -550,9 +550,13 @@ TEST_CASE("PathSummary: a path that ends still turning says where it settles (se
     CHECK(std::abs(heading_difference_deg(*summary.settled_heading_deg,
                                           std::atan2(T.y(), T.x()) * 180.0 / pi)) < 1e-8);
     CHECK(std::abs(*summary.settled_climb_deg - std::asin(-T.z()) * 180.0 / pi) < 1e-8);
-    // The line appears exactly where the settled direction prints differently.
+    // The line appears where the direction still turns by what shows at six places of a degree:
+    // the angle from the script's end (the extended path's sample there) to the extended end.
+    const Eigen::Vector3d T_end = extended.at(compile(text).length_m()).T();
+    const double still_deg = std::atan2(T_end.cross(T).norm(), T_end.dot(T)) * 180.0 / pi;
     const bool says = format_summary(summary, "p").find("still turning") != std::string::npos;
-    CHECK(says == settled_end_text(summary, 6).has_value());
+    if (still_deg > 1e-6) CHECK(says);
+    if (still_deg < 1e-7) CHECK_FALSE(says);
     still_turning += says;
   }
   CHECK(still_turning >= 20);  // (a turn's lag is degrees: nearly every trial ends turning)
@@ -584,4 +588,15 @@ commands:
   CHECK(format_summary(lone, "p").find(
             "still turning at the end (the curvature filter's lag): settles at heading "
             "90.000000 deg, climb 0.000000 deg") != std::string::npos);
+  // Settled pointing straight up: the heading there is rounding noise, and no line follows.
+  const PathSummary up = settled_summary(parse_script(R"(
+start: {heading_deg: 37}
+commands:
+  - turn: {angle_deg: 90, axis: [-0.6018150231520483, 0.7986355100472928, 0], radius_m: 10}
+  - straight: {length_m: 30}
+)",
+                                                      "up.yaml"));
+  CHECK(std::abs(up.end_climb_deg - 90.0) < 1e-6);
+  CHECK(up.turn_to_settle_deg < 1e-9);
+  CHECK(format_summary(up, "p").find("still turning") == std::string::npos);
 }

@@ -520,7 +520,9 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
           // little thrust, which a tighter loop would help): keep the script's values.
           kmax = f.kmax_1pm;
           omega = f.omega_n_1pm;
-          note += "; kept the script's values";
+          note += f.kmax_1pm == f.kmax_before_1pm && f.omega_n_1pm == f.omega_before_1pm
+                      ? "; kept the script's values"
+                      : "; kept the values fitted before";
           hopeless[i] = true;  // later passes would not find one either
         } else if (f.omega_fitted) {
           note += (note.empty() ? "" : "; ") + std::string("omega_n at its floor");
@@ -569,6 +571,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   // The passes, then the closure. Closing changes the straights, which moves the later commands
   // on the sample grid and so the sampled maxima (by up to a few tenths of a percent): where the
   // closed path then falls short, the passes run again on it and it is closed again.
+  FitReport before;  // the previous round's result
+  CheckReport before_check;
   for (int round = 0; round < kFitRounds; ++round) {
     if (round > 0) {
       generate.checkpoints = &checkpoints;
@@ -579,14 +583,27 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       const double change = fit_pass();
       check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, false});
       if (check.feasible || !fixable(check)) break;
-      if (change < 1e-9) raise_aims(check);  // the windows saw enough: ask them for more
+      // The windows saw enough: ask them for more in the next pass.
+      if (change < 1e-9 && pass + 1 < o.max_passes) raise_aims(check);
     }
     generate.checkpoints = nullptr;
     const ClosureAdjustment earlier = report.closure;
     keep_closed(was_closed, generate, report, path, checkpoints);
     if (round > 0) report.closure = chain_closures(earlier, report.closure);
     check = check_constant_speed(path, vehicle, o.speed_mps, {o.margin, true});
+    // A round that ends worse than the one before (not closed again, or further short) is not
+    // taken.
+    if (round > 0 && ((before.closure_kept && !report.closure_kept) ||
+                      check.worst_margin < before_check.worst_margin)) {
+      const int passes = report.passes;
+      report = std::move(before);
+      report.passes = passes;
+      check = std::move(before_check);
+      break;
+    }
     if (!was_closed || check.feasible || !fixable(check)) break;
+    before = report;
+    before_check = check;
     raise_aims(check);
   }
   report.feasible = check.feasible;
@@ -641,8 +658,16 @@ std::string format_fit_report(const FitReport& r) {
       display_heading(r.end_heading_deg, 6), shown(r.end_climb_deg), shown(r.script_end_m.x()),
       shown(r.script_end_m.y()), shown(r.script_end_m.z()));
   if (!r.closure.changes.empty() || r.closure.error_before_m > 0.0) {
+    // Each closure's changes ("then, fitted again:" before a later closure's), without those too
+    // small to print.
     std::vector<std::string> changes;
-    for (const ClosureChange& c : r.closure.changes) changes.push_back(format_closure_change(c));
+    int round = 0;
+    for (const ClosureChange& c : r.closure.changes) {
+      if (fmt::format("{:.9g}", c.before) == fmt::format("{:.9g}", c.after)) continue;
+      const std::string text = format_closure_change(c);
+      changes.push_back(c.round > round ? "then, fitted again: " + text : text);
+      round = c.round;
+    }
     out += fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",
                        r.closure_kept ? "kept closed" : "NOT closed again",
                        r.closure.error_before_m, r.closure.error_after_m,

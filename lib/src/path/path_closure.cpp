@@ -192,16 +192,11 @@ ClosureAdjustment chain_closures(const ClosureAdjustment& first, const ClosureAd
   ClosureAdjustment chained = second;
   chained.error_before_m = first.error_before_m;
   chained.changes = first.changes;
-  for (const ClosureChange& later : second.changes) {
-    // (The same value, and nothing changed it between the two closures.)
-    const auto same = std::find_if(
-        chained.changes.begin(), chained.changes.end(),
-        [&](const ClosureChange& c) { return c.what == later.what && c.after == later.before; });
-    if (same == chained.changes.end()) {
-      chained.changes.push_back(later);
-    } else {
-      same->after = later.after;
-    }
+  int next_round = 0;
+  for (const ClosureChange& c : first.changes) next_round = std::max(next_round, c.round + 1);
+  for (ClosureChange c : second.changes) {
+    c.round = next_round;
+    chained.changes.push_back(std::move(c));
   }
   return chained;
 }

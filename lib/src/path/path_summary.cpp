@@ -57,20 +57,20 @@ PathSummary PathSummarizer::summary(std::size_t commands, bool closed) const {
 void add_settled_end(PathSummary& summary, const GeneratorState& end, double omega_n_1pm) {
   if (summary.closed) return;
   const FrameState settled = settle_frame({end.q_NF, end.filter}, omega_n_1pm);
-  const Eigen::Vector3d T = settled.T();
+  const Eigen::Vector3d T = settled.T(), T_end = end.q_NF * Eigen::Vector3d::UnitX();
   summary.settled_heading_deg = heading_deg(T);
   summary.settled_climb_deg = climb_deg(T);
+  summary.turn_to_settle_deg = std::atan2(T_end.cross(T).norm(), T_end.dot(T)) * 180.0 / M_PI;
 }
 
 std::optional<std::string> settled_end_text(const PathSummary& s, int decimals) {
+  // (By the angle between the directions, not by their headings: near the vertical a heading is
+  // rounding noise.)
   if (!s.settled_heading_deg || !s.settled_climb_deg) return std::nullopt;
-  const double heading = display_heading(*s.settled_heading_deg, decimals);
-  const double climb = display_value(*s.settled_climb_deg, decimals);
-  if (heading == display_heading(s.end_heading_deg, decimals) &&
-      climb == display_value(s.end_climb_deg, decimals)) {
-    return std::nullopt;
-  }
-  return fmt::format("heading {:.{}f} deg, climb {:.{}f} deg", heading, decimals, climb, decimals);
+  if (display_value(s.turn_to_settle_deg, decimals) == 0.0) return std::nullopt;
+  return fmt::format("heading {:.{}f} deg, climb {:.{}f} deg",
+                     display_heading(*s.settled_heading_deg, decimals), decimals,
+                     display_value(*s.settled_climb_deg, decimals), decimals);
 }
 
 double display_value(double v, int decimals) {

@@ -23,6 +23,7 @@ struct ClosureChange {
   int command = 0;   //!< index in the script, from 0
   std::string what;  //!< e.g. "command 0 straight: length_m"
   double before = 0.0, after = 0.0;
+  int round = 0;  //!< which of several closures in a row made it (chain_closures), from 0
 };
 
 //! What close_path changed.
@@ -37,9 +38,9 @@ struct ClosureAdjustment {
 //! "command 0 straight: length_m 30 -> 29.87".
 std::string format_closure_change(const ClosureChange& change);
 
-//! Two closures one after the other as one: the first's error before and the second's after, and
-//! each value changed from its value before the first to its value after the second (where
-//! something else changed it in between, e.g. a fit, both changes are listed).
+//! Two closures one after the other (with something else, e.g. a fit, changing the script in
+//! between) as one: the first's error before and the second's after, and the first's changes,
+//! then the second's with the next round number.
 ClosureAdjustment chain_closures(const ClosureAdjustment& first, const ClosureAdjustment& second);
 
 //! The position closure tolerance of a path of the given length: 1e-9 m per km (and at least

@@ -26,6 +26,7 @@ struct PathSummary {
   //! commands turn the start direction to. Unset where unknown (a path read from a file) and for
   //! closed paths.
   std::optional<double> settled_heading_deg, settled_climb_deg;
+  double turn_to_settle_deg = 0.0;  //!< angle from the end direction to the settled one [deg]
 };
 
 //! Summary of a path.
@@ -51,8 +52,9 @@ class PathSummarizer {
 //! which go on into their start.
 void add_settled_end(PathSummary& summary, const GeneratorState& end, double omega_n_1pm);
 
-//! The settled end direction as "heading H deg, climb C deg" to `decimals` places, where it prints
-//! differently from the end direction; none where it does not or is unknown.
+//! The settled end direction as "heading H deg, climb C deg" to `decimals` places, where the path
+//! still has a turn to settle that shows at that many places of a degree; none where it has not
+//! or it is unknown.
 std::optional<std::string> settled_end_text(const PathSummary& summary, int decimals);
 
 //! v rounded to `decimals` places, without a minus sign on a value that prints as zero (for

@@ -234,6 +234,15 @@ TEST_CASE("conventions: found in the reliability campaign (tests/reliability/cam
                " -o " + (swept / "table.csv").string());
   CHECK(sweep.exit_code == 0);
   CHECK(fs::exists(swept / "table.csv"));
+  // A run that fails leaves no plot folder behind, nor the folders it made for it.
+  const fs::path failed = scratch("failed_plots");
+  fs::remove_all(failed);
+  const ToolResult bad_script =
+      run_tool(tool("pathc") + " - -q --plot " + (failed / "a" / "b").string() + " -o " +
+                   (failed / "a" / "b" / "x.csv").string(),
+               "commands:\n  - turn: {angle_deg: 90, axis: [1, 0, 0]}\n");
+  CHECK(bad_script.exit_code == 2);
+  CHECK_FALSE(fs::exists(failed));
   // A signal ignored by the caller (nohup) stays ignored: the output is complete.
   const fs::path out = scratch("hup.csv");
   const ToolResult hup = run_tool("(trap '' HUP; " + tool("pathc") + " " + kCircle + " -q -o " +

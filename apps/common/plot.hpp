@@ -48,6 +48,31 @@ inline void make_plot_folder(const std::string& dir, const std::string& what = "
   }
 }
 
+//! The plot folder of a run that may still fail: made at once (the outputs may go into it), and
+//! what it made is removed again where still empty unless keep() is called (a failed run leaves
+//! no empty folders behind).
+class PlotFolder {
+ public:
+  explicit PlotFolder(const std::string& dir) {
+    for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p);
+         p = p.parent_path()) {
+      made_.push_back(p);  // deepest first
+    }
+    make_plot_folder(dir);
+  }
+  PlotFolder(const PlotFolder&) = delete;
+  PlotFolder& operator=(const PlotFolder&) = delete;
+  ~PlotFolder() {
+    std::error_code ignored;  // (a folder something was written into stays)
+    for (const std::filesystem::path& p : made_) std::filesystem::remove(p, ignored);
+  }
+  //! The run succeeded: the folder stays.
+  void keep() { made_.clear(); }
+
+ private:
+  std::vector<std::filesystem::path> made_;
+};
+
 //! Writes DIR/NAME_path.csv and draws it into DIR/NAME_path_*.png/.svg; returns the CSV's name.
 //! Throws InputError if the folder cannot be made or plotting fails.
 inline std::string plot_path(const Path& path, const std::string& dir, const std::string& name) {

@@ -158,9 +158,10 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   qpath::refuse_overwriting_inputs({output, o.fitted, o.solved}, {o.script, o.vehicle});
   qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}, {"--solved", o.solved}},
                               "standard output");
-  // The plot folder first: the outputs may go into it (--plot plots -o plots/track.csv), and
-  // making a folder replaces nothing.
-  if (!o.plot_dir.empty()) qpath::apps::make_plot_folder(o.plot_dir);
+  // The plot folder first: the outputs may go into it (--plot plots -o plots/track.csv). Making a
+  // folder replaces nothing, and a run that fails removes it again.
+  std::optional<qpath::apps::PlotFolder> plot_folder;
+  if (!o.plot_dir.empty()) plot_folder.emplace(o.plot_dir);
   std::optional<qpath::OutputFile> out, fitted, solved;
   if (!output.empty()) out.emplace(output);
   if (!o.fitted.empty()) fitted.emplace(o.fitted);
@@ -208,6 +209,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   if (fitted) fitted->commit();
   if (solved) solved->commit();
   if (out) out->commit();
+  if (plot_folder) plot_folder->keep();
   if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(summary, name));
   if (check.speed_mps && !fit_mode) {
     const qpath::CheckReport report =

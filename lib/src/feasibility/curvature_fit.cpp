@@ -80,8 +80,8 @@ class LocalModel {
     const double l_first = full.commands[first].l_start_m;
     const PathSample at = full.at(l_first);
     const Eigen::Vector3d T = at.T();
-    local_.start.heading_deg = std::atan2(T.y(), T.x()) * kRadToDeg;
-    local_.start.climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * kRadToDeg;
+    local_.start.heading_deg = heading_deg(T);
+    local_.start.climb_deg = climb_deg(T);
     local_.start.settled = first == 0 && script.start.settled;
     // The window is sampled where the whole path is (on its grid l = i * step): the largest
     // tilt rate sits at a kink of the desired curvature, and a grid shifted by a fraction of a
@@ -405,8 +405,8 @@ void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& re
   }
   const Eigen::Vector3d T = path.samples.back().T();
   report.end_m = path.samples.back().r_N;
-  report.end_heading_deg = std::atan2(T.y(), T.x()) * kRadToDeg;
-  report.end_climb_deg = std::asin(std::clamp(-T.z(), -1.0, 1.0)) * kRadToDeg;
+  report.end_heading_deg = heading_deg(T);
+  report.end_climb_deg = climb_deg(T);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace qpath {
 
@@ -59,6 +60,18 @@ PathSample Path::at(double l_m) const {
   const Eigen::Vector3d ddT = p.dk1 * N1 + p.dk2 * N2 - (p.k1 * p.k1 + p.k2 * p.k2) * T;
   out.r_N = p.r_N + s * T + s2 * dT + s3 * ddT;
   return out;
+}
+
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+}  // namespace
+
+double heading_deg(const Eigen::Vector3d& T_N) {
+  return std::atan2(T_N.y(), T_N.x()) * kRadToDeg;
+}
+
+double climb_deg(const Eigen::Vector3d& T_N) {
+  return std::asin(std::clamp(-T_N.z(), -1.0, 1.0)) * kRadToDeg;
 }
 
 ClosureError closure_error(const Path& path) {

@@ -7,18 +7,6 @@
 
 namespace qpath {
 
-namespace {
-
-// Heading (from north, clockwise seen from above) and climb (up positive) of a direction [deg].
-double heading_deg(const Eigen::Vector3d& T) {
-  return std::atan2(T.y(), T.x()) * 180.0 / M_PI;
-}
-double climb_deg(const Eigen::Vector3d& T) {
-  return std::asin(std::clamp(-T.z(), -1.0, 1.0)) * 180.0 / M_PI;
-}
-
-}  // namespace
-
 PathSummary summarize(const Path& path) {
   PathSummarizer summarizer;
   summarizer.add(path.samples);

@@ -55,6 +55,11 @@ struct Path {
   PathSample at(double l_m) const;
 };
 
+//! Heading of a direction in N: from north, clockwise seen from above, in [-180, 180] [deg].
+double heading_deg(const Eigen::Vector3d& T_N);
+//! Climb of a direction in N: above the horizontal, up positive [deg].
+double climb_deg(const Eigen::Vector3d& T_N);
+
 //! How far the end pose is from the start pose.
 struct ClosureError {
   double position_m = 0.0;     //!< |r(L) - r(0)| [m]

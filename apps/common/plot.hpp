@@ -53,12 +53,12 @@ inline void make_plot_folder(const std::string& dir, const std::string& what = "
 //! no empty folders behind).
 class PlotFolder {
  public:
-  explicit PlotFolder(const std::string& dir) {
+  explicit PlotFolder(const std::string& dir, const std::string& what = "plot folder") {
     for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p);
          p = p.parent_path()) {
       made_.push_back(p);  // deepest first
     }
-    make_plot_folder(dir);
+    make_plot_folder(dir, what);
   }
   PlotFolder(const PlotFolder&) = delete;
   PlotFolder& operator=(const PlotFolder&) = delete;

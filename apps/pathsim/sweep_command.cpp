@@ -143,8 +143,9 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   // The folders are made and the outputs opened before the first flight (the folders first: the
   // outputs may go into them), and the outputs committed together after the last: a failure
   // replaces none of them.
-  if (!request.log_dir.empty()) make_plot_folder(request.log_dir, "log folder");
-  if (!request.plot_dir.empty()) make_plot_folder(request.plot_dir);
+  std::optional<PlotFolder> log_folder, plot_folder;  // (removed again if the sweep fails)
+  if (!request.log_dir.empty()) log_folder.emplace(request.log_dir, "log folder");
+  if (!request.plot_dir.empty()) plot_folder.emplace(request.plot_dir);
   OutputFile table(request.output.empty() ? "-" : request.output);
   std::optional<OutputFile> envelope;
   if (!request.envelope.empty()) envelope.emplace(request.envelope);
@@ -211,6 +212,8 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   }
   table.commit();
   if (envelope && result.complete()) envelope->commit();
+  if (log_folder) log_folder->keep();
+  if (plot_folder) plot_folder->keep();
   if (result.complete() && wants_envelope) {
     plot_envelope(request, points, path.name, vehicle_label(vehicle_file, vehicles.front()));
   }

@@ -74,6 +74,10 @@ double climb_deg(const Eigen::Vector3d& T_N) {
   return std::asin(std::clamp(-T_N.z(), -1.0, 1.0)) * kRadToDeg;
 }
 
+double angle_between_rad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
 ClosureError closure_error(const Path& path) {
   if (path.samples.empty()) return {};
   return closure_error(path.samples.front(), path.samples.back());
@@ -81,7 +85,7 @@ ClosureError closure_error(const Path& path) {
 
 ClosureError closure_error(const PathSample& first, const PathSample& last) {
   const Eigen::Vector3d t0 = first.T(), t1 = last.T();
-  return {(last.r_N - first.r_N).norm(), std::atan2(t0.cross(t1).norm(), t0.dot(t1))};
+  return {(last.r_N - first.r_N).norm(), angle_between_rad(t0, t1)};
 }
 
 }  // namespace qpath

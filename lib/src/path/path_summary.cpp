@@ -48,7 +48,7 @@ void add_settled_end(PathSummary& summary, const GeneratorState& end, double ome
   const Eigen::Vector3d T = settled.T(), T_end = end.q_NF * Eigen::Vector3d::UnitX();
   summary.settled_heading_deg = heading_deg(T);
   summary.settled_climb_deg = climb_deg(T);
-  summary.turn_to_settle_deg = std::atan2(T_end.cross(T).norm(), T_end.dot(T)) * 180.0 / M_PI;
+  summary.turn_to_settle_deg = angle_between_rad(T_end, T) * 180.0 / M_PI;
 }
 
 std::optional<std::string> settled_end_text(const PathSummary& s, int decimals) {

@@ -60,6 +60,9 @@ double heading_deg(const Eigen::Vector3d& T_N);
 //! Climb of a direction in N: above the horizontal, up positive [deg].
 double climb_deg(const Eigen::Vector3d& T_N);
 
+//! The angle between two directions, accurate at any size (atan2 of |a x b| and a . b) [rad].
+double angle_between_rad(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
 //! How far the end pose is from the start pose.
 struct ClosureError {
   double position_m = 0.0;     //!< |r(L) - r(0)| [m]

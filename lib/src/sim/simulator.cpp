@@ -394,22 +394,28 @@ bool Simulator::step() {
   }
 
   // RK4 over one plant step; controller outputs held, thrust command ramped, gusts evaluated
-  // at the stage times, turbulence held. f is inlined into each stage (GCC kept it out of line,
+  // at the stage times, turbulence held. The stages are inlined (GCC kept them out of line,
   // and every stage's state then went through memory: 9 % of a flight).
   using State = Loop::ContinuousState;
-  const auto f = [&m](double tau, const State& s) __attribute__((always_inline)) {
+  const auto derivative = [&m](double tau, const State& s, const Eigen::Vector3d& wind,
+                               const Eigen::Vector3d& a) __attribute__((always_inline)) {
     PlantInput u;
     u.omega_dot_B = m.rate_loop.angular_acceleration(s.rate, m.omega_cmd, s.plant.omega_B);
     u.delta_T_cmd = m.thrust_start + m.thrust_rate * (tau - m.t_control);
-    u.wind_N = m.wind.at(tau);
-    return ContinuousDerivative{m.plant.derivative(s.plant, u),
+    u.wind_N = wind;
+    return ContinuousDerivative{m.plant.derivative(s.plant, u, a),
                                 RateLoop::derivative(m.omega_cmd, s.plant.omega_B)};
+  };
+  const auto f = [&](double tau, const State& s) __attribute__((always_inline)) {
+    const Eigen::Vector3d wind = m.wind.at(tau);
+    return derivative(tau, s, wind, m.plant.acceleration(s.plant, wind));
   };
   const auto add = [](const State& s, const ContinuousDerivative& d, double h, bool last) {
     return State{Plant::add(s.plant, d.plant, h, last), RateLoop::add(s.rate, d.rate, h)};
   };
   const Eigen::Vector3d air_velocity_N = xp.v_N - wind_N;  // at the step's start (frozen field)
-  m.x = rk4_step(m.x, t, m.dt, f, add);
+  // The first stage is at the step's start, whose wind and acceleration are known already.
+  m.x = rk4_step(m.x, derivative(t, m.x, wind_N, a_N), t, m.dt, f, add);
   m.wind.advance(m.dt, air_velocity_N);
   ++m.k;
   return true;

@@ -51,6 +51,9 @@ class Plant {
   //! All state derivatives: eq 12/15, q_dot = 1/2 q o (0, omega), omega_dot = input, and
   //! delta_T_dot = (clamp(cmd) - delta_T) / tau (first-order motor lag with saturation).
   PlantDerivative derivative(const PlantState& x, const PlantInput& u) const;
+  //! The same where acceleration(x, u.wind_N) is known already (a_N).
+  PlantDerivative derivative(const PlantState& x, const PlantInput& u,
+                             const Eigen::Vector3d& a_N) const;
   //! x + h dx; the quaternion is renormalized if normalize (RK4: at the end of the step only).
   static PlantState add(const PlantState& x, const PlantDerivative& dx, double h,
                         bool normalize = true);
@@ -95,9 +98,14 @@ inline Eigen::Vector4d times_pure(const Eigen::Quaterniond& q, const Eigen::Vect
 }
 
 inline PlantDerivative Plant::derivative(const PlantState& x, const PlantInput& u) const {
+  return derivative(x, u, acceleration(x, u.wind_N));
+}
+
+inline PlantDerivative Plant::derivative(const PlantState& x, const PlantInput& u,
+                                         const Eigen::Vector3d& a_N) const {
   PlantDerivative d;
   d.r_dot = x.v_N;
-  d.v_dot = acceleration(x, u.wind_N);
+  d.v_dot = a_N;
   d.q_dot = 0.5 * times_pure(x.q_NB, x.omega_B);  // dq/dt = 1/2 q o (0, omega)
   d.omega_dot = u.omega_dot_B;
   d.delta_T_dot = (clamp_thrust(u.delta_T_cmd) - x.delta_T) / tau_;

@@ -8,7 +8,13 @@ namespace qpath::sim {
 //! combination only (where a state may renormalize, e.g. a quaternion).
 template <class State, class F, class Add>
 State rk4_step(const State& x, double t, double h, const F& f, const Add& add) {
-  const auto k1 = f(t, x);
+  return rk4_step(x, f(t, x), t, h, f, add);
+}
+
+//! The same step where the caller has k1 = f(t, x) already.
+template <class State, class Derivative, class F, class Add>
+State rk4_step(const State& x, const Derivative& k1, double t, double h, const F& f,
+               const Add& add) {
   const auto k2 = f(t + 0.5 * h, add(x, k1, 0.5 * h, false));
   const auto k3 = f(t + 0.5 * h, add(x, k2, 0.5 * h, false));
   const auto k4 = f(t + h, add(x, k3, h, false));

@@ -351,8 +351,8 @@ TEST_CASE("pathc: solves free values, writes --solved, exit 1 out of reach and 2
 }
 
 TEST_CASE(
-    "generate_path_from: the path from a command on equals the whole path, byte for byte; its "
-    "end alone too") {
+    "generate_path_from: the path from a command on equals the whole path, byte for byte, also "
+    "in place (regenerate_path_from, regenerate_path); its end alone too") {
   // The solver's probes change one free value and generate from its command on; seeded random
   // values across the gate course's ranges, each command in turn, two steps (the search's and
   // the exact one), with and without inherited filter transients (omega_n differs by command).
@@ -385,20 +385,40 @@ TEST_CASE(
         const qpath::Path whole = qpath::generate_path(changed, whole_options);
         const qpath::Path from =
             qpath::generate_path_from(changed, from_options, base, base_checkpoints, c);
-        REQUIRE(from.samples.size() == whole.samples.size());
-        REQUIRE(from.commands.size() == whole.commands.size());
-        std::size_t differing = 0;
-        for (std::size_t i = 0; i < whole.samples.size(); ++i) {
-          differing += qpath::path_row(from.samples[i]) != qpath::path_row(whole.samples[i]);
-        }
-        CHECK(differing == 0);
-        for (std::size_t i = 0; i < whole.commands.size(); ++i) {
-          CHECK(from.commands[i].l_start_m == whole.commands[i].l_start_m);
-          CHECK(from.commands[i].l_end_m == whole.commands[i].l_end_m);
-        }
-        CHECK(from_checkpoints.at_command.size() == whole_checkpoints.at_command.size());
-        CHECK(from_checkpoints.at_command.back().grid_index ==
-              whole_checkpoints.at_command.back().grid_index);
+        const auto check_same = [&](const qpath::Path& path,
+                                    const qpath::PathCheckpoints& recorded) {
+          REQUIRE(path.samples.size() == whole.samples.size());
+          REQUIRE(path.commands.size() == whole.commands.size());
+          std::size_t differing = 0;
+          for (std::size_t i = 0; i < whole.samples.size(); ++i) {
+            differing += qpath::path_row(path.samples[i]) != qpath::path_row(whole.samples[i]);
+          }
+          CHECK(differing == 0);
+          for (std::size_t i = 0; i < whole.commands.size(); ++i) {
+            CHECK(path.commands[i].l_start_m == whole.commands[i].l_start_m);
+            CHECK(path.commands[i].l_end_m == whole.commands[i].l_end_m);
+          }
+          REQUIRE(recorded.at_command.size() == whole_checkpoints.at_command.size());
+          for (std::size_t i = 0; i < recorded.at_command.size(); ++i) {
+            CHECK(recorded.at_command[i].grid_index == whole_checkpoints.at_command[i].grid_index);
+            CHECK(recorded.at_command[i].state.r_N == whole_checkpoints.at_command[i].state.r_N);
+          }
+        };
+        check_same(from, from_checkpoints);
+        // In place (the fit's passes): in the base's own memory, recording over its checkpoints.
+        qpath::Path in_place = base;
+        qpath::PathCheckpoints in_place_checkpoints = base_checkpoints;
+        qpath::GenerateOptions in_place_options = options;
+        in_place_options.checkpoints = &in_place_checkpoints;
+        qpath::regenerate_path_from(changed, in_place_options, in_place, in_place_checkpoints, c);
+        check_same(in_place, in_place_checkpoints);
+        // Whole, in the memory of a path that held another script's (the closure's candidates).
+        qpath::Path reused = base;
+        qpath::PathCheckpoints reused_checkpoints = base_checkpoints;
+        qpath::GenerateOptions reused_options = options;
+        reused_options.checkpoints = &reused_checkpoints;
+        qpath::regenerate_path(changed, reused_options, reused);
+        check_same(reused, reused_checkpoints);
         // The change shows: the path differs from the base after the command's start.
         CHECK(whole.samples.back().r_N != base.samples.back().r_N);
         // The end alone, streamed from the checkpoint, is the whole path's last sample.

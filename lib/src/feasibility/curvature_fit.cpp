@@ -393,14 +393,13 @@ bool is_closed(const Script& script, const Path& original) {
 // path's end pose; `path` is the fitted path (its checkpoints given), and the closed one
 // afterwards.
 void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& report, Path& path,
-                 const PathCheckpoints& checkpoints) {
+                 PathCheckpoints& checkpoints) {
   if (was_closed) {
     std::vector<int> fitted;
     for (const CommandFit& f : report.commands) {
       if (f.kmax_fitted) fitted.push_back(f.command);
     }
-    const GeneratedPath fitted_path{path, checkpoints};
-    report.closure = close_path(report.script, fitted, generate, &path, &fitted_path);
+    report.closure = close_path(report.script, fitted, generate, path, checkpoints);
     report.closure_kept = report.closure.closed;
   }
   const Eigen::Vector3d T = path.samples.back().T();
@@ -457,8 +456,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   }
 
   // Each fitted command changes the path from its own start on only: the path is regenerated
-  // from there (generate_path_from, the same path as a whole generation), from the checkpoints of
-  // the last generation.
+  // from there (regenerate_path_from, the same path as a whole generation), from the checkpoints
+  // of the last generation, in the memory it holds (fresh memory is slow to touch).
   PathCheckpoints checkpoints, next_checkpoints;
   generate.checkpoints = &checkpoints;
   Path path = generate_path(fitted, generate);
@@ -541,7 +540,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       // turn's angle is fixed), but where the later commands start on the sample grid does.
       if (changed) {
         generate.checkpoints = &next_checkpoints;
-        path = generate_path_from(fitted, generate, path, checkpoints, i);
+        regenerate_path_from(fitted, generate, path, checkpoints, i);
         std::swap(checkpoints, next_checkpoints);
         generate.checkpoints = &checkpoints;
       }
@@ -576,7 +575,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   for (int round = 0; round < kFitRounds; ++round) {
     if (round > 0) {
       generate.checkpoints = &checkpoints;
-      path = generate_path(fitted, generate);
+      regenerate_path(fitted, generate, path);
     }
     for (int pass = 0; pass < o.max_passes; ++pass) {
       ++report.passes;

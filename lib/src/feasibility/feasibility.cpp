@@ -241,8 +241,11 @@ CheckReport check_progression(const Path& path, const Vehicle& vehicle,
 
 CheckReport check_constant_speed(const Path& path, const Vehicle& vehicle, double speed_mps,
                                  const CheckOptions& options) {
-  const std::vector<Progression> progression(path.samples.size(), Progression{speed_mps, 0.0, 0.0});
-  return check_progression(path, vehicle, progression, options);
+  CheckAccumulator check(vehicle, options);
+  check.reserve(options.keep_samples ? path.samples.size() : 0);
+  const Progression motion{speed_mps, 0.0, 0.0};
+  for (const PathSample& sample : path.samples) check.add(geometry_of(sample), motion);
+  return check.finish();
 }
 
 WorstMargin worst_margin_at_speed(const std::vector<SampleGeometry>& geometry, std::size_t begin,

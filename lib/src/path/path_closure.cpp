@@ -69,8 +69,8 @@ double closure_tolerance_m(double length_m) {
 }
 
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options, Path* closed,
-                             const GeneratedPath* start) {
+                             const GenerateOptions& options, Path& path,
+                             PathCheckpoints& checkpoints) {
   std::vector<Unknown> unknowns;
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     if (const auto* s = std::get_if<Straight>(&script.commands[i].kind)) {
@@ -84,20 +84,15 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
       unknowns.push_back(u);
     }
   }
-  // The path of the current script, with its checkpoints: a probe changes one command and is
-  // generated from that command on (the same path as a whole generation).
-  PathCheckpoints checkpoints;
-  GenerateOptions recorded = options;
-  recorded.checkpoints = &checkpoints;
+  // A probe changes one command of the current script and is generated from that command on
+  // (the same path as a whole generation), from the current path's checkpoints.
   GenerateOptions probing = options;
   probing.checkpoints = nullptr;
-  Path path;
-  if (start) {
-    path = start->path;
-    checkpoints = start->checkpoints;
-  } else {
-    path = generate_path(script, recorded);
-  }
+  // The next step's path, in memory kept across the steps.
+  Path next_path;
+  PathCheckpoints next_checkpoints;
+  GenerateOptions recording_next = options;
+  recording_next.checkpoints = &next_checkpoints;
   ClosureAdjustment result;
   const double tolerance = closure_tolerance_m(path.length_m());
   Eigen::Vector3d r = closure_residual(path);
@@ -150,20 +145,16 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
       double& value = value_of(next, u);
       value = std::max(value + step[j] * u.original / u.weight, 0.01 * u.original);
     }
-    PathCheckpoints next_checkpoints;
-    GenerateOptions recording_next = options;
-    recording_next.checkpoints = &next_checkpoints;
-    Path next_path;
     try {
-      next_path = generate_path(next, recording_next);
+      regenerate_path(next, recording_next, next_path);
     } catch (const InputError&) {
       break;  // a change the geometry does not allow (e.g. ramps no longer fit)
     }
     const Eigen::Vector3d r_next = closure_residual(next_path);
     if (!(r_next.norm() < r.norm())) break;
     script = std::move(next);
-    path = std::move(next_path);
-    checkpoints = std::move(next_checkpoints);
+    std::swap(path, next_path);
+    std::swap(checkpoints, next_checkpoints);
     r = r_next;
   }
   result.error_after_m = r.norm();
@@ -180,7 +171,6 @@ ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_
         {u.command, fmt::format("command {} {}: {}", u.command, command_name(c.kind), name),
          u.original, value});
   }
-  if (closed) *closed = std::move(path);
   return result;
 }
 

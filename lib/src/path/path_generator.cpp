@@ -400,18 +400,20 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
   if (options.checkpoints) options.checkpoints->at_end = integrator.cursor();
 }
 
-// An empty path of the script, its samples reserved for the length known beforehand.
-Path empty_path(const Script& script, double step_m, const GenerateOptions& options) {
-  Path path;
+// Makes path an empty path of the script (no samples, no commands), its samples reserved for
+// the length known beforehand; memory it holds already is kept (a solver's next trial path).
+void reset_path(Path& path, const Script& script, double step_m, const GenerateOptions& options) {
   path.name = script.name;
   path.closed = script.closed;
   path.step_m = step_m;
+  path.samples.clear();
+  path.commands.clear();
   const double known_samples = known_length_m(script) / step_m + 2.0;
-  if (known_samples <= static_cast<double>(options.max_samples)) {
+  if (known_samples <= static_cast<double>(options.max_samples) &&
+      static_cast<double>(path.samples.capacity()) < known_samples) {
     path.samples.reserve(static_cast<std::size_t>(known_samples));
     advise_huge_pages(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
   }
-  return path;
 }
 
 // Generates the whole script from its start pose into path (its commands, its step) and out.
@@ -427,10 +429,15 @@ void generate_from_start(const Script& script, const GenerateOptions& options, P
 }  // namespace
 
 Path generate_path(const Script& script, const GenerateOptions& options) {
-  Path path = empty_path(script, path_step_m(script, options), options);
+  Path path;
+  regenerate_path(script, options, path);
+  return path;
+}
+
+void regenerate_path(const Script& script, const GenerateOptions& options, Path& path) {
+  reset_path(path, script, path_step_m(script, options), options);
   SampleOutput out(path.samples);
   generate_from_start(script, options, path, out);
-  return path;
 }
 
 std::vector<CommandSpan> generate_path_streamed(const Script& script,
@@ -457,27 +464,45 @@ bool resumes(const Script& script, const Path& base, const PathCheckpoints& base
          from < base.commands.size();
 }
 
-}  // namespace
-
-Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
-                        const PathCheckpoints& base_checkpoints, std::size_t from) {
-  if (!resumes(script, base, base_checkpoints, from)) return generate_path(script, options);
-  const double step_m = path_step_m(script, options);
-  Path path = empty_path(script, step_m, options);
-  const PathCheckpoints::At& at = base_checkpoints.at_command[from];
-  const auto before = base.samples.begin() + static_cast<std::ptrdiff_t>(at.grid_index);
-  path.samples.insert(path.samples.end(), base.samples.begin(), before);
-  path.commands.assign(base.commands.begin(),
-                       base.commands.begin() + static_cast<std::ptrdiff_t>(from));
-  if (options.checkpoints) {
+// Generates script from command `from` on into path, which holds the samples and commands
+// before it (a base path's), from the base's checkpoint there.
+void continue_from(const Script& script, const GenerateOptions& options,
+                   const PathCheckpoints& base_checkpoints, std::size_t from, Path& path) {
+  const PathCheckpoints::At at = base_checkpoints.at_command[from];  // a copy: may be overwritten
+  if (options.checkpoints && options.checkpoints != &base_checkpoints) {  // (else kept as they are)
     options.checkpoints->at_command.assign(
         base_checkpoints.at_command.begin(),
         base_checkpoints.at_command.begin() + static_cast<std::ptrdiff_t>(from));
   }
   SampleOutput out(path.samples);
-  Integrator integrator(at.state, at.grid_index, step_m, options.substeps, out);
+  Integrator integrator(at.state, at.grid_index, path.step_m, options.substeps, out);
   continue_path(script, options, from, integrator, path);
+}
+
+}  // namespace
+
+Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
+                        const PathCheckpoints& base_checkpoints, std::size_t from) {
+  if (!resumes(script, base, base_checkpoints, from)) return generate_path(script, options);
+  Path path;
+  reset_path(path, script, path_step_m(script, options), options);
+  const auto before = static_cast<std::ptrdiff_t>(base_checkpoints.at_command[from].grid_index);
+  path.samples.insert(path.samples.end(), base.samples.begin(), base.samples.begin() + before);
+  path.commands.assign(base.commands.begin(),
+                       base.commands.begin() + static_cast<std::ptrdiff_t>(from));
+  continue_from(script, options, base_checkpoints, from, path);
   return path;
+}
+
+void regenerate_path_from(const Script& script, const GenerateOptions& options, Path& path,
+                          const PathCheckpoints& checkpoints, std::size_t from) {
+  if (!resumes(script, path, checkpoints, from)) return regenerate_path(script, options, path);
+  path.name = script.name;
+  path.closed = script.closed;
+  path.step_m = path_step_m(script, options);
+  path.samples.resize(static_cast<std::size_t>(checkpoints.at_command[from].grid_index));
+  path.commands.resize(from);
+  continue_from(script, options, checkpoints, from, path);
 }
 
 PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,

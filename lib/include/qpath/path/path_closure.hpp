@@ -12,12 +12,6 @@
 
 namespace qpath {
 
-//! A script's path as generate_path gives it, with the checkpoints it recorded.
-struct GeneratedPath {
-  const Path& path;
-  const PathCheckpoints& checkpoints;
-};
-
 //! One value close_path changed.
 struct ClosureChange {
   int command = 0;   //!< index in the script, from 0
@@ -52,11 +46,12 @@ double closure_tolerance_m(double length_m);
 //! given commands (100 and 30 times costlier than a straight's length), the Jacobian by finite
 //! differences of the generated path (each probe generated from the command it changes on).
 //! Straights stay at least 1 % of their length; kmax and omega_n only come down (the fit, which
-//! asks for this, set them to the largest that keep its margin). With `closed`, hands back the
-//! script's path as it ends (what generate_path(script, options) gives); with `start`, begins from
-//! the script's path as given instead of generating it.
+//! asks for this, set them to the largest that keep its margin). Begins from `path`, the script's
+//! path as generate_path(script, options) gives it with its checkpoints recorded in
+//! `checkpoints`, and leaves there the script's path as it ends and its checkpoints (in the
+//! memory they hold: fresh memory is slow to touch).
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options = {}, Path* closed = nullptr,
-                             const GeneratedPath* start = nullptr);
+                             const GenerateOptions& options, Path& path,
+                             PathCheckpoints& checkpoints);
 
 }  // namespace qpath

@@ -67,6 +67,10 @@ struct GenerateOptions {
 //! cannot be built, e.g. a turn axis parallel to the direction, or too many samples.
 Path generate_path(const Script& script, const GenerateOptions& options = {});
 
+//! generate_path(script, options) into path, in the memory its samples hold already: for a
+//! solver's trial paths (memory the process has not touched yet is slow to fault in).
+void regenerate_path(const Script& script, const GenerateOptions& options, Path& path);
+
 //! Where generate_path_streamed hands the samples: the next ones in order.
 using SampleChunkSink = std::function<void(std::span<const PathSample>)>;
 
@@ -84,6 +88,11 @@ std::vector<CommandSpan> generate_path_streamed(const Script& script,
 //! options ask for them. For solvers that change one command at a time.
 Path generate_path_from(const Script& script, const GenerateOptions& options, const Path& base,
                         const PathCheckpoints& base_checkpoints, std::size_t from);
+
+//! generate_path_from(script, options, path, checkpoints, from) in place: path's samples before
+//! command `from` are kept, the rest generated again in the memory they held.
+void regenerate_path_from(const Script& script, const GenerateOptions& options, Path& path,
+                          const PathCheckpoints& checkpoints, std::size_t from);
 
 //! The last sample of generate_path_from(script, options, base, base_checkpoints, from), without
 //! holding the path (streamed; records no checkpoints). For solvers that need the end only.

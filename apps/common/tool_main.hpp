@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include "memory_policy.hpp"
 #include "messages.hpp"
 
 #include "qpath/source_location.hpp"
@@ -48,6 +49,7 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
     qpath::apps::message("{}: error: {} (see --help)\n", app.get_name(), e.what());
     return kUsageError;
   }
+  keep_freed_memory();
   try {
     return run();
   } catch (const InputError& e) {

@@ -3,6 +3,7 @@
 include(GNUInstallDirs)
 add_library(qpath
   src/source_location.cpp
+  src/large_buffer.cpp
   src/path/script.cpp
   src/path/curvature_filter.cpp
   src/path/path.cpp

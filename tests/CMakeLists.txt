@@ -15,6 +15,7 @@ endfunction()
 
 qpath_test(test_curvature_filter test_curvature_filter.cpp)
 qpath_test(test_path_generator test_path_generator.cpp)
+qpath_test(test_large_buffer test_large_buffer.cpp)
 qpath_test(test_exact_geometry test_exact_geometry.cpp)
 qpath_test(test_script_yaml test_script_yaml.cpp)
 qpath_test(test_path_csv test_path_csv.cpp)

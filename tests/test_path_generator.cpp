@@ -457,7 +457,7 @@ TEST_CASE("generate_path_streamed: the held path's samples, in chunks of any siz
     for (const std::size_t chunk : {std::size_t{1}, std::size_t{7}, std::size_t{16384},
                                     held.samples.size(), held.samples.size() + 5}) {
       INFO(script.name << ", chunks of " << chunk);
-      std::vector<PathSample> streamed;
+      PathSamples streamed;
       std::size_t largest = 0;
       PathSummarizer summarizer;
       const std::vector<CommandSpan> commands = generate_path_streamed(

@@ -1,15 +1,16 @@
 #pragma once
-// How the tools ask glibc's allocator to treat large buffers (a path's samples, a chunk of rows,
-// a check's requirements): from the heap, and kept there when freed, so that the next path
-// reuses memory the process has touched already. On the virtual machines qpath runs on, each
-// first touch of fresh memory costs a page fault and the host's allocation behind it; a fit or
-// a solve generates tens of trial paths. (By default glibc maps every buffer above 128 KiB to
-// 32 MiB afresh and returns it when freed, and trims the heap's top.)
+// How the tools ask glibc's allocator to treat large buffers (a check's requirements, chunks of
+// rows, checkpoints; a path's samples of 2 MiB and more are mapped apart, large_buffer.hpp):
+// from the heap, and kept there when freed, so that the next trial path's buffers reuse memory
+// the process has touched already. On the virtual machines qpath runs on, each first touch of
+// a 4 KiB page costs about 9 us; a fit or a solve builds tens of trial paths. (By default glibc
+// maps every buffer above 128 KiB to 32 MiB afresh and returns it when freed, and trims the
+// heap's top.)
 //
-// Measured (perf stat -r 10, processes, 3 interleaved rounds): the race track's fit at 8 m/s
-// 47-49 -> 41-42.5 ms wall (2194 -> 1625 page faults), the gate course's solve 205-211 ->
-// 184-185 ms (9250 -> 5800), a plain pathc the same. The memory goes back at exit; the peak
-// resident memory is 1-3 % higher.
+// Measured (perf stat -r 10, processes, 3 interleaved rounds, with large_buffer.hpp): the gate
+// course's solve 175-178 -> 156-162 ms wall (4800 -> 2570 page faults), the race track's fit
+// at 8 m/s 45.3-46.8 -> 43.9-45.2 ms; a plain pathc and a 300-flight sweep the same. The
+// memory goes back at exit; the peak resident memory is 1-3 % higher.
 
 #include <malloc.h>
 

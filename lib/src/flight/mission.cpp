@@ -17,7 +17,7 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 }
 
 // Whether every sample strictly between i and j lies within tolerance of the chord i-j.
-bool chord_holds(const std::vector<PathSample>& s, std::size_t i, std::size_t j, double tolerance) {
+bool chord_holds(const PathSamples& s, std::size_t i, std::size_t j, double tolerance) {
   for (std::size_t k = i + 1; k < j; ++k) {
     if (distance_to_segment(s[k].r_N, s[i].r_N, s[j].r_N) > tolerance) return false;
   }
@@ -43,7 +43,7 @@ double time_between(const SpeedProfile& p, double l0, double l1) {
 std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& profile,
                                         const MissionOptions& options) {
   std::vector<Waypoint> out;
-  const std::vector<PathSample>& s = path.samples;
+  const PathSamples& s = path.samples;
   if (s.empty()) return out;
   out.push_back({s.front().r_N, s.front().l_m, 0.0});
   std::size_t i = 0;

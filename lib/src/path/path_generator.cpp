@@ -6,8 +6,6 @@
 #include <numbers>
 #include <optional>
 
-#include <sys/mman.h>
-
 #include <fmt/format.h>
 
 #include "qpath/path/command_geometry.hpp"
@@ -110,7 +108,7 @@ PathSample make_sample(const Cursor& c, const DesiredCurvature& kd, double s_m, 
 // chunks whenever `chunk` of them have gathered (the vector then holds one chunk at most).
 class SampleOutput {
  public:
-  explicit SampleOutput(std::vector<PathSample>& samples, const SampleChunkSink* sink = nullptr,
+  explicit SampleOutput(PathSamples& samples, const SampleChunkSink* sink = nullptr,
                         std::size_t chunk = 0)
       : samples_(samples), sink_(sink), chunk_(chunk) {}
   //! Appends the sample make() returns, constructed in place in the vector.
@@ -138,7 +136,7 @@ class SampleOutput {
     const Make& make;
     operator PathSample() const { return make(); }
   };
-  std::vector<PathSample>& samples_;
+  PathSamples& samples_;
   const SampleChunkSink* sink_;
   std::size_t chunk_;
   bool handed_out_ = false;
@@ -298,21 +296,6 @@ class Integrator {
   Last last_;
 };
 
-// Asks the kernel to back a large, not yet touched buffer with huge pages and to map it at once:
-// on virtual machines a page fault per 4 KiB can cost more than generating the samples in it.
-void advise_huge_pages(void* data, std::size_t bytes) {
-  constexpr std::uintptr_t kHugePage = 2u << 20;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHugePage - 1);
-  if (end <= begin) return;
-  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#ifdef MADV_POPULATE_WRITE
-  // Fault the pages in with one call instead of one fault per page (Linux >= 5.14; a no-op
-  // failure elsewhere).
-  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
-#endif
-}
-
 // Arclength that can be known before integrating (straights and turns), for reserving memory.
 // A lower bound of a command's length, known before it is resolved [m]: a turn's or climb's
 // angle at its held curvature plus a ramp, a helix's angle on its cylinder.
@@ -412,7 +395,8 @@ void reset_path(Path& path, const Script& script, double step_m, const GenerateO
   if (known_samples <= static_cast<double>(options.max_samples) &&
       static_cast<double>(path.samples.capacity()) < known_samples) {
     path.samples.reserve(static_cast<std::size_t>(known_samples));
-    advise_huge_pages(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
+    // Every sample known beforehand will be written.
+    prefault_large_buffer(path.samples.data(), path.samples.capacity() * sizeof(PathSample));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "qpath/large_buffer.hpp"
 #include "qpath/source_location.hpp"
 
 namespace qpath {
@@ -29,6 +30,9 @@ struct PathSample {
   double curvature() const;
 };
 
+//! A path's samples, in huge pages where they are large (large_buffer.hpp).
+using PathSamples = std::vector<PathSample, LargeBufferAllocator<PathSample>>;
+
 //! The stretch of the path made by one script command.
 struct CommandSpan {
   std::string name;          //!< "straight", "turn", ...
@@ -46,7 +50,7 @@ struct Path {
   std::string name;
   bool closed = false;
   double step_m = 0.01;
-  std::vector<PathSample> samples;
+  PathSamples samples;
   std::vector<CommandSpan> commands;
 
   double length_m() const { return samples.empty() ? 0.0 : samples.back().l_m; }

@@ -38,7 +38,7 @@ void prefault_large_buffer(void* p, std::size_t bytes) noexcept {
   if (bytes < kHugePage) return;
 #ifdef MADV_POPULATE_WRITE
   // Linux >= 5.14; elsewhere the call fails and the pages are faulted in as they are touched.
-  ::madvise(p, mapped_size(bytes), MADV_POPULATE_WRITE);
+  ::madvise(p, bytes, MADV_POPULATE_WRITE);
 #else
   (void)p;
 #endif

@@ -43,6 +43,18 @@ TEST_CASE("large buffers: aligned, writable to the last byte, released") {
   qpath::release_large_buffer(nullptr, kHugePage, 16);  // as free(nullptr): nothing
 }
 
+TEST_CASE("large buffers: either side of 2 MiB, and prefaulted") {
+  for (const std::size_t bytes : {kHugePage - 1, kHugePage, kHugePage + 1, 3 * kHugePage}) {
+    INFO(bytes << " bytes");
+    auto* p = static_cast<unsigned char*>(qpath::allocate_large_buffer(bytes, 16));
+    CHECK(aligned_to(p, bytes < kHugePage ? 16 : kHugePage));
+    qpath::prefault_large_buffer(p, bytes);  // mapped at once where large; nothing where small
+    std::memset(p, 0x5A, bytes);
+    CHECK((p[0] == 0x5A && p[bytes - 1] == 0x5A));
+    qpath::release_large_buffer(p, bytes, 16);
+  }
+}
+
 TEST_CASE("large buffers: a path's samples grow, copy and shrink like any vector") {
   qpath::PathSamples samples;
   for (int i = 0; i < 40'000; ++i) {  // through the 2 MiB threshold (128 B a sample)

@@ -14,6 +14,7 @@
 #include "qpath/sim/plant.hpp"
 #include "qpath/sim/rate_loop.hpp"
 #include "qpath/sim/reference_model.hpp"
+#include "qpath/sim/rk4.hpp"
 #include "qpath/sim/speed_schedule.hpp"
 #include "qpath/sim/wind.hpp"
 #include "qpath/sim/yaw.hpp"
@@ -96,6 +97,23 @@ TEST_CASE("Plant: eq 12 and 15 with wind-relative drag, motor lag, rpm", "[sim]"
   x.omega_B = {0.0, 0.0, 1.0};  // yaw: q_dot = 1/2 q o (0, omega)
   const PlantDerivative dq = plant.derivative(x, u);
   CHECK(dq.q_dot[2] == Approx(0.5));  // z component of coeffs (x, y, z, w)
+  // The derivative with the acceleration given (the simulator's first RK4 stage) is the same.
+  const PlantDerivative given = plant.derivative(x, u, plant.acceleration(x, u.wind_N));
+  CHECK(given.v_dot == dq.v_dot);
+  CHECK(given.q_dot == dq.q_dot);
+  CHECK(given.delta_T_dot == dq.delta_T_dot);
+}
+
+TEST_CASE("rk4_step: one step of x' = x is the series of e^h to h^4, for any state type", "[sim]") {
+  const auto f = [](double, double x) { return x; };
+  const auto add = [](double x, double d, double h, bool) { return x + h * d; };
+  for (const double h : {0.5, 0.1, 1e-3}) {
+    const double series = 1.0 + h + h * h / 2.0 + h * h * h / 6.0 + h * h * h * h / 24.0;
+    CHECK(qpath::sim::rk4_step(1.0, 0.0, h, f, add) == Approx(series).epsilon(1e-15));
+    // With k1 given: the same step, bit for bit.
+    CHECK(qpath::sim::rk4_step(1.0, f(0.0, 1.0), 0.0, h, f, add) ==
+          qpath::sim::rk4_step(1.0, 0.0, h, f, add));
+  }
 }
 
 TEST_CASE("RateLoop: PI gains from 40 rad/s and the body-rate limit", "[sim]") {

@@ -573,10 +573,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   FitReport before;  // the previous round's result
   CheckReport before_check;
   for (int round = 0; round < kFitRounds; ++round) {
-    if (round > 0) {
-      generate.checkpoints = &checkpoints;
-      regenerate_path(fitted, generate, path);
-    }
+    // (After the first round, path and checkpoints are the closed script's, from close_path.)
+    generate.checkpoints = &checkpoints;
     for (int pass = 0; pass < o.max_passes; ++pass) {
       ++report.passes;
       const double change = fit_pass();

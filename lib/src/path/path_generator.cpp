@@ -480,7 +480,10 @@ Path generate_path_from(const Script& script, const GenerateOptions& options, co
 
 void regenerate_path_from(const Script& script, const GenerateOptions& options, Path& path,
                           const PathCheckpoints& checkpoints, std::size_t from) {
-  if (!resumes(script, path, checkpoints, from)) return regenerate_path(script, options, path);
+  if (!resumes(script, path, checkpoints, from) ||
+      checkpoints.at_command[from].grid_index > static_cast<long long>(path.samples.size())) {
+    return regenerate_path(script, options, path);  // (checkpoints of another path: whole)
+  }
   path.name = script.name;
   path.closed = script.closed;
   path.step_m = path_step_m(script, options);

@@ -48,8 +48,8 @@ double closure_tolerance_m(double length_m);
 //! Straights stay at least 1 % of their length; kmax and omega_n only come down (the fit, which
 //! asks for this, set them to the largest that keep its margin). Begins from `path`, the script's
 //! path as generate_path(script, options) gives it with its checkpoints recorded in
-//! `checkpoints`, and leaves there the script's path as it ends and its checkpoints (in the
-//! memory they hold: fresh memory is slow to touch).
+//! `checkpoints`, and leaves there the script's path as it ends and its checkpoints (the steps'
+//! paths reuse two buffers: fresh memory is slow to touch). options.checkpoints is not used.
 ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
                              const GenerateOptions& options, Path& path,
                              PathCheckpoints& checkpoints);

@@ -68,7 +68,8 @@ struct GenerateOptions {
 Path generate_path(const Script& script, const GenerateOptions& options = {});
 
 //! generate_path(script, options) into path, in the memory its samples hold already: for a
-//! solver's trial paths (memory the process has not touched yet is slow to fault in).
+//! solver's trial paths (memory the process has not touched yet is slow to fault in). If it
+//! throws, path holds part of a path.
 void regenerate_path(const Script& script, const GenerateOptions& options, Path& path);
 
 //! Where generate_path_streamed hands the samples: the next ones in order.
@@ -90,7 +91,10 @@ Path generate_path_from(const Script& script, const GenerateOptions& options, co
                         const PathCheckpoints& base_checkpoints, std::size_t from);
 
 //! generate_path_from(script, options, path, checkpoints, from) in place: path's samples before
-//! command `from` are kept, the rest generated again in the memory they held.
+//! command `from` are kept, the rest generated again in the memory they held. checkpoints must
+//! be path's (else the whole path is generated again); options.checkpoints may be the same
+//! object (recorded over), options.hints may not. If it throws, path and *options.checkpoints
+//! hold part of a path.
 void regenerate_path_from(const Script& script, const GenerateOptions& options, Path& path,
                           const PathCheckpoints& checkpoints, std::size_t from);
 

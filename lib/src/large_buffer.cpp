@@ -30,7 +30,9 @@ void* allocate_large_buffer(std::size_t bytes, std::size_t align) {
   const std::uintptr_t end = start + size + kHugePage;
   if (end > aligned + size) ::munmap(reinterpret_cast<void*>(aligned + size), end - aligned - size);
   void* const p = reinterpret_cast<void*>(aligned);
+#ifdef MADV_HUGEPAGE  // (Linux)
   ::madvise(p, size, MADV_HUGEPAGE);
+#endif
   return p;
 }
 

@@ -419,6 +419,14 @@ TEST_CASE(
         reused_options.checkpoints = &reused_checkpoints;
         qpath::regenerate_path(changed, reused_options, reused);
         check_same(reused, reused_checkpoints);
+        // Checkpoints that are not the path's (its samples end before them): generated whole.
+        qpath::Path stranger;
+        stranger.commands = base.commands;
+        qpath::PathCheckpoints stranger_checkpoints;
+        qpath::GenerateOptions stranger_options = options;
+        stranger_options.checkpoints = &stranger_checkpoints;
+        qpath::regenerate_path_from(changed, stranger_options, stranger, base_checkpoints, c);
+        check_same(stranger, stranger_checkpoints);
         // The change shows: the path differs from the base after the command's start.
         CHECK(whole.samples.back().r_N != base.samples.back().r_N);
         // The end alone, streamed from the checkpoint, is the whole path's last sample.

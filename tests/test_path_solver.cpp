@@ -11,6 +11,7 @@
 #include "qpath/feasibility/path_design.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_closure.hpp"
 #include "qpath/path/path_solver.hpp"
 #include "tool_runner.hpp"
 
@@ -438,4 +439,64 @@ TEST_CASE(
     }
     CHECK(compared == 17);
   }
+}
+
+TEST_CASE(
+    "close_path: closes a script opened by seeded changes, in place; the path and checkpoints it "
+    "leaves are the closed script's, byte for byte") {
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> longer(0.1, 2.0);
+  int closed = 0;
+  for (const char* file : {"paths/race_track.yaml", "paths/figure_eight.yaml"}) {
+    const qpath::Script original = script_file(file);
+    std::vector<int> turns;
+    for (std::size_t i = 0; i < original.commands.size(); ++i) {
+      if (std::holds_alternative<qpath::Turn>(original.commands[i].kind)) {
+        turns.push_back(static_cast<int>(i));
+      }
+    }
+    for (int trial = 0; trial < 4; ++trial) {
+      qpath::Script script = original;
+      // A straight longer (a different one each trial): the path no longer ends where it starts.
+      std::size_t changed = 0;
+      for (std::size_t i = 0, seen = 0; i < script.commands.size(); ++i) {
+        if (auto* s = std::get_if<qpath::Straight>(&script.commands[i].kind)) {
+          if (seen++ == static_cast<std::size_t>(trial) % 3) {
+            s->length_m += longer(rng);
+            changed = i;
+            break;
+          }
+        }
+      }
+      INFO(file << ", trial " << trial << ", straight " << changed);
+      const qpath::GenerateOptions options;
+      qpath::PathCheckpoints checkpoints;
+      qpath::GenerateOptions recorded = options;
+      recorded.checkpoints = &checkpoints;
+      qpath::Path path = qpath::generate_path(script, recorded);
+      REQUIRE(qpath::closure_error(path).position_m > 0.05);
+      const qpath::ClosureAdjustment result =
+          qpath::close_path(script, turns, options, path, checkpoints);
+      CHECK(result.closed);
+      closed += result.closed;
+      CHECK(qpath::closure_error(path).position_m <= qpath::closure_tolerance_m(path.length_m()));
+      // What it left is the closed script's own path and checkpoints.
+      qpath::PathCheckpoints fresh;
+      qpath::GenerateOptions fresh_options = options;
+      fresh_options.checkpoints = &fresh;
+      const qpath::Path whole = qpath::generate_path(script, fresh_options);
+      REQUIRE(path.samples.size() == whole.samples.size());
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < whole.samples.size(); ++i) {
+        differing += qpath::path_row(path.samples[i]) != qpath::path_row(whole.samples[i]);
+      }
+      CHECK(differing == 0);
+      REQUIRE(checkpoints.at_command.size() == fresh.at_command.size());
+      for (std::size_t i = 0; i < fresh.at_command.size(); ++i) {
+        CHECK(checkpoints.at_command[i].grid_index == fresh.at_command[i].grid_index);
+        CHECK(checkpoints.at_command[i].state.r_N == fresh.at_command[i].state.r_N);
+      }
+    }
+  }
+  CHECK(closed == 8);
 }

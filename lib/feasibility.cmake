@@ -4,6 +4,7 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/io/yaml/yaml_fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/yaml/vehicle_yaml.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/feasibility/feasibility.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/feasibility/streamed_check.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/feasibility/design_velocity.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/feasibility/speed_profile.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/feasibility/jerk_limit.cpp

@@ -11,6 +11,7 @@
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/jerk_limit.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/feasibility/streamed_check.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
@@ -361,5 +362,47 @@ TEST_CASE("CheckAccumulator: a streamed path's check is check_constant_speed's",
     CHECK(streamed.samples.back().thrust_rate_1ps == held.samples.back().thrust_rate_1ps);
     CHECK(qpath::format_check_report(streamed, path, 5) ==
           qpath::format_check_report(held, path, 5));
+  }
+}
+
+TEST_CASE("check_streamed: the held check's report and requirements, the path never held",
+          "[feasibility]") {
+  // Every example, seeded speeds and margins, chunks from one sample to more than the path.
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> speed(3.0, 14.0), margin(0.0, 0.2);
+  for (const char* file : {"paths/race_track.yaml", "paths/figure_eight.yaml", "paths/helix.yaml",
+                           "paths/mixed_3d.yaml", "paths/vertical_loop.yaml"}) {
+    const qpath::Script script = qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/" + file);
+    const qpath::Path path = qpath::generate_path(script);
+    const qpath::Vehicle vehicle;
+    for (const std::size_t chunk : {std::size_t{1}, std::size_t{977}, path.samples.size() + 1}) {
+      const double v = speed(rng);
+      const qpath::CheckOptions options{margin(rng), false};
+      INFO(file << " at " << v << " m/s, margin " << options.margin << ", chunks of " << chunk);
+      qpath::CheckOptions keep = options;
+      keep.keep_samples = true;
+      const qpath::CheckReport held = qpath::check_constant_speed(path, vehicle, v, keep);
+      std::size_t seen = 0, differing = 0;
+      const auto each = [&](const qpath::Requirement& r) {
+        const qpath::Requirement& h = held.samples[std::min(seen, held.samples.size() - 1)];
+        differing += r.l_m != h.l_m || r.delta_T != h.delta_T ||
+                     r.tilt_rate_radps != h.tilt_rate_radps || r.command != h.command;
+        ++seen;
+      };
+      const qpath::StreamedCheck streamed =
+          qpath::check_streamed(script, {}, vehicle, v, options, each, chunk);
+      CHECK(seen == path.samples.size());
+      CHECK(differing == 0);
+      CHECK(streamed.report.feasible == held.feasible);
+      CHECK(streamed.report.worst_margin == held.worst_margin);
+      CHECK(streamed.report.violations.size() == held.violations.size());
+      CHECK(streamed.report.samples.empty());  // (not kept)
+      REQUIRE(streamed.outline.samples.size() == 1);
+      CHECK(streamed.outline.samples.back().r_N == path.samples.back().r_N);
+      CHECK(streamed.outline.length_m() == path.length_m());
+      CHECK(streamed.outline.commands.size() == path.commands.size());
+      CHECK(streamed.outline.name == path.name);
+      CHECK(streamed.outline.closed == path.closed);
+    }
   }
 }

@@ -2,8 +2,8 @@
 // path at a constant speed or a speed profile, the maximum design velocity (feasible speed
 // intervals) and a flyable maximum-speed profile.
 #include <algorithm>
+#include <functional>
 #include <optional>
-#include <span>
 #include <string>
 
 #include "../common/flag_checks.hpp"
@@ -14,6 +14,7 @@
 #include "qpath/feasibility/design_velocity.hpp"
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/feasibility/streamed_check.hpp"
 #include "qpath/flight/mission.hpp"
 #include "qpath/flight/trajectory.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
@@ -178,33 +179,6 @@ std::string resolved_trajectory_format(const Options& o) {
   return "csv";
 }
 
-// The check of a script at one constant speed with its path streamed (never held whole): the
-// requirements go to out (CSV) as they come. Fills outline with the path's name, commands and
-// last sample (its length): what the report needs of the path.
-qpath::CheckReport check_streamed(const qpath::Script& script,
-                                  const qpath::GenerateOptions& generate,
-                                  const qpath::Vehicle& vehicle, double speed_mps,
-                                  const qpath::CheckOptions& options, qpath::OutputFile* out,
-                                  qpath::Path& outline) {
-  qpath::CheckAccumulator check(vehicle, options);
-  std::optional<qpath::RequirementsCsvWriter> csv;
-  if (out) csv.emplace(*out);
-  const qpath::Progression motion{speed_mps, 0.0, 0.0};
-  outline = {};
-  outline.commands = qpath::generate_path_streamed(
-      script, generate, [&](std::span<const qpath::PathSample> samples) {
-        for (const qpath::PathSample& sample : samples) {
-          const qpath::Requirement& r = check.add(qpath::geometry_of(sample), motion);
-          if (csv) csv->write(r);
-        }
-        outline.samples.assign(1, samples.back());
-      });
-  if (csv) csv->finish();
-  outline.name = script.name;
-  outline.closed = script.closed;
-  return check.finish();
-}
-
 int run(const Options& o) {
   if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
     throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile-out");
@@ -260,8 +234,16 @@ int run(const Options& o) {
     qpath::CheckOptions options;
     options.margin = o.margin;
     options.keep_samples = false;
-    streamed = check_streamed(*input.script, generate, vehicle, *o.speed_mps, options,
-                              requirements_file ? &*requirements_file : nullptr, path);
+    // The requirements go to the CSV as they come.
+    std::optional<qpath::RequirementsCsvWriter> csv;
+    if (requirements_file) csv.emplace(*requirements_file);
+    std::function<void(const qpath::Requirement&)> write;
+    if (csv) write = [&csv](const qpath::Requirement& r) { csv->write(r); };
+    qpath::StreamedCheck check =
+        qpath::check_streamed(*input.script, generate, vehicle, *o.speed_mps, options, write);
+    if (csv) csv->finish();
+    streamed = std::move(check.report);
+    path = std::move(check.outline);
   }
   // The report is printed once every output is committed, so that a failure is the only line.
   std::string report_text;

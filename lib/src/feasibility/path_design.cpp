@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <span>
 
 #include <fmt/format.h>
+
+#include "qpath/feasibility/streamed_check.hpp"
 
 namespace qpath {
 
@@ -43,21 +44,14 @@ Script with_free_values_of(const Script& script, const Script& solved) {
   return out;
 }
 
-// The designed path checked at the fit's speed and margin (check_constant_speed of its path,
-// streamed: the path is not held).
+// The designed path checked at the fit's speed and margin (streamed: the path is not held).
 DesignCheck check_design(const Script& script, const GenerateOptions& generate,
                          const FitTarget& fit) {
-  CheckAccumulator check(fit.vehicle, {fit.options.margin, false});
-  const Progression motion{fit.options.speed_mps, 0.0, 0.0};
   constexpr std::size_t kChunk = 1024;  // samples held at a time (in memory used before)
-  generate_path_streamed(
-      script, generate,
-      [&](std::span<const PathSample> samples) {
-        for (const PathSample& sample : samples) check.add(geometry_of(sample), motion);
-      },
-      kChunk);
-  const CheckReport report = check.finish();
-  return {report.feasible, report.worst_margin};
+  const CheckReport check = check_streamed(script, generate, fit.vehicle, fit.options.speed_mps,
+                                           {fit.options.margin, false}, {}, kChunk)
+                                .report;
+  return {check.feasible, check.worst_margin};
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #pragma once
 // Memory for large arrays (a path's samples): buffers of 2 MiB and more are mapped on their
-// own, aligned to and rounded up to 2 MiB, and the kernel is asked to back them with huge pages
-// and to map them at once. On the virtual machines qpath runs on, a first touch of a 4 KiB page
+// own, aligned to and rounded up to 2 MiB, and the kernel is asked to back them with huge
+// pages. On the virtual machines qpath runs on, a first touch of a 4 KiB page
 // costs about 9 us (a 4 MiB buffer: 7.8 ms in 4 KiB faults, 0.13 ms in huge pages); a buffer
 // from malloc is aligned to nothing, so the huge pages that fit inside it miss up to 2 MiB at
 // each end, and a path of a few MiB got none. Smaller buffers come from operator new. The pages

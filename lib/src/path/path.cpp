@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "qpath/quaternion_arithmetic.hpp"
+
 namespace qpath {
 
 double PathSample::curvature() const {
@@ -12,18 +14,20 @@ double PathSample::curvature() const {
 
 namespace {
 
-// The unit quaternion of the rotation vector v (angle |v|). Below 1e-2 rad (Path::at's rotations
+// The coefficients (x, y, z, w) of the unit quaternion of the rotation vector v = (0, v_y, v_z)
+// (angle |v|; the rotation of F about its T axis is zero). Below 1e-2 rad (Path::at's rotations
 // between neighbouring samples are this small) by its series to |v|^4, without a sine, cosine,
 // root or division: the remainder, |v|^6 / 46080 < 2.2e-17, is below the last bit of 1.
-Eigen::Quaterniond rotation_quaternion(const Eigen::Vector3d& v) {
-  const double t = v.squaredNorm();
+Eigen::Vector4d rotation_quaternion(double v_y, double v_z) {
+  const double t = v_y * v_y + v_z * v_z;  // Eigen's squaredNorm of v: (0 + v_y^2) + v_z^2
   if (t < 1e-4) {
     const double cosine = 1.0 - t * (1.0 / 8.0 - t / 384.0);  // cos(|v| / 2)
     const double sine = 0.5 - t * (1.0 / 48.0 - t / 3840.0);  // sin(|v| / 2) / |v|
-    return Eigen::Quaterniond(cosine, sine * v.x(), sine * v.y(), sine * v.z());
+    return {0.0, sine * v_y, sine * v_z, cosine};             // sine > 0: sine * 0 is +0
   }
   const double angle = std::sqrt(t);
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d(0.0, v_y, v_z) / angle))
+      .coeffs();
 }
 
 }  // namespace
@@ -50,12 +54,13 @@ PathSample Path::at(double l_m) const {
   const double turn1 = p.k1 * s + p.dk1 * s2 + p.ddk1 * s3;
   const double turn2 = p.k2 * s + p.dk2 * s2 + p.ddk2 * s3;
   if (turn1 != 0.0 || turn2 != 0.0) {
-    out.q_NF = p.q_NF * rotation_quaternion(Eigen::Vector3d(0.0, -turn2, turn1));
+    const Eigen::Vector4d turn = rotation_quaternion(-turn2, turn1);
+    out.q_NF.coeffs() = quaternion_product(p.q_NF, turn[0], turn[1], turn[2], turn[3]);
   }
   // r(l + s) = r + T s + T' s^2/2 + T'' s^3/6 with T' = k1 N1 + k2 N2 and
   // T'' = k1' N1 + k2' N2 - |k|^2 T (eq 2).
-  const Eigen::Matrix3d R_NF = p.q_NF.toRotationMatrix();  // columns T, N1, N2
-  const Eigen::Vector3d T = R_NF.col(0), N1 = R_NF.col(1), N2 = R_NF.col(2);
+  const RotationColumns F = rotation_columns(p.q_NF);  // T, N1, N2
+  const Eigen::Vector3d &T = F.x, &N1 = F.y, &N2 = F.z;
   const Eigen::Vector3d dT = p.k1 * N1 + p.k2 * N2;
   const Eigen::Vector3d ddT = p.dk1 * N1 + p.dk2 * N2 - (p.k1 * p.k1 + p.k2 * p.k2) * T;
   out.r_N = p.r_N + s * T + s2 * dT + s3 * ddT;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "qpath/quaternion_arithmetic.hpp"
+
 namespace qpath::sim {
 
 PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, double end_m)
@@ -86,16 +88,22 @@ double wrap_arclength(const Path& path, double progression_m) {
 TrajectoryPoint path_reference(const Path& path, double l_m, double l_dot, double l_ddot,
                                double l_dddot) {
   const PathSample s = path.at(l_m);
-  const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();
+  const RotationColumns F = rotation_columns(s.q_NF);  // T, N1, N2
   const double l_dot2 = l_dot * l_dot, l_dot3 = l_dot2 * l_dot;
+  // R_NF (a, b, c) = a T + b N1 + c N2, summed in the order of Eigen's product (its first two
+  // rows in a packet, its third alone, by a tree of sums).
+  const auto in_N = [&F](double a, double b, double c) -> Eigen::Vector3d {
+    const Eigen::Vector3d sum = F.x * a + F.y * b + F.z * c;
+    return {sum.x(), sum.y(), F.x.z() * a + (F.y.z() * b + F.z.z() * c)};
+  };
   TrajectoryPoint p;
   p.r_N = s.r_N;
-  p.T_N = R_NF.col(0);
-  p.v_N = p.T_N * l_dot;                                                          // eq 3
-  p.a_N = R_NF * Eigen::Vector3d(l_ddot, s.k1 * l_dot2, s.k2 * l_dot2);           // eq 5
-  p.j_N = R_NF * Eigen::Vector3d(l_dddot - l_dot3 * (s.k1 * s.k1 + s.k2 * s.k2),  // eq 8
-                                 s.dk1 * l_dot3 + 3.0 * s.k1 * l_dot * l_ddot,
-                                 s.dk2 * l_dot3 + 3.0 * s.k2 * l_dot * l_ddot);
+  p.T_N = F.x;
+  p.v_N = p.T_N * l_dot;                                        // eq 3
+  p.a_N = in_N(l_ddot, s.k1 * l_dot2, s.k2 * l_dot2);           // eq 5
+  p.j_N = in_N(l_dddot - l_dot3 * (s.k1 * s.k1 + s.k2 * s.k2),  // eq 8
+               s.dk1 * l_dot3 + 3.0 * s.k1 * l_dot * l_ddot,
+               s.dk2 * l_dot3 + 3.0 * s.k2 * l_dot * l_ddot);
   return p;
 }
 

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "qpath/quaternion_arithmetic.hpp"
 #include "qpath/vehicle.hpp"
 
 namespace qpath::sim {
@@ -87,14 +88,10 @@ inline Eigen::Vector3d Plant::acceleration(const PlantState& x,
   return thrust_N - c_d_ * (x.v_N - wind_N) + Eigen::Vector3d(0.0, 0.0, g_);
 }
 
-//! q o (0, w) for a pure quaternion (0, w): Eigen's SSE quaternion product, operation for
-//! operation (the same bits, zero terms included). Built by Eigen, the (w_z, 0) half of (0, w)
-//! went through the stack and stalled the load that read it back.
+//! q o (0, w) for a pure quaternion (0, w), in coeffs() order. Built by Eigen, the (w_z, 0) half
+//! of (0, w) went through the stack and stalled the load that read it back.
 inline Eigen::Vector4d times_pure(const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
-  const double ax = q.x(), ay = q.y(), az = q.z(), aw = q.w();
-  const double bx = w.x(), by = w.y(), bz = w.z(), bw = 0.0;
-  return {(aw * bx + ay * bz) - (az * by - ax * bw), (aw * by + ay * bw) + (az * bx - ax * bz),
-          (aw * bz - ay * bx) + (az * bw + ax * by), (aw * bw - ay * by) - (az * bz + ax * bx)};
+  return quaternion_product(q, w.x(), w.y(), w.z(), 0.0);
 }
 
 inline PlantDerivative Plant::derivative(const PlantState& x, const PlantInput& u) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace qpath::sim {
 
@@ -12,17 +13,23 @@ PathProjector::PathProjector(const Path& path)
 
 std::size_t PathProjector::index_of(double l_m) const {
   if (count_ == 0) return 0;
-  // Clamped as a double first: a NaN or runaway arclength must not overflow the cast (UBSan).
-  const double index = std::round(l_m / path_.step_m);
+  // round(l / step) clamped to [0, top], 0 where it is not finite. Clamped before the rounding
+  // (the same: top is a whole number), which keeps the cast in range (UBSan), and rounded half
+  // away from zero as std::round, without its call: the cast truncates, the remainder is exact.
+  const double q = l_m / path_.step_m;
+  if (!(q > 0.0) || !std::isfinite(q)) return 0;
   const double top = static_cast<double>(path_.closed ? count_ * 1024 : count_);
-  const auto i = std::isfinite(index) ? static_cast<std::size_t>(std::clamp(index, 0.0, top)) : 0;
-  return path_.closed ? i % count_ : std::min(i, count_ - 1);
+  const double clamped = std::min(q, top);
+  auto i = static_cast<std::size_t>(clamped);
+  if (clamped - static_cast<double>(i) >= 0.5) ++i;
+  if (path_.closed) return i < count_ ? i : i % count_;
+  return std::min(i, count_ - 1);
 }
 
 std::size_t PathProjector::descend(const Eigen::Vector3d& r_N, std::size_t i) const {
   const auto& s = path_.samples;
   const auto next = [&](std::size_t j, int dir) -> std::size_t {
-    if (path_.closed) return dir > 0 ? (j + 1) % count_ : (j + count_ - 1) % count_;
+    if (path_.closed) return dir > 0 ? (j + 1 == count_ ? 0 : j + 1) : (j == 0 ? count_ : j) - 1;
     if (dir > 0) return j + 1 < count_ ? j + 1 : j;
     return j > 0 ? j - 1 : j;
   };
@@ -42,23 +49,33 @@ std::size_t PathProjector::descend(const Eigen::Vector3d& r_N, std::size_t i) co
   return i;
 }
 
+namespace {
+
+// Whether a point at squared distance d2 is nearer than one at best2 by their rounded distances
+// (the rule of the distances returned), mostly without taking the roots: below
+// best2 (1 - 2^-48) the roots differ by more than 4 ulps, where best2 is not subnormal.
+bool nearer(double d2, double best2) {
+  if (!(d2 < best2)) return false;
+  if (d2 < best2 * (1.0 - 0x1p-48) && best2 >= std::numeric_limits<double>::min()) return true;
+  return std::sqrt(d2) < std::sqrt(best2);
+}
+
+}  // namespace
+
 Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) const {
   const auto& s = path_.samples;
-  double best2 = (s[i].r_N - r_N).squaredNorm();  // best.distance_m squared
-  Projection best{s[i].l_m, std::sqrt(best2)};
+  double best2 = (s[i].r_N - r_N).squaredNorm();  // the best distance squared
+  double best_l = s[i].l_m;
   // Chords to both neighbours (on a closed path the chord after the last distinct sample ends in
-  // the repeated first sample, which sits at l = length). A chord that is not nearer squared is
-  // not nearer (sqrt is monotonic): its root is taken only when it may win.
+  // the repeated first sample, which sits at l = length).
   const auto chord = [&](std::size_t a, std::size_t b) {
     const Eigen::Vector3d ab = s[b].r_N - s[a].r_N;
     const double len2 = ab.squaredNorm();
     if (len2 <= 0.0) return;
     const double u = std::clamp((r_N - s[a].r_N).dot(ab) / len2, 0.0, 1.0);
     const double d2 = (s[a].r_N + u * ab - r_N).squaredNorm();
-    if (d2 >= best2) return;
-    const double d = std::sqrt(d2);
-    if (d < best.distance_m) {
-      best = {s[a].l_m + u * (s[b].l_m - s[a].l_m), d};
+    if (nearer(d2, best2)) {
+      best_l = s[a].l_m + u * (s[b].l_m - s[a].l_m);
       best2 = d2;
     }
   };
@@ -67,8 +84,8 @@ Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) cons
     chord(i - 1, i);
   else if (path_.closed && count_ > 1)
     chord(count_ - 1, count_);
-  if (path_.closed && best.l_m >= path_.length_m()) best.l_m -= path_.length_m();
-  return best;
+  if (path_.closed && best_l >= path_.length_m()) best_l -= path_.length_m();
+  return {best_l, std::sqrt(best2)};
 }
 
 Projection PathProjector::project(const Eigen::Vector3d& r_N, double l_hint_m) {

@@ -59,11 +59,15 @@ PathSample Path::at(double l_m) const {
   }
   // r(l + s) = r + T s + T' s^2/2 + T'' s^3/6 with T' = k1 N1 + k2 N2 and
   // T'' = k1' N1 + k2' N2 - |k|^2 T (eq 2).
+  // Component by component (as Eigen's sums are: the same bits), in scalars.
   const RotationColumns F = rotation_columns(p.q_NF);  // T, N1, N2
-  const Eigen::Vector3d &T = F.x, &N1 = F.y, &N2 = F.z;
-  const Eigen::Vector3d dT = p.k1 * N1 + p.k2 * N2;
-  const Eigen::Vector3d ddT = p.dk1 * N1 + p.dk2 * N2 - (p.k1 * p.k1 + p.k2 * p.k2) * T;
-  out.r_N = p.r_N + s * T + s2 * dT + s3 * ddT;
+  const double k_squared = p.k1 * p.k1 + p.k2 * p.k2;
+  for (int i = 0; i < 3; ++i) {
+    const double T = F.x[i], N1 = F.y[i], N2 = F.z[i];
+    const double dT = p.k1 * N1 + p.k2 * N2;
+    const double ddT = (p.dk1 * N1 + p.dk2 * N2) - k_squared * T;
+    out.r_N[i] = ((p.r_N[i] + s * T) + s2 * dT) + s3 * ddT;
+  }
   return out;
 }
 

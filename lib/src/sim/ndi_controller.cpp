@@ -52,7 +52,10 @@ NdiController::NdiController(const Vehicle& vehicle, double delta_T_initial, boo
       gains_(error_gains(vehicle.poles)),
       thrust_(vehicle, delta_T_initial, limit_thrust_rate) {}
 
-NdiOutput NdiController::step(const TrajectoryPoint& ref, const Measurement& m, double dt_s) {
+// Flattened (ThrustModel::step inlined): out of line, its result went through the stack and the
+// controller stalled reading it back.
+[[gnu::flatten]] NdiOutput NdiController::step(const TrajectoryPoint& ref, const Measurement& m,
+                                               double dt_s) {
   NdiOutput out;
   // eq 17: nu = nu_R + C2 e_ddot + C1 e_dot + C0 e with e = xi_R - xi.
   out.position_error_N = ref.r_N - m.r_N;

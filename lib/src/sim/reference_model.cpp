@@ -90,16 +90,17 @@ TrajectoryPoint path_reference(const Path& path, double l_m, double l_dot, doubl
   const PathSample s = path.at(l_m);
   const RotationColumns F = rotation_columns(s.q_NF);  // T, N1, N2
   const double l_dot2 = l_dot * l_dot, l_dot3 = l_dot2 * l_dot;
-  // R_NF (a, b, c) = a T + b N1 + c N2, summed in the order of Eigen's product (its first two
-  // rows in a packet, its third alone, by a tree of sums).
+  // R_NF (a, b, c) = a T + b N1 + c N2 in scalars, summed in the order of Eigen's product (its
+  // first two rows in a packet, its third alone, by a tree of sums): Eigen's vector arithmetic
+  // on F read F back from the stack in pairs (stalls).
   const auto in_N = [&F](double a, double b, double c) -> Eigen::Vector3d {
-    const Eigen::Vector3d sum = F.x * a + F.y * b + F.z * c;
-    return {sum.x(), sum.y(), F.x.z() * a + (F.y.z() * b + F.z.z() * c)};
+    return {(F.x[0] * a + F.y[0] * b) + F.z[0] * c, (F.x[1] * a + F.y[1] * b) + F.z[1] * c,
+            F.x[2] * a + (F.y[2] * b + F.z[2] * c)};
   };
   TrajectoryPoint p;
   p.r_N = s.r_N;
   p.T_N = F.x;
-  p.v_N = p.T_N * l_dot;                                        // eq 3
+  p.v_N = {F.x[0] * l_dot, F.x[1] * l_dot, F.x[2] * l_dot};     // eq 3
   p.a_N = in_N(l_ddot, s.k1 * l_dot2, s.k2 * l_dot2);           // eq 5
   p.j_N = in_N(l_dddot - l_dot3 * (s.k1 * s.k1 + s.k2 * s.k2),  // eq 8
                s.dk1 * l_dot3 + 3.0 * s.k1 * l_dot * l_ddot,

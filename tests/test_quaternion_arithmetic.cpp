@@ -81,7 +81,7 @@ TEST_CASE("Path::at and path_reference: the Eigen expressions of eq 2, 3, 5 and 
   for (int i = 0; i < 3000; ++i) {
     const double l = along(rng);
     INFO("l = " << l << " m");
-    // The sample at or after l on the grid that Path::at expands from (its nearest).
+    // The grid sample nearest to l, which Path::at expands from.
     const auto nearest = static_cast<std::size_t>(std::lround(l / path.step_m));
     const qpath::PathSample& p = path.samples[nearest];
     const double s = l - p.l_m, s2 = s * s / 2.0, s3 = s * s * s / 6.0;
@@ -91,6 +91,18 @@ TEST_CASE("Path::at and path_reference: the Eigen expressions of eq 2, 3, 5 and 
     const Vector3d ddT = p.dk1 * N1 + p.dk2 * N2 - (p.k1 * p.k1 + p.k2 * p.k2) * T;
     const qpath::PathSample at = path.at(l);
     CHECK(same_bits(at.r_N, Vector3d(p.r_N + s * T + s2 * dT + s3 * ddT)));
+    // The frame turned by the rotation vector (0, -turn2, turn1), its quaternion by the series
+    // (the turns between neighbouring samples are small), times p's by Eigen's product.
+    const double turn1 = p.k1 * s + p.dk1 * s2 + p.ddk1 * s3;
+    const double turn2 = p.k2 * s + p.dk2 * s2 + p.ddk2 * s3;
+    const Vector3d v(0.0, -turn2, turn1);
+    const double t = v.squaredNorm();
+    REQUIRE(t < 1e-4);
+    const double cosine = 1.0 - t * (1.0 / 8.0 - t / 384.0);
+    const double sine = 0.5 - t * (1.0 / 48.0 - t / 3840.0);
+    const Quaterniond turned =
+        p.q_NF * Quaterniond(cosine, sine * v.x(), sine * v.y(), sine * v.z());
+    CHECK(same_bits(at.q_NF.coeffs(), turned.coeffs()));
 
     const double l_dot = speed(rng), l_ddot = accel(rng), l_dddot = jerk(rng);
     const qpath::sim::TrajectoryPoint ref =

@@ -2,7 +2,10 @@
 // derivatives (eq 12, 15), rate loop, wind, speed schedules, reference model (eq 18) and path
 // kinematics (eq 3, 5, 8), cross-track projection.
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -246,6 +249,33 @@ TEST_CASE("PathProjector: distance to the closest path point", "[sim]") {
     const Projection q = fresh.project(r, hint);
     CHECK(q.distance_m <= best + 1e-9);
     CHECK(q.distance_m > best - 1e-3);
+  }
+}
+
+TEST_CASE("nearer_by_root: the comparison of the rounded roots, near ties included", "[sim]") {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-1074, 1023), ulps(0, 63);
+  std::vector<double> anchors = {
+      0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::min(),
+      1.0, std::numeric_limits<double>::max(),        INFINITY,
+      NAN};
+  for (int i = 0; i < 20000; ++i) anchors.push_back(std::ldexp(unit(rng), exponent(rng)));
+  for (const double best2 : anchors) {
+    // Points up to 63 ulps below and above best2 (where the roots may round to the same
+    // double), at and next to the threshold of the quick answer, and far below.
+    double below = best2, above = best2;
+    const int steps = ulps(rng);
+    for (int k = 0; k < steps; ++k) {
+      below = std::nextafter(below, 0.0);
+      above = std::nextafter(above, INFINITY);
+    }
+    const double threshold = best2 * (1.0 - 0x1p-48);
+    for (const double d2 : {best2, below, above, threshold, std::nextafter(threshold, 0.0),
+                            std::nextafter(threshold, INFINITY), best2 * 0.5, 0.0}) {
+      INFO("d2 = " << d2 << ", best2 = " << best2);
+      REQUIRE(nearer_by_root(d2, best2) == (std::sqrt(d2) < std::sqrt(best2)));
+    }
   }
 }
 

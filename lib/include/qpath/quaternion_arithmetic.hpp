@@ -3,6 +3,8 @@
 // Eigen builds a rotation matrix, or a product's operand, in memory one coefficient at a time and
 // then reads it back two at a time; such a read cannot be forwarded from the stores and waits for
 // them. On the simulator's hot path and in Path::at those waits cost more than the arithmetic.
+// The same bits hold for Eigen 3.4 vectorized with SSE2 and without FMA (the build's plain
+// x86-64): tests/test_quaternion_arithmetic.cpp checks them against Eigen's own expressions.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -14,7 +16,7 @@ struct RotationColumns {
   Eigen::Vector3d x, y, z;
 };
 
-//! The columns of R(q) for a unit q: Eigen's toRotationMatrix(), operation for operation.
+//! The columns of R(q) for a unit q; for any q, the bits of Eigen's toRotationMatrix().
 inline RotationColumns rotation_columns(const Eigen::Quaterniond& q) {
   const double tx = 2.0 * q.x(), ty = 2.0 * q.y(), tz = 2.0 * q.z();
   const double twx = tx * q.w(), twy = ty * q.w(), twz = tz * q.w();

@@ -62,11 +62,11 @@ PathSample Path::at(double l_m) const {
   // Component by component (as Eigen's sums are: the same bits), in scalars.
   const RotationColumns F = rotation_columns(p.q_NF);  // T, N1, N2
   const double k_squared = p.k1 * p.k1 + p.k2 * p.k2;
-  for (int i = 0; i < 3; ++i) {
-    const double T = F.x[i], N1 = F.y[i], N2 = F.z[i];
+  for (int c = 0; c < 3; ++c) {
+    const double T = F.x[c], N1 = F.y[c], N2 = F.z[c];
     const double dT = p.k1 * N1 + p.k2 * N2;
     const double ddT = (p.dk1 * N1 + p.dk2 * N2) - k_squared * T;
-    out.r_N[i] = ((p.r_N[i] + s * T) + s2 * dT) + s3 * ddT;
+    out.r_N[c] = ((p.r_N[c] + s * T) + s2 * dT) + s3 * ddT;
   }
   return out;
 }

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+
+#include "qpath/rounding.hpp"
 
 namespace qpath::sim {
 
@@ -14,14 +15,11 @@ PathProjector::PathProjector(const Path& path)
 std::size_t PathProjector::index_of(double l_m) const {
   if (count_ == 0) return 0;
   // round(l / step) clamped to [0, top], 0 where it is not finite. Clamped before the rounding
-  // (the same: top is a whole number), which keeps the cast in range (UBSan), and rounded half
-  // away from zero as std::round, without its call: the cast truncates, the remainder is exact.
+  // (the same: top is a whole number), which keeps the conversion in range (UBSan).
   const double q = l_m / path_.step_m;
   if (!(q > 0.0) || !std::isfinite(q)) return 0;
   const double top = static_cast<double>(path_.closed ? count_ * 1024 : count_);
-  const double clamped = std::min(q, top);
-  auto i = static_cast<std::size_t>(clamped);
-  if (clamped - static_cast<double>(i) >= 0.5) ++i;
+  const auto i = static_cast<std::size_t>(round_half_away(std::min(q, top)));
   if (path_.closed) return i < count_ ? i : i % count_;
   return std::min(i, count_ - 1);
 }
@@ -49,19 +47,6 @@ std::size_t PathProjector::descend(const Eigen::Vector3d& r_N, std::size_t i) co
   return i;
 }
 
-namespace {
-
-// Whether a point at squared distance d2 is nearer than one at best2 by their rounded distances
-// (the rule of the distances returned), mostly without taking the roots: below
-// best2 (1 - 2^-48) the roots differ by more than 4 ulps, where best2 is not subnormal.
-bool nearer(double d2, double best2) {
-  if (!(d2 < best2)) return false;
-  if (d2 < best2 * (1.0 - 0x1p-48) && best2 >= std::numeric_limits<double>::min()) return true;
-  return std::sqrt(d2) < std::sqrt(best2);
-}
-
-}  // namespace
-
 Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) const {
   const auto& s = path_.samples;
   double best2 = (s[i].r_N - r_N).squaredNorm();  // the best distance squared
@@ -74,7 +59,7 @@ Projection PathProjector::refine(const Eigen::Vector3d& r_N, std::size_t i) cons
     if (len2 <= 0.0) return;
     const double u = std::clamp((r_N - s[a].r_N).dot(ab) / len2, 0.0, 1.0);
     const double d2 = (s[a].r_N + u * ab - r_N).squaredNorm();
-    if (nearer(d2, best2)) {
+    if (nearer_by_root(d2, best2)) {
       best_l = s[a].l_m + u * (s[b].l_m - s[a].l_m);
       best2 = d2;
     }

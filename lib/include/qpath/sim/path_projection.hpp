@@ -4,13 +4,24 @@
 // reference's arclength), then refined on the neighbouring chords. Cheap per call: the descent
 // moves a few samples per step in normal flight.
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include <Eigen/Core>
 
 #include "qpath/path/path.hpp"
 
 namespace qpath::sim {
+
+//! Whether std::sqrt(d2) < std::sqrt(best2): of two points at squared distances d2 and best2,
+//! the first is nearer by its rounded distance (the projection's rule). Mostly without the roots:
+//! below best2 (1 - 2^-48) the roots differ by more than 4 ulps, where best2 is not subnormal.
+inline bool nearer_by_root(double d2, double best2) {
+  if (!(d2 < best2)) return false;
+  if (d2 < best2 * (1.0 - 0x1p-48) && best2 >= std::numeric_limits<double>::min()) return true;
+  return std::sqrt(d2) < std::sqrt(best2);
+}
 
 struct Projection {
   double l_m = 0.0;         //!< arclength of the closest point [m]

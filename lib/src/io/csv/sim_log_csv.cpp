@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "qpath/rounding.hpp"
 #include "qpath/source_location.hpp"
 
 #include <array>
@@ -68,15 +69,6 @@ constexpr std::array<std::string_view, kSimLogColumnCount> kColumns = {"t_s",
                                                                        "wind_est_z_mps"};
 constexpr double kScale = 1e6;        // six decimals
 constexpr double kMaxRounded = 9e12;  // |v| * kScale stays well inside int64
-
-// std::llround(x) for |x| < 2^63, inline (a call into the C library was 8 % of a 1 kHz log):
-// toward zero, then one further where the part cut off is at least a half (halves away from
-// zero, as llround). The cut is exact: below 2^52 it is x's fraction, above x is an integer.
-std::int64_t round_half_away(double x) {
-  const auto toward_zero = static_cast<std::int64_t>(x);
-  const double cut = x - static_cast<double>(toward_zero);
-  return toward_zero + (cut >= 0.5) - (cut <= -0.5);
-}
 
 // "00" to "99", for writing two digits at a time.
 constexpr std::array<char, 200> kDigitPairs = [] {

@@ -383,12 +383,17 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
   if (options.checkpoints) options.checkpoints->at_end = integrator.cursor();
 }
 
-// Makes path an empty path of the script (no samples, no commands), its samples reserved for
-// the length known beforehand; memory it holds already is kept (a solver's next trial path).
-void reset_path(Path& path, const Script& script, double step_m, const GenerateOptions& options) {
+// Gives path the script's name and closedness and the sampling step.
+void name_path(Path& path, const Script& script, double step_m) {
   path.name = script.name;
   path.closed = script.closed;
   path.step_m = step_m;
+}
+
+// Makes path an empty path of the script (no samples, no commands), its samples reserved for
+// the length known beforehand; memory it holds already is kept (a solver's next trial path).
+void reset_path(Path& path, const Script& script, double step_m, const GenerateOptions& options) {
+  name_path(path, script, step_m);
   path.samples.clear();
   path.commands.clear();
   const double known_samples = known_length_m(script) / step_m + 2.0;
@@ -484,9 +489,7 @@ void regenerate_path_from(const Script& script, const GenerateOptions& options, 
       checkpoints.at_command[from].grid_index > static_cast<long long>(path.samples.size())) {
     return regenerate_path(script, options, path);  // (checkpoints of another path: whole)
   }
-  path.name = script.name;
-  path.closed = script.closed;
-  path.step_m = path_step_m(script, options);
+  name_path(path, script, path_step_m(script, options));
   path.samples.resize(static_cast<std::size_t>(checkpoints.at_command[from].grid_index));
   path.commands.resize(from);
   continue_from(script, options, checkpoints, from, path);

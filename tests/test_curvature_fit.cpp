@@ -254,6 +254,51 @@ TEST_CASE("fit_curvature: commands that start between samples keep the margin (s
   }
 }
 
+TEST_CASE("fit_curvature: a transient through several commands is in the window (seeded)",
+          "[fit]") {
+  // Each command is fitted on a window of the path that starts where the filter has settled. A
+  // tilted turn's transient still runs through the short straight and the turns after it, so
+  // the window of the last turn starts three commands back; cut at two commands of history, it
+  // started climbing where the path no longer climbs, and the fit took a kmax 0.2 % beyond the
+  // thrust limit (or left tenths of a percent unused). Fitted limits against the whole path:
+  // the margin holds, and 1 % more kmax on a command not at a bound breaks it.
+  std::mt19937 random(20261224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");
+  for (int trial = 0; trial < 6; ++trial) {
+    const std::string yaml = fmt::format(
+        "defaults: {{step_m: 0.01}}\n"
+        "commands:\n"
+        "  - straight: {{length_m: 8}}\n"
+        "  - turn: {{angle_deg: -180, axis: [{:.3f}, {:.3f}, 1], radius_m: 38}}\n"
+        "  - straight: {{length_m: {:.3f}}}\n"
+        "  - turn: {{angle_deg: {:.3f}, radius_m: 13, omega_n_1pm: {:.3f}, ramp_m: 1.4}}\n"
+        "  - turn: {{angle_deg: {:.3f}, radius_m: 15, omega_n_1pm: {:.3f}}}\n"
+        "  - straight: {{length_m: 20}}\n",
+        0.4 * unit(random) - 0.2, 0.4 * unit(random) + 0.1, 2.0 + 10.0 * unit(random),
+        20.0 + 20.0 * unit(random), 0.6 + 0.4 * unit(random), 90.0 + 150.0 * unit(random),
+        1.2 + unit(random));
+    qpath::FitOptions o;
+    o.speed_mps = 4.0 + 2.0 * unit(random);
+    const qpath::FitReport r = qpath::fit_curvature(qpath::parse_script(yaml, "random.yaml"), v, o);
+    INFO("trial " << trial << " at " << o.speed_mps << " m/s\n"
+                  << yaml << qpath::format_fit_report(r));
+    CHECK(r.feasible);
+    const auto check =
+        qpath::check_constant_speed(qpath::generate_path(r.script), v, o.speed_mps, {0.0, false});
+    CHECK(check.worst_margin >= 0.0);
+    for (const qpath::CommandFit& f : r.commands) {
+      if (!f.kmax_fitted || f.note.find("ceiling") != std::string::npos ||
+          f.note.find("floor") != std::string::npos) {
+        continue;
+      }
+      INFO("command " << f.command);
+      CHECK(path_margin(r.script, static_cast<std::size_t>(f.command), 1.01 * f.kmax_1pm,
+                        f.omega_n_1pm, v, o.speed_mps) < 0.0);
+    }
+  }
+}
+
 TEST_CASE("fit_curvature: a speed no straight can fly is reported infeasible", "[fit]") {
   const qpath::Script script = script_file("paths/race_track.yaml");
   const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");

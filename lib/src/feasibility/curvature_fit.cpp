@@ -18,8 +18,6 @@ namespace qpath {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-// Commands of history regenerated before the fitted one (their transients reach into it).
-constexpr std::size_t kHistory = 2;
 // Samples per chunk of a streamed trial path (a few hundred KiB: stays in the cache).
 constexpr std::size_t kTrialChunk = 2048;
 // A kmax fitted to the settled turn sits this much (relative) below its limit.
@@ -62,15 +60,17 @@ double ramp_ceiling(const Command& c, const Defaults& d, const Path& path, std::
 }
 
 // The path around one fitted command, regenerated for trial values of its kmax and omega_n: the
-// fitted command, up to kHistory commands before it and the unfitted ones after it.
+// fitted command, the commands before it whose transients reach into it and the unfitted ones
+// after it.
 class LocalModel {
  public:
   LocalModel(const Script& script, const Path& full, std::size_t fitted, const Vehicle& vehicle,
              const FitOptions& options)
       : vehicle_(vehicle), options_(options) {
-    // History: previous commands only while the curvature at the window's start is unsettled.
+    // History: back to where the curvature has settled (the window starts from rest), however
+    // far: a transient cut off in its middle turns the window's directions, so its margins.
     std::size_t first = fitted;
-    while (first > 0 && fitted - first < kHistory && !settled_at(full, first)) --first;
+    while (first > 0 && !settled_at(full, first)) --first;
     std::size_t last = fitted;
     while (last + 1 < script.commands.size() && !is_fitted_kind(script.commands[last + 1])) ++last;
     local_.name = script.name;

@@ -78,7 +78,7 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::within(1e-6, 1e3, "m"));
   app.add_option(
          "--max-samples", o.max_samples,
-         "Refuse paths with more samples than this (about 120 bytes each in memory where the "
+         "Refuse paths with more samples than this (about 128 bytes each in memory where the "
          "whole path is held: MCAP, --plot; a CSV is streamed)")
       ->check(qpath::apps::count_within(1, 1000000000))
       ->capture_default_str();

@@ -43,7 +43,7 @@ struct PathCheckpoints {
 struct GenerateOptions {
   //! Sample spacing [m]; unset: the script's defaults.step_m.
   std::optional<double> step_m;
-  //! Refuse paths with more samples than this (each sample takes about 120 bytes).
+  //! Refuse paths with more samples than this (each sample takes 128 bytes).
   std::size_t max_samples = 50'000'000;
   //! Where to remember resolved commands across calls (see ResolveCache); none by default.
   ResolveCache* cache = nullptr;

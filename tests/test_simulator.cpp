@@ -86,8 +86,8 @@ std::vector<Flight> flights() {
     c.speed = sim::SpeedSteps{{{0.0, 4.0}, {2.0, 9.0}, {4.0, 6.0}}};
     c.laps = 2;
     c.log_rate_hz = 50.0;
-    out.push_back({"circle, speed steps, two laps to the end", "circle.yaml", c, 0xd3585cbed0de87,
-                   0xc69ab3a1981b3e4b, 2493, kColumnsOfTheSingleLoop});
+    out.push_back({"circle, speed steps, two laps to the end", "circle.yaml", c, 0x860a9a8ef3ddad6b,
+                   0x65875cc42679a0a7, 2493, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c = sim::paper_loop_config();

@@ -62,11 +62,18 @@ void PathReferenceModel::step(const SpeedCommand& command, double p_h_input_mps3
   state_.l_m = y[0];
   state_.l_dot_mps = y[1];
   state_.l_ddot_mps2 = y[2];
-  if (state_.l_m >= end_m_) {
+  if (state_.l_m >= end_m_) {  // at the end, at rest
     state_.l_m = end_m_;
-    state_.l_dot_mps = std::min(state_.l_dot_mps, 0.0);
-    state_.l_ddot_mps2 = std::min(state_.l_ddot_mps2, 0.0);
+    state_.l_dot_mps = 0.0;
+    state_.l_ddot_mps2 = 0.0;
     state_.stopping = true;
+  }
+  // Stopping never reverses the reference: eq 18 braking from speed, or gliding onto the end
+  // (a third-order loop that rings), may overshoot through zero speed; it holds at rest instead,
+  // where the glide's command (toward the end) starts it again.
+  if (state_.stopping && state_.l_dot_mps <= 0.0) {
+    state_.l_dot_mps = 0.0;
+    state_.l_ddot_mps2 = std::max(state_.l_ddot_mps2, 0.0);
   }
   if (!state_.stopping && state_.l_dot_mps > 0.0) {
     const double stop_distance = 2.0 * state_.l_dot_mps / w + state_.l_ddot_mps2 / (w * w);

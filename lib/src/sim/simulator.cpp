@@ -287,7 +287,8 @@ bool Simulator::step() {
 
   if (m.k % m.control_every == 0) {
     const ReferenceState rs = m.reference.state();
-    const double l = wrap_arclength(path, rs.l_m);
+    // (The end of the last lap is the path's end, not its start, where the modulo puts it.)
+    const double l = rs.l_m >= m.reference.end_m() ? length : wrap_arclength(path, rs.l_m);
     SpeedCommand command = commanded_motion(config.speed, t, l);
     if (config.speed_limit) command = capped_command(command, *config.speed_limit, l);
     const double l_dddot = m.reference.jerk(command, m.p_h_previous);  // eq 18, p_h of step k-1

@@ -220,8 +220,18 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   const auto blown = run_tool(tool("pathsim") + " " + circle + " --wind 100,0,0");
   CHECK(blown.exit_code == 1);
   CHECK(blown.err.find("did NOT reach the end") != std::string::npos);
-  // A fixed duration flown without a stop is fine.
-  CHECK(run_tool(tool("pathsim") + " " + circle + " --duration 3").exit_code == 0);
+  // The reference arrives and the vehicle, beyond its thrust without hedging, is left behind.
+  const auto behind = run_tool(tool("pathsim") + " " + src("paths/race_track.yaml") +
+                               " --speed 12 --pch off --wind 0,10,0");
+  CHECK(behind.exit_code == 1);
+  CHECK(behind.err.find("but the vehicle ended") != std::string::npos);  // and why
+  // A fixed duration flown without a stop is fine, and says how far it got.
+  const auto timed = run_tool(tool("pathsim") + " " + circle + " --duration 3");
+  CHECK(timed.exit_code == 0);
+  CHECK(timed.err.find("flew the set duration of 3 s") != std::string::npos);
+  // It sets the time itself: a time limit with it is refused, not ignored.
+  CHECK(run_tool(tool("pathsim") + " " + circle + " --duration 100 --max-duration 10 -q")
+            .exit_code == 2);
   // Rates and durations that would overflow or fly nothing are refused.
   for (const char* args :
        {"--duration 1e19", "--plant-rate 1e300", "--control-rate 3.5e-7", "--speed 1e300"}) {

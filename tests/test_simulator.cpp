@@ -61,10 +61,10 @@ std::vector<Flight> flights() {
     c.speed = sim::ConstantSpeed{12.0};
     c.duration_s = 6.0;
     out.push_back({"race track 12 m/s, PCH", "race_track.yaml", c, 0xbd209dc89d5e2ae7,
-                   0x5e59ccc6a202cc1d, 601, kColumnsOfTheSingleLoop});
+                   0xd8172e3edd85e652, 601, kColumnsOfTheSingleLoop});
     c.pch = false;
     out.push_back({"race track 12 m/s, no PCH", "race_track.yaml", c, 0xefebfdba16a26901,
-                   0x693e1907a095f928, 601, kColumnsOfTheSingleLoop});
+                   0x776952108c8488be, 601, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c = sim::paper_loop_config();
@@ -79,7 +79,7 @@ std::vector<Flight> flights() {
     c.yaw.mode = sim::YawMode::kAlignWithPath;
     c.limit_thrust_rate = true;
     out.push_back({"helix in wind, aligned yaw, thrust-rate limit", "helix.yaml", c,
-                   0x38fda3b4cedb7992, 0x1ff5467d434e023f, 501, kColumnsOfTheSingleLoop});
+                   0x38fda3b4cedb7992, 0xcba9e1e1453d76b, 501, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c = sim::paper_loop_config();
@@ -96,7 +96,7 @@ std::vector<Flight> flights() {
     c.initial_offset_N = Eigen::Vector3d(0.0, 1.0, 0.0);
     c.divergence_m = 6.0;
     out.push_back({"race track at 25 m/s without PCH, started 1 m off: diverges", "race_track.yaml",
-                   c, 0x460d00e1b0260fd, 0xb9a77cbf3da8797a, 386, kColumnsOfTheSingleLoop});
+                   c, 0x460d00e1b0260fd, 0xafb0f3960d2345a0, 386, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c;  // today's defaults
@@ -104,12 +104,12 @@ std::vector<Flight> flights() {
     c.duration_s = 14.0;
     c.wind.gusts.push_back({10.0, 3.0, Eigen::Vector3d(0.0, 5.0, 0.0)});
     out.push_back({"race track 12 m/s in a gust, defaults (estimator, one-sided)",
-                   "race_track.yaml", c, 0xb3b6c72cf04529b7, 0x1044da3efa08bb44, 1401});
+                   "race_track.yaml", c, 0xb3b6c72cf04529b7, 0xf3c202d674153c36, 1401});
     c.hedging = sim::HedgingConfig{true, true, true};
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0x885a6bb6a9f14e0, 0xe99e1d1432a8ff01, 1401});
+                   c, 0x885a6bb6a9f14e0, 0xd7b89e9939437337, 1401});
   }
   return out;
 }
@@ -179,4 +179,19 @@ TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {
   sim::SimConfig c;
   c.control_rate_hz = 300.0;  // does not divide 1000 Hz
   CHECK_THROWS_AS(sim::Simulator(path, Vehicle{}, c), InputError);
+  // A rate loop or motor lag faster than the plant step resolves: RK4 would blow up (a rate
+  // loop at 1e6 rad/s "diverged at t = 0.002 s, 7.6e28 m off the path").
+  c.control_rate_hz = 500.0;
+  Vehicle fast_rates, fast_motors;
+  fast_rates.rate_loop_omega_radps = 1e6;
+  fast_motors.motor_time_constant_s = 1e-4;
+  CHECK_THROWS_WITH(sim::Simulator(path, fast_rates, c),
+                    Catch::Contains("needs a plant rate of at least 400000 Hz"));
+  CHECK_THROWS_AS(sim::Simulator(path, fast_motors, c), InputError);
+  c.plant_rate_hz = 10000.0;  // resolved at 10 kHz: 1e4 rad/s x 1e-4 s = 1
+  CHECK_NOTHROW(sim::Simulator(path, fast_motors, c));
+  // Up to the bound the paper's vehicle is fine at 100 Hz (its motor pole: 66.7 rad/s).
+  c.plant_rate_hz = 100.0;
+  c.control_rate_hz = 50.0;
+  CHECK_NOTHROW(sim::Simulator(path, Vehicle{}, c));
 }

@@ -86,10 +86,11 @@ void setup(CLI::App& app, Options& o) {
       "                                     (many flights in parallel; the flight envelope)\n"
       "  pathsim track.csv --sweep speed=4:12:1 --shard 2/8 -o shard2.csv   (a slice of it)\n\n"
       "Exit codes: 0 ok, 1 the flight did not reach the end (stopped at the time limit, diverged,\n"
-      "or the vehicle ended more than 5 m from the end), 2 usage or input error, 3 internal\n"
-      "error. A sweep exits 0 once every flight has flown (whatever each did: see its row), and\n"
-      "130 when Ctrl-C stopped it: its table then has the finished flights and a last line\n"
-      "\"# incomplete: ...\" (a second Ctrl-C ends it at once).");
+      "or the vehicle ended more than 5 m from the end; a set --duration only has to be flown\n"
+      "without a stop), 2 usage or input error, 3 internal error. A sweep exits 0 once every\n"
+      "flight has flown (whatever each did: see its row), and 130 when Ctrl-C stopped it: its\n"
+      "table then has the finished flights and a last line \"# incomplete: ...\" (a second\n"
+      "Ctrl-C ends it at once).");
   app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin");
   qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to fly");
   auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")
@@ -143,13 +144,17 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--omega-v", o.omega_v_radps, "Reference model bandwidth w_v (eq 18) [rad/s]")
       ->check(qpath::apps::within(1e-6, 1e3, "rad/s"))
       ->capture_default_str();
-  app.add_option("--duration", o.duration_s,
-                 "Fly this long [s] (default: until the end of the path or last lap + 1 s)")
-      ->check(qpath::apps::within(1e-6, 1e8, "s"));
+  auto* duration =
+      app.add_option("--duration", o.duration_s,
+                     "Fly this long [s] (default: until the end of the path or last lap + 1 s); "
+                     "ok (exit 0) when flown without a stop, at the end or not")
+          ->check(qpath::apps::within(1e-6, 1e8, "s"));
   app.add_option("--max-duration", o.max_duration_s,
-                 "Time limit [s]: a flight still under way then stops, and pathsim exits 1")
+                 "Time limit [s]: a flight still under way then stops, and pathsim exits 1 (not "
+                 "with --duration, which sets the time itself)")
       ->check(qpath::apps::within(1e-6, 1e8, "s"))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->excludes(duration);
   auto* limit_rate =
       app.add_flag("--limit-thrust-rate", o.limit_thrust_rate,
                    "The thrust model limits |d delta_T/dt| to the vehicle's thrust-rate limit, as "

@@ -19,6 +19,9 @@ namespace qpath::sim {
 
 namespace {
 
+// The largest |pole| dt the plant's RK4 step is asked to take (it is stable up to 2.78).
+constexpr double kMaxPoleStep = 2.5;
+
 bool is_integer_ratio(double a, double b) {
   const double r = a / b;
   return r >= 1.0 - 1e-9 && std::abs(r - std::round(r)) < 1e-9 * r;
@@ -118,6 +121,17 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
           "vehicle rate-loop frequency and damping must be > 0");
   require(v.poles.omega_radps > 0.0 && v.poles.zeta > 0.0 && v.poles.real_radps > 0.0,
           "vehicle error poles must be > 0");
+  // RK4 is stable up to |lambda| dt = 2.78 on the negative real axis: the rate loop's and the
+  // motor lag's fastest poles must be resolved by the plant step, or the flight blows up.
+  const double zeta = v.rate_loop_zeta;
+  const double rate_pole_radps =
+      v.rate_loop_omega_radps * (zeta > 1.0 ? zeta + std::sqrt(zeta * zeta - 1.0) : 1.0);
+  const double fastest_radps = std::max(rate_pole_radps, 1.0 / v.motor_time_constant_s);
+  require(fastest_radps / c.plant_rate_hz <= kMaxPoleStep,
+          fmt::format("the vehicle's rate loop or motor lag is too fast for the plant rate: its "
+                      "fastest pole {:.6g} rad/s needs a plant rate of at least {:.6g} Hz "
+                      "(pathsim --plant-rate; now {:.6g} Hz)",
+                      fastest_radps, fastest_radps / kMaxPoleStep, c.plant_rate_hz));
   require(std::isfinite(c.hedging.gain) && c.hedging.gain > 0.0 && c.hedging.gain <= 1000.0,
           fmt::format("hedge gain must be within (0, 1000], got {:.6g}", c.hedging.gain));
   require(!c.limit_thrust_rate || v.thrust_rate_max_1ps > 0.0,
@@ -172,6 +186,10 @@ class FlightStatistics {
       sum_speed_ += speed;
       ++n_speed_;
     }
+  }
+  // The distance off the path at which the flight diverged (that step has no sample).
+  void diverged(double distance_m) {
+    if (std::isfinite(distance_m)) max_cross_track_m_ = std::max(max_cross_track_m_, distance_m);
   }
   // The summary's figures (the rest of it is the simulator's).
   void fill(SimSummary& summary) const {
@@ -361,6 +379,7 @@ bool Simulator::step() {
   const double l_ref = sample.l_m + sample.l_dot_mps * (t - m.t_control);
   const Projection proj = m.projector.project(xp.r_N, l_ref);
   if (proj.distance_m > config.divergence_m) {
+    m.statistics.diverged(proj.distance_m);
     m.stopped =
         fmt::format("diverged at t = {:.3f} s: {} off the path (more than {:.6g} m)", t,
                     std::isfinite(proj.distance_m) ? fmt::format("{:.1f} m", proj.distance_m)
@@ -444,6 +463,17 @@ SimSummary Simulator::summary() const {
                         summary.final_distance_m <= config_.arrival_tolerance_m;
   summary.time_of_flight_s = m.t_arrived ? *m.t_arrived : summary.duration_s;
   summary.distance_m = m.reference.state().l_m;
+  if (!summary.reached_end && summary.stopped.empty()) {
+    summary.short_of_end =
+        m.t_arrived ? fmt::format(
+                          "the reference arrived at t = {:.2f} s, but the vehicle ended {:.3f} m "
+                          "from it (more than the {:.6g} m that count as arrived)",
+                          *m.t_arrived, summary.final_distance_m, config_.arrival_tolerance_m)
+                    : fmt::format(
+                          "flew the set duration of {:.6g} s (--duration); the reference was "
+                          "{:.2f} m short of the end",
+                          summary.duration_s, m.reference.end_m() - summary.distance_m);
+  }
   return summary;
 }
 
@@ -488,6 +518,7 @@ std::string format_sim_summary(const SimSummary& s, const std::string& name) {
   std::string out = fmt::format("{}: PCH {}, {}\n", name, s.pch ? "on" : "off",
                                 s.reached_end ? "reached the end" : "did NOT reach the end");
   if (!s.stopped.empty()) out += fmt::format("  {}\n", s.stopped);
+  if (!s.short_of_end.empty()) out += fmt::format("  {}\n", s.short_of_end);
   for (const Row& row : kRows) {
     out += fmt::format("  {:<20} {:>10} {}\n", row.label,
                        fmt::format(fmt::runtime(row.format), row.get(s)), row.unit);

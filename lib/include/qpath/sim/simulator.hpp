@@ -110,6 +110,9 @@ struct SimSummary {
   //! Why the flight stopped early: diverged (not finite, too far off the path) or the time
   //! limit; empty otherwise.
   std::string stopped;
+  //! Why a flight that was not stopped did not reach the end (a set duration ran out, or the
+  //! vehicle ended too far from it); empty otherwise.
+  std::string short_of_end;
   double final_distance_m = 0.0;  //!< from the vehicle to the reference at the end [m]
   double time_of_flight_s = 0.0;  //!< time the reference reached the end (or the run's end)
   double duration_s = 0.0;        //!< simulated time [s]

@@ -230,8 +230,9 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   CHECK(timed.exit_code == 0);
   CHECK(timed.err.find("flew the set duration of 3 s") != std::string::npos);
   // It sets the time itself: a time limit with it is refused, not ignored.
-  CHECK(run_tool(tool("pathsim") + " " + circle + " --duration 100 --max-duration 10 -q")
-            .exit_code == 2);
+  CHECK(
+      run_tool(tool("pathsim") + " " + circle + " --duration 100 --max-duration 10 -q").exit_code ==
+      2);
   // Rates and durations that would overflow or fly nothing are refused.
   for (const char* args :
        {"--duration 1e19", "--plant-rate 1e300", "--control-rate 3.5e-7", "--speed 1e300"}) {

@@ -600,3 +600,26 @@ commands:
   CHECK(up.turn_to_settle_deg < 1e-9);
   CHECK(format_summary(up, "p").find("still turning") == std::string::npos);
 }
+
+TEST_CASE("generate_path: max_samples refuses more samples than the limit, not as many", "[path]") {
+  // The count is exact: the grid points before the end and the end itself (a 1 m straight at
+  // 1 cm has 101 samples, and a limit of 101 used to refuse it as "at least 102").
+  std::mt19937 rng(1224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double step = trial % 4 == 0 ? 0.01 : 0.001 + 0.2 * unit(rng);
+    const std::string yaml = fmt::format(
+        "defaults: {{step_m: {}}}\ncommands:\n  - straight: {{length_m: {}}}\n"
+        "  - turn: {{angle_deg: {}, radius_m: {}}}\n  - straight: {{length_m: {}}}\n",
+        step, trial % 5 == 0 ? 1.0 : 0.5 + 20.0 * unit(rng), 10.0 + 170.0 * unit(rng),
+        5.0 + 30.0 * unit(rng), trial % 7 == 0 ? 2.0 : 1.0 + 10.0 * unit(rng));
+    const Script script = parse_script(yaml, "limit.yaml");
+    const std::size_t samples = generate_path(script).samples.size();
+    GenerateOptions options;
+    options.max_samples = samples;
+    INFO(yaml << samples << " samples");
+    CHECK(generate_path(script, options).samples.size() == samples);
+    options.max_samples = samples - 1;
+    CHECK_THROWS_AS(generate_path(script, options), InputError);
+  }
+}

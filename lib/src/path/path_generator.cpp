@@ -355,7 +355,8 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     }
     // (The count is the path's up to this command's end, where it first exceeds the limit.)
     const auto refuse_beyond = [&](double l_end, const char* how_many) {
-      const double samples_needed = l_end / step_m + 2.0;
+      // The grid points before the end (one within 1e-9 step of it is the end) and the end.
+      const double samples_needed = std::ceil(l_end / step_m - 1e-9) + 1.0;
       if (samples_needed > static_cast<double>(options.max_samples)) {
         throw InputError(command.where,
                          fmt::format("by the end of this command the path would need {}{:.4g} "

@@ -213,6 +213,16 @@ TEST_CASE("pathsim --sweep --log-dir: each flight's log is the single flight's")
                " --sweep speed=6 -q -o /dev/null --format mcap --log-dir " + (s / "mcap"));
   REQUIRE(mcap.exit_code == 0);
   CHECK(read_text_file(s / "mcap/flight_0000.mcap").substr(1, 4) == "MCAP");
+  // The table or the envelope named as one of the logs is refused (the table replaced the log).
+  for (const std::string& table :
+       {s / "logs/flight_0001.csv", s / "logs/../logs//flight_0000.csv"}) {
+    const auto clash = run_tool(tool("pathsim") + " " + path + " --sweep speed=6,9 -q -o " + table +
+                                " --log-dir " + (s / "logs"));
+    INFO(clash.err);
+    CHECK(clash.exit_code == 2);
+    CHECK_THAT(clash.err, Catch::Contains("is also a flight's log"));
+  }
+  CHECK(read_text_file(s / "logs/flight_0001.csv").substr(0, 4) == "t_s,");  // still the log
 }
 
 TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
@@ -236,6 +246,8 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   expect(run_tool(pathsim + " --speed 5 --sweep speed=6,7"), "replaces --speed");
   expect(run_tool(pathsim + " --gust 1:1:0,1,0 --sweep gust=none"), "replaces --gust");
   expect(run_tool(pathsim + " --wind 1,0,0 --sweep wind=0,1,0"), "replaces --wind");
+  expect(run_tool(pathsim + " --pch off --sweep pch=on"), "replaces --pch");
+  expect(run_tool(pathsim + " --turbulence 1 --seed 99 --sweep seed=3"), "replaces --seed");
   expect(run_tool(tool("pathsim") + " --envelope-of " + (s / "none.csv") + " --envelope x.csv"),
          "cannot read");
   expect(run_tool(tool("pathsim") + " --envelope-of " + path), "--envelope FILE.csv or --plot");

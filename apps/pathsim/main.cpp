@@ -33,11 +33,13 @@ struct Options {
   std::string profile_in;
   std::optional<std::string> speed_steps;
   std::string pch = "on";
+  bool pch_given = false;  // --pch on the command line (a sweep's pch axis replaces it)
   bool compare = false;
   std::optional<std::string> wind;
   std::vector<std::string> gusts;
   std::optional<std::string> turbulence;
   std::uint64_t seed = 1;
+  bool seed_given = false;  // --seed on the command line (a sweep's seed axis replaces it)
   int laps = 1;
   std::string yaw = "zero";
   std::string output;
@@ -107,7 +109,8 @@ void setup(CLI::App& app, Options& o) {
   schedule->excludes(steps);
   app.add_option("--pch", o.pch, "Pseudo control hedging")
       ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([&o](const std::string&) { o.pch_given = true; });
   app.add_flag("--compare", o.compare,
                "Fly with and without PCH and print both summaries side by side");
   app.add_option("--wind", o.wind, "Constant wind \"N,E,D\" [m/s] (air velocity in NED)");
@@ -118,7 +121,8 @@ void setup(CLI::App& app, Options& o) {
                  "Gauss-Markov \"SIGMA[:L]\" [m/s, m] or Dryden \"dryden:SEVERITY[:ALTITUDE_m]\"");
   app.add_option("--seed", o.seed, "Seed of the turbulence generator")
       ->check(qpath::apps::count_within(0, 9999999999999999999ULL))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([&o](const std::string&) { o.seed_given = true; });
   app.add_option("--laps", o.laps, "Laps of a closed path")
       ->check(qpath::apps::count_within(1, 100000))
       ->capture_default_str();
@@ -351,7 +355,9 @@ void check_sweep_flags(const Options& o) {
        {std::tuple{"speed", "--speed, --profile-in or --speed-steps",
                    o.speed_mps || !o.profile_in.empty() || o.speed_steps},
         {"gust", "--gust", !o.gusts.empty()},
-        {"wind", "--wind", o.wind.has_value()}}) {
+        {"wind", "--wind", o.wind.has_value()},
+        {"pch", "--pch", o.pch_given},
+        {"seed", "--seed", o.seed_given}}) {
     if (given && swept(axis)) {
       throw qpath::InputError(
           fmt::format("--sweep {}=... replaces {}; expected one of them", axis, flag));

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +57,23 @@ std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& 
 std::string log_name(const std::string& dir, std::size_t flight, std::size_t flights, bool mcap) {
   const std::size_t digits = std::max<std::size_t>(4, fmt::format("{}", flights - 1).size());
   return fmt::format("{}/flight_{:0{}}.{}", dir, flight, digits, mcap ? "mcap" : "csv");
+}
+
+// Whether file is the log of one of the flights [begin, end) in dir (log_name's).
+bool is_flight_log(const std::string& file, const std::string& dir, std::size_t begin,
+                   std::size_t end, std::size_t flights, bool mcap) {
+  // (Absolute first: a relative path none of which exists yet stays relative otherwise.)
+  std::error_code file_error, dir_error;
+  const auto f = std::filesystem::weakly_canonical(std::filesystem::absolute(file), file_error);
+  const auto d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir), dir_error);
+  if (file_error || dir_error || f.parent_path() != (d / "").parent_path()) return false;
+  const std::string name = f.filename().string();
+  const std::size_t digits = name.find_first_of("0123456789");
+  if (digits == std::string::npos) return false;
+  std::size_t index = 0;
+  std::from_chars(name.data() + digits, name.data() + name.size(), index);
+  return index >= begin && index < end &&
+         std::filesystem::path(log_name(dir, index, flights, mcap)).filename() == name;
 }
 
 // A name for plot files from a path's name (a script's name, or a CSV's file name): the file
@@ -140,6 +158,17 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   }
   refuse_overwriting_inputs({request.output.empty() ? "-" : request.output, request.envelope},
                             inputs);
+  const std::size_t begin = shard.begin(sweep.flights()), end = shard.end(sweep.flights());
+  const bool mcap_logs = format.format == "mcap";
+  for (const std::string& out : {request.output, request.envelope}) {
+    if (!out.empty() && !request.log_dir.empty() &&
+        is_flight_log(out, request.log_dir, begin, end, sweep.flights(), mcap_logs)) {
+      throw InputError(
+          fmt::format("{}: is also a flight's log in --log-dir {}; expected another "
+                      "name for it",
+                      out, request.log_dir));
+    }
+  }
   // The folders are made and the outputs opened before the first flight (the folders first: the
   // outputs may go into them), and the outputs committed together after the last: a failure
   // replaces none of them.
@@ -156,7 +185,6 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   std::atomic<bool> stop{false};
   const DeferredInterrupts deferred(stop);  // Ctrl-C: finish cleanly with the flights done so far
   Progress progress(fmt::format("pathsim sweep {}", path.name), !request.quiet);
-  const std::size_t begin = shard.begin(sweep.flights()), end = shard.end(sweep.flights());
   const unsigned threads = thread_count(request.jobs);
   if (!request.quiet) {
     message("pathsim: sweep of {} ({:.2f} m): {} flight{}{} on {} thread{}\n", path.name,
@@ -177,7 +205,6 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
     progress.update(static_cast<double>(done) / static_cast<double>(total),
                     fmt::format("{}/{} flights, {:.0f} s left", done, total, std::ceil(left)));
   };
-  const bool mcap_logs = format.format == "mcap";
   if (!request.log_dir.empty()) {
     options.fly = [&](const sim::SweepFlight& flight, const Vehicle& vehicle,
                       const std::atomic<bool>* interrupted) -> std::optional<sim::SimSummary> {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -166,13 +167,17 @@ TEST_CASE("OutputFile: a name as long as the file system allows still works") {
   CHECK(entries(dir) == 1);
 }
 
-TEST_CASE("OutputFile: SIGTERM or SIGINT while writing leaves no temporary file and the old file") {
-  for (const int signal : {SIGTERM, SIGINT}) {
+TEST_CASE("OutputFile: a signal that ends the process leaves no temporary file and the old file") {
+  // Ctrl-C, kill, a closed terminal, Ctrl-\ (SIGQUIT left a 284 MB temporary file) and a reader
+  // gone from a pipe.
+  for (const int signal : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGPIPE}) {
     const fs::path dir = scratch("signal" + std::to_string(signal));
     const fs::path target = dir / "out.csv";
     write_text(target, "old\n");
     const pid_t child = ::fork();
     if (child == 0) {
+      const struct rlimit no_core {};  // (SIGQUIT's default action dumps core)
+      ::setrlimit(RLIMIT_CORE, &no_core);
       ::signal(signal, SIG_DFL);  // as in a tool (the test framework has handlers of its own)
       OutputFile out(target.string());
       out.write("half a file");

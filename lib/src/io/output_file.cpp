@@ -35,14 +35,16 @@ struct TemporarySlot {
   std::atomic<int> state{kFree};
 };
 std::array<TemporarySlot, kSlots> g_temporaries;
-std::array<struct sigaction, 3> g_previous{};
-constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGHUP};
+// The signals whose default action ends the process and that a user or a pipeline sends: Ctrl-C,
+// kill, a closed terminal, Ctrl-\ and a reader gone from a pipe.
+constexpr std::array<int, 5> kSignals = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE};
+std::array<struct sigaction, kSignals.size()> g_previous{};
 std::mutex g_install_mutex;
 // defer_interrupts: the flag the first SIGINT or SIGTERM sets instead of ending the process.
 std::atomic<std::atomic<bool>*> g_deferred{nullptr};
 
 void remove_temporaries_and_chain(int signal) {
-  if (signal != SIGHUP) {
+  if (signal == SIGINT || signal == SIGTERM) {
     std::atomic<bool>* deferred = g_deferred.exchange(nullptr);
     if (deferred) {
       deferred->store(true);

@@ -332,6 +332,34 @@ TEST_CASE(
       Catch::StartsWith("p.csv:1:1: expected a speed profile CSV"));
 }
 
+TEST_CASE("speed_profile: given end speeds are met exactly, or refused (seeded)", "[feasibility]") {
+  // With a jerk limit the profile is the plan's motion averaged over a window, so an end speed
+  // used to come out as a window's mean (--start-speed 5 --jerk-max 0.5 started at 6.30 m/s); a
+  // speed beyond the limits at an end was lowered to them without a word.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  std::mt19937 rng(1224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    qpath::SpeedProfileOptions o;
+    o.start_speed_mps = trial == 0 ? 0.0 : 9.0 * unit(rng);
+    o.end_speed_mps = trial == 1 ? 0.0 : 9.0 * unit(rng);
+    if (trial % 4 != 3) o.jerk_max_mps3 = 0.5 + 5.0 * unit(rng);
+    const auto r = qpath::speed_profile(path, v, o);
+    INFO("trial " << trial << ": " << *o.start_speed_mps << " -> " << *o.end_speed_mps
+                  << " m/s, jerk " << o.jerk_max_mps3.value_or(0.0));
+    CHECK(r.profile.speed_mps.front() == Approx(*o.start_speed_mps).margin(1e-9));
+    CHECK(r.profile.speed_mps.back() == Approx(*o.end_speed_mps).margin(1e-9));
+    if (o.jerk_max_mps3) {  // (accel-only profiles spike the rates at their switches: above)
+      CHECK(qpath::check_progression(path, v, qpath::progression_along(path, r.profile)).feasible);
+    }
+  }
+  qpath::SpeedProfileOptions too_fast;
+  too_fast.start_speed_mps = 20.0;
+  CHECK_THROWS_WITH(qpath::speed_profile(path, v, too_fast),
+                    Catch::Contains("more than the vehicle's limits allow there"));
+}
+
 TEST_CASE("CheckAccumulator: a streamed path's check is check_constant_speed's", "[feasibility]") {
   const qpath::Script script =
       qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/paths/mixed_3d.yaml");

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <tuple>
+
+#include <fmt/format.h>
 
 #include "qpath/feasibility/jerk_limit.hpp"
+#include "qpath/source_location.hpp"
 
 namespace qpath {
 
@@ -198,8 +202,34 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   if (o.jerk_max_mps3) {
     top = lowest_within(l, top, *std::max_element(top.begin(), top.end()) * window_s, path.closed);
   }
-  if (o.start_speed_mps) top.front() = std::min(top.front(), *o.start_speed_mps);
-  if (o.end_speed_mps) top.back() = std::min(top.back(), *o.end_speed_mps);
+  // An end speed is a demand, not a cap: beyond what the path allows there it cannot be met.
+  for (const auto& [speed, at, where] : {std::tuple{o.start_speed_mps, top.front(), "start"},
+                                         std::tuple{o.end_speed_mps, top.back(), "end"}}) {
+    if (speed && *speed > at * (1.0 + 1e-12)) {
+      throw InputError(fmt::format(
+          "a speed of {:.6g} m/s at the {} is more than the vehicle's limits allow there ({:.6g} "
+          "m/s{}); expected at most that",
+          *speed, where, at, o.jerk_max_mps3 ? " within a jerk-limit window" : ""));
+    }
+  }
+  // The averaged motion's speed at an end is the mean over a window around it: it meets a
+  // given end speed exactly where the plan holds that speed for the window's half (at rest it
+  // does already: the mean waits at the start until the window begins to move).
+  const auto hold = [&](double speed, bool at_start) {
+    const double reach = speed * 0.5 * window_s + (n > 1 ? l[1] - l[0] : 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double from_end = at_start ? l[i] - l.front() : l.back() - l[i];
+      if (from_end <= reach) top[i] = std::min(top[i], speed);
+    }
+  };
+  if (o.start_speed_mps) {
+    if (o.jerk_max_mps3 && *o.start_speed_mps > 0.0) hold(*o.start_speed_mps, true);
+    top.front() = std::min(top.front(), *o.start_speed_mps);
+  }
+  if (o.end_speed_mps) {
+    if (o.jerk_max_mps3 && *o.end_speed_mps > 0.0) hold(*o.end_speed_mps, false);
+    top.back() = std::min(top.back(), *o.end_speed_mps);
+  }
   const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
   // The passes under `top`, with the thrust's acceleration bounds at accel_margin, and the
   // jerk limit's average of them.
@@ -227,6 +257,17 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
         path, vehicle, progression_along(path, planned.profile), {options.margin, false});
     if (check.feasible) break;
     planned = plan(o.margin + extra);
+  }
+  // Braking for the path near an end can still keep the profile below a given end speed.
+  for (const auto& [speed, got, where] :
+       {std::tuple{o.start_speed_mps, planned.profile.speed_mps.front(), "start"},
+        std::tuple{o.end_speed_mps, planned.profile.speed_mps.back(), "end"}}) {
+    if (speed && std::abs(got - *speed) > 1e-9 * std::max(1.0, *speed)) {
+      throw InputError(fmt::format(
+          "a speed of {:.6g} m/s at the {} cannot be met: the limits and the acceleration limit "
+          "nearby allow {:.6g} m/s there; expected at most that",
+          *speed, where, got));
+    }
   }
   result.profile = planned.profile;
   result.lap_time_s = planned.duration_s;

@@ -90,6 +90,12 @@ TEST_CASE("pathsim: speed profile, speed steps, vehicle file and --compare logs"
   INFO(r.err);
   CHECK(r.exit_code == 0);
   CHECK(summary_value(r.err, "max reference speed") == Approx(6.0).margin(1e-3));
+  CHECK(r.err.find("note: the profile runs") == std::string::npos);  // it covers the path
+  // A profile that stops short of the path's end is flown at its last speed, and says so.
+  r = run_tool(tool("pathsim") + track + " --profile-in - -o /dev/null",
+               "l_m,speed_mps\n0,4\n100,6\n");
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("note: the profile runs from l = 0 to 100 m") != std::string::npos);
   r = run_tool(tool("pathsim") + track + " --speed-steps 0:3,5:7 --duration 20");
   CHECK(r.exit_code == 0);
   CHECK(summary_value(r.err, "max reference speed") == Approx(7.0).margin(1e-3));

@@ -230,7 +230,11 @@ int run(const Options& o) {
   qpath::Path path = stream ? qpath::Path{} : qpath::path_of(std::move(input), generate);
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
-  if (!o.profile_in.empty()) profile_in = qpath::load_speed_profile(o.profile_in);
+  if (!o.profile_in.empty()) {
+    profile_in = qpath::load_speed_profile(o.profile_in);
+    const std::string note = qpath::profile_coverage_note(*profile_in, path);
+    if (!note.empty() && !o.quiet) qpath::apps::message("pathcheck: note: {}\n", note);
+  }
   std::optional<qpath::CheckReport> streamed;
   if (stream) {
     qpath::CheckOptions options;

@@ -408,6 +408,10 @@ int run(const Options& o) {
         qpath::apps::vehicle_label(o.vehicle, vehicle), describe_speed(o, config));
   }
   const auto* profile = std::get_if<qpath::SpeedProfile>(&config.speed);
+  if (const std::string note = profile ? qpath::profile_coverage_note(*profile, path) : "";
+      !o.quiet && !note.empty()) {
+    qpath::apps::message("pathsim: note: {}\n", note);
+  }
   if (!o.quiet && profile && !profile->planned() && !o.preview) {
     qpath::apps::message(
         "pathsim: note: the profile plans no acceleration and jerk, so eq 18 follows it about "

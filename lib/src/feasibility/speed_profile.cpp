@@ -276,6 +276,21 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   return result;
 }
 
+std::string profile_coverage_note(const SpeedProfile& profile, const Path& path) {
+  if (profile.l_m.empty()) return "";
+  const double length = path.length_m();
+  const double tolerance = std::max(path.step_m, 1e-6 * length);
+  const double first = profile.l_m.front(), last = profile.l_m.back();
+  if (first <= tolerance && last >= length - tolerance) return "";
+  return fmt::format(
+      "the profile runs from l = {:.6g} to {:.6g} m, the path '{}' from 0 to {:.6g} m: its speed "
+      "at {} holds beyond it (a profile of another path?)",
+      first, last, path.name, length,
+      first > tolerance && last < length - tolerance ? "either end"
+      : first > tolerance                            ? "its start"
+                                                     : "its end");
+}
+
 std::vector<Progression> progression_along(const Path& path, const SpeedProfile& profile) {
   const std::size_t n = path.samples.size();
   std::vector<Progression> out(n);

@@ -12,6 +12,7 @@
 // switches, l_dddot is large (pathsim's reference model, eq 18, smooths the schedule).
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "qpath/feasibility/feasibility.hpp"
@@ -53,6 +54,11 @@ struct SpeedProfile {
   double accel_at(double l_m) const;
   double jerk_at(double l_m) const;
 };
+
+//! What a user should know when the profile leaves part of the path uncovered (it starts after
+//! l = 0 or ends before the path's end by more than a sample step), where its end speeds hold
+//! (speed_at clamps); empty when it covers the path.
+std::string profile_coverage_note(const SpeedProfile& profile, const Path& path);
 
 //! The result of speed_profile: the profile and the pointwise limits it stays under.
 struct SpeedProfileResult {

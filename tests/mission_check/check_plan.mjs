@@ -20,7 +20,10 @@ const items = m.items;
 if (items[0].command !== 22) fail("the first item is not a takeoff");
 if (items[1].command !== 178 || items[1].params[0] !== 1) fail("no ground speed change first");
 for (const [i, it] of items.entries()) {
-  if (it.type !== "SimpleItem" || it.doJumpId !== i + 1 || it.frame !== 3) fail(`item ${i + 1}`);
+  // Positions relative to home (3); a speed change is a command without one (2: PX4 refuses
+  // DO_CHANGE_SPEED in any other frame).
+  const frame = it.command === 178 ? 2 : 3;
+  if (it.type !== "SimpleItem" || it.doJumpId !== i + 1 || it.frame !== frame) fail(`item ${i + 1}`);
   if (![16, 22, 178].includes(it.command)) fail(`command ${it.command}`);
   if (it.params.length !== 7) fail(`item ${i + 1} params`);
 }
@@ -31,7 +34,9 @@ if (rows[0] !== "QGC WPL 110") fail("WPL header");
 if (rows.length !== items.length + 2) fail(`WPL has ${rows.length - 2} items, plan ${items.length}`);
 for (const [i, row] of rows.slice(2).entries()) {
   const f = row.split("\t").map(Number);
-  if (f.length !== 12 || f[0] !== i + 1 || f[3] !== items[i].command) fail(`WPL row ${i + 1}`);
+  if (f.length !== 12 || f[0] !== i + 1 || f[2] !== items[i].frame || f[3] !== items[i].command) {
+    fail(`WPL row ${i + 1}`);
+  }
   for (const k of [4, 5, 6]) {
     const q = items[i].params[k];
     if (Math.abs(f[k + 4] - q) > 1e-12 * Math.max(1, Math.abs(q))) fail(`WPL row ${i + 1} param`);

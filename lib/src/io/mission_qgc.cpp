@@ -18,6 +18,7 @@ constexpr int kNavWaypoint = 16;
 constexpr int kNavTakeoff = 22;
 constexpr int kDoChangeSpeed = 178;
 constexpr int kFrameGlobal = 0;             // MAV_FRAME_GLOBAL (the home item of WPL)
+constexpr int kFrameMission = 2;            // MAV_FRAME_MISSION: a command, no coordinates
 constexpr int kFrameGlobalRelativeAlt = 3;  // MAV_FRAME_GLOBAL_RELATIVE_ALT
 // Acceptance radius of each waypoint [m].
 constexpr double kAcceptance_m = 1.0;
@@ -42,7 +43,7 @@ std::vector<Item> mission_items(const std::vector<GeodeticWaypoint>& w, double s
       speed = w[i].leg_speed_mps;
       // param1 1: ground speed; param3 -1: throttle unchanged.
       items.push_back(
-          {kDoChangeSpeed, kFrameGlobalRelativeAlt, {1.0, speed, -1.0, 0.0, 0.0, 0.0, 0.0}});
+          {kDoChangeSpeed, kFrameMission, {1.0, speed, -1.0, 0.0, 0.0, 0.0, 0.0}});
     }
     items.push_back({kNavWaypoint,
                      kFrameGlobalRelativeAlt,

@@ -44,6 +44,11 @@ const decoders = new Map();
 for (const [id, channel] of reader.channelsById) {
   const schema = reader.schemasById.get(channel.schemaId);
   if (schema.encoding !== "ros2msg" || channel.messageEncoding !== "cdr") fail(`${channel.topic} encodings`);
+  // The ros2 profile requires the offered QoS as rosbag2 writes it (YAML, a list of profiles).
+  const qos = channel.metadata.get("offered_qos_profiles");
+  if (!qos || !qos.startsWith("- history: ") || !/\n  reliability: 1\n  durability: 2\n/.test(qos)) {
+    fail(`${channel.topic}: offered_qos_profiles '${qos}'`);
+  }
   const definition = parse(new TextDecoder().decode(schema.data), { ros2: true });
   decoders.set(id, { topic: channel.topic, type: schema.name, reader: new MessageReader(definition) });
 }

@@ -19,8 +19,22 @@ std::string schema(std::string_view definition, const std::vector<MessageType>& 
 }
 
 std::uint16_t add_cdr_channel(McapWriter& mcap, std::string_view schema_name,
-                              std::string_view schema_text, std::string_view topic) {
-  return mcap.add_channel(mcap.add_schema(schema_name, "ros2msg", schema_text), topic, "cdr");
+                              std::string_view schema_text, std::string_view topic,
+                              const std::vector<std::pair<std::string, std::string>>& metadata) {
+  return mcap.add_channel(mcap.add_schema(schema_name, "ros2msg", schema_text), topic, "cdr",
+                          metadata);
+}
+
+std::vector<std::pair<std::string, std::string>> bag_channel_metadata() {
+  // rmw's enums: history 1 keep last, reliability 1 reliable, durability 2 volatile, liveliness
+  // 1 automatic; an infinite duration is {2^63 - 1 ns} in seconds and nanoseconds.
+  constexpr const char* kInfinite = "\n    sec: 9223372036\n    nsec: 854775807";
+  return {{"offered_qos_profiles",
+           std::string("- history: 1\n  depth: 10\n  reliability: 1\n  durability: 2\n"
+                       "  deadline:") +
+               kInfinite + "\n  lifespan:" + kInfinite +
+               "\n  liveliness: 1\n  liveliness_lease_duration:" + kInfinite +
+               "\n  avoid_ros_namespace_conventions: false\n"}};
 }
 
 void write_time(CdrWriter& w, std::uint64_t t_ns) {

@@ -71,7 +71,7 @@ void write_trajectory_ros2_bag(const std::vector<TrajectorySample>& samples, Mca
   options.profile = "ros2";
   McapWriter mcap(out, options);
   const auto channel = [&mcap](const char* type, const std::string& text, const char* topic) {
-    return ros2::add_cdr_channel(mcap, type, text, topic);
+    return ros2::add_cdr_channel(mcap, type, text, topic, ros2::bag_channel_metadata());
   };
   using namespace ros2;
   const std::uint16_t path_channel =

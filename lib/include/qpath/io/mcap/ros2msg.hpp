@@ -55,9 +55,15 @@ inline constexpr std::string_view kTfMessage = "tf2_msgs/msg/TFMessage";  //!< s
 //! The ros2msg schema text: definition, then every used type after its separator line.
 std::string schema(std::string_view definition, const std::vector<MessageType>& uses);
 
-//! Adds a ros2msg schema and a CDR channel on topic; returns the channel id.
-std::uint16_t add_cdr_channel(McapWriter& mcap, std::string_view schema_name,
-                              std::string_view schema_text, std::string_view topic);
+//! Adds a ros2msg schema and a CDR channel on topic; returns the channel id. A ROS 2 bag's
+//! channels (the MCAP ros2 profile) carry the offered QoS (bag_channel_metadata).
+std::uint16_t add_cdr_channel(
+    McapWriter& mcap, std::string_view schema_name, std::string_view schema_text,
+    std::string_view topic, const std::vector<std::pair<std::string, std::string>>& metadata = {});
+
+//! The channel metadata the MCAP ros2 profile requires: offered_qos_profiles, as rosbag2 writes
+//! it (YAML): reliable, volatile, keep last 10, no deadline, lifespan or lease.
+std::vector<std::pair<std::string, std::string>> bag_channel_metadata();
 
 //! Writes builtin_interfaces/Time (or Duration) of t >= 0 [ns]: whole seconds and the rest.
 void write_time(CdrWriter& w, std::uint64_t t_ns);

@@ -265,3 +265,26 @@ TEST_CASE("conventions: pathcheck -q says it with the exit code; a session canno
   CHECK(qpath::read_text_file(out.string()).rfind("l_m,", 0) == 0);  // the path, not a script
   fs::remove_all(out.parent_path());
 }
+
+TEST_CASE("conventions: a zero is written without its sign, in CSV and JSON") {
+  // The circle's k2 is -0 at every sample (12,568 "-0" in its CSV, and in its JSON MCAP); the
+  // race track's trajectory has -0 body rates. Each reads as 0, which pandas prints as -0.0.
+  const auto has_negative_zero = [](const std::string& text) {
+    for (const char* pattern : {",-0,", ",-0\n", "\n-0,", ":-0,", ":-0}"}) {
+      if (text.find(pattern) != std::string::npos) return true;
+    }
+    return false;
+  };
+  const ToolResult path = run_tool(tool("pathc") + " " + kCircle + " -q");
+  REQUIRE(path.exit_code == 0);
+  CHECK_FALSE(has_negative_zero(path.out));
+  const ToolResult trajectory =
+      run_tool(tool("pathcheck") + " " + source_path("paths/race_track.yaml") +
+               " --speed 8 --trajectory - -q");
+  REQUIRE(trajectory.exit_code == 0);
+  CHECK_FALSE(has_negative_zero(trajectory.out));
+  const ToolResult json = run_tool(tool("pathc") + " " + kCircle +
+                                   " -q --format mcap --encoding json --compression none");
+  REQUIRE(json.exit_code == 0);
+  CHECK_FALSE(has_negative_zero(json.out));
+}

@@ -1,6 +1,7 @@
 #pragma once
 // Rounding to a whole number inline, where the C library's call costs more than the rounding:
-// the log rounds every number it writes, the projection the grid index of every plant step.
+// the log rounds every number it writes, the projection the grid index of every plant step. And
+// the zero that outputs write: without a sign.
 
 #include <cstdint>
 
@@ -14,5 +15,9 @@ inline std::int64_t round_half_away(double x) {
   const double cut = x - static_cast<double>(toward_zero);
   return toward_zero + (cut >= 0.5) - (cut <= -0.5);
 }
+
+//! x, with -0 as +0 (x + 0 under round-to-nearest): the outputs write a zero as "0", not "-0",
+//! which pandas prints as -0.0 and sign-sensitive readers (atan2, copysign, 1/x) take apart.
+inline double unsigned_zero(double x) { return x + 0.0; }
 
 }  // namespace qpath

@@ -8,6 +8,7 @@
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
+#include "qpath/rounding.hpp"
 
 namespace qpath {
 
@@ -58,7 +59,7 @@ void PathCsvWriter::write(std::span<const PathSample> samples) {
   for (const PathSample& s : samples) {
     const std::array<double, kPathColumnCount> row = path_row(s);
     for (std::size_t c = 0; c + 1 < kPathColumnCount; ++c) {
-      p = fmt::format_to(p, FMT_COMPILE("{}"), row[c]);
+      p = fmt::format_to(p, FMT_COMPILE("{}"), unsigned_zero(row[c]));
       *p++ = ',';
     }
     // The command last, as the integer it is (the same text as the double's).

@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include <fmt/format.h>
+#include "qpath/rounding.hpp"
 
 namespace qpath {
 
@@ -15,17 +16,20 @@ std::string trajectory_csv_header() {
 void write_trajectory_csv(const std::vector<TrajectorySample>& samples, OutputFile& out) {
   fmt::memory_buffer buffer;
   fmt::format_to(std::back_inserter(buffer), "{}\n", trajectory_csv_header());
-  const auto vector = [&buffer](const Eigen::Vector3d& v) {
-    fmt::format_to(std::back_inserter(buffer), ",{},{},{}", v.x(), v.y(), v.z());
+  const auto numbers = [&buffer](std::initializer_list<double> values) {
+    for (const double v : values)
+      fmt::format_to(std::back_inserter(buffer), ",{}", unsigned_zero(v));
   };
+  const auto vector = [&numbers](const Eigen::Vector3d& v) { numbers({v.x(), v.y(), v.z()}); };
   for (const TrajectorySample& s : samples) {
-    fmt::format_to(std::back_inserter(buffer), "{},{},{}", s.t_s, s.l_m, s.l_dot_mps);
+    fmt::format_to(std::back_inserter(buffer), "{}", unsigned_zero(s.t_s));
+    numbers({s.l_m, s.l_dot_mps});
     vector(s.r_N);
     vector(s.v_N);
     vector(s.a_N);
     vector(s.j_N);
-    fmt::format_to(std::back_inserter(buffer), ",{},{},{},{},{},{},{}", s.yaw_rad * 180.0 / M_PI,
-                   s.q_NB.w(), s.q_NB.x(), s.q_NB.y(), s.q_NB.z(), s.delta_T, s.delta_T_dot_1ps);
+    numbers({s.yaw_rad * 180.0 / M_PI, s.q_NB.w(), s.q_NB.x(), s.q_NB.y(), s.q_NB.z(), s.delta_T,
+             s.delta_T_dot_1ps});
     vector(s.omega_B_radps);
     buffer.push_back('\n');
     if (buffer.size() > kOutputChunkBytes) {

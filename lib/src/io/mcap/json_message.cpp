@@ -4,6 +4,7 @@
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
+#include "qpath/rounding.hpp"
 
 namespace qpath {
 
@@ -66,7 +67,7 @@ void JsonWriter::write_number(double value) {
     return;
   }
   char buffer[32];  // the shortest round-trip form of a double has at most 24 characters
-  char* const end = fmt::format_to(buffer, FMT_COMPILE("{}"), value);
+  char* const end = fmt::format_to(buffer, FMT_COMPILE("{}"), unsigned_zero(value));
   text_.append(buffer, end);
 }
 

@@ -33,8 +33,14 @@ inline int print_and_exit(CLI::App& app, const CLI::Error& e) {
   return code;
 }
 
-//! Parses argv into app, then calls run(); returns the process exit code.
-inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<int()>& run) {
+//! What needs less memory, for a path tool's "not enough memory".
+inline constexpr const char* kPathMemoryAdvice =
+    "a coarser --step, a smaller --max-samples or a shorter path needs less";
+
+//! Parses argv into app, then calls run(); returns the process exit code. memory_advice says
+//! what would need less memory when the run runs out of it.
+inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<int()>& run,
+                     const char* memory_advice = kPathMemoryAdvice) {
   app.set_version_flag("--version", fmt::format("{} (qpath) {}", app.get_name(), kVersion),
                        "Print the version and exit");
   try {
@@ -56,10 +62,8 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
     qpath::apps::message("{}: error: {}\n", app.get_name(), e.what());
     return kUsageError;
   } catch (const std::bad_alloc&) {
-    qpath::apps::message(
-        "{}: error: not enough memory for this run (a coarser --step, a smaller --max-samples "
-        "or a shorter path needs less)\n",
-        app.get_name());
+    qpath::apps::message("{}: error: not enough memory for this run ({})\n", app.get_name(),
+                         memory_advice);
     return kUsageError;
   } catch (const std::exception& e) {
     qpath::apps::message("{}: internal error: {}\n", app.get_name(), e.what());

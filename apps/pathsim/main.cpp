@@ -444,5 +444,8 @@ int main(int argc, char** argv) {
   CLI::App app{"", "pathsim"};
   Options options;
   setup(app, options);
-  return qpath::apps::tool_main(app, argc, argv, [&] { return run(options); });
+  return qpath::apps::tool_main(
+      app, argc, argv, [&] { return run(options); },
+      "fewer flights per run need less: fewer --sweep values or --shard I/N; so does a coarser "
+      "or shorter path");
 }

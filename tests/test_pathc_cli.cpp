@@ -203,12 +203,18 @@ TEST_CASE(
       run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + " --vehicle " + vehicle);
   CHECK(no_speed.exit_code == 2);
   CHECK_THAT(no_speed.err, Catch::Contains("--vehicle needs --speed"));
+  // Flags that would be ignored are refused: a margin without a fit or check, no output with
+  // an output, and interactive with watch.
+  for (const char* flags : {" --margin 0.1", " --no-output -o x.csv", " -i -w"}) {
+    INFO(flags);
+    CHECK(run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + flags).exit_code == 2);
+  }
   // Without --vehicle the fit is for the built-in paper's vehicle, and says so; with a margin
   // of 0.1 the fitted turns are wider than with the default 0.
   const ToolResult built_in = run_tool(tool("pathc") + " --no-output " +
                                        source_path("paths/race_track.yaml") + " --speed 8");
   CHECK(built_in.exit_code == 0);
-  CHECK_THAT(built_in.err, Catch::Contains("(vehicle hummingbird)"));
+  CHECK_THAT(built_in.err, Catch::Contains("(vehicle hummingbird (built in))"));
   CHECK_THAT(built_in.err, Catch::Contains("margin 0 %"));
   const ToolResult with_margin =
       run_tool(tool("pathc") + " --no-output " + source_path("paths/race_track.yaml") +

@@ -170,6 +170,10 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
   CHECK(no_origin.code == 2);
   CHECK_THAT(no_origin.err, Catch::Contains("needs --origin LAT,LON,ALT"));
   CHECK(run(kTrack + " --speed 8 --trajectory " + plan + " --origin 47,8").code == 2);
+  // and an origin is for a mission only (it was ignored with a CSV).
+  const Run csv_origin = run(kTrack + " --speed 8 --trajectory " + traj + " --origin 47,8,400");
+  CHECK(csv_origin.code == 2);
+  CHECK_THAT(csv_origin.err, Catch::Contains("--origin places a mission"));
   const Run mission =
       run(kTrack + " --speed 8 --trajectory " + plan + " --origin 47.3977,8.5456,488");
   INFO(mission.err);

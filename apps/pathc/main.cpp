@@ -67,11 +67,13 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("script", o.script,
                  "Path script (YAML); '-' reads standard input. With --interactive: the script "
                  "to start from (optional)");
-  app.add_option("-o,--output", o.output,
-                 "Write the path CSV here ('-' = standard output, the default; with --watch and "
-                 "--interactive only when given: after every compile, at the end of the session)."
-                 " A file is written under a temporary name and renamed when complete.")
-      ->check(qpath::apps::non_empty_name());
+  auto* output =
+      app.add_option(
+             "-o,--output", o.output,
+             "Write the path CSV here ('-' = standard output, the default; with --watch and "
+             "--interactive only when given: after every compile, at the end of the session)."
+             " A file is written under a temporary name and renamed when complete.")
+          ->check(qpath::apps::non_empty_name());
   app.add_option("--step", o.step_m,
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
@@ -83,27 +85,32 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::count_within(1, 1000000000))
       ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
-  app.add_flag("--no-output", o.no_output, "Compile and summarize only; write no CSV");
+  app.add_flag("--no-output", o.no_output, "Compile and summarize only; write no CSV")
+      ->excludes(output);
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
   app.add_option("--plot", o.plot_dir,
                  "Also draw the path (top, side, 3D views, curvature) as PNG and SVG into this "
                  "folder, with gnuplot")
       ->check(qpath::apps::non_empty_name());
-  app.add_flag("-i,--interactive", o.interactive,
-               "Design interactively: type commands ('straight 40', 'turn 90 radius 15', 'help') "
-               "and see the path after each; reads a pipe too");
+  auto* interactive = app.add_flag(
+      "-i,--interactive", o.interactive,
+      "Design interactively: type commands ('straight 40', 'turn 90 radius 15', 'help') "
+      "and see the path after each; reads a pipe too");
   app.add_flag("-w,--watch", o.watch,
                "Recompile (and replot with --plot, recheck with --vehicle/--speed) every time the "
-               "script file changes; Ctrl-C stops");
+               "script file changes; Ctrl-C stops")
+      ->excludes(interactive);
   qpath::apps::add_vehicle_option(app, o.vehicle,
                                   "with --speed, fit the path for it (in --interactive and "
                                   "--watch: check the path against it)");
-  app.add_option("--speed", o.speed_mps,
-                 "Fit every turn's curvature limit (and omega_n where the script leaves it free) "
-                 "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
-                 "--interactive and --watch: check at this speed [m/s]")
-      ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
-  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks");
+  auto* speed =
+      app.add_option(
+             "--speed", o.speed_mps,
+             "Fit every turn's curvature limit (and omega_n where the script leaves it free) "
+             "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
+             "--interactive and --watch: check at this speed [m/s]")
+          ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
+  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks")->needs(speed);
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--solved", o.solved,
@@ -137,6 +144,7 @@ qpath::Script design(const Options& o, const qpath::Script& script,
   if (fit_mode) {
     fit.emplace();
     fit->vehicle = *check.vehicle;
+    fit->vehicle.name = qpath::apps::vehicle_label(o.vehicle, *check.vehicle);  // (the report's)
     fit->options.speed_mps = *o.speed_mps;
     fit->options.margin = o.margin;
   }

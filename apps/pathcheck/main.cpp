@@ -201,6 +201,10 @@ int run(const Options& o) {
   std::optional<qpath::GeodeticOrigin> origin;
   if (!o.origin.empty()) origin = qpath::parse_geodetic_origin(o.origin);
   const bool mission = trajectory_format == "plan" || trajectory_format == "waypoints";
+  if (origin && (!mission || o.trajectory.empty())) {
+    throw qpath::InputError(
+        "--origin places a mission; expected it with --trajectory FILE.plan or FILE.waypoints");
+  }
   if (mission && !o.trajectory.empty() && !origin) {
     throw qpath::InputError(fmt::format(
         "--trajectory {} (a mission) needs --origin LAT,LON,ALT: where local NED (0, 0, 0) is",

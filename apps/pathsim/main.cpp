@@ -367,7 +367,11 @@ void check_sweep_flags(const Options& o) {
 
 int run(const Options& o) {
   check_sweep_flags(o);
-  if (!o.sweep.envelope_of.empty()) return qpath::apps::run_envelope_of(o.sweep);
+  if (!o.sweep.envelope_of.empty()) {
+    qpath::apps::SweepRequest request = o.sweep;
+    request.quiet = o.quiet;
+    return qpath::apps::run_envelope_of(request);
+  }
   if (!o.output_off.empty() && !o.compare) {
     throw qpath::InputError("--output-off is only meaningful with --compare");
   }

@@ -287,7 +287,8 @@ int run_envelope_of(const SweepRequest& request) {
   }
   plot_envelope(request, points, request.envelope_of == "-" ? "sweep" : request.envelope_of, "");
   if (!request.quiet) {
-    message("pathsim: envelope of {} flights of {}\n", flights.size(), request.envelope_of);
+    message("pathsim: envelope of {} flights of {}\n", flights.size(),
+            request.envelope_of == "-" ? "<stdin>" : request.envelope_of);
   }
   return 0;
 }

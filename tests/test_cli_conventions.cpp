@@ -288,3 +288,12 @@ TEST_CASE("conventions: a zero is written without its sign, in CSV and JSON") {
   REQUIRE(json.exit_code == 0);
   CHECK_FALSE(has_negative_zero(json.out));
 }
+
+TEST_CASE("conventions: an output's extension is read in any case") {
+  const fs::path upper = scratch("circle.MCAP");
+  REQUIRE(run_tool(tool("pathc") + " " + kCircle + " -q -o " + upper.string()).exit_code == 0);
+  std::ifstream in(upper, std::ios::binary);
+  std::string magic(8, '\0');
+  in.read(magic.data(), 8);
+  CHECK(magic == std::string("\x89MCAP0\r\n", 8));  // MCAP, not a CSV named .MCAP
+}

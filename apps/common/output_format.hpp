@@ -2,8 +2,11 @@
 // The --format / --encoding / --compression / --chunk-size flags every tool shares: CSV or MCAP
 // output, chosen by flag or by the .mcap extension of -o, and the MCAP's message encoding.
 
+#include <algorithm>
+#include <cctype>
 #include <map>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -52,12 +55,21 @@ inline void add_format_options(CLI::App& app, FormatOptions& o) {
       ->capture_default_str();
 }
 
+//! Whether file's name ends in extension (".mcap"), in any case (".MCAP" too), after a name.
+inline bool has_extension(const std::string& file, std::string_view extension) {
+  if (file.size() <= extension.size()) return false;
+  const std::string_view end = std::string_view(file).substr(file.size() - extension.size());
+  return std::equal(end.begin(), end.end(), extension.begin(), [](char a, char b) {
+    return std::tolower(static_cast<unsigned char>(a)) ==
+           std::tolower(static_cast<unsigned char>(b));
+  });
+}
+
 //! The format to write to `output` ("-" is stdout).
 inline Format resolve_format(const FormatOptions& o, const std::string& output) {
   if (o.format == "csv") return Format::kCsv;
   if (o.format == "mcap") return Format::kMcap;
-  const bool mcap_name = output.size() > 5 && output.substr(output.size() - 5) == ".mcap";
-  return mcap_name ? Format::kMcap : Format::kCsv;
+  return has_extension(output, ".mcap") ? Format::kMcap : Format::kCsv;
 }
 
 //! The MCAP writer settings the flags ask for.

@@ -171,13 +171,10 @@ void setup(CLI::App& app, Options& o) {
 // The format of --trajectory: as given, or by the file's extension.
 std::string resolved_trajectory_format(const Options& o) {
   if (o.trajectory_format != "auto") return o.trajectory_format;
-  const auto ends_with = [&o](const std::string& suffix) {
-    return o.trajectory.size() >= suffix.size() &&
-           o.trajectory.compare(o.trajectory.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  if (ends_with(".mcap")) return "ros2";
-  if (ends_with(".plan")) return "plan";
-  if (ends_with(".waypoints")) return "waypoints";
+  using qpath::apps::has_extension;
+  if (has_extension(o.trajectory, ".mcap")) return "ros2";
+  if (has_extension(o.trajectory, ".plan")) return "plan";
+  if (has_extension(o.trajectory, ".waypoints")) return "waypoints";
   return "csv";
 }
 

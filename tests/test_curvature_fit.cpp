@@ -256,12 +256,12 @@ TEST_CASE("fit_curvature: commands that start between samples keep the margin (s
 
 TEST_CASE("fit_curvature: a transient through several commands is in the window (seeded)",
           "[fit]") {
-  // Each command is fitted on a window of the path that starts where the filter has settled. A
-  // tilted turn's transient still runs through the short straight and the turns after it, so
-  // the window of the last turn starts three commands back; cut at two commands of history, it
-  // started climbing where the path no longer climbs, and the fit took a kmax 0.2 % beyond the
-  // thrust limit (or left tenths of a percent unused). Fitted limits against the whole path:
-  // the margin holds, and 1 % more kmax on a command not at a bound breaks it.
+  // Each command is fitted on a window of the path from its checkpoint. A tilted turn's
+  // transient still runs through the short straight and the turns after it; a window started
+  // from rest two commands back (as it once was) started climbing where the path no longer
+  // climbs, and the fit took a kmax 0.2 % beyond the thrust limit (or left tenths of a percent
+  // unused). Fitted limits against the whole path: the margin holds, and 1 % more kmax on a
+  // command not at a bound breaks it.
   std::mt19937 random(20261224);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");

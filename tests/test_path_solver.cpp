@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -434,6 +435,22 @@ TEST_CASE(
         const qpath::PathSample end =
             qpath::generate_path_end_from(changed, options, base, base_checkpoints, c);
         CHECK(qpath::path_row(end) == qpath::path_row(whole.samples.back()));
+        // Every sample from the command on, streamed from the checkpoint (a fit's trial window),
+        // is the whole path's, bit for bit.
+        std::size_t at = static_cast<std::size_t>(base_checkpoints.at_command[c].grid_index);
+        bool same = true;
+        qpath::generate_path_streamed_from(
+            changed, options, base, base_checkpoints, c,
+            [&](std::span<const qpath::PathSample> chunk) {
+              for (const qpath::PathSample& s : chunk) {
+                same = same && at < whole.samples.size() &&
+                       qpath::path_row(s) == qpath::path_row(whole.samples[at]);
+                ++at;
+              }
+            },
+            100);
+        CHECK(same);
+        CHECK(at == whole.samples.size());
         ++compared;
       }
     }

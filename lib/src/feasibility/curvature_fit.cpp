@@ -29,12 +29,6 @@ constexpr int kFitRounds = 3;
 // Margins this close count as equal when the report names where a command binds.
 constexpr double kTie = 1e-12;
 
-// The curvature filter has (nearly) settled to zero at the start of command i of a path.
-bool settled_at(const Path& path, std::size_t i) {
-  const PathSample s = path.at(path.commands[i].l_start_m);
-  return std::hypot(s.k1, s.k2) < 1e-7 && std::hypot(s.dk1, s.dk2) < 1e-7;
-}
-
 // Turns and climbs, unless their curvature limit is a free value (the path solver's to choose).
 bool is_fitted_kind(const Command& c) {
   const bool free_limit = std::any_of(c.free.begin(), c.free.end(), [](const FreeRange& f) {
@@ -59,66 +53,47 @@ double ramp_ceiling(const Command& c, const Defaults& d, const Path& path, std::
   return path.commands[index].turn_rad / ramp * (1.0 - 1e-6);
 }
 
-// The path around one fitted command, regenerated for trial values of its kmax and omega_n: the
-// fitted command, the commands before it whose transients reach into it and the unfitted ones
-// after it.
+// The path from one fitted command on, regenerated for trial values of its kmax and omega_n: the
+// fitted command and the unfitted ones after it, from the current path's checkpoint at the
+// fitted command's start (its exact state: the filter with every transient still running, the
+// position, the frame and the sample grid), so that its samples are the whole path's.
 class LocalModel {
  public:
-  LocalModel(const Script& script, const Path& full, std::size_t fitted, const Vehicle& vehicle,
-             const FitOptions& options)
-      : vehicle_(vehicle), options_(options) {
-    // History: back to where the curvature has settled (the window starts from rest), however
-    // far: a transient cut off in its middle turns the window's directions, so its margins.
-    std::size_t first = fitted;
-    while (first > 0 && !settled_at(full, first)) --first;
+  LocalModel(const Script& script, const Path& full, const PathCheckpoints& checkpoints,
+             std::size_t fitted, const Vehicle& vehicle, const FitOptions& options)
+      : full_(full),
+        checkpoints_(checkpoints),
+        fitted_(fitted),
+        vehicle_(vehicle),
+        options_(options),
+        local_(script) {
     std::size_t last = fitted;
     while (last + 1 < script.commands.size() && !is_fitted_kind(script.commands[last + 1])) ++last;
-    local_.name = script.name;
-    local_.defaults = script.defaults;
-    local_.where = script.where;
-    step_m_ = options.step_m.value_or(script.defaults.step_m);
-    const double l_first = full.commands[first].l_start_m;
-    const PathSample at = full.at(l_first);
-    const Eigen::Vector3d T = at.T();
-    local_.start.heading_deg = heading_deg(T);
-    local_.start.climb_deg = climb_deg(T);
-    local_.start.settled = first == 0 && script.start.settled;
-    // The window is sampled where the whole path is (on its grid l = i * step): the largest
-    // tilt rate sits at a kink of the desired curvature, and a grid shifted by a fraction of a
-    // step moves the sampled maximum by tenths of a percent. So the window starts with the
-    // straight from the grid point before the first command (its start is taken as settled).
-    const double lead_m = l_first - std::floor(l_first / step_m_ + 1e-9) * step_m_;
-    const bool lead = lead_m > 1e-9 * step_m_ && !local_.start.settled;
-    local_.start.position_m = lead ? Eigen::Vector3d(at.r_N - lead_m * T) : at.r_N;
-    if (lead) {
-      Command straight;
-      straight.kind = Straight{lead_m};
-      straight.where = script.commands[first].where;
-      local_.commands.push_back(straight);
-    }
-    for (std::size_t i = first; i <= last; ++i) {
-      Command c = script.commands[i];
+    local_.commands.resize(last + 1);  // (what comes after does not change these samples)
+    local_.closed = false;
+    for (std::size_t i = fitted + 1; i <= last; ++i) {
       // After the fitted command only its exit transient matters: e^(-w s)(1 + w s) < 1e-5.
-      if (auto* straight = std::get_if<Straight>(&c.kind); straight && i > fitted) {
-        straight->length_m = std::min(straight->length_m, 15.0 / omega_of(c, script.defaults));
+      if (auto* straight = std::get_if<Straight>(&local_.commands[i].kind)) {
+        straight->length_m =
+            std::min(straight->length_m, 15.0 / omega_of(local_.commands[i], script.defaults));
       }
-      local_.commands.push_back(c);
     }
-    fitted_local_ = static_cast<int>(local_.commands.size() - 1 - (last - fitted));
   }
 
   // Smallest margin over the fitted command's and the following unfitted commands' samples.
   double worst(double kmax_1pm, double omega_n_1pm) const {
-    Command& c = local_.commands[fitted_local_];
+    Command& c = local_.commands[fitted_];
     c.overrides.kmax_1pm = kmax_1pm;
     c.overrides.omega_n_1pm = omega_n_1pm;
     GenerateOptions generate;
-    generate.step_m = step_m_;
+    generate.step_m = options_.step_m;
+    generate.max_samples = options_.max_samples;
     // Streamed in small chunks: a trial path is only looked at once, sample by sample.
     double worst = INFINITY;
+    const auto fitted = static_cast<int>(fitted_);
     const auto look_at = [&](std::span<const PathSample> chunk) {
       for (const PathSample& s : chunk) {
-        if (s.command < fitted_local_) continue;
+        if (s.command < fitted) continue;  // (from the start: the fitted command is the first)
         const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
         SampleGeometry g;
         g.T_N = R_NF.col(0);
@@ -128,7 +103,8 @@ class LocalModel {
       }
     };
     try {
-      generate_path_streamed(local_, generate, look_at, kTrialChunk);
+      generate_path_streamed_from(local_, generate, full_, checkpoints_, fitted_, look_at,
+                                  kTrialChunk);
     } catch (const InputError&) {
       return -1.0;  // geometry that cannot be built counts as infeasible
     }
@@ -136,11 +112,12 @@ class LocalModel {
   }
 
  private:
+  const Path& full_;
+  const PathCheckpoints& checkpoints_;
+  std::size_t fitted_;
   const Vehicle& vehicle_;
   const FitOptions& options_;
   mutable Script local_;
-  int fitted_local_ = 0;
-  double step_m_ = 0.01;
 };
 
 // The directions a planar turn or climb sweeps from T0, and which way it curves: T(phi) = T0
@@ -476,7 +453,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       CommandFit& f = report.commands[i];
       if (!f.kmax_fitted || hopeless[i]) continue;
       Command& c = fitted.commands[i];
-      const LocalModel model(fitted, path, i, vehicle, inner);
+      const LocalModel model(fitted, path, checkpoints, i, vehicle, inner);
       const double ceiling = std::min(o.kmax_max_1pm, ramp_ceiling(c, d, path, i));
       const std::string name = fmt::format("command {} ({})", i, f.name);
       double kmax = 0.0, omega = omega_of(c, d);

@@ -496,17 +496,19 @@ void regenerate_path_from(const Script& script, const GenerateOptions& options, 
   continue_from(script, options, checkpoints, from, path);
 }
 
-PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,
-                                  const Path& base, const PathCheckpoints& base_checkpoints,
-                                  std::size_t from) {
+std::vector<CommandSpan> generate_path_streamed_from(const Script& script,
+                                                     const GenerateOptions& options,
+                                                     const Path& base,
+                                                     const PathCheckpoints& base_checkpoints,
+                                                     std::size_t from, const SampleChunkSink& sink,
+                                                     std::size_t chunk_samples) {
   GenerateOptions unrecorded = options;
   unrecorded.checkpoints = nullptr;
-  constexpr std::size_t kChunk = 1024;  // samples held at a time
-  const SampleChunkSink ignore = [](std::span<const PathSample>) {};
+  const std::size_t chunk = std::max<std::size_t>(chunk_samples, 1);
   Path path;  // the commands, and one chunk of samples at a time
   path.step_m = path_step_m(script, options);
-  path.samples.reserve(kChunk);
-  SampleOutput out(path.samples, &ignore, kChunk);
+  path.samples.reserve(chunk);
+  SampleOutput out(path.samples, &sink, chunk);
   if (!resumes(script, base, base_checkpoints, from)) {
     generate_from_start(script, unrecorded, path, out);
   } else {
@@ -517,7 +519,17 @@ PathSample generate_path_end_from(const Script& script, const GenerateOptions& o
     continue_path(script, unrecorded, from, integrator, path);
   }
   out.flush();
-  return out.back();  // (the integrator's finish() records a final sample)
+  return path.commands;
+}
+
+PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,
+                                  const Path& base, const PathCheckpoints& base_checkpoints,
+                                  std::size_t from) {
+  PathSample last;
+  generate_path_streamed_from(
+      script, options, base, base_checkpoints, from,
+      [&last](std::span<const PathSample> chunk) { last = chunk.back(); }, 1024);
+  return last;  // (the integrator's finish() records a final sample)
 }
 
 }  // namespace qpath

@@ -98,6 +98,17 @@ Path generate_path_from(const Script& script, const GenerateOptions& options, co
 void regenerate_path_from(const Script& script, const GenerateOptions& options, Path& path,
                           const PathCheckpoints& checkpoints, std::size_t from);
 
+//! The samples of generate_path_from(script, options, base, base_checkpoints, from) from command
+//! `from` on (all of them where it cannot resume there), handed to sink in chunks as
+//! generate_path_streamed does, never held; records no checkpoints. Returns the path's commands.
+//! For a fit's trial windows: the path from one command on, exactly as the whole path has it.
+std::vector<CommandSpan> generate_path_streamed_from(const Script& script,
+                                                     const GenerateOptions& options,
+                                                     const Path& base,
+                                                     const PathCheckpoints& base_checkpoints,
+                                                     std::size_t from, const SampleChunkSink& sink,
+                                                     std::size_t chunk_samples = 16384);
+
 //! The last sample of generate_path_from(script, options, base, base_checkpoints, from), without
 //! holding the path (streamed; records no checkpoints). For solvers that need the end only.
 PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,

@@ -137,7 +137,8 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:2:5: turn of 10 deg is too short for clothoid ramps of 5 m"},
       {"climb past vertical", head + "  - climb: {by_deg: 100}\n",
        "bad.yaml:2:5: climb would reach 100 deg"},
-      {"invalid YAML", head + "  - straight: {length_m: 1\n", "bad.yaml:3:1: invalid YAML"},
+      {"invalid YAML", head + "  - straight: {length_m: 1\n",
+       "bad.yaml:3:1: invalid YAML: end of map flow not found; expected a '}' closing"},
       // (yaml-cpp 0.7's LoadAll never returns on a stream its next token stops; fuzz_script.)
       {"a lone comma", "# a comment\n,\n", "bad.yaml:2:1: invalid YAML: unexpected ','"},
       {"a second document", head + "  - straight: {length_m: 1}\n---\nname: x\n",

@@ -13,6 +13,22 @@ namespace qpath {
 
 namespace {
 
+// What yaml-cpp's commonest parse errors expected instead, said the way the rest of qpath says
+// it ("" for the others; yaml-cpp points at where it noticed, often the next line).
+std::string expectation(const std::string& yaml_message) {
+  static const std::pair<const char*, const char*> kExpected[] = {
+      {"end of map flow not found", "; expected a '}' closing the { } map before here"},
+      {"end of sequence flow not found", "; expected a ']' closing the [ ] list before here"},
+      {"illegal map value", "; expected 'key: value' with a space after the ':'"},
+      {"end of map not found", "; expected the map's next 'key: value' at its indentation"},
+      {"end of sequence not found", "; expected the list's next '- item' at its indentation"},
+  };
+  for (const auto& [message, expected] : kExpected) {
+    if (yaml_message == message) return expected;
+  }
+  return "";
+}
+
 // Where flow brackets ([ and {) first nest deeper than depth: the place to name when yaml-cpp
 // gives up on deep nesting (its own mark is then at the end of the text).
 SourceLocation deep_nesting_place(const std::string& text, const std::string& file, int depth) {
@@ -93,7 +109,7 @@ YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name
                                  kDepth));
   } catch (const YAML::ParserException& e) {
     throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
-                     fmt::format("invalid YAML: {}", e.msg));
+                     fmt::format("invalid YAML: {}{}", e.msg, expectation(e.msg)));
   }
 }
 

@@ -270,7 +270,7 @@ TEST_CASE("conventions: a zero is written without its sign, in CSV and JSON") {
   // The circle's k2 is -0 at every sample (12,568 "-0" in its CSV, and in its JSON MCAP); the
   // race track's trajectory has -0 body rates. Each reads as 0, which pandas prints as -0.0.
   const auto has_negative_zero = [](const std::string& text) {
-    for (const char* pattern : {",-0,", ",-0\n", "\n-0,", ":-0,", ":-0}"}) {
+    for (const char* pattern : {",-0,", ",-0\n", "\n-0,", ":-0,", ":-0}", "[-0,", ",-0]", "[-0]"}) {
       if (text.find(pattern) != std::string::npos) return true;
     }
     return false;
@@ -287,6 +287,11 @@ TEST_CASE("conventions: a zero is written without its sign, in CSV and JSON") {
                                    " -q --format mcap --encoding json --compression none");
   REQUIRE(json.exit_code == 0);
   CHECK_FALSE(has_negative_zero(json.out));
+  // (The requirements, the speed profile and a sweep's table write their numbers the same way.)
+  const ToolResult requirements =
+      run_tool(tool("pathcheck") + " " + kCircle + " --speed 5 -o - -q --profile-out /dev/null");
+  REQUIRE(requirements.exit_code == 0);
+  CHECK_FALSE(has_negative_zero(requirements.out));
 }
 
 TEST_CASE("conventions: an output's extension is read in any case") {

@@ -209,6 +209,12 @@ TEST_CASE(
     INFO(flags);
     CHECK(run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + flags).exit_code == 2);
   }
+  // In the interactive session the speed may come later ('set speed'): the margin is for it.
+  const ToolResult session =
+      run_tool(tool("pathc") + " -i --margin 0.1 " + source_path("paths/race_track.yaml"),
+               "set speed 8\nfit\nquit\n");
+  INFO(session.err);
+  CHECK(session.exit_code == 0);
   // Without --vehicle the fit is for the built-in paper's vehicle, and says so; with a margin
   // of 0.1 the fitted turns are wider than with the default 0.
   const ToolResult built_in = run_tool(tool("pathc") + " --no-output " +

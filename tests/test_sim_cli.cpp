@@ -203,29 +203,16 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   const auto capped = run_tool(tool("pathsim") + " " + circle + " --speed 5 --max-duration 5");
   CHECK(capped.exit_code == 1);
   CHECK(capped.err.find("stopped at the time limit of 5 s") != std::string::npos);
-  // Error poles at 1000 rad/s, far too fast for the plant and a 1 kHz step: the state stops
-  // being a number.
-  const std::string stiff = std::string(QPATH_BINARY_DIR) + "/stiff_vehicle.yaml";
-  std::string vehicle =
-      qpath::read_text_file(std::string(QPATH_SOURCE_DIR) + "/share/vehicles/hummingbird.yaml");
-  for (const std::string key : {"omega_radps: 1.7 ", "real_radps: 1.6 "}) {
-    vehicle.replace(vehicle.find(key), key.size(), key.substr(0, key.find(':') + 2) + "1000 ");
-  }
-  {
-    qpath::OutputFile out(stiff);
-    out.write(vehicle);
-    out.commit();
-  }
-  // (In the paper's loop: today's thrust-rate limit and hedge bounds keep it finite, 6 m off.)
-  const auto nan =
-      run_tool(tool("pathsim") + " " + circle + " --vehicle " + stiff + " --paper-loop");
-  CHECK(nan.exit_code == 1);
-  CHECK(nan.err.find("diverged at t = ") != std::string::npos);
-  CHECK(nan.err.find("nan") == std::string::npos);
-  // A wind the vehicle cannot fly against: the reference arrives, the vehicle does not.
+  // A wind the vehicle cannot fly against blows it away from the path until it is 1000 m off.
+  // (Vehicles too fast for the plant step, whose state stopped being a number, are refused at
+  // the start now: test_simulator.)
   const auto blown = run_tool(tool("pathsim") + " " + circle + " --wind 100,0,0");
+  INFO(blown.err);
   CHECK(blown.exit_code == 1);
   CHECK(blown.err.find("did NOT reach the end") != std::string::npos);
+  CHECK(blown.err.find("diverged at t = ") != std::string::npos);
+  CHECK(blown.err.find("1000.0 m off the path") != std::string::npos);
+  CHECK(blown.err.find("nan") == std::string::npos);
   // The reference arrives and the vehicle, beyond its thrust without hedging, is left behind.
   const auto behind = run_tool(tool("pathsim") + " " + src("paths/race_track.yaml") +
                                " --speed 12 --pch off --wind 0,10,0");

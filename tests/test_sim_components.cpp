@@ -214,31 +214,38 @@ TEST_CASE("PathReferenceModel: the stop never runs the reference backwards (seed
   // Braking from speed and then gliding onto the end (a third-order loop that rings) used to
   // overshoot through zero speed: the reference ran back by up to 10 cm, l_dot down to -0.13 m/s.
   // From random speeds, bandwidths, ends, steps and slowing hedges, l_dot stays >= 0, l never
-  // decreases nor passes the end, and the reference arrives.
+  // decreases nor passes the end, and the reference arrives. (Without hedge bounds, the paper's
+  // loop, hedging may reverse the reference in flight: there only the stop is checked.)
   std::mt19937 random(20261224);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int trial = 0; trial < 300; ++trial) {
     const double w = 0.3 + 2.7 * unit(random), speed = 0.5 + 14.5 * unit(random);
     const double end = 1.0 + 300.0 * unit(random), dt = 0.002 + 0.018 * unit(random);
-    const double hedge = trial % 3 == 0 ? 0.0 : 5.0 * unit(random);  // slowing, m/s^3
+    const double hedge = trial % 5 == 0 ? 0.0 : 5.0 * unit(random);  // slowing, m/s^3
     ReferenceModelConfig config;
     config.omega_v_radps = w;
-    config.hedge_bounds = trial % 2 ? HedgeBounds::within_command : HedgeBounds::forward;
+    config.hedge_bounds = trial % 3 == 0   ? HedgeBounds::none  // (the paper's loop)
+                          : trial % 3 == 1 ? HedgeBounds::within_command
+                                           : HedgeBounds::forward;
     PathReferenceModel model(config, end);
+    const bool bounded = config.hedge_bounds != HedgeBounds::none;
     double l_before = 0.0, lowest_speed = 0.0;
     const long steps = std::lround((3.0 * end / speed + 40.0 / w) / dt);  // (hedges slow it)
     long after = std::lround(5.0 / w / dt);  // steps after the arrival (pathsim's settle time)
     for (long k = 0; k < steps && after > 0; ++k) {
       if (model.state().arrived) --after;
       model.step({speed}, k % 50 < 5 ? hedge : 0.0, dt);
-      lowest_speed = std::min(lowest_speed, model.state().l_dot_mps);
-      CHECK(model.state().l_m >= l_before);
+      if (bounded || model.state().stopping) {
+        lowest_speed = std::min(lowest_speed, model.state().l_dot_mps);
+        CHECK(model.state().l_m >= l_before);
+      }
       l_before = model.state().l_m;
     }
     INFO("trial " << trial << ": w " << w << ", " << speed << " m/s, end " << end << " m, dt " << dt
                   << ", hedge " << hedge);
     CHECK(lowest_speed >= 0.0);
-    CHECK(model.state().arrived);
+    // (An unbounded hedge that goes on pulsing at rest can hold the glide short of the end.)
+    if (bounded || hedge == 0.0) CHECK(model.state().arrived);
     CHECK(model.state().l_m <= end);
   }
 }

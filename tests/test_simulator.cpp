@@ -188,6 +188,9 @@ TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {
   CHECK_THROWS_WITH(sim::Simulator(path, fast_rates, c),
                     Catch::Contains("needs a plant rate of at least 400000 Hz"));
   CHECK_THROWS_AS(sim::Simulator(path, fast_motors, c), InputError);
+  Vehicle draggy;
+  draggy.c_d_1ps = 1e6;  // (drag -c_d v is a pole of the plant too)
+  CHECK_THROWS_AS(sim::Simulator(path, draggy, c), InputError);
   c.plant_rate_hz = 10000.0;  // resolved at 10 kHz: 1e4 rad/s x 1e-4 s = 1
   CHECK_NOTHROW(sim::Simulator(path, fast_motors, c));
   // Up to the bound the paper's vehicle is fine at 100 Hz (its motor pole: 66.7 rad/s).

@@ -40,6 +40,7 @@ struct Options {
   std::string plot_dir;
   qpath::apps::FormatOptions format;
   double margin = qpath::FitOptions{}.margin;
+  bool margin_given = false;  // --margin on the command line
   std::string fitted;
   std::string solved;
   bool verbose = false;
@@ -103,14 +104,13 @@ void setup(CLI::App& app, Options& o) {
   qpath::apps::add_vehicle_option(app, o.vehicle,
                                   "with --speed, fit the path for it (in --interactive and "
                                   "--watch: check the path against it)");
-  auto* speed =
-      app.add_option(
-             "--speed", o.speed_mps,
-             "Fit every turn's curvature limit (and omega_n where the script leaves it free) "
-             "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
-             "--interactive and --watch: check at this speed [m/s]")
-          ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
-  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks")->needs(speed);
+  app.add_option("--speed", o.speed_mps,
+                 "Fit every turn's curvature limit (and omega_n where the script leaves it free) "
+                 "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
+                 "--interactive and --watch: check at this speed [m/s]")
+      ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
+  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks")
+      ->each([&o](const std::string&) { o.margin_given = true; });
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--solved", o.solved,
@@ -144,11 +144,11 @@ qpath::Script design(const Options& o, const qpath::Script& script,
   if (fit_mode) {
     fit.emplace();
     fit->vehicle = *check.vehicle;
-    fit->vehicle.name = qpath::apps::vehicle_label(o.vehicle, *check.vehicle);  // (the report's)
     fit->options.speed_mps = *o.speed_mps;
     fit->options.margin = o.margin;
   }
-  const qpath::DesignResult result = qpath::design_path(script, solve, fit);
+  qpath::DesignResult result = qpath::design_path(script, solve, fit);
+  if (result.fit) result.fit->vehicle = qpath::apps::vehicle_label(o.vehicle, *check.vehicle);
   if (!o.quiet) qpath::apps::message("{}", qpath::format_design_report(result));
   if (o.verbose) {
     if (result.fit) qpath::apps::message("{}", result.fit->solver.brief_report);
@@ -256,6 +256,11 @@ int interactive(const Options& o, const qpath::SessionCheck& check) {
 int run(const Options& o) {
   if (!o.vehicle.empty() && !o.speed_mps && !o.interactive) {
     throw qpath::InputError("--vehicle needs --speed: the speed to fit (or check) the path at");
+  }
+  if (o.margin_given && !o.speed_mps && !o.interactive) {
+    throw qpath::InputError(
+        "--margin needs --speed (or --interactive, where 'set speed' gives it): the speed to fit "
+        "or check the path at");
   }
   if (!o.fitted.empty() && !o.speed_mps) {
     throw qpath::InputError("--fitted needs --speed (fit mode)");

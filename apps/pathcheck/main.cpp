@@ -110,7 +110,7 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   app.add_option("--end-speed", o.end_speed_mps,
                  "Speed at the end for --profile-out (e.g. 0 to end in hover), met exactly "
-                 "[m/s]; default free")
+                 "(beyond the limits there: an error) [m/s]; default free")
       ->check(qpath::apps::within(0.0, 1e3, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
@@ -231,10 +231,10 @@ int run(const Options& o) {
   qpath::Path path = stream ? qpath::Path{} : qpath::path_of(std::move(input), generate);
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
+  std::string coverage_note;  // (in the report, below)
   if (!o.profile_in.empty()) {
     profile_in = qpath::load_speed_profile(o.profile_in);
-    const std::string note = qpath::profile_coverage_note(*profile_in, path);
-    if (!note.empty() && !o.quiet) qpath::apps::message("pathcheck: note: {}\n", note);
+    coverage_note = qpath::profile_coverage_note(*profile_in, path);
   }
   std::optional<qpath::CheckReport> streamed;
   if (stream) {
@@ -258,6 +258,7 @@ int run(const Options& o) {
   say(fmt::format("pathcheck: {} ({:.2f} m, {} command{}), vehicle {}\n", path.name,
                   path.length_m(), path.commands.size(), path.commands.size() == 1 ? "" : "s",
                   qpath::apps::vehicle_label(o.vehicle, vehicle)));
+  if (!coverage_note.empty()) say(fmt::format("  note: {}\n", coverage_note));
   int code = qpath::apps::kOk;
 
   if (o.vmax) {

@@ -383,6 +383,10 @@ int run(const Options& o) {
                               "standard output");
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::sim::SimConfig config = make_config(o);
+  if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed); p && !o.quiet) {
+    const std::string note = qpath::profile_coverage_note(*p, path);
+    if (!note.empty()) qpath::apps::message("pathsim: note: {}\n", note);
+  }
   if (!o.sweep.axes.empty()) {
     qpath::apps::SweepRequest request = o.sweep;
     request.output = o.output;
@@ -412,10 +416,6 @@ int run(const Options& o) {
         qpath::apps::vehicle_label(o.vehicle, vehicle), describe_speed(o, config));
   }
   const auto* profile = std::get_if<qpath::SpeedProfile>(&config.speed);
-  if (const std::string note = profile ? qpath::profile_coverage_note(*profile, path) : "";
-      !o.quiet && !note.empty()) {
-    qpath::apps::message("pathsim: note: {}\n", note);
-  }
   if (!o.quiet && profile && !profile->planned() && !o.preview) {
     qpath::apps::message(
         "pathsim: note: the profile plans no acceleration and jerk, so eq 18 follows it about "

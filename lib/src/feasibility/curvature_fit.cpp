@@ -398,8 +398,9 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       !(0.0 < o.omega_n_min_1pm && o.omega_n_min_1pm <= o.omega_n_max_1pm)) {
     throw InputError("fit: expected 0 < kmax_min < kmax_max and 0 < omega_n_min <= omega_n_max");
   }
-  // Fit to a hair above the required margin: the local windows reproduce the whole path only
-  // to rounding, and the whole path is what is checked.
+  // Fit to a hair above the required margin: a window is the whole path only up to its cut
+  // (the straights after the command end at its exit transient), and the whole path, closed
+  // again where it was closed, is what is checked.
   FitOptions inner = o;
   inner.margin = o.margin + kTargetSlack;
   FitReport report;

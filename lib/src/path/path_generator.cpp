@@ -330,6 +330,12 @@ double path_step_m(const Script& script, const GenerateOptions& options) {
   return step_m;
 }
 
+// The samples of a path of length l_m on the grid l = i * step: the grid points before the end
+// (one within 1e-9 step of it is the end) and the end itself.
+double samples_up_to(double l_m, double step_m) {
+  return std::ceil(l_m / step_m - 1e-9) + 1.0;
+}
+
 // Generates script's commands from `first` on into path (which holds those before), from the
 // integrator's state at the start of command `first`.
 void continue_path(const Script& script, const GenerateOptions& options, std::size_t first,
@@ -355,8 +361,7 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     }
     // (The count is the path's up to this command's end, where it first exceeds the limit.)
     const auto refuse_beyond = [&](double l_end, const char* how_many) {
-      // The grid points before the end (one within 1e-9 step of it is the end) and the end.
-      const double samples_needed = std::ceil(l_end / step_m - 1e-9) + 1.0;
+      const double samples_needed = samples_up_to(l_end, step_m);
       if (samples_needed > static_cast<double>(options.max_samples)) {
         throw InputError(command.where,
                          fmt::format("by the end of this command the path would need {}{:.4g} "
@@ -397,7 +402,7 @@ void reset_path(Path& path, const Script& script, double step_m, const GenerateO
   name_path(path, script, step_m);
   path.samples.clear();
   path.commands.clear();
-  const double known_samples = known_length_m(script) / step_m + 2.0;
+  const double known_samples = samples_up_to(known_length_m(script), step_m);
   if (known_samples <= static_cast<double>(options.max_samples) &&
       static_cast<double>(path.samples.capacity()) < known_samples) {
     path.samples.reserve(static_cast<std::size_t>(known_samples));
@@ -414,6 +419,21 @@ void generate_from_start(const Script& script, const GenerateOptions& options, P
   start.q_NF = start_frame(script.start);
   Integrator integrator(start, 0, path.step_m, options.substeps, out);
   continue_path(script, options, 0, integrator, path);
+}
+
+// Runs generate(path, out) with the samples handed to sink in chunks of chunk_samples, never
+// held (path holds the commands, and one chunk of samples at a time); returns the commands.
+std::vector<CommandSpan> streamed(const Script& script, const GenerateOptions& options,
+                                  const SampleChunkSink& sink, std::size_t chunk_samples,
+                                  const std::function<void(Path&, SampleOutput&)>& generate) {
+  const std::size_t chunk = std::max<std::size_t>(chunk_samples, 1);
+  Path path;
+  path.step_m = path_step_m(script, options);
+  path.samples.reserve(chunk);
+  SampleOutput out(path.samples, &sink, chunk);
+  generate(path, out);
+  out.flush();
+  return path.commands;
 }
 
 }  // namespace
@@ -434,14 +454,9 @@ std::vector<CommandSpan> generate_path_streamed(const Script& script,
                                                 const GenerateOptions& options,
                                                 const SampleChunkSink& sink,
                                                 std::size_t chunk_samples) {
-  const std::size_t chunk = std::max<std::size_t>(chunk_samples, 1);
-  Path path;  // the commands, and one chunk of samples at a time
-  path.step_m = path_step_m(script, options);
-  path.samples.reserve(chunk);
-  SampleOutput out(path.samples, &sink, chunk);
-  generate_from_start(script, options, path, out);
-  out.flush();
-  return path.commands;
+  return streamed(script, options, sink, chunk_samples, [&](Path& path, SampleOutput& out) {
+    generate_from_start(script, options, path, out);
+  });
 }
 
 namespace {
@@ -504,22 +519,17 @@ std::vector<CommandSpan> generate_path_streamed_from(const Script& script,
                                                      std::size_t chunk_samples) {
   GenerateOptions unrecorded = options;
   unrecorded.checkpoints = nullptr;
-  const std::size_t chunk = std::max<std::size_t>(chunk_samples, 1);
-  Path path;  // the commands, and one chunk of samples at a time
-  path.step_m = path_step_m(script, options);
-  path.samples.reserve(chunk);
-  SampleOutput out(path.samples, &sink, chunk);
-  if (!resumes(script, base, base_checkpoints, from)) {
-    generate_from_start(script, unrecorded, path, out);
-  } else {
+  return streamed(script, unrecorded, sink, chunk_samples, [&](Path& path, SampleOutput& out) {
+    if (!resumes(script, base, base_checkpoints, from)) {
+      generate_from_start(script, unrecorded, path, out);
+      return;
+    }
     const PathCheckpoints::At& at = base_checkpoints.at_command[from];
     path.commands.assign(base.commands.begin(),
                          base.commands.begin() + static_cast<std::ptrdiff_t>(from));
     Integrator integrator(at.state, at.grid_index, path.step_m, options.substeps, out);
     continue_path(script, unrecorded, from, integrator, path);
-  }
-  out.flush();
-  return path.commands;
+  });
 }
 
 PathSample generate_path_end_from(const Script& script, const GenerateOptions& options,

@@ -72,6 +72,7 @@ void PathReferenceModel::step(const SpeedCommand& command, double p_h_input_mps3
   // (a third-order loop that rings), may overshoot through zero speed; it holds at rest instead,
   // where the glide's command (toward the end) starts it again.
   if (state_.stopping && state_.l_dot_mps <= 0.0) {
+    state_.l_m = std::max(state_.l_m, x[0]);  // (a step that ended going back moved l back)
     state_.l_dot_mps = 0.0;
     state_.l_ddot_mps2 = std::max(state_.l_ddot_mps2, 0.0);
   }

@@ -121,15 +121,17 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
           "vehicle rate-loop frequency and damping must be > 0");
   require(v.poles.omega_radps > 0.0 && v.poles.zeta > 0.0 && v.poles.real_radps > 0.0,
           "vehicle error poles must be > 0");
-  // RK4 is stable up to |lambda| dt = 2.78 on the negative real axis: the rate loop's and the
-  // motor lag's fastest poles must be resolved by the plant step, or the flight blows up.
+  // RK4 is stable up to |lambda| dt = 2.78 on the negative real axis: the rate loop's, the
+  // motor lag's and the drag's fastest poles must be resolved by the plant step, or the flight
+  // blows up.
   const double zeta = v.rate_loop_zeta;
   const double rate_pole_radps =
       v.rate_loop_omega_radps * (zeta > 1.0 ? zeta + std::sqrt(zeta * zeta - 1.0) : 1.0);
-  const double fastest_radps = std::max(rate_pole_radps, 1.0 / v.motor_time_constant_s);
+  const double fastest_radps =
+      std::max({rate_pole_radps, 1.0 / v.motor_time_constant_s, v.c_d_1ps});
   require(fastest_radps / c.plant_rate_hz <= kMaxPoleStep,
-          fmt::format("the vehicle's rate loop or motor lag is too fast for the plant rate: its "
-                      "fastest pole {:.6g} rad/s needs a plant rate of at least {:.6g} Hz "
+          fmt::format("the vehicle's rate loop, motor lag or drag is too fast for the plant rate: "
+                      "its fastest pole {:.6g} rad/s needs a plant rate of at least {:.6g} Hz "
                       "(pathsim --plant-rate; now {:.6g} Hz)",
                       fastest_radps, fastest_radps / kMaxPoleStep, c.plant_rate_hz));
   require(std::isfinite(c.hedging.gain) && c.hedging.gain > 0.0 && c.hedging.gain <= 1000.0,
@@ -463,7 +465,7 @@ SimSummary Simulator::summary() const {
                         summary.final_distance_m <= config_.arrival_tolerance_m;
   summary.time_of_flight_s = m.t_arrived ? *m.t_arrived : summary.duration_s;
   summary.distance_m = m.reference.state().l_m;
-  if (!summary.reached_end && summary.stopped.empty()) {
+  if (!summary.reached_end && summary.stopped.empty() && (m.t_arrived || config_.duration_s)) {
     summary.short_of_end =
         m.t_arrived ? fmt::format(
                           "the reference arrived at t = {:.2f} s, but the vehicle ended {:.3f} m "
@@ -537,8 +539,9 @@ std::string format_sim_comparison(const SimSummary& on, const SimSummary& off,
   out += fmt::format("  {:<20} {:>10} {:>10}\n", "reached the end", on.reached_end ? "yes" : "no",
                      off.reached_end ? "yes" : "no");
   for (const SimSummary* s : {&on, &off}) {
-    if (!s->stopped.empty())
-      out += fmt::format("  PCH {}: {}\n", s->pch ? "on" : "off", s->stopped);
+    for (const std::string* why : {&s->stopped, &s->short_of_end}) {
+      if (!why->empty()) out += fmt::format("  PCH {}: {}\n", s->pch ? "on" : "off", *why);
+    }
   }
   return out;
 }

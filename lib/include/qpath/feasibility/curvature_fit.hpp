@@ -9,9 +9,10 @@
 // filter never needs more jerk); then omega_n as large as possible at that kmax. Each value is
 // the root of "smallest margin over the command's samples (and those of the straights after it,
 // which carry its exit transient) = required margin", bracketed and then solved by Ceres (one
-// bounded parameter, residual by central differences over a regenerated local path). Commands
-// are fitted one after another, with the previous two regenerated as history, and the whole pass
-// is repeated while the fitted path still falls short (the transients couple neighbours).
+// bounded parameter, residual by a secant over the path regenerated from the command's
+// checkpoint, the whole path's samples there). Commands are fitted one after another, and the
+// whole pass is repeated while the fitted path still falls short (the transients couple
+// neighbours).
 // Where no kmax in range keeps the margin (feasibility need not be monotone in kmax: the
 // descending side of a slow loop needs more curvature, not less), the script's values stay and
 // the report says so. A closed path that closed before the fit is closed again afterwards by the

@@ -30,9 +30,10 @@ struct SpeedProfileOptions {
   double accel_max_mps2 = 2.0;  //!< tangential acceleration limit |l_ddot|, > 0 [m/s^2]
   double margin = 0.0;          //!< required relative margin on every limit, [0, 1) [-]
   double speed_max_mps = 40.0;  //!< cap on the speed [m/s]
-  //! Speed at l = 0 (e.g. 0 to start from hover); unset: free (periodic for closed paths).
+  //! Speed at l = 0 (e.g. 0 to start from hover), met exactly or an InputError; unset: free
+  //! (periodic for closed paths).
   std::optional<double> start_speed_mps;
-  //! Speed at the end; unset: free (periodic for closed paths).
+  //! Speed at the end, met exactly or an InputError; unset: free (periodic for closed paths).
   std::optional<double> end_speed_mps;
   double scan_step_mps = 0.25;  //!< step of the pointwise search before bisection [m/s]
   //! Jerk limit |l_dddot| [m/s^3]; unset: none (the acceleration switches at once).
@@ -70,7 +71,9 @@ struct SpeedProfileResult {
   double min_speed_mps = 0.0;           //!< [m/s]
 };
 
-//! Maximum speed vs arclength under the vehicle limits and an acceleration limit.
+//! Maximum speed vs arclength under the vehicle limits and an acceleration limit. Throws
+//! InputError when a given start or end speed cannot be met (beyond the limits there, or kept
+//! lower by braking for the path nearby).
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
                                  const SpeedProfileOptions& options = {});
 

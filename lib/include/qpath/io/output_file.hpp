@@ -7,7 +7,8 @@
 //   followed: the file it points at is replaced and the link kept. A replaced file keeps its mode
 //   (and its owner where the process may set it); a new file gets 0666 less the umask.
 // The temporary file is removed when the OutputFile is destroyed uncommitted, and when SIGINT,
-// SIGTERM, SIGHUP, SIGQUIT or SIGPIPE ends the process (the previous handler then runs as before). A program that
+// SIGTERM, SIGHUP, SIGQUIT or SIGPIPE ends the process (the previous handler then runs as
+// before). A program that
 // can stop cleanly (pathsim's sweeps) asks for the first SIGINT or SIGTERM to set a flag instead
 // (defer_interrupts).
 //

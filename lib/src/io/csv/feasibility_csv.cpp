@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/rounding.hpp"
 
 namespace qpath {
 
@@ -29,9 +30,13 @@ RequirementsCsvWriter::RequirementsCsvWriter(OutputFile& out) : out_(out) {
 }
 
 void RequirementsCsvWriter::write(const Requirement& r) {
-  fmt::format_to(std::back_inserter(buffer_), "{},{},{},{},{},{},{}", r.l_m, r.command, r.speed_mps,
-                 r.accel_mps2, r.delta_T, r.tilt_rate_radps, r.thrust_rate_1ps);
-  for (const double m : r.margins) fmt::format_to(std::back_inserter(buffer_), ",{}", m);
+  fmt::format_to(std::back_inserter(buffer_), "{},{},{},{},{},{},{}", unsigned_zero(r.l_m),
+                 r.command, unsigned_zero(r.speed_mps), unsigned_zero(r.accel_mps2),
+                 unsigned_zero(r.delta_T), unsigned_zero(r.tilt_rate_radps),
+                 unsigned_zero(r.thrust_rate_1ps));
+  for (const double m : r.margins) {
+    fmt::format_to(std::back_inserter(buffer_), ",{}", unsigned_zero(m));
+  }
   fmt::format_to(std::back_inserter(buffer_), ",{}\n", limit_name(r.worst_limit()));
   if (buffer_.size() > kOutputChunkBytes) {
     out_.write({buffer_.data(), buffer_.size()});
@@ -54,10 +59,11 @@ void write_speed_profile_csv(const SpeedProfile& profile, OutputFile& out) {
   fmt::format_to(std::back_inserter(buffer), "{}{}\n", speed_profile_csv_header(),
                  planned ? ",accel_mps2,jerk_mps3" : "");
   for (std::size_t i = 0; i < profile.l_m.size(); ++i) {
-    fmt::format_to(std::back_inserter(buffer), "{},{}", profile.l_m[i], profile.speed_mps[i]);
+    fmt::format_to(std::back_inserter(buffer), "{},{}", unsigned_zero(profile.l_m[i]),
+                   unsigned_zero(profile.speed_mps[i]));
     if (planned) {
-      fmt::format_to(std::back_inserter(buffer), ",{},{}", profile.accel_mps2[i],
-                     profile.jerk_mps3[i]);
+      fmt::format_to(std::back_inserter(buffer), ",{},{}", unsigned_zero(profile.accel_mps2[i]),
+                     unsigned_zero(profile.jerk_mps3[i]));
     }
     buffer.push_back('\n');
   }

@@ -8,6 +8,7 @@
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
+
 #include "qpath/rounding.hpp"
 
 namespace qpath {

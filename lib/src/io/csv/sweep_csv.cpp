@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "qpath/rounding.hpp"
 #include "qpath/source_location.hpp"
 
 namespace qpath {
@@ -68,7 +69,7 @@ bool split_fields(const std::string& line, std::vector<std::string>& fields) {
 // The constant speed of a config, or nothing for a schedule.
 std::string speed_text(const sim::SimConfig& config) {
   if (const auto* c = std::get_if<sim::ConstantSpeed>(&config.speed)) {
-    return fmt::format("{}", c->speed_mps);
+    return fmt::format("{}", unsigned_zero(c->speed_mps));
   }
   return "";
 }
@@ -96,12 +97,12 @@ std::string sweep_csv_row(const sim::Sweep& sweep, const sim::SweepFlight& fligh
     row += ',';
     row += field(axis.texts[values[i]]);
   }
-  row += fmt::format(",{},{},{}", vmax_mps, s.reached_end ? 1 : 0, field(s.stopped));
+  row += fmt::format(",{},{},{}", unsigned_zero(vmax_mps), s.reached_end ? 1 : 0, field(s.stopped));
   for (const double v :
        {s.max_cross_track_m, s.rms_cross_track_m, s.max_along_track_m, s.time_of_flight_s,
         s.duration_s, s.distance_m, s.mean_speed_mps, s.max_speed_mps, s.max_reference_speed_mps,
         s.saturated_share, s.rate_limited_share, s.max_tilt_deg, s.final_distance_m}) {
-    row += fmt::format(",{}", v);
+    row += fmt::format(",{}", unsigned_zero(v));
   }
   return row + fmt::format(",{}\n", s.plant_steps);
 }
@@ -218,8 +219,9 @@ void write_envelope_csv(const std::vector<sim::EnvelopePoint>& points, OutputFil
       "max_cross_track_m,vmax_mps\n");
   for (const sim::EnvelopePoint& p : points) {
     out.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", field(p.vehicle), p.pch ? "on" : "off",
-                          p.speed_mps, p.flights, p.reached, p.median_cross_track_m,
-                          p.p95_cross_track_m, p.max_cross_track_m, p.vmax_mps));
+                          unsigned_zero(p.speed_mps), p.flights, p.reached,
+                          unsigned_zero(p.median_cross_track_m), unsigned_zero(p.p95_cross_track_m),
+                          unsigned_zero(p.max_cross_track_m), unsigned_zero(p.vmax_mps)));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include <fmt/format.h>
+
 #include "qpath/rounding.hpp"
 
 namespace qpath {

@@ -4,6 +4,7 @@
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
+
 #include "qpath/rounding.hpp"
 
 namespace qpath {

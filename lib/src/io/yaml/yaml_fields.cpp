@@ -19,7 +19,9 @@ std::string expectation(const std::string& yaml_message) {
   static const std::pair<const char*, const char*> kExpected[] = {
       {"end of map flow not found", "; expected a '}' closing the { } map before here"},
       {"end of sequence flow not found", "; expected a ']' closing the [ ] list before here"},
-      {"illegal map value", "; expected 'key: value' with a space after the ':'"},
+      {"illegal map value",
+       "; expected one 'key: value' here (a map inside a map goes in { } or on its own "
+       "indented lines)"},
       {"end of map not found", "; expected the map's next 'key: value' at its indentation"},
       {"end of sequence not found", "; expected the list's next '- item' at its indentation"},
   };

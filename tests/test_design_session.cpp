@@ -57,6 +57,25 @@ TEST_CASE("DesignSession: a bad line is rejected and leaves the path untouched")
         "axis with a part perpendicular to the direction\n");
 }
 
+TEST_CASE("DesignSession: a change past the sample limit is rejected, as pathc's would be") {
+  SessionCheck limits;
+  limits.max_samples = 5001;  // 50 m at 1 cm
+  DesignSession session(Script{}, limits);
+  REQUIRE(session.handle("straight 50").ok);
+  CHECK(session.path().samples.size() == 5001);
+  for (const char* bad : {"straight 0.02", "set step 0.005", "turn 90 radius 10"}) {
+    INFO(bad);
+    const SessionReply reply = session.handle(bad);
+    CHECK_FALSE(reply.ok);
+    CHECK(reply.text.find("more than the limit of 5001") != std::string::npos);
+    CHECK(session.script().commands.size() == 1);
+    CHECK(session.path().samples.size() == 5001);
+  }
+  // The solve and the fit build their paths under the same limit.
+  CHECK(session.handle("free 0 length 10 60").ok);
+  CHECK(session.handle("end 60 0 0").text.find("more than the limit of 5001") != std::string::npos);
+}
+
 TEST_CASE("DesignSession: undo, set and list") {
   DesignSession session(Script{});
   CHECK_FALSE(session.handle("undo").ok);

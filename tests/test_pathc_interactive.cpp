@@ -102,6 +102,14 @@ TEST_CASE(
   fs::remove_all(dir);
 }
 
+TEST_CASE("pathc -i: --max-samples bounds the session's paths") {
+  const ToolResult r =
+      run_tool(tool("pathc") + " -i -q --max-samples 5001", "straight 50\nstraight 10\nlist\n");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("more than the limit of 5001") != std::string::npos);
+  CHECK(r.out.find("length 50.000 m") != std::string::npos);
+}
+
 TEST_CASE("pathc -i: in a pseudo-terminal it prompts and edits lines") {
   // `script` runs pathc on a pty; the input still comes from the pipe behind it.
   const ToolResult r =

@@ -130,6 +130,7 @@ qpath::SessionCheck session_check(const Options& o) {
   check.vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   check.speed_mps = o.speed_mps;
   check.margin = o.margin;
+  check.max_samples = o.max_samples;
   return check;
 }
 

@@ -325,6 +325,7 @@ FitOptions DesignSession::fit_options(const std::string& verb) const {
   FitOptions options;
   options.speed_mps = *check_.speed_mps;
   options.margin = check_.margin;
+  options.max_samples = check_.max_samples;
   return options;
 }
 
@@ -456,7 +457,7 @@ SessionReply DesignSession::solve(const std::vector<std::string>& words) {
         "nothing to solve: expected free values ('free N KEY MIN MAX') and something to meet "
         "('gate', 'end' or 'close on')\n");
   }
-  DesignResult result = design_path(script_, SolveOptions{}, fit);
+  DesignResult result = design_path(script_, solve_options(), fit);
   Compiled compiled = compile(result.script);
   const std::string report = design_report(result);
   commit(std::move(result.script), std::move(compiled));
@@ -487,7 +488,7 @@ SessionReply DesignSession::adopt(Script candidate, const std::string& what) {
   if (!candidate.commands.empty() && to_solve(candidate)) {
     // The change is adopted whether or not it can be solved (never lose what was typed).
     try {
-      DesignResult result = design_path(candidate, SolveOptions{});
+      DesignResult result = design_path(candidate, solve_options());
       report = design_report(result);
       compiled = compile(result.script);
       candidate = std::move(result.script);
@@ -500,10 +501,22 @@ SessionReply DesignSession::adopt(Script candidate, const std::string& what) {
   return answer(fmt::format("+ {}\n{}", what, report) + status());
 }
 
-DesignSession::Compiled DesignSession::compile(const Script& script) {
+GenerateOptions DesignSession::generate_options() const {
+  GenerateOptions options;
+  options.max_samples = check_.max_samples;
+  return options;
+}
+
+SolveOptions DesignSession::solve_options() const {
+  SolveOptions options;
+  options.generate = generate_options();
+  return options;
+}
+
+DesignSession::Compiled DesignSession::compile(const Script& script) const {
   if (script.commands.empty()) return {};
   PathCheckpoints checkpoints;
-  GenerateOptions options;
+  GenerateOptions options = generate_options();
   options.checkpoints = &checkpoints;
   Path path = generate_path(script, options);
   return {std::move(path), std::move(checkpoints.at_end)};

@@ -9,6 +9,8 @@
 
 #include "qpath/feasibility/curvature_fit.hpp"
 #include "qpath/path/path.hpp"
+#include "qpath/path/path_generator.hpp"
+#include "qpath/path/path_solver.hpp"
 #include "qpath/path/script.hpp"
 #include "qpath/vehicle.hpp"
 
@@ -25,11 +27,14 @@ struct SessionReply {
   std::string argument;  //!< file for kSave, folder for kPlot ("" = default)
 };
 
-//! Checks the session runs after every change, when both are set.
+//! What the session checks after every change (when vehicle and speed are both set), and the
+//! largest path it builds.
 struct SessionCheck {
   std::optional<Vehicle> vehicle;
   std::optional<double> speed_mps;  //!< [m/s]
   double margin = 0.0;              //!< relative margin the checks and 'fit' ask of every limit
+  //! A change whose path would have more samples is rejected (pathc's --max-samples).
+  std::size_t max_samples = GenerateOptions{}.max_samples;
 };
 
 class DesignSession {
@@ -70,7 +75,10 @@ class DesignSession {
     Path path;
     std::optional<GeneratorState> end;
   };
-  static Compiled compile(const Script& script);
+  Compiled compile(const Script& script) const;
+  // The generator's and the solver's options: the script's step, the session's sample limit.
+  GenerateOptions generate_options() const;
+  SolveOptions solve_options() const;
   // Makes candidate and its path the script; the old one goes on the undo stack.
   void commit(Script candidate, Compiled compiled);
   // The fit's options for the session's speed and margin; throws InputError (naming verb) when

@@ -204,8 +204,11 @@ TEST_CASE(
   CHECK(no_speed.exit_code == 2);
   CHECK_THAT(no_speed.err, Catch::Contains("--vehicle needs --speed"));
   // Flags that would be ignored are refused: a margin without a fit or check, no output with
-  // an output, and interactive with watch.
-  for (const char* flags : {" --margin 0.1", " --no-output -o x.csv", " -i -w"}) {
+  // an output, interactive with watch or with one compile's outputs and reports, and a fitted
+  // script from --watch, which checks but does not fit.
+  for (const char* flags :
+       {" --margin 0.1", " --no-output -o x.csv", " -i -w", " -i --speed 8 --fitted x.yaml",
+        " -i --solved x.yaml", " -i -v", " -w --speed 8 --fitted x.yaml"}) {
     INFO(flags);
     CHECK(run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + flags).exit_code == 2);
   }

@@ -266,6 +266,16 @@ int run(const Options& o) {
   if (!o.fitted.empty() && !o.speed_mps) {
     throw qpath::InputError("--fitted needs --speed (fit mode)");
   }
+  if (o.interactive && (!o.fitted.empty() || !o.solved.empty() || o.verbose)) {
+    throw qpath::InputError(
+        "--fitted, --solved and --verbose are for one compile; in --interactive, 'fit' and "
+        "'solve' print their reports and 'save FILE' writes the script");
+  }
+  if (o.watch && !o.fitted.empty()) {
+    throw qpath::InputError(
+        "--watch checks the path at --speed but does not fit it, so there is no fitted script "
+        "for --fitted (fit with: pathc SCRIPT --speed V --fitted FILE)");
+  }
   const qpath::SessionCheck check = session_check(o);
   if (o.interactive) return interactive(o, check);
   if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");

@@ -130,7 +130,18 @@ TEST_CASE("pathsim: bad input exits 2 with a message", "[sim]") {
         Case{track + " --turbulence dryden:stormy", "unknown severity"},
         Case{track + " --preview-jerk-max 8", "requires --preview"},
         Case{track + " --preview --preview-margin 1", "--preview-margin"},
-        Case{" /nonexistent/path.yaml", "nonexistent"}}) {
+        Case{" /nonexistent/path.yaml", "nonexistent"},
+        // Flags the flight would ignore.
+        Case{track + " --seed 3", "--seed seeds the turbulence"},
+        Case{track + " --compare --pch off", "--pch is set by --compare"},
+        Case{track + " --pch off --hedge-gain 2", "--hedge-gain shapes pseudo control hedging"},
+        Case{track + " --pch off --two-sided-hedging", "--two-sided-hedging shapes"},
+        Case{track + " -j 2", "--jobs is only meaningful with --sweep"},
+        Case{track + " --log-rate 10", "--log-rate sets a log's rows per second; expected -o"},
+        Case{track + " --format mcap", "--format chooses the output's format"},
+        Case{track + " --encoding json -o x.csv", "--encoding is for MCAP output"},
+        Case{track + " --compare --chunk-size 100 -o x.csv --output-off y.csv", "--chunk-size is"},
+        Case{" --envelope-of t.csv --envelope e.csv --speed 3", "--speed is not used by"}}) {
     const auto r = run_tool(tool("pathsim") + c.args + " -q");
     INFO(c.args << "\n" << r.err);
     CHECK(r.exit_code == 2);

@@ -225,6 +225,24 @@ TEST_CASE("pathsim --sweep --log-dir: each flight's log is the single flight's")
   CHECK(read_text_file(s / "logs/flight_0001.csv").substr(0, 4) == "t_s,");  // still the log
 }
 
+TEST_CASE("pathsim --sweep: a turbulence axis flies --seed's seed") {
+  const Scratch s("turbulence_seed");
+  const std::string sweep =
+      tool("pathsim") + " " + short_path(s) + " --speed 8 -q --sweep turbulence=1,2";
+  const auto table = [&](const std::string& flags) {
+    const auto r = run_tool(sweep + flags);
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    return r.out;
+  };
+  const std::string seed_1 = table(""), seed_7 = table(" --seed 7");
+  CHECK(seed_7 != seed_1);
+  CHECK(table(" --seed 1") == seed_1);  // 1 is the default seed
+  CHECK(lines_of(seed_7).size() == 3);
+  // The same flights as with the default scale length given: the axis replaces only sigma.
+  CHECK(table(" --turbulence 5:50 --seed 7") == seed_7);
+}
+
 TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   const Scratch s("errors");
   const std::string path = short_path(s);
@@ -248,6 +266,12 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   expect(run_tool(pathsim + " --wind 1,0,0 --sweep wind=0,1,0"), "replaces --wind");
   expect(run_tool(pathsim + " --pch off --sweep pch=on"), "replaces --pch");
   expect(run_tool(pathsim + " --turbulence 1 --seed 99 --sweep seed=3"), "replaces --seed");
+  expect(run_tool(pathsim + " --sweep speed=5 --log-rate 10"), "expected --log-dir DIR");
+  expect(run_tool(pathsim + " --sweep speed=5 --format mcap"), "expected --log-dir DIR");
+  expect(run_tool(pathsim + " --sweep speed=5 --log-dir " + (s / "logs") + " --encoding json"),
+         "--encoding is for MCAP output");
+  expect(run_tool(tool("pathsim") + " --envelope-of t.csv --envelope e.csv -j 2"),
+         "--jobs is not used by --envelope-of");
   expect(run_tool(tool("pathsim") + " --envelope-of " + (s / "none.csv") + " --envelope x.csv"),
          "cannot read");
   expect(run_tool(tool("pathsim") + " --envelope-of " + path), "--envelope FILE.csv or --plot");

@@ -12,6 +12,7 @@
 #include "../common/output_format.hpp"
 #include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
+#include "../common/unused_flags.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/io/mcap/sim_log_mcap.hpp"
 #include "qpath/io/output_file.hpp"
@@ -347,10 +348,7 @@ void check_sweep_flags(const Options& o) {
     throw qpath::InputError("--compare flies two flights; in a sweep, use --sweep pch=on,off");
   }
   // An axis replaces its flag: both at once would leave one silently unused.
-  const auto swept = [&w](const std::string& name) {
-    return std::any_of(w.axes.begin(), w.axes.end(),
-                       [&name](const std::string& a) { return a.rfind(name + "=", 0) == 0; });
-  };
+  const auto swept = [&w](const char* name) { return qpath::apps::sweeps(w, name); };
   for (const auto& [axis, flag, given] :
        {std::tuple{"speed", "--speed, --profile-in or --speed-steps",
                    o.speed_mps || !o.profile_in.empty() || o.speed_steps},
@@ -363,6 +361,39 @@ void check_sweep_flags(const Options& o) {
           fmt::format("--sweep {}=... replaces {}; expected one of them", axis, flag));
     }
   }
+}
+
+// Refuses the flags this run would ignore (check_sweep_flags refuses the sweep's own).
+void refuse_unused_flags(const CLI::App& app, const Options& o) {
+  using qpath::apps::refuse_unless;
+  const qpath::apps::SweepRequest& w = o.sweep;
+  const bool sweep = !w.axes.empty();
+  if (!sweep && !w.envelope_of.empty()) {
+    qpath::apps::refuse_all_but(
+        app, {"--envelope-of", "--envelope", "--plot", "--quiet"},
+        "is not used by --envelope-of, which reads a sweep table instead of flying; only "
+        "--envelope, --plot and -q go with it");
+    return;
+  }
+  refuse_unless(app, sweep, {"--jobs"}, "is only meaningful with --sweep");
+  refuse_unless(app, !o.compare, {"--pch"},
+                "is set by --compare, which flies with PCH on and then off");
+  refuse_unless(app, o.pch != "off", {"--hedge", "--hedge-gain", "--two-sided-hedging"},
+                "shapes pseudo control hedging, which --pch off turns off");
+  refuse_unless(app, o.turbulence || qpath::apps::sweeps(w, "turbulence"), {"--seed"},
+                "seeds the turbulence; expected --turbulence or --sweep turbulence=...");
+  const bool logs = sweep ? !w.log_dir.empty() : !o.output.empty() || !o.output_off.empty();
+  const char* log_flags = sweep ? "--log-dir DIR" : "-o FILE (or --output-off with --compare)";
+  refuse_unless(app, logs, {"--log-rate"},
+                fmt::format("sets a log's rows per second; expected {}", log_flags));
+  using qpath::apps::Format;
+  using qpath::apps::resolve_format;
+  const auto mcap = [&o](const std::string& out) {
+    return !out.empty() && resolve_format(o.format, out) == Format::kMcap;
+  };
+  const bool mcap_logs =
+      sweep ? logs && o.format.format == "mcap" : mcap(o.output) || mcap(o.output_off);
+  qpath::apps::refuse_unused_format_flags(app, logs, mcap_logs, log_flags);
 }
 
 int run(const Options& o) {
@@ -388,6 +419,11 @@ int run(const Options& o) {
     if (!note.empty()) qpath::apps::message("pathsim: note: {}\n", note);
   }
   if (!o.sweep.axes.empty()) {
+    // A turbulence axis without --turbulence flies the default turbulence at its sigmas, with
+    // --seed's seed.
+    if (!config.wind.turbulence && qpath::apps::sweeps(o.sweep, "turbulence")) {
+      config.wind.turbulence.emplace().seed = o.seed;
+    }
     qpath::apps::SweepRequest request = o.sweep;
     request.output = o.output;
     request.quiet = o.quiet;
@@ -449,7 +485,11 @@ int main(int argc, char** argv) {
   Options options;
   setup(app, options);
   return qpath::apps::tool_main(
-      app, argc, argv, [&] { return run(options); },
+      app, argc, argv,
+      [&] {
+        refuse_unused_flags(app, options);
+        return run(options);
+      },
       "fewer flights per run need less: fewer --sweep values or --shard I/N; so does a coarser "
       "or shorter path");
 }

@@ -2,6 +2,7 @@
 // pathsim --sweep: many flights of one path in parallel, a table of their summaries, the flight
 // envelope and its plot; pathsim --envelope-of: the envelope of a (merged) sweep table.
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,12 @@ struct SweepRequest {
   bool quiet = false;
   std::optional<sim::PreviewConfig> preview;  //!< --preview: each flight's, as alone
 };
+
+//! Whether the request has an axis called name ("speed", "turbulence", ...).
+inline bool sweeps(const SweepRequest& request, const std::string& name) {
+  return std::any_of(request.axes.begin(), request.axes.end(),
+                     [&name](const std::string& a) { return a.rfind(name + "=", 0) == 0; });
+}
 
 //! Flies the sweep of path with base's settings (the vehicle file unless the sweep has a vehicle
 //! axis); returns the exit code: 0 every flight flown, 130 interrupted (the finished flights'

@@ -208,7 +208,8 @@ TEST_CASE(
   // script from --watch, which checks but does not fit.
   for (const char* flags :
        {" --margin 0.1", " --no-output -o x.csv", " -i -w", " -i --speed 8 --fitted x.yaml",
-        " -i --solved x.yaml", " -i -v", " -w --speed 8 --fitted x.yaml"}) {
+        " -i --solved x.yaml", " -i -v", " -w --speed 8 --fitted x.yaml",
+        " --encoding json -o x.csv", " --no-output --format mcap", " -i --compression lz4"}) {
     INFO(flags);
     CHECK(run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + flags).exit_code == 2);
   }

@@ -102,12 +102,20 @@ TEST_CASE(
   fs::remove_all(dir);
 }
 
-TEST_CASE("pathc -i: --max-samples bounds the session's paths") {
+TEST_CASE("pathc -i: --max-samples bounds the session's paths, -q keeps stderr quiet") {
   const ToolResult r =
       run_tool(tool("pathc") + " -i -q --max-samples 5001", "straight 50\nstraight 10\nlist\n");
   CHECK(r.exit_code == 2);
   CHECK(r.err.find("more than the limit of 5001") != std::string::npos);
   CHECK(r.out.find("length 50.000 m") != std::string::npos);
+  // -q: no "wrote the path" at the end; the session's answers are its output on stdout.
+  const std::string csv = (scratch_dir() / "quiet.csv").string();
+  const ToolResult quiet = run_tool(tool("pathc") + " -i -q -o " + csv, "straight 5\n");
+  CHECK(quiet.exit_code == 0);
+  CHECK(quiet.err.empty());
+  CHECK(quiet.out.find("length 5.000 m") != std::string::npos);
+  CHECK(fs::exists(csv));
+  fs::remove_all(scratch_dir());
 }
 
 TEST_CASE("pathc -i: in a pseudo-terminal it prompts and edits lines") {

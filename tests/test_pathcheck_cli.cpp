@@ -207,3 +207,38 @@ TEST_CASE("pathcheck: usage and input errors exit 2", "[pathcheck]") {
   CHECK(bad_script.code == 2);
   CHECK_THAT(bad_script.err, Catch::Contains("hummingbird.yaml:"));
 }
+
+TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
+  struct Case {
+    std::string flags, message;
+  };
+  for (const Case& c : {
+           Case{"--speed 8 --jerk-max 2", "--jerk-max shapes the speed profile"},
+           Case{"--speed 8 --start-speed 0", "expected --profile-out FILE"},
+           Case{"--speed 8 --speed-max 5", "expected --profile-out FILE or --vmax"},
+           Case{"--speed 8 -v", "expected --vmax"},
+           Case{"--vmax --worst 3", "--worst lists the worst places of a check"},
+           Case{"--speed 8 --rate 10", "--rate shapes a sampled trajectory"},
+           Case{"--speed 8 --trajectory x.plan --origin 47,8,400 --yaw align",
+                "a mission's waypoints carry neither"},
+           Case{"--speed 8 --trajectory x.csv --chord-tolerance 1", "--chord-tolerance shapes"},
+           Case{"--speed 8 --trajectory-format plan", "expected --trajectory FILE"},
+           Case{"--speed 8 --trajectory x.mcap --encoding json", "is CDR always"},
+           Case{"--speed 8 --trajectory x.csv --format mcap", "expected -o FILE"},
+           Case{"--speed 8 -o x.csv --chunk-size 100", "--chunk-size is for MCAP output"},
+       }) {
+    INFO(c.flags);
+    const Run r = run(kTrack + " " + c.flags);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains(c.message));
+  }
+  // --step is for scripts: a path CSV has its samples.
+  const std::string path_csv =
+      std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_track_" + std::to_string(::getpid()) + ".csv";
+  REQUIRE(std::system((QPATH_BINARY_DIR "/apps/pathc -q " + kTrack + " -o " + path_csv).c_str()) ==
+          0);
+  const Run csv = run(path_csv + " --speed 8 --step 0.1");
+  std::remove(path_csv.c_str());
+  CHECK(csv.code == 2);
+  CHECK_THAT(csv.err, Catch::Contains("--step spaces the samples of a script"));
+}

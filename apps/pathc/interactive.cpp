@@ -73,8 +73,10 @@ bool write_path(const DesignSession& session, const InteractiveOutput& output) {
     message("pathc: error: {}\n", e.what());
     return false;
   }
-  message("pathc: wrote the path ({} samples) to {}\n", session.path().samples.size(),
-          output.path_file);
+  if (!output.quiet) {
+    message("pathc: wrote the path ({} samples) to {}\n", session.path().samples.size(),
+            output.path_file);
+  }
   return true;
 }
 

@@ -14,6 +14,7 @@ struct InteractiveOutput {
   std::string path_file;           //!< the path at the end of the session ("" = none; pathc -o)
   bool mcap = false;               //!< write path_file as MCAP instead of CSV
   McapOptions mcap_options;
+  bool quiet = false;  //!< no "wrote the path" message at the end (pathc -q)
 };
 
 //! Reads lines from stdin until quit or end of input and answers each: replies on stdout, errors

@@ -10,6 +10,7 @@
 #include "../common/output_format.hpp"
 #include "../common/plot.hpp"
 #include "../common/tool_main.hpp"
+#include "../common/unused_flags.hpp"
 #include "interactive.hpp"
 #include "qpath/feasibility/curvature_fit.hpp"
 #include "qpath/feasibility/design_velocity.hpp"
@@ -220,7 +221,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   if (out) out->commit();
   if (plot_folder) plot_folder->keep();
   if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(summary, name));
-  if (check.speed_mps && !fit_mode) {
+  if (check.speed_mps && !fit_mode && !o.quiet) {  // (--watch's check)
     const qpath::CheckReport report =
         qpath::check_constant_speed(path, *check.vehicle, *check.speed_mps, {o.margin, false});
     qpath::apps::message("  at {:g} m/s on {}:\n{}", *check.speed_mps,
@@ -251,7 +252,20 @@ int interactive(const Options& o, const qpath::SessionCheck& check) {
   output.path_file = o.output;
   output.mcap = qpath::apps::resolve_format(o.format, o.output) == qpath::apps::Format::kMcap;
   output.mcap_options = qpath::apps::mcap_options(o.format);
+  output.quiet = o.quiet;
   return qpath::apps::run_interactive(session, output);
+}
+
+// Refuses the flags this run would ignore.
+void refuse_unused_flags(const CLI::App& app, const Options& o) {
+  // The output: standard output by default in one compile, only -o in --watch and -i.
+  const std::string output = o.no_output                ? ""
+                             : !o.output.empty()        ? o.output
+                             : o.watch || o.interactive ? ""
+                                                        : "-";
+  const bool mcap = !output.empty() &&
+                    qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
+  qpath::apps::refuse_unused_format_flags(app, !output.empty(), mcap, "-o FILE");
 }
 
 int run(const Options& o) {
@@ -298,5 +312,8 @@ int main(int argc, char** argv) {
   CLI::App app{"", "pathc"};
   Options options;
   setup(app, options);
-  return qpath::apps::tool_main(app, argc, argv, [&] { return run(options); });
+  return qpath::apps::tool_main(app, argc, argv, [&] {
+    refuse_unused_flags(app, options);
+    return run(options);
+  });
 }

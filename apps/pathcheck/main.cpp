@@ -11,6 +11,7 @@
 #include "../common/messages.hpp"
 #include "../common/output_format.hpp"
 #include "../common/tool_main.hpp"
+#include "../common/unused_flags.hpp"
 #include "qpath/feasibility/design_velocity.hpp"
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
@@ -178,6 +179,45 @@ std::string resolved_trajectory_format(const Options& o) {
   return "csv";
 }
 
+// Refuses the flags this run would ignore.
+void refuse_unused_flags(const CLI::App& app, const Options& o) {
+  using qpath::apps::refuse_unless;
+  refuse_unless(app, !o.profile_out.empty(),
+                {"--accel-max", "--jerk-max", "--start-speed", "--end-speed"},
+                "shapes the speed profile; expected --profile-out FILE");
+  refuse_unless(app, !o.profile_out.empty() || o.vmax, {"--speed-max"},
+                "caps the speed profile and the design velocity; expected --profile-out FILE "
+                "or --vmax");
+  refuse_unless(app, o.vmax, {"--verbose"},
+                "prints the design velocity's solver report; "
+                "expected --vmax");
+  const bool checks =
+      o.speed_mps || !o.profile_in.empty() || (!o.output.empty() && !o.profile_out.empty());
+  refuse_unless(app, checks, {"--worst"},
+                "lists the worst places of a check; expected --speed, --profile-in, or -o with "
+                "--profile-out");
+  const bool trajectory = !o.trajectory.empty();
+  const std::string format = resolved_trajectory_format(o);
+  const bool mission = trajectory && (format == "plan" || format == "waypoints");
+  refuse_unless(app, trajectory, {"--trajectory-format"}, "expected --trajectory FILE");
+  refuse_unless(app, trajectory && !mission, {"--rate", "--yaw"},
+                "shapes a sampled trajectory (CSV or ROS 2 bag); expected --trajectory FILE.csv "
+                "or FILE.mcap (a mission's waypoints carry neither)");
+  refuse_unless(app, mission, {"--waypoint-spacing", "--chord-tolerance", "--speed-step"},
+                "shapes a mission; expected --trajectory FILE.plan or FILE.waypoints");
+  const bool bag = trajectory && format == "ros2";
+  refuse_unless(app, !bag || o.format.encoding != "json", {"--encoding"},
+                "json: a ROS 2 bag (--trajectory FILE.mcap) is CDR always; expected cdr, or the "
+                "JSON requirements (-o FILE.mcap) in a run of their own");
+  using qpath::apps::Format;
+  const bool mcap_requirements =
+      !o.output.empty() && qpath::apps::resolve_format(o.format, o.output) == Format::kMcap;
+  refuse_unless(app, !o.output.empty(), {"--format"},
+                "chooses the format of the requirements; expected -o FILE");
+  qpath::apps::refuse_unused_format_flags(app, !o.output.empty() || bag, mcap_requirements || bag,
+                                          "-o FILE or --trajectory FILE.mcap");
+}
+
 int run(const Options& o) {
   if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
     throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile-out");
@@ -211,6 +251,11 @@ int run(const Options& o) {
   qpath::GenerateOptions generate;
   generate.step_m = o.step_m;
   qpath::PathInput input = qpath::read_path_input(o.input);
+  if (!input.script && o.step_m) {
+    throw qpath::InputError(
+        fmt::format("--step spaces the samples of a script; {} is a path CSV with its own samples",
+                    o.input == "-" ? "<stdin>" : o.input));
+  }
   // Outputs are opened first and committed together at the end: a failure changes none of them.
   qpath::refuse_overwriting_inputs({o.output, o.profile_out, o.trajectory},
                                    {o.input, o.vehicle, o.profile_in});
@@ -388,5 +433,8 @@ int main(int argc, char** argv) {
   CLI::App app{"", "pathcheck"};
   Options options;
   setup(app, options);
-  return qpath::apps::tool_main(app, argc, argv, [&] { return run(options); });
+  return qpath::apps::tool_main(app, argc, argv, [&] {
+    refuse_unused_flags(app, options);
+    return run(options);
+  });
 }

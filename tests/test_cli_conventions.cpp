@@ -200,7 +200,11 @@ TEST_CASE("conventions: found in the reliability campaign (tests/reliability/cam
   for (const std::string& command :
        {tool("pathc") + " " + kCircle + " -o ''", tool("pathc") + " " + kCircle + " --plot ''",
         tool("pathcheck") + " " + kCircle + " --profile-out ''",
-        tool("pathsim") + " " + kCircle + " --compare --output-off ''"}) {
+        tool("pathsim") + " " + kCircle + " --compare --output-off ''",
+        tool("pathsim") + " " + kCircle + " --sweep speed=4 --plot ''",
+        tool("pathsim") + " " + kCircle + " --sweep speed=4 --log-dir ''",
+        tool("pathsim") + " " + kCircle + " --sweep speed=4 --shard ''",
+        tool("pathsim") + " --envelope-of ''"}) {
     INFO(command);
     CHECK(run_tool(command).exit_code == 2);
   }
@@ -219,6 +223,12 @@ TEST_CASE("conventions: found in the reliability campaign (tests/reliability/cam
   const ToolResult bad_plot = run_tool(tool("pathc") + " " + kCircle + " -q -o " + kept.string() +
                                        " --plot " + kept.string() + "/plots");
   CHECK(bad_plot.exit_code == 2);
+  CHECK(qpath::read_text_file(kept.string()) == "old\n");
+  // And one whose name is too long (a file system error is the user's input, not internal).
+  const ToolResult long_plot =
+      run_tool(tool("pathc") + " " + kCircle + " -q -o " + kept.string() + " --plot " + long_name);
+  CHECK(long_plot.exit_code == 2);
+  CHECK_THAT(long_plot.err, Catch::Contains("File name too long"));
   CHECK(qpath::read_text_file(kept.string()) == "old\n");
   // Outputs may go into the plot folder the run makes (pathc --help shows it; so may a sweep's).
   const fs::path fresh = scratch("fresh_plots");

@@ -5,6 +5,7 @@
 // Exit codes: 0 ok, 1 infeasible or check failed, 2 usage or input error, 3 internal error.
 
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <new>
@@ -60,6 +61,11 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
     return run();
   } catch (const InputError& e) {
     qpath::apps::message("{}: error: {}\n", app.get_name(), e.what());
+    return kUsageError;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // (A file or folder name the system refuses: too long, a loop of links, no permission.)
+    qpath::apps::message("{}: error: {}: {}\n", app.get_name(), e.path1().string(),
+                         e.code().message());
     return kUsageError;
   } catch (const std::bad_alloc&) {
     qpath::apps::message("{}: error: not enough memory for this run ({})\n", app.get_name(),

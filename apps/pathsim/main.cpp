@@ -235,10 +235,12 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--shard", w.shard,
                  "Fly only the I-th of N contiguous slices of the sweep, I from 0 (\"I/N\"): the "
                  "N tables, concatenated without their repeated headers, are the whole sweep's "
-                 "(share/cluster/merge-sweep)");
+                 "(share/cluster/merge-sweep)")
+      ->check(qpath::apps::non_empty_name());
   app.add_option("--log-dir", w.log_dir,
                  "With --sweep: also write each flight's log into this folder, "
-                 "flight_NNNN.csv (or .mcap with --format mcap), synced once at the end");
+                 "flight_NNNN.csv (or .mcap with --format mcap), synced once at the end")
+      ->check(qpath::apps::non_empty_name());
   app.add_option("--envelope", w.envelope,
                  "With --sweep or --envelope-of: write the flight envelope here (CSV: per "
                  "vehicle, PCH and speed, the median, 95th percentile and max of the max "
@@ -246,10 +248,12 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::non_empty_name());
   app.add_option("--envelope-of", w.envelope_of,
                  "Take the envelope of this sweep table (e.g. merged shards) instead of flying; "
-                 "no path argument then; '-' = stdin");
+                 "no path argument then; '-' = stdin")
+      ->check(qpath::apps::non_empty_name());
   app.add_option("--plot", w.plot_dir,
                  "With --sweep or --envelope-of: draw the envelope into this folder "
-                 "(NAME_envelope.png/.svg), with gnuplot");
+                 "(NAME_envelope.png/.svg), with gnuplot")
+      ->check(qpath::apps::non_empty_name());
 }
 
 qpath::sim::SimConfig make_config(const Options& o) {

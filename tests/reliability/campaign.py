@@ -1197,10 +1197,15 @@ def flag_base(tool, flag):
         args = ["rt.csv", "--speed", "5", "-o", out]
         if flag == "--speed":
             args = ["rt.csv", "-o", out]
-        if flag in ("--accel-max", "--start-speed", "--speed-max"):
+        # (Each flag with the mode it belongs to: pathcheck refuses the flags a run ignores.)
+        if flag in ("--accel-max", "--jerk-max", "--start-speed", "--end-speed", "--speed-max"):
             args += ["--profile-out", "prof.csv"]
         if flag == "--speed-max":
             args += ["--vmax"]
+        if flag == "--rate":
+            args += ["--trajectory", "traj.csv"]
+        if flag in ("--waypoint-spacing", "--chord-tolerance", "--speed-step"):
+            args += ["--trajectory", "lap.plan", "--origin", "47.3977,8.5456,488"]
         if flag == "--step":
             args[0] = "in.yaml"
     else:
@@ -1210,7 +1215,7 @@ def flag_base(tool, flag):
         if flag == "--seed":
             args += ["--turbulence", "1"]
     targets = {out: sentinel(out)}
-    new = ["prof.csv"] if "--profile-out" in args else []
+    new = [f for f in ("prof.csv", "traj.csv", "lap.plan") if f in args]
     return args, files, targets, new
 
 

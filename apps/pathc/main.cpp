@@ -92,7 +92,8 @@ void setup(CLI::App& app, Options& o) {
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
   app.add_option("--plot", o.plot_dir,
                  "Also draw the path (top, side, 3D views, curvature) as PNG and SVG into this "
-                 "folder, with gnuplot")
+                 "folder, with gnuplot (in --interactive: the folder the 'plot' command draws "
+                 "into)")
       ->check(qpath::apps::non_empty_name());
   auto* interactive = app.add_flag(
       "-i,--interactive", o.interactive,

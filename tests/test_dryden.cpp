@@ -510,7 +510,8 @@ TEST_CASE("parse_turbulence: dryden:SEVERITY[:ALTITUDE_m] and SIGMA[:L]", "[dryd
   rejects("dryden:light:", "ALTITUDE_m, got '' in 'dryden:light:'");
   rejects("dryden:light:abc", "ALTITUDE_m, got 'abc'");
   rejects("dryden:light:nan", "ALTITUDE_m, got 'nan'");
-  rejects("dryden:light:-5", "altitude must be >= 0 m");
+  rejects("dryden:light:-5", "altitude must be in [0, 24384] m");
+  rejects("dryden:severe:24385", "the model's table ends at 80,000 ft");
   rejects("dryden:light:10:3", "got 'dryden:light:10:3'");
   rejects("dryden:-1", "W20 must be within [0, 150] m/s");
   rejects("dryden:200", "W20 must be within [0, 150] m/s");

@@ -160,11 +160,12 @@ void check_dryden(const DrydenTurbulence& p) {
   const bool w20_ok =
       !p.wind_at_20ft_mps || (std::isfinite(*p.wind_at_20ft_mps) && *p.wind_at_20ft_mps >= 0.0 &&
                               *p.wind_at_20ft_mps <= kMaxDrydenW20Mps);
-  if (!w20_ok || !std::isfinite(p.altitude_m) || p.altitude_m < 0.0 ||
+  if (!w20_ok || !(p.altitude_m >= 0.0 && p.altitude_m <= kMaxDrydenAltitudeM) ||
       !std::isfinite(p.min_airspeed_mps) || !(p.min_airspeed_mps > 0.0)) {
     throw InputError(fmt::format(
-        "Dryden turbulence needs W20 in [0, {:g}] m/s, an altitude >= 0 m and V_min > 0 m/s",
-        kMaxDrydenW20Mps));
+        "Dryden turbulence needs W20 in [0, {:g}] m/s, an altitude in [0, {:g}] m and V_min > 0 "
+        "m/s",
+        kMaxDrydenW20Mps, kMaxDrydenAltitudeM));
   }
 }
 

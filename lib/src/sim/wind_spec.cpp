@@ -104,9 +104,11 @@ Turbulence parse_dryden(const std::string& text, const std::string& rest, std::u
   if (colon != std::string::npos) {
     const std::string altitude = rest.substr(colon + 1);
     d.altitude_m = parse_part(altitude, "ALTITUDE_m", text, what);
-    if (!(d.altitude_m >= 0.0)) {
-      throw InputError(
-          fmt::format("{}: the altitude must be >= 0 m, got '{}' in '{}'", what, altitude, text));
+    if (!(d.altitude_m >= 0.0) || d.altitude_m > kMaxDrydenAltitudeM) {
+      throw InputError(fmt::format(
+          "{}: the altitude must be in [0, {:g}] m (the model's table ends at 80,000 ft), got "
+          "'{}' in '{}'",
+          what, kMaxDrydenAltitudeM, altitude, text));
     }
   }
   if (d.wind_at_20ft_mps && d.altitude_m > 1000.0 * kFootM) {

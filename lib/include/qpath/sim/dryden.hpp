@@ -44,9 +44,11 @@ struct DrydenScales {
 
 //! The largest W20 accepted [m/s] (sigma_u at 10 ft is about 0.2 W20).
 constexpr double kMaxDrydenW20Mps = 150.0;
+//! The top of MIL-F-8785C's high-altitude intensity table, 80,000 ft [m].
+constexpr double kMaxDrydenAltitudeM = 80000.0 * 0.3048;
 
-//! Throws InputError unless W20 (if set) is in [0, kMaxDrydenW20Mps] m/s, the altitude finite and
-//! >= 0 m and V_min finite and > 0 m/s.
+//! Throws InputError unless W20 (if set) is in [0, kMaxDrydenW20Mps] m/s, the altitude in
+//! [0, kMaxDrydenAltitudeM] m and V_min finite and > 0 m/s.
 void check_dryden(const DrydenTurbulence& parameters);
 
 //! W20 of a severity: 15, 30 or 45 kt [m/s].

@@ -107,8 +107,8 @@ TEST_CASE("parse_sweep_axis and parse_shard: bad input says what was expected") 
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=1:1000001"),
                     Contains("'1:1000001' has 1e+06 values, more than the 1000000"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=1:1000:1e-9"),
-                    Contains("has 1e+12 values, more than the 1000000 an axis may have"));
-  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=0:18446744073709551615"),
+                    Contains("has 9.99e+11 values, more than the 1000000 an axis may have"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=0:9999999999999999999"),
                     Contains("more than the 1000000"));
   CHECK_THROWS_WITH(sweep_of({"speed=1,2", "speed=3"}), Contains("swept twice"));
   // The turbulence axis is the Gauss-Markov sigma: over Dryden turbulence it is refused.

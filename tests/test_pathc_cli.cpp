@@ -213,6 +213,8 @@ TEST_CASE(
     INFO(flags);
     CHECK(run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + flags).exit_code == 2);
   }
+  CHECK_THAT(run_tool(tool("pathc") + " -i --fitted x.yaml").err,
+             Catch::Contains("'save FILE' writes the script"));
   // In the interactive session the speed may come later ('set speed'): the margin is for it.
   const ToolResult session =
       run_tool(tool("pathc") + " -i --margin 0.1 " + source_path("paths/race_track.yaml"),

@@ -83,7 +83,8 @@ void setup(CLI::App& app, Options& o) {
   app.add_option(
          "--max-samples", o.max_samples,
          "Refuse paths with more samples than this (about 128 bytes each in memory where the "
-         "whole path is held: MCAP, --plot; a CSV is streamed)")
+         "whole path is held: MCAP, --plot, fits, solves, --interactive, a CSV to standard "
+         "output or a FIFO; a CSV file is streamed)")
       ->check(qpath::apps::count_within(1, 1000000000))
       ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
@@ -278,13 +279,13 @@ int run(const Options& o) {
         "--margin needs --speed (or --interactive, where 'set speed' gives it): the speed to fit "
         "or check the path at");
   }
-  if (!o.fitted.empty() && !o.speed_mps) {
-    throw qpath::InputError("--fitted needs --speed (fit mode)");
-  }
   if (o.interactive && (!o.fitted.empty() || !o.solved.empty() || o.verbose)) {
     throw qpath::InputError(
         "--fitted, --solved and --verbose are for one compile; in --interactive, 'fit' and "
         "'solve' print their reports and 'save FILE' writes the script");
+  }
+  if (!o.fitted.empty() && !o.speed_mps) {
+    throw qpath::InputError("--fitted needs --speed (fit mode)");
   }
   if (o.watch && !o.fitted.empty()) {
     throw qpath::InputError(

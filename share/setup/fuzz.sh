@@ -11,7 +11,7 @@ seconds=${1:-30}
 seed=${FUZZ_SEED:-1}
 work="$top/build-san/fuzz"
 mkdir -p "$work"
-for target in script vehicle path_csv speed_profile repl; do
+for target in script vehicle path_csv speed_profile repl flag_values; do
   corpus="$work/corpus_$target"
   mkdir -p "$corpus"
   cp -n "$top/tests/fuzz/corpus/$target/"* "$corpus/" 2>/dev/null || true

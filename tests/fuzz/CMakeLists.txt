@@ -2,7 +2,7 @@
 # -DQPATH_BUILD_FUZZERS=ON; the library is then instrumented with -fsanitize=fuzzer-no-link).
 # Short runs: share/setup/fuzz.sh; long runs: build-fuzz/tests/fuzz/fuzz_script -max_total_time=3600
 # build-san/fuzz/corpus_script (see share/doc/testing.md).
-foreach(target script vehicle path_csv speed_profile repl)
+foreach(target script vehicle path_csv speed_profile repl flag_values)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE qpath)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -206,7 +206,10 @@ TEST_CASE("conventions: found in the reliability campaign (tests/reliability/cam
         tool("pathsim") + " " + kCircle + " --sweep speed=4 --shard ''",
         tool("pathsim") + " --envelope-of ''"}) {
     INFO(command);
-    CHECK(run_tool(command).exit_code == 2);
+    const ToolResult r = run_tool(command);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected a file name, got ''") ||
+                          Catch::Contains("expected I/N, got ''"));
   }
   // A gust's start is one number.
   CHECK(run_tool(tool("pathsim") + " " + kCircle + " --gust 1,5:1:0,3,0 -q").exit_code == 2);

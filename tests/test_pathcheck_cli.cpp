@@ -179,7 +179,15 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
   INFO(mission.err);
   CHECK(mission.code == 0);
   CHECK_THAT(mission.err, Catch::Contains("mission: 40 waypoints"));
+  CHECK_THAT(mission.err, Catch::Contains(", 26.781 s; written to"));
   CHECK(qpath::read_text_file(plan).rfind("{\n  \"fileType\": \"Plan\"", 0) == 0);
+  // A mission is timed from its profile, not sampled in time (--rate is not one of its flags):
+  // 2.4 days at 1 mm/s would be 1.1e7 samples at the trajectory's 50 Hz.
+  const Run slow =
+      run(kTrack + " --speed 0.001 --trajectory " + plan + " --origin 47.3977,8.5456,488");
+  CHECK(slow.code == 0);
+  CHECK_THAT(slow.err, Catch::Contains("40 waypoints (legs <= 10 m, within 0.1 m of the path), "
+                                       "214247.780 s"));
   std::remove(plan.c_str());
   for (const std::string& f : {traj, prof, again}) std::remove(f.c_str());
 }
@@ -224,6 +232,8 @@ TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
            Case{"--speed 8 --trajectory x.csv --chord-tolerance 1", "--chord-tolerance shapes"},
            Case{"--speed 8 --trajectory-format plan", "expected --trajectory FILE"},
            Case{"--speed 8 --trajectory x.mcap --encoding json", "is CDR always"},
+           Case{"--speed 8 --trajectory x.mcap --format mcap", "expected -o FILE"},
+           Case{"--speed 8 --compression lz4", "or --trajectory FILE.mcap (a ROS 2 bag)"},
            Case{"--speed 8 --trajectory x.csv --format mcap", "expected -o FILE"},
            Case{"--speed 8 -o x.csv --chunk-size 100", "--chunk-size is for MCAP output"},
        }) {

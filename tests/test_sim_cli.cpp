@@ -208,6 +208,17 @@ TEST_CASE("pathsim: --preview flies the tight flip loop at 6 m/s on the path", "
   CHECK(off < 0.1);
 }
 
+TEST_CASE("pathsim: without a log any plant rate flies; with one the log rate must divide it",
+          "[sim]") {
+  const std::string flight = fmt::format(" {} --plant-rate 150 --control-rate 150 --duration 1 -q",
+                                         src("paths/circle.yaml"));
+  CHECK(run_tool(tool("pathsim") + flight).exit_code == 0);
+  const auto logged = run_tool(tool("pathsim") + flight + " -o /dev/null");
+  CHECK(logged.exit_code == 2);
+  CHECK_THAT(logged.err, Catch::Contains("log rate must divide the plant rate (150 Hz)"));
+  CHECK(run_tool(tool("pathsim") + flight + " -o /dev/null --log-rate 50").exit_code == 0);
+}
+
 TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   const std::string circle = std::string(QPATH_SOURCE_DIR) + "/paths/circle.yaml";
   // The time limit cuts the flight.

@@ -104,10 +104,13 @@ TEST_CASE("parse_sweep_axis and parse_shard: bad input says what was expected") 
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("wind=1,0"), Contains("N,E,D"));
   // An axis's values are held: a million at most (a typo's 10^12 used to fill the memory).
   CHECK(qpath::sim::parse_sweep_axis("seed=1:1000000").size() == 1'000'000);
-  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=1:1000001"),
-                    Contains("'1:1000001' has 1e+06 values, more than the 1000000"));
+  CHECK_THROWS_WITH(
+      qpath::sim::parse_sweep_axis("seed=1:1000001"),
+      Contains("'1:1000001' has 1000001 values, more than the 1000000 an axis may have; "
+               "expected a shorter range"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=1:1000:1e-9"),
-                    Contains("has 9.99e+11 values, more than the 1000000 an axis may have"));
+                    Contains("has 999000000000 values, more than the 1000000 an axis may have; "
+                             "expected a larger step or a shorter range"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=0:9999999999999999999"),
                     Contains("more than the 1000000"));
   CHECK_THROWS_WITH(sweep_of({"speed=1,2", "speed=3"}), Contains("swept twice"));

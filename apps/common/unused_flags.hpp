@@ -2,9 +2,11 @@
 // Flags given where the run would ignore them are refused: a flag that silently does nothing
 // lets a user believe it did something (a seed that was not used, a log rate with no log).
 
+#include <algorithm>
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -27,26 +29,23 @@ inline void refuse_unless(const CLI::App& app, bool used,
 //! of allowed (a mode that takes only these).
 inline void refuse_all_but(const CLI::App& app, std::initializer_list<std::string_view> allowed,
                            std::string_view why) {
+  std::vector<const CLI::Option*> ok;
+  for (const std::string_view name : allowed) ok.push_back(app.get_option(std::string(name)));
   for (const CLI::Option* option : app.get_options()) {
-    const std::string name = option->get_name();
-    if (option->count() == 0) continue;
-    bool ok = false;
-    for (const std::string_view a : allowed) ok = ok || name == a;
-    if (!ok) throw InputError(fmt::format("{} {}", name, why));
+    if (option->count() == 0 || std::find(ok.begin(), ok.end(), option) != ok.end()) continue;
+    throw InputError(fmt::format("{} {}", option->get_name(false, true), why));
   }
 }
 
 //! Refuses the MCAP writer's flags (--encoding, --compression, --chunk-size) unless an MCAP is
-//! written, and --format unless an output it applies to is; expected names that output
-//! ("-o FILE").
+//! written, and --format unless an output it applies to is. output names that output ("-o
+//! FILE"), mcap how it becomes an MCAP ("-o FILE ending in .mcap, or --format mcap").
 inline void refuse_unused_format_flags(const CLI::App& app, bool writes_output, bool writes_mcap,
-                                       std::string_view expected) {
+                                       std::string_view output, std::string_view mcap) {
   refuse_unless(app, writes_output, {"--format"},
-                fmt::format("chooses the output's format; expected {}", expected));
+                fmt::format("chooses the output's format; expected {}", output));
   refuse_unless(app, writes_mcap, {"--encoding", "--compression", "--chunk-size"},
-                fmt::format("is for MCAP output; expected {} in MCAP (a name ending in .mcap, "
-                            "or --format mcap)",
-                            expected));
+                fmt::format("is for MCAP output; expected {}", mcap));
 }
 
 }  // namespace qpath::apps

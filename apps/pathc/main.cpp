@@ -267,7 +267,8 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
                                                         : "-";
   const bool mcap = !output.empty() &&
                     qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
-  qpath::apps::refuse_unused_format_flags(app, !output.empty(), mcap, "-o FILE");
+  qpath::apps::refuse_unused_format_flags(app, !output.empty(), mcap, "-o FILE",
+                                          "-o FILE ending in .mcap, or --format mcap");
 }
 
 int run(const Options& o) {

@@ -206,16 +206,15 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
   refuse_unless(app, mission, {"--waypoint-spacing", "--chord-tolerance", "--speed-step"},
                 "shapes a mission; expected --trajectory FILE.plan or FILE.waypoints");
   const bool bag = trajectory && format == "ros2";
-  refuse_unless(app, !bag || o.format.encoding != "json", {"--encoding"},
-                "json: a ROS 2 bag (--trajectory FILE.mcap) is CDR always; expected cdr, or the "
-                "JSON requirements (-o FILE.mcap) in a run of their own");
   using qpath::apps::Format;
   const bool mcap_requirements =
       !o.output.empty() && qpath::apps::resolve_format(o.format, o.output) == Format::kMcap;
-  refuse_unless(app, !o.output.empty(), {"--format"},
-                "chooses the format of the requirements; expected -o FILE");
-  qpath::apps::refuse_unused_format_flags(app, !o.output.empty() || bag, mcap_requirements || bag,
-                                          "-o FILE or --trajectory FILE.mcap");
+  refuse_unless(app, !bag || mcap_requirements || o.format.encoding != "json", {"--encoding"},
+                "json: a ROS 2 bag (--trajectory FILE.mcap) is CDR always; expected cdr, or -o "
+                "FILE.mcap for the requirements in JSON");
+  qpath::apps::refuse_unused_format_flags(
+      app, !o.output.empty(), mcap_requirements || bag, "-o FILE (the requirements)",
+      "-o FILE ending in .mcap or --format mcap, or --trajectory FILE.mcap (a ROS 2 bag)");
 }
 
 int run(const Options& o) {
@@ -386,16 +385,16 @@ int run(const Options& o) {
     if (!report.feasible) code = qpath::apps::kInfeasible;
   }
   if (trajectory_file) {
-    qpath::TrajectoryOptions options;
-    options.rate_hz = o.rate_hz;
-    options.yaw = *qpath::sim::parse_yaw_mode(o.yaw);
     const qpath::SpeedProfile flown = o.speed_mps
                                           ? qpath::constant_speed_profile(path, *o.speed_mps)
                                           : (profile_in ? *profile_in : *computed);
-    const std::vector<qpath::TrajectorySample> trajectory =
-        qpath::time_parameterize(path, vehicle, flown, options);
     const std::string where = o.trajectory == "-" ? "<stdout>" : o.trajectory;
     if (trajectory_format == "csv" || trajectory_format == "ros2") {
+      qpath::TrajectoryOptions options;
+      options.rate_hz = o.rate_hz;
+      options.yaw = *qpath::sim::parse_yaw_mode(o.yaw);
+      const std::vector<qpath::TrajectorySample> trajectory =
+          qpath::time_parameterize(path, vehicle, flown, options);
       if (trajectory_format == "csv") {
         qpath::write_trajectory_csv(trajectory, *trajectory_file);
       } else {
@@ -417,7 +416,7 @@ int run(const Options& o) {
           fmt::format("mission: {} waypoints (legs <= {:g} m, within {:g} m of the path), "
                       "{:.3f} s; written to {}\n",
                       waypoints.size(), o.mission.spacing_m, o.mission.chord_tolerance_m,
-                      trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
+                      qpath::profile_duration_s(flown), where));
     }
   }
   if (profile_file) profile_file->commit();

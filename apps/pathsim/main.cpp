@@ -236,7 +236,9 @@ void setup(CLI::App& app, Options& o) {
                  "Fly only the I-th of N contiguous slices of the sweep, I from 0 (\"I/N\"): the "
                  "N tables, concatenated without their repeated headers, are the whole sweep's "
                  "(share/cluster/merge-sweep)")
-      ->check(qpath::apps::non_empty_name());
+      ->check(CLI::Validator(
+          [](std::string& text) { return text.empty() ? "expected I/N, got ''" : std::string(); },
+          "I/N"));
   app.add_option("--log-dir", w.log_dir,
                  "With --sweep: also write each flight's log into this folder, "
                  "flight_NNNN.csv (or .mcap with --format mcap), synced once at the end")
@@ -256,6 +258,12 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::non_empty_name());
 }
 
+// Whether the run writes logs: -o or --output-off for one flight, --log-dir for a sweep.
+bool writes_logs(const Options& o) {
+  if (!o.sweep.axes.empty()) return !o.sweep.log_dir.empty();
+  return !o.output.empty() || !o.output_off.empty();
+}
+
 qpath::sim::SimConfig make_config(const Options& o) {
   qpath::sim::SimConfig c;
   if (o.speed_mps) c.speed = qpath::sim::ConstantSpeed{*o.speed_mps};
@@ -267,7 +275,8 @@ qpath::sim::SimConfig make_config(const Options& o) {
   if (o.turbulence) c.wind.turbulence = qpath::sim::parse_turbulence(*o.turbulence, o.seed);
   c.laps = o.laps;
   c.yaw.mode = *qpath::sim::parse_yaw_mode(o.yaw);
-  c.log_rate_hz = o.log_rate_hz;
+  // (Without a log the log rate means nothing: the plant rate, which divides itself.)
+  c.log_rate_hz = writes_logs(o) ? o.log_rate_hz : o.plant_rate_hz;
   c.plant_rate_hz = o.plant_rate_hz;
   c.control_rate_hz = o.control_rate_hz;
   c.reference.omega_v_radps = o.omega_v_radps;
@@ -331,10 +340,7 @@ qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicl
 void check_sweep_flags(const Options& o) {
   const qpath::apps::SweepRequest& w = o.sweep;
   const bool sweep = !w.axes.empty();
-  if (!sweep && !w.envelope_of.empty()) {
-    if (!o.path.empty()) throw qpath::InputError("--envelope-of takes no path; it reads a table");
-    return;
-  }
+  if (!sweep && !w.envelope_of.empty()) return;  // (refuse_unused_flags refused the rest)
   if (o.path.empty()) throw qpath::InputError("a path is required (see --help)");
   if (!sweep) {
     for (const auto& [flag, given] : {std::pair{"--shard", !w.shard.empty()},
@@ -373,6 +379,7 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
   const qpath::apps::SweepRequest& w = o.sweep;
   const bool sweep = !w.axes.empty();
   if (!sweep && !w.envelope_of.empty()) {
+    if (!o.path.empty()) throw qpath::InputError("--envelope-of takes no path; it reads a table");
     qpath::apps::refuse_all_but(
         app, {"--envelope-of", "--envelope", "--plot", "--quiet"},
         "is not used by --envelope-of, which reads a sweep table instead of flying; only "
@@ -386,7 +393,7 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
                 "shapes pseudo control hedging, which --pch off turns off");
   refuse_unless(app, o.turbulence || qpath::apps::sweeps(w, "turbulence"), {"--seed"},
                 "seeds the turbulence; expected --turbulence or --sweep turbulence=...");
-  const bool logs = sweep ? !w.log_dir.empty() : !o.output.empty() || !o.output_off.empty();
+  const bool logs = writes_logs(o);
   const char* log_flags = sweep ? "--log-dir DIR" : "-o FILE (or --output-off with --compare)";
   refuse_unless(app, logs, {"--log-rate"},
                 fmt::format("sets a log's rows per second; expected {}", log_flags));
@@ -397,7 +404,10 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
   };
   const bool mcap_logs =
       sweep ? logs && o.format.format == "mcap" : mcap(o.output) || mcap(o.output_off);
-  qpath::apps::refuse_unused_format_flags(app, logs, mcap_logs, log_flags);
+  qpath::apps::refuse_unused_format_flags(
+      app, logs, mcap_logs, log_flags,
+      sweep ? "--log-dir DIR with --format mcap"
+            : "-o FILE (or --output-off) ending in .mcap, or --format mcap");
 }
 
 int run(const Options& o) {

@@ -1214,6 +1214,8 @@ def flag_base(tool, flag):
             args = ["rt.csv", "-o", out]
         if flag == "--seed":
             args += ["--turbulence", "1"]
+        if flag == "--jobs":
+            args += ["--sweep", "speed=4"]
     targets = {out: sentinel(out)}
     new = [f for f in ("prof.csv", "traj.csv", "lap.plan") if f in args]
     return args, files, targets, new

@@ -58,14 +58,21 @@ double time_over(const Motion& m, double ds, double v_next, double l_m) {
   return hi;
 }
 
-// The progression through the profile at t = 0, 1/rate, ... and at its end.
-std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
+// The time at each point of the profile, from 0 at its first.
+std::vector<double> times_of(const SpeedProfile& p) {
   const std::size_t n = p.l_m.size();
   std::vector<double> t(n, 0.0);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     t[i + 1] =
         t[i] + time_over(motion_at(p, i), p.l_m[i + 1] - p.l_m[i], p.speed_mps[i + 1], p.l_m[i]);
   }
+  return t;
+}
+
+// The progression through the profile at t = 0, 1/rate, ... and at its end.
+std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
+  const std::size_t n = p.l_m.size();
+  const std::vector<double> t = times_of(p);
   const double total = t.back();
   if (total * rate_hz + 2.0 > kMaxSamples) {
     throw InputError(
@@ -106,6 +113,10 @@ bool across(const Vector3d& u, const Vector3d& z, Vector3d& out) {
 }
 
 }  // namespace
+
+double profile_duration_s(const SpeedProfile& profile) {
+  return profile.l_m.size() < 2 ? 0.0 : times_of(profile).back();
+}
 
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps) {
   SpeedProfile p;

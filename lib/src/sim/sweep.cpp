@@ -19,16 +19,17 @@ namespace {
 
 constexpr std::size_t kMaxFlights = std::size_t{1} << 40;
 // The values of one axis are held (about 50 bytes each): a million at most, so that a typo such
-// as speed=1:1000:1e-9 is refused at once instead of filling the memory. Products of axes may
-// reach kMaxFlights (they are never held).
+// as speed=1:1000:1e-9 is refused at once instead of filling the memory. Products of axes of
+// different kinds may reach kMaxFlights (they are never held).
 constexpr std::size_t kMaxAxisValues = 1'000'000;
 
-// The error for an axis of count values, more than an axis may have.
-InputError too_many_values(const std::string& what, const std::string& values, double count) {
-  return InputError(fmt::format(
-      "{}: '{}' has {:.4g} values, more than the {} an axis may have; expected a larger step "
-      "or a shorter range (or several axes: their product may be larger)",
-      what, values, count, kMaxAxisValues));
+// The error for an axis of count values, more than an axis may have; expected: what would do.
+InputError too_many_values(const std::string& what, const std::string& values, double count,
+                           const char* expected) {
+  return InputError(
+      fmt::format("{}: '{}' has {:.0f} values, more than the {} an axis may have; "
+                  "expected {}",
+                  what, values, count, kMaxAxisValues, expected));
 }
 
 struct KindName {
@@ -74,7 +75,9 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
           fmt::format("{}: expected A:B:STEP with A <= B and STEP > 0, got '{}'", what, values));
     }
     const double count = std::floor((range[1] - range[0]) / range[2] + 1e-9) + 1.0;
-    if (count > static_cast<double>(kMaxAxisValues)) throw too_many_values(what, values, count);
+    if (count > static_cast<double>(kMaxAxisValues)) {
+      throw too_many_values(what, values, count, "a larger step or a shorter range");
+    }
     for (double i = 0.0; i < count; i += 1.0) add_number(axis, range[0] + i * range[2]);
   } else {
     for (const double v : parse_number_list(values, ',', what)) add_number(axis, v);
@@ -102,7 +105,8 @@ void add_seeds(SweepAxis& axis, const std::string& values) {
       throw InputError(fmt::format("--sweep seed: expected A:B with A <= B, got '{}'", values));
     }
     if (b - a >= kMaxAxisValues) {
-      throw too_many_values("--sweep seed", values, static_cast<double>(b - a) + 1.0);
+      throw too_many_values("--sweep seed", values, static_cast<double>(b - a) + 1.0,
+                            "a shorter range");
     }
     for (unsigned long long s = a;; ++s) {
       axis.texts.push_back(std::to_string(s));

@@ -52,6 +52,10 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
                                                 const SpeedProfile& profile,
                                                 const TrajectoryOptions& options = {});
 
+//! The time the profile takes from its first point to its last, as time_parameterize flies it
+//! [s]. Throws InputError where it stops before the end.
+double profile_duration_s(const SpeedProfile& profile);
+
 //! A profile of one constant speed over the whole path [m/s].
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps);
 

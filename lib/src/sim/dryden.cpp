@@ -26,6 +26,8 @@ constexpr double kMinAltitudeFt = 10.0;
 constexpr std::array<double, 12> kTableAltitudeFt = {500.0,   1750.0,  3750.0,  7500.0,
                                                      15000.0, 25000.0, 35000.0, 45000.0,
                                                      55000.0, 65000.0, 75000.0, 80000.0};
+static_assert(kTableAltitudeFt.back() * kFootM == kMaxDrydenAltitudeM,
+              "the accepted altitudes end where the table does");
 constexpr std::array<double, 12> kTableLightFps = {6.6, 6.9, 7.4, 6.7, 4.6, 2.7,
                                                    0.4, 0.0, 0.0, 0.0, 0.0, 0.0};
 constexpr std::array<double, 12> kTableModerateFps = {8.6, 9.6, 10.6, 10.1, 8.0, 6.6,

@@ -128,6 +128,14 @@ std::string display_name(const qpath::Script& script) {
                              : script.name;
 }
 
+// Where the path goes: -o; else standard output in one compile, nowhere in --watch and -i (or
+// with --no-output).
+std::string path_output(const Options& o) {
+  if (o.no_output) return "";
+  if (!o.output.empty()) return o.output;
+  return o.watch || o.interactive ? "" : "-";
+}
+
 qpath::SessionCheck session_check(const Options& o) {
   qpath::SessionCheck check;
   check.vehicle = qpath::apps::vehicle_or_default(o.vehicle);
@@ -166,7 +174,7 @@ qpath::Script design(const Options& o, const qpath::Script& script,
 // input. The outputs are committed together at the end, so a failure changes none of them.
 int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mode) {
   qpath::Script script = qpath::load_script(o.script);
-  const std::string output = o.no_output ? "" : o.output.empty() && !o.watch ? "-" : o.output;
+  const std::string output = path_output(o);
   qpath::refuse_overwriting_inputs({output, o.fitted, o.solved}, {o.script, o.vehicle});
   qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}, {"--solved", o.solved}},
                               "standard output");
@@ -260,15 +268,21 @@ int interactive(const Options& o, const qpath::SessionCheck& check) {
 
 // Refuses the flags this run would ignore.
 void refuse_unused_flags(const CLI::App& app, const Options& o) {
-  // The output: standard output by default in one compile, only -o in --watch and -i.
-  const std::string output = o.no_output                ? ""
-                             : !o.output.empty()        ? o.output
-                             : o.watch || o.interactive ? ""
-                                                        : "-";
+  const std::string output = path_output(o);
   const bool mcap = !output.empty() &&
                     qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
   qpath::apps::refuse_unused_format_flags(app, !output.empty(), mcap, "-o FILE",
                                           "-o FILE ending in .mcap, or --format mcap");
+  if (o.interactive && (!o.fitted.empty() || !o.solved.empty() || o.verbose)) {
+    throw qpath::InputError(
+        "--fitted, --solved and --verbose are for one compile; in --interactive, 'fit' and "
+        "'solve' print their reports and 'save FILE' writes the script");
+  }
+  if (o.watch && !o.fitted.empty()) {
+    throw qpath::InputError(
+        "--watch checks the path at --speed but does not fit it, so there is no fitted script "
+        "for --fitted (fit with: pathc SCRIPT --speed V --fitted FILE)");
+  }
 }
 
 int run(const Options& o) {
@@ -280,18 +294,8 @@ int run(const Options& o) {
         "--margin needs --speed (or --interactive, where 'set speed' gives it): the speed to fit "
         "or check the path at");
   }
-  if (o.interactive && (!o.fitted.empty() || !o.solved.empty() || o.verbose)) {
-    throw qpath::InputError(
-        "--fitted, --solved and --verbose are for one compile; in --interactive, 'fit' and "
-        "'solve' print their reports and 'save FILE' writes the script");
-  }
   if (!o.fitted.empty() && !o.speed_mps) {
     throw qpath::InputError("--fitted needs --speed (fit mode)");
-  }
-  if (o.watch && !o.fitted.empty()) {
-    throw qpath::InputError(
-        "--watch checks the path at --speed but does not fit it, so there is no fitted script "
-        "for --fitted (fit with: pathc SCRIPT --speed V --fitted FILE)");
   }
   const qpath::SessionCheck check = session_check(o);
   if (o.interactive) return interactive(o, check);

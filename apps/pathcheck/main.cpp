@@ -179,6 +179,11 @@ std::string resolved_trajectory_format(const Options& o) {
   return "csv";
 }
 
+// Whether a check runs: at --speed, along --profile-in, or along --profile-out's profile for -o.
+bool runs_check(const Options& o) {
+  return o.speed_mps || !o.profile_in.empty() || (!o.output.empty() && !o.profile_out.empty());
+}
+
 // Refuses the flags this run would ignore.
 void refuse_unused_flags(const CLI::App& app, const Options& o) {
   using qpath::apps::refuse_unless;
@@ -189,11 +194,8 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
                 "caps the speed profile and the design velocity; expected --profile-out FILE "
                 "or --vmax");
   refuse_unless(app, o.vmax, {"--verbose"},
-                "prints the design velocity's solver report; "
-                "expected --vmax");
-  const bool checks =
-      o.speed_mps || !o.profile_in.empty() || (!o.output.empty() && !o.profile_out.empty());
-  refuse_unless(app, checks, {"--worst"},
+                "prints the design velocity's solver report; expected --vmax");
+  refuse_unless(app, runs_check(o), {"--worst"},
                 "lists the worst places of a check; expected --speed, --profile-in, or -o with "
                 "--profile-out");
   const bool trajectory = !o.trajectory.empty();
@@ -358,7 +360,7 @@ int run(const Options& o) {
     motion = fmt::format("speed profile {}", o.profile_in == "-" ? "<stdin>" : o.profile_in);
   }
 
-  if (o.speed_mps || !o.profile_in.empty() || (!o.output.empty() && profile)) {
+  if (runs_check(o)) {
     qpath::CheckOptions options;
     options.margin = o.margin;
     options.keep_samples = !o.output.empty();

@@ -41,7 +41,6 @@ struct Options {
   std::string plot_dir;
   qpath::apps::FormatOptions format;
   double margin = qpath::FitOptions{}.margin;
-  bool margin_given = false;  // --margin on the command line
   std::string fitted;
   std::string solved;
   bool verbose = false;
@@ -112,8 +111,7 @@ void setup(CLI::App& app, Options& o) {
                  "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
                  "--interactive and --watch: check at this speed [m/s]")
       ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
-  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks")
-      ->each([&o](const std::string&) { o.margin_given = true; });
+  qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks");
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--solved", o.solved,
@@ -268,6 +266,9 @@ int interactive(const Options& o, const qpath::SessionCheck& check) {
 
 // Refuses the flags this run would ignore.
 void refuse_unused_flags(const CLI::App& app, const Options& o) {
+  qpath::apps::refuse_unless(app, o.speed_mps || o.interactive, {"--margin"},
+                             "needs --speed (or --interactive, where 'set speed' gives it): the "
+                             "speed to fit or check the path at");
   const std::string output = path_output(o);
   const bool mcap = !output.empty() &&
                     qpath::apps::resolve_format(o.format, output) == qpath::apps::Format::kMcap;
@@ -288,11 +289,6 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
 int run(const Options& o) {
   if (!o.vehicle.empty() && !o.speed_mps && !o.interactive) {
     throw qpath::InputError("--vehicle needs --speed: the speed to fit (or check) the path at");
-  }
-  if (o.margin_given && !o.speed_mps && !o.interactive) {
-    throw qpath::InputError(
-        "--margin needs --speed (or --interactive, where 'set speed' gives it): the speed to fit "
-        "or check the path at");
   }
   if (!o.fitted.empty() && !o.speed_mps) {
     throw qpath::InputError("--fitted needs --speed (fit mode)");

@@ -34,13 +34,11 @@ struct Options {
   std::string profile_in;
   std::optional<std::string> speed_steps;
   std::string pch = "on";
-  bool pch_given = false;  // --pch on the command line (a sweep's pch axis replaces it)
   bool compare = false;
   std::optional<std::string> wind;
   std::vector<std::string> gusts;
   std::optional<std::string> turbulence;
   std::uint64_t seed = 1;
-  bool seed_given = false;  // --seed on the command line (a sweep's seed axis replaces it)
   int laps = 1;
   std::string yaw = "zero";
   std::string output;
@@ -110,8 +108,7 @@ void setup(CLI::App& app, Options& o) {
   schedule->excludes(steps);
   app.add_option("--pch", o.pch, "Pseudo control hedging")
       ->check(CLI::IsMember({"on", "off"}))
-      ->capture_default_str()
-      ->each([&o](const std::string&) { o.pch_given = true; });
+      ->capture_default_str();
   app.add_flag("--compare", o.compare,
                "Fly with and without PCH and print both summaries side by side");
   app.add_option("--wind", o.wind, "Constant wind \"N,E,D\" [m/s] (air velocity in NED)");
@@ -122,8 +119,7 @@ void setup(CLI::App& app, Options& o) {
                  "Gauss-Markov \"SIGMA[:L]\" [m/s, m] or Dryden \"dryden:SEVERITY[:ALTITUDE_m]\"");
   app.add_option("--seed", o.seed, "Seed of the turbulence generator")
       ->check(qpath::apps::count_within(0, 9999999999999999999ULL))
-      ->capture_default_str()
-      ->each([&o](const std::string&) { o.seed_given = true; });
+      ->capture_default_str();
   app.add_option("--laps", o.laps, "Laps of a closed path")
       ->check(qpath::apps::count_within(1, 100000))
       ->capture_default_str();
@@ -337,20 +333,14 @@ qpath::sim::SimSummary fly(const qpath::Path& path, const qpath::Vehicle& vehicl
 }
 
 // Refuses the sweep flags without a sweep, and the single flight's flags with one.
-void check_sweep_flags(const Options& o) {
+void check_sweep_flags(const CLI::App& app, const Options& o) {
   const qpath::apps::SweepRequest& w = o.sweep;
   const bool sweep = !w.axes.empty();
   if (!sweep && !w.envelope_of.empty()) return;  // (refuse_unused_flags refused the rest)
   if (o.path.empty()) throw qpath::InputError("a path is required (see --help)");
-  if (!sweep) {
-    for (const auto& [flag, given] : {std::pair{"--shard", !w.shard.empty()},
-                                      {"--log-dir", !w.log_dir.empty()},
-                                      {"--envelope", !w.envelope.empty()},
-                                      {"--plot", !w.plot_dir.empty()}}) {
-      if (given) throw qpath::InputError(fmt::format("{} is only meaningful with --sweep", flag));
-    }
-    return;
-  }
+  qpath::apps::refuse_unless(app, sweep, {"--shard", "--log-dir", "--envelope", "--plot", "--jobs"},
+                             "is only meaningful with --sweep");
+  if (!sweep) return;
   if (!w.envelope_of.empty()) {
     throw qpath::InputError("--envelope-of reads a table instead of flying; not with --sweep");
   }
@@ -364,8 +354,8 @@ void check_sweep_flags(const Options& o) {
                    o.speed_mps || !o.profile_in.empty() || o.speed_steps},
         {"gust", "--gust", !o.gusts.empty()},
         {"wind", "--wind", o.wind.has_value()},
-        {"pch", "--pch", o.pch_given},
-        {"seed", "--seed", o.seed_given}}) {
+        {"pch", "--pch", app.count("--pch") > 0},
+        {"seed", "--seed", app.count("--seed") > 0}}) {
     if (given && swept(axis)) {
       throw qpath::InputError(
           fmt::format("--sweep {}=... replaces {}; expected one of them", axis, flag));
@@ -386,7 +376,6 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
         "--envelope, --plot and -q go with it");
     return;
   }
-  refuse_unless(app, sweep, {"--jobs"}, "is only meaningful with --sweep");
   refuse_unless(app, !o.compare, {"--pch"},
                 "is set by --compare, which flies with PCH on and then off");
   refuse_unless(app, o.pch != "off", {"--hedge", "--hedge-gain", "--two-sided-hedging"},
@@ -410,8 +399,8 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
             : "-o FILE (or --output-off) ending in .mcap, or --format mcap");
 }
 
-int run(const Options& o) {
-  check_sweep_flags(o);
+int run(const CLI::App& app, const Options& o) {
+  check_sweep_flags(app, o);
   if (!o.sweep.envelope_of.empty()) {
     qpath::apps::SweepRequest request = o.sweep;
     request.quiet = o.quiet;
@@ -502,7 +491,7 @@ int main(int argc, char** argv) {
       app, argc, argv,
       [&] {
         refuse_unused_flags(app, options);
-        return run(options);
+        return run(app, options);
       },
       "fewer flights per run need less: fewer --sweep values or --shard I/N; so does a coarser "
       "or shorter path");

@@ -299,6 +299,59 @@ TEST_CASE("fit_curvature: a transient through several commands is in the window 
   }
 }
 
+TEST_CASE("fit_curvature: a turn leaves room for the fitted command it runs into", "[fit]") {
+  // Two fitted commands with no straight to settle the filter between them: the first one's
+  // exit transient (here its roll-out's tilt rate) runs into the second. Fitted one after the
+  // other, the first took all the thrust and tilt rate its own window allowed and left the
+  // second no kmax down to 0.001 (found by a seeded audit: INFEASIBLE, the climb 24.8 % over its
+  // tilt rate, the script's values kept). The first now leaves the second room.
+  const qpath::Vehicle v = vehicle_file("share/vehicles/racer.yaml");
+  const auto [yaml, speed] = GENERATE(table<std::string, double>({
+      {"start: {heading_deg: 31.27}\n"
+       "commands:\n"
+       "  - straight: {length_m: 9.303}\n"
+       "  - turn: {angle_deg: 10.61, radius_m: 38.84, ramp_m: 0.499}\n"
+       "  - straight: {length_m: 1.042}\n"
+       "  - turn: {angle_deg: -18.18, axis: [-0.0311, -0.0281, 1], radius_m: 24.78, "
+       "omega_n_1pm: 0.5892}\n"
+       "  - straight: {length_m: 3.208}\n"
+       "  - turn: {angle_deg: -180, radius_m: 40.24, omega_n_1pm: 2.675}\n"
+       "  - climb: {by_deg: 10.73, radius_m: 6.497}\n"
+       "  - straight: {length_m: 4.644}\n"
+       "  - climb: {to_deg: 0, radius_m: 30}\n"
+       "  - straight: {length_m: 20}\n",
+       9.4619},
+      // A turn whose fitted omega_n ran into a climb (no kmax of the climb could follow it).
+      {"start: {heading_deg: -119.5}\n"
+       "defaults: {step_m: 0.02}\n"
+       "commands:\n"
+       "  - straight: {length_m: 2.606}\n"
+       "  - climb: {by_deg: 8.902, radius_m: 55.64, omega_n_1pm: 1.458}\n"
+       "  - straight: {length_m: 8.856}\n"
+       "  - climb: {by_deg: 11.35, radius_m: 26.59, omega_n_1pm: 0.8288}\n"
+       "  - turn: {angle_deg: -145.9, radius_m: 11.33, ramp_m: 1.693}\n"
+       "  - climb: {by_deg: -13.63, radius_m: 59.12, omega_n_1pm: 1.224}\n"
+       "  - straight: {length_m: 15.11}\n"
+       "  - climb: {to_deg: 0, radius_m: 30}\n"
+       "  - straight: {length_m: 20}\n",
+       4.127},
+  }));
+  qpath::FitOptions o;
+  o.speed_mps = speed;
+  const qpath::FitReport r = qpath::fit_curvature(qpath::parse_script(yaml, "room.yaml"), v, o);
+  INFO(yaml << qpath::format_fit_report(r));
+  CHECK(r.feasible);
+  const auto check =
+      qpath::check_constant_speed(qpath::generate_path(r.script), v, speed, {0.0, false});
+  CHECK(check.worst_margin >= 0.0);
+  for (const qpath::CommandFit& f : r.commands) {
+    if (!f.kmax_fitted) continue;
+    INFO("command " << f.command);
+    CHECK(f.note.find("no kmax") == std::string::npos);
+    CHECK(f.kmax_1pm > 10.0 * o.kmax_min_1pm);  // room, not the floor
+  }
+}
+
 TEST_CASE("fit_curvature: a speed no straight can fly is reported infeasible", "[fit]") {
   const qpath::Script script = script_file("paths/race_track.yaml");
   const qpath::Vehicle v = vehicle_file("share/vehicles/hummingbird.yaml");

@@ -53,14 +53,51 @@ double ramp_ceiling(const Command& c, const Defaults& d, const Path& path, std::
   return path.commands[index].turn_rad / ramp * (1.0 - 1e-6);
 }
 
+// How far a command's exit transient runs on at the filter frequency omega_n: e^(-w s)(1 + w s)
+// < 1e-5 [m].
+double exit_transient_m(double omega_n_1pm) {
+  return 15.0 / omega_n_1pm;
+}
+
+// The fitted command whose exit transient runs into the fitted command `command`: the fitted one
+// before it when nothing lies between but straights too short to settle it.
+std::optional<std::size_t> transient_into(const Script& script, std::size_t command) {
+  for (std::size_t i = command; i-- > 0;) {
+    const Command& c = script.commands[i];
+    if (is_fitted_kind(c)) return i;
+    const auto* straight = std::get_if<Straight>(&c.kind);
+    if (!straight || straight->length_m > exit_transient_m(omega_of(c, script.defaults))) break;
+  }
+  return std::nullopt;
+}
+
+// Thrown by a trial window's sink once it has seen what it needs (the generator stops there).
+struct WindowSeen {};
+
+// The next fitted command as a fitted command's window leaves it room: at `share` of the
+// fitted command's trial kmax, within [kmax_min, ceiling], and with a free omega_n at its floor.
+struct Room {
+  std::size_t index = 0;  //!< of the next fitted command
+  Command next;           //!< it, its omega_n at the floor where free
+  double share = 0.0;
+  double kmax_min_1pm = 0.0, ceiling_1pm = 0.0;
+  //! The next command's kmax where the fitted one has kmax_1pm [1/m].
+  double kmax_for(double kmax_1pm) const {
+    return std::clamp(share * kmax_1pm, kmax_min_1pm, ceiling_1pm);
+  }
+};
+
 // The path from one fitted command on, regenerated for trial values of its kmax and omega_n: the
 // fitted command and the unfitted ones after it, from the current path's checkpoint at the
 // fitted command's start (its exact state: the filter with every transient still running, the
 // position, the frame and the sample grid), so that its samples are the whole path's.
+// With `room`, the window runs on into the next fitted command while the fitted command's exit
+// transient lasts, so that the fit leaves that command room.
 class LocalModel {
  public:
   LocalModel(const Script& script, const Path& full, const PathCheckpoints& checkpoints,
-             std::size_t fitted, const Vehicle& vehicle, const FitOptions& options)
+             std::size_t fitted, const Vehicle& vehicle, const FitOptions& options,
+             const std::optional<Room>& room = std::nullopt)
       : full_(full),
         checkpoints_(checkpoints),
         fitted_(fitted),
@@ -72,28 +109,43 @@ class LocalModel {
     local_.commands.resize(last + 1);  // (what comes after does not change these samples)
     local_.closed = false;
     for (std::size_t i = fitted + 1; i <= last; ++i) {
-      // After the fitted command only its exit transient matters: e^(-w s)(1 + w s) < 1e-5.
+      // After the fitted command only its exit transient matters.
       if (auto* straight = std::get_if<Straight>(&local_.commands[i].kind)) {
-        straight->length_m =
-            std::min(straight->length_m, 15.0 / omega_of(local_.commands[i], script.defaults));
+        straight->length_m = std::min(
+            straight->length_m, exit_transient_m(omega_of(local_.commands[i], script.defaults)));
       }
+    }
+    if (room) {
+      room_ = *room;
+      local_.commands.push_back(room->next);
+      next_ = static_cast<int>(last + 1);
+      next_cut_m_ = exit_transient_m(omega_of(room->next, script.defaults));
     }
   }
 
-  // Smallest margin over the fitted command's and the following unfitted commands' samples.
+  // Smallest margin over the fitted command's and the following unfitted commands' samples (and
+  // the next fitted command's given room, up to where the exit transient has settled).
   double worst(double kmax_1pm, double omega_n_1pm) const {
     Command& c = local_.commands[fitted_];
     c.overrides.kmax_1pm = kmax_1pm;
     c.overrides.omega_n_1pm = omega_n_1pm;
+    if (next_ >= 0) {
+      local_.commands.back().overrides.kmax_1pm = room_.kmax_for(kmax_1pm);
+    }
     GenerateOptions generate;
     generate.step_m = options_.step_m;
     generate.max_samples = options_.max_samples;
     // Streamed in small chunks: a trial path is only looked at once, sample by sample.
     double worst = INFINITY;
+    double next_end_m = INFINITY;  // where the window stops in the next fitted command
     const auto fitted = static_cast<int>(fitted_);
     const auto look_at = [&](std::span<const PathSample> chunk) {
       for (const PathSample& s : chunk) {
         if (s.command < fitted) continue;  // (from the start: the fitted command is the first)
+        if (s.command == next_) {
+          if (!std::isfinite(next_end_m)) next_end_m = s.l_m + next_cut_m_;
+          if (s.l_m > next_end_m) throw WindowSeen{};
+        }
         const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
         SampleGeometry g;
         g.T_N = R_NF.col(0);
@@ -105,6 +157,8 @@ class LocalModel {
     try {
       generate_path_streamed_from(local_, generate, full_, checkpoints_, fitted_, look_at,
                                   kTrialChunk);
+    } catch (const WindowSeen&) {
+      // (the rest of the next fitted command is its own window's)
     } catch (const InputError&) {
       return -1.0;  // geometry that cannot be built counts as infeasible
     }
@@ -118,6 +172,9 @@ class LocalModel {
   const Vehicle& vehicle_;
   const FitOptions& options_;
   mutable Script local_;
+  Room room_;
+  int next_ = -1;            // index of the next fitted command in local_ (-1: none)
+  double next_cut_m_ = 0.0;  // how far into it the window looks [m]
 };
 
 // The directions a planar turn or climb sweeps from T0, and which way it curves: T(phi) = T0
@@ -447,40 +504,73 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   // the whole path still lacked there where its local window saw enough (they can differ by a
   // hundredth of a percent, e.g. where a closed path's last transient runs into its start).
   std::vector<double> aim(fitted.commands.size(), inner.margin);
+  // The largest curvature a command may take (the fit's ceiling, or its ramps').
+  const auto kmax_ceiling = [&](std::size_t i) {
+    return std::min(o.kmax_max_1pm, ramp_ceiling(fitted.commands[i], d, path, i));
+  };
+  // The largest kmax of command i's settled turn that keeps its margin (none where its sweep
+  // is not planar).
+  const auto settled_kmax = [&](std::size_t i) -> std::optional<Largest> {
+    const std::optional<Sweep> sweep =
+        sweep_of(fitted.commands[i], path.at(path.commands[i].l_start_m).T());
+    if (!sweep) return std::nullopt;
+    const std::function<double(double)> steady = [&](double k) {
+      return steady_margin(*sweep, k, o.speed_mps, vehicle);
+    };
+    return solve_largest(
+        steady, aim[i], o.kmax_min_1pm, kmax_ceiling(i), report.commands[i].kmax_1pm,
+        fmt::format("command {} ({}) kmax_1pm (settled)", i, report.commands[i].name),
+        o.max_iterations, report.solver);
+  };
+  // Where a command's exit transient ran into the next fitted command and left it no kmax that
+  // keeps the margin, the command leaves it room: its window runs on into that one, held at the
+  // same share of its settled limit as the command's trial kmax is of its own (so both give up
+  // the same fraction; at kmax_min where a limit is unknown), its omega_n at the floor if free.
+  std::vector<std::optional<double>> room_share(fitted.commands.size());
+  const auto room_after = [&](std::size_t i) -> std::optional<Room> {
+    if (!room_share[i]) return std::nullopt;
+    std::size_t next = i + 1;
+    while (!report.commands[next].kmax_fitted) ++next;
+    Room room{next, fitted.commands[next], *room_share[i], o.kmax_min_1pm, kmax_ceiling(next)};
+    if (report.commands[next].omega_fitted) room.next.overrides.omega_n_1pm = o.omega_n_min_1pm;
+    return room;
+  };
+  // The share of room i leaves `next`; none where next's settled turn fails the margin at any
+  // kmax (nothing i does can help it).
+  const auto share_of = [&](std::size_t i, std::size_t next) -> std::optional<double> {
+    const std::optional<Largest> theirs = settled_kmax(next);
+    if (theirs && !theirs->feasible) return std::nullopt;
+    const std::optional<Largest> own = settled_kmax(i);
+    return own && theirs && own->feasible ? theirs->value / own->value : 0.0;
+  };
   // One pass over the fitted commands; returns the largest relative change of a value.
   const auto fit_pass = [&] {
     double change = 0.0;
-    for (std::size_t i = 0; i < fitted.commands.size(); ++i) {
+    for (std::size_t i = 0, next = 1; i < fitted.commands.size(); i = next, next = i + 1) {
       CommandFit& f = report.commands[i];
       if (!f.kmax_fitted || hopeless[i]) continue;
       Command& c = fitted.commands[i];
-      const LocalModel model(fitted, path, checkpoints, i, vehicle, inner);
-      const double ceiling = std::min(o.kmax_max_1pm, ramp_ceiling(c, d, path, i));
+      const std::optional<Room> room = room_after(i);
+      const LocalModel model(fitted, path, checkpoints, i, vehicle, inner, room);
+      const double ceiling = kmax_ceiling(i);
       const std::string name = fmt::format("command {} ({})", i, f.name);
       double kmax = 0.0, omega = omega_of(c, d);
       std::string note;
       bool done = false;
       if (f.omega_fitted) {
         // kmax: the settled turn's limit; then omega_n as large as the real path allows.
-        const std::optional<Sweep> sweep = sweep_of(c, path.at(path.commands[i].l_start_m).T());
-        if (sweep) {
-          const std::function<double(double)> steady = [&](double k) {
-            return steady_margin(*sweep, k, o.speed_mps, vehicle);
-          };
-          const Largest k =
-              solve_largest(steady, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
-                            name + " kmax_1pm (settled)", o.max_iterations, report.solver);
+        if (const std::optional<Largest> k = settled_kmax(i)) {
           // Just inside the settled limit, so that omega_n is fitted against what the
           // transients need (the filter never overshoots K).
-          const double k_fit = k.value * (1.0 - kSettledSlack);
-          if (k.feasible && model.worst(k_fit, o.omega_n_min_1pm) >= aim[i]) {
+          const double k_fit = k->value * (1.0 - kSettledSlack);
+          if (k->feasible && model.worst(k_fit, o.omega_n_min_1pm) >= aim[i]) {
             const std::function<double(double)> by_omega = [&](double w) {
               return model.worst(k_fit, w);
             };
             const Largest w = solve_largest(by_omega, aim[i], o.omega_n_min_1pm, o.omega_n_max_1pm,
                                             std::max(f.omega_n_1pm, o.omega_n_min_1pm),
                                             name + " omega_n_1pm", o.max_iterations, report.solver);
-            kmax = k_fit, omega = w.value, note = k.note, done = true;
+            kmax = k_fit, omega = w.value, note = k->note, done = true;
             if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
           }
         }
@@ -492,6 +582,19 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         const Largest k = solve_largest(by_kmax, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
                                         name + " kmax_1pm", o.max_iterations, report.solver);
         kmax = k.value, note = k.note;
+        // Where the exit transient of the fitted command before runs into this one and leaves
+        // it nothing, that one is fitted again leaving this one room (a share of its settled
+        // limit, then, if that is not enough, its floor), and the pass goes on from there.
+        const std::optional<std::size_t> before =
+            k.feasible ? std::nullopt : transient_into(fitted, i);
+        if (before && !hopeless[*before] && (!room_share[*before] || *room_share[*before] > 0.0)) {
+          const std::optional<double> share = room_share[*before] ? 0.0 : share_of(*before, i);
+          if (share) {
+            room_share[*before] = share;
+            next = *before;
+            continue;
+          }
+        }
         if (!k.feasible) {
           // Nothing in the range keeps the margin (e.g. a loop whose descending side needs too
           // little thrust, which a tighter loop would help): keep the script's values.
@@ -507,13 +610,28 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       }
       change = std::max(
           {change, std::abs(kmax / f.kmax_1pm - 1.0), std::abs(omega / f.omega_n_1pm - 1.0)});
+      if (room)
+        note += fmt::format("{}leaves command {} room", note.empty() ? "" : "; ", room->index);
       f.kmax_1pm = kmax;
       f.omega_n_1pm = omega;
       f.note = note;
-      const bool changed =
+      bool changed =
           c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
       c.overrides.kmax_1pm = kmax;
       if (f.omega_fitted) c.overrides.omega_n_1pm = omega;
+      if (room) {
+        // The next fitted command starts from the room left to it: the path is then the one
+        // this command's window saw (the next command's current values need not even be
+        // possible after this command's new exit transient).
+        Command& next_command = fitted.commands[room->index];
+        CommandFit& next_fit = report.commands[room->index];
+        next_fit.kmax_1pm = room->kmax_for(kmax);
+        next_fit.omega_n_1pm = omega_of(room->next, d);
+        changed = changed || next_command.overrides.kmax_1pm != next_fit.kmax_1pm ||
+                  next_command.overrides.omega_n_1pm != next_fit.omega_n_1pm;
+        next_command.overrides.kmax_1pm = next_fit.kmax_1pm;
+        next_command.overrides.omega_n_1pm = next_fit.omega_n_1pm;
+      }
       // The directions at the commands' starts do not depend on the fitted values (each
       // turn's angle is fixed), but where the later commands start on the sample grid does.
       if (changed) {

@@ -12,7 +12,9 @@
 // bounded parameter, residual by a secant over the path regenerated from the command's
 // checkpoint, the whole path's samples there). Commands are fitted one after another, and the
 // whole pass is repeated while the fitted path still falls short (the transients couple
-// neighbours).
+// neighbours). Where a command's exit transient runs into the next fitted command and leaves it
+// no kmax at all, the command is fitted again leaving that one room (share/doc/
+// solving-and-fitting.md, "Two fitted commands that meet").
 // Where no kmax in range keeps the margin (feasibility need not be monotone in kmax: the
 // descending side of a slow loop needs more curvature, not less), the script's values stay and
 // the report says so. A closed path that closed before the fit is closed again afterwards by the

@@ -123,7 +123,7 @@ TEST_CASE("conventions: an empty --wind, --turbulence or --speed-steps is an err
   }
   const ToolResult storm = run_tool(tool("pathsim") + " " + kCircle + " --wind 1e300,0,0 -q");
   CHECK(storm.exit_code == 2);
-  CHECK_THAT(storm.err, Catch::Contains("wind must be at most 150 m/s"));
+  CHECK_THAT(storm.err, Catch::Contains("--wind: expected a wind of at most 150 m/s"));
 }
 
 TEST_CASE("conventions: CSV inputs with CRLF line ends or a byte-order mark read the same") {

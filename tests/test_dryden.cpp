@@ -520,5 +520,20 @@ TEST_CASE("parse_turbulence: dryden:SEVERITY[:ALTITUDE_m] and SIGMA[:L]", "[dryd
   rejects("dryden::10", "dryden:SEVERITY[:ALTITUDE_m]");
   rejects("-1", "SIGMA[:L]");
   rejects("1:2:3", "dryden:SEVERITY");
+  rejects("50.0001", "SIGMA in [0, 50] m/s");  // the simulator's own limits, named with the flag
+  rejects("1:100001", "L in (0, 100000] m");
+  CHECK_NOTHROW(parse_turbulence("50:100000", 1));
   CHECK_NOTHROW(parse_turbulence("dryden:5:304.8", 1));
+}
+
+TEST_CASE("parse_wind_vector, parse_gust: the simulator's limits, named with the flag", "[sim]") {
+  using Catch::Contains;
+  CHECK(parse_wind_vector("150,0,0", "--wind").x() == 150.0);
+  CHECK_THROWS_WITH(parse_wind_vector("100,100,100", "--wind"),
+                    Contains("--wind: expected a wind of at most 150 m/s") && Contains("173.205"));
+  CHECK_THROWS_WITH(parse_gust("1:2:0,151,0"), Contains("--gust amplitude") && Contains("150"));
+  CHECK_THROWS_WITH(parse_gust("1:0:1,0,0"), Contains("--gust: expected a duration in (0, 1e+06]"));
+  CHECK_THROWS_WITH(parse_gust("1:1000001:1,0,0"), Contains("duration in (0, 1e+06]"));
+  CHECK_THROWS_WITH(parse_gust("-100000001:1:1,0,0"), Contains("a start within 1e+08 s"));
+  CHECK(parse_gust("-100000000:1000000:0,0,150").duration_s == 1e6);
 }

@@ -80,29 +80,29 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   require(std::isfinite(c.arrival_tolerance_m) && c.arrival_tolerance_m > 0.0,
           "arrival tolerance must be > 0 m");
   require(c.initial_offset_N.allFinite(), "initial offset must be finite");
-  // Stronger than any wind measured on earth (about 135 m/s); beyond, the numbers overflow.
-  constexpr double kMaxWindMps = 150.0;
   require(c.wind.constant_N_mps.allFinite() && c.wind.constant_N_mps.norm() <= kMaxWindMps,
-          fmt::format("wind must be at most {:g} m/s", kMaxWindMps));
+          fmt::format("wind must be at most {:g} m/s, got {:.6g} m/s", kMaxWindMps,
+                      c.wind.constant_N_mps.norm()));
   for (const Gust& g : c.wind.gusts) {
-    require(g.duration_s > 0.0 && g.duration_s <= 1e6 && std::isfinite(g.start_s) &&
-                std::abs(g.start_s) <= 1e8 && g.amplitude_N_mps.allFinite() &&
+    require(g.duration_s > 0.0 && g.duration_s <= kMaxGustDurationS && std::isfinite(g.start_s) &&
+                std::abs(g.start_s) <= kMaxGustStartS && g.amplitude_N_mps.allFinite() &&
                 g.amplitude_N_mps.norm() <= kMaxWindMps,
-            fmt::format("gusts need a duration in (0, 1e6] s, a start within 1e8 s and an "
+            fmt::format("gusts need a duration in (0, {:g}] s, a start within {:g} s and an "
                         "amplitude of at most {:g} m/s",
-                        kMaxWindMps));
+                        kMaxGustDurationS, kMaxGustStartS, kMaxWindMps));
   }
   if (c.wind.turbulence) {
     const Turbulence& t = *c.wind.turbulence;
-    require(t.sigma_mps >= 0.0 && t.sigma_mps <= kMaxWindMps / 3.0 && t.length_scale_m > 0.0 &&
-                t.length_scale_m <= 1e5 && t.reference_speed_mps > 0.0,
-            fmt::format("turbulence needs sigma in [0, {:g}] m/s, length scale in (0, 1e5] m and "
+    require(t.sigma_mps >= 0.0 && t.sigma_mps <= kMaxTurbulenceSigmaMps && t.length_scale_m > 0.0 &&
+                t.length_scale_m <= kMaxTurbulenceLengthM && t.reference_speed_mps > 0.0,
+            fmt::format("turbulence needs sigma in [0, {:g}] m/s, length scale in (0, {:g}] m and "
                         "reference speed > 0 m/s",
-                        kMaxWindMps / 3.0));
+                        kMaxTurbulenceSigmaMps, kMaxTurbulenceLengthM));
   }
   if (const auto* s = std::get_if<ConstantSpeed>(&c.speed)) {
-    require(std::isfinite(s->speed_mps) && s->speed_mps >= 0.0 && s->speed_mps <= 1000.0,
-            fmt::format("speed must be within [0, 1000] m/s, got {:.6g} m/s", s->speed_mps));
+    require(std::isfinite(s->speed_mps) && s->speed_mps >= 0.0 && s->speed_mps <= kMaxSpeedMps,
+            fmt::format("speed must be within [0, {:g}] m/s, got {:.6g} m/s", kMaxSpeedMps,
+                        s->speed_mps));
   }
   if (c.speed_limit) {
     const SpeedProfile& p = *c.speed_limit;

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "qpath/parallel_for.hpp"
+#include "qpath/sim/speed_schedule.hpp"
 #include "qpath/sim/wind_spec.hpp"
 #include "qpath/source_location.hpp"
 
@@ -66,8 +67,8 @@ void add_number(SweepAxis& axis, double value) {
 }
 
 // "A:B:STEP" (what: the axis, for messages) as its values, or "V,V,..." as written.
-void add_numbers(SweepAxis& axis, const std::string& values, const std::string& what,
-                 double least) {
+void add_numbers(SweepAxis& axis, const std::string& values, const std::string& what, double least,
+                 double most) {
   if (values.find(':') != std::string::npos) {
     const std::vector<double> range = parse_number_list(values, ':', what);
     if (range.size() != 3 || !(range[2] > 0.0) || range[1] < range[0]) {
@@ -84,6 +85,7 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
   }
   for (const double v : axis.numbers) {
     if (v < least) throw InputError(fmt::format("{}: {} is below {}", what, v, least));
+    if (v > most) throw InputError(fmt::format("{}: {} is above {}", what, v, most));
   }
 }
 
@@ -162,10 +164,10 @@ SweepAxis parse_sweep_axis(const std::string& text) {
   axis.kind = kind->kind;
   switch (axis.kind) {
     case SweepKind::speed:
-      add_numbers(axis, values, what, 0.0);
+      add_numbers(axis, values, what, 0.0, kMaxSpeedMps);
       break;
     case SweepKind::turbulence:
-      add_numbers(axis, values, what, 0.0);
+      add_numbers(axis, values, what, 0.0, kMaxTurbulenceSigmaMps);
       break;
     case SweepKind::seed:
       add_seeds(axis, values);

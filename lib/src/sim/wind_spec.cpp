@@ -36,7 +36,12 @@ std::vector<double> parse_number_list(const std::string& text, char sep, const s
 Eigen::Vector3d parse_wind_vector(const std::string& text, const std::string& what) {
   const std::vector<double> v = parse_number_list(text, ',', what);
   if (v.size() != 3) throw InputError(fmt::format("{}: expected \"N,E,D\", got '{}'", what, text));
-  return {v[0], v[1], v[2]};
+  const Eigen::Vector3d wind(v[0], v[1], v[2]);
+  if (wind.norm() > kMaxWindMps) {
+    throw InputError(fmt::format("{}: expected a wind of at most {:g} m/s, got '{}' ({:.6g} m/s)",
+                                 what, kMaxWindMps, text, wind.norm()));
+  }
+  return wind;
 }
 
 Gust parse_gust(const std::string& text, const std::string& what) {
@@ -49,7 +54,14 @@ Gust parse_gust(const std::string& text, const std::string& what) {
   g.start_s = parse_number_list(text.substr(0, a), ':', what + " start").at(0);
   g.duration_s = parse_number_list(text.substr(a + 1, b - a - 1), ':', what + " duration").at(0);
   g.amplitude_N_mps = parse_wind_vector(text.substr(b + 1), what + " amplitude");
-  if (!(g.duration_s > 0.0)) throw InputError(what + ": duration must be > 0 s");
+  if (!(g.duration_s > 0.0 && g.duration_s <= kMaxGustDurationS)) {
+    throw InputError(fmt::format("{}: expected a duration in (0, {:g}] s, got '{}'", what,
+                                 kMaxGustDurationS, text));
+  }
+  if (std::abs(g.start_s) > kMaxGustStartS) {
+    throw InputError(fmt::format("{}: expected a start within {:g} s of t = 0, got '{}'", what,
+                                 kMaxGustStartS, text));
+  }
   return g;
 }
 
@@ -131,11 +143,12 @@ Turbulence parse_turbulence(const std::string& text, std::uint64_t seed, const s
     return parse_dryden(text, text.substr(dryden.size() + 1), seed, what);
   }
   const std::vector<double> t = parse_number_list(text, ':', what);
-  if (t.size() > 2 || t[0] < 0.0 || (t.size() == 2 && !(t[1] > 0.0))) {
+  if (t.size() > 2 || !(t[0] >= 0.0 && t[0] <= kMaxTurbulenceSigmaMps) ||
+      (t.size() == 2 && !(t[1] > 0.0 && t[1] <= kMaxTurbulenceLengthM))) {
     throw InputError(
-        fmt::format("{}: expected \"SIGMA[:L]\" with SIGMA >= 0 m/s and L > 0 m, or "
-                    "\"dryden:SEVERITY[:ALTITUDE_m]\", got '{}'",
-                    what, text));
+        fmt::format("{}: expected \"SIGMA[:L]\" with SIGMA in [0, {:g}] m/s and L in (0, {:g}] m, "
+                    "or \"dryden:SEVERITY[:ALTITUDE_m]\", got '{}'",
+                    what, kMaxTurbulenceSigmaMps, kMaxTurbulenceLengthM, text));
   }
   Turbulence turbulence;
   turbulence.sigma_mps = t[0];

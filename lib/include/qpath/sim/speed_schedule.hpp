@@ -13,8 +13,11 @@ namespace qpath::sim {
 
 //! The same speed all the time.
 struct ConstantSpeed {
-  double speed_mps = 5.0;  //!< [m/s], >= 0
+  double speed_mps = 5.0;  //!< [m/s], in [0, kMaxSpeedMps]
 };
+
+//! The fastest speed the simulator flies [m/s].
+inline constexpr double kMaxSpeedMps = 1000.0;
 
 //! One knob setting: from time t_s on, fly speed_mps.
 struct SpeedStep {

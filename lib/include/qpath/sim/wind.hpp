@@ -18,6 +18,14 @@
 
 namespace qpath::sim {
 
+//! The strongest wind the simulator takes, steady or a gust's peak [m/s]: stronger than any
+//! measured on earth (about 135 m/s); beyond it the numbers overflow.
+inline constexpr double kMaxWindMps = 150.0;
+//! A gust's longest duration [s] and its start's largest distance from t = 0 [s].
+inline constexpr double kMaxGustDurationS = 1e6, kMaxGustStartS = 1e8;
+//! Gauss-Markov turbulence's largest sigma [m/s] and length scale [m].
+inline constexpr double kMaxTurbulenceSigmaMps = kMaxWindMps / 3.0, kMaxTurbulenceLengthM = 1e5;
+
 //! A discrete gust: w(t) = A (1 - cos(2 pi (t - t0) / d)) / 2 for t0 <= t <= t0 + d.
 struct Gust {
   double start_s = 0.0;                                       //!< t0 [s]

@@ -26,18 +26,23 @@ struct Run {
   std::string err;
 };
 
-// Runs pathcheck with arguments (shell syntax); stderr is captured, stdout discarded.
-Run run(const std::string& args) {
+// Runs program with arguments (shell syntax); stderr is captured, stdout discarded.
+Run run_program(const std::string& program, const std::string& args) {
   // One file per process: ctest runs the test cases of this program in parallel.
   const std::string err_file = std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_stderr_" +
                                std::to_string(::getpid()) + ".txt";
-  const std::string command = kTool + " " + args + " > /dev/null 2> " + err_file;
+  const std::string command = program + " " + args + " > /dev/null 2> " + err_file;
   const int status = std::system(command.c_str());
   Run r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = qpath::read_text_file(err_file);
   std::remove(err_file.c_str());
   return r;
+}
+
+// Runs pathcheck with arguments (shell syntax).
+Run run(const std::string& args) {
+  return run_program(kTool, args);
 }
 
 // Largest feasible speed from the --vmax report ("v_max 9.3965 m/s").
@@ -132,6 +137,49 @@ TEST_CASE("pathcheck: a script checked streamed is the held path's check, byte f
   CHECK_THAT(a.err, Catch::Contains("command 7 (turn, " + script));  // labels from the script
   CHECK_THAT(a.err, Catch::Contains("pathcheck: mixed_3d (408.17 m, 11 commands)"));
   for (const std::string& f : {csv, streamed, held, from_csv}) std::remove(f.c_str());
+}
+
+TEST_CASE("pathcheck and pathsim solve a script's free values, as pathc does", "[pathcheck]") {
+  // They once compiled a script with free values from its start values: the gate course they
+  // checked and flew was 492.08 m long and missed its gates, where pathc's is 476.75 m.
+  const std::string dir = QPATH_BINARY_DIR;
+  const std::string pid = std::to_string(::getpid());
+  const std::string script = kSource + "/paths/gate_course.yaml";
+  const std::string csv = dir + "/pathcheck_cli_gates_" + pid + ".csv";
+  REQUIRE(std::system((dir + "/apps/pathc " + script + " -q -o " + csv).c_str()) == 0);
+  const std::string from_script = dir + "/pathcheck_cli_gates_script_" + pid + ".csv";
+  const std::string from_csv = dir + "/pathcheck_cli_gates_csv_" + pid + ".csv";
+  const std::string streamed = dir + "/pathcheck_cli_gates_streamed_" + pid + ".csv";
+  const Run a = run(script + " --speed 6 --vmax -o " + from_script);
+  const Run b = run(csv + " --speed 6 --vmax -o " + from_csv);
+  const Run c = run(script + " --speed 6 -o " + streamed);
+  INFO(a.err << b.err << c.err);
+  CHECK(a.code == 0);
+  CHECK(c.code == 0);
+  CHECK_THAT(a.err, Catch::Contains("gate_course (476.75 m, 34 commands)"));
+  CHECK(qpath::read_text_file(from_script) == qpath::read_text_file(from_csv));
+  CHECK(qpath::read_text_file(streamed) == qpath::read_text_file(from_csv));
+  CHECK(vmax_of(a.err) == vmax_of(b.err));
+  const Run sim = run_program(dir + "/apps/pathsim", script + " --speed 5 -o /dev/null");
+  CHECK(sim.code == 0);
+  CHECK_THAT(sim.err, Catch::Contains("gate_course (476.75 m, closed, 1 lap)"));
+  // Constraints its free values cannot meet: an error (pathc writes the path it gets to).
+  const std::string tight = dir + "/pathcheck_cli_tight_" + pid + ".yaml";
+  {
+    std::ofstream f(tight);
+    f << "name: tight\nclosed: true\ncommands:\n"
+         "  - straight: {length_m: {free: [1, 2], start: 1.5}}\n"
+         "  - turn: {angle_deg: 270, radius_m: 15}\n"
+         "  - straight: {length_m: {free: [1, 2], start: 1.5}}\n"
+         "  - straight: {length_m: {free: [1, 2], start: 1.5}}\n"
+         "  - turn: {angle_deg: -270, radius_m: 15}\n"
+         "  - straight: {length_m: {free: [1, 2], start: 1.5}}\n";
+  }
+  const Run bad = run(tight + " --vmax");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("tight: its free values cannot meet its constraints"));
+  CHECK_THAT(bad.err, Catch::Contains(tight + ":2:"));  // at `closed:`
+  for (const std::string& f : {csv, from_script, from_csv, streamed, tight}) std::remove(f.c_str());
 }
 
 TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", "[pathcheck]") {

@@ -27,6 +27,7 @@
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
+#include "qpath/path/path_solver.hpp"
 
 namespace {
 
@@ -293,7 +294,8 @@ int run(const Options& o) {
     std::function<void(const qpath::Requirement&)> write;
     if (csv) write = [&csv](const qpath::Requirement& r) { csv->write(r); };
     qpath::StreamedCheck check =
-        qpath::check_streamed(*input.script, generate, vehicle, *o.speed_mps, options, write);
+        qpath::check_streamed(qpath::solved_script(*input.script, generate), generate, vehicle,
+                              *o.speed_mps, options, write);
     if (csv) csv->finish();
     streamed = std::move(check.report);
     path = std::move(check.outline);

@@ -13,14 +13,19 @@
 #include <tuple>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "qpath/feasibility/curvature_fit.hpp"
 #include "qpath/feasibility/design_velocity.hpp"
 #include "qpath/feasibility/feasibility.hpp"
+#include "qpath/feasibility/path_design.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/path_input.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
+#include "qpath/path/path_solver.hpp"
 #include "qpath/sim/simulator.hpp"
 #include "qpath/sim/speed_preview.hpp"
 #include "qpath/sim/sweep.hpp"
@@ -32,13 +37,23 @@ using namespace qpath;
 namespace {
 
 // A script from a file name (an existing file) or from YAML text.
-Script script_from(const std::string& text_or_file) {
+// Whether text_or_file names a file rather than holding the YAML text: one line that is a file,
+// or one without the ':' every script's text has (a missing file is then said to be missing).
+bool names_file(const std::string& text_or_file) {
   std::error_code error;
-  if (text_or_file.find('\n') == std::string::npos &&
-      std::filesystem::is_regular_file(text_or_file, error)) {
-    return load_script(text_or_file);
+  return text_or_file.find('\n') == std::string::npos &&
+         (std::filesystem::is_regular_file(text_or_file, error) ||
+          text_or_file.find(':') == std::string::npos);
+}
+
+// The script of a file (named after it when it has no name) or of YAML text.
+Script script_from(const std::string& text_or_file) {
+  if (!names_file(text_or_file)) return parse_script(text_or_file, "<string>");
+  PathInput input = read_path_input(text_or_file);
+  if (!input.script) {
+    throw InputError(fmt::format("{}: a path CSV; expected a script", text_or_file));
   }
-  return parse_script(text_or_file, "<string>");
+  return std::move(*input.script);
 }
 
 // Columns of rows as numpy arrays: names[i] -> the i-th value of every row.
@@ -111,6 +126,10 @@ sim::WindConfig wind_config(const Vector& wind_N_mps, const std::vector<GustTupl
   w.constant_N_mps = Eigen::Vector3d(wind_N_mps[0], wind_N_mps[1], wind_N_mps[2]);
   for (const auto& [start, duration, a] : gusts) {
     w.gusts.push_back({start, duration, Eigen::Vector3d(a[0], a[1], a[2])});
+  }
+  if (!(turbulence_sigma_mps >= 0.0 && turbulence_sigma_mps <= sim::kMaxTurbulenceSigmaMps)) {
+    throw InputError(fmt::format("turbulence_sigma_mps: expected [0, {:g}] m/s, got {}",
+                                 sim::kMaxTurbulenceSigmaMps, turbulence_sigma_mps));
   }
   if (turbulence_sigma_mps > 0.0) {
     sim::Turbulence t;
@@ -232,14 +251,19 @@ PYBIND11_MODULE(qpath, m) {
       [](const std::string& text_or_file, std::optional<double> step_m) {
         GenerateOptions options;
         options.step_m = step_m;
-        return generate_path(script_from(text_or_file), options);
+        if (names_file(text_or_file)) return load_path_input(text_or_file, options);
+        return generate_path(solved_script(parse_script(text_or_file, "<string>"), options),
+                             options);
       },
       py::arg("text_or_file"), py::arg("step_m") = py::none(),
-      "The path of a script: a file name, or the YAML text itself (as pathc).");
+      "The path of a script (a file name, or the YAML text itself) or of a path CSV, as pathc "
+      "compiles it: free values solved for the script's constraints (InputError if they cannot "
+      "be met).");
 
   m.def(
       "check",
       [](const Path& path, const Vehicle& vehicle, double speed_mps, double margin) {
+        validate_vehicle(vehicle);
         CheckOptions options;
         options.margin = margin;
         const CheckReport r = check_constant_speed(path, vehicle, speed_mps, options);
@@ -263,6 +287,7 @@ PYBIND11_MODULE(qpath, m) {
   m.def(
       "vmax",
       [](const Path& path, const Vehicle& vehicle, double margin) {
+        validate_vehicle(vehicle);
         DesignVelocityOptions options;
         options.margin = margin;
         const DesignVelocityReport r = design_velocity(path, vehicle, options);
@@ -281,21 +306,23 @@ PYBIND11_MODULE(qpath, m) {
   m.def(
       "fit",
       [](const std::string& text_or_file, const Vehicle& vehicle, double speed_mps, double margin) {
-        FitOptions options;
-        options.speed_mps = speed_mps;
-        options.margin = margin;
-        const FitReport r = fit_curvature(script_from(text_or_file), vehicle, options);
+        validate_vehicle(vehicle);
+        FitTarget target{vehicle, {}};
+        target.options.speed_mps = speed_mps;
+        target.options.margin = margin;
+        const DesignResult r = design_path(script_from(text_or_file), SolveOptions{}, target);
         py::dict d;
-        d["feasible"] = r.feasible;
-        d["worst_margin"] = r.worst_margin;
+        d["feasible"] = r.ok();
+        d["worst_margin"] = r.check ? r.check->worst_margin : r.fit->worst_margin;
         d["script"] = format_script(r.script);
         d["path"] = generate_path(r.script);
-        d["report"] = format_fit_report(r);
+        d["report"] = format_design_report(r);
         return d;
       },
       py::arg("text_or_file"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,
-      "Fits the script's curvature limits for a target speed (as pathc --speed): feasible, "
-      "worst_margin, the fitted script (YAML) and its path.");
+      "Fits the script's curvature limits for a target speed (as pathc --speed, free values "
+      "solved again after the fit): feasible (the limits keep the margin and the constraints are "
+      "met), worst_margin, the fitted script (YAML, as pathc --fitted writes it) and its path.");
 
   m.def(
       "simulate",
@@ -303,6 +330,7 @@ PYBIND11_MODULE(qpath, m) {
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
          std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
          double log_rate_hz, bool paper_loop, bool preview) {
+        validate_vehicle(vehicle);
         sim::SimConfig config = sim_config(
             speed_mps, pch, duration_s, laps,
             wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), log_rate_hz, paper_loop);
@@ -332,6 +360,7 @@ PYBIND11_MODULE(qpath, m) {
       [](const Path& path, const std::vector<std::string>& axes, const Vehicle& vehicle,
          double speed_mps, bool pch, int laps, Vector wind_N_mps, std::vector<GustTuple> gusts,
          double turbulence_sigma_mps, std::uint64_t seed, unsigned threads, bool preview) {
+        validate_vehicle(vehicle);
         std::vector<sim::SweepAxis> parsed;
         for (const std::string& a : axes) parsed.push_back(sim::parse_sweep_axis(a));
         const sim::Sweep sweep(std::move(parsed));
@@ -374,6 +403,7 @@ PYBIND11_MODULE(qpath, m) {
                        std::optional<double> duration_s, int laps, Vector wind_N_mps,
                        std::vector<GustTuple> gusts, double turbulence_sigma_mps,
                        std::uint64_t seed) {
+             validate_vehicle(vehicle);
              return std::make_unique<sim::Simulator>(
                  path, vehicle,
                  sim_config(speed_mps, pch, duration_s, laps,

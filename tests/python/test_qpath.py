@@ -176,3 +176,62 @@ def test_sweep_is_simulate_per_flight_in_parallel():
     assert table["plant_steps"][5] == alone["plant_steps"]
     with pytest.raises(qpath.InputError, match="turbulence"):
         qpath.sweep(track, ["seed=1:2"], vehicle)
+
+
+def test_free_values_are_solved_as_pathc_solves_them():
+    # The gate course's free values meet its gates and close it (pathc: 476.75 m); compiled from
+    # its start values it was 492.08 m and ended 45 m from its start.
+    gates = qpath.compile_script(os.path.join(SOURCE, "paths", "gate_course.yaml"))
+    assert math.isclose(gates.length_m, 476.75, abs_tol=0.005)
+    s = gates.samples
+    start = np.array([s["x_m"][0], s["y_m"][0], s["z_m"][0]])
+    end = np.array([s["x_m"][-1], s["y_m"][-1], s["z_m"][-1]])
+    assert np.linalg.norm(end - start) < 1e-6
+    fitted = qpath.fit(os.path.join(SOURCE, "paths", "figure_eight_free.yaml"), qpath.Vehicle(), 8.0)
+    assert fitted["feasible"]
+    f = fitted["path"].samples
+    assert math.hypot(f["x_m"][-1] - f["x_m"][0], f["y_m"][-1] - f["y_m"][0]) < 1e-6
+    with pytest.raises(qpath.InputError, match="cannot meet its constraints"):
+        qpath.compile_script(
+            "closed: true\ncommands:\n"
+            + "".join(f"  - straight: {{length_m: {{free: [1, 2], start: 1.5}}}}\n"
+                      f"  - turn: {{angle_deg: {a}, radius_m: 15}}\n"
+                      f"  - straight: {{length_m: {{free: [1, 2], start: 1.5}}}}\n"
+                      for a in (270, -270)))
+
+
+def test_speeds_margins_and_vehicles_out_of_range_are_errors(race_track):
+    # Each of these once came back "feasible" (a NaN or negative speed passes every limit).
+    v = qpath.Vehicle()
+    for speed in (float("nan"), -5.0, 1e160):
+        with pytest.raises(qpath.InputError, match="speed"):
+            qpath.check(race_track, v, speed)
+    for margin in (float("nan"), -0.5, 1.0):
+        with pytest.raises(qpath.InputError, match="margin"):
+            qpath.check(race_track, v, 8.0, margin=margin)
+        with pytest.raises(qpath.InputError, match="margin"):
+            qpath.vmax(race_track, v, margin=margin)
+    upside_down = qpath.Vehicle()
+    upside_down.a_z_mps2 = 22.0
+    for call in (lambda: qpath.check(race_track, upside_down, 8.0),
+                 lambda: qpath.vmax(race_track, upside_down),
+                 lambda: qpath.simulate(race_track, upside_down, 5.0)):
+        with pytest.raises(qpath.InputError, match="a_z_mps2"):
+            call()
+    for sigma in (float("nan"), -1.0, 51.0):
+        with pytest.raises(qpath.InputError, match="turbulence_sigma_mps"):
+            qpath.simulate(race_track, v, 5.0, turbulence_sigma_mps=sigma)
+
+
+def test_file_names_and_csv_inputs(tmp_path):
+    with pytest.raises(qpath.InputError, match="missing.yaml"):
+        qpath.compile_script(str(tmp_path / "missing.yaml"))
+    unnamed = tmp_path / "unnamed.yaml"
+    unnamed.write_text("commands:\n  - straight: {length_m: 3}\n")
+    assert qpath.compile_script(str(unnamed)).name == str(unnamed)
+    csv = tmp_path / "line.csv"
+    header = ("l_m,x_m,y_m,z_m,qw,qx,qy,qz,tx,ty,tz,n1x,n1y,n1z,n2x,n2y,n2z,k1_1pm,k2_1pm,"
+              "dk1_1pm2,dk2_1pm2,ddk1_1pm3,ddk2_1pm3,command\n")
+    frame = "1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n"  # q, T, N1, N2, k, dk, ddk, command
+    csv.write_text(header + "0,0,0,0," + frame + "1,1,0,0," + frame)
+    assert qpath.compile_script(str(csv)).length_m == 1.0

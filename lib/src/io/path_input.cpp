@@ -4,6 +4,7 @@
 
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/path/path_solver.hpp"
 
 namespace qpath {
 
@@ -33,7 +34,7 @@ PathInput read_path_input(const std::string& file) {
 
 Path path_of(PathInput input, const GenerateOptions& options) {
   if (input.path) return std::move(*input.path);
-  return generate_path(*input.script, options);
+  return generate_path(solved_script(*input.script, options), options);
 }
 
 Path load_path_input(const std::string& file, const GenerateOptions& options) {

@@ -475,6 +475,26 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   return report;
 }
 
+Script solved_script(const Script& script, const GenerateOptions& options) {
+  if (!script.has_constraints()) return script;
+  SolveOptions solve;
+  solve.generate = options;
+  SolveReport report = solve_path(script, solve);
+  if (!report.solved) {
+    const auto worst =
+        std::find_if(report.residuals.begin(), report.residuals.end(),
+                     [&](const ConstraintResidual& r) { return r.name == report.worst; });
+    throw InputError(worst == report.residuals.end() ? SourceLocation{} : worst->where,
+                     fmt::format("{}: its free values cannot meet its constraints ({}{}); expected "
+                                 "constraints they can meet (pathc reports the solve and writes "
+                                 "the path it gets to, which the tools take as it is: "
+                                 "pathc FILE | pathcheck -)",
+                                 script.name, report.worst,
+                                 worst == report.residuals.end() ? "" : ", " + worst->text()));
+  }
+  return std::move(report.script);
+}
+
 std::string format_solve_report(const SolveReport& r) {
   std::string out;
   if (!r.values.empty()) {

@@ -14,8 +14,9 @@ namespace qpath {
 //! the first line is a CSV header whose first column is l_m (quoted or not).
 bool looks_like_path_csv(const std::string& file, const std::string& text);
 
-//! Reads file ('-' = standard input) as a path CSV or compiles it as a script (with options;
-//! the path is named after the file when the script has no name). Throws InputError.
+//! Reads file ('-' = standard input) as a path CSV or compiles it as a script (its free values
+//! solved, with options; the path is named after the file when the script has no name). Throws
+//! InputError.
 Path load_path_input(const std::string& file, const GenerateOptions& options = {});
 
 //! A tool's path input, read: a path CSV parsed, or a script not yet compiled (which a tool
@@ -28,7 +29,8 @@ struct PathInput {
 //! Reads file ('-' = standard input) as a path CSV or a script. Throws InputError.
 PathInput read_path_input(const std::string& file);
 
-//! The input's path: the CSV's, or the script compiled with options.
+//! The input's path: the CSV's, or the script's compiled with options, its free values solved
+//! (solved_script) as pathc solves them.
 Path path_of(PathInput input, const GenerateOptions& options = {});
 
 }  // namespace qpath

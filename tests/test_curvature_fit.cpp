@@ -335,21 +335,60 @@ TEST_CASE("fit_curvature: a turn leaves room for the fitted command it runs into
        "  - climb: {to_deg: 0, radius_m: 30}\n"
        "  - straight: {length_m: 20}\n",
        4.127},
+      // The room runs on through what follows the command it is for: a level-off climb with
+      // nothing to do (no samples), then a straight that carries the turn's transient.
+      {"start: {heading_deg: -53.75}\n"
+       "defaults: {step_m: 0.05}\n"
+       "commands:\n"
+       "  - turn: {angle_deg: -24.32, radius_m: 24.25, ramp_m: 0.8389}\n"
+       "  - turn: {angle_deg: -180, radius_m: 19.71, omega_n_1pm: 1.662}\n"
+       "  - straight: {length_m: 0.4866}\n"
+       "  - turn: {angle_deg: -2.274, radius_m: 7.065}\n"
+       "  - straight: {length_m: 0.5018}\n"
+       "  - turn: {angle_deg: -129.3, radius_m: 44.53}\n"
+       "  - climb: {to_deg: 0, radius_m: 30}\n"
+       "  - straight: {length_m: 20}\n",
+       9.3364},
   }));
   qpath::FitOptions o;
   o.speed_mps = speed;
+  o.margin = speed == 9.3364 ? 0.1 : 0.0;
   const qpath::FitReport r = qpath::fit_curvature(qpath::parse_script(yaml, "room.yaml"), v, o);
   INFO(yaml << qpath::format_fit_report(r));
   CHECK(r.feasible);
   const auto check =
-      qpath::check_constant_speed(qpath::generate_path(r.script), v, speed, {0.0, false});
-  CHECK(check.worst_margin >= 0.0);
+      qpath::check_constant_speed(qpath::generate_path(r.script), v, speed, {o.margin, false});
+  CHECK(check.worst_margin >= o.margin);
   for (const qpath::CommandFit& f : r.commands) {
     if (!f.kmax_fitted) continue;
     INFO("command " << f.command);
     CHECK(f.note.find("no kmax") == std::string::npos);
     CHECK(f.kmax_1pm > 10.0 * o.kmax_min_1pm);  // room, not the floor
   }
+}
+
+TEST_CASE("fit_curvature: a room that cannot help is given up, and nothing changes", "[fit]") {
+  // The climb falls short because of the helix after it, not of the turn before: the turn
+  // leaves it room at a share and then at the floor, neither helps, and both get back their
+  // values (the climb its script's radius 30 m, not the floor's 1 km).
+  const std::string yaml =
+      "commands:\n"
+      "  - straight: {length_m: 10}\n"
+      "  - turn: {angle_deg: 90, radius_m: 20}\n"
+      "  - climb: {by_deg: -5, radius_m: 30}\n"
+      "  - helix: {angle_deg: 90, cylinder_radius_m: 4}\n"
+      "  - straight: {length_m: 20}\n";
+  qpath::FitOptions o;
+  o.speed_mps = 8.0;
+  const qpath::FitReport r =
+      qpath::fit_curvature(qpath::parse_script(yaml, "helix.yaml"), qpath::Vehicle{}, o);
+  INFO(qpath::format_fit_report(r));
+  CHECK_FALSE(r.feasible);
+  const qpath::CommandFit& climb = r.commands[2];
+  CHECK(climb.kmax_1pm == climb.kmax_before_1pm);
+  CHECK(climb.note.find("kept the script's values") != std::string::npos);
+  CHECK(r.commands[1].room_for == -1);
+  CHECK(r.commands[1].note.find("room") == std::string::npos);
 }
 
 TEST_CASE("fit_curvature: a speed no straight can fly is reported infeasible", "[fit]") {

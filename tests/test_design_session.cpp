@@ -5,6 +5,7 @@
 
 #include "path_test_support.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/design_session.hpp"
 #include "qpath/path/path_constraints.hpp"
 
@@ -104,6 +105,30 @@ TEST_CASE("DesignSession: with a vehicle and a speed it reports feasibility and 
   CHECK(reply.text.find("max design velocity 9.85 m/s") != std::string::npos);
   CHECK(session.handle("set speed 9").text.find("at 9 m/s on hummingbird: feasible") !=
         std::string::npos);
+}
+
+TEST_CASE("DesignSession: 'fit last' adopts the room the command before leaves it") {
+  // A turn straight into a climb at 9.46 m/s (racer): the climb can only be fitted where the
+  // turn leaves it room, so 'fit last' takes the turn's values too (it took the climb's alone,
+  // and the session's own check then said INFEASIBLE).
+  DesignSession session(
+      parse_script("start: {heading_deg: 31.27}\n"
+                   "commands:\n"
+                   "  - straight: {length_m: 9.303}\n"
+                   "  - turn: {angle_deg: 10.61, radius_m: 38.84, ramp_m: 0.499}\n"
+                   "  - straight: {length_m: 1.042}\n"
+                   "  - turn: {angle_deg: -18.18, axis: [-0.0311, -0.0281, 1], "
+                   "radius_m: 24.78, omega_n_1pm: 0.5892}\n"
+                   "  - straight: {length_m: 3.208}\n"
+                   "  - turn: {angle_deg: -180, radius_m: 40.24, omega_n_1pm: 2.675}\n",
+                   "room.yaml"),
+      {load_vehicle(std::string(QPATH_SOURCE_DIR) + "/share/vehicles/racer.yaml"), 9.4619});
+  REQUIRE(session.handle("fit").ok);
+  REQUIRE(session.handle("climb by 10.73 radius 6.497").ok);
+  const SessionReply reply = session.handle("fit last");
+  INFO(reply.text);
+  CHECK(reply.text.find("leaves command 6 room") != std::string::npos);
+  CHECK(reply.text.find("at 9.4619 m/s on racer: feasible") != std::string::npos);
 }
 
 TEST_CASE("DesignSession: what it saves compiles to the identical path") {

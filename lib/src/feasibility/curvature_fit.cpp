@@ -74,14 +74,15 @@ std::optional<std::size_t> transient_into(const Script& script, std::size_t comm
 // Thrown by a trial window's sink once it has seen what it needs (the generator stops there).
 struct WindowSeen {};
 
-// The next fitted command as a fitted command's window leaves it room: at `share` of the
-// fitted command's trial kmax, within [kmax_min, ceiling], and with a free omega_n at its floor.
+// The fitted command that a fitted command's window leaves room for (the one its exit transient
+// runs into): held at `share` of the window's trial kmax, within [kmax_min, ceiling], with a
+// free omega_n at its floor.
 struct Room {
-  std::size_t index = 0;  //!< of the next fitted command
-  Command next;           //!< it, its omega_n at the floor where free
+  std::size_t command = 0;  //!< its index in the script
+  Command held;             //!< it, as held in the window (omega_n set where free)
   double share = 0.0;
   double kmax_min_1pm = 0.0, ceiling_1pm = 0.0;
-  //! The next command's kmax where the fitted one has kmax_1pm [1/m].
+  //! Its kmax where the fitted command has kmax_1pm [1/m].
   double kmax_for(double kmax_1pm) const {
     return std::clamp(share * kmax_1pm, kmax_min_1pm, ceiling_1pm);
   }
@@ -91,8 +92,8 @@ struct Room {
 // fitted command and the unfitted ones after it, from the current path's checkpoint at the
 // fitted command's start (its exact state: the filter with every transient still running, the
 // position, the frame and the sample grid), so that its samples are the whole path's.
-// With `room`, the window runs on into the next fitted command while the fitted command's exit
-// transient lasts, so that the fit leaves that command room.
+// With `room`, the window runs on into that command and the unfitted ones after it (its own
+// window) while the fitted command's exit transient lasts, so that the fit leaves it room.
 class LocalModel {
  public:
   LocalModel(const Script& script, const Path& full, const PathCheckpoints& checkpoints,
@@ -104,22 +105,20 @@ class LocalModel {
         vehicle_(vehicle),
         options_(options),
         local_(script) {
-    std::size_t last = fitted;
-    while (last + 1 < script.commands.size() && !is_fitted_kind(script.commands[last + 1])) ++last;
-    local_.commands.resize(last + 1);  // (what comes after does not change these samples)
     local_.closed = false;
-    for (std::size_t i = fitted + 1; i <= last; ++i) {
-      // After the fitted command only its exit transient matters.
-      if (auto* straight = std::get_if<Straight>(&local_.commands[i].kind)) {
-        straight->length_m = std::min(
-            straight->length_m, exit_transient_m(omega_of(local_.commands[i], script.defaults)));
-      }
-    }
+    local_.commands.resize(fitted + 1);
+    append_unfitted_after(script, fitted);
     if (room) {
       room_ = *room;
-      local_.commands.push_back(room->next);
-      next_ = static_cast<int>(last + 1);
-      next_cut_m_ = exit_transient_m(omega_of(room->next, script.defaults));
+      room_index_ = static_cast<int>(local_.commands.size());
+      local_.commands.push_back(room->held);
+      append_unfitted_after(script, room->command);
+      // The exit transient runs on at the slowest filter it meets there.
+      double slowest_1pm = INFINITY;
+      for (std::size_t i = local_.commands.size(); i-- > static_cast<std::size_t>(room_index_);) {
+        slowest_1pm = std::min(slowest_1pm, omega_of(local_.commands[i], script.defaults));
+      }
+      room_cut_m_ = exit_transient_m(slowest_1pm);
     }
   }
 
@@ -129,22 +128,23 @@ class LocalModel {
     Command& c = local_.commands[fitted_];
     c.overrides.kmax_1pm = kmax_1pm;
     c.overrides.omega_n_1pm = omega_n_1pm;
-    if (next_ >= 0) {
-      local_.commands.back().overrides.kmax_1pm = room_.kmax_for(kmax_1pm);
+    if (room_index_ >= 0) {
+      local_.commands[static_cast<std::size_t>(room_index_)].overrides.kmax_1pm =
+          room_.kmax_for(kmax_1pm);
     }
     GenerateOptions generate;
     generate.step_m = options_.step_m;
     generate.max_samples = options_.max_samples;
     // Streamed in small chunks: a trial path is only looked at once, sample by sample.
     double worst = INFINITY;
-    double next_end_m = INFINITY;  // where the window stops in the next fitted command
+    double room_end_m = INFINITY;  // where the window stops in the room left
     const auto fitted = static_cast<int>(fitted_);
     const auto look_at = [&](std::span<const PathSample> chunk) {
       for (const PathSample& s : chunk) {
         if (s.command < fitted) continue;  // (from the start: the fitted command is the first)
-        if (s.command == next_) {
-          if (!std::isfinite(next_end_m)) next_end_m = s.l_m + next_cut_m_;
-          if (s.l_m > next_end_m) throw WindowSeen{};
+        if (room_index_ >= 0 && s.command >= room_index_) {
+          if (!std::isfinite(room_end_m)) room_end_m = s.l_m + room_cut_m_;
+          if (s.l_m > room_end_m) throw WindowSeen{};
         }
         const Eigen::Matrix3d R_NF = s.q_NF.toRotationMatrix();  // [T N1 N2], eq 1
         SampleGeometry g;
@@ -158,7 +158,7 @@ class LocalModel {
       generate_path_streamed_from(local_, generate, full_, checkpoints_, fitted_, look_at,
                                   kTrialChunk);
     } catch (const WindowSeen&) {
-      // (the rest of the next fitted command is its own window's)
+      // (the rest is the room's own window's)
     } catch (const InputError&) {
       return -1.0;  // geometry that cannot be built counts as infeasible
     }
@@ -166,6 +166,19 @@ class LocalModel {
   }
 
  private:
+  // Appends the unfitted commands after script's command `after` (up to the next fitted one),
+  // straights cut to the exit transient: after a fitted command only its exit transient matters.
+  void append_unfitted_after(const Script& script, std::size_t after) {
+    for (std::size_t i = after + 1;
+         i < script.commands.size() && !is_fitted_kind(script.commands[i]); ++i) {
+      local_.commands.push_back(script.commands[i]);
+      if (auto* straight = std::get_if<Straight>(&local_.commands.back().kind)) {
+        straight->length_m = std::min(
+            straight->length_m, exit_transient_m(omega_of(script.commands[i], script.defaults)));
+      }
+    }
+  }
+
   const Path& full_;
   const PathCheckpoints& checkpoints_;
   std::size_t fitted_;
@@ -173,8 +186,8 @@ class LocalModel {
   const FitOptions& options_;
   mutable Script local_;
   Room room_;
-  int next_ = -1;            // index of the next fitted command in local_ (-1: none)
-  double next_cut_m_ = 0.0;  // how far into it the window looks [m]
+  int room_index_ = -1;      // the room's command in local_ (-1: no room)
+  double room_cut_m_ = 0.0;  // how far into the room the window looks [m]
 };
 
 // The directions a planar turn or climb sweeps from T0, and which way it curves: T(phi) = T0
@@ -504,6 +517,13 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
   // the whole path still lacked there where its local window saw enough (they can differ by a
   // hundredth of a percent, e.g. where a closed path's last transient runs into its start).
   std::vector<double> aim(fitted.commands.size(), inner.margin);
+  // The path (and its checkpoints) made again from command i on, after i's values changed.
+  const auto regenerate_from = [&](std::size_t i) {
+    generate.checkpoints = &next_checkpoints;
+    regenerate_path_from(fitted, generate, path, checkpoints, i);
+    std::swap(checkpoints, next_checkpoints);
+    generate.checkpoints = &checkpoints;
+  };
   // The largest curvature a command may take (the fit's ceiling, or its ramps').
   const auto kmax_ceiling = [&](std::size_t i) {
     return std::min(o.kmax_max_1pm, ramp_ceiling(fitted.commands[i], d, path, i));
@@ -522,31 +542,79 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         fmt::format("command {} ({}) kmax_1pm (settled)", i, report.commands[i].name),
         o.max_iterations, report.solver);
   };
-  // Where a command's exit transient ran into the next fitted command and left it no kmax that
-  // keeps the margin, the command leaves it room: its window runs on into that one, held at the
-  // same share of its settled limit as the command's trial kmax is of its own (so both give up
-  // the same fraction; at kmax_min where a limit is unknown), its omega_n at the floor if free.
-  std::vector<std::optional<double>> room_share(fitted.commands.size());
+  // Rooms (share/doc/solving-and-fitting.md, "Two fitted commands that meet"): where a command's
+  // exit transient runs into the next fitted command and leaves it no kmax that keeps the
+  // margin, the command is fitted again leaving that one room, in two stages: the room at the
+  // same share of its settled limit as the command's trial kmax is of its own (both give up
+  // the same fraction), then at its floor. If neither gives it a kmax, both get back the values
+  // they had before, and the room is given up.
+  enum class RoomStage { none, share, floor, given_up };
+  struct RoomState {
+    RoomStage stage = RoomStage::none;
+    double share = 0.0;
+    std::size_t command = 0;        // the command it leaves room for
+    std::vector<Command> commands;  // this command's to that one's, before the room
+    std::vector<CommandFit> fits;   // (the same)
+  };
+  std::vector<RoomState> rooms(fitted.commands.size());
   const auto room_after = [&](std::size_t i) -> std::optional<Room> {
-    if (!room_share[i]) return std::nullopt;
-    std::size_t next = i + 1;
-    while (!report.commands[next].kmax_fitted) ++next;
-    Room room{next, fitted.commands[next], *room_share[i], o.kmax_min_1pm, kmax_ceiling(next)};
-    if (report.commands[next].omega_fitted) room.next.overrides.omega_n_1pm = o.omega_n_min_1pm;
+    const RoomState& r = rooms[i];
+    if (r.stage != RoomStage::share && r.stage != RoomStage::floor) return std::nullopt;
+    Room room{r.command, fitted.commands[r.command], r.share, o.kmax_min_1pm,
+              kmax_ceiling(r.command)};
+    if (report.commands[r.command].omega_fitted) {
+      room.held.overrides.omega_n_1pm = o.omega_n_min_1pm;
+    }
     return room;
   };
-  // The share of room i leaves `next`; none where next's settled turn fails the margin at any
-  // kmax (nothing i does can help it).
-  const auto share_of = [&](std::size_t i, std::size_t next) -> std::optional<double> {
-    const std::optional<Largest> theirs = settled_kmax(next);
+  // The share of its settled limit that the room i leaves command `room_for` holds; none where
+  // that limit fails the margin at any kmax (nothing i does can help it).
+  const auto share_of = [&](std::size_t i, std::size_t room_for) -> std::optional<double> {
+    const std::optional<Largest> theirs = settled_kmax(room_for);
     if (theirs && !theirs->feasible) return std::nullopt;
     const std::optional<Largest> own = settled_kmax(i);
     return own && theirs && own->feasible ? theirs->value / own->value : 0.0;
   };
+  // The next stage of the room command i leaves command `room_for`, which found no kmax: true
+  // when i is to be fitted again; false when there is none (given up: the values before back).
+  const auto next_room = [&](std::size_t i, std::size_t room_for) {
+    RoomState& r = rooms[i];
+    switch (r.stage) {
+      case RoomStage::none: {
+        if (hopeless[i]) return false;
+        const std::optional<double> share = share_of(i, room_for);
+        if (!share) return false;
+        const auto end = static_cast<std::ptrdiff_t>(room_for) + 1;
+        r = {RoomStage::share,
+             *share,
+             room_for,
+             {fitted.commands.begin() + static_cast<std::ptrdiff_t>(i),
+              fitted.commands.begin() + end},
+             {report.commands.begin() + static_cast<std::ptrdiff_t>(i),
+              report.commands.begin() + end}};
+        return true;
+      }
+      case RoomStage::share:
+        r.stage = RoomStage::floor, r.share = 0.0;
+        return true;
+      case RoomStage::floor:
+        std::copy(r.commands.begin(), r.commands.end(),
+                  fitted.commands.begin() + static_cast<std::ptrdiff_t>(i));
+        std::copy(r.fits.begin(), r.fits.end(),
+                  report.commands.begin() + static_cast<std::ptrdiff_t>(i));
+        hopeless[i] = false;
+        r.stage = RoomStage::given_up;
+        regenerate_from(i);
+        return false;
+      case RoomStage::given_up:
+        return false;
+    }
+    return false;
+  };
   // One pass over the fitted commands; returns the largest relative change of a value.
   const auto fit_pass = [&] {
     double change = 0.0;
-    for (std::size_t i = 0, next = 1; i < fitted.commands.size(); i = next, next = i + 1) {
+    for (std::size_t i = 0, next_i = 1; i < fitted.commands.size(); i = next_i, next_i = i + 1) {
       CommandFit& f = report.commands[i];
       if (!f.kmax_fitted || hopeless[i]) continue;
       Command& c = fitted.commands[i];
@@ -582,18 +650,13 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         const Largest k = solve_largest(by_kmax, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
                                         name + " kmax_1pm", o.max_iterations, report.solver);
         kmax = k.value, note = k.note;
-        // Where the exit transient of the fitted command before runs into this one and leaves
-        // it nothing, that one is fitted again leaving this one room (a share of its settled
-        // limit, then, if that is not enough, its floor), and the pass goes on from there.
+        // The fitted command before, whose exit transient runs into this one, may leave it
+        // room: then the pass goes back to it.
         const std::optional<std::size_t> before =
             k.feasible ? std::nullopt : transient_into(fitted, i);
-        if (before && !hopeless[*before] && (!room_share[*before] || *room_share[*before] > 0.0)) {
-          const std::optional<double> share = room_share[*before] ? 0.0 : share_of(*before, i);
-          if (share) {
-            room_share[*before] = share;
-            next = *before;
-            continue;
-          }
+        if (before && next_room(*before, i)) {
+          next_i = *before;  // (back)
+          continue;
         }
         if (!k.feasible) {
           // Nothing in the range keeps the margin (e.g. a loop whose descending side needs too
@@ -610,11 +673,13 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       }
       change = std::max(
           {change, std::abs(kmax / f.kmax_1pm - 1.0), std::abs(omega / f.omega_n_1pm - 1.0)});
-      if (room)
-        note += fmt::format("{}leaves command {} room", note.empty() ? "" : "; ", room->index);
+      if (room) {
+        note += fmt::format("{}leaves command {} room", note.empty() ? "" : "; ", room->command);
+      }
       f.kmax_1pm = kmax;
       f.omega_n_1pm = omega;
       f.note = note;
+      f.room_for = room ? static_cast<int>(room->command) : -1;
       bool changed =
           c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
       c.overrides.kmax_1pm = kmax;
@@ -623,10 +688,11 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         // The next fitted command starts from the room left to it: the path is then the one
         // this command's window saw (the next command's current values need not even be
         // possible after this command's new exit transient).
-        Command& next_command = fitted.commands[room->index];
-        CommandFit& next_fit = report.commands[room->index];
+        Command& next_command = fitted.commands[room->command];
+        CommandFit& next_fit = report.commands[room->command];
+        change = std::max(change, std::abs(room->kmax_for(kmax) / next_fit.kmax_1pm - 1.0));
         next_fit.kmax_1pm = room->kmax_for(kmax);
-        next_fit.omega_n_1pm = omega_of(room->next, d);
+        next_fit.omega_n_1pm = omega_of(room->held, d);
         changed = changed || next_command.overrides.kmax_1pm != next_fit.kmax_1pm ||
                   next_command.overrides.omega_n_1pm != next_fit.omega_n_1pm;
         next_command.overrides.kmax_1pm = next_fit.kmax_1pm;
@@ -634,12 +700,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
       }
       // The directions at the commands' starts do not depend on the fitted values (each
       // turn's angle is fixed), but where the later commands start on the sample grid does.
-      if (changed) {
-        generate.checkpoints = &next_checkpoints;
-        regenerate_path_from(fitted, generate, path, checkpoints, i);
-        std::swap(checkpoints, next_checkpoints);
-        generate.checkpoints = &checkpoints;
-      }
+      if (changed) regenerate_from(i);
     }
     return change;
   };

@@ -306,7 +306,14 @@ SessionReply DesignSession::fit(const std::vector<std::string>& words) {
   const FitReport report = fit_curvature(script_, *check_.vehicle, options);
   Script candidate = script_;
   if (last_only) {
-    candidate.commands.back().overrides = report.script.commands.back().overrides;
+    // The last command, and the one before that leaves it room (curvature_fit.hpp).
+    const int last = static_cast<int>(script_.commands.size()) - 1;
+    for (const CommandFit& f : report.commands) {
+      if (f.command == last || f.room_for == last) {
+        candidate.commands[static_cast<std::size_t>(f.command)].overrides =
+            report.script.commands[static_cast<std::size_t>(f.command)].overrides;
+      }
+    }
   } else {
     candidate = report.script;
   }

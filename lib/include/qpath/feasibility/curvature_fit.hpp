@@ -13,8 +13,9 @@
 // checkpoint, the whole path's samples there). Commands are fitted one after another, and the
 // whole pass is repeated while the fitted path still falls short (the transients couple
 // neighbours). Where a command's exit transient runs into the next fitted command and leaves it
-// no kmax at all, the command is fitted again leaving that one room (share/doc/
-// solving-and-fitting.md, "Two fitted commands that meet").
+// no kmax at all, the command is fitted again leaving that one room; where that does not help,
+// both keep the values they had (share/doc/solving-and-fitting.md, "Two fitted commands that
+// meet").
 // Where no kmax in range keeps the margin (feasibility need not be monotone in kmax: the
 // descending side of a slow loop needs more curvature, not less), the script's values stay and
 // the report says so. A closed path that closed before the fit is closed again afterwards by the
@@ -63,6 +64,8 @@ struct CommandFit {
   Limit binding = Limit::kThrustMax;
   double binding_l_m = 0.0;  //!< [m]
   std::string note;          //!< e.g. "at the kmax ceiling", "infeasible even at kmax_min"
+  //! The fitted command this one leaves room for (its exit transient runs into it), or -1.
+  int room_for = -1;
 };
 
 //! Result of fit_curvature, as ceres::Solver::Summary: a value to inspect and print.

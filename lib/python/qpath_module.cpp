@@ -161,11 +161,12 @@ sim::SimConfig sim_config(double speed_mps, bool pch, std::optional<double> dura
 py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
                        const std::vector<double>& vmax_mps) {
   py::dict out;
+  const py::object as_array = py::module_::import("numpy").attr("asarray");
   std::vector<std::size_t> flights;
   for (std::size_t i = 0; i < result.summaries.size(); ++i) {
     if (result.summaries[i]) flights.push_back(result.begin + i);
   }
-  out["flight"] = flights;
+  out["flight"] = as_array(flights);
   for (std::size_t a = 0; a < sweep.axes().size(); ++a) {
     const sim::SweepAxis& axis = sweep.axes()[a];
     py::list values;
@@ -186,7 +187,10 @@ py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
           values.append(axis.texts[v]);
       }
     }
-    out[py::str(axis.column())] = values;
+    const bool text = axis.kind != sim::SweepKind::speed &&
+                      axis.kind != sim::SweepKind::turbulence &&
+                      axis.kind != sim::SweepKind::seed && axis.kind != sim::SweepKind::pch;
+    out[py::str(axis.column())] = text ? py::object(values) : as_array(values);
   }
   // The vehicle of a flight: its value on the vehicle axis, or the one vehicle.
   std::optional<std::size_t> vehicle_axis;
@@ -199,12 +203,12 @@ py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
     summaries.push_back(sim_summary(*result.summaries[f - result.begin]));
     vmax.push_back(vmax_mps.at(vehicle_axis ? sweep.values_of(f)[*vehicle_axis] : 0));
   }
-  out["vmax_mps"] = vmax;
+  out["vmax_mps"] = as_array(vmax);
   if (summaries.empty()) return out;
   for (const auto& item : summaries.front()) {
     py::list column;
     for (const py::dict& d : summaries) column.append(d[item.first]);
-    out[item.first] = column;
+    out[item.first] = as_array(column);
   }
   return out;
 }
@@ -221,15 +225,35 @@ PYBIND11_MODULE(qpath, m) {
 
   py::class_<Vehicle>(m, "Vehicle", "A multirotor's parameters (qpath/vehicle.hpp, SI units).")
       .def(py::init<>(), "The paper's vehicle (hummingbird).")
-      .def_readwrite("name", &Vehicle::name)
-      .def_readwrite("a_z_mps2", &Vehicle::a_z_mps2)
-      .def_readwrite("delta_T_min", &Vehicle::delta_T_min)
-      .def_readwrite("delta_T_max", &Vehicle::delta_T_max)
-      .def_readwrite("c_d_1ps", &Vehicle::c_d_1ps)
-      .def_readwrite("body_rate_max_radps", &Vehicle::body_rate_max_radps)
-      .def_readwrite("thrust_rate_max_1ps", &Vehicle::thrust_rate_max_1ps)
-      .def_readwrite("motor_time_constant_s", &Vehicle::motor_time_constant_s)
-      .def_readwrite("wind_estimator_radps", &Vehicle::wind_estimator_radps)
+      .def_readwrite("name", &Vehicle::name, "free text")
+      .def_readwrite("a_z_mps2", &Vehicle::a_z_mps2,
+                     "specific thrust at delta_T = 1, along z_B (< 0) [m/s^2]")
+      .def_readwrite("delta_T_min", &Vehicle::delta_T_min, "minimum normalized thrust [-]")
+      .def_readwrite("delta_T_max", &Vehicle::delta_T_max, "maximum normalized thrust, <= 1 [-]")
+      .def_readwrite("c_d_1ps", &Vehicle::c_d_1ps, "linear drag, f = -c_d v_A (eq 15) [1/s]")
+      .def_readwrite("gravity_mps2", &Vehicle::gravity_mps2, "[m/s^2], along +z of N")
+      .def_readwrite("body_rate_max_radps", &Vehicle::body_rate_max_radps,
+                     "limit on the tilt rate sqrt(p^2 + q^2) (eq 14) [rad/s]")
+      .def_readwrite("thrust_rate_max_1ps", &Vehicle::thrust_rate_max_1ps,
+                     "limit on |d delta_T / dt| [1/s]")
+      .def_readwrite("motor_time_constant_s", &Vehicle::motor_time_constant_s,
+                     "first-order motor lag [s]")
+      .def_readwrite("rpm_max", &Vehicle::rpm_max, "rotor speed at delta_T = 1 [rpm]")
+      .def_readwrite("rpm_min", &Vehicle::rpm_min, "lowest rotor speed [rpm] (display)")
+      .def_readwrite("rate_loop_omega_radps", &Vehicle::rate_loop_omega_radps,
+                     "inner rate loop natural frequency [rad/s]")
+      .def_readwrite("rate_loop_zeta", &Vehicle::rate_loop_zeta, "inner rate loop damping [-]")
+      .def_readwrite("wind_estimator_radps", &Vehicle::wind_estimator_radps,
+                     "wind estimator bandwidth (0: off) [rad/s]")
+      .def_property(
+          "poles",
+          [](const Vehicle& v) {
+            return py::make_tuple(v.poles.omega_radps, v.poles.zeta, v.poles.real_radps);
+          },
+          [](Vehicle& v, const std::tuple<double, double, double>& p) {
+            v.poles = {std::get<0>(p), std::get<1>(p), std::get<2>(p)};
+          },
+          "outer-loop error poles (omega_radps, zeta, real_radps) (eq 17)")
       .def("__repr__", [](const Vehicle& v) { return format_vehicle(v); });
   m.def(
       "load_vehicle",
@@ -249,6 +273,7 @@ PYBIND11_MODULE(qpath, m) {
   m.def(
       "compile_script",
       [](const std::string& text_or_file, std::optional<double> step_m) {
+        const py::gil_scoped_release release;  // (other Python threads run meanwhile)
         GenerateOptions options;
         options.step_m = step_m;
         if (names_file(text_or_file)) return load_path_input(text_or_file, options);
@@ -266,7 +291,11 @@ PYBIND11_MODULE(qpath, m) {
         validate_vehicle(vehicle);
         CheckOptions options;
         options.margin = margin;
-        const CheckReport r = check_constant_speed(path, vehicle, speed_mps, options);
+        CheckReport r;
+        {
+          const py::gil_scoped_release release;
+          r = check_constant_speed(path, vehicle, speed_mps, options);
+        }
         py::dict d;
         d["feasible"] = r.feasible;
         d["worst_margin"] = r.worst_margin;
@@ -290,7 +319,11 @@ PYBIND11_MODULE(qpath, m) {
         validate_vehicle(vehicle);
         DesignVelocityOptions options;
         options.margin = margin;
-        const DesignVelocityReport r = design_velocity(path, vehicle, options);
+        DesignVelocityReport r;
+        {
+          const py::gil_scoped_release release;
+          r = design_velocity(path, vehicle, options);
+        }
         py::dict d;
         d["v_max_mps"] = r.v_max_mps;
         py::list intervals;
@@ -310,12 +343,18 @@ PYBIND11_MODULE(qpath, m) {
         FitTarget target{vehicle, {}};
         target.options.speed_mps = speed_mps;
         target.options.margin = margin;
-        const DesignResult r = design_path(script_from(text_or_file), SolveOptions{}, target);
+        DesignResult r;
+        Path fitted_path;
+        {
+          const py::gil_scoped_release release;
+          r = design_path(script_from(text_or_file), SolveOptions{}, target);
+          fitted_path = generate_path(r.script);
+        }
         py::dict d;
         d["feasible"] = r.ok();
         d["worst_margin"] = r.check ? r.check->worst_margin : r.fit->worst_margin;
         d["script"] = format_script(r.script);
-        d["path"] = generate_path(r.script);
+        d["path"] = std::move(fitted_path);
         d["report"] = format_design_report(r);
         return d;
       },
@@ -339,9 +378,12 @@ PYBIND11_MODULE(qpath, m) {
               sim::preview_speed_limit(path, vehicle, {}, speed_mps));
         }
         std::vector<SimLogRow> rows;
-        const sim::SimSummary s =
-            sim::simulate(path, vehicle, config,
-                          [&rows](const sim::SimSample& x) { rows.push_back(sim_log_row(x)); });
+        sim::SimSummary s;
+        {
+          const py::gil_scoped_release release;
+          s = sim::simulate(path, vehicle, config,
+                            [&rows](const sim::SimSample& x) { rows.push_back(sim_log_row(x)); });
+        }
         return py::make_tuple(sim_summary(s), columns(c_names(sim_log_columns()), rows));
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
@@ -384,10 +426,11 @@ PYBIND11_MODULE(qpath, m) {
         }
         return sweep_columns(sweep, result, vmax_mps);
       },
-      py::arg("path"), py::arg("axes"), py::arg("vehicle") = Vehicle{}, py::arg("speed_mps") = 5.0,
-      py::arg("pch") = true, py::arg("laps") = 1, py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0},
-      py::arg("gusts") = std::vector<GustTuple>{}, py::arg("turbulence_sigma_mps") = 0.0,
-      py::arg("seed") = 1, py::arg("threads") = 0, py::arg("preview") = false,
+      py::arg("path"), py::arg("axes"), py::arg_v("vehicle", Vehicle{}, "Vehicle()"),
+      py::arg("speed_mps") = 5.0, py::arg("pch") = true, py::arg("laps") = 1,
+      py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
+      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("threads") = 0,
+      py::arg("preview") = false,
       "Flies the product of the swept values (as pathsim --sweep), in parallel on `threads` "
       "threads (0: every core): axes like ['speed=6:13:0.5', 'seed=1:10', 'pch=on,off']. The "
       "other arguments are every flight's settings (as simulate's). Returns the sweep table as "
@@ -419,7 +462,7 @@ PYBIND11_MODULE(qpath, m) {
            "Evaluates the current plant step and integrates to the next; False once over.")
       .def_property_readonly(
           "sample", [](const sim::Simulator& s) { return sim_sample(s.sample()); },
-          "The step evaluated last, by sim CSV column.")
+          "The step evaluated last, by sim CSV column (all zeros before the first step()).")
       .def_property_readonly(
           "summary", [](const sim::Simulator& s) { return sim_summary(s.summary()); },
           "The flight's figures so far.")

@@ -164,10 +164,11 @@ def test_sweep_is_simulate_per_flight_in_parallel():
     vehicle = qpath.Vehicle()
     table = qpath.sweep(track, ["speed=6,9", "seed=1:2", "pch=on,off"], vehicle,
                         turbulence_sigma_mps=0.5, threads=2)
-    assert table["flight"] == list(range(8))
-    assert table["speed_mps"] == [6.0] * 4 + [9.0] * 4
-    assert table["seed"][:4] == [1, 1, 2, 2]
-    assert table["pch"][:2] == [True, False]
+    assert isinstance(table["max_cross_track_m"], np.ndarray)  # numbers as numpy arrays
+    assert table["flight"].tolist() == list(range(8))
+    assert table["speed_mps"].tolist() == [6.0] * 4 + [9.0] * 4
+    assert table["seed"][:4].tolist() == [1, 1, 2, 2]
+    assert table["pch"][:2].tolist() == [True, False]
     assert all(v == pytest.approx(table["vmax_mps"][0]) for v in table["vmax_mps"])
     # Flight 5 (9 m/s, seed 1, PCH off) is simulate()'s flight with those values.
     alone, _ = qpath.simulate(track, vehicle, speed_mps=9.0, pch=False, turbulence_sigma_mps=0.5,

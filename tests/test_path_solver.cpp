@@ -12,6 +12,7 @@
 #include "qpath/feasibility/path_design.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_closure.hpp"
 #include "qpath/path/path_solver.hpp"
 #include "tool_runner.hpp"
@@ -98,6 +99,37 @@ TEST_CASE(
     if (f.kmax_fitted) tightest_m = std::min(tightest_m, 1.0 / f.kmax_1pm);
   }
   CHECK(tightest_m < 5.0);
+}
+
+TEST_CASE("design_path: a fit that makes the solve ill-posed fails the design, not the input") {
+  // Fitted at 8 m/s for the racer, the level-off climbs get a slow filter, the lap's end is no
+  // longer level, and its climb becomes a fifth equation for four free values. The script itself
+  // is well posed (its own solve runs), so this is a design that failed (pathc exit 1), not an
+  // input error (it was exit 2).
+  const qpath::Script script = qpath::parse_script(
+      "closed: true\n"
+      "defaults: {radius_m: 15, omega_n_1pm: 2.0}\n"
+      "commands:\n"
+      "  - straight: {length_m: {free: [1, 40], start: 10}}\n"
+      "  - turn: {angle_deg: -180, radius_m: 30, omega_n_1pm: 2.675}\n"
+      "  - climb: {by_deg: 10, radius_m: 6.5}\n"
+      "  - climb: {to_deg: 0, radius_m: 20}\n"
+      "  - straight: {length_m: {free: [1, 40], start: 20}}\n"
+      "  - turn: {angle_deg: {free: [150, 210], start: 180}, radius_m: 30}\n"
+      "  - climb: {by_deg: -10, radius_m: 6.5}\n"
+      "  - climb: {to_deg: 0, radius_m: 20}\n"
+      "  - straight: {length_m: {free: [1, 40], start: 20}}\n",
+      "lap.yaml");
+  CHECK_NOTHROW(qpath::solve_path(script));
+  qpath::FitTarget fit;
+  fit.vehicle = qpath::load_vehicle(std::string(QPATH_SOURCE_DIR) + "/share/vehicles/racer.yaml");
+  fit.options.speed_mps = 8.0;
+  const qpath::DesignResult r = qpath::design_path(script, qpath::SolveOptions{}, fit);
+  const std::string report = qpath::format_design_report(r);
+  INFO(report);
+  CHECK_FALSE(r.ok());
+  CHECK_THAT(report, Catch::Contains("NOT DESIGNED: the fitted script cannot be solved"));
+  CHECK_THAT(report, Catch::Contains("5 equations"));
 }
 
 TEST_CASE("solve_path: seeded random gate sets taken from a path are found again") {

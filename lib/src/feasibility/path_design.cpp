@@ -82,7 +82,17 @@ DesignResult design_path(const Script& script, const SolveOptions& solve,
     result.fit->margin = fit->options.margin;  // as asked (the slack is reported apart)
     result.script = result.fit->script;
     if (!free) break;
-    result.solve = solve_path(result.script, solve);
+    try {
+      result.solve = solve_path(result.script, solve);
+    } catch (const InputError& e) {
+      // The fitted values can make the solve ill-posed (a slow filter that leaves the end
+      // unsettled makes its direction one more equation): then the design fails, not the input.
+      // (Whether the script itself is ill-posed: its own solve says so, and throws.)
+      solve_path(with_free_values_of(script, result.script), solve);
+      result.failure = fmt::format("the fitted script cannot be solved: {}", e.what());
+      result.solve.reset();
+      break;
+    }
     const double change = free_value_change(result.script, result.solve->script);
     result.script = result.solve->script;
     result.check = check_design(result.script, solve.generate, *fit);
@@ -104,6 +114,7 @@ std::string format_design_report(const DesignResult& r) {
         100.0 * r.fit_slack);
   }
   if (r.rounds > 1) out += fmt::format("  (fit and solve alternated {} times)\n", r.rounds);
+  if (!r.failure.empty()) out += fmt::format("  NOT DESIGNED: {}\n", r.failure);
   if (r.check && r.solve && !r.solve->values.empty()) {
     out +=
         fmt::format("designed path at {} m/s: worst margin {:.2f} %, {}\n", r.fit->speed_mps,

@@ -35,8 +35,13 @@ struct DesignResult {
   std::optional<DesignCheck> check;  //!< when a fit was asked for: of the path of `script`
   int rounds = 0;                    //!< fit-and-solve rounds
   double fit_slack = 0.0;  //!< how far above the asked margin the fit aimed (free values) [-]
+  //! Why the design stopped short: the fitted values made the solve ill-posed (`script` is then
+  //! the fitted one, its free values unsolved).
+  std::string failure;
   //! The constraints are met (if any) and the designed path keeps the margin (if asked for).
-  bool ok() const { return (!solve || solve->solved) && (!check || check->feasible); }
+  bool ok() const {
+    return failure.empty() && (!solve || solve->solved) && (!check || check->feasible);
+  }
 };
 
 //! Solves and fits the script. Throws InputError for an ill-posed set of constraints.

@@ -97,7 +97,10 @@ TEST_CASE("parse_sweep_axis and parse_shard: bad input says what was expected") 
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=4:2:1"), Contains("A <= B"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=4:8:0"), Contains("STEP > 0"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=4,x"), Contains("expected a number"));
-  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=-1,2"), Contains("below 0"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=-1,2"),
+                    Contains("expected values in [0, 1000], got -1"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("turbulence=1,51"),
+                    Contains("expected values in [0, 50], got 51"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=1.5:3"), Contains("whole numbers"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("pch=yes"), Contains("on and/or off"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("gust=10:0:1,0,0"), Contains("duration"));

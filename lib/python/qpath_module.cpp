@@ -162,6 +162,11 @@ py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
                        const std::vector<double>& vmax_mps) {
   py::dict out;
   const py::object as_array = py::module_::import("numpy").attr("asarray");
+  // Numbers and flags as a numpy array, texts as a list.
+  const auto column_of = [&as_array](const py::list& values) -> py::object {
+    if (!values.empty() && py::isinstance<py::str>(values[0])) return values;
+    return as_array(values);
+  };
   std::vector<std::size_t> flights;
   for (std::size_t i = 0; i < result.summaries.size(); ++i) {
     if (result.summaries[i]) flights.push_back(result.begin + i);
@@ -187,10 +192,7 @@ py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
           values.append(axis.texts[v]);
       }
     }
-    const bool text = axis.kind != sim::SweepKind::speed &&
-                      axis.kind != sim::SweepKind::turbulence &&
-                      axis.kind != sim::SweepKind::seed && axis.kind != sim::SweepKind::pch;
-    out[py::str(axis.column())] = text ? py::object(values) : as_array(values);
+    out[py::str(axis.column())] = column_of(values);
   }
   // The vehicle of a flight: its value on the vehicle axis, or the one vehicle.
   std::optional<std::size_t> vehicle_axis;
@@ -208,7 +210,7 @@ py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
   for (const auto& item : summaries.front()) {
     py::list column;
     for (const py::dict& d : summaries) column.append(d[item.first]);
-    out[item.first] = as_array(column);
+    out[item.first] = column_of(column);
   }
   return out;
 }
@@ -287,8 +289,8 @@ PYBIND11_MODULE(qpath, m) {
 
   m.def(
       "check",
-      [](const Path& path, const Vehicle& vehicle, double speed_mps, double margin) {
-        validate_vehicle(vehicle);
+      [](const Path& path, Vehicle vehicle, double speed_mps, double margin) {
+        validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
         CheckOptions options;
         options.margin = margin;
         CheckReport r;
@@ -315,8 +317,8 @@ PYBIND11_MODULE(qpath, m) {
 
   m.def(
       "vmax",
-      [](const Path& path, const Vehicle& vehicle, double margin) {
-        validate_vehicle(vehicle);
+      [](const Path& path, Vehicle vehicle, double margin) {
+        validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
         DesignVelocityOptions options;
         options.margin = margin;
         DesignVelocityReport r;
@@ -365,11 +367,11 @@ PYBIND11_MODULE(qpath, m) {
 
   m.def(
       "simulate",
-      [](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
+      [](const Path& path, Vehicle vehicle, double speed_mps, bool pch,
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
          std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
          double log_rate_hz, bool paper_loop, bool preview) {
-        validate_vehicle(vehicle);
+        validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
         sim::SimConfig config = sim_config(
             speed_mps, pch, duration_s, laps,
             wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), log_rate_hz, paper_loop);

@@ -458,12 +458,10 @@ void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& re
 }  // namespace
 
 FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitOptions& o) {
-  if (!(o.speed_mps > 0.0) || !std::isfinite(o.speed_mps)) {
+  if (!(o.speed_mps > 0.0)) {
     throw InputError(fmt::format("fit: expected a target speed > 0 m/s, got {}", o.speed_mps));
   }
-  if (!(o.margin >= 0.0 && o.margin < 1.0)) {
-    throw InputError(fmt::format("fit: expected a margin in [0, 1), got {}", o.margin));
-  }
+  require_check_inputs("fit", o.margin, o.speed_mps);
   if (!(0.0 < o.kmax_min_1pm && o.kmax_min_1pm < o.kmax_max_1pm) ||
       !(0.0 < o.omega_n_min_1pm && o.omega_n_min_1pm <= o.omega_n_max_1pm)) {
     throw InputError("fit: expected 0 < kmax_min < kmax_max and 0 < omega_n_min <= omega_n_max");
@@ -575,9 +573,10 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     const std::optional<Largest> own = settled_kmax(i);
     return own && theirs && own->feasible ? theirs->value / own->value : 0.0;
   };
-  // The next stage of the room command i leaves command `room_for`, which found no kmax: true
-  // when i is to be fitted again; false when there is none (given up: the values before back).
-  const auto next_room = [&](std::size_t i, std::size_t room_for) {
+  // Moves the room command i leaves command `room_for` (which found no kmax) to its next stage:
+  // true when i is to be fitted again with it; false when there is none, or when the room is
+  // given up (then both commands' values before the room are back, and the path made again).
+  const auto advance_room = [&](std::size_t i, std::size_t room_for) {
     RoomState& r = rooms[i];
     switch (r.stage) {
       case RoomStage::none: {
@@ -585,7 +584,8 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
         const std::optional<double> share = share_of(i, room_for);
         if (!share) return false;
         const auto end = static_cast<std::ptrdiff_t>(room_for) + 1;
-        r = {RoomStage::share,
+        // (No share where a settled limit is unknown: the floor at once.)
+        r = {*share > 0.0 ? RoomStage::share : RoomStage::floor,
              *share,
              room_for,
              {fitted.commands.begin() + static_cast<std::ptrdiff_t>(i),
@@ -611,96 +611,100 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     }
     return false;
   };
+  // Fits command i (a fitted kind, not given up) and regenerates the path after it; raises
+  // change to the largest relative change of a value. Returns the command to fit next: the next
+  // one, or the one before that is to leave this one room.
+  const auto fit_command = [&](std::size_t i, double& change) -> std::size_t {
+    CommandFit& f = report.commands[i];
+    Command& c = fitted.commands[i];
+    const std::optional<Room> room = room_after(i);
+    const LocalModel model(fitted, path, checkpoints, i, vehicle, inner, room);
+    const double ceiling = kmax_ceiling(i);
+    const std::string name = fmt::format("command {} ({})", i, f.name);
+    double kmax = 0.0, omega = omega_of(c, d);
+    std::string note;
+    bool done = false;
+    if (f.omega_fitted) {
+      // kmax: the settled turn's limit; then omega_n as large as the real path allows.
+      if (const std::optional<Largest> k = settled_kmax(i)) {
+        // Just inside the settled limit, so that omega_n is fitted against what the
+        // transients need (the filter never overshoots K).
+        const double k_fit = k->value * (1.0 - kSettledSlack);
+        if (k->feasible && model.worst(k_fit, o.omega_n_min_1pm) >= aim[i]) {
+          const std::function<double(double)> by_omega = [&](double w) {
+            return model.worst(k_fit, w);
+          };
+          const Largest w = solve_largest(by_omega, aim[i], o.omega_n_min_1pm, o.omega_n_max_1pm,
+                                          std::max(f.omega_n_1pm, o.omega_n_min_1pm),
+                                          name + " omega_n_1pm", o.max_iterations, report.solver);
+          kmax = k_fit, omega = w.value, note = k->note, done = true;
+          if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
+        }
+      }
+      if (!done) omega = o.omega_n_min_1pm;  // else: kmax for the real path at the floor
+    }
+    if (!done) {
+      const double w = omega;
+      const std::function<double(double)> by_kmax = [&](double k) { return model.worst(k, w); };
+      const Largest k = solve_largest(by_kmax, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
+                                      name + " kmax_1pm", o.max_iterations, report.solver);
+      kmax = k.value, note = k.note;
+      // The fitted command before, whose exit transient runs into this one, may leave it
+      // room: then the pass goes back to it.
+      const std::optional<std::size_t> before =
+          k.feasible ? std::nullopt : transient_into(fitted, i);
+      if (before && advance_room(*before, i)) return *before;
+      if (!k.feasible) {
+        // Nothing in the range keeps the margin (e.g. a loop whose descending side needs too
+        // little thrust, which a tighter loop would help): keep the script's values.
+        kmax = f.kmax_1pm;
+        omega = f.omega_n_1pm;
+        note += f.kmax_1pm == f.kmax_before_1pm && f.omega_n_1pm == f.omega_before_1pm
+                    ? "; kept the script's values"
+                    : "; kept the values fitted before";
+        hopeless[i] = true;  // later passes would not find one either
+      } else if (f.omega_fitted) {
+        note += (note.empty() ? "" : "; ") + std::string("omega_n at its floor");
+      }
+    }
+    change = std::max(
+        {change, std::abs(kmax / f.kmax_1pm - 1.0), std::abs(omega / f.omega_n_1pm - 1.0)});
+    if (room) {
+      note += fmt::format("{}leaves command {} room", note.empty() ? "" : "; ", room->command);
+    }
+    f.kmax_1pm = kmax;
+    f.omega_n_1pm = omega;
+    f.note = note;
+    f.room_for = room ? static_cast<int>(room->command) : -1;
+    bool changed =
+        c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
+    c.overrides.kmax_1pm = kmax;
+    if (f.omega_fitted) c.overrides.omega_n_1pm = omega;
+    if (room) {
+      // The next fitted command starts from the room left to it: the path is then the one
+      // this command's window saw (the next command's current values need not even be
+      // possible after this command's new exit transient).
+      Command& next_command = fitted.commands[room->command];
+      CommandFit& next_fit = report.commands[room->command];
+      change = std::max(change, std::abs(room->kmax_for(kmax) / next_fit.kmax_1pm - 1.0));
+      next_fit.kmax_1pm = room->kmax_for(kmax);
+      next_fit.omega_n_1pm = omega_of(room->held, d);
+      changed = changed || next_command.overrides.kmax_1pm != next_fit.kmax_1pm ||
+                next_command.overrides.omega_n_1pm != next_fit.omega_n_1pm;
+      next_command.overrides.kmax_1pm = next_fit.kmax_1pm;
+      next_command.overrides.omega_n_1pm = next_fit.omega_n_1pm;
+    }
+    // The directions at the commands' starts do not depend on the fitted values (each
+    // turn's angle is fixed), but where the later commands start on the sample grid does.
+    if (changed) regenerate_from(i);
+    return i + 1;
+  };
   // One pass over the fitted commands; returns the largest relative change of a value.
   const auto fit_pass = [&] {
     double change = 0.0;
-    for (std::size_t i = 0, next_i = 1; i < fitted.commands.size(); i = next_i, next_i = i + 1) {
-      CommandFit& f = report.commands[i];
-      if (!f.kmax_fitted || hopeless[i]) continue;
-      Command& c = fitted.commands[i];
-      const std::optional<Room> room = room_after(i);
-      const LocalModel model(fitted, path, checkpoints, i, vehicle, inner, room);
-      const double ceiling = kmax_ceiling(i);
-      const std::string name = fmt::format("command {} ({})", i, f.name);
-      double kmax = 0.0, omega = omega_of(c, d);
-      std::string note;
-      bool done = false;
-      if (f.omega_fitted) {
-        // kmax: the settled turn's limit; then omega_n as large as the real path allows.
-        if (const std::optional<Largest> k = settled_kmax(i)) {
-          // Just inside the settled limit, so that omega_n is fitted against what the
-          // transients need (the filter never overshoots K).
-          const double k_fit = k->value * (1.0 - kSettledSlack);
-          if (k->feasible && model.worst(k_fit, o.omega_n_min_1pm) >= aim[i]) {
-            const std::function<double(double)> by_omega = [&](double w) {
-              return model.worst(k_fit, w);
-            };
-            const Largest w = solve_largest(by_omega, aim[i], o.omega_n_min_1pm, o.omega_n_max_1pm,
-                                            std::max(f.omega_n_1pm, o.omega_n_min_1pm),
-                                            name + " omega_n_1pm", o.max_iterations, report.solver);
-            kmax = k_fit, omega = w.value, note = k->note, done = true;
-            if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
-          }
-        }
-        if (!done) omega = o.omega_n_min_1pm;  // else: kmax for the real path at the floor
-      }
-      if (!done) {
-        const double w = omega;
-        const std::function<double(double)> by_kmax = [&](double k) { return model.worst(k, w); };
-        const Largest k = solve_largest(by_kmax, aim[i], o.kmax_min_1pm, ceiling, f.kmax_1pm,
-                                        name + " kmax_1pm", o.max_iterations, report.solver);
-        kmax = k.value, note = k.note;
-        // The fitted command before, whose exit transient runs into this one, may leave it
-        // room: then the pass goes back to it.
-        const std::optional<std::size_t> before =
-            k.feasible ? std::nullopt : transient_into(fitted, i);
-        if (before && next_room(*before, i)) {
-          next_i = *before;  // (back)
-          continue;
-        }
-        if (!k.feasible) {
-          // Nothing in the range keeps the margin (e.g. a loop whose descending side needs too
-          // little thrust, which a tighter loop would help): keep the script's values.
-          kmax = f.kmax_1pm;
-          omega = f.omega_n_1pm;
-          note += f.kmax_1pm == f.kmax_before_1pm && f.omega_n_1pm == f.omega_before_1pm
-                      ? "; kept the script's values"
-                      : "; kept the values fitted before";
-          hopeless[i] = true;  // later passes would not find one either
-        } else if (f.omega_fitted) {
-          note += (note.empty() ? "" : "; ") + std::string("omega_n at its floor");
-        }
-      }
-      change = std::max(
-          {change, std::abs(kmax / f.kmax_1pm - 1.0), std::abs(omega / f.omega_n_1pm - 1.0)});
-      if (room) {
-        note += fmt::format("{}leaves command {} room", note.empty() ? "" : "; ", room->command);
-      }
-      f.kmax_1pm = kmax;
-      f.omega_n_1pm = omega;
-      f.note = note;
-      f.room_for = room ? static_cast<int>(room->command) : -1;
-      bool changed =
-          c.overrides.kmax_1pm != kmax || (f.omega_fitted && c.overrides.omega_n_1pm != omega);
-      c.overrides.kmax_1pm = kmax;
-      if (f.omega_fitted) c.overrides.omega_n_1pm = omega;
-      if (room) {
-        // The next fitted command starts from the room left to it: the path is then the one
-        // this command's window saw (the next command's current values need not even be
-        // possible after this command's new exit transient).
-        Command& next_command = fitted.commands[room->command];
-        CommandFit& next_fit = report.commands[room->command];
-        change = std::max(change, std::abs(room->kmax_for(kmax) / next_fit.kmax_1pm - 1.0));
-        next_fit.kmax_1pm = room->kmax_for(kmax);
-        next_fit.omega_n_1pm = omega_of(room->held, d);
-        changed = changed || next_command.overrides.kmax_1pm != next_fit.kmax_1pm ||
-                  next_command.overrides.omega_n_1pm != next_fit.omega_n_1pm;
-        next_command.overrides.kmax_1pm = next_fit.kmax_1pm;
-        next_command.overrides.omega_n_1pm = next_fit.omega_n_1pm;
-      }
-      // The directions at the commands' starts do not depend on the fitted values (each
-      // turn's angle is fixed), but where the later commands start on the sample grid does.
-      if (changed) regenerate_from(i);
+    for (std::size_t i = 0; i < fitted.commands.size();) {
+      const CommandFit& f = report.commands[i];
+      i = f.kmax_fitted && !hopeless[i] ? fit_command(i, change) : i + 1;
     }
     return change;
   };

@@ -316,7 +316,7 @@ std::vector<SpeedInterval> intersect(const std::vector<SpeedInterval>& a,
 
 DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
                                      const DesignVelocityOptions& options) {
-  require_check_inputs(options.margin);
+  require_check_inputs("design velocity", options.margin);
   DesignVelocityReport report;
   report.margin = options.margin;
   report.speed_max_mps = options.speed_max_mps;

@@ -192,19 +192,19 @@ double limit_bound(const Vehicle& v, Limit limit) {
   return 0.0;
 }
 
-void require_check_inputs(double margin, std::optional<double> speed_mps) {
+void require_check_inputs(const char* what, double margin, std::optional<double> speed_mps) {
   if (!(margin >= 0.0 && margin < 1.0)) {
-    throw InputError(fmt::format("check: expected a margin in [0, 1), got {}", margin));
+    throw InputError(fmt::format("{}: expected a margin in [0, 1), got {}", what, margin));
   }
-  if (speed_mps && !(*speed_mps >= 0.0 && *speed_mps <= kMaxCheckSpeedMps)) {
-    throw InputError(fmt::format("check: expected a speed in [0, {:g}] m/s, got {}",
-                                 kMaxCheckSpeedMps, *speed_mps));
+  if (speed_mps && !(*speed_mps >= 0.0 && *speed_mps <= kMaxSpeedMps)) {
+    throw InputError(fmt::format("{}: expected a speed in [0, {:g}] m/s, got {}", what,
+                                 kMaxSpeedMps, *speed_mps));
   }
 }
 
 CheckAccumulator::CheckAccumulator(const Vehicle& vehicle, const CheckOptions& options)
     : vehicle_(vehicle), options_(options) {
-  require_check_inputs(options.margin);
+  require_check_inputs("check", options.margin);
   report_.required_margin = options.margin;
 }
 
@@ -252,7 +252,7 @@ CheckReport check_progression(const Path& path, const Vehicle& vehicle,
 
 CheckReport check_constant_speed(const Path& path, const Vehicle& vehicle, double speed_mps,
                                  const CheckOptions& options) {
-  require_check_inputs(options.margin, speed_mps);
+  require_check_inputs("check", options.margin, speed_mps);
   CheckAccumulator check(vehicle, options);
   check.reserve(options.keep_samples ? path.samples.size() : 0);
   const Progression motion{speed_mps, 0.0, 0.0};

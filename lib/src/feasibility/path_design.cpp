@@ -91,6 +91,7 @@ DesignResult design_path(const Script& script, const SolveOptions& solve,
       solve_path(with_free_values_of(script, result.script), solve);
       result.failure = fmt::format("the fitted script cannot be solved: {}", e.what());
       result.solve.reset();
+      result.check.reset();  // (a round before checked another script)
       break;
     }
     const double change = free_value_change(result.script, result.solve->script);

@@ -8,7 +8,7 @@ StreamedCheck check_streamed(const Script& script, const GenerateOptions& genera
                              const Vehicle& vehicle, double speed_mps, const CheckOptions& options,
                              const std::function<void(const Requirement&)>& each,
                              std::size_t chunk_samples) {
-  require_check_inputs(options.margin, speed_mps);
+  require_check_inputs("check", options.margin, speed_mps);
   CheckAccumulator check(vehicle, options);
   const Progression motion{speed_mps, 0.0, 0.0};
   StreamedCheck result;

@@ -476,7 +476,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
 }
 
 Script solved_script(const Script& script, const GenerateOptions& options) {
-  if (!script.has_constraints()) return script;
+  if (!script.has_constraints() || script.free_count() == 0) return script;
   SolveOptions solve;
   solve.generate = options;
   SolveReport report = solve_path(script, solve);

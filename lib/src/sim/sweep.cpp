@@ -84,8 +84,10 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
     for (const double v : parse_number_list(values, ',', what)) add_number(axis, v);
   }
   for (const double v : axis.numbers) {
-    if (v < least) throw InputError(fmt::format("{}: {} is below {}", what, v, least));
-    if (v > most) throw InputError(fmt::format("{}: {} is above {}", what, v, most));
+    if (!(v >= least && v <= most)) {
+      throw InputError(
+          fmt::format("{}: expected values in [{:g}, {:g}], got {:g}", what, least, most, v));
+    }
   }
 }
 

@@ -110,12 +110,14 @@ struct CheckOptions {
   bool keep_samples = true;  //!< keep every sample's Requirement in the report
 };
 
-//! The fastest speed a check takes [m/s].
-inline constexpr double kMaxCheckSpeedMps = 1000.0;
+//! Largest speed any speed input may ask for: faster than anything that flies; beyond it the
+//! checks' numbers overflow [m/s].
+inline constexpr double kMaxSpeedMps = 1000.0;
 
-//! Throws InputError unless margin is in [0, 1) and speed_mps (where given) in [0,
-//! kMaxCheckSpeedMps]: a NaN or negative speed would pass every limit.
-void require_check_inputs(double margin, std::optional<double> speed_mps = std::nullopt);
+//! Throws InputError (its message starting with `what`) unless margin is in [0, 1) and
+//! speed_mps, where given, in [0, kMaxSpeedMps]: a NaN or negative speed would pass every limit.
+void require_check_inputs(const char* what, double margin,
+                          std::optional<double> speed_mps = std::nullopt);
 
 //! Result of a check along a whole path.
 struct CheckReport {

@@ -21,10 +21,6 @@
 
 namespace qpath {
 
-//! Largest speed any speed input may ask for: faster than anything that flies; beyond it the
-//! checks' numbers overflow [m/s].
-inline constexpr double kMaxSpeedMps = 1000.0;
-
 //! Options of speed_profile.
 struct SpeedProfileOptions {
   double accel_max_mps2 = 2.0;  //!< tangential acceleration limit |l_ddot|, > 0 [m/s^2]

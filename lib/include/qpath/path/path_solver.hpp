@@ -71,10 +71,10 @@ struct SolveReport {
 //! the free values, e.g. the height of a level lap, do not count).
 SolveReport solve_path(const Script& script, const SolveOptions& options = {});
 
-//! The script whose path pathc compiles, and pathcheck and pathsim check and fly: with
-//! constraints, its free values solved (solve_path with these generate options); the script
-//! itself without. Throws InputError, naming the constraint furthest off, when the free values
-//! cannot meet the constraints.
+//! The script whose path pathc compiles, and pathcheck and pathsim check and fly: its free
+//! values solved for its constraints (solve_path with these generate options); the script
+//! itself without free values (its gates or end are then only checked, by pathc). Throws
+//! InputError, naming the constraint furthest off, when the free values cannot meet them.
 Script solved_script(const Script& script, const GenerateOptions& options = {});
 
 //! The report as text: each free value's solution (and which hit a bound), each constraint's

@@ -16,9 +16,6 @@ struct ConstantSpeed {
   double speed_mps = 5.0;  //!< [m/s], in [0, kMaxSpeedMps]
 };
 
-//! The fastest speed the simulator flies [m/s].
-inline constexpr double kMaxSpeedMps = 1000.0;
-
 //! One knob setting: from time t_s on, fly speed_mps.
 struct SpeedStep {
   double t_s = 0.0;        //!< [s]

@@ -6,10 +6,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -54,6 +60,46 @@ Script script_from(const std::string& text_or_file) {
     throw InputError(fmt::format("{}: a path CSV; expected a script", text_or_file));
   }
   return std::move(*input.script);
+}
+
+// Runs work(stop), which returns soon after stop is set, on a thread of its own while this one
+// waits with the GIL released and looks for Python's signals every 50 ms: Ctrl-C sets stop and,
+// once work has returned, raises its KeyboardInterrupt. (Python looks for signals in its main
+// thread only; from other threads this is a plain call.)
+template <class Work>
+void run_interruptibly(Work&& work) {
+  std::atomic<bool> stop{false};
+  bool interrupted = false;
+  std::exception_ptr failure;
+  {
+    const py::gil_scoped_release release;
+    std::mutex mutex;
+    std::condition_variable finished;
+    bool done = false;
+    std::thread worker([&] {
+      try {
+        work(stop);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+      finished.notify_one();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      lock.unlock();
+      {
+        const py::gil_scoped_acquire acquire;
+        if (!interrupted && PyErr_CheckSignals() != 0) interrupted = true, stop = true;
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  if (failure) std::rethrow_exception(failure);
 }
 
 // Columns of rows as numpy arrays: names[i] -> the i-th value of every row.
@@ -380,20 +426,21 @@ PYBIND11_MODULE(qpath, m) {
               sim::preview_speed_limit(path, vehicle, {}, speed_mps));
         }
         std::vector<SimLogRow> rows;
-        sim::SimSummary s;
-        {
-          const py::gil_scoped_release release;
-          s = sim::simulate(path, vehicle, config,
-                            [&rows](const sim::SimSample& x) { rows.push_back(sim_log_row(x)); });
-        }
-        return py::make_tuple(sim_summary(s), columns(c_names(sim_log_columns()), rows));
+        std::optional<sim::SimSummary> s;
+        run_interruptibly([&](const std::atomic<bool>& stop) {
+          s = sim::fly_unless_stopped(
+              path, vehicle, config, &stop,
+              [&rows](const sim::SimSample& x) { rows.push_back(sim_log_row(x)); });
+        });
+        return py::make_tuple(sim_summary(*s), columns(c_names(sim_log_columns()), rows));
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
       py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("log_rate_hz") = 100.0,
       py::arg("paper_loop") = false, py::arg("preview") = false,
-      "Flies the path in closed loop (as pathsim): (summary, log), the log as numpy arrays by "
+      "Flies the path in closed loop (as pathsim; Ctrl-C stops it): (summary, log), the log as "
+      "numpy arrays by "
       "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). Wind: steady wind_N_mps, gusts "
       "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded. "
       "paper_loop: the paper's closed loop (pathsim --paper-loop) instead of today's defaults. "
@@ -421,11 +468,11 @@ PYBIND11_MODULE(qpath, m) {
         options.threads = threads;
         if (preview) options.preview = sim::PreviewConfig{};
         sim::SweepResult result;
-        {
-          const py::gil_scoped_release release;  // the flights run on threads without Python
+        run_interruptibly([&](const std::atomic<bool>& stop) {  // the flights run without Python
+          options.stop = &stop;
           for (const Vehicle& v : vehicles) vmax_mps.push_back(design_velocity(path, v).v_max_mps);
           result = sim::run_sweep(path, vehicles, sweep, {}, base, options);
-        }
+        });
         return sweep_columns(sweep, result, vmax_mps);
       },
       py::arg("path"), py::arg("axes"), py::arg_v("vehicle", Vehicle{}, "Vehicle()"),

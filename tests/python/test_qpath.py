@@ -236,3 +236,21 @@ def test_file_names_and_csv_inputs(tmp_path):
     frame = "1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n"  # q, T, N1, N2, k, dk, ddk, command
     csv.write_text(header + "0,0,0,0," + frame + "1,1,0,0," + frame)
     assert qpath.compile_script(str(csv)).length_m == 1.0
+
+
+def test_ctrl_c_stops_a_long_flight_and_a_sweep(race_track):
+    # The flights run with the GIL released; Ctrl-C (SIGINT) stops them and raises
+    # KeyboardInterrupt at once, not when a 10^6 s flight would have ended.
+    import signal
+    import threading
+    import time
+    for call in (lambda: qpath.simulate(race_track, qpath.Vehicle(), 5.0, duration_s=1e6,
+                                        log_rate_hz=1.0),
+                 lambda: qpath.sweep(race_track, ["speed=5,6"], laps=100000, threads=2)):
+        timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+        start = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            call()
+        timer.join()
+        assert time.monotonic() - start < 10.0

@@ -309,13 +309,24 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("file") = py::none(),
       "A vehicle from a YAML file (share/vehicles/*.yaml); none: the built-in hummingbird.");
 
-  py::class_<Path>(m, "Path", "A sampled, arclength-parameterized path.")
+  py::class_<Path>(m, "Path", py::dynamic_attr(), "A sampled, arclength-parameterized path.")
       .def_readonly("name", &Path::name)
       .def_readonly("closed", &Path::closed)
       .def_readonly("step_m", &Path::step_m)
       .def_property_readonly("length_m", &Path::length_m)
-      .def_property_readonly("samples", &path_samples,
-                             "The samples as numpy arrays by path CSV column (l_m, x_m, ...).")
+      .def_property_readonly(
+          "samples",
+          [](const py::object& self) {
+            // Built once (a path does not change), read-only: indexing them in a loop is cheap.
+            const py::dict cache = self.attr("__dict__");
+            if (!cache.contains("_samples")) {
+              const py::dict samples = path_samples(self.cast<const Path&>());
+              for (const auto& item : samples) item.second.attr("setflags")(false);
+              cache["_samples"] = samples;
+            }
+            return cache["_samples"];
+          },
+          "The samples as read-only numpy arrays by path CSV column (l_m, x_m, ...).")
       .def("__len__", [](const Path& p) { return p.samples.size(); });
 
   m.def(

@@ -254,3 +254,9 @@ def test_ctrl_c_stops_a_long_flight_and_a_sweep(race_track):
             call()
         timer.join()
         assert time.monotonic() - start < 10.0
+
+
+def test_samples_are_built_once_and_read_only(race_track):
+    assert race_track.samples is race_track.samples  # (was rebuilt on every access: 20 ms)
+    with pytest.raises(ValueError):
+        race_track.samples["x_m"][0] = 1.0

@@ -25,6 +25,7 @@
 #include "qpath/feasibility/design_velocity.hpp"
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/path_design.hpp"
+#include "qpath/feasibility/speed_profile.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/csv/sim_log_csv.hpp"
 #include "qpath/io/path_input.hpp"
@@ -102,6 +103,35 @@ void run_interruptibly(Work&& work) {
   if (failure) std::rethrow_exception(failure);
 }
 
+// A read-only numpy array of values.
+py::array_t<double> read_only_array(const std::vector<double>& values) {
+  py::array_t<double> out(static_cast<py::ssize_t>(values.size()), values.data());
+  out.attr("setflags")(false);
+  return out;
+}
+
+// A speed profile of arrays from Python, checked as a profile file is (increasing finite l,
+// finite speeds in [0, kMaxSpeedMps]).
+SpeedProfile profile_of(const std::vector<double>& l_m, const std::vector<double>& speed_mps) {
+  if (l_m.empty() || l_m.size() != speed_mps.size()) {
+    throw InputError("SpeedProfile: expected l_m and speed_mps of the same length, at least 1");
+  }
+  for (std::size_t i = 0; i < l_m.size(); ++i) {
+    if (!std::isfinite(l_m[i]) || (i > 0 && !(l_m[i] > l_m[i - 1]))) {
+      throw InputError(
+          fmt::format("SpeedProfile: expected increasing l_m, got {} at {}", l_m[i], i));
+    }
+    if (!(speed_mps[i] >= 0.0 && speed_mps[i] <= kMaxSpeedMps)) {
+      throw InputError(fmt::format("SpeedProfile: expected speeds in [0, {:g}] m/s, got {} at {}",
+                                   kMaxSpeedMps, speed_mps[i], i));
+    }
+  }
+  SpeedProfile p;
+  p.l_m = l_m;
+  p.speed_mps = speed_mps;
+  return p;
+}
+
 // Columns of rows as numpy arrays: names[i] -> the i-th value of every row.
 template <std::size_t N>
 py::dict columns(const std::array<const char*, N>& names,
@@ -121,6 +151,22 @@ std::array<const char*, N> c_names(const std::array<std::string_view, N>& names)
   std::array<const char*, N> out{};
   for (std::size_t i = 0; i < N; ++i) out[i] = names[i].data();  // literals: NUL-terminated
   return out;
+}
+
+// What check() returns: feasible, worst_margin, the report and the per-sample requirements.
+py::dict check_result(const CheckReport& r, const Path& path) {
+  py::dict d;
+  d["feasible"] = r.feasible;
+  d["worst_margin"] = r.worst_margin;
+  d["report"] = format_check_report(r, path);
+  std::vector<std::array<double, 5>> rows;
+  for (const Requirement& q : r.samples) {
+    rows.push_back({q.l_m, q.speed_mps, q.delta_T, q.tilt_rate_radps, q.thrust_rate_1ps});
+  }
+  d["samples"] = columns(std::array<const char*, 5>{"l_m", "speed_mps", "delta_T",
+                                                    "tilt_rate_radps", "thrust_rate_1ps"},
+                         rows);
+  return d;
 }
 
 py::dict path_samples(const Path& path) {
@@ -355,22 +401,78 @@ PYBIND11_MODULE(qpath, m) {
           const py::gil_scoped_release release;
           r = check_constant_speed(path, vehicle, speed_mps, options);
         }
-        py::dict d;
-        d["feasible"] = r.feasible;
-        d["worst_margin"] = r.worst_margin;
-        d["report"] = format_check_report(r, path);
-        std::vector<std::array<double, 5>> rows;
-        for (const Requirement& q : r.samples) {
-          rows.push_back({q.l_m, q.speed_mps, q.delta_T, q.tilt_rate_radps, q.thrust_rate_1ps});
-        }
-        d["samples"] = columns(std::array<const char*, 5>{"l_m", "speed_mps", "delta_T",
-                                                          "tilt_rate_radps", "thrust_rate_1ps"},
-                               rows);
-        return d;
+        return check_result(r, path);
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,
       "Checks the path at a constant speed (as pathcheck --speed): feasible, worst_margin, the "
       "report text and the per-sample requirements.");
+  py::class_<SpeedProfile>(m, "SpeedProfile",
+                           "Speed as a function of arclength (pathcheck --profile-out's CSV): "
+                           "l_m, speed_mps, and where planned accel_mps2, jerk_mps3.")
+      .def(py::init(&profile_of), py::arg("l_m"), py::arg("speed_mps"),
+           "A profile of your own: speeds [m/s] at increasing arclengths [m], linear between.")
+      .def_property_readonly("l_m", [](const SpeedProfile& p) { return read_only_array(p.l_m); })
+      .def_property_readonly("speed_mps",
+                             [](const SpeedProfile& p) { return read_only_array(p.speed_mps); })
+      .def_property_readonly("accel_mps2",
+                             [](const SpeedProfile& p) { return read_only_array(p.accel_mps2); })
+      .def_property_readonly("jerk_mps3",
+                             [](const SpeedProfile& p) { return read_only_array(p.jerk_mps3); })
+      .def("speed_at", &SpeedProfile::speed_at, py::arg("l_m"),
+           "The speed at arclength l_m [m/s] (linear, clamped to the ends).")
+      .def("__len__", [](const SpeedProfile& p) { return p.l_m.size(); });
+
+  m.def(
+      "speed_profile",
+      [](const Path& path, Vehicle vehicle, double accel_max_mps2,
+         std::optional<double> jerk_max_mps3, std::optional<double> start_speed_mps,
+         std::optional<double> end_speed_mps, double margin, double speed_max_mps) {
+        validate_vehicle(vehicle);
+        SpeedProfileOptions options;
+        options.accel_max_mps2 = accel_max_mps2;
+        options.jerk_max_mps3 = jerk_max_mps3;
+        options.start_speed_mps = start_speed_mps;
+        options.end_speed_mps = end_speed_mps;
+        options.margin = margin;
+        options.speed_max_mps = speed_max_mps;
+        SpeedProfileResult r;
+        {
+          const py::gil_scoped_release release;
+          r = speed_profile(path, vehicle, options);
+        }
+        py::dict d;
+        d["profile"] = std::move(r.profile);
+        d["limit_speed_mps"] = read_only_array(r.limit_speed_mps);
+        d["lap_time_s"] = r.lap_time_s;
+        d["constant_speed_time_s"] = r.constant_speed_time_s;
+        d["min_speed_mps"] = r.min_speed_mps;
+        return d;
+      },
+      py::arg("path"), py::arg("vehicle"), py::arg("accel_max_mps2") = 2.0,
+      py::arg("jerk_max_mps3") = py::none(), py::arg("start_speed_mps") = py::none(),
+      py::arg("end_speed_mps") = py::none(), py::arg("margin") = 0.0,
+      py::arg("speed_max_mps") = 40.0,
+      "The fastest speed profile under the vehicle's limits and an acceleration (and jerk) limit "
+      "(as pathcheck --profile-out): profile (a SpeedProfile), limit_speed_mps (the constant-speed "
+      "limit at each sample), lap_time_s, constant_speed_time_s, min_speed_mps. start/end speeds "
+      "are met exactly (InputError where they cannot be).");
+
+  m.def(
+      "check",
+      [](const Path& path, Vehicle vehicle, const SpeedProfile& profile, double margin) {
+        validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
+        CheckOptions options;
+        options.margin = margin;
+        CheckReport r;
+        {
+          const py::gil_scoped_release release;
+          r = check_progression(path, vehicle, progression_along(path, profile), options);
+        }
+        return check_result(r, path);
+      },
+      py::arg("path"), py::arg("vehicle"), py::arg("profile"), py::arg("margin") = 0.0,
+      "Checks the path flown with a speed profile (as pathcheck --profile-in), with its "
+      "accelerations: the same results as at a constant speed.");
 
   m.def(
       "vmax",
@@ -427,11 +529,19 @@ PYBIND11_MODULE(qpath, m) {
       [](const Path& path, Vehicle vehicle, double speed_mps, bool pch,
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
          std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
-         double log_rate_hz, bool paper_loop, bool preview) {
+         double log_rate_hz, bool paper_loop, bool preview,
+         const std::optional<SpeedProfile>& profile) {
         validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
         sim::SimConfig config = sim_config(
             speed_mps, pch, duration_s, laps,
             wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), log_rate_hz, paper_loop);
+        if (profile) {
+          if (preview)
+            throw InputError(
+                "simulate: preview plans a constant speed; a profile is "
+                "planned already (give one of them)");
+          config.speed = *profile;
+        }
         if (preview) {
           config.speed_limit = std::make_shared<const SpeedProfile>(
               sim::preview_speed_limit(path, vehicle, {}, speed_mps));
@@ -449,10 +559,11 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
       py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("log_rate_hz") = 100.0,
-      py::arg("paper_loop") = false, py::arg("preview") = false,
+      py::arg("paper_loop") = false, py::arg("preview") = false, py::arg("profile") = py::none(),
       "Flies the path in closed loop (as pathsim; Ctrl-C stops it): (summary, log), the log as "
-      "numpy arrays by "
-      "sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). Wind: steady wind_N_mps, gusts "
+      "numpy arrays by sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). profile: fly this "
+      "SpeedProfile (speed_profile()) instead of speed_mps (pathsim --profile-in). Wind: steady "
+      "wind_N_mps, gusts "
       "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded. "
       "paper_loop: the paper's closed loop (pathsim --paper-loop) instead of today's defaults. "
       "preview: never command more than the path's flyable speed ahead (pathsim --preview).");

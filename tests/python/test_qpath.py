@@ -260,3 +260,25 @@ def test_samples_are_built_once_and_read_only(race_track):
     assert race_track.samples is race_track.samples  # (was rebuilt on every access: 20 ms)
     with pytest.raises(ValueError):
         race_track.samples["x_m"][0] = 1.0
+
+
+def test_a_speed_profile_from_hover_is_pathchecks_and_flies_as_pathsim(race_track):
+    # As pathcheck --start-speed 0 --jerk-max 4 --profile-out and pathsim --profile-in (README:
+    # 25.39 s, 0.027 m cross-track).
+    vehicle = qpath.Vehicle()
+    r = qpath.speed_profile(race_track, vehicle, start_speed_mps=0.0, jerk_max_mps3=4.0)
+    profile = r["profile"]
+    assert len(profile) == len(race_track) and profile.speed_mps[0] == 0.0
+    assert r["lap_time_s"] == pytest.approx(25.39, abs=0.005)
+    assert np.all(profile.speed_mps <= r["limit_speed_mps"] + 1e-9)
+    assert np.max(np.abs(profile.jerk_mps3)) <= 4.0 + 1e-6
+    assert qpath.check(race_track, vehicle, profile)["feasible"]
+    summary, _ = qpath.simulate(race_track, vehicle, profile=profile)
+    assert summary["reached_end"] and summary["max_cross_track_m"] == pytest.approx(0.027, abs=0.001)
+    own = qpath.SpeedProfile([0.0, 100.0, 214.0], [3.0, 6.0, 3.0])
+    assert own.speed_at(50.0) == 4.5 and own.speed_at(1e9) == 3.0
+    for bad in (([0.0, 0.0], [1.0, 2.0]), ([0.0, 1.0], [1.0, -2.0]), ([0.0], [1.0, 2.0])):
+        with pytest.raises(qpath.InputError):
+            qpath.SpeedProfile(*bad)
+    with pytest.raises(qpath.InputError, match="start"):
+        qpath.speed_profile(race_track, vehicle, start_speed_mps=30.0)

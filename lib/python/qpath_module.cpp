@@ -36,6 +36,7 @@
 #include "qpath/sim/simulator.hpp"
 #include "qpath/sim/speed_preview.hpp"
 #include "qpath/sim/sweep.hpp"
+#include "qpath/sim/wind_spec.hpp"
 #include "qpath/version.hpp"
 
 namespace py = pybind11;
@@ -213,7 +214,8 @@ using GustTuple = std::tuple<double, double, Vector>;
 // The wind of the keyword arguments: steady, 1 - cos gusts, turbulence of sigma [m/s] (0: none)
 // with its seed.
 sim::WindConfig wind_config(const Vector& wind_N_mps, const std::vector<GustTuple>& gusts,
-                            double turbulence_sigma_mps, std::uint64_t seed) {
+                            double turbulence_sigma_mps, std::uint64_t seed,
+                            const std::optional<std::string>& turbulence) {
   sim::WindConfig w;
   w.constant_N_mps = Eigen::Vector3d(wind_N_mps[0], wind_N_mps[1], wind_N_mps[2]);
   for (const auto& [start, duration, a] : gusts) {
@@ -223,7 +225,12 @@ sim::WindConfig wind_config(const Vector& wind_N_mps, const std::vector<GustTupl
     throw InputError(fmt::format("turbulence_sigma_mps: expected [0, {:g}] m/s, got {}",
                                  sim::kMaxTurbulenceSigmaMps, turbulence_sigma_mps));
   }
-  if (turbulence_sigma_mps > 0.0) {
+  if (turbulence) {
+    if (turbulence_sigma_mps != 0.0) {
+      throw InputError("expected turbulence or turbulence_sigma_mps, not both");
+    }
+    w.turbulence = sim::parse_turbulence(*turbulence, seed, "turbulence");
+  } else if (turbulence_sigma_mps > 0.0) {
     sim::Turbulence t;
     t.sigma_mps = turbulence_sigma_mps;
     t.seed = seed;
@@ -529,12 +536,13 @@ PYBIND11_MODULE(qpath, m) {
       [](const Path& path, Vehicle vehicle, double speed_mps, bool pch,
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
          std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
-         double log_rate_hz, bool paper_loop, bool preview,
-         const std::optional<SpeedProfile>& profile) {
+         const std::optional<std::string>& turbulence, double log_rate_hz, bool paper_loop,
+         bool preview, const std::optional<SpeedProfile>& profile) {
         validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
-        sim::SimConfig config = sim_config(
-            speed_mps, pch, duration_s, laps,
-            wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), log_rate_hz, paper_loop);
+        sim::SimConfig config =
+            sim_config(speed_mps, pch, duration_s, laps,
+                       wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed, turbulence),
+                       log_rate_hz, paper_loop);
         if (profile) {
           if (preview)
             throw InputError(
@@ -558,13 +566,16 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
-      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("log_rate_hz") = 100.0,
+      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1,
+      py::arg("turbulence") = py::none(), py::arg("log_rate_hz") = 100.0,
       py::arg("paper_loop") = false, py::arg("preview") = false, py::arg("profile") = py::none(),
       "Flies the path in closed loop (as pathsim; Ctrl-C stops it): (summary, log), the log as "
       "numpy arrays by sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). profile: fly this "
       "SpeedProfile (speed_profile()) instead of speed_mps (pathsim --profile-in). Wind: steady "
       "wind_N_mps, gusts "
-      "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded. "
+      "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded, "
+      "or "
+      "turbulence as pathsim --turbulence ('SIGMA[:L]', 'dryden:light', 'dryden:moderate:300'). "
       "paper_loop: the paper's closed loop (pathsim --paper-loop) instead of today's defaults. "
       "preview: never command more than the path's flyable speed ahead (pathsim --preview).");
 
@@ -572,7 +583,8 @@ PYBIND11_MODULE(qpath, m) {
       "sweep",
       [](const Path& path, const std::vector<std::string>& axes, const Vehicle& vehicle,
          double speed_mps, bool pch, int laps, Vector wind_N_mps, std::vector<GustTuple> gusts,
-         double turbulence_sigma_mps, std::uint64_t seed, unsigned threads, bool preview) {
+         double turbulence_sigma_mps, std::uint64_t seed,
+         const std::optional<std::string>& turbulence, unsigned threads, bool preview) {
         validate_vehicle(vehicle);
         std::vector<sim::SweepAxis> parsed;
         for (const std::string& a : axes) parsed.push_back(sim::parse_sweep_axis(a));
@@ -582,9 +594,9 @@ PYBIND11_MODULE(qpath, m) {
           vehicles.clear();
           for (const std::string& file : v->texts) vehicles.push_back(load_vehicle(file));
         }
-        const sim::SimConfig base =
-            sim_config(speed_mps, pch, std::nullopt, laps,
-                       wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), 100.0);
+        const sim::SimConfig base = sim_config(
+            speed_mps, pch, std::nullopt, laps,
+            wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed, turbulence), 100.0);
         std::vector<double> vmax_mps;
         sim::SweepOptions options;
         options.threads = threads;
@@ -600,8 +612,8 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("path"), py::arg("axes"), py::arg_v("vehicle", Vehicle{}, "Vehicle()"),
       py::arg("speed_mps") = 5.0, py::arg("pch") = true, py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
-      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1, py::arg("threads") = 0,
-      py::arg("preview") = false,
+      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1,
+      py::arg("turbulence") = py::none(), py::arg("threads") = 0, py::arg("preview") = false,
       "Flies the product of the swept values (as pathsim --sweep), in parallel on `threads` "
       "threads (0: every core): axes like ['speed=6:13:0.5', 'seed=1:10', 'pch=on,off']. The "
       "other arguments are every flight's settings (as simulate's). Returns the sweep table as "
@@ -616,18 +628,20 @@ PYBIND11_MODULE(qpath, m) {
       .def(py::init([](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
                        std::optional<double> duration_s, int laps, Vector wind_N_mps,
                        std::vector<GustTuple> gusts, double turbulence_sigma_mps,
-                       std::uint64_t seed) {
+                       std::uint64_t seed, const std::optional<std::string>& turbulence) {
              validate_vehicle(vehicle);
              return std::make_unique<sim::Simulator>(
                  path, vehicle,
                  sim_config(speed_mps, pch, duration_s, laps,
-                            wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed), 100.0));
+                            wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed, turbulence),
+                            100.0));
            }),
            py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
            py::arg("duration_s") = py::none(), py::arg("laps") = 1,
            py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0},
            py::arg("gusts") = std::vector<GustTuple>{}, py::arg("turbulence_sigma_mps") = 0.0,
-           py::arg("seed") = 1, py::keep_alive<1, 2>())  // the simulator holds on to the path
+           py::arg("seed") = 1, py::arg("turbulence") = py::none(),
+           py::keep_alive<1, 2>())  // the simulator holds on to the path
       .def("reset", &sim::Simulator::reset, "Back to the start (hover at r(0)).")
       .def("step", &sim::Simulator::step,
            "Evaluates the current plant step and integrates to the next; False once over.")

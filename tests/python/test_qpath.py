@@ -282,3 +282,18 @@ def test_a_speed_profile_from_hover_is_pathchecks_and_flies_as_pathsim(race_trac
             qpath.SpeedProfile(*bad)
     with pytest.raises(qpath.InputError, match="start"):
         qpath.speed_profile(race_track, vehicle, start_speed_mps=30.0)
+
+
+def test_dryden_turbulence_as_pathsims_flag(race_track):
+    vehicle = qpath.Vehicle()
+    dryden, _ = qpath.simulate(race_track, vehicle, 8.0, turbulence="dryden:light", seed=3)
+    again, _ = qpath.simulate(race_track, vehicle, 8.0, turbulence="dryden:light", seed=3)
+    other, _ = qpath.simulate(race_track, vehicle, 8.0, turbulence="dryden:light", seed=4)
+    assert dryden == again and dryden["max_cross_track_m"] != other["max_cross_track_m"]
+    text, _ = qpath.simulate(race_track, vehicle, 8.0, turbulence="0.5", seed=3)
+    sigma, _ = qpath.simulate(race_track, vehicle, 8.0, turbulence_sigma_mps=0.5, seed=3)
+    assert text == sigma
+    with pytest.raises(qpath.InputError, match="not both"):
+        qpath.simulate(race_track, vehicle, 8.0, turbulence="0.5", turbulence_sigma_mps=0.5)
+    with pytest.raises(qpath.InputError, match="unknown severity"):
+        qpath.simulate(race_track, vehicle, 8.0, turbulence="dryden:strong")

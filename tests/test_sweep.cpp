@@ -243,6 +243,14 @@ TEST_CASE("quantile and flight_envelope: numpy's type 7, grouped by vehicle, PCH
   CHECK(quantile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.95) == Approx(9.55).epsilon(1e-15));
   CHECK(quantile({1, 2, 3}, 1.0) == 3.0);
   CHECK(quantile({5.0}, 0.95) == 5.0);
+  // numpy's own arithmetic to the last bit: from t = 0.5 on it interpolates from the upper end
+  // (a + t (b - a) gave 443.741876220703 and 15.42579817771911 here; numpy 1.24, exact inputs).
+  CHECK(quantile({516.97265625, 7.54681396484375, 28.7674560546875, 0.023725956678390503}, 0.95) ==
+        443.7418762207029);
+  CHECK(
+      quantile({0.20899701118469238, 0.8360605239868164, 18.000457763671875, 0.013500899076461792},
+               0.95) == 15.425798177719109);
+  CHECK(quantile({1.0, INFINITY}, 0.95) == INFINITY);  // toward a diverged flight
   CHECK(std::isnan(quantile({}, 0.5)));
   CHECK(std::isinf(quantile({1.0, NAN}, 1.0)));
   // Against a brute-force count on seeded random samples: with h = p (n - 1), the p-quantile

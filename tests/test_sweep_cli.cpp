@@ -4,6 +4,8 @@
 // single-flight logs, the envelope of a merged table, and bad flags as exit 2.
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -140,6 +142,30 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
   const auto missing = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "nope.csv"));
   CHECK(missing.exit_code == 1);
   CHECK_THAT(missing.err, Catch::Contains("missing or empty"));
+  // The last shard missing (a lost array task) is caught too: each table says which shard of
+  // how many flights it is. So are the shards of another sweep.
+  const auto short_of_last = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") +
+                                      " " + (s / "hand_2.csv"));
+  CHECK(short_of_last.exit_code == 1);
+  CHECK(short_of_last.out.empty());  // (no half table on standard output)
+  CHECK_THAT(short_of_last.err, Catch::Contains("shard 0/4, but 3 tables were given"));
+  REQUIRE(run_tool(tool("pathsim") + " " + src("paths/circle.yaml") + kSweep +
+                   " -q --shard 3/4 -o " + (s / "other_3.csv"))
+              .exit_code == 0);
+  const auto other = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") + " " +
+                              (s / "hand_2.csv") + " " + (s / "other_3.csv"));
+  CHECK(other.exit_code == 1);
+  CHECK_THAT(other.err, Catch::Contains("a shard of another sweep"));
+  // -o as pathsim's outputs: a symlink's target is written (the link stays), a folder refused.
+  { std::ofstream(s / "target.csv") << "old\n"; }
+  fs::create_symlink(s / "target.csv", s / "link.csv");
+  REQUIRE(run_tool(merge + " -o " + (s / "link.csv") + shards).exit_code == 0);
+  CHECK(fs::is_symlink(s / "link.csv"));
+  CHECK(read_text_file(s / "target.csv") == whole);
+  fs::create_directory(s / "folder");
+  const auto folder = run_tool(merge + " -o " + (s / "folder") + shards);
+  CHECK(folder.exit_code == 2);
+  CHECK(fs::is_empty(s / "folder"));
   std::FILE* f = std::fopen((s / "hand_3.csv").c_str(), "a");
   std::fputs("# incomplete: 3 of 4 flights\n", f);
   std::fclose(f);

@@ -28,8 +28,12 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   //! Erases the progress line if one was shown.
-  ~Progress() {
+  ~Progress() { erase(); }
+
+  //! Erases the progress line now (before a message that follows it), if one is shown.
+  void erase() {
     if (shown_) qpath::apps::message("\r{:{}}\r", "", std::max(width_, label_.size() + 24));
+    shown_ = false;
   }
 
   //! Reports how far the run is, fraction in [0, 1].

@@ -158,6 +158,9 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   }
   refuse_overwriting_inputs({request.output.empty() ? "-" : request.output, request.envelope},
                             inputs);
+  check_one_dash({{"the table (-o)", request.output.empty() ? "-" : request.output},
+                  {"--envelope", request.envelope}},
+                 "standard output");
   const std::size_t begin = shard.begin(sweep.flights()), end = shard.end(sweep.flights());
   const bool mcap_logs = format.format == "mcap";
   for (const std::string& out : {request.output, request.envelope}) {
@@ -228,9 +231,11 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   }
   const sim::SweepResult result = sim::run_sweep(path, vehicles, sweep, shard, base, options);
   const double seconds = progress.elapsed_s();
+  progress.erase();  // (before the summary, which would share its line)
   // The logs reach the disk before the table that lists them.
   if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   write_sweep_csv(sweep, result, base, vmax_mps, table);
+  if (!request.shard.empty()) table.write(sweep_csv_shard_note(shard, sweep.flights(), path));
   // An interrupted sweep has no envelope: its file is left as it was.
   std::vector<sim::EnvelopePoint> points;
   if (result.complete() && wants_envelope) {

@@ -14,12 +14,18 @@ double quantile(std::vector<double> values, double q) {
     if (std::isnan(v)) v = std::numeric_limits<double>::infinity();
   }
   std::sort(values.begin(), values.end());
-  const double position = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  // numpy's arithmetic for its default ("linear"), operation for operation, so that the same
+  // numbers come out to the last bit: the position (n - 1) q, and the interpolation from the
+  // nearer end (numpy's _lerp: b - (b - a)(1 - t) from t = 0.5 on).
+  const double position = static_cast<double>(values.size() - 1) * std::clamp(q, 0.0, 1.0);
   const auto below = static_cast<std::size_t>(std::floor(position));
   const std::size_t above = std::min(below + 1, values.size() - 1);
-  const double fraction = position - static_cast<double>(below);
-  if (fraction == 0.0 || values[below] == values[above]) return values[below];
-  return values[below] + fraction * (values[above] - values[below]);
+  const double t = position - static_cast<double>(below);
+  const double a = values[below], b = values[above];
+  if (a == b || t == 0.0) return a;
+  if (std::isinf(b)) return b;  // toward a diverged flight (NaN counted as infinite)
+  const double difference = b - a;
+  return t >= 0.5 ? b - difference * (1.0 - t) : a + difference * t;
 }
 
 std::vector<EnvelopePoint> flight_envelope(const std::vector<EnvelopeFlight>& flights) {

@@ -114,6 +114,14 @@ std::string sweep_csv_incomplete_note(std::size_t flown, std::size_t flights) {
       flown, flights);
 }
 
+std::string sweep_csv_shard_note(const sim::Shard& shard, std::size_t flights, const Path& path) {
+  const std::size_t begin = shard.begin(flights), end = shard.end(flights);
+  return fmt::format("# shard {}/{} of {} flights ({}); path {}, {} samples, {:.17g} m\n",
+                     shard.index, shard.count, flights,
+                     begin < end ? fmt::format("{} to {}", begin, end - 1) : std::string("none"),
+                     path.name, path.samples.size(), path.length_m());
+}
+
 void write_sweep_csv(const sim::Sweep& sweep, const sim::SweepResult& result,
                      const sim::SimConfig& base, const std::vector<double>& vmax_mps,
                      OutputFile& out) {

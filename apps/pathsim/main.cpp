@@ -89,9 +89,9 @@ void setup(CLI::App& app, Options& o) {
       "Exit codes: 0 ok, 1 the flight did not reach the end (stopped at the time limit, diverged,\n"
       "or the vehicle ended more than 5 m from the end; a set --duration only has to be flown\n"
       "without a stop), 2 usage or input error, 3 internal error. A sweep exits 0 once every\n"
-      "flight has flown (whatever each did: see its row), and 130 when Ctrl-C stopped it: its\n"
-      "table then has the finished flights and a last line \"# incomplete: ...\" (a second\n"
-      "Ctrl-C ends it at once).");
+      "flight has flown (whatever each did: see its row), and 130 when Ctrl-C or SIGTERM\n"
+      "stopped it: its table then has the finished flights and a last line\n"
+      "\"# incomplete: ...\" (a second Ctrl-C ends it at once).");
   app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin");
   qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to fly");
   auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")

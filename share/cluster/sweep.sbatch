@@ -16,13 +16,24 @@
 #SBATCH --output=qpath-sweep-%A_%a.log
 set -euo pipefail
 if [ $# -lt 2 ]; then
-  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out=$1
 shift
-: "${SLURM_ARRAY_TASK_ID:?not a Slurm array task: submit with sbatch --array=0-N}"
-shards=${SLURM_ARRAY_TASK_COUNT:?not a Slurm array task: submit with sbatch --array=0-N}
+if [ -z "${SLURM_ARRAY_TASK_ID:-}" ] || [ -z "${SLURM_ARRAY_TASK_COUNT:-}" ]; then
+  echo "sweep.sbatch: not a Slurm array task: submit with sbatch --array=0-N" >&2
+  exit 2
+fi
+shards=$SLURM_ARRAY_TASK_COUNT
+for flag in "$@"; do
+  case $flag in
+    --shard | --shard=* | -o | -o* | --output | --output=* | -j | -j* | --jobs | --jobs=*)
+      echo "sweep.sbatch: $flag: this script sets --shard, -o and --jobs itself" >&2
+      exit 2
+      ;;
+  esac
+done
 # Arrays may start above 0 (--array=1-100): shards count from the lowest task.
 shard=$((SLURM_ARRAY_TASK_ID - ${SLURM_ARRAY_TASK_MIN:-0}))
 mkdir -p "$out"

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "qpath/feasibility/feasibility.hpp"
 #include "qpath/parallel_for.hpp"
-#include "qpath/sim/speed_schedule.hpp"
 #include "qpath/sim/wind_spec.hpp"
 #include "qpath/source_location.hpp"
 

@@ -249,6 +249,28 @@ TEST_CASE("pathsim --sweep --log-dir: each flight's log is the single flight's")
     CHECK_THAT(clash.err, Catch::Contains("is also a flight's log"));
   }
   CHECK(read_text_file(s / "logs/flight_0001.csv").substr(0, 4) == "t_s,");  // still the log
+  // Logs of another sweep (more flights, other digits, the other format) are refused, not left
+  // beside this sweep's as if they were its flights; a shard of the same sweep may write there.
+  const std::string before = read_text_file(s / "logs/flight_0003.csv");
+  for (const std::string& other :
+       {std::string(" --sweep speed=6,9"),
+        std::string(" --sweep speed=6,9 --sweep pch=on,off --format mcap")}) {
+    const auto refused = run_tool(tool("pathsim") + " " + path + other +
+                                  " -q -o /dev/null --log-dir " + (s / "logs"));
+    INFO(refused.err);
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.err, Catch::Contains("flight_0000.csv to flight_0003.csv") ||
+                                Catch::Contains("flight_0002.csv to flight_0003.csv"));
+    CHECK_THAT(refused.err, Catch::Contains("of another sweep"));
+  }
+  CHECK(read_text_file(s / "logs/flight_0003.csv") == before);
+  const auto shard = run_tool(tool("pathsim") + " " + path +
+                              " --sweep speed=6,9 --sweep pch=on,off --shard 1/2 -q -o /dev/null "
+                              "--log-dir " +
+                              (s / "logs"));
+  INFO(shard.err);
+  CHECK(shard.exit_code == 0);
+  CHECK(read_text_file(s / "logs/flight_0003.csv") == before);
 }
 
 TEST_CASE("pathsim --sweep: a turbulence axis flies --seed's seed") {
@@ -279,7 +301,9 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
     CHECK_THAT(r.err, Catch::Contains(text));
   };
   expect(run_tool(pathsim + " --sweep velocity=1:2:1"), "NAME one of speed");
-  expect(run_tool(pathsim + " --sweep seed=1:3"), "--turbulence");
+  const auto seed_alone = run_tool(pathsim + " --sweep seed=1:3");
+  expect(seed_alone, "--turbulence");
+  CHECK_THAT(seed_alone.err, !Catch::Contains("flights on"));  // refused before the banner
   expect(run_tool(pathsim + " --sweep speed=5 --shard 4/4"), "0 <= I < N");
   expect(run_tool(pathsim + " --shard 0/2"), "only meaningful with --sweep");
   expect(run_tool(pathsim + " --sweep pch=on,off --compare"), "--sweep pch=on,off");

@@ -1,5 +1,6 @@
 #include "sweep_command.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <charconv>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -52,11 +54,31 @@ std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& 
   return vehicles;
 }
 
-// Where flight i's log goes: DIR/flight_<i>.csv (or .mcap), numbered with as many digits as the
-// sweep's last flight so that the names sort.
-std::string log_name(const std::string& dir, std::size_t flight, std::size_t flights, bool mcap) {
+// The file name of flight i's log: flight_<i>.csv (or .mcap), numbered with as many digits as
+// the sweep's last flight so that the names sort.
+std::string log_file_name(std::size_t flight, std::size_t flights, bool mcap) {
   const std::size_t digits = std::max<std::size_t>(4, fmt::format("{}", flights - 1).size());
-  return fmt::format("{}/flight_{:0{}}.{}", dir, flight, digits, mcap ? "mcap" : "csv");
+  return fmt::format("flight_{:0{}}.{}", flight, digits, mcap ? "mcap" : "csv");
+}
+
+// Where flight i's log goes: DIR/log_file_name.
+std::string log_name(const std::string& dir, std::size_t flight, std::size_t flights, bool mcap) {
+  return fmt::format("{}/{}", dir, log_file_name(flight, flights, mcap));
+}
+
+// The flight a log's file name is of, if it is one ("flight_0042.csv" or ".mcap": 42).
+std::optional<std::size_t> flight_of_log(std::string_view name) {
+  constexpr std::string_view prefix = "flight_";
+  const std::size_t dot = name.rfind('.');
+  if (!name.starts_with(prefix) || dot == std::string_view::npos || dot <= prefix.size() ||
+      (name.substr(dot) != ".csv" && name.substr(dot) != ".mcap")) {
+    return std::nullopt;
+  }
+  const std::string_view digits = name.substr(prefix.size(), dot - prefix.size());
+  std::size_t index = 0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+  if (error != std::errc{} || end != digits.data() + digits.size()) return std::nullopt;
+  return index;
 }
 
 // Whether file is the log of one of the flights [begin, end) in dir (log_name's).
@@ -68,12 +90,25 @@ bool is_flight_log(const std::string& file, const std::string& dir, std::size_t 
   const auto d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir), dir_error);
   if (file_error || dir_error || f.parent_path() != (d / "").parent_path()) return false;
   const std::string name = f.filename().string();
-  const std::size_t digits = name.find_first_of("0123456789");
-  if (digits == std::string::npos) return false;
-  std::size_t index = 0;
-  std::from_chars(name.data() + digits, name.data() + name.size(), index);
-  return index >= begin && index < end &&
-         std::filesystem::path(log_name(dir, index, flights, mcap)).filename() == name;
+  const std::optional<std::size_t> index = flight_of_log(name);
+  return index && *index >= begin && *index < end && log_file_name(*index, flights, mcap) == name;
+}
+
+// The flight logs in dir that are not this sweep's (of a larger sweep, numbered with other
+// digits, or in the other format), sorted: no shard of this sweep replaces them, and they would
+// lie beside its logs as if they were flights of it.
+std::vector<std::string> other_sweeps_logs(const std::string& dir, std::size_t flights, bool mcap) {
+  std::vector<std::string> others;
+  std::error_code error;  // (a folder that does not exist yet holds none)
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    const std::optional<std::size_t> index = flight_of_log(name);
+    if (index && !(*index < flights && log_file_name(*index, flights, mcap) == name)) {
+      others.push_back(name);
+    }
+  }
+  std::sort(others.begin(), others.end());
+  return others;
 }
 
 // A name for plot files from a path's name (a script's name, or a CSV's file name): the file
@@ -139,6 +174,8 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   const sim::Sweep sweep(std::move(axes));
   const sim::Shard shard = request.shard.empty() ? sim::Shard{} : sim::parse_shard(request.shard);
   const std::vector<Vehicle> vehicles = sweep_vehicles(sweep, vehicle_file);
+  // (run_sweep checks it too, but only after the banner, the folders and the design velocities.)
+  sim::check_sweep(path, vehicles, sweep, shard, base);
   if (!request.output.empty() && resolve_format({}, request.output) == Format::kMcap) {
     throw InputError(fmt::format(
         "{}: the sweep's table is CSV; expected a .csv name (per-flight MCAP logs: --log-dir with "
@@ -170,6 +207,21 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
           fmt::format("{}: is also a flight's log in --log-dir {}; expected another "
                       "name for it",
                       out, request.log_dir));
+    }
+  }
+  if (!request.log_dir.empty()) {
+    const std::vector<std::string> others =
+        other_sweeps_logs(request.log_dir, sweep.flights(), mcap_logs);
+    if (!others.empty()) {
+      const std::size_t flights = sweep.flights();
+      throw InputError(fmt::format(
+          "--log-dir {}: holds {} flight log{} of another sweep ({}{}; this sweep's {}); expected "
+          "a folder without them (remove them, or choose another folder)",
+          request.log_dir, others.size(), others.size() == 1 ? "" : "s", others.front(),
+          others.size() == 1 ? "" : fmt::format(" to {}", others.back()),
+          flights == 1 ? fmt::format("is {}", log_file_name(0, flights, mcap_logs))
+                       : fmt::format("are {} to {}", log_file_name(0, flights, mcap_logs),
+                                     log_file_name(flights - 1, flights, mcap_logs))));
     }
   }
   // The folders are made and the outputs opened before the first flight (the folders first: the

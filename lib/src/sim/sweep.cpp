@@ -357,23 +357,27 @@ PreviewPlans plan_previews(const Path& path, const std::vector<Vehicle>& vehicle
 
 }  // namespace
 
-SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
-                      const Shard& shard, const SimConfig& base, const SweepOptions& options) {
-  SweepResult result;
-  result.begin = shard.begin(sweep.flights());
-  const std::size_t count = shard.end(sweep.flights()) - result.begin;
-  result.summaries.resize(count);
+void check_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
+                 const Shard& shard, const SimConfig& base) {
   const std::size_t needed =
       sweep.axis(SweepKind::vehicle) ? sweep.axis(SweepKind::vehicle)->size() : 1;
   if (vehicles.size() != needed) {
     throw InputError(fmt::format("a sweep over {} vehicle{} was given {}", needed,
                                  needed == 1 ? "" : "s", vehicles.size()));
   }
-  // Every flight's config checked before the first flight: a bad value fails the sweep at once.
-  for (std::size_t i = 0; i < count; ++i) {
-    const SweepFlight flight = sweep_flight(sweep, result.begin + i, base);
+  for (std::size_t i = shard.begin(sweep.flights()); i < shard.end(sweep.flights()); ++i) {
+    const SweepFlight flight = sweep_flight(sweep, i, base);
     check_config(flight.config, vehicles[flight.vehicle], path);
   }
+}
+
+SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
+                      const Shard& shard, const SimConfig& base, const SweepOptions& options) {
+  check_sweep(path, vehicles, sweep, shard, base);
+  SweepResult result;
+  result.begin = shard.begin(sweep.flights());
+  const std::size_t count = shard.end(sweep.flights()) - result.begin;
+  result.summaries.resize(count);
   const PreviewPlans previews = options.preview
                                     ? plan_previews(path, vehicles, sweep, result.begin, count,
                                                     base, *options.preview, options.threads)

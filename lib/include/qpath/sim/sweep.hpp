@@ -118,9 +118,14 @@ struct SweepResult {
   std::size_t flown() const;
 };
 
+//! Checks that vehicles holds one vehicle per value of the vehicle axis (or one, without it) and
+//! every flight of the shard its config (sweep_flight, check_config); throws InputError.
+void check_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
+                 const Shard& shard, const SimConfig& base);
+
 //! Flies the shard's flights of the sweep on options.threads threads. vehicles holds one vehicle
-//! per value of the vehicle axis (or one, without it). Checks every flight's config first
-//! (check_config), so that a bad value fails before any flight; plans the previews next.
+//! per value of the vehicle axis (or one, without it). Checks the sweep first (check_sweep), so
+//! that a bad value fails before any flight; plans the previews next.
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
                       const Shard& shard, const SimConfig& base, const SweepOptions& options);
 

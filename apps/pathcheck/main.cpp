@@ -126,7 +126,7 @@ void setup(CLI::App& app, Options& o) {
                  "FILE.plan or FILE.waypoints: a QGroundControl mission of it (with --origin)")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--rate", o.rate_hz, "Samples per second of --trajectory [Hz]")
-      ->check(qpath::apps::within(1e-3, 1e6, "Hz"))
+      ->check(qpath::apps::within(qpath::kMinTrajectoryRateHz, qpath::kMaxTrajectoryRateHz, "Hz"))
       ->capture_default_str();
   app.add_option("--yaw", o.yaw,
                  "Yaw of --trajectory: zero (zero yaw rate, body x along the start's direction) "

@@ -26,8 +26,10 @@
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/path_design.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/flight/trajectory.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/csv/trajectory_csv.hpp"
 #include "qpath/io/path_input.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
@@ -480,6 +482,39 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("path"), py::arg("vehicle"), py::arg("profile"), py::arg("margin") = 0.0,
       "Checks the path flown with a speed profile (as pathcheck --profile-in), with its "
       "accelerations: the same results as at a constant speed.");
+
+  m.def(
+      "trajectory",
+      [](const Path& path, Vehicle vehicle, std::optional<double> speed_mps,
+         const std::optional<SpeedProfile>& profile, double rate_hz, const std::string& yaw) {
+        validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
+        if (speed_mps.has_value() == profile.has_value()) {
+          throw InputError("trajectory: expected speed_mps or profile (one of them)");
+        }
+        const std::optional<sim::YawMode> mode = sim::parse_yaw_mode(yaw);
+        if (!mode)
+          throw InputError(
+              fmt::format("trajectory: expected yaw 'zero' or 'align', got '{}'", yaw));
+        TrajectoryOptions options;
+        options.rate_hz = rate_hz;
+        options.yaw = *mode;
+        std::vector<std::array<double, kTrajectoryColumnCount>> rows;
+        {
+          const py::gil_scoped_release release;
+          const SpeedProfile flown = profile ? *profile : constant_speed_profile(path, *speed_mps);
+          for (const TrajectorySample& s : time_parameterize(path, vehicle, flown, options)) {
+            rows.push_back(trajectory_row(s));
+          }
+        }
+        return columns(trajectory_columns(), rows);
+      },
+      py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = py::none(),
+      py::arg("profile") = py::none(), py::arg("rate_hz") = 100.0, py::arg("yaw") = "zero",
+      "The path flown at speed_mps or with a SpeedProfile, in time (as pathcheck --trajectory "
+      "FILE.csv): numpy arrays by trajectory CSV column (t_s, l_m, l_dot_mps, x_m.., vx_mps.., "
+      "ax_mps2.., jx_mps3.., yaw_deg, qw..qz (B -> N, FRD body), delta_T, delta_T_dot_1ps, "
+      "p_radps, q_radps, r_radps) at rate_hz and at the end. yaw: 'zero' (zero yaw rate, body x "
+      "along the start's direction) or 'align' (body x along the path).");
 
   m.def(
       "vmax",

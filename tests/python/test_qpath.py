@@ -297,3 +297,37 @@ def test_dryden_turbulence_as_pathsims_flag(race_track):
         qpath.simulate(race_track, vehicle, 8.0, turbulence="0.5", turbulence_sigma_mps=0.5)
     with pytest.raises(qpath.InputError, match="unknown severity"):
         qpath.simulate(race_track, vehicle, 8.0, turbulence="dryden:strong")
+
+
+def test_trajectory_is_pathchecks_and_keeps_its_speed(race_track, tmp_path):
+    vehicle = qpath.Vehicle()
+    t = qpath.trajectory(race_track, vehicle, speed_mps=6.0, rate_hz=50.0, yaw="align")
+    # At a constant speed: t = l / 6 at 50 Hz and at the end, |v| = 6, unit attitudes.
+    assert np.all(np.diff(t["t_s"][:-1]) == pytest.approx(0.02))
+    assert t["t_s"][-1] == pytest.approx(race_track.length_m / 6.0, rel=1e-9)
+    assert t["l_m"][-1] == pytest.approx(race_track.length_m, abs=1e-9)
+    speed = np.hypot(np.hypot(t["vx_mps"], t["vy_mps"]), t["vz_mps"])
+    assert np.max(np.abs(speed - 6.0)) < 1e-9
+    norm = np.sqrt(t["qw"] ** 2 + t["qx"] ** 2 + t["qy"] ** 2 + t["qz"] ** 2)
+    assert np.max(np.abs(norm - 1.0)) < 1e-12
+    # The same numbers as pathcheck --trajectory FILE.csv, bit for bit (CSV numbers round-trip).
+    pathcheck = os.environ.get("QPATH_PATHCHECK")
+    if pathcheck:
+        import subprocess
+        csv = tmp_path / "trajectory.csv"
+        subprocess.run([pathcheck, RACE_TRACK, "--speed", "6", "--trajectory", str(csv),
+                        "--rate", "50", "--yaw", "align", "-q"], check=True,
+                       stdout=subprocess.DEVNULL)
+        header = csv.read_text().splitlines()[0].split(",")
+        assert header == list(t.keys())
+        table = np.loadtxt(csv, delimiter=",", skiprows=1)
+        for i, name in enumerate(header):
+            assert np.array_equal(table[:, i], t[name]), name
+    profile = qpath.speed_profile(race_track, vehicle, start_speed_mps=0.0,
+                                  jerk_max_mps3=4.0)["profile"]
+    flown = qpath.trajectory(race_track, vehicle, profile=profile)
+    assert flown["t_s"][-1] == pytest.approx(25.39, abs=0.005)  # the profile's lap time
+    for bad in ({}, {"speed_mps": 6.0, "profile": profile}, {"speed_mps": 6.0, "yaw": "north"},
+                {"speed_mps": 6.0, "rate_hz": 0.0}, {"speed_mps": 6.0, "rate_hz": float("nan")}):
+        with pytest.raises(qpath.InputError):
+            qpath.trajectory(race_track, vehicle, **bad)

@@ -128,6 +128,10 @@ SpeedProfile constant_speed_profile(const Path& path, double speed_mps) {
 std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle& vehicle,
                                                 const SpeedProfile& profile,
                                                 const TrajectoryOptions& options) {
+  if (!(options.rate_hz >= kMinTrajectoryRateHz && options.rate_hz <= kMaxTrajectoryRateHz)) {
+    throw InputError(fmt::format("trajectory rate: expected [{:g}, {:g}] Hz, got {}",
+                                 kMinTrajectoryRateHz, kMaxTrajectoryRateHz, options.rate_hz));
+  }
   std::vector<TrajectorySample> out;
   if (path.samples.empty() || profile.l_m.size() < 2) return out;
   const Vector3d gravity(0.0, 0.0, vehicle.gravity_mps2);

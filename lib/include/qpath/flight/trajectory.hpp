@@ -18,9 +18,12 @@
 
 namespace qpath {
 
+//! The sample rates time_parameterize takes [Hz].
+inline constexpr double kMinTrajectoryRateHz = 1e-3, kMaxTrajectoryRateHz = 1e6;
+
 //! Options of time_parameterize.
 struct TrajectoryOptions {
-  double rate_hz = 100.0;  //!< samples per second, > 0 [Hz]
+  double rate_hz = 100.0;  //!< samples per second, in [kMin.., kMaxTrajectoryRateHz] [Hz]
   //! Yaw: zero yaw rate from body x along the start's direction, or body x kept along the path.
   sim::YawMode yaw = sim::YawMode::kZeroRate;
 };
@@ -47,7 +50,8 @@ struct TrajectorySample {
 //! (and at the end). The progression runs at constant acceleration between the profile's points
 //! (v^2 linear in l); a planned profile's acceleration and jerk are its own, an unplanned one's
 //! jerk is the central difference of the acceleration over a sample. Throws InputError where the
-//! profile stops before the end (zero speed between its ends) or would take over 1e7 samples.
+//! profile stops before the end (zero speed between its ends), would take over 1e7 samples, or
+//! the rate is outside [kMinTrajectoryRateHz, kMaxTrajectoryRateHz].
 std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle& vehicle,
                                                 const SpeedProfile& profile,
                                                 const TrajectoryOptions& options = {});

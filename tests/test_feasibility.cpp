@@ -165,6 +165,13 @@ TEST_CASE("check_constant_speed: worst places name the command and the limit", "
   // A margin turns a feasible check into one that falls short.
   CHECK_FALSE(qpath::check_constant_speed(path, v, 8.5, {0.1, false}).feasible);
   CHECK(qpath::check_constant_speed(path, v, 8.5, {0.0, false}).feasible);
+  // A requirement that is not a number never passes (a drag of 1e308, which vehicle files
+  // refuse, made every margin NaN, and NaN < margin is false).
+  qpath::Vehicle overflowing;
+  overflowing.c_d_1ps = 1e308;
+  const auto nan = qpath::check_constant_speed(path, overflowing, 5.0);
+  CHECK_FALSE(nan.feasible);
+  CHECK(nan.worst_margin == -INFINITY);
 }
 
 TEST_CASE(

@@ -79,12 +79,28 @@ TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
   }
   SECTION("out of range") {
     CHECK_THAT(error_of(replace(good, "a_z_mps2: -22", "a_z_mps2: 22")),
-               Catch::StartsWith("v.yaml:2:11: expected a_z_mps2 < 0, got 22"));
+               Catch::StartsWith("v.yaml:2:11: expected a_z_mps2 in [-10000, 0), got 22"));
     // The first-order motor lag needs a time constant (pathsim divides by it).
     CHECK_THAT(error_of(replace(good, "motor_time_constant_s: 0.02", "motor_time_constant_s: -0")),
-               Catch::Contains("expected motor_time_constant_s > 0, got -0"));
+               Catch::Contains("expected motor_time_constant_s in (0, 1000], got -0"));
     CHECK_THAT(error_of(replace(good, "delta_T_max: 1", "delta_T_max: 0.1")),
                Catch::StartsWith("v.yaml:4:14: expected delta_T_max > delta_T_min"));
+    // Upper bounds far beyond any multirotor: a drag of 1e308 made every margin NaN, and the
+    // check said FEASIBLE.
+    CHECK_THAT(error_of(replace(good, "c_d_1ps: 2", "c_d_1ps: 1e308")),
+               Catch::StartsWith("v.yaml:5:10: expected c_d_1ps in [0, 1000], got 1e+308"));
+    CHECK_THAT(error_of(replace(good, "  zeta: 0.7", "  zeta: 1e300")),
+               Catch::Contains("expected zeta in (0, 1000]"));
+  }
+  SECTION("validate_vehicle: the same ranges for a vehicle built in code") {
+    qpath::Vehicle v;
+    v.c_d_1ps = 1e308;
+    CHECK_THROWS_WITH(qpath::validate_vehicle(v),
+                      Catch::Contains("c_d_1ps = 1e+308 is out of range [0, 1000]"));
+    v = qpath::Vehicle{};
+    v.poles.real_radps = -1.0;
+    CHECK_THROWS_WITH(qpath::validate_vehicle(v), Catch::Contains("real_radps"));
+    CHECK_NOTHROW(qpath::validate_vehicle(qpath::Vehicle{}));
   }
   SECTION("cannot hover") {
     CHECK_THAT(error_of(replace(good, "a_z_mps2: -22", "a_z_mps2: -9")),

@@ -214,7 +214,8 @@ const Requirement& CheckAccumulator::add(const SampleGeometry& geometry,
   const Requirement& r = last_;
   for (const Limit limit : kAllLimits) {
     const int k = static_cast<int>(limit);
-    const double m = r.margins[k];
+    // (A requirement that is not a number is short of every margin: it must never pass.)
+    const double m = std::isnan(r.margins[k]) ? -INFINITY : r.margins[k];
     const auto place = [&] {
       return WorstPlace{
           limit, r.l_m,      r.command, requirement_value(r, limit), limit_bound(vehicle_, limit),

@@ -25,35 +25,38 @@ struct NumberField {
   Range range;
 };
 
+// The upper bounds are far beyond any multirotor (a_z 1000 g, drag 1000 1/s, ...), and keep
+// every requirement at up to kMaxSpeedMps a finite number.
 const std::array<NumberField, 12> kNumbers = {{
-    {"a_z_mps2", &Vehicle::a_z_mps2, {-INFINITY, 0.0, false, true}},
+    {"a_z_mps2", &Vehicle::a_z_mps2, {-1e4, 0.0, false, true}},
     {"delta_T_min", &Vehicle::delta_T_min, {0.0, 1.0, false, true}},
     {"delta_T_max", &Vehicle::delta_T_max, {0.0, 1.0, true, false}},
-    {"c_d_1ps", &Vehicle::c_d_1ps, {0.0, INFINITY}},
-    {"gravity_mps2", &Vehicle::gravity_mps2, {0.0, INFINITY, true}},
-    {"body_rate_max_radps", &Vehicle::body_rate_max_radps, {0.0, INFINITY, true}},
-    {"thrust_rate_max_1ps", &Vehicle::thrust_rate_max_1ps, {0.0, INFINITY, true}},
-    {"motor_time_constant_s", &Vehicle::motor_time_constant_s, {0.0, INFINITY, true}},
-    {"rpm_max", &Vehicle::rpm_max, {0.0, INFINITY, true}},
-    {"rpm_min", &Vehicle::rpm_min, {0.0, INFINITY}},
-    {"rate_loop_omega_radps", &Vehicle::rate_loop_omega_radps, {0.0, INFINITY, true}},
-    {"rate_loop_zeta", &Vehicle::rate_loop_zeta, {0.0, INFINITY, true}},
+    {"c_d_1ps", &Vehicle::c_d_1ps, {0.0, 1e3}},
+    {"gravity_mps2", &Vehicle::gravity_mps2, {0.0, 1e3, true}},
+    {"body_rate_max_radps", &Vehicle::body_rate_max_radps, {0.0, 1e4, true}},
+    {"thrust_rate_max_1ps", &Vehicle::thrust_rate_max_1ps, {0.0, 1e4, true}},
+    {"motor_time_constant_s", &Vehicle::motor_time_constant_s, {0.0, 1e3, true}},
+    {"rpm_max", &Vehicle::rpm_max, {0.0, 1e7, true}},
+    {"rpm_min", &Vehicle::rpm_min, {0.0, 1e7}},
+    {"rate_loop_omega_radps", &Vehicle::rate_loop_omega_radps, {0.0, 1e5, true}},
+    {"rate_loop_zeta", &Vehicle::rate_loop_zeta, {0.0, 1e3, true}},
 }};
 
 // Fields a vehicle file may leave out (then the Vehicle default holds).
 const std::array<NumberField, 1> kOptionalNumbers = {{
-    {"wind_estimator_radps", &Vehicle::wind_estimator_radps, {0.0, INFINITY}},
+    {"wind_estimator_radps", &Vehicle::wind_estimator_radps, {0.0, 1e5}},
 }};
 
 struct PoleField {
   const char* key;
   double ErrorPoles::*member;
+  Range range;
 };
 
 const std::array<PoleField, 3> kPoles = {{
-    {"omega_radps", &ErrorPoles::omega_radps},
-    {"zeta", &ErrorPoles::zeta},
-    {"real_radps", &ErrorPoles::real_radps},
+    {"omega_radps", &ErrorPoles::omega_radps, {0.0, 1e5, true}},
+    {"zeta", &ErrorPoles::zeta, {0.0, 1e3, true}},
+    {"real_radps", &ErrorPoles::real_radps, {0.0, 1e5, true}},
 }};
 
 std::set<std::string> required_keys() {
@@ -87,16 +90,17 @@ void require_all(const YamlFields& fields, const std::set<std::string>& keys,
 }  // namespace
 
 void validate_vehicle(const Vehicle& v) {
-  const auto check = [&](const NumberField& f) {
-    const double value = v.*f.member;
-    const Range& r = f.range;
+  const auto check = [&](const char* key, double value, const Range& r) {
     if (!std::isfinite(value) || (r.open_lo ? !(value > r.lo) : !(value >= r.lo)) ||
         (r.open_hi ? !(value < r.hi) : !(value <= r.hi))) {
-      throw InputError(fmt::format("vehicle {}: {} = {} is out of range", v.name, f.key, value));
+      throw InputError(fmt::format("vehicle {}: {} = {} is out of range {}{}, {}{}", v.name, key,
+                                   value, r.open_lo ? "(" : "[", r.lo, r.hi,
+                                   r.open_hi ? ")" : "]"));
     }
   };
-  for (const NumberField& f : kNumbers) check(f);
-  for (const NumberField& f : kOptionalNumbers) check(f);
+  for (const NumberField& f : kNumbers) check(f.key, v.*f.member, f.range);
+  for (const NumberField& f : kOptionalNumbers) check(f.key, v.*f.member, f.range);
+  for (const PoleField& f : kPoles) check(f.key, v.poles.*f.member, f.range);
   if (!(v.delta_T_min < v.delta_T_max)) {
     throw InputError(fmt::format("vehicle {}: expected delta_T_min < delta_T_max", v.name));
   }
@@ -108,10 +112,6 @@ void validate_vehicle(const Vehicle& v) {
   }
   if (!(v.rpm_min < v.rpm_max)) {
     throw InputError(fmt::format("vehicle {}: expected rpm_min < rpm_max", v.name));
-  }
-  const ErrorPoles& p = v.poles;
-  if (!(p.omega_radps > 0.0) || !(p.zeta > 0.0) || !(p.real_radps > 0.0)) {
-    throw InputError(fmt::format("vehicle {}: error poles must be positive", v.name));
   }
 }
 
@@ -132,7 +132,10 @@ Vehicle parse_vehicle(const std::string& yaml_text, const std::string& file_name
   }
   const YamlFields poles(root["poles"], file_name, "poles", pole_keys());
   require_all(poles, pole_keys(), "poles");
-  for (const PoleField& f : kPoles) v.poles.*f.member = poles.positive(f.key);
+  for (const PoleField& f : kPoles) {
+    const Range& r = f.range;
+    v.poles.*f.member = poles.number_in(f.key, r.lo, r.hi, r.open_lo, r.open_hi);
+  }
   if (!(v.delta_T_min < v.delta_T_max)) {
     top.fail_at("delta_T_max",
                 fmt::format("expected delta_T_max > delta_T_min = {}", v.delta_T_min));

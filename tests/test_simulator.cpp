@@ -86,7 +86,7 @@ std::vector<Flight> flights() {
     c.speed = sim::SpeedSteps{{{0.0, 4.0}, {2.0, 9.0}, {4.0, 6.0}}};
     c.laps = 2;
     c.log_rate_hz = 50.0;
-    out.push_back({"circle, speed steps, two laps to the end", "circle.yaml", c, 0x860a9a8ef3ddad6b,
+    out.push_back({"circle, speed steps, two laps to the end", "circle.yaml", c, 0x493957dfd2404dc8,
                    0x65875cc42679a0a7, 2493, kColumnsOfTheSingleLoop});
   }
   {
@@ -109,7 +109,7 @@ std::vector<Flight> flights() {
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0x885a6bb6a9f14e0, 0xd7b89e9939437337, 1401});
+                   c, 0x248e1f13341c11b9, 0xd7b89e9939437337, 1401});
   }
   return out;
 }

@@ -10,7 +10,7 @@ namespace qpath::sim {
 PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, double end_m)
     : config_(config), end_m_(end_m) {}
 
-SpeedCommand PathReferenceModel::effective(const SpeedCommand& command) const {
+SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& command) const {
   if (!state_.stopping || command.ends_at_rest) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).
@@ -20,7 +20,7 @@ SpeedCommand PathReferenceModel::effective(const SpeedCommand& command) const {
 
 double PathReferenceModel::applied_hedge(const SpeedCommand& command, double p_h_mps3) const {
   const double w = config_.omega_v_radps;
-  const SpeedCommand u = effective(command);
+  const SpeedCommand u = command_taken(command);
   const ReferenceState& x = state_;
   if (config_.hedge_bounds == HedgeBounds::none) return p_h_mps3;
   if (p_h_mps3 > 0.0) {
@@ -38,14 +38,14 @@ double PathReferenceModel::applied_hedge(const SpeedCommand& command, double p_h
 
 double PathReferenceModel::jerk(const SpeedCommand& command, double p_h_mps3) const {
   const double w = config_.omega_v_radps;
-  const SpeedCommand u = effective(command);
+  const SpeedCommand u = command_taken(command);
   return u.jerk_mps3 + w * w * (u.speed_mps - state_.l_dot_mps) +
          2.0 * w * (u.accel_mps2 - state_.l_ddot_mps2) - applied_hedge(command, p_h_mps3);
 }
 
 void PathReferenceModel::step(const SpeedCommand& command, double p_h_input_mps3, double dt_s) {
   const double w = config_.omega_v_radps;
-  const SpeedCommand u = effective(command);
+  const SpeedCommand u = command_taken(command);
   const double p_h_mps3 = applied_hedge(command, p_h_input_mps3);
   // (l, l_dot, l_ddot) with l_dddot from eq 18: linear, so RK4 with held inputs.
   const auto f = [&](const Eigen::Vector3d& x) {

@@ -346,8 +346,8 @@ bool Simulator::step() {
     sample.l_dot_mps = rs.l_dot_mps;
     sample.l_ddot_mps2 = rs.l_ddot_mps2;
     sample.l_dddot_mps3 = l_dddot;
-    sample.p_h_mps3 = m.p_h_previous;
-    sample.speed_cmd_mps = command.speed_mps;
+    sample.p_h_mps3 = m.reference.applied_hedge(command, m.p_h_previous);
+    sample.speed_cmd_mps = m.reference.command_taken(command).speed_mps;
     sample.reference = ref;
     sample.delta_T_dot_cmd_1ps = out.delta_T_dot_cmd_1ps;
     sample.delta_T_dot_est_1ps = out.thrust.delta_T_dot_est_1ps;

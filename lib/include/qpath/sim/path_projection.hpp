@@ -1,8 +1,11 @@
 #pragma once
-// Cross-track error: the distance from the vehicle to the closest point of the sampled path,
-// found by a local descent along the samples from a hint (the previous closest point and the
-// reference's arclength), then refined on the neighbouring chords. Cheap per call: the descent
-// moves a few samples per step in normal flight.
+// Cross-track error: the distance from the vehicle to the nearest point of the sampled path
+// near its progress, found by a local descent along the samples from a hint (the previous
+// closest point and the reference's arclength), then refined on the neighbouring chords. It is
+// a tracking error, not the distance to the whole path: where the path passes near itself (a
+// figure eight's crossing, a loop over a straight), a stretch the descent does not reach is not
+// counted, however near. Cheap per call: the descent moves a few samples per step in normal
+// flight.
 
 #include <cmath>
 #include <cstddef>

@@ -60,6 +60,9 @@ class PathReferenceModel {
   //! m = w_v (v_des - l_dot) - (l_ddot - a_des) (>= 0 where eq 18 reaches v_des without
   //! overshoot). On each edge only hedges that keep the state inside are taken.
   double applied_hedge(const SpeedCommand& command, double p_h_mps3) const;
+  //! The command eq 18 takes: the given one, or while the reference stops at the end (the stop
+  //! rule) zero and then the glide onto the end.
+  SpeedCommand command_taken(const SpeedCommand& command) const;
   //! Advances the state by dt (RK4, the command and p_h held), applying the stop rule.
   void step(const SpeedCommand& command, double p_h_mps3, double dt_s);
   //! Current progression (l, l_dot, l_ddot) and stop flags.
@@ -68,7 +71,6 @@ class PathReferenceModel {
   double end_m() const { return end_m_; }
 
  private:
-  SpeedCommand effective(const SpeedCommand& command) const;
   ReferenceModelConfig config_;
   double end_m_;
   ReferenceState state_;

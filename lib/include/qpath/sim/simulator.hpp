@@ -72,20 +72,25 @@ void check_config(const SimConfig& config, const Vehicle& vehicle, const Path& p
 //! Everything logged at one instant (columns: io/csv/sim_log_csv.hpp).
 struct SimSample {
   double t_s = 0.0;
-  int lap = 0;                 //!< lap of the reference, from 0
-  double l_m = 0.0;            //!< reference arclength on the path (wrapped) [m]
-  double l_dot_mps = 0.0;      //!< [m/s]
-  double l_ddot_mps2 = 0.0;    //!< [m/s^2]
-  double l_dddot_mps3 = 0.0;   //!< eq 18 [m/s^3]
-  double p_h_mps3 = 0.0;       //!< hedging signal used in this step (previous step's eq 19)
-  double speed_cmd_mps = 0.0;  //!< l_dot_des: the schedule's, capped by the preview if any [m/s]
-  TrajectoryPoint reference;   //!< r, v, a, j of the reference
+  int lap = 0;                //!< lap of the reference, from 0
+  double l_m = 0.0;           //!< reference arclength on the path (wrapped) [m]
+  double l_dot_mps = 0.0;     //!< [m/s]
+  double l_ddot_mps2 = 0.0;   //!< [m/s^2]
+  double l_dddot_mps3 = 0.0;  //!< eq 18 [m/s^3]
+  //! The hedging signal eq 18 takes in this step: the previous step's eq 19, within the
+  //! reference model's bounds (never backwards, never past the command) [m/s^3]
+  double p_h_mps3 = 0.0;
+  //! l_dot_des eq 18 takes: the schedule's, capped by the preview if any, and while the
+  //! reference stops at the end zero and then the glide onto it [m/s]
+  double speed_cmd_mps = 0.0;
+  TrajectoryPoint reference;                      //!< r, v, a, j of the reference
   Eigen::Vector3d r_N = Eigen::Vector3d::Zero();  //!< [m]
   Eigen::Vector3d v_N = Eigen::Vector3d::Zero();  //!< [m/s]
   Eigen::Vector3d a_N = Eigen::Vector3d::Zero();  //!< [m/s^2]
-  double cross_track_m = 0.0;                     //!< distance to the closest path point [m]
+  //! distance to the nearest path point near the vehicle's progress (PathProjector) [m]
+  double cross_track_m = 0.0;
   double along_track_m = 0.0;        //!< l_ref - l_closest (wrapped on closed paths) [m]
-  double l_closest_m = 0.0;          //!< arclength of the closest path point [m]
+  double l_closest_m = 0.0;          //!< arclength of that nearest point [m]
   double delta_T_cmd = 0.0;          //!< the extension's commanded thrust [-]
   double delta_T = 0.0;              //!< thrust after the motor lag [-]
   double delta_T_dot_cmd_1ps = 0.0;  //!< eq 14 [1/s]

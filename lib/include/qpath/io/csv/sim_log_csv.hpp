@@ -6,15 +6,17 @@
 //   t_s                         time
 //   lap                         lap of the reference (from 0)
 //   l_m, ldot_mps, lddot_mps2, ldddot_mps3   reference progression on the path (l wrapped), eq 18
-//   p_h_mps3                    hedging signal used in eq 18 at this step (eq 19)
-//   speed_cmd_mps               commanded path speed l_dot_des (capped by --preview)
+//   p_h_mps3                    hedging signal eq 18 takes at this step (eq 19, bounded)
+//   speed_cmd_mps               path speed l_dot_des eq 18 takes (capped by --preview, zero
+//                               and the glide while the reference stops at the end)
 //   x_ref_m ... z_ref_m         reference position r(l)
 //   vx_ref_mps ... vz_ref_mps   reference velocity (eq 3)
 //   ax_ref_mps2 ... az_ref_mps2 reference acceleration (eq 5)
 //   x_m ... z_m, vx_mps ... vz_mps, ax_mps2 ... az_mps2   actual position, velocity, acceleration
-//   cross_track_m               distance to the closest path point
+//   cross_track_m               distance to the nearest path point near the vehicle's progress
+//                               (PathProjector: not another stretch the path passes close by)
 //   along_track_m               l_ref - l_closest (wrapped on closed paths)
-//   l_closest_m                 arclength of the closest path point
+//   l_closest_m                 arclength of that nearest point
 //   delta_T_cmd, delta_T        thrust commanded (dynamic extension) and produced (after the lag)
 //   delta_T_dot_cmd_1ps         thrust rate from eq 14
 //   delta_T_dot_est_1ps         thrust rate the thrust model delivers (PCH estimate)

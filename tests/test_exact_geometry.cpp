@@ -357,6 +357,80 @@ commands:
   CHECK((path.samples.back().r_N - path.samples.front().r_N).head<2>().norm() < 1e-7);
 }
 
+TEST_CASE("exact geometry: a settled first command followed by others ends at its angle (seeded)") {
+  // A settled start's steady turn carries 2 K / omega_n (a ramp's: -3 K / (ramp omega_n^2)) past
+  // the command's end; on an open path that is taken off the command, so it ends, once settled,
+  // at the start direction turned by its angle, whatever K, omega_n and ramp (it overturned by
+  // exactly that before: 45.8 deg for a 90 deg turn at K = 0.2, omega_n = 0.5).
+  std::mt19937 rng(20261224);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  double worst = 0.0;
+  int compiled = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Script s;
+    s.where = {"random.yaml", 0, 0};
+    s.start.settled = true;
+    s.start.heading_deg = in(-180, 180);
+    s.start.climb_deg = in(-30, 30);
+    const Vector3d start_T = Eigen::AngleAxisd(s.start.heading_deg * kDeg, Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(s.start.climb_deg * kDeg, Vector3d::UnitY()) *
+                             Vector3d::UnitX();
+    IdealDirection ideal{start_T};
+    CommandOverrides o;
+    o.kmax_1pm = in(0.02, 0.3);
+    o.omega_n_1pm = in(0.5, 4.0);
+    const int kind = trial % 3;
+    if (kind == 0) {
+      Turn t;
+      t.angle_deg = (unit(rng) < 0.5 ? -1.0 : 1.0) * in(60.0, 300.0);
+      t.axis_N = Vector3d(in(-0.3, 0.3), in(-0.3, 0.3), 1.0);
+      o.ramp_m = unit(rng) < 0.5 ? 0.0 : in(0.0, 0.2) * std::abs(t.angle_deg) * kDeg / *o.kmax_1pm;
+      ideal.apply(t);
+      s.commands.push_back(make(t, o));
+    } else if (kind == 1) {
+      Climb c;
+      c.by_deg = (unit(rng) < 0.5 ? -1.0 : 1.0) * in(30.0, 50.0);
+      ideal.apply_climb_to(ideal.climb() + *c.by_deg * kDeg);
+      if (std::abs(ideal.climb()) > 80.0 * kDeg) continue;
+      s.commands.push_back(make(c, o));
+    } else {
+      Helix h;
+      h.angle_deg = (unit(rng) < 0.5 ? -1.0 : 1.0) * in(200.0, 700.0);
+      h.cylinder_radius_m = in(5.0, 30.0);
+      o.kmax_1pm.reset();
+      const double azimuth = h.angle_deg * kDeg;
+      ideal.T = Eigen::AngleAxisd(azimuth, Vector3d::UnitZ()) * start_T;  // the cone's
+      s.commands.push_back(make(h, o));
+    }
+    s.commands.push_back(make(Straight{settling_m(*o.omega_n_1pm)}));
+    INFO(format_script(s));
+    Path path;
+    try {
+      path = generate_path(s, {0.02});
+    } catch (const InputError& e) {
+      INFO(e.what());  // a settled ramp or turn shorter than what its steady state carries
+      CHECK(std::string(e.what()).find("carries") != std::string::npos);
+      continue;
+    }
+    ++compiled;
+    const double error = angle_between(path.samples.back().T(), ideal.T);
+    CHECK(error < 1e-8);
+    worst = std::max(worst, error);
+  }
+  WARN(fmt::format("{} of 60 compiled, worst direction error {:.3g} rad", compiled, worst));
+  CHECK(compiled >= 50);
+  // Where the path ends on the settled command, it is that steady turn from its first sample to
+  // its last (a quarter circle, not shortened), and a closed lap of it closes.
+  const Path quarter = compile(R"(
+start: {settled: true}
+commands:
+  - turn: {angle_deg: 90, radius_m: 5, omega_n_1pm: 0.5}
+)");
+  CHECK(std::abs(qpath::test::heading_rad(quarter.samples.back()) - 90.0 * kDeg) < 1e-9);
+  CHECK((quarter.samples.back().r_N - Vector3d(5.0, 5.0, 0.0)).norm() < 1e-9);
+}
+
 TEST_CASE("exact geometry: requests that cannot be met are errors at the command") {
   // omega_n on a straight would do nothing.
   CHECK_THROWS_WITH(

@@ -225,6 +225,25 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
                       command_name(command.kind), start.l_m, degrees(angle_rad), degrees(norm)));
     }
   }
+  if (start.settled_start == SettledStart::exact_end) {
+    // The steady state at the start carries pending area past the command's end (2 K / w for a
+    // held start, -3 K / (ramp w^2) on a ramp): taken off the area, so that the command ends,
+    // once settled, at its angle. Its first segment, and so that steady state, stay the same.
+    const CurvatureState steady = steady_response(planar_segments(area, d, s)[0].kd, w, 0.0);
+    const Complex pending = pending_area(steady, w);
+    const double along = pending.real() * d.real() + pending.imag() * d.imag();
+    const double compensated = area - along;
+    if (!((compensated > 0.0) == (area > 0.0)) || compensated == 0.0) {
+      throw InputError(
+          command.where,
+          fmt::format("the {} starts settled (start.settled) in its steady turn, which carries "
+                      "{:.6g} deg past its end, more than its {:.6g} deg; expected a larger "
+                      "angle or a higher omega_n_1pm",
+                      command_name(command.kind), degrees(std::abs(along)),
+                      degrees(std::abs(area))));
+    }
+    area = compensated;
+  }
   check_ramps(area, s, command);
   ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c),
                            s.kmax_1pm,
@@ -232,7 +251,7 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
                            std::abs(area),
                            std::nullopt,
                            resolved_hint};
-  if (start.settled_start)
+  if (start.settled_start != SettledStart::no)
     resolved.settled_state = steady_response(resolved.segments[0].kd, w, 0.0);
   return resolved;
 }
@@ -292,14 +311,15 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   const double rate = std::copysign(sin_beta / helix.cylinder_radius_m, angle_rad);  // Omega
   const double torsion = rate * cos_beta;
   const double curvature = std::abs(rate) * sin_beta;
-  const FrameState x{start.state.q_NF, hand_over(start.state.filter, start.omega_before_1pm, w)};
+  FrameState x{start.state.q_NF, hand_over(start.state.filter, start.omega_before_1pm, w)};
   const Complex k0 = std::copysign(curvature, angle_rad) *
                      curvature_direction(x.q_NF.conjugate() * n, command, start.l_m);
   const Complex phasor = k0 / filter_gain(w, torsion);
   const double nominal_length = std::abs(angle_rad / rate);
-  if (start.settled_start) {
-    const Segment only{{0.0, 0.0, phasor, torsion}, nominal_length};
-    return {{only}, curvature, w, 0.0, steady_response(only.kd, w, 0.0), std::nullopt};
+  const Segment steady_helix{{0.0, 0.0, phasor, torsion}, nominal_length};
+  if (start.settled_start == SettledStart::steady) {
+    return {{steady_helix}, curvature, w, 0.0, steady_response(steady_helix.kd, w, 0.0),
+            std::nullopt};
   }
 
   const double edge_m = std::min(2.0 / w, nominal_length / 3.0);
@@ -330,8 +350,13 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
     return Vector2d(axis.dot(e1), axis.dot(e2));
   };
   double norm = 0.0;
+  // Settled and followed (exact_end), the helix starts in its steady state, already on its
+  // axis: no entry corrections, only the exit's.
+  const bool settled = start.settled_start == SettledStart::exact_end;
+  if (settled) x.filter = FilterState{steady_response(steady_helix.kd, w, 0.0), {}};
   const Vector2d entry =
-      solve_newton<2>(axis_residual, Vector2d::Zero(), Vector2d(1.0, 1.0), &norm);
+      settled ? Vector2d::Zero()
+              : solve_newton<2>(axis_residual, Vector2d::Zero(), Vector2d(1.0, 1.0), &norm);
   if (!(norm < kAccepted)) {
     throw InputError(command.where,
                      fmt::format("cannot settle the helix at l = {:.3f} m on its axis (off by "
@@ -367,7 +392,13 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
                                  "m at omega_n_1pm {}; expected a larger angle or omega_n_1pm",
                                  helix.angle_deg, helix.cylinder_radius_m, w));
   }
-  return {law(entry, exit[0], exit[1]), curvature, w, 0.0, std::nullopt, std::nullopt};
+  const std::vector<Segment> segments = law(entry, exit[0], exit[1]);
+  return {segments,
+          curvature,
+          w,
+          0.0,
+          settled ? std::optional(steady_response(segments[0].kd, w, 0.0)) : std::nullopt,
+          std::nullopt};
 }
 
 // Settings beyond anything flown make the numbers overflow or the path vanish: refused.
@@ -421,8 +452,9 @@ ResolvedCommand resolve_command(const Command& command, const Defaults& defaults
   check_settings(s, command);
   // Where the path so far points once its transient has died out: what the command turns from.
   const FrameState reference =
-      start.settled_start ? start.state
-                          : settle_frame(start.state, start.omega_before_1pm, start.step_scale);
+      start.settled_start != SettledStart::no
+          ? start.state
+          : settle_frame(start.state, start.omega_before_1pm, start.step_scale);
   if (const auto* turn = std::get_if<Turn>(&command.kind)) {
     return resolve_planar(turn->angle_deg * kDegToRad, turn->axis_N, s, command, start, reference);
   }
@@ -490,7 +522,7 @@ std::string input_key(const Command& command, const Defaults& defaults, const Co
   key.add(defaults.omega_n_1pm);
   key.add(defaults.ramp_m);
   key.add(start.omega_before_1pm);
-  key.add(start.settled_start ? 1.0 : 0.0);
+  key.add(static_cast<double>(start.settled_start));
   key.add(start.step_scale);
   const Eigen::Quaterniond& q = start.state.q_NF;
   for (const double v : {q.w(), q.x(), q.y(), q.z()}) key.add(v);

@@ -353,7 +353,10 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
     command_start.omega_before_1pm =
         path.commands.empty() ? script.defaults.omega_n_1pm : path.commands.back().omega_n_1pm;
     command_start.l_m = at.l_m;
-    command_start.settled_start = i == 0 && script.start.settled;
+    command_start.settled_start = i != 0 || !script.start.settled ? SettledStart::no
+                                  : script.closed || script.commands.size() == 1
+                                      ? SettledStart::steady
+                                      : SettledStart::exact_end;
     command_start.step_scale = options.resolve_step_scale;
     if (options.hints && !options.cache && i < options.hints->at_command.size() &&
         options.hints->at_command[i].hint) {

@@ -36,12 +36,27 @@ struct ResolvedCommand {
   double length_m() const;  //!< [m]
 };
 
+//! How a command starts where the script has start.settled (its first command only).
+enum class SettledStart {
+  no,  //!< not settled: the filter's state is the path's so far
+  //! Settled and followed by other commands on an open path: the filter starts in the command's
+  //! steady state, and the command still ends, once settled after it, at the start direction
+  //! turned by its angle (the curvature its steady state carries past its end is taken off it).
+  exact_end,
+  //! Settled where the path ends on the command or is closed: the command's steady turn runs
+  //! from the start and turns by its angle within the command (a settled circle or helix is one
+  //! from its first sample to its last). On a closed path the curvature its steady state carries
+  //! past its end is what the lap's last command leaves short at the path's end, so a lap
+  //! closes.
+  steady,
+};
+
 //! Where a command starts.
 struct CommandStart {
-  FrameState state;             //!< frame and filter state at the command's start
-  double omega_before_1pm = 1;  //!< the filter's frequency up to here [1/m]
-  double l_m = 0.0;             //!< arclength of the start, for messages [m]
-  bool settled_start = false;   //!< first command of a script with start.settled
+  FrameState state;                               //!< frame and filter state at the command's start
+  double omega_before_1pm = 1;                    //!< the filter's frequency up to here [1/m]
+  double l_m = 0.0;                               //!< arclength of the start, for messages [m]
+  SettledStart settled_start = SettledStart::no;  //!< the first command of a settled script
   //! Steps of the frame integrations that resolve the command, relative to the exact ones
   //! (integrate_frame); > 1 only for a search that polishes at 1 afterwards.
   double step_scale = 1.0;

@@ -234,6 +234,37 @@ TEST_CASE(
   CHECK_THAT(with_margin.err, Catch::Contains("margin 10 %"));
 }
 
+TEST_CASE("pathc --step coarser than 1 cm: the design runs at 1 cm, the path is written coarser") {
+  // At --step 1 the fit saw only metre samples and said FEASIBLE for a path whose tilt rate was
+  // 49.9 % over between them; --fitted and --solved recorded step_m 0.01 instead of the step.
+  const fs::path fitted = scratch("coarse_fitted.yaml");
+  const fs::path csv = scratch("coarse.csv");
+  const ToolResult fit =
+      run_tool(tool("pathc") + " " + source_path("paths/race_track.yaml") +
+               " --speed 8 --step 1 --fitted " + fitted.string() + " -o " + csv.string());
+  INFO(fit.err);
+  CHECK(fit.exit_code == 0);
+  CHECK_THAT(fit.err, Catch::Contains("designed on samples every 0.01 m"));
+  // The fitted script compiles to the path written, and at 1 cm it holds the limits.
+  CHECK(run_tool(tool("pathc") + " -q " + fitted.string()).out ==
+        qpath::read_text_file(csv.string()));
+  const ToolResult fine =
+      run_tool(tool("pathcheck") + " " + fitted.string() + " --step 0.01 --speed 8");
+  INFO(fine.err);
+  CHECK(fine.exit_code == 0);
+  CHECK_THAT(fine.err, !Catch::Contains("checked at the path's samples only"));
+  // A check of the metre samples says what it cannot see.
+  const ToolResult coarse = run_tool(tool("pathcheck") + " " + csv.string() + " --speed 8");
+  CHECK_THAT(coarse.err, Catch::Contains("checked at the path's samples only, every 1 m"));
+  // The gate course solves at 0.3 m (it missed gate 5 by 7.5 cm, NOT SOLVED).
+  const ToolResult gates =
+      run_tool(tool("pathc") + " --no-output --step 0.3 " + source_path("paths/gate_course.yaml"));
+  INFO(gates.err);
+  CHECK(gates.exit_code == 0);
+  CHECK_THAT(gates.err, Catch::Contains("SOLVED"));
+  CHECK_THAT(gates.err, !Catch::Contains("NOT SOLVED"));
+}
+
 TEST_CASE("pathc: endless, folder and binary inputs are refused with a clear message") {
   const std::string pathc = qpath::test::tool("pathc");
   const auto zero = qpath::test::run_tool("timeout 60 " + pathc + " /dev/zero --no-output");

@@ -186,6 +186,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   if (!o.solved.empty()) solved.emplace(o.solved);
   bool feasible = true;
   if (fit_mode || script.has_constraints()) script = design(o, script, check, fit_mode, feasible);
+  if (o.step_m) script.defaults.step_m = *o.step_m;  // (--fitted and --solved compile to -o)
   if (fitted) fitted->write(qpath::format_script(script));
   if (solved) solved->write(qpath::format_script(script));
   qpath::GenerateOptions generate;

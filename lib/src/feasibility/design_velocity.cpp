@@ -476,10 +476,11 @@ std::string bound_text(const Path& path, const SpeedBound& b) {
 }  // namespace
 
 std::string format_design_velocity(const DesignVelocityReport& r, const Path& path) {
-  std::string out = fmt::format(
-      "feasible constant speeds (margin {:.3g} %, searched up to {:.4g} m/s): "
-      "{} m/s\n",
-      100.0 * r.margin, r.speed_max_mps, format_intervals(r.intervals));
+  std::string out = coarse_sampling_note(path) +
+                    fmt::format(
+                        "feasible constant speeds (margin {:.3g} %, searched up to {:.4g} m/s): "
+                        "{} m/s\n",
+                        100.0 * r.margin, r.speed_max_mps, format_intervals(r.intervals));
   if (r.intervals.empty()) {
     out += "  v_max: none (no constant speed is feasible)\n";
   } else {

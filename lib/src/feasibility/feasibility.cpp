@@ -334,8 +334,16 @@ std::string place_text(const WorstPlace& p, const Path& path, double required) {
 
 }  // namespace
 
+std::string coarse_sampling_note(const Path& path) {
+  if (!(path.step_m > kCheckStepMax_m * (1.0 + 1e-9))) return {};
+  return fmt::format(
+      "  (checked at the path's samples only, every {:g} m: a limit can be broken between them; "
+      "samples every {:g} m resolve the curvature filter)\n",
+      path.step_m, kCheckStepMax_m);
+}
+
 std::string format_check_report(const CheckReport& r, const Path& path, std::size_t max_places) {
-  std::string out;
+  std::string out = coarse_sampling_note(path);
   if (r.feasible) {
     out += fmt::format(
         "  FEASIBLE: every limit holds with margin >= {:.3g} % (worst margin "

@@ -56,10 +56,15 @@ DesignCheck check_design(const Script& script, const GenerateOptions& generate,
 
 }  // namespace
 
-DesignResult design_path(const Script& script, const SolveOptions& solve,
+DesignResult design_path(const Script& script, const SolveOptions& asked,
                          const std::optional<FitTarget>& fit) {
   DesignResult result;
   result.script = script;
+  // Coarser samples would miss a limit broken, or a gate missed, between them.
+  SolveOptions solve = asked;
+  result.path_step_m = asked.generate.step_m.value_or(script.defaults.step_m);
+  result.design_step_m = std::min(result.path_step_m, kCheckStepMax_m);
+  solve.generate.step_m = result.design_step_m;
   const bool free = script.has_constraints() && script.free_count() > 0;
   // Without a fit, or with nothing for the fit to move, one solve (or evaluation) is all.
   if (script.has_constraints() && (!fit || !free)) {
@@ -116,6 +121,12 @@ std::string format_design_report(const DesignResult& r) {
   }
   if (r.rounds > 1) out += fmt::format("  (fit and solve alternated {} times)\n", r.rounds);
   if (!r.failure.empty()) out += fmt::format("  NOT DESIGNED: {}\n", r.failure);
+  if ((r.fit || r.solve) && r.path_step_m > r.design_step_m) {
+    out += fmt::format(
+        "  (designed on samples every {:g} m, the path written every {:g} m: coarser samples "
+        "would miss limits and gates between them)\n",
+        r.design_step_m, r.path_step_m);
+  }
   if (r.check && r.solve && !r.solve->values.empty()) {
     out +=
         fmt::format("designed path at {} m/s: worst margin {:.2f} %, {}\n", r.fit->speed_mps,

@@ -25,6 +25,7 @@ StreamedCheck check_streamed(const Script& script, const GenerateOptions& genera
       chunk_samples);
   outline.name = script.name;
   outline.closed = script.closed;
+  outline.step_m = generate.step_m.value_or(script.defaults.step_m);
   result.report = check.finish();
   return result;
 }

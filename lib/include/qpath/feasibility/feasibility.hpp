@@ -114,6 +114,11 @@ struct CheckOptions {
 //! checks' numbers overflow [m/s].
 inline constexpr double kMaxSpeedMps = 1000.0;
 
+//! The coarsest sample spacing at which a check or a design (fit, solve) resolves a path: the
+//! default step. Its requirements vary on the curvature filter's scale (1/omega_n), so coarser
+//! samples can miss a limit broken, or a gate missed, between them [m].
+inline constexpr double kCheckStepMax_m = 0.01;
+
 //! Throws InputError (its message starting with `what`) unless margin is in [0, 1) and
 //! speed_mps, where given, in [0, kMaxSpeedMps]: a NaN or negative speed would pass every limit.
 void require_check_inputs(const char* what, double margin,
@@ -177,6 +182,10 @@ WorstMargin worst_margin_at_speed(const std::vector<SampleGeometry>& geometry, s
 //! bound and by how much) and the worst margin per limit. Lines end in '\n'.
 std::string format_check_report(const CheckReport& report, const Path& path,
                                 std::size_t max_places = 10);
+
+//! A report's note where the path is sampled coarser than kCheckStepMax_m (what a check of its
+//! samples cannot see), or nothing. Lines end in '\n'.
+std::string coarse_sampling_note(const Path& path);
 
 //! "command 3 (turn, file:12:5)" (without the location when unknown).
 std::string command_label(const Path& path, int command);

@@ -34,6 +34,10 @@ struct DesignResult {
   std::optional<FitReport> fit;      //!< when a fit was asked for (the last fit)
   std::optional<DesignCheck> check;  //!< when a fit was asked for: of the path of `script`
   int rounds = 0;                    //!< fit-and-solve rounds
+  double path_step_m = 0.0;  //!< the sample spacing asked for (the options', or the script's) [m]
+  //! The spacing the design ran at: path_step_m, or kCheckStepMax_m where that is coarser (the
+  //! script then compiles at path_step_m to the same path, sampled further apart) [m]
+  double design_step_m = 0.0;
   double fit_slack = 0.0;  //!< how far above the asked margin the fit aimed (free values) [-]
   //! Why the design stopped short: the fitted values made the solve ill-posed (`script` is then
   //! the fitted one, its free values unsolved).
@@ -44,7 +48,8 @@ struct DesignResult {
   }
 };
 
-//! Solves and fits the script. Throws InputError for an ill-posed set of constraints.
+//! Solves and fits the script, at the path's step or kCheckStepMax_m where that is coarser.
+//! Throws InputError for an ill-posed set of constraints.
 DesignResult design_path(const Script& script, const SolveOptions& solve,
                          const std::optional<FitTarget>& fit = std::nullopt);
 

@@ -16,7 +16,7 @@ namespace qpath {
 //! What check_streamed gives: the report, and the path without its samples but for the last.
 struct StreamedCheck {
   CheckReport report;
-  //! The path's name, closedness and commands, and its last sample (its length).
+  //! The path's name, closedness, step and commands, and its last sample (its length).
   Path outline;
 };
 

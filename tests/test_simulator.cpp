@@ -197,4 +197,20 @@ TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {
   c.plant_rate_hz = 100.0;
   c.control_rate_hz = 50.0;
   CHECK_NOTHROW(sim::Simulator(path, Vehicle{}, c));
+  // A profile from rest without a planned acceleration: eq 18 would follow its 0 m/s at the
+  // start forever (pathsim hovered to the 3600 s limit); planned, or moving at the start, flies.
+  SpeedProfile from_rest;
+  from_rest.l_m = {0.0, 1.0, path.length_m()};
+  from_rest.speed_mps = {0.0, 2.0, 2.0};
+  c.speed = from_rest;
+  CHECK_THROWS_WITH(sim::Simulator(path, Vehicle{}, c), Catch::Contains("starts at rest"));
+  from_rest.accel_mps2 = {2.0, 0.0, 0.0};
+  from_rest.jerk_mps3 = {0.0, 0.0, 0.0};
+  c.speed = from_rest;
+  CHECK_NOTHROW(sim::Simulator(path, Vehicle{}, c));
+  from_rest.accel_mps2.clear();
+  from_rest.jerk_mps3.clear();
+  from_rest.speed_mps[0] = 0.5;
+  c.speed = from_rest;
+  CHECK_NOTHROW(sim::Simulator(path, Vehicle{}, c));
 }

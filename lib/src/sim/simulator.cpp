@@ -104,6 +104,14 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
             fmt::format("speed must be within [0, {:g}] m/s, got {:.6g} m/s", kMaxSpeedMps,
                         s->speed_mps));
   }
+  if (const auto* p = std::get_if<SpeedProfile>(&c.speed)) {
+    // Eq 18 follows the profile's speed at l; from rest, with no planned acceleration to lead it,
+    // that speed stays 0 and the reference never moves (it hovered to the time limit).
+    require(p->planned() || p->speed_at(0.0) > 0.0,
+            "the speed profile starts at rest and has no planned acceleration, so the reference "
+            "would never leave the start; expected a planned profile (pathcheck --profile-out "
+            "--jerk-max J) or one that starts moving");
+  }
   if (c.speed_limit) {
     const SpeedProfile& p = *c.speed_limit;
     require(!p.l_m.empty() && p.speed_mps.size() == p.l_m.size() &&

@@ -1,9 +1,13 @@
 #include "interactive.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 
 #include <editline/readline.h>
 #include <fmt/format.h>
@@ -18,15 +22,49 @@ namespace qpath::apps {
 
 namespace {
 
+// Set by Ctrl-C at the session's prompt on a terminal (the only way the signal talks to it).
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void note_interrupt(int) {
+  g_interrupted = 1;
+}
+
+// While it lives, Ctrl-C cancels the line being typed instead of ending the session (and losing
+// its path), as in a shell; Ctrl-D or 'quit' ends it. The previous handler comes back after.
+class CtrlCCancelsLine {
+ public:
+  CtrlCCancelsLine() {
+    struct sigaction action {};
+    action.sa_handler = note_interrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;  // (no SA_RESTART: the read returns, and the line is dropped)
+    ::sigaction(SIGINT, &action, &previous_);
+  }
+  ~CtrlCCancelsLine() { ::sigaction(SIGINT, &previous_, nullptr); }
+  CtrlCCancelsLine(const CtrlCCancelsLine&) = delete;
+  CtrlCCancelsLine& operator=(const CtrlCCancelsLine&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
+enum class LineRead { line, cancelled, end };
+
 // One line of input, from libedit on a terminal or from std::getline otherwise.
-bool read_line(bool terminal, std::string& line) {
-  if (!terminal) return static_cast<bool>(std::getline(std::cin, line));
+LineRead read_line(bool terminal, std::string& line) {
+  if (!terminal) return std::getline(std::cin, line) ? LineRead::line : LineRead::end;
+  g_interrupted = 0;
   char* raw = ::readline("pathc> ");
-  if (!raw) return false;
+  if (g_interrupted) {
+    std::free(raw);
+    fmt::print("\n");
+    return LineRead::cancelled;
+  }
+  if (!raw) return LineRead::end;
   line = raw;
   if (!line.empty()) ::add_history(raw);
   std::free(raw);
-  return true;
+  return LineRead::line;
 }
 
 // Carries out what the session asked for; returns what to print.
@@ -93,7 +131,10 @@ int run_interactive(DesignSession& session, const InteractiveOutput& output) {
     fmt::print("qpath design session: type 'help' for the commands, 'quit' to leave.\n");
   std::string line;
   std::size_t bad_lines = 0;
-  while (read_line(terminal, line)) {
+  std::optional<CtrlCCancelsLine> ctrl_c;
+  if (terminal) ctrl_c.emplace();
+  for (LineRead read; (read = read_line(terminal, line)) != LineRead::end;) {
+    if (read == LineRead::cancelled) continue;
     const SessionReply reply = session.handle(line);
     std::string error;
     std::string text;

@@ -281,3 +281,29 @@ TEST_CASE("pathc: endless, folder and binary inputs are refused with a clear mes
   CHECK(binary.exit_code == 2);
   CHECK(binary.err.find("is an MCAP file; expected text") != std::string::npos);
 }
+
+TEST_CASE("pathc --plot: a plot that fails replaces none of the outputs and leaves nothing") {
+  // (The outputs were committed before the plot, so a gnuplot failure replaced -o and --fitted
+  // and exited 2, leaving the plot folder with its CSV.)
+  const fs::path bin = scratch("failing_gnuplot");
+  fs::create_directories(bin);
+  {
+    std::ofstream gnuplot(bin / "gnuplot");
+    gnuplot << "#!/bin/sh\necho 'gnuplot: simulated failure' >&2\nexit 1\n";
+  }
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  const fs::path out = scratch("plotted.csv"), fitted = scratch("plotted.yaml");
+  const fs::path plots = scratch("plots_of_a_failure");
+  for (const fs::path& f : {out, fitted}) std::ofstream(f) << "old\n";
+  fs::remove_all(plots);
+  const ToolResult r =
+      run_tool("PATH=" + bin.string() + ":$PATH " + tool("pathc") + " " +
+               source_path("paths/circle.yaml") + " --speed 5 --plot " + plots.string() + " -o " +
+               out.string() + " --fitted " + fitted.string());
+  INFO(r.err);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("plotting failed"));
+  CHECK(qpath::read_text_file(out.string()) == "old\n");
+  CHECK(qpath::read_text_file(fitted.string()) == "old\n");
+  CHECK_FALSE(fs::exists(plots));
+}

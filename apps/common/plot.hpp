@@ -82,7 +82,11 @@ inline std::string plot_path(const Path& path, const std::string& dir, const std
   write_path_csv(path, out);
   out.commit();
   if (plot_csv("path", csv, dir + "/" + name + "_path", name) != 0) {
-    throw InputError("plotting failed (is gnuplot installed?)");
+    std::filesystem::remove(csv);  // (a failed plot leaves nothing of it)
+    throw InputError(
+        fmt::format("{}: plotting failed: {}/plot/qpath-plot (gnuplot) did not draw it; its own "
+                    "messages, if any, are above",
+                    csv, share_dir()));
   }
   return csv;
 }

@@ -225,6 +225,8 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   if (checkpoints.at_end && !path.commands.empty()) {
     qpath::add_settled_end(summary, *checkpoints.at_end, path.commands.back().omega_n_1pm);
   }
+  // The plots before the commits: a plot that fails replaces none of the outputs.
+  if (!o.plot_dir.empty()) qpath::apps::plot_path(path, o.plot_dir, name);
   if (fitted) fitted->commit();
   if (solved) solved->commit();
   if (out) out->commit();
@@ -243,9 +245,8 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
     qpath::apps::message("  max design velocity {:.2f} m/s; feasible speeds {} m/s\n",
                          velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
   }
-  if (!o.plot_dir.empty()) {
-    qpath::apps::plot_path(path, o.plot_dir, name);
-    if (!o.quiet) qpath::apps::message("  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
+  if (!o.plot_dir.empty() && !o.quiet) {
+    qpath::apps::message("  plots: {}/{}_path_*.png, .svg\n", o.plot_dir, name);
   }
   return feasible ? qpath::apps::kOk : qpath::apps::kInfeasible;
 }

@@ -21,7 +21,13 @@ TEST_CASE("command_line_to_yaml: the short form becomes the script's YAML") {
   CHECK(command_line_to_yaml("turn: {angle_deg: 9}") == "turn: {angle_deg: 9}");
   CHECK_THROWS_WITH(command_line_to_yaml("jump 3"),
                     "unknown command 'jump'; type 'help' for the list");
-  CHECK_THROWS_WITH(command_line_to_yaml("turn 90 axis 0 1"), "'axis' needs 3 values");
+  CHECK_THROWS_WITH(command_line_to_yaml("turn 90 axis 0 1"), "'axis' needs 3 values after it");
+  // A stray value, or one that is not finite, is named as such (they read "'nan' needs 1 value",
+  // "'extra' needs 1 value" and "'12'...").
+  CHECK_THROWS_WITH(command_line_to_yaml("turn 90 12"),
+                    "turn: unexpected value '12'; expected KEY VALUE pairs after its angle_deg");
+  CHECK(command_line_to_yaml("straight nan") == "{straight: {length_m: nan}}");  // (refused there)
+  CHECK_THROWS_WITH(command_line_to_yaml("straight 5 extra"), "'extra' needs 1 value after it");
 }
 
 TEST_CASE("DesignSession: commands build the same path as the script") {
@@ -321,7 +327,7 @@ TEST_CASE("DesignSession: bad free, gate, end and solve lines say what was expec
        "usage: gate X Y Z [heading DEG | direction DX DY DZ] [tolerance M], or "
        "gate remove K"},
       {"gate 1 2 3 heading 9 direction 1 0 0", "give either direction or heading_deg, not both"},
-      {"gate 1 2 3 tolerance", "'tolerance' needs 1 value"},
+      {"gate 1 2 3 tolerance", "'tolerance' needs 1 value after it"},
       {"gate remove 1", "there are no gates yet"},
       {"end off", "there is no end pose to remove"},
       {"end climb 95", "climb_deg"},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
@@ -64,9 +65,13 @@ std::string script_key(const std::string& command, const std::string& word) {
   return alias == aliases.end() ? word : alias->second;
 }
 
-// A word that starts like a number ("40", "-3", ".5").
+// A word that starts like a number ("40", "-3", ".5") or spells one that is not finite ("nan",
+// "inf"), so that it is taken as a value and refused as one.
 bool is_number_word(const std::string& word) {
-  return word.find_first_of("0123456789.-+") == 0;
+  if (word.find_first_of("0123456789.-+") == 0) return true;
+  char* end = nullptr;
+  std::strtod(word.c_str(), &end);
+  return !word.empty() && end == word.c_str() + word.size();
 }
 
 // The finite number a word spells, if it spells one.
@@ -90,7 +95,8 @@ std::string take_value(const std::string& key, const std::string& label,
                        const std::vector<std::string>& words, std::size_t& at) {
   const std::size_t count = kVectorKeys.count(key) ? 3 : 1;
   if (at + count > words.size()) {
-    throw InputError(fmt::format("'{}' needs {} value{}", label, count, count > 1 ? "s" : ""));
+    throw InputError(
+        fmt::format("'{}' needs {} value{} after it", label, count, count > 1 ? "s" : ""));
   }
   const std::string value =
       count == 3 ? fmt::format("[{}, {}, {}]", words[at], words[at + 1], words[at + 2]) : words[at];
@@ -110,6 +116,12 @@ std::string key_values_to_yaml(const std::string& what, const std::vector<std::s
   }
   while (i < words.size()) {
     const std::string& word = words[i++];
+    if (is_number_word(word)) {
+      throw InputError(
+          fmt::format("{}: unexpected value '{}'; expected KEY VALUE pairs after {}", what, word,
+                      positional != kPositionalKey.end() ? fmt::format("its {}", positional->second)
+                                                         : std::string("its name")));
+    }
     entries.push_back(take_value(script_key(what, word), word, words, i));
   }
   return fmt::format("{}", fmt::join(entries, ", "));

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
+#include <grp.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -157,6 +158,73 @@ TEST_CASE("OutputFile: a replaced file keeps its mode and owner; a new one follo
   ::umask(previous);
   REQUIRE(::stat((dir / "new.csv").c_str(), &st) == 0);
   CHECK((st.st_mode & 07777) == 0640);
+}
+
+TEST_CASE("OutputFile: a file the user may not write is refused, as the shell's '>' refuses it") {
+  // chmod 444 on one's own file in one's own folder: the rename would replace it (only the
+  // folder's write bit counts for that). Root may write any file, so as root the check runs in
+  // a child that has become an ordinary user (nobody, 65534), owning the folder and the file.
+  const fs::path dir = scratch("readonly");
+  const fs::path mine = dir / "mine.csv";
+  write_text(mine, "PROTECTED\n");
+  REQUIRE(::chmod(mine.c_str(), 0444) == 0);
+  const bool root = ::geteuid() == 0;
+  if (root) {
+    REQUIRE(::chown(dir.c_str(), 65534, 65534) == 0);
+    REQUIRE(::chown(mine.c_str(), 65534, 65534) == 0);
+  }
+  const pid_t child = ::fork();
+  if (child == 0) {
+    if (root && (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0)) {
+      ::_exit(3);
+    }
+    try {
+      OutputFile out(mine.string());
+      ::_exit(1);  // opened: it would have been replaced
+    } catch (const qpath::InputError& e) {
+      const std::string message = e.what();
+      const bool says = message.find(mine.string()) != std::string::npos &&
+                        message.find("read-only") != std::string::npos &&
+                        message.find("Permission denied") != std::string::npos;
+      ::_exit(says ? 0 : 2);
+    }
+  }
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(slurp(mine) == "PROTECTED\n");
+  CHECK(entries(dir) == 1);  // no temporary file left
+  // A writable file of the same folder is still replaced.
+  REQUIRE(::chmod(mine.c_str(), 0644) == 0);
+  write_and_commit(mine.string(), "new\n");
+  CHECK(slurp(mine) == "new\n");
+}
+
+TEST_CASE("tools: a write-protected output file is refused with exit 2 and kept") {
+  // As root, the tool runs as nobody (setpriv), for whom the file is read-only.
+  const bool root = ::geteuid() == 0;
+  if (root && !fs::exists("/usr/bin/setpriv")) {
+    WARN("skipped: running as root without setpriv");
+    return;
+  }
+  const fs::path dir = scratch("cli_readonly");
+  const fs::path mine = dir / "mine.csv";
+  write_text(mine, "PROTECTED\n");
+  REQUIRE(::chmod(mine.c_str(), 0444) == 0);
+  if (root) {
+    REQUIRE(::chown(dir.c_str(), 65534, 65534) == 0);
+    REQUIRE(::chown(mine.c_str(), 65534, 65534) == 0);
+  }
+  const std::string as_user =
+      root ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : std::string();
+  const auto r = run_tool(as_user + tool("pathc") + " " + source_path("paths/circle.yaml") +
+                          " -q -o " + mine.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains(mine.string() + ": read-only file, not replaced: "
+                                                    "Permission denied"));
+  CHECK(slurp(mine) == "PROTECTED\n");
+  CHECK(entries(dir) == 1);
 }
 
 TEST_CASE("OutputFile: a name as long as the file system allows still works") {

@@ -164,6 +164,14 @@ OutputFile::OutputFile(std::string path, Durability durability)
   if (exists && S_ISDIR(existing.st_mode)) {
     throw InputError(fmt::format("{}: is a folder; expected a file name", path_));
   }
+  // A file this user may not write (chmod 444, another user's) is refused, as the shell's `>`
+  // refuses it: the rename below would replace it all the same (the folder's write bit is what
+  // rename needs). Checked with the effective ids, as open() would (root may write any file).
+  if (exists && S_ISREG(existing.st_mode) &&
+      ::faccessat(AT_FDCWD, target_path_.c_str(), W_OK, AT_EACCESS) != 0) {
+    throw InputError(
+        fmt::format("{}: read-only file, not replaced: {}", path_, std::strerror(errno)));
+  }
   if (exists && !S_ISREG(existing.st_mode)) {
     // A device, FIFO or socket: write into it, never replace it.
     const int fd = ::open(target_path_.c_str(), O_WRONLY | O_CLOEXEC);

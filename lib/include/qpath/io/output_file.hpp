@@ -1,6 +1,8 @@
 #pragma once
 // An output that never destroys what it should not and never leaves half a file behind:
 // - "-" (and /dev/stdout, /dev/stderr, /dev/fd/N) writes to that open stream;
+// - an existing file the process may not write (chmod 444) is refused, as the shell's `>`
+//   refuses it (the rename would replace it: only the folder's write bit counts for that);
 // - a device, FIFO or socket (e.g. /dev/null) is written in place, never replaced;
 // - a regular file (new or existing) is written under a temporary name in its folder and renamed
 //   over it only on commit(), so a failure leaves the previous file as it was. A symbolic link is

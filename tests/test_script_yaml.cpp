@@ -1,13 +1,29 @@
 // Reading scripts: every malformed input gets one clear error naming file:line:column.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <random>
+#include <string>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
 
 using namespace qpath;
 
 namespace {
+
+// A name for a message: every byte outside printable ASCII as \xNN.
+std::string testing_escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    out += u >= 0x20 && u < 0x7F ? std::string(1, c) : fmt::format("\\x{:02X}", u);
+  }
+  return out;
+}
 
 // The message of the InputError that parsing and compiling the script throws ("" if none).
 std::string error_of(const std::string& yaml, std::size_t max_samples = 50'000'000) {
@@ -79,6 +95,153 @@ TEST_CASE("format_script: writes a script that compiles to the identical path") 
     REQUIRE(a.samples[i].r_N == b.samples[i].r_N);
     REQUIRE(a.samples[i].k1 == b.samples[i].k1);
   }
+}
+
+namespace {
+
+std::string utf8(char32_t cp) {
+  std::string out;
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (cp >> 18));
+    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+  return out;
+}
+
+// Whether a name holds an ASCII control character (C0 or DEL), which names may not hold: the
+// reader refuses them (names are echoed on terminals), with its own message.
+bool has_control(const std::string& name) {
+  return std::any_of(name.begin(), name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) == 0x7F;
+  });
+}
+
+// Names: YAML's special characters, unicode (with the C1 controls and the characters YAML does
+// not take as they are), every ASCII control character alone and inside a name, and 2000 seeded
+// random names from all of those, 500 of them with a control character.
+std::vector<std::string> awkward_names() {
+  std::vector<std::string> names = {"say \"hi\"",
+                                    "C:\\paths\\track",
+                                    "\\",
+                                    "\"",
+                                    "\\\"",
+                                    "\\x41 is not an escape",
+                                    "'single' quotes",
+                                    "# not a comment",
+                                    "key: value",
+                                    "- not a list",
+                                    "{flow}, [seq]",
+                                    "  spaces around  ",
+                                    "&anchor *alias !tag %directive @ `",
+                                    "null",
+                                    "true",
+                                    "ünïcödé ✈ 🚁 路径",
+                                    utf8(0x85) + utf8(0xA0) + utf8(0x2028) + utf8(0x2029) +
+                                        utf8(0xFEFF) + utf8(0xFFFE) + utf8(0xFFFF)};
+  for (char32_t c = 0; c < 0x20; ++c) {
+    names.push_back(std::string(1, static_cast<char>(c)));
+    std::string inside = "a";  // (append, not "a" + ...: GCC 12 warns -Wrestrict on that)
+    inside += static_cast<char>(c);
+    inside += 'b';
+    names.push_back(inside);
+  }
+  names.push_back("\x7F");
+  for (char32_t c = 0x80; c <= 0x9F; ++c) names.push_back("c1 " + utf8(c));
+  const std::vector<char32_t> pool = {'"',    '\\',   '\'',   ':',    '#',    ' ',     '{',
+                                      '[',    '&',    0x85,   0xA0,   0xE9,   0x2028,  0x2029,
+                                      0xFEFF, 0xFFFD, 0xFFFE, 0xFFFF, 0x4E2D, 0x1F681, 0x10FFFF};
+  std::mt19937 random(20261224);
+  std::uniform_int_distribution<int> kind(0, 2), length(1, 24), printable(0x20, 0x7E),
+      control(0, 0x20), c1(0x80, 0x9F);
+  std::uniform_int_distribution<std::size_t> from_pool(0, pool.size() - 1);
+  for (int n = 0; n < 2000; ++n) {
+    std::string name;
+    for (int i = length(random); i > 0; --i) {
+      const int k = kind(random);
+      name += utf8(k == 0   ? static_cast<char32_t>(printable(random))
+                   : k == 1 ? static_cast<char32_t>(c1(random))
+                            : pool[from_pool(random)]);
+    }
+    if (n % 4 == 0) {  // a control character somewhere (0x20 stands for DEL)
+      const int c = control(random);
+      name.insert(name.size() / 2, 1, static_cast<char>(c == 0x20 ? 0x7F : c));
+    }
+    names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("format_script, format_vehicle: any name reads back as the same bytes") {
+  // A name with a quote or a backslash wrote `name: "say "hi""`, which did not compile back.
+  Script script = parse_script("commands:\n  - straight: {length_m: 10}\n", "s.yaml");
+  script.name = "say \"hi\"";
+  CHECK_THAT(format_script(script), Catch::StartsWith("name: \"say \\\"hi\\\"\"\n"));
+  script.name = "C:\\paths\\track";
+  CHECK_THAT(format_script(script), Catch::StartsWith("name: \"C:\\\\paths\\\\track\"\n"));
+  script.name = std::string("\0\x1F\x7F\t\n\r", 6) + utf8(0x85) + utf8(0x2028) + utf8(0xFEFF);
+  CHECK_THAT(format_script(script),
+             Catch::StartsWith("name: \"\\x00\\x1F\\x7F\\t\\n\\r\\x85\\u2028\\uFEFF\"\n"));
+  script.name = "ordinary name, écrit ✈";  // written as it was
+  CHECK_THAT(format_script(script), Catch::StartsWith("name: \"ordinary name, écrit ✈\"\n"));
+
+  // Every name reads back as the same bytes, but one with an ASCII control character: its YAML
+  // is valid and the reader refuses the name itself, as in any script (names are echoed on
+  // terminals), at the name and not as a YAML syntax error.
+  std::size_t script_failures = 0, vehicle_failures = 0, same = 0, refused = 0;
+  const auto read_back = [](const auto& parse, const std::string& text, const char* file) {
+    try {
+      return parse(text, file).name;
+    } catch (const InputError& e) {
+      return std::string("error: ") + e.what();
+    }
+  };
+  for (const std::string& name : awkward_names()) {
+    const bool control = has_control(name);
+    (control ? refused : same) += 1;
+    script.name = name;
+    Vehicle vehicle;
+    vehicle.name = name;
+    const std::string script_back =
+        read_back([](const std::string& t, const char* f) { return parse_script(t, f); },
+                  format_script(script), "n.yaml");
+    const std::string vehicle_back =
+        read_back([](const std::string& t, const char* f) { return parse_vehicle(t, f); },
+                  format_vehicle(vehicle), "v.yaml");
+    const auto expected = [&](const char* file) {
+      return control ? fmt::format(
+                           "error: {}:1:7: expected name on one line without control "
+                           "characters",
+                           file)
+                     : name;
+    };
+    if (script_back != expected("n.yaml")) {
+      ++script_failures;
+      UNSCOPED_INFO("script name " << testing_escape(name) << " read back as "
+                                   << testing_escape(script_back));
+    }
+    if (vehicle_back != expected("v.yaml")) {
+      ++vehicle_failures;
+      UNSCOPED_INFO("vehicle name " << testing_escape(name) << " read back as "
+                                    << testing_escape(vehicle_back));
+    }
+  }
+  CHECK(script_failures == 0);
+  CHECK(vehicle_failures == 0);
+  CHECK(same > 1500);
+  CHECK(refused > 500);
 }
 
 TEST_CASE("parse_script: bad input names file:line:column and what was expected") {

@@ -61,6 +61,19 @@ TEST_CASE("format_vehicle: YAML -> struct -> identical YAML", "[vehicle]") {
   CHECK(qpath::format_vehicle(back) == text);
 }
 
+TEST_CASE("format_vehicle: a name with quotes, backslashes or unicode reads back", "[vehicle]") {
+  // It was written between quotes as it was: `name: "say "hi""` is not YAML.
+  for (const std::string name :
+       {"say \"hi\"", "C:\\vehicles\\x500", "\\\"\\", "ünï \u0085 \u2028"}) {
+    qpath::Vehicle v;
+    v.name = name;
+    CHECK(qpath::parse_vehicle(qpath::format_vehicle(v), "x.yaml").name == name);
+  }
+  qpath::Vehicle v;
+  v.name = "C:\\x\"";
+  CHECK(qpath::format_vehicle(v).rfind("name: \"C:\\\\x\\\"\"\n", 0) == 0);
+}
+
 TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
   const std::string good = qpath::format_vehicle(qpath::Vehicle{});
   CHECK(error_of(good) == "no error");

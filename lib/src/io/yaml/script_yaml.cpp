@@ -435,7 +435,7 @@ Defaults parse_defaults_text(const std::string& yaml_text, const std::string& fi
 
 std::string format_script(const Script& script, bool with_free) {
   std::string out;
-  if (!script.name.empty()) out += fmt::format("name: \"{}\"\n", script.name);
+  if (!script.name.empty()) out += fmt::format("name: {}\n", yaml_double_quoted(script.name));
   out += fmt::format("closed: {}\n", script.closed ? "true" : "false");
   out +=
       fmt::format("start:\n  position_m: {}\n  heading_deg: {}\n  climb_deg: {}\n  settled: {}\n",

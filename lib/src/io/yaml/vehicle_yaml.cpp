@@ -159,7 +159,7 @@ Vehicle load_vehicle(const std::string& path) {
 }
 
 std::string format_vehicle(const Vehicle& v) {
-  std::string out = fmt::format("name: \"{}\"\n", v.name);
+  std::string out = fmt::format("name: {}\n", yaml_double_quoted(v.name));
   for (const NumberField& f : kNumbers) out += fmt::format("{}: {}\n", f.key, v.*f.member);
   for (const NumberField& f : kOptionalNumbers) {
     out += fmt::format("{}: {}\n", f.key, v.*f.member);

@@ -81,6 +81,74 @@ class DocumentStarts : public YAML::EventHandler {
 
 }  // namespace
 
+namespace {
+
+// The length of the UTF-8 sequence at text[i] and its code point; 0 when the bytes there are not
+// UTF-8 (a stray continuation byte, a short or overlong sequence, a surrogate, beyond U+10FFFF).
+std::size_t utf8_sequence(std::string_view text, std::size_t i, char32_t& code_point) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  const std::size_t length = lead >= 0xF0 && lead <= 0xF4   ? 4
+                             : lead >= 0xE0                 ? 3
+                             : lead >= 0xC2 && lead <= 0xDF ? 2
+                                                            : 0;
+  if (length == 0 || lead > 0xF4 || i + length > text.size()) return 0;
+  char32_t cp = lead & (0x7F >> length);
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (byte(i + k) & 0x3F);
+  }
+  constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < kSmallest[length] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  code_point = cp;
+  return length;
+}
+
+}  // namespace
+
+std::string yaml_double_quoted(std::string_view text) {
+  std::string out = "\"";
+  out.reserve(text.size() + 2);
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x80) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += static_cast<char>(c);
+      } else if (c == '\t') {
+        out += "\\t";
+      } else if (c == '\n') {
+        out += "\\n";
+      } else if (c == '\r') {
+        out += "\\r";
+      } else if (c < 0x20 || c == 0x7F) {
+        out += fmt::format("\\x{:02X}", c);
+      } else {
+        out += static_cast<char>(c);
+      }
+      ++i;
+      continue;
+    }
+    char32_t cp = 0;
+    const std::size_t length = utf8_sequence(text, i, cp);
+    if (length == 0) {  // not UTF-8: as it is (no escape stands for a raw byte)
+      out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
+    if (cp <= 0x9F) {
+      out += fmt::format("\\x{:02X}", static_cast<unsigned>(cp));
+    } else if (cp == 0x2028 || cp == 0x2029 || cp == 0xFEFF || cp == 0xFFFE || cp == 0xFFFF) {
+      out += fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
+    } else {
+      out.append(text.substr(i, length));
+    }
+    i += length;
+  }
+  out += '"';
+  return out;
+}
+
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
   try {
     // The documents are counted first, two at most: yaml-cpp 0.7's LoadAll never returns (and

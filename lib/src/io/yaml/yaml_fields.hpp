@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
@@ -19,6 +20,12 @@ namespace qpath {
 
 //! Parses YAML text; a syntax error becomes an InputError at its file:line:column.
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name);
+
+//! text as a YAML 1.2 double-quoted scalar that reads back as the same bytes: `"` and `\` are
+//! escaped, and so is every character YAML does not take as is (the C0 controls, DEL, the C1
+//! controls U+0080..U+009F, U+2028, U+2029, U+FEFF, U+FFFE, U+FFFF: as \t, \n, \r, \xNN or
+//! \uNNNN). Bytes that are not UTF-8 are written as they are.
+std::string yaml_double_quoted(std::string_view text);
 
 //! The checked view of one YAML mapping (`what` names it in messages, e.g. "the vehicle").
 class YamlFields {

@@ -13,6 +13,7 @@
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
+#include "tool_runner.hpp"
 
 using namespace qpath;
 
@@ -145,4 +146,45 @@ TEST_CASE("parse_path_csv: a closed path sampled coarsely still counts as closed
   const Path open = qpath::test::compile(
       read_text_file(qpath::test::source_path("paths/vertical_loop.yaml")), 0.7);
   CHECK_FALSE(parse_path_csv(csv_of(open), "open.csv").closed);
+}
+
+TEST_CASE("parse_path_csv: pathc's CSV of every example reads back, at any step") {
+  // The reader refused a chord shorter than half the arc, which a coarse step gives on a curve:
+  // mixed_3d at --step 50 was "position jumps by 20.9293 m over 50 m of arclength".
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("qpath_test_path_csv_steps_" + std::to_string(::getpid()) + ".csv"))
+                               .string();
+  std::size_t examples = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(qpath::test::source_path("paths"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++examples;
+    for (const char* step : {"0.01", "1", "50", "200"}) {
+      INFO(entry.path().filename().string() << " --step " << step);
+      std::filesystem::remove(file);
+      const auto r =
+          qpath::test::run_tool(qpath::test::tool("pathc") + " " + entry.path().string() +
+                                " --step " + step + " -q -o " + file);
+      // (1: the free values of gate_course and figure_eight_free do not meet their constraints
+      // at some coarse steps; pathc writes the path all the same.)
+      REQUIRE((r.exit_code == 0 || r.exit_code == 1));
+      REQUIRE(std::filesystem::exists(file));
+      const std::string text = read_text_file(file);
+      Path path;
+      REQUIRE_NOTHROW(path = parse_path_csv(text, "p.csv"));
+      CHECK(path.step_m == Approx(std::min(std::stod(step), path.samples.back().l_m)));
+    }
+  }
+  CHECK(examples >= 9);
+  std::filesystem::remove(file);
+  // A jump longer than the arclength is still refused: 1.5 m over 1 m.
+  const std::string header = path_csv_header() + "\n";
+  CHECK_THROWS_WITH(parse_path_csv(header + "0,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n" +
+                                       "1,1.5,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
+                                   "p.csv"),
+                    Catch::StartsWith("p.csv:3:3: position jumps by 1.5 m over 1 m of arclength"));
+  // A chord of zero over a whole lap is a path (a circle sampled once per lap).
+  CHECK_NOTHROW(
+      parse_path_csv(header + "0,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n" +
+                         "6.283185307179586,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
+                     "p.csv"));
 }

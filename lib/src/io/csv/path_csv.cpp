@@ -207,9 +207,10 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
       if (!(dl > 0.0)) {
         throw InputError(csv.at(fields[index[0]]), "expected l_m to increase from row to row");
       }
-      // Arclength parameterized: the chord between samples is at most the arc between them.
+      // Arclength parameterized: the chord between samples is at most the arc between them. It
+      // may be far shorter (a loop sampled coarsely comes back near where it started).
       const double chord = (s.r_N - before.r_N).norm();
-      if (chord > dl * (1.0 + 1e-6) + 1e-9 || chord < 0.5 * dl) {
+      if (chord > dl * (1.0 + 1e-6) + 1e-9) {
         throw InputError(csv.at(fields[index[1]]),
                          fmt::format("position jumps by {:.6g} m over {:.6g} m of arclength; "
                                      "expected a continuous path sampled by arclength",

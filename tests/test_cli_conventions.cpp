@@ -69,6 +69,46 @@ TEST_CASE("conventions: --vehicle - reads standard input, and two inputs cannot 
   CHECK_THAT(outputs.err, Catch::Contains("are both standard output"));
 }
 
+TEST_CASE("conventions: two outputs to standard output by any of its names are refused") {
+  // '-' and /dev/stdout (or /dev/fd/1, or the file stdout goes to) wrote two tables into one
+  // stream, exit 0.
+  const ToolResult check =
+      run_tool(tool("pathcheck") + " " + kTrack + " --speed 8 -o /dev/stdout --trajectory -");
+  CHECK(check.exit_code == 2);
+  CHECK_THAT(check.err,
+             Catch::Contains("-o (/dev/stdout) and --trajectory (-) are both standard output; "
+                             "only one can be"));
+  CHECK(check.out.empty());
+  const ToolResult sim =
+      run_tool(tool("pathsim") + " " + kCircle + " --compare -o - --output-off /proc/self/fd/1 -q");
+  CHECK(sim.exit_code == 2);
+  CHECK_THAT(sim.err, Catch::Contains("are both standard output"));
+  CHECK(sim.out.empty());
+  const ToolResult fit =
+      run_tool(tool("pathc") + " " + kTrack + " --speed 8 --fitted /dev/fd/1 -o - -q");
+  CHECK(fit.exit_code == 2);
+  CHECK_THAT(fit.err, Catch::Contains("-o (-) and --fitted (/dev/fd/1) are both standard output"));
+  CHECK(fit.out.empty());
+  // The file standard output is redirected to, by its name.
+  const fs::path file = scratch("stdout.csv");
+  const ToolResult redirected =
+      run_tool(fmt::format("({} {} --speed 8 -o {} --profile-out - > {})", tool("pathcheck"),
+                           kTrack, file.string(), file.string()));
+  CHECK(redirected.exit_code == 2);
+  CHECK_THAT(redirected.err,
+             Catch::Contains(fmt::format("-o ({}) and --profile-out (-) are both standard output",
+                                         file.string())));
+  // /dev/null keeps nothing: an output there beside stdout going there too is one output.
+  const ToolResult null = run_tool(fmt::format(
+      "({} {} --speed 8 -o /dev/null --trajectory - > /dev/null)", tool("pathcheck"), kTrack));
+  CHECK(null.exit_code == 0);
+  // Another stream by its own name is another output, even on the same file as stdout.
+  const ToolResult other = run_tool(fmt::format(
+      "({} {} --speed 8 -o /dev/stderr --trajectory - -q 2>&1)", tool("pathcheck"), kTrack));
+  CHECK(other.exit_code == 0);
+  fs::remove_all(file.parent_path());
+}
+
 TEST_CASE("conventions: --vehicle defaults to the built-in paper's vehicle, the same as its file") {
   // Same numbers with the file and without it; only the label says where it came from.
   const ToolResult with_file =

@@ -261,6 +261,45 @@ TEST_CASE("OutputFile: a signal that ends the process leaves no temporary file a
   }
 }
 
+TEST_CASE("is_standard_output: every name of standard output, and no other") {
+  const fs::path dir = scratch("stdout");
+  const fs::path file = dir / "out.csv";
+  write_text(file, "");
+  CHECK(qpath::is_standard_output("-"));
+  CHECK(qpath::is_standard_output("/dev/stdout"));
+  CHECK(qpath::is_standard_output("/dev/fd/1"));
+  CHECK(qpath::is_standard_output("/proc/self/fd/1"));
+  CHECK_FALSE(qpath::is_standard_output("/dev/stderr"));
+  CHECK_FALSE(qpath::is_standard_output("/dev/fd/2"));
+  CHECK_FALSE(qpath::is_standard_output(""));
+  CHECK_FALSE(qpath::is_standard_output(file.string()));
+  CHECK_FALSE(qpath::is_standard_output((dir / "new.csv").string()));
+  // With standard output redirected to the file, the file's names are standard output.
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO);
+  REQUIRE(saved >= 0);
+  const int fd = ::open(file.c_str(), O_WRONLY);
+  REQUIRE(fd >= 0);
+  REQUIRE(::dup2(fd, STDOUT_FILENO) == STDOUT_FILENO);
+  ::close(fd);
+  fs::create_symlink("out.csv", dir / "link.csv");
+  const bool by_name = qpath::is_standard_output(file.string());
+  const bool by_link = qpath::is_standard_output((dir / "link.csv").string());
+  const bool other = qpath::is_standard_output((dir / "new.csv").string());
+  // ... and /dev/null never is (it keeps nothing).
+  const int null = ::open("/dev/null", O_WRONLY);
+  REQUIRE(null >= 0);
+  REQUIRE(::dup2(null, STDOUT_FILENO) == STDOUT_FILENO);
+  ::close(null);
+  const bool dev_null = qpath::is_standard_output("/dev/null");
+  REQUIRE(::dup2(saved, STDOUT_FILENO) == STDOUT_FILENO);
+  ::close(saved);
+  CHECK(by_name);
+  CHECK(by_link);
+  CHECK_FALSE(other);
+  CHECK_FALSE(dev_null);
+}
+
 TEST_CASE("same_file and refuse_overwriting_inputs") {
   const fs::path dir = scratch("same");
   write_text(dir / "a.yaml", "a");

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "flag_checks.hpp"
+#include "qpath/io/output_file.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/source_location.hpp"
 #include "qpath/vehicle.hpp"
@@ -58,17 +59,28 @@ inline std::string vehicle_label(const std::string& file, const Vehicle& vehicle
 }
 
 //! Refuses a run in which more than one of files (flag, file name) is '-': standard input for
-//! inputs, standard output for outputs (stream names the stream for the message).
+//! inputs, standard output for outputs (stream names the stream for the message). For standard
+//! output, every name of it counts ('-', /dev/stdout, /dev/fd/1, the file stdout is redirected
+//! to: is_standard_output), as two outputs there would write two tables into one stream.
 inline void check_one_dash(const std::vector<std::pair<std::string, std::string>>& files,
                            const std::string& stream) {
-  std::string first;
-  for (const auto& [flag, file] : files) {
-    if (file != "-") continue;
-    if (!first.empty()) {
-      throw InputError(
-          fmt::format("{} and {} are both {} ('-'); only one can be", first, flag, stream));
+  const bool output = stream == "standard output";
+  const auto is_stream = [&](const std::string& file) {
+    return file == "-" || (output && is_standard_output(file));
+  };
+  const std::pair<std::string, std::string>* first = nullptr;
+  for (const auto& named : files) {
+    if (!is_stream(named.second)) continue;
+    if (first) {
+      const auto& [flag, file] = named;
+      if (first->second == "-" && file == "-") {
+        throw InputError(fmt::format("{} and {} are both {} ('-'); only one can be", first->first,
+                                     flag, stream));
+      }
+      throw InputError(fmt::format("{} ({}) and {} ({}) are both {}; only one can be", first->first,
+                                   first->second, flag, file, stream));
     }
-    first = flag;
+    first = &named;
   }
 }
 

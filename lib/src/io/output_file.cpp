@@ -270,6 +270,21 @@ bool OutputFile::discards() const {
          target.st_rdev == null.st_rdev;
 }
 
+bool is_standard_output(const std::string& path) {
+  if (path.empty()) return false;
+  // A descriptor's name is that descriptor (/dev/stderr is another stream, even when both are
+  // the same terminal).
+  if (const int descriptor = open_descriptor(path); descriptor >= 0) {
+    return descriptor == STDOUT_FILENO;
+  }
+  struct stat out {
+  }, named{}, null{};
+  if (::fstat(STDOUT_FILENO, &out) != 0 || ::stat(path.c_str(), &named) != 0) return false;
+  if (out.st_dev != named.st_dev || out.st_ino != named.st_ino) return false;
+  return !(S_ISCHR(named.st_mode) && ::stat("/dev/null", &null) == 0 &&
+           named.st_rdev == null.st_rdev);
+}
+
 bool same_file(const std::string& a, const std::string& b) {
   if (a == "-" || b == "-" || a.empty() || b.empty()) return false;
   struct stat sa {

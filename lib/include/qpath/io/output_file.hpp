@@ -81,6 +81,13 @@ void defer_interrupts(std::atomic<bool>* requested);
 //! InputError if it cannot.
 void sync_file_system(const std::string& folder);
 
+//! Whether an output named path writes to standard output: "-", /dev/stdout, /dev/fd/1,
+//! /proc/self/fd/1, or another name of the file standard output is open on (the same device and
+//! inode: `-o out.csv > out.csv`, /dev/tty on a terminal), but /dev/null (which keeps nothing, so
+//! that `-o /dev/null > /dev/null` stays a run with one output). A descriptor's own name
+//! (/dev/stderr, /dev/fd/2) is that descriptor, even when it is open on the same file.
+bool is_standard_output(const std::string& path);
+
 //! Whether two paths name the same existing file (after links); "-" is never a file.
 bool same_file(const std::string& a, const std::string& b);
 

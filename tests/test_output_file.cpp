@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
+#include <grp.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -159,6 +160,73 @@ TEST_CASE("OutputFile: a replaced file keeps its mode and owner; a new one follo
   CHECK((st.st_mode & 07777) == 0640);
 }
 
+TEST_CASE("OutputFile: a file the user may not write is refused, as the shell's '>' refuses it") {
+  // chmod 444 on one's own file in one's own folder: the rename would replace it (only the
+  // folder's write bit counts for that). Root may write any file, so as root the check runs in
+  // a child that has become an ordinary user (nobody, 65534), owning the folder and the file.
+  const fs::path dir = scratch("readonly");
+  const fs::path mine = dir / "mine.csv";
+  write_text(mine, "PROTECTED\n");
+  REQUIRE(::chmod(mine.c_str(), 0444) == 0);
+  const bool root = ::geteuid() == 0;
+  if (root) {
+    REQUIRE(::chown(dir.c_str(), 65534, 65534) == 0);
+    REQUIRE(::chown(mine.c_str(), 65534, 65534) == 0);
+  }
+  const pid_t child = ::fork();
+  if (child == 0) {
+    if (root && (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0)) {
+      ::_exit(3);
+    }
+    try {
+      OutputFile out(mine.string());
+      ::_exit(1);  // opened: it would have been replaced
+    } catch (const qpath::InputError& e) {
+      const std::string message = e.what();
+      const bool says = message.find(mine.string()) != std::string::npos &&
+                        message.find("read-only") != std::string::npos &&
+                        message.find("Permission denied") != std::string::npos;
+      ::_exit(says ? 0 : 2);
+    }
+  }
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(slurp(mine) == "PROTECTED\n");
+  CHECK(entries(dir) == 1);  // no temporary file left
+  // A writable file of the same folder is still replaced.
+  REQUIRE(::chmod(mine.c_str(), 0644) == 0);
+  write_and_commit(mine.string(), "new\n");
+  CHECK(slurp(mine) == "new\n");
+}
+
+TEST_CASE("tools: a write-protected output file is refused with exit 2 and kept") {
+  // As root, the tool runs as nobody (setpriv), for whom the file is read-only.
+  const bool root = ::geteuid() == 0;
+  if (root && !fs::exists("/usr/bin/setpriv")) {
+    WARN("skipped: running as root without setpriv");
+    return;
+  }
+  const fs::path dir = scratch("cli_readonly");
+  const fs::path mine = dir / "mine.csv";
+  write_text(mine, "PROTECTED\n");
+  REQUIRE(::chmod(mine.c_str(), 0444) == 0);
+  if (root) {
+    REQUIRE(::chown(dir.c_str(), 65534, 65534) == 0);
+    REQUIRE(::chown(mine.c_str(), 65534, 65534) == 0);
+  }
+  const std::string as_user =
+      root ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : std::string();
+  const auto r = run_tool(as_user + tool("pathc") + " " + source_path("paths/circle.yaml") +
+                          " -q -o " + mine.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains(mine.string() + ": read-only file, not replaced: "
+                                                    "Permission denied"));
+  CHECK(slurp(mine) == "PROTECTED\n");
+  CHECK(entries(dir) == 1);
+}
+
 TEST_CASE("OutputFile: a name as long as the file system allows still works") {
   const fs::path dir = scratch("long");
   const fs::path target = dir / std::string(250, 'n');
@@ -191,6 +259,45 @@ TEST_CASE("OutputFile: a signal that ends the process leaves no temporary file a
     CHECK(slurp(target) == "old\n");
     CHECK(entries(dir) == 1);
   }
+}
+
+TEST_CASE("is_standard_output: every name of standard output, and no other") {
+  const fs::path dir = scratch("stdout");
+  const fs::path file = dir / "out.csv";
+  write_text(file, "");
+  CHECK(qpath::is_standard_output("-"));
+  CHECK(qpath::is_standard_output("/dev/stdout"));
+  CHECK(qpath::is_standard_output("/dev/fd/1"));
+  CHECK(qpath::is_standard_output("/proc/self/fd/1"));
+  CHECK_FALSE(qpath::is_standard_output("/dev/stderr"));
+  CHECK_FALSE(qpath::is_standard_output("/dev/fd/2"));
+  CHECK_FALSE(qpath::is_standard_output(""));
+  CHECK_FALSE(qpath::is_standard_output(file.string()));
+  CHECK_FALSE(qpath::is_standard_output((dir / "new.csv").string()));
+  // With standard output redirected to the file, the file's names are standard output.
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO);
+  REQUIRE(saved >= 0);
+  const int fd = ::open(file.c_str(), O_WRONLY);
+  REQUIRE(fd >= 0);
+  REQUIRE(::dup2(fd, STDOUT_FILENO) == STDOUT_FILENO);
+  ::close(fd);
+  fs::create_symlink("out.csv", dir / "link.csv");
+  const bool by_name = qpath::is_standard_output(file.string());
+  const bool by_link = qpath::is_standard_output((dir / "link.csv").string());
+  const bool other = qpath::is_standard_output((dir / "new.csv").string());
+  // ... and /dev/null never is (it keeps nothing).
+  const int null = ::open("/dev/null", O_WRONLY);
+  REQUIRE(null >= 0);
+  REQUIRE(::dup2(null, STDOUT_FILENO) == STDOUT_FILENO);
+  ::close(null);
+  const bool dev_null = qpath::is_standard_output("/dev/null");
+  REQUIRE(::dup2(saved, STDOUT_FILENO) == STDOUT_FILENO);
+  ::close(saved);
+  CHECK(by_name);
+  CHECK(by_link);
+  CHECK_FALSE(other);
+  CHECK_FALSE(dev_null);
 }
 
 TEST_CASE("same_file and refuse_overwriting_inputs") {

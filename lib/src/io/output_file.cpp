@@ -164,6 +164,14 @@ OutputFile::OutputFile(std::string path, Durability durability)
   if (exists && S_ISDIR(existing.st_mode)) {
     throw InputError(fmt::format("{}: is a folder; expected a file name", path_));
   }
+  // A file this user may not write (chmod 444, another user's) is refused, as the shell's `>`
+  // refuses it: the rename below would replace it all the same (the folder's write bit is what
+  // rename needs). Checked with the effective ids, as open() would (root may write any file).
+  if (exists && S_ISREG(existing.st_mode) &&
+      ::faccessat(AT_FDCWD, target_path_.c_str(), W_OK, AT_EACCESS) != 0) {
+    throw InputError(
+        fmt::format("{}: read-only file, not replaced: {}", path_, std::strerror(errno)));
+  }
   if (exists && !S_ISREG(existing.st_mode)) {
     // A device, FIFO or socket: write into it, never replace it.
     const int fd = ::open(target_path_.c_str(), O_WRONLY | O_CLOEXEC);
@@ -260,6 +268,21 @@ bool OutputFile::discards() const {
   return !atomic() && path_ != "-" && ::stat(path_.c_str(), &target) == 0 &&
          ::stat("/dev/null", &null) == 0 && S_ISCHR(target.st_mode) &&
          target.st_rdev == null.st_rdev;
+}
+
+bool is_standard_output(const std::string& path) {
+  if (path.empty()) return false;
+  // A descriptor's name is that descriptor (/dev/stderr is another stream, even when both are
+  // the same terminal).
+  if (const int descriptor = open_descriptor(path); descriptor >= 0) {
+    return descriptor == STDOUT_FILENO;
+  }
+  struct stat out {
+  }, named{}, null{};
+  if (::fstat(STDOUT_FILENO, &out) != 0 || ::stat(path.c_str(), &named) != 0) return false;
+  if (out.st_dev != named.st_dev || out.st_ino != named.st_ino) return false;
+  return !(S_ISCHR(named.st_mode) && ::stat("/dev/null", &null) == 0 &&
+           named.st_rdev == null.st_rdev);
 }
 
 bool same_file(const std::string& a, const std::string& b) {

@@ -1,6 +1,8 @@
 #pragma once
 // An output that never destroys what it should not and never leaves half a file behind:
 // - "-" (and /dev/stdout, /dev/stderr, /dev/fd/N) writes to that open stream;
+// - an existing file the process may not write (chmod 444) is refused, as the shell's `>`
+//   refuses it (the rename would replace it: only the folder's write bit counts for that);
 // - a device, FIFO or socket (e.g. /dev/null) is written in place, never replaced;
 // - a regular file (new or existing) is written under a temporary name in its folder and renamed
 //   over it only on commit(), so a failure leaves the previous file as it was. A symbolic link is
@@ -78,6 +80,13 @@ void defer_interrupts(std::atomic<bool>* requested);
 //! Flushes every file of the file system that holds folder to the disk (syncfs). Throws
 //! InputError if it cannot.
 void sync_file_system(const std::string& folder);
+
+//! Whether an output named path writes to standard output: "-", /dev/stdout, /dev/fd/1,
+//! /proc/self/fd/1, or another name of the file standard output is open on (the same device and
+//! inode: `-o out.csv > out.csv`, /dev/tty on a terminal), but /dev/null (which keeps nothing, so
+//! that `-o /dev/null > /dev/null` stays a run with one output). A descriptor's own name
+//! (/dev/stderr, /dev/fd/2) is that descriptor, even when it is open on the same file.
+bool is_standard_output(const std::string& path);
 
 //! Whether two paths name the same existing file (after links); "-" is never a file.
 bool same_file(const std::string& a, const std::string& b);

@@ -441,3 +441,32 @@ TEST_CASE("check_streamed: the held check's report and requirements, the path ne
     }
   }
 }
+
+TEST_CASE("speed_profile: an end in hover under a jerk limit is met (seeded)", "[feasibility]") {
+  // The last point's time was bisected to just before the mean reached the end, leaving
+  // 1e-9 m/s there, and a speed of 0 at the end was refused ("allow 1.40699e-09 m/s there;
+  // expected at most that"): 20 of 40 seeded cases.
+  const qpath::Vehicle v;
+  std::mt19937 rng(24122026);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const char* name :
+       {"paths/gate_course.yaml", "paths/circle.yaml", "paths/race_track.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 8; ++trial) {
+      qpath::SpeedProfileOptions o;
+      o.end_speed_mps = 0.0;
+      if (trial % 2 == 0) o.start_speed_mps = 0.0;
+      o.accel_max_mps2 = trial == 0 ? 2.0 : 0.3 + 3.0 * unit(rng);
+      o.jerk_max_mps3 = trial == 0 ? 4.0 : 0.5 + 8.0 * unit(rng);
+      INFO(name << " trial " << trial << ": accel " << o.accel_max_mps2 << ", jerk "
+                << *o.jerk_max_mps3);
+      qpath::SpeedProfileResult r;
+      REQUIRE_NOTHROW(r = qpath::speed_profile(path, v, o));
+      // (At rest: the mean of a motion that waits at the end once all of its window is there.)
+      CHECK(r.profile.speed_mps.back() == 0.0);
+      CHECK(r.profile.accel_mps2.back() == 0.0);
+      CHECK(r.profile.jerk_mps3.back() == 0.0);
+      CHECK(r.profile.speed_mps[r.profile.l_m.size() - 2] > 0.0);
+    }
+  }
+}

@@ -150,3 +150,39 @@ TEST_CASE("time_parameterize: a profile that stops before the end is an error", 
   CHECK_THROWS_WITH(qpath::time_parameterize(path, v, qpath::constant_speed_profile(path, 0.0)),
                     Catch::StartsWith("the speed profile stops at l = 0.000 m"));
 }
+
+TEST_CASE("time_parameterize: an accel-only profile that ends in hover arrives (seeded)",
+          "[trajectory]") {
+  // Braking to rest over the last interval, the constant deceleration's distance fell a few
+  // ulps short of it and the trajectory was refused: "the speed profile stops at l = 214.240 m
+  // before the end" (the race track, --accel-max 2.5 --end-speed 0).
+  const qpath::Vehicle v;
+  std::mt19937 random(2142);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const char* name : {"paths/race_track.yaml", "paths/gate_course.yaml", "paths/helix.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 6; ++trial) {
+      qpath::SpeedProfileOptions p;
+      p.end_speed_mps = 0.0;
+      p.accel_max_mps2 = trial == 0 ? 2.5 : 0.5 + 4.0 * uniform(random);
+      if (trial % 2 == 1) p.start_speed_mps = 0.0;
+      const qpath::SpeedProfile profile = qpath::speed_profile(path, v, p).profile;
+      INFO(name << " trial " << trial << ": accel " << p.accel_max_mps2);
+      std::vector<qpath::TrajectorySample> s;
+      REQUIRE_NOTHROW(s = qpath::time_parameterize(path, v, profile));
+      // (Bisected, the stop's time comes out within rounding of the closed form's: l_dot 1e-9.)
+      CHECK(s.back().l_dot_mps == Approx(0.0).margin(1e-6));
+      CHECK(s.back().l_m == Approx(path.length_m()).epsilon(1e-12));
+      CHECK(s.back().t_s == qpath::profile_duration_s(profile));
+      // The last interval is flown in its closed-form time, 2 ds / (v0 + v1).
+      const std::size_t n = profile.l_m.size();
+      const double last = 2.0 * (profile.l_m[n - 1] - profile.l_m[n - 2]) /
+                          (profile.speed_mps[n - 2] + profile.speed_mps[n - 1]);
+      qpath::SpeedProfile head = profile;
+      head.l_m.pop_back();
+      head.speed_mps.pop_back();
+      CHECK(qpath::profile_duration_s(profile) ==
+            Approx(qpath::profile_duration_s(head) + last).epsilon(1e-9));
+    }
+  }
+}

@@ -125,8 +125,11 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
   for (const double l : profile.l_m) {
     // The last time the mean is at most l (from rest, the mean waits at the start until the
     // window begins to move).
+    // (At the last point of a profile that ends at rest the mean reaches l only at `end`, and
+    // its rounding may put it a few ulps past l there: it arrives then, at rest, not before
+    // with a residual speed of 1e-9 m/s.)
     double a = lo, b = end;
-    if (mean_l(b) <= l) {
+    if (mean_l(b) <= l + 1e-9 * (1.0 + std::abs(l))) {
       a = b;
     } else {
       for (int i = 0; i < 200 && b - a > 1e-13 * (1.0 + std::abs(b)); ++i) {
@@ -136,10 +139,13 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
     }
     lo = a;
     times.push_back(a);
+    // The window's ends; arriving at `end`, its back is at the end's stretch exactly ((T + h) - h
+    // may round to before it, into the braking, and take its acceleration for the jerk).
+    const double back = a == end ? lap.back().t0 : a - h, front = a + h;
     out.profile.speed_mps.push_back(
-        std::max(0.0, (m.position(a + h) - m.position(a - h)) / window_s));
-    out.profile.accel_mps2.push_back((m.speed(a + h) - m.speed(a - h)) / window_s);
-    out.profile.jerk_mps3.push_back((m.accel(a + h) - m.accel(a - h)) / window_s);
+        std::max(0.0, (m.position(front) - m.position(back)) / window_s));
+    out.profile.accel_mps2.push_back((m.speed(front) - m.speed(back)) / window_s);
+    out.profile.jerk_mps3.push_back((m.accel(front) - m.accel(back)) / window_s);
   }
   out.duration_s = times.back() - times.front();
   return out;

@@ -27,6 +27,9 @@ struct Progress {
 // planned one.
 struct Motion {
   double v = 0.0, a = 0.0, j = 0.0;
+  //! For an unplanned profile (constant acceleration to the next point's speed), the closed
+  //! form of the time to the next point, 2 ds / (v0 + v1) [s]; 0 otherwise.
+  double constant_accel_time_s = 0.0;
   double distance(double u) const { return u * (v + u * (a / 2.0 + u * j / 6.0)); }
   double speed(double u) const { return v + u * (a + u * j / 2.0); }
   double accel(double u) const { return a + u * j; }
@@ -36,7 +39,8 @@ struct Motion {
 Motion motion_at(const SpeedProfile& p, std::size_t i) {
   if (p.planned()) return {p.speed_mps[i], p.accel_mps2[i], p.jerk_mps3[i]};
   const double v0 = p.speed_mps[i], v1 = p.speed_mps[i + 1];
-  return {v0, (v1 * v1 - v0 * v0) / (2.0 * (p.l_m[i + 1] - p.l_m[i])), 0.0};
+  const double ds = p.l_m[i + 1] - p.l_m[i];
+  return {v0, (v1 * v1 - v0 * v0) / (2.0 * ds), 0.0, v0 + v1 > 0.0 ? 2.0 * ds / (v0 + v1) : 0.0};
 }
 
 // The time the motion takes over ds: the root of distance(u) = ds, bracketed from the mean of
@@ -45,6 +49,13 @@ double time_over(const Motion& m, double ds, double v_next, double l_m) {
   const double mean = 0.5 * (m.v + v_next);
   double lo = 0.0, hi = mean > 0.0 ? ds / mean : 1.0;
   for (int i = 0; i < 80 && !(m.distance(hi) >= ds); ++i) hi *= 2.0;
+  // Braking to rest over ds, the motion reaches ds exactly at its stop, and rounding may leave
+  // it a few ulps short of ds there (the race track's last 7.8 mm, to 0 m/s at 2.5 m/s^2): it
+  // arrives at its stop, the closed form's time.
+  if (!(m.distance(hi) >= ds) && m.constant_accel_time_s > 0.0 &&
+      m.distance(m.constant_accel_time_s) >= ds * (1.0 - 1e-9)) {
+    return m.constant_accel_time_s;
+  }
   if (!(m.distance(hi) >= ds) || !(hi > 0.0)) {
     throw InputError(
         fmt::format("the speed profile stops at l = {:.3f} m before the end; a "

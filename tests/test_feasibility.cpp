@@ -1,6 +1,7 @@
 // Feasibility requirements (paper eq 5, 8, 12-15): closed forms, derivatives, reports, CSV.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <span>
@@ -442,6 +443,112 @@ TEST_CASE("check_streamed: the held check's report and requirements, the path ne
   }
 }
 
+TEST_CASE("progression_along: a planned profile is checked with its own acceleration and jerk",
+          "[feasibility]") {
+  // The check rebuilt l_ddot and l_dddot by finite differences of v(l) while the trajectory and
+  // pathsim follow the plan's columns: the race track from hover at J = 100 needs 5.10 rad/s of
+  // tilt rate at l = 0 (limit 3.5), where the differences saw 0.39 rad/s and said FEASIBLE.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  std::mt19937 rng(2412);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    qpath::SpeedProfileOptions o;
+    o.start_speed_mps = 0.0;
+    o.accel_max_mps2 = 1.0 + 2.0 * unit(rng);
+    o.jerk_max_mps3 = trial == 0 ? 100.0 : 2.0 + 60.0 * unit(rng);
+    const qpath::SpeedProfile p = qpath::speed_profile(path, v, o).profile;
+    INFO("trial " << trial << ": accel " << o.accel_max_mps2 << ", jerk " << *o.jerk_max_mps3);
+    REQUIRE(p.planned());
+    const std::vector<qpath::Progression> motion = qpath::progression_along(path, p);
+    REQUIRE(motion.size() == path.samples.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < motion.size(); ++i) {
+      differing += motion[i].speed_mps != p.speed_mps[i] ||
+                   motion[i].accel_mps2 != p.accel_mps2[i] || motion[i].jerk_mps3 != p.jerk_mps3[i];
+    }
+    CHECK(differing == 0);
+    // A sparse planned profile: its columns interpolated at the samples.
+    qpath::SpeedProfile sparse;
+    for (std::size_t i = 0; i < p.l_m.size(); i += 97) {
+      sparse.l_m.push_back(p.l_m[i]);
+      sparse.speed_mps.push_back(p.speed_mps[i]);
+      sparse.accel_mps2.push_back(p.accel_mps2[i]);
+      sparse.jerk_mps3.push_back(p.jerk_mps3[i]);
+    }
+    const std::vector<qpath::Progression> m2 = qpath::progression_along(path, sparse);
+    for (std::size_t i = 0; i < m2.size(); i += 31) {
+      const double l = path.samples[i].l_m;
+      CHECK(m2[i].accel_mps2 == sparse.accel_at(l));
+      CHECK(m2[i].jerk_mps3 == sparse.jerk_at(l));
+      CHECK(m2[i].speed_mps == sparse.speed_at(l));
+    }
+  }
+  qpath::SpeedProfileOptions o;
+  o.start_speed_mps = 0.0;
+  o.jerk_max_mps3 = 100.0;
+  const qpath::SpeedProfileResult r = qpath::speed_profile(path, v, o);
+  const qpath::CheckReport check =
+      qpath::check_progression(path, v, qpath::progression_along(path, r.profile));
+  // Moving off from hover (level, no speed, no acceleration) with jerk j tilts at j / g: the
+  // plan's jerk, which the differences of v(l) saw as 0.39 rad/s where the plan had 50 m/s^3
+  // (5.10 rad/s). The plan is now kept within the limit, and its check is this one.
+  const double tilt0 = check.samples.front().tilt_rate_radps;
+  CHECK(tilt0 == Approx(r.profile.jerk_mps3[0] / v.gravity_mps2).epsilon(1e-12));
+  CHECK(tilt0 <= v.body_rate_max_radps);
+  REQUIRE(r.check);
+  CHECK(r.check->feasible);
+  CHECK(r.check->feasible == check.feasible);
+  CHECK(r.check->worst_margin == check.worst_margin);
+  // A plan's columns are what is checked: its jerk 1.5 times over is 1.5 times the tilt rate.
+  qpath::SpeedProfile harder = r.profile;
+  for (double& j : harder.jerk_mps3) j *= 1.5;
+  const qpath::CheckReport hard =
+      qpath::check_progression(path, v, qpath::progression_along(path, harder));
+  CHECK(hard.samples.front().tilt_rate_radps == Approx(1.5 * tilt0).epsilon(1e-12));
+  CHECK_FALSE(hard.feasible);
+}
+
+TEST_CASE("speed_profile: a jerk-limited plan's own check is feasible, or it says it is not",
+          "[feasibility]") {
+  // The widening loop only widened the thrust's acceleration margin and then returned the
+  // plan anyway: the flip loop at J = 60 needed 4.016 rad/s of tilt rate (limit 3.5), the
+  // vertical loop at J = 30, 1 m/s^2 from hover 5 % less than the minimum thrust, both
+  // written as if feasible.
+  const qpath::Vehicle v;
+  std::mt19937 rng(1540);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int repaired = 0, short_of = 0;
+  for (const char* name : {"paths/flip_loop.yaml", "paths/vertical_loop.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 4; ++trial) {
+      qpath::SpeedProfileOptions o;
+      o.jerk_max_mps3 = trial == 0 ? 60.0 : 10.0 + 80.0 * unit(rng);
+      o.accel_max_mps2 = trial == 0 ? 2.0 : 0.5 + 2.5 * unit(rng);
+      if (trial % 2 == 1) o.start_speed_mps = 0.0;
+      INFO(name << " trial " << trial << ": accel " << o.accel_max_mps2 << ", jerk "
+                << *o.jerk_max_mps3);
+      const qpath::SpeedProfileResult r = qpath::speed_profile(path, v, o);
+      REQUIRE(r.profile.planned());
+      REQUIRE(r.check);
+      const qpath::CheckReport own = qpath::check_progression(
+          path, v, qpath::progression_along(path, r.profile), {0.0, false});
+      CHECK(r.check->feasible == own.feasible);
+      CHECK(r.check->worst_margin == own.worst_margin);
+      CHECK(r.check->violations.size() == own.violations.size());
+      repaired += r.repair_rounds > 0 && own.feasible;
+      short_of += !own.feasible;
+      // Whatever the rounds did, the plan keeps its acceleration and jerk limits.
+      for (std::size_t i = 0; i < r.profile.l_m.size(); ++i) {
+        if (std::abs(r.profile.accel_mps2[i]) > o.accel_max_mps2 * (1.0 + 1e-9)) FAIL("a " << i);
+        if (std::abs(r.profile.jerk_mps3[i]) > *o.jerk_max_mps3 * (1.0 + 1e-9)) FAIL("j " << i);
+      }
+    }
+  }
+  WARN(repaired << " plans repaired, " << short_of << " short of the limits");
+  CHECK(repaired > 0);
+}
+
 TEST_CASE("speed_profile: an end in hover under a jerk limit is met (seeded)", "[feasibility]") {
   // The last point's time was bisected to just before the mean reached the end, leaving
   // 1e-9 m/s there, and a speed of 0 at the end was refused ("allow 1.40699e-09 m/s there;
@@ -468,5 +575,50 @@ TEST_CASE("speed_profile: an end in hover under a jerk limit is met (seeded)", "
       CHECK(r.profile.jerk_mps3.back() == 0.0);
       CHECK(r.profile.speed_mps[r.profile.l_m.size() - 2] > 0.0);
     }
+  }
+}
+
+TEST_CASE("flown_speed_at: an unplanned profile is checked as it is flown, v^2 linear in l",
+          "[feasibility]") {
+  // A sparse user profile was checked with v linear in l and flown with v^2 linear: at
+  // l = 25 m of the race track, 0 -> 50 m from 3 to 8 m/s, the check saw 5.5 m/s and the
+  // trajectory flew 6.04.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  std::mt19937 rng(25);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    qpath::SpeedProfile p;
+    const int points = 2 + trial;
+    for (int k = 0; k < points; ++k) {
+      p.l_m.push_back(path.length_m() * k / (points - 1));
+      p.speed_mps.push_back(1.0 + 8.0 * unit(rng));
+    }
+    const std::vector<qpath::Progression> motion = qpath::progression_along(path, p);
+    for (std::size_t i = 0; i < path.samples.size(); i += 7) {
+      const double l = path.samples[i].l_m;
+      const std::size_t k = std::min<std::size_t>(
+          static_cast<std::size_t>(std::upper_bound(p.l_m.begin(), p.l_m.end(), l) -
+                                   p.l_m.begin()) -
+              1,
+          p.l_m.size() - 2);
+      const double v0 = p.speed_mps[k], v1 = p.speed_mps[k + 1];
+      const double s = (l - p.l_m[k]) / (p.l_m[k + 1] - p.l_m[k]);
+      const double expected = std::sqrt(v0 * v0 + s * (v1 * v1 - v0 * v0));
+      if (std::abs(motion[i].speed_mps - expected) > 1e-12 * (1.0 + expected)) {
+        FAIL("trial " << trial << " at l = " << l << ": " << motion[i].speed_mps << " vs "
+                      << expected);
+      }
+      // Inside an interval (two samples from its ends) l_ddot is its constant acceleration.
+      const double from_point = std::min(l - p.l_m[k], p.l_m[k + 1] - l);
+      if (from_point > 3.0 * path.step_m &&
+          std::abs(motion[i].accel_mps2 - p.interval_accel_mps2(k)) > 1e-6) {
+        FAIL("trial " << trial << " at l = " << l << ": l_ddot " << motion[i].accel_mps2 << " vs "
+                      << p.interval_accel_mps2(k));
+      }
+    }
+    // At the points, their own speeds, exactly.
+    for (std::size_t k = 0; k < p.l_m.size(); ++k)
+      CHECK(p.flown_speed_at(p.l_m[k]) == p.speed_mps[k]);
   }
 }

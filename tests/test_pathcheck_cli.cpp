@@ -300,3 +300,33 @@ TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
   CHECK(csv.code == 2);
   CHECK_THAT(csv.err, Catch::Contains("--step spaces the samples of a script"));
 }
+
+TEST_CASE("pathcheck: --profile-out's verdict is its own --profile-in check's", "[pathcheck]") {
+  // A jerk-limited profile was written with exit 0 while its own --profile-in check said
+  // INFEASIBLE (the flip loop at J = 60: tilt rate 4.016 vs 3.5 rad/s), and the check used
+  // finite differences of v(l), not the plan's accel_mps2, jerk_mps3 that the trajectory flies
+  // (the race track from hover at J = 100: FEASIBLE, flown with 5.1 rad/s at t = 0).
+  const std::string dir = QPATH_BINARY_DIR;
+  const std::string pid = std::to_string(::getpid());
+  const std::string prof = dir + "/pathcheck_cli_verdict_" + pid + ".csv";
+  for (const std::string& args :
+       {kSource + "/paths/flip_loop.yaml --jerk-max 60",
+        kSource + "/paths/vertical_loop.yaml --jerk-max 30 --accel-max 1 --start-speed 0",
+        kTrack + " --start-speed 0 --jerk-max 100"}) {
+    INFO(args);
+    const Run out = run(args + " --profile-out " + prof);
+    INFO(out.err);
+    const std::string path = args.substr(0, args.find(' '));
+    const Run in = run(path + " --profile-in " + prof);
+    INFO(in.err);
+    CHECK((out.code == 0 || out.code == 1));
+    CHECK(out.code == in.code);
+    if (out.code == 1) {
+      CHECK_THAT(out.err, Catch::Contains("INFEASIBLE"));
+      CHECK_THAT(out.err, Catch::Contains("written anyway, for inspection"));
+    } else {
+      CHECK_THAT(in.err, Catch::Contains("  FEASIBLE"));
+    }
+  }
+  std::remove(prof.c_str());
+}

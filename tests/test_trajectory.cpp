@@ -1,12 +1,14 @@
 // The trajectory in time (pathcheck --trajectory): its derivatives agree with finite differences
 // of what it samples, the attitude and thrust are the flatness feed-forward of eq 12-14, and
 // its times are the profile's.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
 
+#include "qpath/flight/mission.hpp"
 #include "qpath/flight/trajectory.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
@@ -184,5 +186,34 @@ TEST_CASE("time_parameterize: an accel-only profile that ends in hover arrives (
       CHECK(qpath::profile_duration_s(profile) ==
             Approx(qpath::profile_duration_s(head) + last).epsilon(1e-9));
     }
+  }
+}
+
+TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sparse profiles",
+          "[trajectory]") {
+  // The legs were timed with v linear in l between the profile's points while the trajectory
+  // flies v^2 linear: on 0, 50, 100, L m at 3, 8, 5.5, 7 m/s, 35.67 s against 34.78.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  std::mt19937 random(3478);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    qpath::SpeedProfile p;
+    const int points = 2 + 2 * trial;
+    for (int k = 0; k < points; ++k) {
+      p.l_m.push_back(k + 1 == points ? path.length_m() : path.length_m() * k / (points - 1));
+      p.speed_mps.push_back(1.0 + 8.0 * uniform(random));
+    }
+    const std::vector<qpath::Waypoint> w = qpath::mission_waypoints(path, p);
+    double total = 0.0;
+    for (std::size_t k = 1; k < w.size(); ++k) {
+      REQUIRE(w[k].leg_speed_mps > 0.0);
+      // (leg speed = chord / time: the chord again over it gives the time)
+      total += (w[k].r_N - w[k - 1].r_N).norm() / w[k].leg_speed_mps;
+    }
+    INFO("trial " << trial << ", " << points << " points");
+    CHECK(total == Approx(qpath::profile_duration_s(p)).epsilon(1e-9));
+    const auto s = qpath::time_parameterize(path, v, p);
+    CHECK(total == Approx(s.back().t_s).epsilon(1e-9));
   }
 }

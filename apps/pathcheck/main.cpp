@@ -351,6 +351,27 @@ int run(const Options& o) {
     }();
     if (stops_inside || (!(result.min_speed_mps > 0.0) && !o.start_speed_mps && !o.end_speed_mps))
       code = qpath::apps::kInfeasible;
+    // A jerk-limited plan that falls short of the limits is written (for inspection), never as
+    // if feasible: its check says where and why, exit 1 (the check below, if it runs on this
+    // profile, is the same motion's and says it too).
+    if (result.check && result.check->feasible && result.repair_rounds > 0) {
+      say(fmt::format(
+          "  the plan keeps the limits after {} round{} of lowering its speed and acceleration "
+          "near the places short of them\n",
+          result.repair_rounds, result.repair_rounds == 1 ? "" : "s"));
+    }
+    if (result.check && !result.check->feasible) {
+      say(fmt::format(
+          "  the plan falls short of the limits after {} rounds of lowering its speed and "
+          "acceleration near the places short of them (feasibility need not be monotone in "
+          "speed); written anyway, for inspection\n",
+          result.repair_rounds));
+      if (!runs_check(o) || o.speed_mps || !o.profile_in.empty()) {
+        say(fmt::format("check of the speed profile's planned motion:\n{}",
+                        qpath::format_check_report(*result.check, path, o.worst)));
+      }
+      code = qpath::apps::kInfeasible;
+    }
     computed = result.profile;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;

@@ -30,6 +30,20 @@ double interpolate(const std::vector<double>& l_m, const std::vector<double>& co
 double SpeedProfile::speed_at(double l) const {
   return interpolate(l_m, speed_mps, l);
 }
+double SpeedProfile::flown_speed_at(double l) const {
+  if (l_m.empty() || speed_mps.size() != l_m.size()) return 0.0;
+  if (l <= l_m.front()) return speed_mps.front();
+  if (l >= l_m.back()) return speed_mps.back();
+  const auto it = std::upper_bound(l_m.begin(), l_m.end(), l);
+  const std::size_t i = static_cast<std::size_t>(it - l_m.begin()) - 1;
+  if (l == l_m[i]) return speed_mps[i];
+  const double v2 = speed_mps[i] * speed_mps[i] + 2.0 * interval_accel_mps2(i) * (l - l_m[i]);
+  return std::sqrt(std::max(0.0, v2));
+}
+double SpeedProfile::interval_accel_mps2(std::size_t i) const {
+  const double v0 = speed_mps[i], v1 = speed_mps[i + 1];
+  return (v1 * v1 - v0 * v0) / (2.0 * (l_m[i + 1] - l_m[i]));
+}
 double SpeedProfile::accel_at(double l) const {
   return interpolate(l_m, accel_mps2, l);
 }
@@ -41,9 +55,15 @@ namespace {
 
 using Eigen::Vector3d;
 
-// The profile stays this much (relative) inside every limit, so that checking it, with
-// l_ddot and l_dddot from finite differences, passes.
+// The profile stays this much (relative) inside every limit, so that checking it (an unplanned
+// one with l_ddot and l_dddot from finite differences) passes.
 constexpr double kSlack = 1e-5;
+
+// Rounds of lowering a jerk-limited plan's speeds and accelerations near the places where it
+// falls short, and how much each round takes away (speed, acceleration limit, at most down to
+// kLeastAccelShare of --accel-max).
+constexpr int kRepairRounds = 30;
+constexpr double kRepairSpeedFactor = 0.95, kRepairAccelFactor = 0.8, kLeastAccelShare = 0.05;
 
 // The limit with the smallest margin at one sample at constant speed.
 Limit worst_limit_at(const SampleGeometry& g, double V, const Vehicle& v) {
@@ -117,17 +137,19 @@ std::vector<double> lowest_within(const std::vector<double>& l, const std::vecto
   return out;
 }
 
-// The forward and backward passes under the speeds `top`, with the acceleration at most
-// accel_max and within the thrust's bounds at accel_margin; periodic: round a closed lap.
+// The forward and backward passes under the speeds `top`, with the acceleration at sample i at
+// most accel_max[i] and within the thrust's bounds at accel_margin; periodic: round a closed lap.
 std::vector<double> accel_limited_passes(const std::vector<SampleGeometry>& geometry,
                                          std::vector<double> v, const Vehicle& vehicle,
-                                         double accel_max, double accel_margin, bool periodic) {
+                                         const std::vector<double>& accel_max, double accel_margin,
+                                         bool periodic) {
   const std::size_t n = geometry.size();
   const auto accel = [&](std::size_t i, double V) {
-    return std::min(accel_max, thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).first);
+    return std::min(accel_max[i], thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).first);
   };
   const auto decel = [&](std::size_t i, double V) {
-    return std::min(accel_max, thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).second);
+    return std::min(accel_max[i],
+                    thrust_accel_bounds(geometry[i], V, vehicle, accel_margin).second);
   };
   const auto forward = [&] {
     for (std::size_t i = 0; i + 1 < n; ++i) {
@@ -215,27 +237,34 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   // The averaged motion's speed at an end is the mean over a window around it: it meets a
   // given end speed exactly where the plan holds that speed for the window's half (at rest it
   // does already: the mean waits at the start until the window begins to move).
+  std::vector<bool> held(n, false);  // the speeds a given end speed holds (never lowered)
   const auto hold = [&](double speed, bool at_start) {
     const double reach = speed * 0.5 * window_s + (n > 1 ? l[1] - l[0] : 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       const double from_end = at_start ? l[i] - l.front() : l.back() - l[i];
-      if (from_end <= reach) top[i] = std::min(top[i], speed);
+      if (from_end <= reach) {
+        top[i] = std::min(top[i], speed);
+        held[i] = true;
+      }
     }
   };
   if (o.start_speed_mps) {
     if (o.jerk_max_mps3 && *o.start_speed_mps > 0.0) hold(*o.start_speed_mps, true);
     top.front() = std::min(top.front(), *o.start_speed_mps);
+    held.front() = true;
   }
   if (o.end_speed_mps) {
     if (o.jerk_max_mps3 && *o.end_speed_mps > 0.0) hold(*o.end_speed_mps, false);
     top.back() = std::min(top.back(), *o.end_speed_mps);
+    held.back() = true;
   }
   const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
   // The passes under `top`, with the thrust's acceleration bounds at accel_margin, and the
   // jerk limit's average of them.
+  std::vector<double> accel_cap(n, o.accel_max_mps2);  // (lowered by the repair below)
   const auto plan = [&](double accel_margin) {
     const std::vector<double> v =
-        accel_limited_passes(geometry, top, vehicle, o.accel_max_mps2, accel_margin, periodic);
+        accel_limited_passes(geometry, top, vehicle, accel_cap, accel_margin, periodic);
     AveragedMotion planned{{l, v, {}, {}}, 0.0};
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const double mean = 0.5 * (v[i] + v[i + 1]);
@@ -247,16 +276,73 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
     return planned;
   };
   AveragedMotion planned = plan(o.margin);
-  // Averaging mixes the thrust's acceleration bounds of neighbouring speeds, so where they bind
-  // the mean may pass them by a little: the passes then keep a wider margin there, doubled
-  // until the averaged profile keeps the margin asked for (on the race track, the helix: at most
-  // one round).
-  for (double extra = 1e-3; o.jerk_max_mps3 && planned.profile.planned() && extra < 0.2;
-       extra *= 2.0) {
-    const CheckReport check = check_progression(
-        path, vehicle, progression_along(path, planned.profile), {options.margin, false});
-    if (check.feasible) break;
-    planned = plan(o.margin + extra);
+  if (o.jerk_max_mps3 && planned.profile.planned()) {
+    // The plan is checked as it is flown: its own speed, acceleration and jerk.
+    const auto check_of = [&](const AveragedMotion& m, bool keep) {
+      return check_progression(path, vehicle, progression_along(path, m.profile),
+                               {options.margin, keep});
+    };
+    CheckReport check = check_of(planned, false);
+    // Averaging mixes the thrust's acceleration bounds of neighbouring speeds, so where they
+    // bind the mean may pass them by a little: the passes then keep a wider margin there,
+    // doubled until the averaged profile keeps the margin asked for (on the race track, the
+    // helix: at most one round).
+    for (double extra = 1e-3; !check.feasible && extra < 0.2; extra *= 2.0) {
+      planned = plan(o.margin + extra);
+      check = check_of(planned, false);
+    }
+    // What the thrust's bound does not see (the tilt rate, the thrust rate, the minimum thrust:
+    // the flip loop at J = 60 needed 4.0 rad/s of 3.5 at its top) is repaired where it falls
+    // short: round by round, the speeds within the window's reach of each place short of the
+    // margin are lowered by 5 % (not those a given end speed holds) and the acceleration limit
+    // there by 20 %, which lowers the jerk with it (|j| <= 2 a / tau), from the plan at the
+    // margin asked for. Feasibility need not be monotone in speed; where the rounds do not
+    // make it feasible, the plan with the best worst margin is the result, its check says where
+    // and why.
+    if (!check.feasible) {
+      AveragedMotion best = planned;
+      CheckReport best_check = check;
+      const double reach = *std::max_element(top.begin(), top.end()) * window_s;
+      const double length = l.back() - l.front();
+      int round = 0;
+      for (CheckReport detail = check_of(planned, true); round < kRepairRounds; ++round) {
+        std::vector<double> short_at;  // the places short of the margin
+        for (const Requirement& r : detail.samples) {
+          if (!(r.worst_margin() >= options.margin)) short_at.push_back(r.l_m);
+        }
+        if (short_at.empty()) break;
+        std::vector<bool> lower(n, false);
+        for (const double at : short_at) {
+          for (const double shift : {0.0, -length, length}) {
+            if (shift != 0.0 && !periodic) continue;
+            const auto from = std::lower_bound(l.begin(), l.end(), at + shift - reach);
+            const auto to = std::upper_bound(l.begin(), l.end(), at + shift + reach);
+            for (auto it = from; it < to; ++it)
+              lower[static_cast<std::size_t>(it - l.begin())] = true;
+          }
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!lower[i]) continue;
+          if (!held[i]) top[i] *= kRepairSpeedFactor;
+          accel_cap[i] =
+              std::max(kLeastAccelShare * o.accel_max_mps2, accel_cap[i] * kRepairAccelFactor);
+        }
+        if (periodic) top.front() = top.back() = std::min(top.front(), top.back());
+        planned = plan(o.margin);
+        if (!planned.profile.planned()) break;  // (it stops: the window does not average it)
+        detail = check_of(planned, true);
+        if (detail.worst_margin > best_check.worst_margin || detail.feasible) {
+          best = planned;
+          best_check = detail;
+        }
+        if (detail.feasible) break;
+      }
+      planned = best;
+      check = std::move(best_check);
+      check.samples.clear();
+      result.repair_rounds = round + (check.feasible ? 1 : 0);
+    }
+    result.check = std::move(check);
   }
   // Braking for the path near an end can still keep the profile below a given end speed.
   for (const auto& [speed, got, where] :
@@ -294,9 +380,16 @@ std::string profile_coverage_note(const SpeedProfile& profile, const Path& path)
 std::vector<Progression> progression_along(const Path& path, const SpeedProfile& profile) {
   const std::size_t n = path.samples.size();
   std::vector<Progression> out(n);
+  if (profile.planned()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double l = path.samples[i].l_m;
+      out[i] = {profile.speed_at(l), profile.accel_at(l), profile.jerk_at(l)};
+    }
+    return out;
+  }
   std::vector<double> half_v2(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out[i].speed_mps = profile.speed_at(path.samples[i].l_m);
+    out[i].speed_mps = profile.flown_speed_at(path.samples[i].l_m);
     half_v2[i] = 0.5 * out[i].speed_mps * out[i].speed_mps;
   }
   if (n < 3) return out;

@@ -24,16 +24,20 @@ bool chord_holds(const PathSamples& s, std::size_t i, std::size_t j, double tole
   return true;
 }
 
-// Time to fly the profile from l0 to l1 (trapezoids on the profile's points, as the trajectory
-// times an unplanned profile) [s].
+// Time to fly the profile from l0 to l1 as the trajectory flies an unplanned profile: v^2
+// linear between its points (constant acceleration), so over each piece between them exactly
+// 2 dl / (v_a + v_b) [s].
 double time_between(const SpeedProfile& p, double l0, double l1) {
-  const double step = 0.01;
-  const int n = std::max(1, static_cast<int>(std::ceil((l1 - l0) / step)));
   double t = 0.0;
-  for (int k = 0; k < n; ++k) {
-    const double a = l0 + (l1 - l0) * k / n, b = l0 + (l1 - l0) * (k + 1) / n;
-    const double mean = 0.5 * (p.speed_at(a) + p.speed_at(b));
-    t += mean > 0.0 ? (b - a) / mean : INFINITY;
+  double a = l0, va = p.flown_speed_at(l0);
+  auto next = std::upper_bound(p.l_m.begin(), p.l_m.end(), l0);
+  while (a < l1) {
+    const double b = next != p.l_m.end() && *next < l1 ? *next : l1;
+    const double vb = p.flown_speed_at(b);
+    t += va + vb > 0.0 ? 2.0 * (b - a) / (va + vb) : INFINITY;
+    a = b;
+    va = vb;
+    if (next != p.l_m.end()) ++next;
   }
   return t;
 }

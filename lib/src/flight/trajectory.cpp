@@ -40,7 +40,7 @@ Motion motion_at(const SpeedProfile& p, std::size_t i) {
   if (p.planned()) return {p.speed_mps[i], p.accel_mps2[i], p.jerk_mps3[i]};
   const double v0 = p.speed_mps[i], v1 = p.speed_mps[i + 1];
   const double ds = p.l_m[i + 1] - p.l_m[i];
-  return {v0, (v1 * v1 - v0 * v0) / (2.0 * ds), 0.0, v0 + v1 > 0.0 ? 2.0 * ds / (v0 + v1) : 0.0};
+  return {v0, p.interval_accel_mps2(i), 0.0, v0 + v1 > 0.0 ? 2.0 * ds / (v0 + v1) : 0.0};
 }
 
 // The time the motion takes over ds: the root of distance(u) = ds, bracketed from the mean of

@@ -36,15 +36,24 @@ struct SpeedProfileOptions {
   std::optional<double> jerk_max_mps3;
 };
 
-//! A speed schedule: speed as a function of arclength, piecewise linear between the points;
-//! a planned motion (jerk-limited) also gives its acceleration and jerk there.
+//! A speed schedule: speed as a function of arclength at its points; a planned motion
+//! (jerk-limited) also gives its acceleration and jerk there. An unplanned profile is flown
+//! (checked, timed, sampled in time) with v^2 linear in l between its points: constant
+//! acceleration, flown_speed_at and interval_accel_mps2.
 struct SpeedProfile {
   std::vector<double> l_m;         //!< increasing [m]
   std::vector<double> speed_mps;   //!< >= 0 [m/s]
   std::vector<double> accel_mps2;  //!< l_ddot at l_m, or empty [m/s^2]
   std::vector<double> jerk_mps3;   //!< l_dddot at l_m, or empty [m/s^3]
-  //! Speed at l (linear interpolation, clamped to the ends) [m/s].
+  //! Speed at l (linear interpolation, clamped to the ends) [m/s]: a speed command's (pathsim's
+  //! schedule); the motion flown between the points is flown_speed_at's.
   double speed_at(double l_m) const;
+  //! Speed of the motion flown at l: v^2 linear in l between the points (constant acceleration
+  //! interval_accel_mps2), the points' own speeds at them, clamped to the ends [m/s].
+  double flown_speed_at(double l_m) const;
+  //! The constant acceleration from point i to point i + 1 of that motion,
+  //! (v1^2 - v0^2) / (2 (l1 - l0)) [m/s^2].
+  double interval_accel_mps2(std::size_t i) const;
   //! Whether the profile plans acceleration and jerk (accel_mps2, jerk_mps3 given).
   bool planned() const { return !accel_mps2.empty() && accel_mps2.size() == l_m.size(); }
   //! Planned acceleration and jerk at l (linear interpolation, clamped; 0 when not planned).
@@ -65,6 +74,12 @@ struct SpeedProfileResult {
   double lap_time_s = 0.0;              //!< time to fly the profile [s] (inf if it stops)
   double constant_speed_time_s = 0.0;   //!< at its largest constant speed (inf if none) [s]
   double min_speed_mps = 0.0;           //!< [m/s]
+  //! A jerk-limited profile's check, of the motion it plans (its own acceleration and jerk) at
+  //! the margin asked for; unset without a jerk limit (whose switches the check would see as
+  //! jumps). Not feasible: lowering its speeds and accelerations near the places short of the
+  //! margin did not make it feasible, and the profile is the one with the best worst margin.
+  std::optional<CheckReport> check;
+  int repair_rounds = 0;  //!< rounds of that lowering the profile took (0: none needed) [-]
 };
 
 //! Maximum speed vs arclength under the vehicle limits and an acceleration limit. Throws
@@ -73,8 +88,11 @@ struct SpeedProfileResult {
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
                                  const SpeedProfileOptions& options = {});
 
-//! The motion along a path flown with a profile: at each sample l_dot = v(l),
-//! l_ddot = v dv/dl and l_dddot = v d(l_ddot)/dl (central differences on the path's grid).
+//! The motion along a path flown with a profile, at each sample. A planned profile is flown
+//! with its own speed, acceleration and jerk (speed_at, accel_at, jerk_at: its columns at its
+//! points), as the trajectory and pathsim follow it. An unplanned one: l_dot = flown_speed_at(l)
+//! (v^2 linear between its points), l_ddot = v dv/dl and l_dddot = v d(l_ddot)/dl (central
+//! differences on the path's grid: the jerk of its acceleration's steps over a sample).
 std::vector<Progression> progression_along(const Path& path, const SpeedProfile& profile);
 
 }  // namespace qpath

@@ -217,3 +217,43 @@ TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sp
     CHECK(total == Approx(s.back().t_s).epsilon(1e-9));
   }
 }
+
+TEST_CASE("time_parameterize: a plan's jerk switches inside a sample without overshoot (seeded)",
+          "[trajectory]") {
+  // Each interval ran at the jerk of its first point: from hover at J = 20, a = 1 the jerk of
+  // 10 m/s^3 ran on for the whole first 0.19 s where the plan holds it for 0.1 s, to |a| = 1.8
+  // (--accel-max 1), and l_dot then jumped back by 0.015 m/s. Now where the jerk differs at the
+  // next point it switches once inside, when the acceleration arrives at the next point's.
+  const qpath::Vehicle v;
+  std::mt19937 random(620);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 4; ++trial) {
+      qpath::SpeedProfileOptions p;
+      p.start_speed_mps = 0.0;
+      p.accel_max_mps2 = trial == 0 ? 1.0 : 0.5 + 2.5 * uniform(random);
+      p.jerk_max_mps3 = trial == 0 ? 20.0 : 10.0 + 90.0 * uniform(random);
+      const qpath::SpeedProfileResult r = qpath::speed_profile(path, v, p);
+      qpath::TrajectoryOptions o;
+      o.rate_hz = 100.0;
+      INFO(name << " trial " << trial << ": accel " << p.accel_max_mps2 << ", jerk "
+                << *p.jerk_max_mps3);
+      const auto s = qpath::time_parameterize(path, v, r.profile, o);
+      double worst_accel = 0.0, worst_jump = 0.0;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        worst_accel = std::max(worst_accel, std::abs(s[k].l_ddot_mps2));
+        if (std::abs(s[k].l_dddot_mps3) > *p.jerk_max_mps3 * (1.0 + 1e-9)) FAIL("jerk at " << k);
+        if (k + 1 < s.size()) {
+          // The speed's step over a sample is within the acceleration limit's.
+          const double dt = s[k + 1].t_s - s[k].t_s;
+          worst_jump = std::max(
+              worst_jump, std::abs(s[k + 1].l_dot_mps - s[k].l_dot_mps) - p.accel_max_mps2 * dt);
+        }
+      }
+      CHECK(worst_accel <= p.accel_max_mps2 * (1.0 + 1e-9));
+      CHECK(worst_jump <= 1e-9);
+      CHECK(s.back().t_s == Approx(r.lap_time_s).epsilon(1e-6));
+    }
+  }
+}

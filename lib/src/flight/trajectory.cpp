@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -24,20 +25,44 @@ struct Progress {
 
 // Distance covered from a point of the profile after u seconds: constant acceleration a for an
 // unplanned profile (v^2 linear in l), constant jerk j from the point's own acceleration for a
-// planned one.
+// planned one; where a plan's jerk differs at the next point, it switches to that jerk j2 once
+// (at u1) inside the interval, when the acceleration is such that it arrives at the next point's.
 struct Motion {
   double v = 0.0, a = 0.0, j = 0.0;
   //! For an unplanned profile (constant acceleration to the next point's speed), the closed
   //! form of the time to the next point, 2 ds / (v0 + v1) [s]; 0 otherwise.
   double constant_accel_time_s = 0.0;
-  double distance(double u) const { return u * (v + u * (a / 2.0 + u * j / 6.0)); }
-  double speed(double u) const { return v + u * (a + u * j / 2.0); }
-  double accel(double u) const { return a + u * j; }
+  double j2 = 0.0;       //!< jerk after the switch [m/s^3]
+  double u1 = INFINITY;  //!< time of the switch (never: the interval at one jerk) [s]
+  double da = 0.0;       //!< the next point's acceleration less this one's [m/s^2]
+  bool switches = false;
+  double distance(double u) const {
+    if (!(u > u1)) return u * (v + u * (a / 2.0 + u * j / 6.0));
+    const double w = u - u1;
+    return distance(u1) + w * (speed(u1) + w * (accel(u1) / 2.0 + w * j2 / 6.0));
+  }
+  double speed(double u) const {
+    if (!(u > u1)) return v + u * (a + u * j / 2.0);
+    const double w = u - u1;
+    return speed(u1) + w * (accel(u1) + w * j2 / 2.0);
+  }
+  double accel(double u) const { return !(u > u1) ? a + u * j : accel(u1) + (u - u1) * j2; }
+  double jerk(double u) const { return !(u > u1) ? j : j2; }
+  // For an interval of T seconds: the switch that makes the acceleration arrive at a + da.
+  void arrive_in(double T) {
+    if (switches) u1 = std::clamp((da - j2 * T) / (j - j2), 0.0, T);
+  }
 };
 
 // The motion from point i of the profile to the next.
 Motion motion_at(const SpeedProfile& p, std::size_t i) {
-  if (p.planned()) return {p.speed_mps[i], p.accel_mps2[i], p.jerk_mps3[i]};
+  if (p.planned()) {
+    Motion m{p.speed_mps[i], p.accel_mps2[i], p.jerk_mps3[i]};
+    m.j2 = p.jerk_mps3[i + 1];
+    m.da = p.accel_mps2[i + 1] - p.accel_mps2[i];
+    m.switches = m.j2 != m.j;
+    return m;
+  }
   const double v0 = p.speed_mps[i], v1 = p.speed_mps[i + 1];
   const double ds = p.l_m[i + 1] - p.l_m[i];
   return {v0, p.interval_accel_mps2(i), 0.0, v0 + v1 > 0.0 ? 2.0 * ds / (v0 + v1) : 0.0};
@@ -45,7 +70,8 @@ Motion motion_at(const SpeedProfile& p, std::size_t i) {
 
 // The time the motion takes over ds: the root of distance(u) = ds, bracketed from the mean of
 // the two speeds and bisected (from rest under a jerk: (6 ds / j)^(1/3)).
-double time_over(const Motion& m, double ds, double v_next, double l_m) {
+// The time over ds at one jerk; or nothing where it does not reach ds (stops short of it).
+std::optional<double> one_jerk_time(const Motion& m, double ds, double v_next) {
   const double mean = 0.5 * (m.v + v_next);
   double lo = 0.0, hi = mean > 0.0 ? ds / mean : 1.0;
   for (int i = 0; i < 80 && !(m.distance(hi) >= ds); ++i) hi *= 2.0;
@@ -56,12 +82,7 @@ double time_over(const Motion& m, double ds, double v_next, double l_m) {
       m.distance(m.constant_accel_time_s) >= ds * (1.0 - 1e-9)) {
     return m.constant_accel_time_s;
   }
-  if (!(m.distance(hi) >= ds) || !(hi > 0.0)) {
-    throw InputError(
-        fmt::format("the speed profile stops at l = {:.3f} m before the end; a "
-                    "trajectory in time cannot pass it",
-                    l_m));
-  }
+  if (!(m.distance(hi) >= ds) || !(hi > 0.0)) return std::nullopt;
   for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
     (m.distance(mid) < ds ? lo : hi) = mid;
@@ -69,13 +90,58 @@ double time_over(const Motion& m, double ds, double v_next, double l_m) {
   return hi;
 }
 
-// The time at each point of the profile, from 0 at its first.
-std::vector<double> times_of(const SpeedProfile& p) {
+// The time the motion takes over ds (and, for a plan whose jerk differs at the next point, its
+// switch): at one jerk, the root of distance(u) = ds, bracketed from the mean of the two speeds
+// and bisected (from rest under a jerk: (6 ds / j)^(1/3)). With a switch, the same root with
+// the switch that makes the acceleration arrive at the next point's, taken where it also
+// arrives nearer the next point's speed and never reverses (else the interval keeps one jerk).
+double time_over(Motion& m, double ds, double v_next, double l_m) {
+  Motion one = m;
+  one.switches = false;
+  one.u1 = INFINITY;
+  const std::optional<double> T1 = one_jerk_time(one, ds, v_next);
+  if (m.switches) {
+    const auto reach = [&m](double T) {
+      m.arrive_in(T);
+      return m.distance(T);
+    };
+    const double mean = 0.5 * (m.v + v_next);
+    double lo = 0.0, hi = T1 ? *T1 : mean > 0.0 ? ds / mean : 1.0;
+    for (int i = 0; i < 80 && !(reach(hi) >= ds); ++i) hi *= 2.0;
+    if (reach(hi) >= ds) {
+      for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (reach(mid) < ds ? lo : hi) = mid;
+      }
+      m.arrive_in(hi);
+      // (Rounding may leave a stop at the switch a few ulps below zero.)
+      const double floor = -1e-9 * (1.0 + std::abs(m.v));
+      const bool forward = m.speed(m.u1) >= floor && m.speed(hi) >= floor;
+      if (forward &&
+          (!T1 || (hi <= 2.0 * *T1 && hi >= 0.5 * *T1 &&
+                   std::abs(m.speed(hi) - v_next) < std::abs(one.speed(*T1) - v_next)))) {
+        return hi;
+      }
+    }
+  }
+  if (!T1) {
+    throw InputError(
+        fmt::format("the speed profile stops at l = {:.3f} m before the end; a "
+                    "trajectory in time cannot pass it",
+                    l_m));
+  }
+  m = one;
+  return *T1;
+}
+
+// The time at each point of the profile, from 0 at its first, and the motion of each interval.
+std::vector<double> times_of(const SpeedProfile& p, std::vector<Motion>* motions = nullptr) {
   const std::size_t n = p.l_m.size();
   std::vector<double> t(n, 0.0);
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    t[i + 1] =
-        t[i] + time_over(motion_at(p, i), p.l_m[i + 1] - p.l_m[i], p.speed_mps[i + 1], p.l_m[i]);
+    Motion m = motion_at(p, i);
+    t[i + 1] = t[i] + time_over(m, p.l_m[i + 1] - p.l_m[i], p.speed_mps[i + 1], p.l_m[i]);
+    if (motions) motions->push_back(m);
   }
   return t;
 }
@@ -83,7 +149,8 @@ std::vector<double> times_of(const SpeedProfile& p) {
 // The progression through the profile at t = 0, 1/rate, ... and at its end.
 std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
   const std::size_t n = p.l_m.size();
-  const std::vector<double> t = times_of(p);
+  std::vector<Motion> motions;
+  const std::vector<double> t = times_of(p, &motions);
   const double total = t.back();
   if (total * rate_hz + 2.0 > kMaxSamples) {
     throw InputError(
@@ -100,10 +167,10 @@ std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
   std::size_t i = 0;
   for (const double tk : times) {
     while (i + 2 < n && t[i + 1] <= tk) ++i;
-    const Motion m = motion_at(p, i);
+    const Motion& m = motions[i];
     const double u = std::clamp(tk - t[i], 0.0, t[i + 1] - t[i]);
     out.push_back({tk, std::clamp(p.l_m[i] + m.distance(u), p.l_m[i], p.l_m[i + 1]),
-                   std::max(0.0, m.speed(u)), m.accel(u), m.j});
+                   std::max(0.0, m.speed(u)), m.accel(u), m.jerk(u)});
   }
   if (!p.planned() && out.size() > 2) {
     // An unplanned profile's acceleration steps: its jerk over a sample, as the vehicle meets it.

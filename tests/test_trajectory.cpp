@@ -1,12 +1,14 @@
 // The trajectory in time (pathcheck --trajectory): its derivatives agree with finite differences
 // of what it samples, the attitude and thrust are the flatness feed-forward of eq 12-14, and
 // its times are the profile's.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
 
+#include "qpath/flight/mission.hpp"
 #include "qpath/flight/trajectory.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
@@ -149,4 +151,109 @@ TEST_CASE("time_parameterize: a profile that stops before the end is an error", 
                     Catch::StartsWith("the speed profile stops at l = 10.000 m before the end"));
   CHECK_THROWS_WITH(qpath::time_parameterize(path, v, qpath::constant_speed_profile(path, 0.0)),
                     Catch::StartsWith("the speed profile stops at l = 0.000 m"));
+}
+
+TEST_CASE("time_parameterize: an accel-only profile that ends in hover arrives (seeded)",
+          "[trajectory]") {
+  // Braking to rest over the last interval, the constant deceleration's distance fell a few
+  // ulps short of it and the trajectory was refused: "the speed profile stops at l = 214.240 m
+  // before the end" (the race track, --accel-max 2.5 --end-speed 0).
+  const qpath::Vehicle v;
+  std::mt19937 random(2142);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const char* name : {"paths/race_track.yaml", "paths/gate_course.yaml", "paths/helix.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 6; ++trial) {
+      qpath::SpeedProfileOptions p;
+      p.end_speed_mps = 0.0;
+      p.accel_max_mps2 = trial == 0 ? 2.5 : 0.5 + 4.0 * uniform(random);
+      if (trial % 2 == 1) p.start_speed_mps = 0.0;
+      const qpath::SpeedProfile profile = qpath::speed_profile(path, v, p).profile;
+      INFO(name << " trial " << trial << ": accel " << p.accel_max_mps2);
+      std::vector<qpath::TrajectorySample> s;
+      REQUIRE_NOTHROW(s = qpath::time_parameterize(path, v, profile));
+      // (Bisected, the stop's time comes out within rounding of the closed form's: l_dot 1e-9.)
+      CHECK(s.back().l_dot_mps == Approx(0.0).margin(1e-6));
+      CHECK(s.back().l_m == Approx(path.length_m()).epsilon(1e-12));
+      CHECK(s.back().t_s == qpath::profile_duration_s(profile));
+      // The last interval is flown in its closed-form time, 2 ds / (v0 + v1).
+      const std::size_t n = profile.l_m.size();
+      const double last = 2.0 * (profile.l_m[n - 1] - profile.l_m[n - 2]) /
+                          (profile.speed_mps[n - 2] + profile.speed_mps[n - 1]);
+      qpath::SpeedProfile head = profile;
+      head.l_m.pop_back();
+      head.speed_mps.pop_back();
+      CHECK(qpath::profile_duration_s(profile) ==
+            Approx(qpath::profile_duration_s(head) + last).epsilon(1e-9));
+    }
+  }
+}
+
+TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sparse profiles",
+          "[trajectory]") {
+  // The legs were timed with v linear in l between the profile's points while the trajectory
+  // flies v^2 linear: on 0, 50, 100, L m at 3, 8, 5.5, 7 m/s, 35.67 s against 34.78.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  std::mt19937 random(3478);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    qpath::SpeedProfile p;
+    const int points = 2 + 2 * trial;
+    for (int k = 0; k < points; ++k) {
+      p.l_m.push_back(k + 1 == points ? path.length_m() : path.length_m() * k / (points - 1));
+      p.speed_mps.push_back(1.0 + 8.0 * uniform(random));
+    }
+    const std::vector<qpath::Waypoint> w = qpath::mission_waypoints(path, p);
+    double total = 0.0;
+    for (std::size_t k = 1; k < w.size(); ++k) {
+      REQUIRE(w[k].leg_speed_mps > 0.0);
+      // (leg speed = chord / time: the chord again over it gives the time)
+      total += (w[k].r_N - w[k - 1].r_N).norm() / w[k].leg_speed_mps;
+    }
+    INFO("trial " << trial << ", " << points << " points");
+    CHECK(total == Approx(qpath::profile_duration_s(p)).epsilon(1e-9));
+    const auto s = qpath::time_parameterize(path, v, p);
+    CHECK(total == Approx(s.back().t_s).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("time_parameterize: a plan's jerk switches inside a sample without overshoot (seeded)",
+          "[trajectory]") {
+  // Each interval ran at the jerk of its first point: from hover at J = 20, a = 1 the jerk of
+  // 10 m/s^3 ran on for the whole first 0.19 s where the plan holds it for 0.1 s, to |a| = 1.8
+  // (--accel-max 1), and l_dot then jumped back by 0.015 m/s. Now where the jerk differs at the
+  // next point it switches once inside, when the acceleration arrives at the next point's.
+  const qpath::Vehicle v;
+  std::mt19937 random(620);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 4; ++trial) {
+      qpath::SpeedProfileOptions p;
+      p.start_speed_mps = 0.0;
+      p.accel_max_mps2 = trial == 0 ? 1.0 : 0.5 + 2.5 * uniform(random);
+      p.jerk_max_mps3 = trial == 0 ? 20.0 : 10.0 + 90.0 * uniform(random);
+      const qpath::SpeedProfileResult r = qpath::speed_profile(path, v, p);
+      qpath::TrajectoryOptions o;
+      o.rate_hz = 100.0;
+      INFO(name << " trial " << trial << ": accel " << p.accel_max_mps2 << ", jerk "
+                << *p.jerk_max_mps3);
+      const auto s = qpath::time_parameterize(path, v, r.profile, o);
+      double worst_accel = 0.0, worst_jump = 0.0;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        worst_accel = std::max(worst_accel, std::abs(s[k].l_ddot_mps2));
+        if (std::abs(s[k].l_dddot_mps3) > *p.jerk_max_mps3 * (1.0 + 1e-9)) FAIL("jerk at " << k);
+        if (k + 1 < s.size()) {
+          // The speed's step over a sample is within the acceleration limit's.
+          const double dt = s[k + 1].t_s - s[k].t_s;
+          worst_jump = std::max(
+              worst_jump, std::abs(s[k + 1].l_dot_mps - s[k].l_dot_mps) - p.accel_max_mps2 * dt);
+        }
+      }
+      CHECK(worst_accel <= p.accel_max_mps2 * (1.0 + 1e-9));
+      CHECK(worst_jump <= 1e-9);
+      CHECK(s.back().t_s == Approx(r.lap_time_s).epsilon(1e-6));
+    }
+  }
 }

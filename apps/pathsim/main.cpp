@@ -417,6 +417,13 @@ int run(const CLI::App& app, const Options& o) {
                               "standard output");
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::sim::SimConfig config = make_config(o);
+  if (!o.quiet && path.step_m > qpath::kCheckStepMax_m * (1.0 + 1e-9)) {
+    qpath::apps::message(
+        "pathsim: note: the path is sampled every {:g} m; between its samples the reference and "
+        "the cross-track are extrapolated from the nearest one (a path sampled every {:g} m "
+        "resolves its curvature filter)\n",
+        path.step_m, qpath::kCheckStepMax_m);
+  }
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed); p && !o.quiet) {
     const std::string note = qpath::profile_coverage_note(*p, path);
     if (!note.empty()) qpath::apps::message("pathsim: note: {}\n", note);

@@ -320,6 +320,7 @@ DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
   DesignVelocityReport report;
   report.margin = options.margin;
   report.speed_max_mps = options.speed_max_mps;
+  report.scan_step_mps = options.scan_step_mps;
   const std::vector<SampleGeometry> geometry = sample_geometry(path);
   std::size_t commands = path.commands.size();
   for (const SampleGeometry& g : geometry) {
@@ -482,7 +483,10 @@ std::string format_design_velocity(const DesignVelocityReport& r, const Path& pa
                         "{} m/s\n",
                         100.0 * r.margin, r.speed_max_mps, format_intervals(r.intervals));
   if (r.intervals.empty()) {
-    out += "  v_max: none (no constant speed is feasible)\n";
+    out += fmt::format(
+        "  v_max: none (no constant speed found feasible: scanned every {:g} m/s, a feasible band "
+        "narrower than that can be missed)\n",
+        r.scan_step_mps);
   } else {
     const SpeedInterval& top = r.intervals.back();
     out += fmt::format("  v_max {:.4f} m/s", r.v_max_mps);

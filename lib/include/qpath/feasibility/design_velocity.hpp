@@ -69,6 +69,7 @@ struct DesignVelocityReport {
   std::vector<CommandVelocity> commands;
   double margin = 0.0;
   double speed_max_mps = 0.0;
+  double scan_step_mps = 0.0;  //!< the bracketing scan's step: narrower bands can be missed [m/s]
   SolverReport solver;
 };
 

@@ -36,17 +36,29 @@ double PathReferenceModel::applied_hedge(const SpeedCommand& command, double p_h
   return std::max(p_h_mps3, -2.0 * w * std::max(m, 0.0));
 }
 
+Eq18Input PathReferenceModel::taken(const SpeedCommand& command, double p_h_mps3) const {
+  return {command_taken(command), applied_hedge(command, p_h_mps3)};
+}
+
 double PathReferenceModel::jerk(const SpeedCommand& command, double p_h_mps3) const {
+  return jerk(taken(command, p_h_mps3));
+}
+
+double PathReferenceModel::jerk(const Eq18Input& in) const {
   const double w = config_.omega_v_radps;
-  const SpeedCommand u = command_taken(command);
+  const SpeedCommand& u = in.command;
   return u.jerk_mps3 + w * w * (u.speed_mps - state_.l_dot_mps) +
-         2.0 * w * (u.accel_mps2 - state_.l_ddot_mps2) - applied_hedge(command, p_h_mps3);
+         2.0 * w * (u.accel_mps2 - state_.l_ddot_mps2) - in.p_h_mps3;
 }
 
 void PathReferenceModel::step(const SpeedCommand& command, double p_h_input_mps3, double dt_s) {
+  step(taken(command, p_h_input_mps3), dt_s);
+}
+
+void PathReferenceModel::step(const Eq18Input& in, double dt_s) {
   const double w = config_.omega_v_radps;
-  const SpeedCommand u = command_taken(command);
-  const double p_h_mps3 = applied_hedge(command, p_h_input_mps3);
+  const SpeedCommand& u = in.command;
+  const double p_h_mps3 = in.p_h_mps3;
   // (l, l_dot, l_ddot) with l_dddot from eq 18: linear, so RK4 with held inputs.
   const auto f = [&](const Eigen::Vector3d& x) {
     return Eigen::Vector3d(

@@ -319,7 +319,8 @@ bool Simulator::step() {
     const double l = rs.l_m >= m.reference.end_m() ? length : wrap_arclength(path, rs.l_m);
     SpeedCommand command = commanded_motion(config.speed, t, l);
     if (config.speed_limit) command = capped_command(command, *config.speed_limit, l);
-    const double l_dddot = m.reference.jerk(command, m.p_h_previous);  // eq 18, p_h of step k-1
+    const Eq18Input eq18 = m.reference.taken(command, m.p_h_previous);  // p_h of step k-1
+    const double l_dddot = m.reference.jerk(eq18);                      // eq 18
     const TrajectoryPoint ref = path_reference(path, l, rs.l_dot_mps, rs.l_ddot_mps2, l_dddot);
     const PlantState& x = m.x.plant;
     Measurement measured{x.r_N, x.v_N, a_N, x.q_NB};
@@ -354,15 +355,15 @@ bool Simulator::step() {
     sample.l_dot_mps = rs.l_dot_mps;
     sample.l_ddot_mps2 = rs.l_ddot_mps2;
     sample.l_dddot_mps3 = l_dddot;
-    sample.p_h_mps3 = m.reference.applied_hedge(command, m.p_h_previous);
-    sample.speed_cmd_mps = m.reference.command_taken(command).speed_mps;
+    sample.p_h_mps3 = eq18.p_h_mps3;
+    sample.speed_cmd_mps = eq18.command.speed_mps;
     sample.reference = ref;
     sample.delta_T_dot_cmd_1ps = out.delta_T_dot_cmd_1ps;
     sample.delta_T_dot_est_1ps = out.thrust.delta_T_dot_est_1ps;
     sample.omega_cmd_B = m.omega_cmd;
     sample.saturated = out.thrust.saturated;
 
-    m.reference.step(command, m.p_h_previous, m.dt_control);
+    m.reference.step(eq18, m.dt_control);
     m.p_h_previous = p_h;
     m.thrust_start = out.thrust.delta_T_start;
     m.thrust_rate = out.thrust.delta_T_dot_est_1ps;

@@ -43,6 +43,12 @@ struct ReferenceState {
   bool arrived = false;      //!< the reference has reached the end (within 1 cm)
 };
 
+//! What eq 18 takes at a step: the command after the stop rule and the hedge within the bounds.
+struct Eq18Input {
+  SpeedCommand command;
+  double p_h_mps3 = 0.0;
+};
+
 class PathReferenceModel {
  public:
   //! end_m: total progression of the flight (path length times laps) [m].
@@ -63,6 +69,11 @@ class PathReferenceModel {
   //! The command eq 18 takes: the given one, or while the reference stops at the end (the stop
   //! rule) zero and then the glide onto the end.
   SpeedCommand command_taken(const SpeedCommand& command) const;
+  //! Both, as eq 18 takes them now (command_taken, applied_hedge).
+  Eq18Input taken(const SpeedCommand& command, double p_h_mps3) const;
+  //! jerk and step for inputs taken already (the same numbers, without taking them again).
+  double jerk(const Eq18Input& taken) const;
+  void step(const Eq18Input& taken, double dt_s);
   //! Advances the state by dt (RK4, the command and p_h held), applying the stop rule.
   void step(const SpeedCommand& command, double p_h_mps3, double dt_s);
   //! Current progression (l, l_dot, l_ddot) and stop flags.

@@ -212,19 +212,29 @@ TEST_CASE("tools: a write-protected output file is refused with exit 2 and kept"
   const fs::path mine = dir / "mine.csv";
   write_text(mine, "PROTECTED\n");
   REQUIRE(::chmod(mine.c_str(), 0444) == 0);
+  std::string pathc = tool("pathc"), script = source_path("paths/circle.yaml"), as_user;
   if (root) {
+    // Nobody may not see into the build tree (a checkout in a 0700 folder): the tool, its
+    // library and the script are copied where nobody can read them.
+    const fs::path copies = dir / "tool";
+    fs::create_directories(copies);
+    fs::copy_file(pathc, copies / "pathc");
+    fs::copy_file(fs::canonical(fs::path(QPATH_BINARY_DIR) / "lib/libqpath.so.0"),
+                  copies / "libqpath.so.0");
+    fs::copy_file(script, copies / "circle.yaml");
+    for (const fs::path& p : {dir, copies}) ::chmod(p.c_str(), 0755);
+    pathc = "env LD_LIBRARY_PATH=" + copies.string() + " " + (copies / "pathc").string();
+    script = (copies / "circle.yaml").string();
     REQUIRE(::chown(dir.c_str(), 65534, 65534) == 0);
     REQUIRE(::chown(mine.c_str(), 65534, 65534) == 0);
+    as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
   }
-  const std::string as_user =
-      root ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : std::string();
-  const auto r = run_tool(as_user + tool("pathc") + " " + source_path("paths/circle.yaml") +
-                          " -q -o " + mine.string());
+  const auto r = run_tool(as_user + pathc + " " + script + " -q -o " + mine.string());
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains(mine.string() + ": read-only file, not replaced: "
                                                     "Permission denied"));
   CHECK(slurp(mine) == "PROTECTED\n");
-  CHECK(entries(dir) == 1);
+  CHECK(entries(dir) == (root ? 2 : 1));  // (and the copies' folder)
 }
 
 TEST_CASE("OutputFile: a name as long as the file system allows still works") {

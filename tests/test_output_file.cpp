@@ -219,8 +219,10 @@ TEST_CASE("tools: a write-protected output file is refused with exit 2 and kept"
     const fs::path copies = dir / "tool";
     fs::create_directories(copies);
     fs::copy_file(pathc, copies / "pathc");
-    fs::copy_file(fs::canonical(fs::path(QPATH_BINARY_DIR) / "lib/libqpath.so.0"),
-                  copies / "libqpath.so.0");
+    const fs::path library = fs::path(QPATH_BINARY_DIR) / "lib/libqpath.so.0";
+    if (fs::exists(library)) {  // (a static build has none)
+      fs::copy_file(fs::canonical(library), copies / "libqpath.so.0");
+    }
     fs::copy_file(script, copies / "circle.yaml");
     for (const fs::path& p : {dir, copies}) ::chmod(p.c_str(), 0755);
     pathc = "env LD_LIBRARY_PATH=" + copies.string() + " " + (copies / "pathc").string();

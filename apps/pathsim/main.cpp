@@ -417,7 +417,7 @@ int run(const CLI::App& app, const Options& o) {
                               "standard output");
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::sim::SimConfig config = make_config(o);
-  if (!o.quiet && path.step_m > qpath::kCheckStepMax_m * (1.0 + 1e-9)) {
+  if (!o.quiet && qpath::sampled_coarser_than_checks(path)) {
     qpath::apps::message(
         "pathsim: note: the path is sampled every {:g} m; between its samples the reference and "
         "the cross-track are extrapolated from the nearest one (a path sampled every {:g} m "

@@ -334,8 +334,12 @@ std::string place_text(const WorstPlace& p, const Path& path, double required) {
 
 }  // namespace
 
+bool sampled_coarser_than_checks(const Path& path) {
+  return path.step_m > kCheckStepMax_m * (1.0 + 1e-9);
+}
+
 std::string coarse_sampling_note(const Path& path) {
-  if (!(path.step_m > kCheckStepMax_m * (1.0 + 1e-9))) return {};
+  if (!sampled_coarser_than_checks(path)) return {};
   return fmt::format(
       "  (checked at the path's samples only, every {:g} m: a limit can be broken between them; "
       "samples every {:g} m resolve the curvature filter)\n",

@@ -183,6 +183,9 @@ WorstMargin worst_margin_at_speed(const std::vector<SampleGeometry>& geometry, s
 std::string format_check_report(const CheckReport& report, const Path& path,
                                 std::size_t max_places = 10);
 
+//! Whether the path's samples are further apart than kCheckStepMax_m.
+bool sampled_coarser_than_checks(const Path& path);
+
 //! A report's note where the path is sampled coarser than kCheckStepMax_m (what a check of its
 //! samples cannot see), or nothing. Lines end in '\n'.
 std::string coarse_sampling_note(const Path& path);

@@ -195,6 +195,112 @@ std::vector<double> accel_limited_passes(const std::vector<SampleGeometry>& geom
   return v;
 }
 
+// A given end speed, held where the averaged motion's mean would otherwise miss it: the
+// plan's speeds within the window's half (at that speed) and one sample of the end, marked as
+// held (the repair never lowers them).
+void hold_end_speed(const std::vector<double>& l, double window_s, double speed, bool at_start,
+                    std::vector<double>& top, std::vector<bool>& held) {
+  const std::size_t n = l.size();
+  const double reach = speed * 0.5 * window_s + (n > 1 ? l[1] - l[0] : 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double from_end = at_start ? l[i] - l.front() : l.back() - l[i];
+    if (from_end <= reach) {
+      top[i] = std::min(top[i], speed);
+      held[i] = true;
+    }
+  }
+}
+
+// How a plan is made and checked: the passes under `top` with the acceleration limit
+// `accel_cap`, then (with a jerk limit) the average over window_s. The repair lowers `top`
+// and `accel_cap`.
+struct Planner {
+  const Path& path;
+  const Vehicle& vehicle;
+  const std::vector<SampleGeometry>& geometry;
+  const std::vector<double>& l;
+  std::optional<double> jerk_max_mps3;
+  double window_s;
+  bool periodic;
+  double check_margin;            // the margin asked for, which the plan's check requires
+  std::vector<double> top;        // the speeds the plan stays under
+  std::vector<bool> held;         // speeds a given end speed holds (never lowered)
+  std::vector<double> accel_cap;  // acceleration limit per sample
+
+  // The plan with the thrust's acceleration bounds at accel_margin.
+  AveragedMotion plan(double accel_margin) const {
+    const std::vector<double> v =
+        accel_limited_passes(geometry, top, vehicle, accel_cap, accel_margin, periodic);
+    AveragedMotion planned{{l, v, {}, {}}, 0.0};
+    for (std::size_t i = 0; i + 1 < l.size(); ++i) {
+      const double mean = 0.5 * (v[i] + v[i + 1]);
+      planned.duration_s += mean > 0.0 ? (l[i + 1] - l[i]) / mean : INFINITY;
+    }
+    if (jerk_max_mps3 && std::isfinite(planned.duration_s)) {
+      planned = average_in_time(planned.profile, window_s, periodic);
+    }
+    return planned;
+  }
+  // The plan's check as it is flown (its own speed, acceleration and jerk); keep: per sample.
+  CheckReport check(const AveragedMotion& m, bool keep) const {
+    return check_progression(path, vehicle, progression_along(path, m.profile),
+                             {check_margin, keep});
+  }
+};
+
+// Repairs a jerk-limited plan short of the margin where the thrust's bound does not see it (the
+// tilt rate, the thrust rate, the minimum thrust: the flip loop at J = 60 needed 4.0 rad/s of
+// 3.5 at its top): round by round, the speeds within the window's reach of each place short of
+// the margin are lowered by 5 % (not those a given end speed holds) and the acceleration limit
+// there by 20 %, which lowers the jerk with it (|j| <= 2 a / tau), from the plan at plan_margin.
+// Feasibility need not be monotone in speed; where the rounds do not make it feasible, the plan
+// with the best worst margin is kept, its check says where and why. Returns the rounds taken.
+int repair_plan(Planner& p, double plan_margin, double accel_max_mps2, AveragedMotion& planned,
+                CheckReport& check) {
+  const std::size_t n = p.l.size();
+  AveragedMotion best = planned;
+  CheckReport best_check = check;
+  const double reach = *std::max_element(p.top.begin(), p.top.end()) * p.window_s;
+  const double length = p.l.back() - p.l.front();
+  int round = 0;
+  for (CheckReport detail = p.check(planned, true); round < kRepairRounds; ++round) {
+    std::vector<double> short_at;  // the places short of the margin
+    for (const Requirement& r : detail.samples) {
+      if (!(r.worst_margin() >= p.check_margin)) short_at.push_back(r.l_m);
+    }
+    if (short_at.empty()) break;
+    std::vector<bool> lower(n, false);
+    for (const double at : short_at) {
+      for (const double shift : {0.0, -length, length}) {
+        if (shift != 0.0 && !p.periodic) continue;
+        const auto from = std::lower_bound(p.l.begin(), p.l.end(), at + shift - reach);
+        const auto to = std::upper_bound(p.l.begin(), p.l.end(), at + shift + reach);
+        for (auto it = from; it < to; ++it)
+          lower[static_cast<std::size_t>(it - p.l.begin())] = true;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!lower[i]) continue;
+      if (!p.held[i]) p.top[i] *= kRepairSpeedFactor;
+      p.accel_cap[i] =
+          std::max(kLeastAccelShare * accel_max_mps2, p.accel_cap[i] * kRepairAccelFactor);
+    }
+    if (p.periodic) p.top.front() = p.top.back() = std::min(p.top.front(), p.top.back());
+    planned = p.plan(plan_margin);
+    if (!planned.profile.planned()) break;  // (it stops: the window does not average it)
+    detail = p.check(planned, true);
+    if (detail.worst_margin > best_check.worst_margin || detail.feasible) {
+      best = planned;
+      best_check = detail;
+    }
+    if (detail.feasible) break;
+  }
+  planned = best;
+  check = std::move(best_check);
+  check.samples.clear();
+  return round + (check.feasible ? 1 : 0);
+}
+
 }  // namespace
 
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
@@ -217,10 +323,21 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   const double slowest =
       *std::min_element(result.limit_speed_mps.begin(), result.limit_speed_mps.end());
   result.constant_speed_time_s = slowest > 0.0 ? path.length_m() / slowest : INFINITY;
+  const double window_s = o.jerk_max_mps3 ? 2.0 * o.accel_max_mps2 / *o.jerk_max_mps3 : 0.0;
+  Planner planner{path,
+                  vehicle,
+                  geometry,
+                  l,
+                  o.jerk_max_mps3,
+                  window_s,
+                  path.closed && !o.start_speed_mps && !o.end_speed_mps,
+                  options.margin,
+                  result.limit_speed_mps,
+                  std::vector<bool>(n, false),
+                  std::vector<double>(n, o.accel_max_mps2)};
   // The speeds the profile stays under. Averaging over window_s mixes the speeds of places up
   // to the fastest times window_s apart.
-  std::vector<double> top = result.limit_speed_mps;
-  const double window_s = o.jerk_max_mps3 ? 2.0 * o.accel_max_mps2 / *o.jerk_max_mps3 : 0.0;
+  std::vector<double>& top = planner.top;
   if (o.jerk_max_mps3) {
     top = lowest_within(l, top, *std::max_element(top.begin(), top.end()) * window_s, path.closed);
   }
@@ -237,110 +354,33 @@ SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
   // The averaged motion's speed at an end is the mean over a window around it: it meets a
   // given end speed exactly where the plan holds that speed for the window's half (at rest it
   // does already: the mean waits at the start until the window begins to move).
-  std::vector<bool> held(n, false);  // the speeds a given end speed holds (never lowered)
-  const auto hold = [&](double speed, bool at_start) {
-    const double reach = speed * 0.5 * window_s + (n > 1 ? l[1] - l[0] : 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double from_end = at_start ? l[i] - l.front() : l.back() - l[i];
-      if (from_end <= reach) {
-        top[i] = std::min(top[i], speed);
-        held[i] = true;
-      }
-    }
-  };
   if (o.start_speed_mps) {
-    if (o.jerk_max_mps3 && *o.start_speed_mps > 0.0) hold(*o.start_speed_mps, true);
+    if (o.jerk_max_mps3 && *o.start_speed_mps > 0.0) {
+      hold_end_speed(l, window_s, *o.start_speed_mps, true, top, planner.held);
+    }
     top.front() = std::min(top.front(), *o.start_speed_mps);
-    held.front() = true;
+    planner.held.front() = true;
   }
   if (o.end_speed_mps) {
-    if (o.jerk_max_mps3 && *o.end_speed_mps > 0.0) hold(*o.end_speed_mps, false);
+    if (o.jerk_max_mps3 && *o.end_speed_mps > 0.0) {
+      hold_end_speed(l, window_s, *o.end_speed_mps, false, top, planner.held);
+    }
     top.back() = std::min(top.back(), *o.end_speed_mps);
-    held.back() = true;
+    planner.held.back() = true;
   }
-  const bool periodic = path.closed && !o.start_speed_mps && !o.end_speed_mps;
-  // The passes under `top`, with the thrust's acceleration bounds at accel_margin, and the
-  // jerk limit's average of them.
-  std::vector<double> accel_cap(n, o.accel_max_mps2);  // (lowered by the repair below)
-  const auto plan = [&](double accel_margin) {
-    const std::vector<double> v =
-        accel_limited_passes(geometry, top, vehicle, accel_cap, accel_margin, periodic);
-    AveragedMotion planned{{l, v, {}, {}}, 0.0};
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      const double mean = 0.5 * (v[i] + v[i + 1]);
-      planned.duration_s += mean > 0.0 ? (geometry[i + 1].l_m - geometry[i].l_m) / mean : INFINITY;
-    }
-    if (o.jerk_max_mps3 && std::isfinite(planned.duration_s)) {
-      planned = average_in_time(planned.profile, window_s, periodic);
-    }
-    return planned;
-  };
-  AveragedMotion planned = plan(o.margin);
+  AveragedMotion planned = planner.plan(o.margin);
   if (o.jerk_max_mps3 && planned.profile.planned()) {
-    // The plan is checked as it is flown: its own speed, acceleration and jerk.
-    const auto check_of = [&](const AveragedMotion& m, bool keep) {
-      return check_progression(path, vehicle, progression_along(path, m.profile),
-                               {options.margin, keep});
-    };
-    CheckReport check = check_of(planned, false);
+    CheckReport check = planner.check(planned, false);
     // Averaging mixes the thrust's acceleration bounds of neighbouring speeds, so where they
     // bind the mean may pass them by a little: the passes then keep a wider margin there,
     // doubled until the averaged profile keeps the margin asked for (on the race track, the
     // helix: at most one round).
     for (double extra = 1e-3; !check.feasible && extra < 0.2; extra *= 2.0) {
-      planned = plan(o.margin + extra);
-      check = check_of(planned, false);
+      planned = planner.plan(o.margin + extra);
+      check = planner.check(planned, false);
     }
-    // What the thrust's bound does not see (the tilt rate, the thrust rate, the minimum thrust:
-    // the flip loop at J = 60 needed 4.0 rad/s of 3.5 at its top) is repaired where it falls
-    // short: round by round, the speeds within the window's reach of each place short of the
-    // margin are lowered by 5 % (not those a given end speed holds) and the acceleration limit
-    // there by 20 %, which lowers the jerk with it (|j| <= 2 a / tau), from the plan at the
-    // margin asked for. Feasibility need not be monotone in speed; where the rounds do not
-    // make it feasible, the plan with the best worst margin is the result, its check says where
-    // and why.
     if (!check.feasible) {
-      AveragedMotion best = planned;
-      CheckReport best_check = check;
-      const double reach = *std::max_element(top.begin(), top.end()) * window_s;
-      const double length = l.back() - l.front();
-      int round = 0;
-      for (CheckReport detail = check_of(planned, true); round < kRepairRounds; ++round) {
-        std::vector<double> short_at;  // the places short of the margin
-        for (const Requirement& r : detail.samples) {
-          if (!(r.worst_margin() >= options.margin)) short_at.push_back(r.l_m);
-        }
-        if (short_at.empty()) break;
-        std::vector<bool> lower(n, false);
-        for (const double at : short_at) {
-          for (const double shift : {0.0, -length, length}) {
-            if (shift != 0.0 && !periodic) continue;
-            const auto from = std::lower_bound(l.begin(), l.end(), at + shift - reach);
-            const auto to = std::upper_bound(l.begin(), l.end(), at + shift + reach);
-            for (auto it = from; it < to; ++it)
-              lower[static_cast<std::size_t>(it - l.begin())] = true;
-          }
-        }
-        for (std::size_t i = 0; i < n; ++i) {
-          if (!lower[i]) continue;
-          if (!held[i]) top[i] *= kRepairSpeedFactor;
-          accel_cap[i] =
-              std::max(kLeastAccelShare * o.accel_max_mps2, accel_cap[i] * kRepairAccelFactor);
-        }
-        if (periodic) top.front() = top.back() = std::min(top.front(), top.back());
-        planned = plan(o.margin);
-        if (!planned.profile.planned()) break;  // (it stops: the window does not average it)
-        detail = check_of(planned, true);
-        if (detail.worst_margin > best_check.worst_margin || detail.feasible) {
-          best = planned;
-          best_check = detail;
-        }
-        if (detail.feasible) break;
-      }
-      planned = best;
-      check = std::move(best_check);
-      check.samples.clear();
-      result.repair_rounds = round + (check.feasible ? 1 : 0);
+      result.repair_rounds = repair_plan(planner, o.margin, o.accel_max_mps2, planned, check);
     }
     result.check = std::move(check);
   }

@@ -25,7 +25,7 @@ StreamedCheck check_streamed(const Script& script, const GenerateOptions& genera
       chunk_samples);
   outline.name = script.name;
   outline.closed = script.closed;
-  outline.step_m = generate.step_m.value_or(script.defaults.step_m);
+  outline.step_m = path_step_m(script, generate);
   result.report = check.finish();
   return result;
 }

@@ -320,16 +320,6 @@ double known_length_m(const Script& script) {
   return length;
 }
 
-// The step of a script's path, checked.
-double path_step_m(const Script& script, const GenerateOptions& options) {
-  const double step_m = options.step_m.value_or(script.defaults.step_m);
-  if (!(step_m > 0.0) || !std::isfinite(step_m)) {
-    throw InputError(script.where,
-                     fmt::format("step must be a positive length in m, not {}", step_m));
-  }
-  return step_m;
-}
-
 // The samples of a path of length l_m on the grid l = i * step: the grid points before the end
 // (one within 1e-9 step of it is the end) and the end itself.
 double samples_up_to(double l_m, double step_m) {
@@ -440,6 +430,15 @@ std::vector<CommandSpan> streamed(const Script& script, const GenerateOptions& o
 }
 
 }  // namespace
+
+double path_step_m(const Script& script, const GenerateOptions& options) {
+  const double step_m = options.step_m.value_or(script.defaults.step_m);
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) {
+    throw InputError(script.where,
+                     fmt::format("step must be a positive length in m, not {}", step_m));
+  }
+  return step_m;
+}
 
 Path generate_path(const Script& script, const GenerateOptions& options) {
   Path path;

@@ -403,7 +403,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     x.push_back(free_value(script.commands[final.command(j)], final.range(j).key));
   }
   SolveReport report;
-  const double final_step = options.generate.step_m.value_or(script.defaults.step_m);
+  const double final_step = path_step_m(script, options.generate);
   GenerateOptions search_generate = options.generate;
   search_generate.step_m = std::max(final_step, options.search_step_m);
   search_generate.resolve_step_scale = options.search_resolve_step_scale;

@@ -63,6 +63,10 @@ struct GenerateOptions {
   const PathCheckpoints* hints = nullptr;
 };
 
+//! The sample spacing of script's path with options: options.step_m, or the script's
+//! defaults.step_m [m]. Throws InputError (at the script) unless it is a positive length.
+double path_step_m(const Script& script, const GenerateOptions& options = {});
+
 //! Compile a script into a path. Throws InputError (pointing at the command) for geometry that
 //! cannot be built, e.g. a turn axis parallel to the direction, or too many samples.
 Path generate_path(const Script& script, const GenerateOptions& options = {});

@@ -137,6 +137,28 @@ TEST_CASE("DesignSession: 'fit last' adopts the room the command before leaves i
   CHECK(reply.text.find("at 9.4619 m/s on racer: feasible") != std::string::npos);
 }
 
+TEST_CASE("DesignSession: 'fit last' reports the path it adopts, the commands before as they are") {
+  // The report was the whole fit's (command 1 refitted, another end) while only the last
+  // command's values were taken.
+  DesignSession session(Script{}, {Vehicle{}, 7.0});
+  for (const char* line : {"straight 40", "turn 90", "turn -90"}) REQUIRE(session.handle(line).ok);
+  const Script before = session.script();
+  const SessionReply reply = session.handle("fit last");
+  REQUIRE(reply.ok);
+  INFO(reply.text);
+  for (std::size_t i = 0; i + 1 < before.commands.size(); ++i) {
+    CHECK(session.script().commands[i].overrides.kmax_1pm == before.commands[i].overrides.kmax_1pm);
+    CHECK(session.script().commands[i].overrides.omega_n_1pm ==
+          before.commands[i].overrides.omega_n_1pm);
+  }
+  CHECK(session.script().commands.back().overrides.kmax_1pm != std::nullopt);
+  CHECK(reply.text.find("command 1 turn (<input>:2): worst margin") != std::string::npos);
+  CHECK(reply.text.find("not fitted: kept as it is") != std::string::npos);
+  const Eigen::Vector3d end = session.path().samples.back().r_N;
+  CHECK(reply.text.find(fmt::format("end of the fitted path: [{:.6f}, {:.6f}, {:.6f}] m", end.x(),
+                                    end.y(), end.z())) != std::string::npos);
+}
+
 TEST_CASE("DesignSession: what it saves compiles to the identical path") {
   DesignSession session(Script{});
   for (const char* line : {"set omega_n 1.7", "straight 12.5", "turn 77 axis 0.2 1 0.3 ramp 1.5",

@@ -488,15 +488,18 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
     f.command = static_cast<int>(i);
     f.name = command_name(c.kind);
     f.where = c.where;
-    f.kmax_fitted = is_fitted_kind(c);
+    const bool kept = static_cast<int>(i) < o.first_command;
+    const bool fittable = is_fitted_kind(c);
+    f.kmax_fitted = fittable && !kept;
     f.omega_fitted = f.kmax_fitted && !c.overrides.omega_n_1pm;
-    f.kmax_before_1pm = f.kmax_fitted ? kmax_of(c, d) : 0.0;
+    f.kmax_before_1pm = fittable ? kmax_of(c, d) : 0.0;
     f.kmax_1pm = f.kmax_before_1pm;
     f.omega_before_1pm = f.omega_n_1pm = omega_of(c, d);
     if (!f.kmax_fitted) {
-      f.note = std::holds_alternative<Helix>(c.kind)      ? "helix: curvature set by its geometry"
-               : std::holds_alternative<Straight>(c.kind) ? "not fitted"
-                                                          : "curvature limit free: solved";
+      f.note = std::holds_alternative<Straight>(c.kind) ? "not fitted"
+               : kept                                   ? "not fitted: kept as it is"
+               : std::holds_alternative<Helix>(c.kind)  ? "helix: curvature set by its geometry"
+                                                        : "curvature limit free: solved";
     }
     report.commands.push_back(f);
   }
@@ -592,6 +595,13 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
               fitted.commands.begin() + end},
              {report.commands.begin() + static_cast<std::ptrdiff_t>(i),
               report.commands.begin() + end}};
+        // A command kept as it is (before FitOptions::first_command) is fitted for the room;
+        // giving the room up gives it back its own values.
+        CommandFit& f = report.commands[i];
+        if (!f.kmax_fitted) {
+          f.kmax_fitted = true;
+          f.omega_fitted = !fitted.commands[i].overrides.omega_n_1pm;
+        }
         return true;
       }
       case RoomStage::share:

@@ -225,8 +225,9 @@ Session:
   undo                 take back the last change        list   the commands so far
   set radius 15 | set kmax 0.1 | set omega_n 1 | set ramp 3 | set step 0.01
                        change a default                  set speed 10   speed to check [m/s]
-  fit [last]           fit the curvature limits of all (or the last) turns for the speed, with
-                       pathc's --margin on every limit (needs 'set speed' or --speed)
+  fit [last]           fit the curvature limits of all turns (or the last command alone, the
+                       path before it as it is) for the speed, with pathc's --margin on every
+                       limit (needs 'set speed' or --speed)
 Solving (README, "Solving a path"; N counts commands from 0 as 'list' shows them):
   free N KEY MIN MAX [start V]   leave KEY of command N to the solver in [MIN, MAX], from V
                        (default: its value now); KEY: length, angle, radius, kmax, by, to,
@@ -313,22 +314,12 @@ SessionReply DesignSession::set(const std::vector<std::string>& words) {
 SessionReply DesignSession::fit(const std::vector<std::string>& words) {
   const bool last_only = words.size() == 2 && words[1] == "last";
   if (words.size() > 2 || (words.size() == 2 && !last_only)) return rejected("usage: fit [last]\n");
-  const FitOptions options = fit_options("fit");
+  FitOptions options = fit_options("fit");
   if (script_.commands.empty()) return rejected("nothing to fit yet: add a command first\n");
+  // The last command alone: the path before it stays as it is.
+  if (last_only) options.first_command = static_cast<int>(script_.commands.size()) - 1;
   const FitReport report = fit_curvature(script_, *check_.vehicle, options);
-  Script candidate = script_;
-  if (last_only) {
-    // The last command, and the one before that leaves it room (curvature_fit.hpp).
-    const int last = static_cast<int>(script_.commands.size()) - 1;
-    for (const CommandFit& f : report.commands) {
-      if (f.command == last || f.room_for == last) {
-        candidate.commands[static_cast<std::size_t>(f.command)].overrides =
-            report.script.commands[static_cast<std::size_t>(f.command)].overrides;
-      }
-    }
-  } else {
-    candidate = report.script;
-  }
+  Script candidate = report.script;
   SessionReply reply = adopt(std::move(candidate), last_only ? "fit of the last command" : "fit");
   reply.text = format_fit_report(report) + reply.text;
   return reply;

@@ -44,6 +44,9 @@ struct FitOptions {
   std::optional<double> step_m;  //!< sample spacing; unset: the script's step_m [m]
   //! Refuse paths with more samples than this, as pathc --max-samples.
   std::size_t max_samples = GenerateOptions{}.max_samples;
+  //! Fit only the commands from this one on; those before keep their values (pathc -i's
+  //! `fit last`) [-].
+  int first_command = 0;
   int max_passes = 3;       //!< passes over the commands [-]
   int max_iterations = 50;  //!< Ceres iterations per solve [-]
 };

@@ -63,6 +63,24 @@ TEST_CASE("conventions: --vehicle - reads standard input, and two inputs cannot 
   const ToolResult two = run_tool(tool("pathcheck") + " - --vehicle - --speed 8", vehicle);
   CHECK(two.exit_code == 2);
   CHECK_THAT(two.err, Catch::Contains("PATH and --vehicle are both standard input ('-')"));
+  // Every tool, by any name of standard input (pathc and pathsim read it twice and blamed the
+  // second input: "unknown key 'closed' in the vehicle"); pathc -i reads its commands there.
+  const std::string script = qpath::read_text_file(kTrack);
+  for (const auto& [command, message] : std::vector<std::pair<std::string, std::string>>{
+           {tool("pathc") + " - --vehicle - --speed 8", "SCRIPT and --vehicle"},
+           {tool("pathc") + " /dev/stdin --vehicle /dev/fd/0 --speed 8",
+            "SCRIPT (/dev/stdin) and --vehicle (/dev/fd/0)"},
+           {tool("pathc") + " -i -", "SCRIPT and -i (its commands)"},
+           {tool("pathsim") + " - --vehicle - -q", "PATH and --vehicle"},
+           {tool("pathsim") + " - --profile-in /dev/stdin -q",
+            "PATH (-) and --profile-in (/dev/stdin)"},
+           {tool("pathcheck") + " /proc/self/fd/0 --vehicle - --speed 8",
+            "PATH (/proc/self/fd/0) and --vehicle"}}) {
+    const ToolResult r = run_tool(command, script);
+    INFO(command << "\n" << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(message) && Catch::Contains("both standard input"));
+  }
   const ToolResult outputs =
       run_tool(tool("pathcheck") + " " + kTrack + " --speed 8 -o - --profile-out -");
   CHECK(outputs.exit_code == 2);

@@ -59,14 +59,16 @@ inline std::string vehicle_label(const std::string& file, const Vehicle& vehicle
 }
 
 //! Refuses a run in which more than one of files (flag, file name) is '-': standard input for
-//! inputs, standard output for outputs (stream names the stream for the message). For standard
-//! output, every name of it counts ('-', /dev/stdout, /dev/fd/1, the file stdout is redirected
-//! to: is_standard_output), as two outputs there would write two tables into one stream.
+//! inputs, standard output for outputs (stream names the stream for the message). Every name of
+//! the stream counts: for standard output '-', /dev/stdout, /dev/fd/1, the file stdout is
+//! redirected to (is_standard_output), as two outputs there would write two tables into one
+//! stream; for standard input '-', /dev/stdin, /dev/fd/0, the pipe stdin is (is_standard_input),
+//! which the second reader would find drained.
 inline void check_one_dash(const std::vector<std::pair<std::string, std::string>>& files,
                            const std::string& stream) {
   const bool output = stream == "standard output";
   const auto is_stream = [&](const std::string& file) {
-    return file == "-" || (output && is_standard_output(file));
+    return file == "-" || (output ? is_standard_output(file) : is_standard_input(file));
   };
   const std::pair<std::string, std::string>* first = nullptr;
   for (const auto& named : files) {

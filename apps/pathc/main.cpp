@@ -295,6 +295,11 @@ int run(const Options& o) {
   if (!o.fitted.empty() && !o.speed_mps) {
     throw qpath::InputError("--fitted needs --speed (fit mode)");
   }
+  // (pathc -i reads its commands there.)
+  std::vector<std::pair<std::string, std::string>> inputs = {{"SCRIPT", o.script},
+                                                             {"--vehicle", o.vehicle}};
+  if (o.interactive) inputs.emplace_back("-i (its commands)", "-");
+  qpath::apps::check_one_dash(inputs, "standard input");
   const qpath::SessionCheck check = session_check(o);
   if (o.interactive) return interactive(o, check);
   if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");

@@ -409,10 +409,10 @@ int run(const CLI::App& app, const Options& o) {
   if (!o.output_off.empty() && !o.compare) {
     throw qpath::InputError("--output-off is only meaningful with --compare");
   }
-  const qpath::Path path = qpath::load_path_input(o.path);
   qpath::apps::check_one_dash(
       {{"PATH", o.path}, {"--vehicle", o.vehicle}, {"--profile-in", o.profile_in}},
       "standard input");
+  const qpath::Path path = qpath::load_path_input(o.path);
   qpath::apps::check_one_dash({{"-o", o.output}, {"--output-off", o.output_off}},
                               "standard output");
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);

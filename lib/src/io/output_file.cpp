@@ -285,6 +285,23 @@ bool is_standard_output(const std::string& path) {
            named.st_rdev == null.st_rdev);
 }
 
+bool is_standard_input(const std::string& path) {
+  if (path == "-" || path == "/dev/stdin") return true;
+  if (const int descriptor = open_descriptor(path); descriptor >= 0) {
+    return descriptor == STDIN_FILENO;
+  }
+  struct stat in {
+  }, named{}, null{};
+  if (path.empty() || ::fstat(STDIN_FILENO, &in) != 0 || ::stat(path.c_str(), &named) != 0) {
+    return false;
+  }
+  if (in.st_dev != named.st_dev || in.st_ino != named.st_ino || S_ISREG(named.st_mode)) {
+    return false;
+  }
+  return !(S_ISCHR(named.st_mode) && ::stat("/dev/null", &null) == 0 &&
+           named.st_rdev == null.st_rdev);
+}
+
 bool same_file(const std::string& a, const std::string& b) {
   if (a == "-" || b == "-" || a.empty() || b.empty()) return false;
   struct stat sa {

@@ -88,6 +88,12 @@ void sync_file_system(const std::string& folder);
 //! (/dev/stderr, /dev/fd/2) is that descriptor, even when it is open on the same file.
 bool is_standard_output(const std::string& path);
 
+//! Whether an input named path reads standard input: "-", /dev/stdin, /dev/fd/0,
+//! /proc/self/fd/0, or another name of the pipe, FIFO or terminal standard input is open on
+//! (which a second reader would find drained); not a regular file (read twice, it reads the
+//! same) or /dev/null.
+bool is_standard_input(const std::string& path);
+
 //! Whether two paths name the same existing file (after links); "-" is never a file.
 bool same_file(const std::string& a, const std::string& b);
 

@@ -101,6 +101,23 @@ TEST_CASE(
   CHECK(tightest_m < 5.0);
 }
 
+TEST_CASE("design_path: continuation solves the gate course where the fitted radii are far") {
+  // At 6.42 m/s the fitted radii (about 3 m for 15 m) left the solve from the free values'
+  // starts 15.8 m from closing ("12 independent directions for 13 equations"); from the 7 m/s
+  // solution it was solved. By continuation from the script's radii it is solved itself.
+  qpath::FitTarget fit;
+  fit.options.speed_mps = 6.42;
+  const qpath::DesignResult r =
+      qpath::design_path(script_file("paths/gate_course.yaml"), qpath::SolveOptions{}, fit);
+  INFO(qpath::format_design_report(r));
+  REQUIRE(r.solve);
+  require_all_met(*r.solve);
+  CHECK(r.continuation_steps >= 2);
+  CHECK(r.ok());
+  const std::string report = qpath::format_design_report(r);
+  CHECK_THAT(report, Catch::Contains("solved by continuation"));
+}
+
 TEST_CASE("design_path: a fit that makes the solve ill-posed fails the design, not the input") {
   // Fitted at 8 m/s for the racer, the level-off climbs get a slow filter, the lap's end is no
   // longer level, and its climb becomes a fifth equation for four free values. The script itself
@@ -265,6 +282,45 @@ TEST_CASE("solve_path: constraints no free value can move are reported as such")
   CHECK(r.equations == 2);
   CHECK(r.directions == 0);
   CHECK_THAT(qpath::format_solve_report(r), Catch::Contains("do not move the residuals"));
+}
+
+TEST_CASE("constraint_residuals: a gate's direction residual is the angle, backwards never met") {
+  // A straight along a seeded random direction, a gate on it with another seeded random
+  // direction (exactly backwards and exactly along it too): the residual is the angle between
+  // them. It was sin(angle) ahead and 2 - sin(angle) [rad] behind, which gave 0 (met) exactly
+  // backwards and "115 deg" 0.06 deg short of it.
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> gauss;
+  const auto random_unit = [&] {
+    const Eigen::Vector3d v(gauss(rng), gauss(rng), gauss(rng));
+    return Eigen::Vector3d(v.normalized());
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d t = random_unit();
+    const double heading = std::atan2(t.y(), t.x()) * 180.0 / M_PI;
+    const double climb = std::asin(-t.z()) * 180.0 / M_PI;
+    const qpath::Script straight =
+        qpath::parse_script(fmt::format("start: {{heading_deg: {:.17g}, climb_deg: {:.17g}}}\n"
+                                        "commands:\n  - straight: {{length_m: 10}}\n",
+                                        heading, climb),
+                            "straight.yaml");
+    const qpath::Path path = qpath::generate_path(straight);
+    const Eigen::Vector3d along = path.samples.back().T();
+    const Eigen::Vector3d d = trial == 0   ? Eigen::Vector3d(-along)
+                              : trial == 1 ? along
+                              : trial < 20
+                                  ? Eigen::Vector3d((-along + 1e-7 * random_unit()).normalized())
+                                  : random_unit();
+    qpath::Script script = straight;
+    script.gates.push_back({path.samples[500].r_N, d, 0.01, {}});
+    const std::vector<qpath::ConstraintResidual> r = qpath::constraint_residuals(script, path);
+    REQUIRE(r.size() == 2);
+    const double angle = std::atan2(along.cross(d).norm(), along.dot(d));
+    INFO("trial " << trial << ", angle " << angle);
+    CHECK(r[1].error() == Approx(angle).margin(1e-12));
+    CHECK(r[1].met() == (angle <= 1e-6));
+    if (along.dot(d) < 0.0) CHECK_FALSE(r[1].met());
+  }
 }
 
 TEST_CASE("residual_component_count: the size of constraint_residuals, known without a path") {

@@ -141,7 +141,7 @@ TEST_CASE("pathcheck: a script checked streamed is the held path's check, byte f
 
 TEST_CASE("pathcheck and pathsim solve a script's free values, as pathc does", "[pathcheck]") {
   // They once compiled a script with free values from its start values: the gate course they
-  // checked and flew was 492.08 m long and missed its gates, where pathc's is 476.75 m.
+  // checked and flew was 492.08 m long and missed its gates, where pathc's is 475.50 m.
   const std::string dir = QPATH_BINARY_DIR;
   const std::string pid = std::to_string(::getpid());
   const std::string script = kSource + "/paths/gate_course.yaml";
@@ -156,13 +156,13 @@ TEST_CASE("pathcheck and pathsim solve a script's free values, as pathc does", "
   INFO(a.err << b.err << c.err);
   CHECK(a.code == 0);
   CHECK(c.code == 0);
-  CHECK_THAT(a.err, Catch::Contains("gate_course (476.75 m, 34 commands)"));
+  CHECK_THAT(a.err, Catch::Contains("gate_course (475.50 m, 34 commands)"));
   CHECK(qpath::read_text_file(from_script) == qpath::read_text_file(from_csv));
   CHECK(qpath::read_text_file(streamed) == qpath::read_text_file(from_csv));
   CHECK(vmax_of(a.err) == vmax_of(b.err));
   const Run sim = run_program(dir + "/apps/pathsim", script + " --speed 5 -o /dev/null");
   CHECK(sim.code == 0);
-  CHECK_THAT(sim.err, Catch::Contains("gate_course (476.75 m, closed, 1 lap)"));
+  CHECK_THAT(sim.err, Catch::Contains("gate_course (475.50 m, closed, 1 lap)"));
   // Constraints its free values cannot meet: an error (pathc writes the path it gets to).
   const std::string tight = dir + "/pathcheck_cli_tight_" + pid + ".yaml";
   {

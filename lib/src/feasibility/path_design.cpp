@@ -44,6 +44,71 @@ Script with_free_values_of(const Script& script, const Script& solved) {
   return out;
 }
 
+// The continuation from the script's curvature settings to the fitted ones: its first step
+// (a share of the way), and the smallest it halves a failed step to.
+constexpr double kContinuationFirstStep = 0.25, kContinuationLeastStep = 1.0 / 64.0;
+
+// The fitted script with its fitted commands' curvature settings a share s of the way from the
+// script's own (s = 0) to the fitted ones (s = 1): the turn radius 1/kmax and omega_n linear in s.
+Script curvature_between(const FitReport& fit, double s) {
+  if (s >= 1.0) return fit.script;
+  Script out = fit.script;
+  for (const CommandFit& f : fit.commands) {
+    if (!f.kmax_fitted) continue;
+    CommandOverrides& o = out.commands[static_cast<std::size_t>(f.command)].overrides;
+    o.kmax_1pm = 1.0 / ((1.0 - s) / f.kmax_before_1pm + s / f.kmax_1pm);
+    if (f.omega_fitted) o.omega_n_1pm = (1.0 - s) * f.omega_before_1pm + s * f.omega_n_1pm;
+  }
+  return out;
+}
+
+// What a continuation did: its solves and the paths they generated.
+struct Continuation {
+  std::optional<SolveReport> solved;  // of the fitted script, where it got there
+  int steps = 0, paths = 0;
+};
+
+// The fitted script solved by continuation, for where its solve from the free values of `start`
+// failed (turn radii fitted from 15 m to 3.6 m leave the gates far from where the starts put
+// them): solved first at the script's own curvature settings, then at settings closer to the
+// fitted ones, each solve from the last one that converged; a step that fails is halved, one
+// that converges is followed by one half as long again.
+Continuation solve_by_continuation(const FitReport& fit, const Script& start,
+                                   const SolveOptions& solve) {
+  Continuation c;
+  Script values = start;
+  double at = 0.0;    // the share solved so far (none yet)
+  double step = 0.0;  // the next step's length
+  bool first = true;
+  while (step >= kContinuationLeastStep || first) {
+    const double s = first ? 0.0 : std::min(1.0, at + step);
+    SolveReport r;
+    bool ok = false;
+    try {
+      r = solve_path(with_free_values_of(curvature_between(fit, s), values), solve);
+      ok = r.solved;
+    } catch (const InputError&) {
+      // (settings on the way can make the solve ill-posed: a step then fails)
+    }
+    ++c.steps;
+    c.paths += r.path_evaluations;
+    if (first && !ok) return c;  // not even the script's own settings
+    if (ok) {
+      values = r.script;
+      if (s >= 1.0) {
+        c.solved = std::move(r);
+        return c;
+      }
+      step = first ? kContinuationFirstStep : 1.5 * step;
+      at = s;
+      first = false;
+    } else {
+      step *= 0.5;
+    }
+  }
+  return c;
+}
+
 // The designed path checked at the fit's speed and margin (streamed: the path is not held).
 DesignCheck check_design(const Script& script, const GenerateOptions& generate,
                          const FitTarget& fit) {
@@ -99,6 +164,15 @@ DesignResult design_path(const Script& script, const SolveOptions& asked,
       result.check.reset();  // (a round before checked another script)
       break;
     }
+    result.continuation_steps = result.continuation_paths = 0;
+    if (!result.solve->solved) {
+      Continuation c = solve_by_continuation(*result.fit, result.script, solve);
+      if (c.solved) {
+        result.solve = std::move(c.solved);
+        result.continuation_steps = c.steps;
+        result.continuation_paths = c.paths;
+      }
+    }
     const double change = free_value_change(result.script, result.solve->script);
     result.script = result.solve->script;
     result.check = check_design(result.script, solve.generate, *fit);
@@ -119,6 +193,12 @@ std::string format_design_report(const DesignResult& r) {
         "turns' ends along the sample grid)\n",
         100.0 * r.fit_slack);
   }
+  if (r.continuation_steps > 0) {
+    out += fmt::format(
+        "  (solved by continuation: from the script's own turn radii to the fitted ones in {} "
+        "solves, {} paths in all; from the free values' starts the solve had not converged)\n",
+        r.continuation_steps, r.continuation_paths);
+  }
   if (r.rounds > 1) out += fmt::format("  (fit and solve alternated {} times)\n", r.rounds);
   if (!r.failure.empty()) out += fmt::format("  NOT DESIGNED: {}\n", r.failure);
   if ((r.fit || r.solve) && r.path_step_m > r.design_step_m) {
@@ -129,7 +209,8 @@ std::string format_design_report(const DesignResult& r) {
   }
   if (r.check && r.solve && !r.solve->values.empty()) {
     out +=
-        fmt::format("designed path at {} m/s: worst margin {:.2f} %, {}\n", r.fit->speed_mps,
+        fmt::format("designed path at {} m/s: {}worst margin {:.2f} %, {}\n", r.fit->speed_mps,
+                    r.solve->solved ? "" : "its constraints NOT met (NOT SOLVED above); ",
                     100.0 * r.check->worst_margin, r.check->feasible ? "FEASIBLE" : "INFEASIBLE");
   }
   return out;

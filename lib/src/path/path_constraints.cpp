@@ -52,18 +52,17 @@ double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
 }
 
 // How far direction t is from the unit direction d, as two components across d (along e1 and
-// e2, a basis perpendicular to d): about the angle in each, so that a heading error and a climb
-// error are separate equations. Pointing backwards (t . d < 0) counts as 2 - |sin| so that it is
-// never met.
+// e2, a basis perpendicular to d): the rotation that turns d into t as a vector, its angle
+// (0 to pi) along the way t leans off d, so that a heading error and a climb error are separate
+// equations and the residual is the angle itself; a backwards t is never met. Exactly backwards
+// (t = -d), where t leans no way, it is (pi, 0).
 std::vector<double> direction_miss(const Eigen::Vector3d& t, const Eigen::Vector3d& d,
                                    const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
-  double a = t.dot(e1), b = t.dot(e2);
-  if (t.dot(d) < 0.0) {
-    const double s = std::max(std::hypot(a, b), 1e-12);
-    a *= (2.0 - s) / s;
-    b *= (2.0 - s) / s;
-  }
-  return {a, b};
+  const double a = t.dot(e1), b = t.dot(e2);
+  const double lean = std::hypot(a, b);
+  const double angle = std::atan2(lean, t.dot(d));
+  if (lean == 0.0) return {angle, 0.0};
+  return {a * (angle / lean), b * (angle / lean)};
 }
 
 // A basis across direction d: e2 the part of "down" across d (north if d is vertical), e1 = e2 x d

@@ -523,8 +523,9 @@ std::string format_solve_report(const SolveReport& r) {
                                         "there",
                                         r.directions, r.directions == 1 ? "" : "s");
     out += fmt::format(
-        "  the free values {}, for {} equations: the constraints ask for more than these values "
-        "can give (free others, or move a gate)\n",
+        "  the free values {}, for {} equations: where the solve stopped, the constraints ask "
+        "for more than these values can give (start them elsewhere, free others, or move a "
+        "gate)\n",
         moved, r.equations);
   }
   return out;

@@ -39,6 +39,11 @@ struct DesignResult {
   //! script then compiles at path_step_m to the same path, sampled further apart) [m]
   double design_step_m = 0.0;
   double fit_slack = 0.0;  //!< how far above the asked margin the fit aimed (free values) [-]
+  //! Where the fitted script's solve from its free values failed and continuation solved it
+  //! (the script's own curvature settings to the fitted ones, in steps) in the last round: its
+  //! solves and the paths they generated in all; 0 where it was not needed or did not help.
+  int continuation_steps = 0;
+  int continuation_paths = 0;
   //! Why the design stopped short: the fitted values made the solve ill-posed (`script` is then
   //! the fitted one, its free values unsolved).
   std::string failure;

@@ -105,13 +105,19 @@ completion=$1 bindir=$2 bash_completion=${3:-}
 work=$(mktemp -d) || exit 1
 trap 'rm -rf "$work"' EXIT
 mkdir "$work/files" "$work/files/sub" "$work/fake"
-touch "$work/files/"{a.yaml,b.csv,c.mcap,d.txt,e.yml}
-# A pathc whose --help has flags the real one does not: the completion must follow the help.
+touch "$work/files/"{a.yaml,b.csv,c.mcap,d.txt,e.yml,f.plan}
+# A pathc whose --help has flags the real one does not: the completion must follow the help,
+# CLI11 2.1's layout included: after the names, a value's type, then "Needs:" and "Excludes:"
+# lists (a flag without a value may have them too), and the description on the next line when
+# they are longer than the names' column.
 cat > "$work/fake/pathc" <<'EOF'
 #!/bin/sh
 printf 'Usage: pathc [OPTIONS] [script]\n\nOptions:\n'
 printf '  -h,--help                   Print this help message and exit\n'
 printf '  --zz-new TEXT:{red,green}=red\n                              A flag of a newer pathc\n'
+printf '  --zz-flag Excludes: --zz-new --zz-file\n                              No value\n'
+printf '  --zz-file TEXT:FILE Needs: --zz-new Excludes: --zz-flag\n                              A file\n'
+printf '  --zz-num FLOAT:NUMBER in [0, 1] m REQUIRED (Env:ZZ) Needs: --zz-new  A number\n'
 EOF
 chmod +x "$work/fake/pathc"
 cat > "$work/cases" <<EOF
@@ -142,8 +148,30 @@ pathc --step ''|
 pathsim --laps ''|
 pathsim --vehicle a.yaml --sp|--speed --speed-steps
 $bindir/pathsim --pch o|off on
-$work/fake/pathc --zz|--zz-new
+$work/fake/pathc --zz|--zz-file --zz-flag --zz-new --zz-num
 $work/fake/pathc --zz-new ''|green red
+$work/fake/pathc --zz-flag ''|a.yaml e.yml sub
+$work/fake/pathc --zz-flag --zz-f|--zz-file --zz-flag
+$work/fake/pathc --zz-file ''|a.yaml b.csv c.mcap d.txt e.yml f.plan sub
+$work/fake/pathc --zz-num ''|
+pathc --no-output ''|a.yaml e.yml sub
+pathc -i ''|a.yaml e.yml sub
+pathc -w ''|a.yaml e.yml sub
+pathc --interactive --no-o|--no-output
+pathc --no-output -q|-q
+pathsim --paper-loop ''|a.yaml b.csv e.yml sub
+pathsim --two-sided-hedging ''|a.yaml b.csv e.yml sub
+pathsim --limit-thrust-rate ''|a.yaml b.csv e.yml sub
+pathsim --no-limit-thrust-rate --paper|--paper-loop
+pathsim --preview-margin ''|
+pathcheck --trajectory ''|b.csv c.mcap f.plan sub
+pathsim --envelope ''|b.csv sub
+pathsim --envelope-of ''|b.csv sub
+pathsim --log-dir ''|sub
+pathsim --hedge ''|motor none rates thrust
+pathsim --hedge n|none
+pathsim --hedge thrust,|thrust,motor thrust,rates
+pathsim --hedge rates,thrust,m|rates,thrust,motor
 EOF
 PATH="$bindir:$PATH" bash --norc -s "$completion" "$bash_completion" "$work" <<'EOF'
 completion=$1 bash_completion=$2 work=$3

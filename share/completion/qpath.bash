@@ -8,7 +8,8 @@
 # The flags are not listed here: they are read from the tool's own --help each time (CLI11's
 # layout: one "  -o,--output TYPE  description" line per option under "Options:"), so the
 # completion follows the tool the command line names. Fixed choices come from the help too
-# ("TEXT:{auto,csv,mcap}"). What is written here is only which file names fit which argument.
+# ("TEXT:{auto,csv,mcap}"). What is written here is only which file names fit which argument,
+# and the words of pathsim --hedge's list, which its help names in prose.
 
 # _qpath_help_options TOOL: prints one line per option of TOOL --help, "NAMES<TAB>ARG<TAB>CHOICES":
 # NAMES comma-separated ("-o,--output"), ARG "" for a flag without a value, else its type
@@ -25,9 +26,18 @@ _qpath_help_options() {
     names=${BASH_REMATCH[1]}
     rest=${BASH_REMATCH[2]}
     type="" choices=""
+    # CLI11 2.1 writes after the names, each after one space: the value's type ("TEXT:FILE or -",
+    # "FLOAT:NUMBER in [0, 1] m") with "=DEFAULT", " ..." or " x N", " REQUIRED", " (Env:NAME)",
+    # " Needs: --a --b", " Excludes: --c"; then two spaces and the description (or a new line).
+    # A flag without a value has no type, though it may have the rest ("--no-output Excludes:
+    # --output").
+    rest=${rest%%  *}
+    rest=${rest%% Excludes: *}
+    rest=${rest%% Needs: *}
+    rest=${rest%% (Env:*}
+    rest=${rest% REQUIRED}
     if [[ $rest == " "[!\ ]* ]]; then  # one space, then the value's type
       type=${rest# }
-      type=${type%%  *}
       if [[ $type =~ \{([^}]*)\} ]]; then
         choices=${BASH_REMATCH[1]//,/ }
       fi
@@ -55,6 +65,21 @@ _qpath_files() {
   else
     mapfile -t -O "${#COMPREPLY[@]}" COMPREPLY < <(compgen -f -- "$cur")
   fi
+}
+
+# _qpath_list WORDS ALONE CUR: a comma-separated list of WORDS ("thrust,rates"), or the one word
+# ALONE, into COMPREPLY: the words not yet in the list, after the part of CUR before its last comma.
+# (--hedge: its help names the words in prose, not as CLI11's {a,b} choices.)
+_qpath_list() {
+  local words=$1 alone=$2 cur=$3 head="" word
+  [[ $cur == *,* ]] && head=${cur%,*},
+  [[ -z $head ]] && words="$words $alone"
+  local -a left=()
+  for word in $words; do
+    [[ ,$head == *,$word,* ]] || left+=("$head$word")
+  done
+  mapfile -t COMPREPLY < <(compgen -W "${left[*]}" -- "$cur")
+  compopt -o nospace 2>/dev/null  # (a comma may follow)
 }
 
 _qpath() {
@@ -96,8 +121,11 @@ _qpath() {
     case $prev in
       --vehicle | --fitted | --solved) _qpath_files 'yaml|yml' "$cur" ;;
       --profile-in | --schedule | --profile-out | --profile) _qpath_files 'csv' "$cur" ;;
+      --envelope | --envelope-of) _qpath_files 'csv' "$cur" ;;
       -o | --output | --output-off) _qpath_files 'csv|mcap' "$cur" ;;
-      --plot)
+      --trajectory) _qpath_files 'csv|mcap|plan|waypoints' "$cur" ;;
+      --hedge) _qpath_list 'thrust rates motor' none "$cur" ;;
+      --plot | --log-dir)
         if declare -F _filedir >/dev/null; then _filedir -d; else
           compopt -o filenames 2>/dev/null
           mapfile -t COMPREPLY < <(compgen -d -- "$cur")

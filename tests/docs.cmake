@@ -1,5 +1,6 @@
 # Man pages and bash completion (apps/docs.cmake, share/man/, share/completion/):
 #   docs_man_TOOL          the page was built and renders (groff, no warnings) with its sections
+#                          and an EXIT STATUS entry for each exit code
 #   docs_man_flags_TOOL    OPTIONS lists exactly the flags of TOOL --help; no flag in the page
 #                          is one that no tool has
 #   docs_completion        COMPREPLY of the sourced script in bash --norc, for flags, choices and
@@ -29,12 +30,13 @@ help_flags() {
 }
 ]==])
 
-# check_man.sh TOOL PAGE SECTION...: PAGE exists, renders without groff warnings, has the
-# sections in this order, a NAME line "TOOL - ..." and an EXIT STATUS with 0, 1, 2 and 3.
+# check_man.sh TOOL PAGE CODES SECTION...: PAGE exists, renders without groff warnings, has the
+# sections in this order, a NAME line "TOOL - ..." and an EXIT STATUS that explains each of the
+# exit codes CODES ("0 1 2 3").
 file(WRITE ${QPATH_DOCS_TEST_DIR}/check_man.sh [==[
 . "$(dirname "$0")/common.sh"
-tool=$1 page=$2
-shift 2
+tool=$1 page=$2 codes=$3
+shift 3
 [ -s "$page" ] || fail "$page is missing or empty (built by the qpath_man target; needs help2man)"
 warnings=$(groff -man -Tascii -ww -z "$page" 2>&1) || fail "groff failed on $page: $warnings"
 [ -z "$warnings" ] || fail "groff warns about $page: $warnings"
@@ -55,7 +57,7 @@ case "$name_line" in
   *) fail "$page: NAME should read '$tool - what it does', reads '$name_line'" ;;
 esac
 exit_status=$(printf '%s\n' "$text" | sed -n '/^EXIT STATUS$/,/^[A-Z][A-Z ]*[A-Z]$/p')
-for code in 0 1 2 3; do
+for code in $codes; do
   printf '%s\n' "$exit_status" | grep -Eq "^ +$code( |$)" ||
     fail "$page: EXIT STATUS does not explain exit code $code"
 done
@@ -64,7 +66,8 @@ echo "$page: ok ($headings)"
 
 # check_man_flags.sh TOOL PAGE OTHER_TOOL...: OPTIONS has an entry for each flag of TOOL --help
 # and for no other, and every long flag the page mentions is a flag of TOOL or of one of the other
-# tools (no stale flag in the hand-written sections).
+# tools (no stale flag in the hand-written sections). A tool with --plot runs share/plot/qpath-plot,
+# found through QPATH_SHARE_DIR: its ENVIRONMENT says so.
 file(WRITE ${QPATH_DOCS_TEST_DIR}/check_man_flags.sh [==[
 . "$(dirname "$0")/common.sh"
 tool=$1 page=$2
@@ -94,6 +97,12 @@ for flag in $(printf '%s\n' "$text" | grep -Eo -- '(^|[^-[:alnum:]])--[[:alnum:]
   case " $(echo $known) " in *" $flag "*) ;; *) unknown="$unknown $flag" ;; esac
 done
 [ -z "$unknown" ] || fail "$page mentions$unknown, which no tool has"
+case " $(echo $flags) " in
+  *" --plot "*)
+    printf '%s\n' "$text" | sed -n '/^ENVIRONMENT$/,/^[A-Z][A-Z ]*[A-Z]$/p' |
+      grep -Eq '^ +QPATH_SHARE_DIR' ||
+      fail "$page: $tool has --plot, but ENVIRONMENT does not explain QPATH_SHARE_DIR" ;;
+esac
 echo "$page: an OPTIONS entry for each of the $(echo $flags | wc -w) flags of $tool --help, no unknown flag"
 ]==])
 
@@ -258,13 +267,18 @@ foreach(tool IN LISTS QPATH_DOCS_TOOLS)
   endforeach()
   set(page ${QPATH_MAN_DIR}/${tool}.1)
   set(sections NAME SYNOPSIS DESCRIPTION OPTIONS "EXIT STATUS")
+  set(codes "0 1 2 3")
+  if(NOT tool STREQUAL "pathcheck")
+    list(APPEND sections ENVIRONMENT)  # QPATH_SHARE_DIR (--plot), pathsim's QPATH_PROGRESS_DELAY
+  endif()
   if(tool STREQUAL "pathsim")
-    list(APPEND sections ENVIRONMENT)  # QPATH_PROGRESS_DELAY
+    set(codes "0 1 2 3 130")  # 130: a sweep stopped by Ctrl-C
   endif()
   list(APPEND sections FILES EXAMPLES "SEE ALSO")
   if(QPATH_HELP2MAN AND QPATH_GROFF)
     add_test(NAME docs_man_${tool}
-             COMMAND ${QPATH_BASH} ${QPATH_DOCS_TEST_DIR}/check_man.sh ${tool} ${page} ${sections})
+             COMMAND ${QPATH_BASH} ${QPATH_DOCS_TEST_DIR}/check_man.sh ${tool} ${page} ${codes}
+                     ${sections})
     add_test(NAME docs_man_flags_${tool}
              COMMAND ${QPATH_BASH} ${QPATH_DOCS_TEST_DIR}/check_man_flags.sh
                      $<TARGET_FILE:${tool}> ${page} ${other_files})

@@ -1,8 +1,11 @@
 // pathc as a user runs it: exit codes, messages, stdin, and no half-written files.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "path_test_support.hpp"
 #include "qpath/io/csv/path_csv.hpp"
@@ -306,4 +309,27 @@ TEST_CASE("pathc --plot: a plot that fails replaces none of the outputs and leav
   CHECK(qpath::read_text_file(out.string()) == "old\n");
   CHECK(qpath::read_text_file(fitted.string()) == "old\n");
   CHECK_FALSE(fs::exists(plots));
+}
+
+TEST_CASE("pathc --plot: the views and the path CSV they are drawn from, as --help says") {
+  const fs::path plots = scratch("documented_plots");
+  fs::remove_all(plots);
+  const ToolResult r = run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") +
+                                " -q --no-output --plot " + plots.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(plots)) files.push_back(entry.path().filename());
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"circle_path.csv", "circle_path_3d.png",
+                                          "circle_path_3d.svg", "circle_path_curvature.png",
+                                          "circle_path_curvature.svg", "circle_path_side.png",
+                                          "circle_path_side.svg", "circle_path_top.png",
+                                          "circle_path_top.svg"});
+  // The CSV is the path itself, as -o writes it.
+  const ToolResult csv = run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + " -q");
+  CHECK(qpath::read_text_file((plots / "circle_path.csv").string()) == csv.out);
+  const ToolResult help = run_tool(tool("pathc") + " --help");
+  CHECK(help.out.find("NAME_path.csv") != std::string::npos);
+  fs::remove_all(plots);
 }

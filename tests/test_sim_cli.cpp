@@ -255,3 +255,30 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
     CHECK(run_tool(tool("pathsim") + " " + circle + " " + args).exit_code == 2);
   }
 }
+
+TEST_CASE("qpath-plot sim: top and side views of the flight, speed, thrust, cross-track") {
+  // A loop is a line from above; the side view (from the east, altitude up) shows it.
+  const std::string log = temp("plotted_loop.csv");
+  const std::string prefix = temp("plotted_loop");
+  const auto flown =
+      run_tool(tool("pathsim") + " " + src("paths/vertical_loop.yaml") + " --speed 6 -q -o " + log);
+  REQUIRE(flown.exit_code == 0);
+  const auto plotted = run_tool(src("share/plot/qpath-plot") + " sim " + log + " " + prefix +
+                                " loop " + log + " one two");
+  INFO(plotted.err);
+  REQUIRE(plotted.exit_code == 0);
+  CHECK(plotted.err.empty());  // (no gnuplot warnings)
+  const std::string side = qpath::read_text_file(prefix + "_side.svg");
+  CHECK(side.find("loop - desired path and flown track, side view from the east") !=
+        std::string::npos);
+  CHECK(side.find("altitude -z [m]") != std::string::npos);
+  for (const char* kind : {"track", "side", "speed", "thrust", "cross_track"}) {
+    for (const char* format : {"png", "svg"}) {
+      const std::string file = fmt::format("{}_{}.{}", prefix, kind, format);
+      INFO(file);
+      CHECK(std::filesystem::file_size(file) > 1000);
+      std::filesystem::remove(file);
+    }
+  }
+  std::filesystem::remove(log);
+}

@@ -91,9 +91,9 @@ void setup(CLI::App& app, Options& o) {
       ->excludes(output);
   app.add_flag("-q,--quiet", o.quiet, "No summary on stderr");
   app.add_option("--plot", o.plot_dir,
-                 "Also draw the path (top, side, 3D views, curvature) as PNG and SVG into this "
-                 "folder, with gnuplot (in --interactive: the folder the 'plot' command draws "
-                 "into)")
+                 "Also draw the path (top, side, 3D views, curvature) into this folder with "
+                 "gnuplot: NAME_path_*.png and .svg, and NAME_path.csv, the path CSV they are "
+                 "drawn from (in --interactive: the folder the 'plot' command draws into)")
       ->check(qpath::apps::non_empty_name());
   auto* interactive = app.add_flag(
       "-i,--interactive", o.interactive,

@@ -1,4 +1,5 @@
-# Shared layout of the qpath plots (loaded by path.gp, check.gp, sim.gp and trajectory.gp). Every
+# Shared layout of the qpath plots (loaded by path.gp, check.gp, sim.gp, trajectory.gp and
+# envelope.gp). Every
 # plot is laid out in pixels: the canvas is W x H, the plot area keeps fixed margins (ML, MR, MT,
 # MB), so the panels of one image share their x axis positions and legends sit outside the data.
 set datafile separator ","
@@ -56,3 +57,19 @@ map_fit(FLAT) = ( \
 map_ranges = "set xrange [A0:A1]; set yrange [B0:B1]; eval margins(ML, MR, MT, MB); " . \
              "set colorbox user origin screen (ML + PW + 16) / W, screen 1.0 * MB / H " . \
              "size screen 20.0 / W, screen (PH - 70) / H; eval key_right(1, 1)"
+
+# The side view from the east (north right, altitude -z up) of path.gp and sim.gp, of the data
+# range [A0:A1] (north) x [B0:B1] (altitude):
+#   WMIN = side_wmin(HEADING); dummy = side_fit(0); eval term(f); eval map_ranges; eval side_view
+#   set title side_title(HEADING)
+# side_fit: a flat path gets at least 10 % of the horizontal extent (and 4 m) of altitude, and,
+# flatter than 1:4, a stretched altitude scale (map_fit's EXAGGERATION, which the title states);
+# side_view: the axis labels and the scale (one scale in both axes unless stretched).
+SIDE_STRETCHED = 1.05
+side_wmin(heading) = title_width(heading . " (altitude stretched 2.0x)")
+side_fit(dummy) = (span = max(0.1 * (A1 - A0), 4), \
+  (B1 - B0 < span) ? (B0 = (B0 + B1 - span) / 2, B1 = B0 + span) : 0, map_fit(0.25))
+side_title(heading) = heading . \
+  ((EXAGGERATION > SIDE_STRETCHED) ? sprintf(" (altitude stretched %.1fx)", EXAGGERATION) : "")
+side_view = "set xlabel 'north x [m]'; set ylabel 'altitude -z [m]'; " . \
+            "if (EXAGGERATION > SIDE_STRETCHED) { set size noratio } else { set size ratio -1 }"

@@ -55,22 +55,17 @@ do for [f in "png svg"] {
   plot csv every stride using "y_m":"x_m":(@kappa) @path_style, \
        "" every stride using (first(column("y_m"))):"x_m" @start_style
 
-  # Side view from the east: north right, altitude up; a flat path gets at least 10 % of the
-  # horizontal extent (and 4 m) of altitude, and, flatter than 1:4, a stretched altitude scale.
+  # Side view from the east: north right, altitude up (common.gp's side_fit).
   A0 = north_min; A1 = north_max; B0 = alt_min; B1 = alt_max
-  span = max(0.1 * (A1 - A0), 4)
-  if (B1 - B0 < span) { B0 = (B0 + B1 - span) / 2; B1 = B0 + span }
   ML = 80; MR = 185
-  WMIN = title_width(title . " - side view from the east (altitude stretched 2.0x)")
-  dummy = map_fit(0.25)
+  heading = title . " - side view from the east"
+  WMIN = side_wmin(heading)
+  dummy = side_fit(0)
   eval term(f)
   eval map_ranges
+  eval side_view
   set output out . "_side." . f
-  set title title . " - side view from the east" . \
-      (EXAGGERATION > 1.05 ? sprintf(" (altitude stretched %.1fx)", EXAGGERATION) : "")
-  set xlabel "north x [m]"
-  set ylabel "altitude -z [m]"
-  if (EXAGGERATION > 1.05) { set size noratio } else { set size ratio -1 }
+  set title side_title(heading)
   previous = -1
   plot csv every stride using "x_m":(-column("z_m")):(@kappa) @path_style, \
        "" every stride using (first(column("x_m"))):(-column("z_m")) @start_style

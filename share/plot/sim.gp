@@ -3,7 +3,8 @@
 # both flights are drawn, labelled label1 and label2.
 #   gnuplot -e "csv='flight.csv'; out='plots/flight'" share/plot/sim.gp
 #   gnuplot -e "csv='pch.csv'; csv2='nopch.csv'; label1='PCH'; label2='no PCH'; out='plots/cmp'" sim.gp
-# writes out_track, out_speed, out_thrust and out_cross_track (.png and .svg).
+# writes out_track (top view), out_side (side view from the east, as qpath-plot path's), out_speed,
+# out_thrust and out_cross_track (.png and .svg).
 if (!exists("csv") || !exists("out")) {
   print "usage: gnuplot -e \"csv='log.csv'; out='prefix'\" sim.gp"
   exit status 2
@@ -24,11 +25,14 @@ north_min = STATS_min_x; north_max = STATS_max_x; east_min = STATS_min_y; east_m
 stats csv using "x_m":"y_m" nooutput
 north_min = min(north_min, STATS_min_x); north_max = max(north_max, STATS_max_x)
 east_min = min(east_min, STATS_min_y); east_max = max(east_max, STATS_max_y)
+stats csv using (-column("z_ref_m")):(-column("z_m")) nooutput
+alt_min = min(STATS_min_x, STATS_min_y); alt_max = max(STATS_max_x, STATS_max_y)
 if (two) {
   stats csv2 using "t_s":"x_m" nooutput
   t_end = max(t_end, STATS_max_x); north_min = min(north_min, STATS_min_y); north_max = max(north_max, STATS_max_y)
-  stats csv2 using "y_m" nooutput
-  east_min = min(east_min, STATS_min); east_max = max(east_max, STATS_max)
+  stats csv2 using "y_m":(-column("z_m")) nooutput
+  east_min = min(east_min, STATS_min_x); east_max = max(east_max, STATS_max_x)
+  alt_min = min(alt_min, STATS_min_y); alt_max = max(alt_max, STATS_max_y)
 }
 speed = 'sqrt(column("vx_mps")**2 + column("vy_mps")**2 + column("vz_mps")**2)'
 c1 = "#1f77b4"; c2 = "#d62728"  # the first and the second flight in every plot
@@ -51,6 +55,22 @@ do for [f in "png svg"] {
   plot csv every stride using "y_ref_m":"x_ref_m" with lines lw 4 lc rgb "#bbbbbb" title "reference on the path", \
        "" every stride using "y_m":"x_m" with lines lw 2 lc rgb c1 title label1, \
        for [i = 1:two] csv2 every stride using "y_m":"x_m" with lines lw 2 lc rgb c2 title label2
+
+  # Side view from the east (north right, altitude up), laid out as qpath-plot path's: a loop
+  # or a climb, a line in the top view, shows here.
+  ML = 80; MR = 230
+  A0 = north_min; A1 = north_max; B0 = alt_min; B1 = alt_max
+  heading = title . " - desired path and flown track, side view from the east"
+  WMIN = side_wmin(heading)
+  dummy = side_fit(0)
+  eval term(f)
+  eval map_ranges
+  eval side_view
+  set output out . "_side." . f
+  set title side_title(heading)
+  plot csv every stride using "x_ref_m":(-column("z_ref_m")) with lines lw 4 lc rgb "#bbbbbb" title "reference on the path", \
+       "" every stride using "x_m":(-column("z_m")) with lines lw 2 lc rgb c1 title label1, \
+       for [i = 1:two] csv2 every stride using "x_m":(-column("z_m")) with lines lw 2 lc rgb c2 title label2
   set size noratio
   set xrange [0:t_end]; set yrange [*:*]
 

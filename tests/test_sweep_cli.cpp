@@ -1,14 +1,17 @@
 // pathsim --sweep on the command line: a row per flight, the same flight's row alone, shards that
 // merge into the whole table (by hand, with GNU parallel and through the Slurm script), Ctrl-C
 // that keeps the finished flights in a table marked incomplete, per-flight logs equal to
-// single-flight logs, the envelope of a merged table, and bad flags as exit 2.
+// single-flight logs, the envelope of a merged table, the envelope plots' names, and bad flags as
+// exit 2.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -342,4 +345,53 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   // A bad value fails before any flight, and the table is not written.
   expect(run_tool(pathsim + " --sweep speed=5,2000 -o " + (s / "t.csv")), "2000");
   CHECK_FALSE(fs::exists(s / "t.csv"));
+}
+
+namespace {
+
+// The files in a folder, by name.
+std::vector<std::string> files_in(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("pathsim --sweep --plot: NAME_envelope, one per vehicle named after its file") {
+  const Scratch s("plot");
+  const std::string path = short_path(s);
+  const std::string pathsim = tool("pathsim") + " " + path + " -q -o /dev/null --sweep speed=5,7 ";
+  const auto one = run_tool(pathsim + "--plot " + (s / "one"));
+  INFO(one.err);
+  REQUIRE(one.exit_code == 0);
+  CHECK(files_in(s / "one") ==
+        std::vector<std::string>{"short_envelope.csv", "short_envelope.png", "short_envelope.svg"});
+  const std::string vehicles =
+      src("share/vehicles/hummingbird.yaml") + "," + src("share/vehicles/racer.yaml");
+  const auto two = run_tool(pathsim + "--sweep vehicle=" + vehicles + " --plot " + (s / "two"));
+  INFO(two.err);
+  REQUIRE(two.exit_code == 0);
+  CHECK(files_in(s / "two") ==
+        std::vector<std::string>{"short_envelope_hummingbird.csv", "short_envelope_hummingbird.png",
+                                 "short_envelope_hummingbird.svg", "short_envelope_racer.csv",
+                                 "short_envelope_racer.png", "short_envelope_racer.svg"});
+  // The racer's plot has the racer's rows only.
+  CHECK(read_text_file(s / "two/short_envelope_racer.csv").find("hummingbird") ==
+        std::string::npos);
+  // Two files of one name: numbered in the axis's order.
+  fs::create_directories(s / "a");
+  fs::create_directories(s / "b");
+  fs::copy_file(src("share/vehicles/hummingbird.yaml"), s / "a/v.yaml");
+  fs::copy_file(src("share/vehicles/racer.yaml"), s / "b/v.yaml");
+  const auto same = run_tool(pathsim + "--sweep vehicle=" + (s / "a/v.yaml") + "," +
+                             (s / "b/v.yaml") + " --plot " + (s / "same"));
+  INFO(same.err);
+  REQUIRE(same.exit_code == 0);
+  CHECK(files_in(s / "same") ==
+        std::vector<std::string>{"short_envelope_1.csv", "short_envelope_1.png",
+                                 "short_envelope_1.svg", "short_envelope_2.csv",
+                                 "short_envelope_2.png", "short_envelope_2.svg"});
+  CHECK(read_text_file(s / "same/short_envelope_2.csv").find("b/v.yaml") != std::string::npos);
 }

@@ -249,8 +249,10 @@ void setup(CLI::App& app, Options& o) {
                  "no path argument then; '-' = stdin")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--plot", w.plot_dir,
-                 "With --sweep or --envelope-of: draw the envelope into this folder "
-                 "(NAME_envelope.png/.svg), with gnuplot")
+                 "With --sweep or --envelope-of: draw the envelope into this folder with "
+                 "gnuplot: NAME_envelope.png and .svg, and NAME_envelope.csv, the envelope they "
+                 "are drawn from; with several vehicles one of each per vehicle, "
+                 "NAME_envelope_VEHICLE.* (the vehicle file's name)")
       ->check(qpath::apps::non_empty_name());
 }
 

@@ -122,6 +122,21 @@ std::string file_stem(const std::string& name) {
   return stem.empty() ? "sweep" : stem;
 }
 
+// The suffixes of the envelope plots of these vehicles (files, or "" for the one vehicle of a
+// sweep without a vehicle axis): none for one vehicle; else "_STEM" of each vehicle file
+// (NAME_envelope_racer), or "_1", "_2", ... in the sweep's order where two files share a stem.
+std::vector<std::string> envelope_suffixes(const std::vector<std::string>& vehicles) {
+  if (vehicles.size() == 1) return {""};
+  std::vector<std::string> suffixes;
+  for (const std::string& vehicle : vehicles) suffixes.push_back("_" + file_stem(vehicle));
+  std::vector<std::string> sorted = suffixes;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    for (std::size_t v = 0; v < vehicles.size(); ++v) suffixes[v] = fmt::format("_{}", v + 1);
+  }
+  return suffixes;
+}
+
 // Draws the envelope (--plot), one plot per vehicle, each from its own CSV in the plot folder.
 // default_vehicle names the vehicle of points without one (a sweep without a vehicle axis).
 void plot_envelope(const SweepRequest& request, const std::vector<sim::EnvelopePoint>& points,
@@ -133,9 +148,10 @@ void plot_envelope(const SweepRequest& request, const std::vector<sim::EnvelopeP
       vehicles.push_back(p.vehicle);
     }
   }
+  const std::vector<std::string> suffixes = envelope_suffixes(vehicles);
   for (std::size_t v = 0; v < vehicles.size(); ++v) {
-    const std::string stem = fmt::format("{}/{}_envelope{}", request.plot_dir, file_stem(name),
-                                         vehicles.size() > 1 ? fmt::format("_{}", v + 1) : "");
+    const std::string stem =
+        fmt::format("{}/{}_envelope{}", request.plot_dir, file_stem(name), suffixes[v]);
     std::vector<sim::EnvelopePoint> own;
     for (const sim::EnvelopePoint& p : points) {
       if (p.vehicle == vehicles[v]) own.push_back(p);

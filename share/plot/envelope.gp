@@ -20,6 +20,10 @@ stats csv using "p95_cross_track_m" nooutput
 top = STATS_max
 stats csv using "median_cross_track_m" nooutput
 bottom = STATS_min
+stats csv using "speed_mps" nooutput
+# The v_max label beside its line, on the side with more room: left of a line in the right
+# third of the speeds, where it would run out of the plot into the legend.
+vmax_label_right = (vmax > STATS_min + 2.0 / 3 * (STATS_max - STATS_min))
 W = 1060; H = 620; ML = 90; MR = 280; MT = 45; MB = 60
 # The rows of one PCH setting (the others are NaN, which gnuplot leaves out).
 on(c) = (strcol("pch") eq "on") ? column(c) : NaN
@@ -35,7 +39,11 @@ do for [f in "png svg"] {
   set yrange [min(0.5, bottom) / 2 : max(1, top) * 2]
   set style fill transparent solid 0.25 noborder
   set arrow 1 from vmax, graph 0 to vmax, graph 1 nohead dt 2 lw 2 lc rgb "black"
-  set label 1 sprintf(" v_max %.2f m/s", vmax) at vmax, graph 0.95 left
+  if (vmax_label_right) {
+    set label 1 sprintf("v_max %.2f m/s ", vmax) at vmax, graph 0.95 right front
+  } else {
+    set label 1 sprintf(" v_max %.2f m/s", vmax) at vmax, graph 0.95 left front
+  }
   plot csv using "speed_mps":(on("median_cross_track_m")):(on("p95_cross_track_m")) \
            with filledcurves lc rgb "#1f77b4" title "PCH: median to 95 %", \
        "" using "speed_mps":(on("median_cross_track_m")) with linespoints lw 2 pt 7 ps 0.7 \

@@ -118,6 +118,28 @@ TEST_CASE("pathc -i: --max-samples bounds the session's paths, -q keeps stderr q
   fs::remove_all(scratch_dir());
 }
 
+TEST_CASE(
+    "pathc -i: -o that cannot be written fails before the session, a late failure keeps the "
+    "script") {
+  // It failed only after the whole session (exit 2), and the design was lost unless saved.
+  const std::string missing = (scratch_dir() / "no_such_folder" / "x.csv").string();
+  const ToolResult early = run_tool(tool("pathc") + " -i -o " + missing, "straight 10\n");
+  CHECK(early.exit_code == 2);
+  CHECK_THAT(early.err, Catch::Contains("cannot create output file"));
+  CHECK(early.out.find("straight") == std::string::npos);  // no command was read
+  // /dev/full fails only when written: the session's script goes to stderr, and compiles.
+  const ToolResult late =
+      run_tool(tool("pathc") + " -i -o /dev/full", "straight 10\nturn 90 radius 12\n");
+  CHECK(late.exit_code == 2);
+  const std::string marker = "the session's script, which compiles to its path:\n";
+  const std::size_t at = late.err.find(marker);
+  REQUIRE(at != std::string::npos);
+  const qpath::Script again =
+      qpath::parse_script(late.err.substr(at + marker.size()), "from_stderr.yaml");
+  CHECK(again.commands.size() == 2);
+  fs::remove_all(scratch_dir());
+}
+
 TEST_CASE("pathc -i: in a pseudo-terminal it prompts and edits lines") {
   // `script` runs pathc on a pty; the input still comes from the pipe behind it.
   const ToolResult r =

@@ -108,7 +108,9 @@ bool write_path(const DesignSession& session, const InteractiveOutput& output) {
     }
     out.commit();
   } catch (const std::exception& e) {
-    message("pathc: error: {}\n", e.what());
+    // The session's design is not lost with it: its script, to save and compile again.
+    message("pathc: error: {}\npathc: the session's script, which compiles to its path:\n{}",
+            e.what(), format_script(session.script(), true));
     return false;
   }
   if (!output.quiet) {
@@ -126,6 +128,8 @@ int run_interactive(DesignSession& session, const InteractiveOutput& output) {
         "-o - in --interactive would mix the path with the session's answers on standard "
         "output; give a file");
   }
+  // A target that cannot be written fails now, not after the session.
+  if (!output.path_file.empty()) check_output_target(output.path_file);
   const bool terminal = ::isatty(STDIN_FILENO) != 0;
   if (terminal)
     fmt::print("qpath design session: type 'help' for the commands, 'quit' to leave.\n");

@@ -285,6 +285,16 @@ bool is_standard_output(const std::string& path) {
            named.st_rdev == null.st_rdev);
 }
 
+void check_output_target(const std::string& path) {
+  if (open_descriptor(path) >= 0) return;
+  struct stat existing {};
+  if (::stat(follow_links(path).c_str(), &existing) == 0 && !S_ISREG(existing.st_mode) &&
+      !S_ISDIR(existing.st_mode)) {
+    return;
+  }
+  const OutputFile probe(path);  // its temporary file, removed again uncommitted
+}
+
 bool is_standard_input(const std::string& path) {
   if (path == "-" || path == "/dev/stdin") return true;
   if (const int descriptor = open_descriptor(path); descriptor >= 0) {

@@ -72,6 +72,12 @@ class OutputFile {
   Durability durability_ = Durability::synced;
 };
 
+//! Throws the InputError that OutputFile(path) would (a missing folder, a read-only file or
+//! folder, a name too long, a folder), writing nothing: for a program that writes path only
+//! after a long time (pathc -i at the end of its session). A stream, device or FIFO is not
+//! opened (a FIFO would wait for its reader) and so not checked.
+void check_output_target(const std::string& path);
+
 //! From now on the first SIGINT or SIGTERM sets *requested (and nothing else: the temporary files
 //! stay, for the program to finish or drop); the next one removes them and ends the process as
 //! before. For programs that check *requested and stop cleanly; nullptr ends the deferral.

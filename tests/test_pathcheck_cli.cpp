@@ -330,3 +330,27 @@ TEST_CASE("pathcheck: --profile-out's verdict is its own --profile-in check's", 
   }
   std::remove(prof.c_str());
 }
+
+TEST_CASE("pathcheck: a profile without --jerk-max says when it is infeasible as written",
+          "[pathcheck]") {
+  // From hover without a jerk limit, the profile was written with exit 0 and nothing said, while
+  // its own --profile-in check said INFEASIBLE (thrust rate over by 369 %): the switches of its
+  // acceleration. It is still written (pathsim's eq 18 smooths them), with a note.
+  const std::string prof =
+      std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_note_" + std::to_string(::getpid()) + ".csv";
+  const Run from_hover = run(kTrack + " --start-speed 0 --profile-out " + prof);
+  INFO(from_hover.err);
+  CHECK(from_hover.code == 0);
+  CHECK_THAT(from_hover.err, Catch::Contains("flown exactly as written (as --profile-in checks it) "
+                                             "it is INFEASIBLE: thrust_rate over by"));
+  const Run in = run(kTrack + " --profile-in " + prof);
+  CHECK(in.code == 1);
+  // Planned, or feasible as written: no note.
+  for (const std::string& args : {std::string(" --start-speed 0 --jerk-max 4"), std::string()}) {
+    const Run quiet = run(kTrack + args + " --profile-out " + prof);
+    INFO(args << "\n" << quiet.err);
+    CHECK(quiet.code == 0);
+    CHECK(quiet.err.find("note: without --jerk-max") == std::string::npos);
+  }
+  std::remove(prof.c_str());
+}

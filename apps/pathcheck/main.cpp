@@ -372,6 +372,22 @@ int run(const Options& o) {
       }
       code = qpath::apps::kInfeasible;
     }
+    // A profile without a jerk limit switches its acceleration at once: flown exactly as
+    // written its jerk can break the rate limits, which a check of it (--profile-in) shows.
+    // Where this run does not check it, a note says so rather than nothing.
+    if (!result.check && !runs_check(o) && !stops_inside) {
+      const qpath::CheckReport as_flown = qpath::check_progression(
+          path, vehicle, qpath::progression_along(path, result.profile), {o.margin, false});
+      if (!as_flown.feasible && !as_flown.violations.empty()) {
+        const qpath::WorstPlace& worst = as_flown.violations.front();
+        say(fmt::format(
+            "  note: without --jerk-max its acceleration switches at once; flown exactly as "
+            "written (as --profile-in checks it) it is INFEASIBLE: {} over by {:.2f} % at l = "
+            "{:.2f} m. pathsim's reference model (eq 18) smooths the switches; --jerk-max J "
+            "plans a profile that keeps the limits as flown\n",
+            qpath::limit_name(worst.limit), -100.0 * worst.margin, worst.l_m));
+      }
+    }
     computed = result.profile;
     if (!o.speed_mps && o.profile_in.empty()) {
       profile = result.profile;

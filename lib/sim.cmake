@@ -19,6 +19,7 @@ target_sources(qpath PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/src/sim/envelope.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/csv/sweep_csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/csv/sim_log_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/flight/heading_bridge.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/flight/trajectory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/io/csv/trajectory_csv.cpp
 )

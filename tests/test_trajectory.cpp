@@ -6,8 +6,10 @@
 #include <random>
 #include <string>
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include "path_test_support.hpp"
 #include "qpath/flight/mission.hpp"
 #include "qpath/flight/trajectory.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
@@ -255,5 +257,140 @@ TEST_CASE("time_parameterize: a plan's jerk switches inside a sample without ove
       CHECK(worst_jump <= 1e-9);
       CHECK(s.back().t_s == Approx(r.lap_time_s).epsilon(1e-6));
     }
+  }
+}
+
+namespace {
+
+// Checks that the attitude moves from sample to sample only as its body rates say (each step's
+// rotation at most the larger |omega| times dt, to 1 %), keeps its sign (q . q_before >= 0) and
+// that yaw (unwrapped) never steps by more than 0.1 rad.
+void check_attitude_continuous(const std::vector<qpath::TrajectorySample>& s) {
+  double worst_excess = 0.0, worst_yaw_step = 0.0;
+  for (std::size_t k = 0; k + 1 < s.size(); ++k) {
+    INFO("t = " << s[k].t_s);
+    REQUIRE(s[k].q_NB.dot(s[k + 1].q_NB) >= 0.0);
+    const double turned = s[k].q_NB.angularDistance(s[k + 1].q_NB);
+    const double dt = s[k + 1].t_s - s[k].t_s;
+    const double rate =
+        std::max(s[k].omega_B_radps.norm(), s[k + 1].omega_B_radps.norm()) * 1.01 + 1e-3;
+    worst_excess = std::max(worst_excess, turned - rate * dt);
+    worst_yaw_step = std::max(worst_yaw_step,
+                              std::abs(std::remainder(s[k + 1].yaw_rad - s[k].yaw_rad, 2 * M_PI)));
+  }
+  CHECK(worst_excess <= 0.0);
+  CHECK(worst_yaw_step < 0.1);
+}
+
+}  // namespace
+
+TEST_CASE("time_parameterize: yaw align through the thrust axis is continuous and bridged",
+          "[trajectory]") {
+  // On the vertical loop at 2.5 m/s the tangent passes along the thrust axis (at 23.07 s): the
+  // projection of T across z_B turned by pi in one sample with r = 0 (a 314 rad/s step).
+  const qpath::Vehicle v;
+  const qpath::Path loop = compile_file("paths/vertical_loop.yaml");
+  qpath::TrajectoryOptions o;
+  o.yaw = qpath::sim::YawMode::kAlignWithPath;
+  const auto s = qpath::time_parameterize(loop, v, qpath::constant_speed_profile(loop, 2.5), o);
+  check_trajectory(s, v, o.rate_hz);
+  check_attitude_continuous(s);
+  // It still turns round, at most at pathsim's yaw rate limit where the heading is undefined,
+  // and is the projected tangent where it is not (before the loop, after it).
+  CHECK(std::abs(std::remainder(s.back().yaw_rad - s.front().yaw_rad, 2 * M_PI)) < 1e-6);
+  double most = 0.0;
+  for (const auto& x : s) most = std::max(most, std::abs(x.omega_B_radps.z()));
+  CHECK(most <= qpath::sim::YawConfig{}.rate_max_radps * (1.0 + 1e-9));
+  CHECK(most > 0.5);
+  for (const auto& x : {s[100], s[s.size() - 100]}) {
+    const Eigen::Vector3d along = x.v_N.normalized();
+    CHECK(std::abs(along.dot(x.q_NB * Eigen::Vector3d::UnitY())) < 1e-9);
+    CHECK(along.dot(x.q_NB * Eigen::Vector3d::UnitX()) > 0.5);  // (forward, across z_B)
+  }
+
+  // Seeded loops whose axis is tilted off the horizontal (the tangent passes near the thrust
+  // axis, not through it, where its projection turns faster than any yaw rate) and climbs into
+  // a near-vertical straight (80 to 89.9 deg), at random speeds and rates.
+  std::mt19937 random(2307);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    const double heading = 360.0 * uniform(random), tilt = 12.0 * (uniform(random) - 0.5);
+    const double h = heading * M_PI / 180.0, t = tilt * M_PI / 180.0;
+    // (the axis across the heading, tilted by t toward down)
+    const Eigen::Vector3d axis(-std::sin(h) * std::cos(t), std::cos(h) * std::cos(t), std::sin(t));
+    const std::string yaml =
+        trial % 2 == 0 ? fmt::format(
+                             "name: tilted\nstart: {{position_m: [0, 0, -20], heading_deg: {}}}\n"
+                             "commands:\n  - straight: {{length_m: 20}}\n  - turn: {{angle_deg: "
+                             "360, radius_m: {}, axis: [{}, {}, {}]}}\n  - straight: {{length_m: "
+                             "20}}\n",
+                             heading, 6.0 + 8.0 * uniform(random), axis.x(), axis.y(), axis.z())
+                       : fmt::format(
+                             "name: climb\nstart: {{position_m: [0, 0, -20], heading_deg: {}}}\n"
+                             "commands:\n  - straight: {{length_m: 20}}\n  - climb: {{to_deg: {}, "
+                             "radius_m: {}}}\n  - straight: {{length_m: {}}}\n  - climb: {{to_deg: "
+                             "0, radius_m: {}}}\n  - straight: {{length_m: 20}}\n",
+                             heading, 80.0 + 9.9 * uniform(random), 5.0 + 10.0 * uniform(random),
+                             5.0 + 15.0 * uniform(random), 5.0 + 10.0 * uniform(random));
+    const qpath::Path path = qpath::test::compile(yaml);
+    o.rate_hz = 50.0 + 250.0 * uniform(random);
+    const double speed = 1.5 + 2.0 * uniform(random);
+    INFO("trial " << trial << ": " << yaml << "at " << speed << " m/s, " << o.rate_hz << " Hz");
+    const auto r = qpath::time_parameterize(path, v, qpath::constant_speed_profile(path, speed), o);
+    check_trajectory(r, v, o.rate_hz);
+    check_attitude_continuous(r);
+  }
+}
+
+TEST_CASE("time_parameterize: the attitude's sign is continuous in both yaw modes",
+          "[trajectory]") {
+  // Eigen's quaternion from a matrix picks a sign per sample: it flipped on the race track.
+  const qpath::Vehicle v;
+  for (const char* name : {"paths/race_track.yaml", "paths/flip_loop.yaml", "paths/helix.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (const auto yaw : {qpath::sim::YawMode::kZeroRate, qpath::sim::YawMode::kAlignWithPath}) {
+      qpath::TrajectoryOptions o;
+      o.yaw = yaw;
+      const auto s = qpath::time_parameterize(path, v, qpath::constant_speed_profile(path, 6.0), o);
+      INFO(name);
+      for (std::size_t k = 0; k + 1 < s.size(); ++k) REQUIRE(s[k].q_NB.dot(s[k + 1].q_NB) >= 0.0);
+    }
+  }
+}
+
+TEST_CASE("mission_waypoints: a planned profile's leg times are the trajectory's (seeded)",
+          "[trajectory]") {
+  // Timed v^2 linear, the first leg of a plan from hover was set to 2.882 m/s where the
+  // trajectory flies it at 2.740, and legs were up to 14.9 % off.
+  const qpath::Vehicle v;
+  std::mt19937 random(404);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml", "paths/mixed_3d.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    qpath::SpeedProfileOptions p;
+    p.start_speed_mps = 0.0;
+    p.end_speed_mps = 0.0;
+    p.accel_max_mps2 = 1.0 + 2.0 * uniform(random);
+    p.jerk_max_mps3 = 2.0 + 6.0 * uniform(random);
+    const qpath::SpeedProfile profile = qpath::speed_profile(path, v, p).profile;
+    REQUIRE(profile.planned());
+    const std::vector<qpath::Waypoint> w = qpath::mission_waypoints(path, profile);
+    qpath::TrajectoryOptions o;
+    o.rate_hz = 1000.0;
+    const auto s = qpath::time_parameterize(path, v, profile, o);
+    INFO(name << ": accel " << p.accel_max_mps2 << ", jerk " << *p.jerk_max_mps3);
+    // Each waypoint is reached when the trajectory reaches its arclength (linear between its
+    // samples: within 1e-4 s at 1 kHz).
+    double t = 0.0, worst = 0.0;
+    std::size_t k = 0;
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      REQUIRE(w[i].leg_speed_mps > 0.0);
+      t += (w[i].r_N - w[i - 1].r_N).norm() / w[i].leg_speed_mps;
+      while (k + 2 < s.size() && s[k + 1].l_m < w[i].l_m) ++k;
+      const double u = (w[i].l_m - s[k].l_m) / (s[k + 1].l_m - s[k].l_m);
+      worst = std::max(worst, std::abs(t - (s[k].t_s + u * (s[k + 1].t_s - s[k].t_s))));
+    }
+    CHECK(worst < 1e-4);
+    CHECK(t == Approx(s.back().t_s).epsilon(1e-9));
   }
 }

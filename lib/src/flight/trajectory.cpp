@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "qpath/flight/heading_bridge.hpp"
 #include "qpath/sim/reference_model.hpp"
 #include "qpath/source_location.hpp"
 
@@ -196,6 +197,27 @@ double profile_duration_s(const SpeedProfile& profile) {
   return profile.l_m.size() < 2 ? 0.0 : times_of(profile).back();
 }
 
+std::vector<double> profile_times_at(const SpeedProfile& profile, const std::vector<double>& l_m) {
+  std::vector<double> out;
+  if (profile.l_m.size() < 2) return std::vector<double>(l_m.size(), 0.0);
+  std::vector<Motion> motions;
+  const std::vector<double> t = times_of(profile, &motions);
+  std::size_t i = 0;
+  for (const double l : l_m) {
+    while (i + 2 < profile.l_m.size() && profile.l_m[i + 1] <= l) ++i;
+    // The root of distance(u) = l - l_i within the interval (its distance only grows).
+    const double d = l - profile.l_m[i];
+    double lo = 0.0, hi = t[i + 1] - t[i];
+    if (!(d > 0.0)) hi = 0.0;
+    for (int k = 0; k < 100 && hi - lo > 1e-15 * hi && motions[i].distance(hi) > d; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (motions[i].distance(mid) < d ? lo : hi) = mid;
+    }
+    out.push_back(t[i] + hi);
+  }
+  return out;
+}
+
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps) {
   SpeedProfile p;
   p.l_m = {0.0, std::max(path.length_m(), 1e-9)};
@@ -214,8 +236,16 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
   if (path.samples.empty() || profile.l_m.size() < 2) return out;
   const Vector3d gravity(0.0, 0.0, vehicle.gravity_mps2);
   const double a_z = std::abs(vehicle.a_z_mps2);
-  // (z_B starts as at hover, the first sample sets it; x_B along the start's direction.)
+  const bool align = options.yaw == sim::YawMode::kAlignWithPath;
+  // Align's yaw rate limit: pathsim's (its yaw law's) [rad/s].
+  const double yaw_rate_max = sim::YawConfig{}.rate_max_radps;
+  // Pass 1: the kinematics, the thrust and z_B, and a body x carried without yaw rate (yaw
+  // zero's, the frame align's headings are measured in): turned from the sample before by the
+  // smallest rotation that takes z_B there, whose axis is across z_B. (z_B starts as at hover,
+  // the first sample sets it; x_B along the start's direction, else north, else east.)
   Vector3d x_B = path.samples.front().T(), z_B(0.0, 0.0, 1.0);
+  std::vector<Vector3d> carried, z_axes, z_dots, tangents, tangent_rates;
+  HeadingTrack track;
   for (const Progress& g : progress_in_time(profile, options.rate_hz)) {
     const double l = std::clamp(g.l_m, 0.0, path.length_m());
     const sim::TrajectoryPoint k = sim::path_reference(path, l, g.l_dot, g.l_ddot, g.l_dddot);
@@ -237,33 +267,67 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
     if (thrust > 1e-9) z_B = -t / thrust;  // (in free fall z_B is kept)
     s.delta_T = thrust / a_z;
     s.delta_T_dot_1ps = thrust > 1e-9 ? -z_B.dot(t_dot) / a_z : 0.0;
-    const Vector3d z_dot =
-        thrust > 1e-9 ? Vector3d(-(t_dot - z_B.dot(t_dot) * z_B) / thrust) : Vector3d::Zero();
-    // Body x: along the path, or carried without yaw rate from the sample before (turned by the
-    // smallest rotation that takes z_B there, whose axis is across z_B: no yaw).
-    const Vector3d toward = options.yaw == sim::YawMode::kAlignWithPath
-                                ? k.T_N
-                                : Vector3d(Eigen::Quaterniond::FromTwoVectors(z_before, z_B) * x_B);
+    z_dots.push_back(thrust > 1e-9 ? Vector3d(-(t_dot - z_B.dot(t_dot) * z_B) / thrust)
+                                   : Vector3d::Zero());
+    const Vector3d toward = Eigen::Quaterniond::FromTwoVectors(z_before, z_B) * x_B;
     Vector3d x_new;
-    if (across(toward, z_B, x_new) || across(x_B, z_B, x_new)) x_B = x_new;
-    const Vector3d y_B = z_B.cross(x_B);
-    Eigen::Matrix3d R;
-    R << x_B, y_B, z_B;
-    s.q_NB = Eigen::Quaterniond(R).normalized();
-    s.yaw_rad = std::atan2(R(1, 0), R(0, 0));
-    // z_dot = omega x z_B = q x_B - p y_B; x_dot . y_B = r.
-    s.omega_B_radps.x() = -z_dot.dot(y_B);
-    s.omega_B_radps.y() = z_dot.dot(x_B);
-    if (options.yaw == sim::YawMode::kAlignWithPath) {
-      // x_B = P T / |P T| with P = I - z z^T: r = (T_dot . y - (z . T)(z_dot . y)) / |P T|.
+    if (across(toward, z_B, x_new) || across(x_B, z_B, x_new) ||
+        across(Vector3d::UnitX(), z_B, x_new) || across(Vector3d::UnitY(), z_B, x_new)) {
+      x_B = x_new;
+    }
+    carried.push_back(x_B);
+    z_axes.push_back(z_B);
+    if (align) {
+      // The heading of P T about z_B from the carried x, and its rate: x_B = P T / |P T| with
+      // P = I - z z^T gives r = (T_dot . y - (z . T)(z_dot . y)) / |P T|.
       const PathSample p = path.at(l);
-      const Vector3d T_dot = g.l_dot * (p.k1 * p.N1() + p.k2 * p.N2());
-      const double across_norm = (k.T_N - k.T_N.dot(z_B) * z_B).norm();
-      if (across_norm > 1e-9) {
-        s.omega_B_radps.z() = (T_dot.dot(y_B) - z_B.dot(k.T_N) * z_dot.dot(y_B)) / across_norm;
-      }
+      tangents.push_back(k.T_N);
+      tangent_rates.push_back(g.l_dot * (p.k1 * p.N1() + p.k2 * p.N2()));
+      const Vector3d across_T = k.T_N - k.T_N.dot(z_B) * z_B;
+      const double length = across_T.norm();
+      const Vector3d y_align = length > 1e-9 ? Vector3d(z_B.cross(across_T / length)) : z_B;
+      track.t_s.push_back(s.t_s);
+      track.angle_rad.push_back(std::atan2(across_T.dot(z_B.cross(x_B)), across_T.dot(x_B)));
+      track.rate_radps.push_back(length > 1e-9 ? (tangent_rates.back().dot(y_align) -
+                                                  z_B.dot(k.T_N) * z_dots.back().dot(y_align)) /
+                                                     length
+                                               : 0.0);
+      // (Near the thrust axis the rate grows as 1 / |P T|: defined only within the limit.)
+      track.defined.push_back(length >= kAlignMinAcross * k.T_N.norm() &&
+                              std::abs(track.rate_radps.back()) <= yaw_rate_max);
     }
     out.push_back(s);
+  }
+  // Align is bridged where the tangent is near the thrust axis or turns faster than the limit.
+  const std::vector<bool> bridged =
+      align ? bridge_headings(track, yaw_rate_max) : std::vector<bool>{};
+  // Pass 2: body x, the attitude (its sign kept: q . q_before >= 0) and the body rates.
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    TrajectorySample& s = out[i];
+    const Vector3d& z = z_axes[i];
+    Vector3d x = carried[i];
+    double r = 0.0;
+    if (align && bridged[i]) {
+      const double angle = track.angle_rad[i];
+      x = std::cos(angle) * x + std::sin(angle) * z.cross(x);
+      r = track.rate_radps[i];
+    } else if (align) {
+      across(tangents[i], z, x);
+    }
+    const Vector3d y = z.cross(x);
+    Eigen::Matrix3d R;
+    R << x, y, z;
+    s.q_NB = Eigen::Quaterniond(R).normalized();
+    if (i > 0 && s.q_NB.dot(out[i - 1].q_NB) < 0.0) s.q_NB.coeffs() *= -1.0;
+    s.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+    // z_dot = omega x z_B = q x_B - p y_B; x_dot . y_B = r.
+    s.omega_B_radps.x() = -z_dots[i].dot(y);
+    s.omega_B_radps.y() = z_dots[i].dot(x);
+    if (align && !bridged[i]) {
+      const Vector3d& T = tangents[i];
+      r = (tangent_rates[i].dot(y) - z.dot(T) * z_dots[i].dot(y)) / (T - T.dot(z) * z).norm();
+    }
+    s.omega_B_radps.z() = r;
   }
   return out;
 }

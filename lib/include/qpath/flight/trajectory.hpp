@@ -60,6 +60,12 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
 //! [s]. Throws InputError where it stops before the end.
 double profile_duration_s(const SpeedProfile& profile);
 
+//! The times at which time_parameterize's progression reaches each of the arclengths l_m
+//! (increasing, within the profile), from 0 at the profile's first point [s]: the planned
+//! profile's own motion (speed, acceleration, jerk) inside each interval, as flown. Throws
+//! InputError where the profile stops before the end.
+std::vector<double> profile_times_at(const SpeedProfile& profile, const std::vector<double>& l_m);
+
 //! A profile of one constant speed over the whole path [m/s].
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps);
 

@@ -1,6 +1,8 @@
 // Waypoint missions: the legs stay within the chord tolerance and the spacing, the WGS-84
 // positions agree with the ellipsoid's radii of curvature, and the files have what QGC reads.
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -81,4 +83,86 @@ TEST_CASE("to_geodetic: WGS-84 from the ellipsoid's radii of curvature, heights 
   for (const std::string bad : {"47.3977,8.5456", "a,b,c", "91,0,0", "0,181,0", "1,2,3,4", ""}) {
     CHECK_THROWS_WITH(qpath::parse_geodetic_origin(bad), Catch::StartsWith("--origin: expected"));
   }
+}
+
+TEST_CASE("check_heights_above_home: a takeoff below home is refused, later waypoints listed",
+          "[mission]") {
+  const qpath::GeodeticOrigin origin{47.3977, 8.5456, 488.0};
+  std::vector<qpath::Waypoint> w(4);
+  w[0].r_N = {0.0, 0.0, -5.0};
+  w[1].r_N = {10.0, 0.0, -1.0};
+  w[2].r_N = {20.0, 0.0, 4.0};  // (z > 0: below home)
+  w[3].r_N = {30.0, 0.0, -2.0};
+  CHECK(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)) ==
+        std::vector<std::size_t>{2});
+  w[0].r_N.z() = 0.0;  // from home itself
+  CHECK(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)).size() == 1);
+  w[0].r_N.z() = 5.0;
+  CHECK_THROWS_WITH(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)),
+                    Catch::Contains("below home"));
+}
+
+TEST_CASE("mission_time_s: the time the mission's set speeds imply", "[mission]") {
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  qpath::SpeedProfile p;
+  p.l_m = {0.0, 60.0, path.length_m()};
+  p.speed_mps = {3.0, 8.0, 5.0};
+  const auto w = qpath::mission_waypoints(path, p);
+  // Every leg at its own speed (a step of 0): the trajectory's time.
+  CHECK(qpath::mission_time_s(w, 0.0) == Approx(qpath::profile_duration_s(p)).epsilon(1e-9));
+  // A step no leg reaches: never a speed change, all at the cruise speed (the first leg's).
+  double chords = 0.0;
+  for (std::size_t i = 1; i < w.size(); ++i) chords += (w[i].r_N - w[i - 1].r_N).norm();
+  CHECK(qpath::mission_time_s(w, 100.0) == Approx(chords / w[1].leg_speed_mps).epsilon(1e-12));
+  // The default step holds a speed over legs whose own differ by less: not the profile's time.
+  const double stepped = qpath::mission_time_s(w, 0.5);
+  CHECK(stepped != Approx(qpath::profile_duration_s(p)).epsilon(1e-6));
+  CHECK(stepped == Approx(qpath::profile_duration_s(p)).epsilon(0.05));
+}
+
+namespace {
+
+// PX4's MapProjection::project (src/lib/geo), written independently: lat/lon to local NED on
+// its sphere, azimuthal equidistant about the origin.
+Eigen::Vector2d px4_project(double lat, double lon, double lat0, double lon0) {
+  const double d = M_PI / 180.0, R = 6371000.0;
+  const double a = lat * d, o = lon * d, a0 = lat0 * d, o0 = lon0 * d;
+  const double cos_c = std::clamp(
+      std::sin(a0) * std::sin(a) + std::cos(a0) * std::cos(a) * std::cos(o - o0), -1.0, 1.0);
+  const double c = std::acos(cos_c), k = c == 0.0 ? 1.0 : c / std::sin(c);
+  return {k * (std::cos(a0) * std::sin(a) - std::sin(a0) * std::cos(a) * std::cos(o - o0)) * R,
+          k * std::cos(a) * std::sin(o - o0) * R};
+}
+
+}  // namespace
+
+TEST_CASE("to_geodetic: PX4's projection maps back onto local NED, the ellipsoid's does not",
+          "[mission]") {
+  std::mt19937 random(6371);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const qpath::GeodeticOrigin origin{70.0 * uniform(random), 170.0 * uniform(random), 400.0};
+    std::vector<qpath::Waypoint> w(1);
+    w[0].r_N = {3000.0 * uniform(random), 3000.0 * uniform(random), -50.0};
+    const auto px4 = qpath::to_geodetic(w, origin, qpath::MissionProjection::kPx4Sphere);
+    INFO("origin " << origin.lat_deg << ", " << origin.lon_deg << "; " << w[0].r_N.transpose());
+    const Eigen::Vector2d back =
+        px4_project(px4[0].lat_deg, px4[0].lon_deg, origin.lat_deg, origin.lon_deg);
+    CHECK((back - w[0].r_N.head<2>()).norm() < 1e-6);
+    CHECK(px4[0].height_m == 50.0);
+  }
+  // The audit's case: 1 km north-east of PX4 SITL's origin, the exact mission lands 2.1 m off in
+  // PX4's local frame.
+  const qpath::GeodeticOrigin sitl{47.3977, 8.5456, 488.0};
+  std::vector<qpath::Waypoint> w(1);
+  w[0].r_N = {707.107, 707.107, -20.0};
+  const auto exact = qpath::to_geodetic(w, sitl);
+  const double off = (px4_project(exact[0].lat_deg, exact[0].lon_deg, sitl.lat_deg, sitl.lon_deg) -
+                      w[0].r_N.head<2>())
+                         .norm();
+  WARN("ellipsoid mission in PX4's local frame: " << off << " m off at 1 km");
+  CHECK(off > 1.5);
+  CHECK(off < 3.0);
+  CHECK(qpath::parse_mission_projection("px4") == qpath::MissionProjection::kPx4Sphere);
+  CHECK_THROWS(qpath::parse_mission_projection("sphere"));
 }

@@ -227,7 +227,10 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
   INFO(mission.err);
   CHECK(mission.code == 0);
   CHECK_THAT(mission.err, Catch::Contains("mission: 40 waypoints"));
-  CHECK_THAT(mission.err, Catch::Contains(", 26.781 s; written to"));
+  // (the time at the speeds it sets, which the speed step holds over legs, and the flight's)
+  CHECK_THAT(
+      mission.err,
+      Catch::Contains(", 26.755 s at its set speeds (the trajectory: 26.781 s); written to"));
   CHECK(qpath::read_text_file(plan).rfind("{\n  \"fileType\": \"Plan\"", 0) == 0);
   // A mission is timed from its profile, not sampled in time (--rate is not one of its flags):
   // 2.4 days at 1 mm/s would be 1.1e7 samples at the trajectory's 50 Hz.
@@ -235,7 +238,8 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
       run(kTrack + " --speed 0.001 --trajectory " + plan + " --origin 47.3977,8.5456,488");
   CHECK(slow.code == 0);
   CHECK_THAT(slow.err, Catch::Contains("40 waypoints (legs <= 10 m, within 0.1 m of the path), "
-                                       "214247.780 s"));
+                                       "214040.831 s at its set speeds (the trajectory: "
+                                       "214247.780 s)"));
   std::remove(plan.c_str());
   for (const std::string& f : {traj, prof, again}) std::remove(f.c_str());
 }
@@ -329,4 +333,50 @@ TEST_CASE("pathcheck: --profile-out's verdict is its own --profile-in check's", 
     }
   }
   std::remove(prof.c_str());
+}
+
+TEST_CASE("pathcheck: a mission refuses a takeoff below home and legs under its acceptance",
+          "[pathcheck]") {
+  const std::string dir = QPATH_BINARY_DIR, pid = std::to_string(::getpid());
+  const std::string plan = dir + "/pathcheck_cli_below_" + pid + ".plan";
+  const std::string wpl = dir + "/pathcheck_cli_below_" + pid + ".waypoints";
+  const std::string below = dir + "/pathcheck_cli_below_" + pid + ".yaml";
+  const std::string dips = dir + "/pathcheck_cli_dips_" + pid + ".yaml";
+  const std::string origin = " --origin 47.3977,8.5456,488";
+  // (z > 0 in NED: 5 m under home at the start; the second starts 2 m up and dives under it.)
+  const std::string commands =
+      "commands:\n  - straight: {length_m: 30}\n  - climb: {to_deg: -20, radius_m: 20}\n"
+      "  - straight: {length_m: 20}\n  - climb: {to_deg: 0, radius_m: 20}\n";
+  {
+    std::ofstream(below) << "name: below\nstart: {position_m: [100, 50, 5], heading_deg: 90}\n"
+                         << commands;
+    std::ofstream(dips) << "name: dips\nstart: {position_m: [0, 0, -2], heading_deg: 90}\n"
+                        << commands;
+  }
+  const Run refused = run(below + " --speed 3 --trajectory " + plan + origin);
+  CHECK(refused.code == 2);
+  CHECK_THAT(refused.err, Catch::Contains("below home"));
+  CHECK_FALSE(std::ifstream(plan).good());  // (nothing written)
+  const Run warned = run(dips + " --speed 3 -q --trajectory " + plan + origin);
+  CHECK(warned.code == 0);
+  CHECK_THAT(warned.err, Catch::Contains("warning:") && Catch::Contains("below home"));
+  // Legs shorter than the acceptance radius would be skipped.
+  const Run spacing =
+      run(kTrack + " --speed 8 --trajectory " + plan + origin + " --waypoint-spacing 0.5");
+  CHECK(spacing.code == 2);
+  CHECK_THAT(spacing.err, Catch::Contains("acceptance radius, 1 m"));
+  CHECK(
+      run(kTrack + " --speed 8 -q --trajectory " + plan + origin + " --waypoint-spacing 1").code ==
+      0);
+  // The unset yaw is NaN in WPL as it is null in the .plan (a 0 would be north to PX4).
+  REQUIRE(run(kTrack + " --speed 8 -q --trajectory " + wpl + origin).code == 0);
+  const std::string text = qpath::read_text_file(wpl);
+  CHECK_THAT(text, Catch::Contains("\t22\t0\t0\t0\tNaN\t"));
+  CHECK_THAT(qpath::read_text_file(plan), Catch::Contains("\"command\": 16, \"frame\": 3, "
+                                                          "\"params\": [0, 1, 0, null,"));
+  // Either projection; --mission-projection is a mission's flag only.
+  CHECK(run(kTrack + " --speed 8 -q --trajectory " + plan + origin + " --mission-projection px4")
+            .code == 0);
+  CHECK(run(kTrack + " --speed 8 -q --trajectory /dev/null --mission-projection px4").code == 2);
+  for (const std::string& f : {plan, wpl, below, dips}) std::remove(f.c_str());
 }

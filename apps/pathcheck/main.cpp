@@ -48,6 +48,7 @@ struct Options {
   std::string yaw = "zero";
   std::string trajectory_format = "auto";
   std::string origin;
+  std::string mission_projection = "wgs84";
   qpath::MissionOptions mission;
   double speed_step_mps = 0.5;
   double margin = 0.0;
@@ -142,6 +143,12 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--origin", o.origin,
                  "Geodetic origin of local NED for a mission: LAT,LON,ALT (WGS-84 deg, deg; the "
                  "home altitude in m), e.g. 47.3977,8.5456,488");
+  app.add_option("--mission-projection", o.mission_projection,
+                 "How a mission's NED becomes lat/lon: wgs84 (exact on the ellipsoid) or px4 "
+                 "(PX4's own projection, a 6371 km sphere: PX4 maps it back onto the local NED "
+                 "of the offboard setpoints exactly; wgs84's lands 2.1 m off at 1 km)")
+      ->check(CLI::IsMember({"wgs84", "px4"}))
+      ->capture_default_str();
   app.add_option("--waypoint-spacing", o.mission.spacing_m, "Longest leg of a mission [m]")
       ->check(qpath::apps::within(1e-3, 1e6, "m"))
       ->capture_default_str();
@@ -206,7 +213,8 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
   refuse_unless(app, trajectory && !mission, {"--rate", "--yaw"},
                 "shapes a sampled trajectory (CSV or ROS 2 bag); expected --trajectory FILE.csv "
                 "or FILE.mcap (a mission's waypoints carry neither)");
-  refuse_unless(app, mission, {"--waypoint-spacing", "--chord-tolerance", "--speed-step"},
+  refuse_unless(app, mission,
+                {"--waypoint-spacing", "--chord-tolerance", "--speed-step", "--mission-projection"},
                 "shapes a mission; expected --trajectory FILE.plan or FILE.waypoints");
   const bool bag = trajectory && format == "ros2";
   using qpath::apps::Format;
@@ -248,6 +256,12 @@ int run(const Options& o) {
     throw qpath::InputError(fmt::format(
         "--trajectory {} (a mission) needs --origin LAT,LON,ALT: where local NED (0, 0, 0) is",
         o.trajectory));
+  }
+  if (mission && !o.trajectory.empty() && o.mission.spacing_m < qpath::kMissionAcceptanceRadius_m) {
+    throw qpath::InputError(fmt::format(
+        "--waypoint-spacing {:g}: expected at least the waypoints' acceptance radius, {:g} m (a "
+        "shorter leg's waypoint is reached before the leg is flown)",
+        o.mission.spacing_m, qpath::kMissionAcceptanceRadius_m));
   }
   const qpath::Vehicle vehicle = qpath::apps::vehicle_or_default(o.vehicle);
   qpath::GenerateOptions generate;
@@ -430,18 +444,44 @@ int run(const Options& o) {
                       trajectory_format == "ros2" ? " (ROS 2 bag)" : "", trajectory.size(),
                       o.rate_hz, trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
     } else {
+      const std::vector<qpath::Waypoint> local = qpath::mission_waypoints(path, flown, o.mission);
       const std::vector<qpath::GeodeticWaypoint> waypoints =
-          qpath::to_geodetic(qpath::mission_waypoints(path, flown, o.mission), *origin);
+          qpath::to_geodetic(local, *origin, qpath::parse_mission_projection(o.mission_projection));
+      // (A takeoff below home is an error; waypoints below it later are flown, with a warning.)
+      const std::vector<std::size_t> below = qpath::check_heights_above_home(waypoints);
+      if (!below.empty()) {
+        qpath::apps::message(
+            "pathcheck: warning: {} of the mission's {} waypoints are below home (the lowest "
+            "{:.3f} m, first at waypoint {}, l = {:.3f} m)\n",
+            below.size(), waypoints.size(),
+            std::min_element(waypoints.begin(), waypoints.end(),
+                             [](const auto& a, const auto& b) { return a.height_m < b.height_m; })
+                ->height_m,
+            below.front(), local[below.front()].l_m);
+      }
+      std::size_t short_legs = 0;
+      for (std::size_t i = 1; i + 1 < local.size(); ++i) {
+        if ((local[i].r_N - local[i - 1].r_N).norm() < qpath::kMissionAcceptanceRadius_m) {
+          ++short_legs;
+        }
+      }
+      if (short_legs > 0) {
+        qpath::apps::message(
+            "pathcheck: warning: {} of the mission's legs are shorter than the {:g} m acceptance "
+            "radius (the --chord-tolerance keeps them short in tight turns): their waypoints are "
+            "reached before their legs are flown\n",
+            short_legs, qpath::kMissionAcceptanceRadius_m);
+      }
       if (trajectory_format == "plan") {
         qpath::write_qgc_plan(waypoints, *origin, o.speed_step_mps, *trajectory_file);
       } else {
         qpath::write_qgc_waypoints(waypoints, *origin, o.speed_step_mps, *trajectory_file);
       }
-      say(
-          fmt::format("mission: {} waypoints (legs <= {:g} m, within {:g} m of the path), "
-                      "{:.3f} s; written to {}\n",
-                      waypoints.size(), o.mission.spacing_m, o.mission.chord_tolerance_m,
-                      qpath::profile_duration_s(flown), where));
+      say(fmt::format(
+          "mission: {} waypoints (legs <= {:g} m, within {:g} m of the path), {:.3f} s at its "
+          "set speeds (the trajectory: {:.3f} s); written to {}\n",
+          waypoints.size(), o.mission.spacing_m, o.mission.chord_tolerance_m,
+          qpath::mission_time_s(local, o.speed_step_mps), qpath::profile_duration_s(flown), where));
     }
   }
   if (profile_file) profile_file->commit();

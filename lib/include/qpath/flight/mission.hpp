@@ -23,7 +23,8 @@ struct MissionOptions {
 struct Waypoint {
   Eigen::Vector3d r_N = Eigen::Vector3d::Zero();  //!< NED position [m]
   double l_m = 0.0;                               //!< arclength of the path there [m]
-  //! Speed of the leg that ends here: its length over the profile's time for it (0 for the
+  //! Speed of the leg that ends here: its length over the time the trajectory takes for it (a
+  //! planned profile's own motion, else v^2 linear between the profile's points; 0 for the
   //! first waypoint) [m/s].
   double leg_speed_mps = 0.0;
 };

@@ -31,9 +31,37 @@ struct GeodeticWaypoint {
   double leg_speed_mps = 0.0;
 };
 
-//! The waypoints converted from NED about the origin (WGS-84 ellipsoid).
-std::vector<GeodeticWaypoint> to_geodetic(const std::vector<Waypoint>& waypoints,
-                                          const GeodeticOrigin& origin);
+//! How local NED becomes latitude and longitude.
+enum class MissionProjection {
+  //! GeographicLib's LocalCartesian: exact on the WGS-84 ellipsoid, NED the tangent plane.
+  kEllipsoid,
+  //! PX4's own (src/lib/geo MapProjection): azimuthal equidistant on a sphere of 6371 km about
+  //! the origin, heights -z; PX4 maps the mission back onto the local NED of its offboard
+  //! setpoints exactly (the ellipsoid's mission lands ~2.1 m off at 1 km).
+  kPx4Sphere,
+};
+
+//! PX4's sphere radius, CONSTANTS_RADIUS_OF_EARTH [m].
+inline constexpr double kPx4EarthRadius_m = 6371000.0;
+
+//! Reads "wgs84" or "px4"; throws InputError otherwise.
+MissionProjection parse_mission_projection(const std::string& text);
+
+//! The waypoints converted from NED about the origin.
+std::vector<GeodeticWaypoint> to_geodetic(
+    const std::vector<Waypoint>& waypoints, const GeodeticOrigin& origin,
+    MissionProjection projection = MissionProjection::kEllipsoid);
+
+//! Acceptance radius of each waypoint [m]; a leg shorter than it is reached before it is flown.
+inline constexpr double kMissionAcceptanceRadius_m = 1.0;
+
+//! Throws InputError where the mission would take off below home (the first waypoint's height
+//! under 0, within 1 mm); returns the indices of the later waypoints below home.
+std::vector<std::size_t> check_heights_above_home(const std::vector<GeodeticWaypoint>& waypoints);
+
+//! The time the mission's legs take at the speeds it sets (each chord, in NED, at the last speed
+//! change's speed at or before it; before any, the .plan's cruise speed, the first leg's) [s].
+double mission_time_s(const std::vector<Waypoint>& waypoints, double speed_step_mps);
 
 //! Writes a QGroundControl .plan: takeoff to the first waypoint's height, then for each leg a
 //! speed change (MAV_CMD_DO_CHANGE_SPEED) where its speed differs from the one before by at
@@ -41,7 +69,8 @@ std::vector<GeodeticWaypoint> to_geodetic(const std::vector<Waypoint>& waypoints
 void write_qgc_plan(const std::vector<GeodeticWaypoint>& waypoints, const GeodeticOrigin& origin,
                     double speed_step_mps, OutputFile& out);
 
-//! The same mission as QGC WPL 110 text (item 0 the home position).
+//! The same mission as QGC WPL 110 text (item 0 the home position); an unset parameter (yaw)
+//! is NaN, as MAVLink defines it and the .plan's null (PX4 reads a 0 yaw as north).
 void write_qgc_waypoints(const std::vector<GeodeticWaypoint>& waypoints,
                          const GeodeticOrigin& origin, double speed_step_mps, OutputFile& out);
 

@@ -51,3 +51,25 @@ else()
            COMMAND sh -c "echo 'ros2_bag_node_check: node not found; run share/setup/install-node-deps.sh' >&2; exit 1")
 endif()
 set_tests_properties(ros2_bag_node_check PROPERTIES FIXTURES_REQUIRED qpath_ros2_files)
+
+# JSON MCAP against its own jsonschema, checked by the Python jsonschema package: the
+# requirements of a vehicle with delta_T_min 0 (its thrust margin is infinite, null in JSON) and
+# a short sim log. Skipped (77) without the package.
+find_program(QPATH_PYTHON3 python3)
+set(QPATH_JSON_DIR ${CMAKE_CURRENT_BINARY_DIR}/json_schema_check)
+if(QPATH_NODE AND QPATH_PYTHON3)
+  add_test(NAME mcap_json_schema_check
+           COMMAND sh -c "mkdir -p '${QPATH_JSON_DIR}' && \
+sed 's/^delta_T_min: 0.2 /delta_T_min: 0   /' '${PROJECT_SOURCE_DIR}/share/vehicles/hummingbird.yaml' > '${QPATH_JSON_DIR}/v0.yaml' && \
+$<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/race_track.yaml -q --vehicle '${QPATH_JSON_DIR}/v0.yaml' --speed 5 -o '${QPATH_JSON_DIR}/req.mcap' --encoding json; \
+test $? -le 1 || exit 1; \
+'${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/dump_json_channels.mjs' '${QPATH_JSON_DIR}/req.mcap' > '${QPATH_JSON_DIR}/req.jsonl' || exit 1; \
+'${QPATH_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/validate_json_schema.py' --expect-null < '${QPATH_JSON_DIR}/req.jsonl' || exit $?; \
+$<TARGET_FILE:pathsim> ${PROJECT_SOURCE_DIR}/paths/race_track.yaml --speed 8 --duration 5 -o '${QPATH_JSON_DIR}/sim.mcap' --encoding json > /dev/null 2>&1; \
+'${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/dump_json_channels.mjs' '${QPATH_JSON_DIR}/sim.mcap' > '${QPATH_JSON_DIR}/sim.jsonl' || exit 1; \
+'${QPATH_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/validate_json_schema.py' < '${QPATH_JSON_DIR}/sim.jsonl'")
+  set_tests_properties(mcap_json_schema_check PROPERTIES SKIP_RETURN_CODE 77)
+else()
+  add_test(NAME mcap_json_schema_check
+           COMMAND sh -c "echo 'mcap_json_schema_check: node or python3 not found' >&2; exit 1")
+endif()

@@ -47,7 +47,8 @@ std::string requirement_schema() {
       {"tilt_rate_radps", JsonType::number, "tilt rate sqrt(p^2 + q^2) [rad/s]"},
       {"thrust_rate_1ps", JsonType::number, "d delta_T / dt [1/s]"}};
   for (const Limit limit : kAllLimits) {
-    fields.push_back({"margin_" + limit_name(limit), JsonType::number,
+    // (A limit of 0, e.g. delta_T_min: 0, makes its relative margin infinite.)
+    fields.push_back({"margin_" + limit_name(limit), JsonType::number_or_null,
                       "relative margin, >= 0 where the limit holds [-]"});
   }
   fields.push_back({"worst_limit", JsonType::string, "the limit with the smallest margin"});

@@ -176,6 +176,8 @@ std::string_view type_name(JsonType type) {
       return "boolean";
     case JsonType::string:
       return "string";
+    case JsonType::number_or_null:
+      break;  // (two types: written by flat_record_schema)
   }
   return "number";
 }
@@ -185,8 +187,15 @@ std::string flat_record_schema(std::string_view title, const std::vector<JsonSch
   JsonWriter w;
   w.begin_object().string("title", title).string("type", "object").begin_object("properties");
   for (const JsonSchemaField& f : fields) {
-    w.begin_object(f.name).string("type", type_name(f.type));
-    if (!f.description.empty()) w.string("description", f.description);
+    w.begin_object(f.name);
+    if (f.type == JsonType::number_or_null) {
+      w.begin_array("type").string("number").string("null").end_array();
+      w.string("description", f.description + (f.description.empty() ? "" : "; ") +
+                                  "null: inf, -inf or NaN (JSON has no such numbers)");
+    } else {
+      w.string("type", type_name(f.type));
+      if (!f.description.empty()) w.string("description", f.description);
+    }
     w.end_object();
   }
   w.end_object().begin_array("required");

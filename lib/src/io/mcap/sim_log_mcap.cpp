@@ -72,8 +72,9 @@ SimLogMcapWriter::SimLogMcapWriter(OutputFile& out, const Path& path, const Mcap
     for (std::string_view name : t.fields) {
       flat.prefixes.push_back(fmt::format("{}\"{}\":", flat.columns.empty() ? '{' : ',', name));
       flat.columns.push_back(sim_log_column(name));
-      fields.push_back(
-          {std::string(name), integer_column(name) ? JsonType::integer : JsonType::number, ""});
+      // (A flight that diverges logs its last state, which may not be a number: null.)
+      fields.push_back({std::string(name),
+                        integer_column(name) ? JsonType::integer : JsonType::number_or_null, ""});
     }
     flat.channel = add_json_channel(mcap_, t.topic, t.schema, flat_record_schema(t.schema, fields));
     flat_.push_back(std::move(flat));

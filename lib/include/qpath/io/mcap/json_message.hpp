@@ -68,8 +68,10 @@ class JsonWriter {
   bool need_comma_ = false;  // a value was written at this level: the next one needs a comma
 };
 
-//! JSON types of a flat record's fields.
-enum class JsonType { number, integer, boolean, string };
+//! JSON types of a flat record's fields; number_or_null: a number that may be non-finite, which
+//! JSON cannot hold and the writer writes as null ("type": ["number", "null"], the description
+//! says so).
+enum class JsonType { number, integer, boolean, string, number_or_null };
 
 //! One field of a flat record.
 struct JsonSchemaField {

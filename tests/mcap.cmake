@@ -54,7 +54,7 @@ set_tests_properties(ros2_bag_node_check PROPERTIES FIXTURES_REQUIRED qpath_ros2
 
 # JSON MCAP against its own jsonschema, checked by the Python jsonschema package: the
 # requirements of a vehicle with delta_T_min 0 (its thrust margin is infinite, null in JSON) and
-# a short sim log. Skipped (77) without the package.
+# a short sim log. Fails without the package (share/setup/install-deps.sh installs it).
 find_program(QPATH_PYTHON3 python3)
 set(QPATH_JSON_DIR ${CMAKE_CURRENT_BINARY_DIR}/json_schema_check)
 if(QPATH_NODE AND QPATH_PYTHON3)
@@ -68,7 +68,6 @@ test $? -le 1 || exit 1; \
 $<TARGET_FILE:pathsim> ${PROJECT_SOURCE_DIR}/paths/race_track.yaml --speed 8 --duration 5 -o '${QPATH_JSON_DIR}/sim.mcap' --encoding json > /dev/null 2>&1; \
 '${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/dump_json_channels.mjs' '${QPATH_JSON_DIR}/sim.mcap' > '${QPATH_JSON_DIR}/sim.jsonl' || exit 1; \
 '${QPATH_PYTHON3}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/validate_json_schema.py' < '${QPATH_JSON_DIR}/sim.jsonl'")
-  set_tests_properties(mcap_json_schema_check PROPERTIES SKIP_RETURN_CODE 77)
 else()
   add_test(NAME mcap_json_schema_check
            COMMAND sh -c "echo 'mcap_json_schema_check: node or python3 not found' >&2; exit 1")

@@ -18,6 +18,7 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libyaml-cpp-dev l
           clang-14 libclang-rt-14-dev  # clang: the sanitizer and libFuzzer tree (sanitize.sh)
           dpkg-dev  # dpkg-shlibdeps: the .deb's dependencies (cpack -G DEB)
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # Python module
+          python3-jsonschema  # the JSON MCAP schemas checked by an independent validator (a test)
           parallel)  # GNU parallel: running a sweep's shards (share/cluster, and its test)
 case "${1:-}" in
   "") ;;

@@ -1,7 +1,7 @@
 """Validates JSON MCAP messages against their files' own jsonschema schemas with the Python
 jsonschema package (an implementation independent of qpath's writer). Reads the lines of
 dump_json_channels.mjs on stdin; fails on any invalid message, on no messages, or with
---expect-null where no message has a null (a non-finite number) to check. Exit 77 (skipped)
+--expect-null where no message has a null (a non-finite number) to check. Exit 1
 without the jsonschema package."""
 import json
 import sys
@@ -11,7 +11,7 @@ try:
 except ImportError:
     print("validate_json_schema: the Python jsonschema package is missing (python3-jsonschema)",
           file=sys.stderr)
-    sys.exit(77)
+    sys.exit(1)
 
 validators, counts, invalid, nulls = {}, {}, 0, 0
 for line in sys.stdin:

@@ -323,6 +323,34 @@ TEST_CASE("constraint_residuals: a gate's direction residual is the angle, backw
   }
 }
 
+TEST_CASE("constraint_residuals: gates are passed in order, the first pass within tolerance") {
+  // A lap that passes gate 1 (6 mm off), then gate 2, then near gate 1 again (2 mm off): gate 1
+  // was taken at its nearer, later pass, and gate 2, searched after it, missed by 31.8 m.
+  const qpath::Script script = qpath::parse_script(
+      "start: {position_m: [0, 0, -10]}\n"
+      "commands:\n"
+      "  - straight: {length_m: 30}\n"
+      "  - turn: {angle_deg: 180, radius_m: 15}\n"
+      "  - straight: {length_m: 60}\n"
+      "  - turn: {angle_deg: 180, radius_m: 15.004}\n"
+      "  - straight: {length_m: 60}\n"
+      "gates:\n"
+      "  - {position_m: [10, -0.006, -10]}\n"
+      "  - {position_m: [0.0009484794829438536, 30.13300597781601, -10]}\n",
+      "order.yaml");
+  const qpath::Path path = qpath::generate_path(script);
+  const std::vector<qpath::ConstraintResidual> r = qpath::constraint_residuals(script, path);
+  REQUIRE(r.size() == 2);
+  CHECK(r[0].l_m == Approx(10.0).margin(1e-6));
+  CHECK(r[0].error() == Approx(0.006).margin(1e-9));
+  CHECK(r[1].met());
+  CHECK(r[1].l_m > 100.0);
+  // Without the second gate, the first is still its first pass within tolerance.
+  qpath::Script one = script;
+  one.gates.pop_back();
+  CHECK(qpath::constraint_residuals(one, path)[0].l_m == Approx(10.0).margin(1e-6));
+}
+
 TEST_CASE("residual_component_count: the size of constraint_residuals, known without a path") {
   const std::string yaml =
       "closed: true\n"

@@ -22,6 +22,16 @@ double wrapped(double angle_rad) {
   return std::remainder(angle_rad, 2.0 * M_PI);
 }
 
+// Newton steps on (r(l) - point) . T(l) = 0 from l, within [from, L].
+double nearest_from(const Path& path, const Eigen::Vector3d& point, double l, double from_m) {
+  const double length = path.length_m();
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const PathSample s = path.at(l);
+    l = std::clamp(l + (point - s.r_N).dot(s.T()), from_m, length);
+  }
+  return l;
+}
+
 // The arclength in [from, L] where the path passes nearest to point: the nearest sample, then
 // Newton steps on (r(l) - point) . T(l) = 0.
 double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
@@ -42,13 +52,32 @@ double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
     const double skip = (std::sqrt(d2) - std::sqrt(best_d2)) * samples_per_m - 2.0;
     i += skip >= 1.0 ? static_cast<std::size_t>(skip) : 1;
   }
-  const double length = path.length_m();
-  double l = path.samples[best].l_m;
-  for (int iteration = 0; iteration < 4; ++iteration) {
-    const PathSample s = path.at(l);
-    l = std::clamp(l + (point - s.r_N).dot(s.T()), from_m, length);
+  return nearest_from(path, point, path.samples[best].l_m, from_m);
+}
+
+// The gate's passage: where the path first passes within tolerance_m of it after from_m (gates
+// are passed in order: a path that passes gate 1, then gate 2, then near gate 1 again passes
+// gate 1 the first time), else where it passes nearest (passage).
+double gate_passage(const Path& path, const Eigen::Vector3d& point, double tolerance_m,
+                    double from_m) {
+  const double nearest = passage(path, point, from_m);
+  // An earlier pass is another one only this far before (within it, the same pass).
+  const double apart_m = 10.0 * tolerance_m + 2.0 * path.step_m;
+  const auto first = std::lower_bound(path.samples.begin(), path.samples.end(), from_m,
+                                      [](const PathSample& s, double l) { return s.l_m < l; });
+  const double samples_per_m = 1.0 / path.step_m;
+  for (auto i = static_cast<std::size_t>(first - path.samples.begin());
+       i < path.samples.size() && path.samples[i].l_m < nearest - apart_m;) {
+    const double d = (path.samples[i].r_N - point).norm();
+    if (d <= tolerance_m + path.step_m) {
+      const double l = nearest_from(path, point, path.samples[i].l_m, from_m);
+      if (l < nearest - apart_m && (path.at(l).r_N - point).norm() <= tolerance_m) return l;
+    }
+    // |dr/dl| = 1: the path comes no nearer than d - dl within dl.
+    const double skip = (d - tolerance_m) * samples_per_m - 1.0;
+    i += skip >= 1.0 ? static_cast<std::size_t>(skip) : 1;
   }
-  return l;
+  return nearest;
 }
 
 // How far direction t is from the unit direction d, as two components across d (along e1 and
@@ -108,7 +137,7 @@ std::vector<ConstraintResidual> constraint_residuals(const Script& script, const
   double from = 0.0;
   for (std::size_t i = 0; i < script.gates.size(); ++i) {
     const Gate& gate = script.gates[i];
-    const double l = passage(path, gate.position_m, from);
+    const double l = gate_passage(path, gate.position_m, gate.tolerance_m, from);
     from = l;
     const PathSample s = path.at(l);
     const Eigen::Vector3d miss = s.r_N - gate.position_m;

@@ -218,6 +218,13 @@ TEST_CASE(
   }
   CHECK_THAT(run_tool(tool("pathc") + " -i --fitted x.yaml").err,
              Catch::Contains("'save FILE' writes the script"));
+  // -v without a fit or a solve printed nothing and exited 0; with free values it reports.
+  CHECK_THAT(run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") + " -v").err,
+             Catch::Contains("--verbose prints the fit's and the solve's Ceres reports"));
+  const ToolResult solve_verbose =
+      run_tool(tool("pathc") + " --no-output -v " + source_path("paths/figure_eight_free.yaml"));
+  CHECK(solve_verbose.exit_code == 0);
+  CHECK_THAT(solve_verbose.err, Catch::Contains("ceres: "));
   // In the interactive session the speed may come later ('set speed'): the margin is for it.
   const ToolResult session =
       run_tool(tool("pathc") + " -i --margin 0.1 " + source_path("paths/race_track.yaml"),

@@ -278,6 +278,7 @@ TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
            Case{"--speed 8 --speed-max 5", "expected --profile-out FILE or --vmax"},
            Case{"--speed 8 -v", "expected --vmax"},
            Case{"--vmax --worst 3", "--worst lists the worst places of a check"},
+           Case{"--speed 8 --worst 3 -q", "--worst lists the worst places in the report"},
            Case{"--speed 8 --rate 10", "--rate shapes a sampled trajectory"},
            Case{"--speed 8 --trajectory x.plan --origin 47,8,400 --yaw align",
                 "a mission's waypoints carry neither"},

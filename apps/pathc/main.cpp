@@ -172,6 +172,11 @@ qpath::Script design(const Options& o, const qpath::Script& script,
 // input. The outputs are committed together at the end, so a failure changes none of them.
 int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mode) {
   qpath::Script script = qpath::load_script(o.script);
+  if (o.verbose && !fit_mode && !(script.has_constraints() && script.free_count() > 0)) {
+    throw qpath::InputError(
+        "--verbose prints the fit's and the solve's Ceres reports; this run has neither (no "
+        "--speed, and the script has no free values to solve)");
+  }
   const std::string output = path_output(o);
   qpath::refuse_overwriting_inputs({output, o.fitted, o.solved}, {o.script, o.vehicle});
   qpath::apps::check_one_dash({{"-o", output}, {"--fitted", o.fitted}, {"--solved", o.solved}},

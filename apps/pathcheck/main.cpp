@@ -206,6 +206,7 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
   refuse_unless(app, runs_check(o), {"--worst"},
                 "lists the worst places of a check; expected --speed, --profile-in, or -o with "
                 "--profile-out");
+  refuse_unless(app, !o.quiet, {"--worst"}, "lists the worst places in the report, which -q drops");
   const bool trajectory = !o.trajectory.empty();
   const std::string format = resolved_trajectory_format(o);
   const bool mission = trajectory && (format == "plan" || format == "waypoints");

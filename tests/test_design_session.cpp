@@ -334,7 +334,7 @@ TEST_CASE("DesignSession: bad free, gate, end and solve lines say what was expec
       {"free 3 length 1 2", "expected a command number from 0 to 2, got '3'"},
       {"free -1 length 1 2", "expected a command number from 0 to 2, got '-1'"},
       {"free 0 length 40 10", "expected MIN <= MAX for the free length_m, got [40, 10]"},
-      {"free 0 angle 1 2", "expected length_m for command 0 (straight), got 'angle'"},
+      {"free 0 angle 1 2", "expected length for command 0 (straight), got 'angle'"},
       {"free 1 length 1 2",
        "expected angle_deg, radius_m, kmax_1pm for command 1 (turn), got 'length'"},
       {"free 0 length 30 40", "expected start within [30, 40], got 20"},

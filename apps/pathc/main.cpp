@@ -247,7 +247,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
     velocity_options.margin = o.margin;
     const qpath::DesignVelocityReport velocity =
         qpath::design_velocity(path, *check.vehicle, velocity_options);
-    qpath::apps::message("  max design velocity {:.2f} m/s; feasible speeds {} m/s\n",
+    qpath::apps::message("  max design velocity {:.2f} m/s; feasible speeds {}\n",
                          velocity.v_max_mps, qpath::format_intervals(velocity.intervals));
   }
   if (!o.plot_dir.empty() && !o.quiet) {

@@ -464,7 +464,7 @@ std::string format_intervals(const std::vector<SpeedInterval>& intervals) {
     if (!out.empty()) out += " u ";
     out += fmt::format("[{:.4g}, {:.4g}{}]", s.lo_mps, s.hi_mps, s.hi_bound ? "" : "+");
   }
-  return out;
+  return out + " m/s";
 }
 
 namespace {
@@ -480,7 +480,7 @@ std::string format_design_velocity(const DesignVelocityReport& r, const Path& pa
   std::string out = coarse_sampling_note(path) +
                     fmt::format(
                         "feasible constant speeds (margin {:.3g} %, searched up to {:.4g} m/s): "
-                        "{} m/s\n",
+                        "{}\n",
                         100.0 * r.margin, r.speed_max_mps, format_intervals(r.intervals));
   if (r.intervals.empty()) {
     out += fmt::format(
@@ -500,8 +500,12 @@ std::string format_design_velocity(const DesignVelocityReport& r, const Path& pa
     }
   }
   out += "  per command:\n";
+  std::size_t width = 0;  // of the labels, so that the columns line up
   for (const CommandVelocity& c : r.commands) {
-    out += fmt::format("    {:<40} v_max {:8.4f} m/s  {}", command_label(path, c.command),
+    width = std::max(width, command_label(path, c.command).size());
+  }
+  for (const CommandVelocity& c : r.commands) {
+    out += fmt::format("    {:<{}} v_max {:8.4f} m/s  {}", command_label(path, c.command), width,
                        c.v_max_mps, format_intervals(c.intervals));
     if (!c.intervals.empty() && c.intervals.back().hi_bound) {
       out += fmt::format("  ({} at l = {:.2f} m)",

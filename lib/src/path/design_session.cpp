@@ -65,6 +65,16 @@ std::string script_key(const std::string& command, const std::string& word) {
   return alias == aliases.end() ? word : alias->second;
 }
 
+// The session's word for a script key: the key without its unit ("length_m" -> "length").
+std::string session_word(const std::string& key) {
+  for (const std::string unit : {"_1pm", "_deg", "_m"}) {
+    if (key.size() > unit.size() && key.compare(key.size() - unit.size(), unit.size(), unit) == 0) {
+      return key.substr(0, key.size() - unit.size());
+    }
+  }
+  return key;
+}
+
 // A word that starts like a number ("40", "-3", ".5") or spells one that is not finite ("nan",
 // "inf"), so that it is taken as a value and refused as one.
 bool is_number_word(const std::string& word) {
@@ -354,8 +364,10 @@ SessionReply DesignSession::free_or_fix(const std::vector<std::string>& words) {
   const std::string key = script_key(name, words[2]);
   const std::vector<std::string> keys = free_keys(command);
   if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+    std::vector<std::string> expected;
+    for (const std::string& k : keys) expected.push_back(session_word(k));
     return rejected(fmt::format("expected {} for command {} ({}), got '{}'\n",
-                                fmt::join(keys, ", "), n, name, words[2]));
+                                fmt::join(expected, ", "), n, name, words[2]));
   }
   // radius_m and kmax_1pm are one number: freeing either replaces a range of the other.
   const auto range = std::find_if(command.free.begin(), command.free.end(), [&](const auto& r) {
@@ -578,7 +590,7 @@ std::string DesignSession::status() const {
     DesignVelocityOptions velocity_options;
     velocity_options.margin = check_.margin;
     const DesignVelocityReport v = design_velocity(path(), *check_.vehicle, velocity_options);
-    out += fmt::format("; max design velocity {:.2f} m/s, feasible speeds {} m/s\n", v.v_max_mps,
+    out += fmt::format("; max design velocity {:.2f} m/s, feasible speeds {}\n", v.v_max_mps,
                        format_intervals(v.intervals));
   }
   return out;

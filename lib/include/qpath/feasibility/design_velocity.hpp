@@ -77,7 +77,7 @@ struct DesignVelocityReport {
 DesignVelocityReport design_velocity(const Path& path, const Vehicle& vehicle,
                                      const DesignVelocityOptions& options = {});
 
-//! "[0, 9.85] u [12.1, 14]" style text of intervals [m/s].
+//! "[0, 9.85] u [12.1, 14] m/s" style text of intervals, or "none".
 std::string format_intervals(const std::vector<SpeedInterval>& intervals);
 
 //! A human-readable report (whole path and per command, binding limits), lines end in '\n'.

@@ -336,7 +336,7 @@ TEST_CASE("DesignSession: bad free, gate, end and solve lines say what was expec
       {"free 0 length 40 10", "expected MIN <= MAX for the free length_m, got [40, 10]"},
       {"free 0 angle 1 2", "expected length for command 0 (straight), got 'angle'"},
       {"free 1 length 1 2",
-       "expected angle_deg, radius_m, kmax_1pm for command 1 (turn), got 'length'"},
+       "expected angle, radius, kmax for command 1 (turn), got 'length'"},
       {"free 0 length 30 40", "expected start within [30, 40], got 20"},
       {"free 0 length 10 40 start 50", "expected start within [10, 40], got 50"},
       {"free 0 length 0 40", "expected a length in (0, 1e7] m for the free length_m, got 0"},

@@ -46,7 +46,11 @@ for (const [id, channel] of reader.channelsById) {
   if (schema.encoding !== "ros2msg" || channel.messageEncoding !== "cdr") fail(`${channel.topic} encodings`);
   // The ros2 profile requires the offered QoS as rosbag2 writes it (YAML, a list of profiles).
   const qos = channel.metadata.get("offered_qos_profiles");
-  if (!qos || !qos.startsWith("- history: ") || !/\n  reliability: 1\n  durability: 2\n/.test(qos)) {
+  // Sent once (the whole path, the whole trajectory): latched, transient local; else volatile.
+  const latched = channel.topic === "/qpath/path" || channel.topic === "/qpath/trajectory";
+  const durability = latched ? /\n  depth: 1\n  reliability: 1\n  durability: 1\n/
+                             : /\n  depth: 10\n  reliability: 1\n  durability: 2\n/;
+  if (!qos || !qos.startsWith("- history: ") || !durability.test(qos)) {
     fail(`${channel.topic}: offered_qos_profiles '${qos}'`);
   }
   const definition = parse(new TextDecoder().decode(schema.data), { ros2: true });

@@ -25,16 +25,17 @@ std::uint16_t add_cdr_channel(McapWriter& mcap, std::string_view schema_name,
                           metadata);
 }
 
-std::vector<std::pair<std::string, std::string>> bag_channel_metadata() {
-  // rmw's enums: history 1 keep last, reliability 1 reliable, durability 2 volatile, liveliness
-  // 1 automatic; an infinite duration is {2^63 - 1 ns} in seconds and nanoseconds.
+std::vector<std::pair<std::string, std::string>> bag_channel_metadata(bool latched) {
+  // rmw's enums: history 1 keep last, reliability 1 reliable, durability 1 transient local or 2
+  // volatile, liveliness 1 automatic; an infinite duration is {2^63 - 1 ns} in seconds and
+  // nanoseconds.
   constexpr const char* kInfinite = "\n    sec: 9223372036\n    nsec: 854775807";
-  return {{"offered_qos_profiles",
-           std::string("- history: 1\n  depth: 10\n  reliability: 1\n  durability: 2\n"
-                       "  deadline:") +
-               kInfinite + "\n  lifespan:" + kInfinite +
-               "\n  liveliness: 1\n  liveliness_lease_duration:" + kInfinite +
-               "\n  avoid_ros_namespace_conventions: false\n"}};
+  return {
+      {"offered_qos_profiles", std::string("- history: 1\n  depth: ") + (latched ? "1" : "10") +
+                                   "\n  reliability: 1\n  durability: " + (latched ? "1" : "2") +
+                                   "\n  deadline:" + kInfinite + "\n  lifespan:" + kInfinite +
+                                   "\n  liveliness: 1\n  liveliness_lease_duration:" + kInfinite +
+                                   "\n  avoid_ros_namespace_conventions: false\n"}};
 }
 
 void write_time(CdrWriter& w, std::uint64_t t_ns) {

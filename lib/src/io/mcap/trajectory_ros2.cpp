@@ -70,22 +70,24 @@ void write_trajectory_ros2_bag(const std::vector<TrajectorySample>& samples, Mca
                                OutputFile& out) {
   options.profile = "ros2";
   McapWriter mcap(out, options);
-  const auto channel = [&mcap](const char* type, const std::string& text, const char* topic) {
-    return ros2::add_cdr_channel(mcap, type, text, topic, ros2::bag_channel_metadata());
+  // The whole flight's topics are sent once: latched (transient local).
+  const auto channel = [&mcap](const char* type, const std::string& text, const char* topic,
+                               bool latched = false) {
+    return ros2::add_cdr_channel(mcap, type, text, topic, ros2::bag_channel_metadata(latched));
   };
   using namespace ros2;
   const std::uint16_t path_channel =
       channel("nav_msgs/msg/Path",
               schema("std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n",
                      {kHeader, kTime, kPoseStamped, kPose, kPoint, kQuaternion}),
-              "/qpath/path");
+              "/qpath/path", true);
   const std::uint16_t trajectory_channel = channel(
       "trajectory_msgs/msg/MultiDOFJointTrajectory",
       schema(
           "std_msgs/Header header\nstring[] joint_names\n"
           "trajectory_msgs/MultiDOFJointTrajectoryPoint[] points\n",
           {kHeader, kTime, kMultiDofPoint, kTransform, kVector3, kQuaternion, kTwist, kDuration}),
-      "/qpath/trajectory");
+      "/qpath/trajectory", true);
   const std::uint16_t pose_channel = channel(
       "geometry_msgs/msg/PoseStamped",
       schema(kPoseStamped.definition, {kHeader, kTime, kPose, kPoint, kQuaternion}), "/qpath/pose");

@@ -62,8 +62,10 @@ std::uint16_t add_cdr_channel(
     std::string_view topic, const std::vector<std::pair<std::string, std::string>>& metadata = {});
 
 //! The channel metadata the MCAP ros2 profile requires: offered_qos_profiles, as rosbag2 writes
-//! it (YAML): reliable, volatile, keep last 10, no deadline, lifespan or lease.
-std::vector<std::pair<std::string, std::string>> bag_channel_metadata();
+//! it (YAML): reliable, keep last 10, volatile, no deadline, lifespan or lease; latched (a topic
+//! sent once): keep last 1, transient local, so that `ros2 bag play` hands it to subscribers
+//! that come later (rviz2 started after the play), as a latched topic.
+std::vector<std::pair<std::string, std::string>> bag_channel_metadata(bool latched = false);
 
 //! Writes builtin_interfaces/Time (or Duration) of t >= 0 [ns]: whole seconds and the rest.
 void write_time(CdrWriter& w, std::uint64_t t_ns);

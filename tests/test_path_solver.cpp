@@ -351,6 +351,67 @@ TEST_CASE("constraint_residuals: gates are passed in order, the first pass withi
   CHECK(qpath::constraint_residuals(one, path)[0].l_m == Approx(10.0).margin(1e-6));
 }
 
+TEST_CASE(
+    "solve_path: where Gauss-Newton stalls far from a solution, Levenberg-Marquardt goes on") {
+  // An audit's seeded random script (gates taken from a known path, the starts moved by up to
+  // 15 %): Gauss-Newton stopped after 7 iterations with the end 1.62 m off, NOT SOLVED, though
+  // the known values lie inside the ranges. The rescue (SolveOptions::rescue_iterations) solves
+  // it; without it, it still stops short.
+  const qpath::Script script = qpath::parse_script(
+      "name: r\n"
+      "closed: false\n"
+      "start:\n"
+      "  position_m: [0, 0, -10]\n"
+      "  heading_deg: 0\n"
+      "defaults:\n"
+      "  omega_n_1pm: 1.1460338099396845\n"
+      "commands:\n"
+      "  - turn: {angle_deg: {free: [11.221892433127948, 91.22189243312795], start: "
+      "50.86738227999026}, axis: [-0.06360133480880313, -0.08601897570036378, 1.0], radius_m: "
+      "27.08671593578491}\n"
+      "  - straight: {length_m: {free: [3.9484114215193804, 26.322742810129203], start: "
+      "12.349829646738982}}\n"
+      "  - climb: {by_deg: -11.712588848711292, radius_m: 24.97023705367424}\n"
+      "  - straight: {length_m: {free: [5.937020204574773, 39.58013469716515], start: "
+      "18.76471513099678}}\n"
+      "  - climb: {to_deg: 0, radius_m: 21.25432515619037}\n"
+      "  - straight: {length_m: {free: [9.864664660692734, 65.76443107128489], start: "
+      "30.538851674908226}}\n"
+      "  - turn: {angle_deg: {free: [-151.2086487110575, -71.20864871105749], start: "
+      "-98.30094471407851}, axis: [0.0, 0.0, 1.0], radius_m: 18.538434309899582}\n"
+      "  - straight: {length_m: {free: [7.254552852757943, 48.36368568505296], start: "
+      "21.65306172658184}}\n"
+      "  - climb: {by_deg: 3.3314059236559146, radius_m: 33.59334245235685}\n"
+      "  - straight: {length_m: {free: [5.301633648507335, 35.344224323382235], start: "
+      "20.234696521045265}}\n"
+      "  - climb: {to_deg: 0, radius_m: 37.074393169895515}\n"
+      "  - straight: {length_m: {free: [6.934007792659438, 46.22671861772959], start: "
+      "20.86149140011658}}\n"
+      "  - turn: {angle_deg: {free: [43.77902922679044, 123.77902922679044], start: "
+      "91.9958786737}, axis: [0.0, 0.0, 1.0], radius_m: 17.556780995103257}\n"
+      "  - straight: {length_m: {free: [2.411030103607473, 16.07353402404982], start: "
+      "9.009219767493278}}\n"
+      "  - climb: {by_deg: 12.069989476205148, radius_m: 38.22182927396757}\n"
+      "  - straight: {length_m: {free: [3.261457947955017, 21.74305298636678], start: "
+      "11.303992299427332}}\n"
+      "  - climb: {to_deg: 0, radius_m: 22.99257698489441}\n"
+      "  - straight: {length_m: {free: [7.098352861463499, 47.32235240975666], start: "
+      "24.909725372075506}}\n"
+      "gates:\n"
+      "  - {position_m: [59.05519223614076, 54.954801062761675, -1.3125511135374153]}\n"
+      "  - {position_m: [128.83171120131902, 18.393662010527837, -2.458959140036524]}\n"
+      "  - {position_m: [195.8566276622777, 16.224080206866635, -6.086464709019525]}\n"
+      "end:\n"
+      "  position_m: [206.6850183696737, 20.974958357363317, -6.086465410106603]\n"
+      "  heading_deg: 23.689116429190474\n",
+      "s30_end.yaml");
+  const qpath::SolveReport r = qpath::solve_path(script);
+  require_all_met(r);
+  qpath::SolveOptions no_rescue;
+  no_rescue.rescue_iterations = 0;
+  CHECK_FALSE(qpath::solve_path(script, no_rescue).solved);
+}
+
 TEST_CASE("residual_component_count: the size of constraint_residuals, known without a path") {
   const std::string yaml =
       "closed: true\n"

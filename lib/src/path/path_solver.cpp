@@ -432,7 +432,6 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     }
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::DENSE_QR;
-    solver.max_num_iterations = options.max_iterations;
     solver.function_tolerance = 1e-10;
     solver.gradient_tolerance = 1e-15;
     solver.parameter_tolerance = 1e-13;
@@ -440,14 +439,26 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     solver.update_state_every_iteration = true;
     StopWhenMet stop(search, x.data());
     solver.callbacks.push_back(&stop);
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver, &problem, &summary);
-    report.iterations = static_cast<int>(summary.iterations.size());  // (0 is the start)
-    report.brief_report = summary.BriefReport() + "\n";
+    // Levenberg-Marquardt (Ceres) for `iterations` steps from x.
+    const auto levenberg_marquardt = [&](int iterations) {
+      solver.max_num_iterations = iterations;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver, &problem, &summary);
+      report.iterations += static_cast<int>(summary.iterations.size());  // (0 is the start)
+      report.brief_report += summary.BriefReport() + "\n";
+    };
+    levenberg_marquardt(options.max_iterations);
     // Levenberg-Marquardt under Ceres's bounds crawls once a value nears its bound (each step
     // is cut short at the box); Gauss-Newton with held bounds finishes in a few steps.
     GaussNewton gauss_newton;
     report.iterations += gauss_newton.run(search, search, x, options.gauss_newton_iterations, 0);
+    // Where Gauss-Newton stops short (no step along its direction decreases the residuals, far
+    // from a solution), Levenberg-Marquardt's damped steps go on from there, then Gauss-Newton
+    // again: slower, and only where the fast way failed.
+    if (gauss_newton.met() == Met::no && options.rescue_iterations > 0) {
+      levenberg_marquardt(options.rescue_iterations);
+      report.iterations += gauss_newton.run(search, search, x, options.gauss_newton_iterations, 0);
+    }
     // The polish at the script's step and exact resolution: they move the residuals by about
     // 1e-6 m per km, which a few steps remove, with the search's Jacobian where that will do
     // (it differs by as little) and else the final path's own.

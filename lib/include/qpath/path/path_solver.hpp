@@ -34,6 +34,9 @@ struct SolveOptions {
   //! Then Gauss-Newton iterations with held bounds and Broyden's secant Jacobian: the local
   //! part (LM under bounds crawls once a value nears its bound).
   int gauss_newton_iterations = 30;
+  //! Where Gauss-Newton stops with the constraints not met: Levenberg-Marquardt iterations from
+  //! there, then Gauss-Newton again (0: none).
+  int rescue_iterations = 50;
   //! Threads for the Jacobian's probes (one path per free value, independent): 0 means every
   //! core. The result does not depend on it.
   unsigned threads = 0;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <span>
 #include <string>
@@ -621,4 +622,65 @@ TEST_CASE("flown_speed_at: an unplanned profile is checked as it is flown, v^2 l
     for (std::size_t k = 0; k < p.l_m.size(); ++k)
       CHECK(p.flown_speed_at(p.l_m[k]) == p.speed_mps[k]);
   }
+}
+
+TEST_CASE("speed_profile: options out of their ranges are refused, never planned (seeded)",
+          "[feasibility]") {
+  // Unchecked, a jerk limit of 0 crashed (average_in_time), 1e-9 did not end, a NaN margin gave
+  // 40 m/s everywhere, a start speed of -1 a profile of -1 m/s and an infinite jerk limit an
+  // all-zero profile of lap time 0.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  const double nan = std::nan(""), inf = INFINITY;
+  using Options = qpath::SpeedProfileOptions;
+  const std::vector<std::pair<const char*, std::function<void(Options&, double)>>> fields = {
+      {"acceleration limit", [](Options& o, double x) { o.accel_max_mps2 = x; }},
+      {"jerk limit", [](Options& o, double x) { o.jerk_max_mps3 = x; }},
+      {"margin", [](Options& o, double x) { o.margin = x; }},
+      {"speed cap", [](Options& o, double x) { o.speed_max_mps = x; }},
+      {"start speed", [](Options& o, double x) { o.start_speed_mps = x; }},
+      {"end speed", [](Options& o, double x) { o.end_speed_mps = x; }},
+  };
+  // Per field: values out of its range (beside NaN and the infinities).
+  const std::vector<std::vector<double>> bad = {
+      {0.0, -2.0, 0.5 * qpath::kMinProfileAccelMps2, 2.0 * qpath::kMaxProfileAccelMps2},
+      {0.0, -1.0, 1e-9, 0.5 * qpath::kMinJerkMps3, 2.0 * qpath::kMaxJerkMps3},
+      {-0.5, 1.0, 1.5},
+      {0.0, -1.0, 2.0 * qpath::kMaxSpeedMps},
+      {-1.0, -1e-12, 2.0 * qpath::kMaxSpeedMps},
+      {-1.0, -1e-12, 2.0 * qpath::kMaxSpeedMps},
+  };
+  std::mt19937 rng(2412);
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::size_t f = rng() % fields.size();
+    std::vector<double> values = bad[f];
+    values.insert(values.end(), {nan, inf, -inf});
+    const double x = values[rng() % values.size()];
+    Options o;
+    fields[f].second(o, x);
+    INFO("trial " << trial << ": " << fields[f].first << " = " << x);
+    CHECK_THROWS_WITH(
+        qpath::validate_speed_profile_options(o),
+        Catch::Contains("speed profile: expected") && Catch::Contains(fields[f].first));
+    CHECK_THROWS_AS(qpath::speed_profile(path, v, o), qpath::InputError);
+  }
+  // The jerk limit's window 2 a / j: at most kMaxJerkWindowS (a = 2: j >= 0.04 m/s^3).
+  Options o;
+  o.jerk_max_mps3 = 2.0 * o.accel_max_mps2 / qpath::kMaxJerkWindowS;
+  CHECK_NOTHROW(qpath::validate_speed_profile_options(o));
+  o.jerk_max_mps3 = *o.jerk_max_mps3 * 0.99;
+  CHECK_THROWS_WITH(qpath::validate_speed_profile_options(o),
+                    Catch::Contains("expected a window of at most 100 s"));
+  o.accel_max_mps2 = 1e3;
+  o.jerk_max_mps3 = qpath::kMinJerkMps3;  // (pathcheck took it: its 2e6 s window did not end)
+  CHECK_THROWS_WITH(qpath::speed_profile(path, v, o), Catch::Contains("at least 20 m/s^3"));
+  // In range, the edges included: no refusal.
+  Options edges;
+  edges.margin = 0.0;
+  edges.start_speed_mps = 0.0;
+  edges.end_speed_mps = qpath::kMaxSpeedMps;
+  edges.speed_max_mps = qpath::kMaxSpeedMps;
+  edges.accel_max_mps2 = qpath::kMaxProfileAccelMps2;
+  edges.jerk_max_mps3 = qpath::kMaxJerkMps3;
+  CHECK_NOTHROW(qpath::validate_speed_profile_options(edges));
 }

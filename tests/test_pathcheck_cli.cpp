@@ -330,3 +330,21 @@ TEST_CASE("pathcheck: --profile-out's verdict is its own --profile-in check's", 
   }
   std::remove(prof.c_str());
 }
+
+TEST_CASE("pathcheck: a jerk limit whose window is absurd is refused before the path is read",
+          "[pathcheck]") {
+  // --accel-max 1000 --jerk-max 0.001 (each within its flag's range) averaged over 2e6 s and did
+  // not end; the bound is the library's (validate_speed_profile_options), 2 a / j <= 100 s.
+  const std::string out = std::string(QPATH_BINARY_DIR) + "/pathcheck_window_profile.csv";
+  const Run slow = run(kTrack + " --profile-out " + out + " --accel-max 1000 --jerk-max 0.001");
+  CHECK(slow.code == 2);
+  CHECK_THAT(slow.err, Catch::Contains("a window of at most 100 s") &&
+                           Catch::Contains("a jerk limit of at least 20 m/s^3"));
+  const Run missing =
+      run(kSource + "/paths/missing.yaml --profile-out " + out + " --accel-max 2 --jerk-max 0.02");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.err, Catch::Contains("window"));  // (not the missing file: refused first)
+  const Run edge = run(kTrack + " --profile-out " + out + " --accel-max 2 --jerk-max 0.04 -q");
+  CHECK(edge.code == 0);
+  std::remove(out.c_str());
+}

@@ -99,21 +99,23 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::non_empty_name());
   app.add_option("--accel-max", o.accel_max_mps2,
                  "Tangential acceleration limit of --profile-out [m/s^2]")
-      ->check(qpath::apps::within(1e-6, 1e3, "m/s^2"))
+      ->check(
+          qpath::apps::within(qpath::kMinProfileAccelMps2, qpath::kMaxProfileAccelMps2, "m/s^2"))
       ->capture_default_str();
   app.add_option("--jerk-max", o.jerk_max_mps3,
                  "Jerk limit of --profile-out (third order: a profile from hover starts moving, "
                  "and the CSV gets its planned accel_mps2 and jerk_mps3, which pathsim follows) "
-                 "[m/s^3]; default none")
-      ->check(qpath::apps::within(1e-3, 1e6, "m/s^3"));
+                 "[m/s^3], at least --accel-max / 50 s (an averaging window of at most 100 s); "
+                 "default none")
+      ->check(qpath::apps::within(qpath::kMinJerkMps3, qpath::kMaxJerkMps3, "m/s^3"));
   app.add_option("--start-speed", o.start_speed_mps,
                  "Speed at l = 0 for --profile-out (e.g. 0 from hover), met exactly (beyond the "
                  "limits there: an error) [m/s]; default free")
-      ->check(qpath::apps::within(0.0, 1e3, "m/s"));
+      ->check(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
   app.add_option("--end-speed", o.end_speed_mps,
                  "Speed at the end for --profile-out (e.g. 0 to end in hover), met exactly "
                  "(beyond the limits there: an error) [m/s]; default free")
-      ->check(qpath::apps::within(0.0, 1e3, "m/s"));
+      ->check(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
                  "speed or profile checked ('-' = stdout)")
@@ -157,7 +159,7 @@ void setup(CLI::App& app, Options& o) {
   qpath::apps::add_margin_option(app, o.margin, "in the check, --vmax and --profile-out");
   app.add_option("--speed-max", o.speed_max_mps,
                  "Largest speed searched by --vmax and --profile-out [m/s]")
-      ->check(qpath::apps::within(1e-3, 1e3, "m/s"))
+      ->check(qpath::apps::within(qpath::kMinSpeedCapMps, qpath::kMaxSpeedMps, "m/s"))
       ->capture_default_str();
   app.add_option("--step", o.step_m, "Sample spacing when compiling a script [m]")
       ->check(qpath::apps::within(1e-6, 1e3, "m"));
@@ -220,7 +222,21 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
       "-o FILE ending in .mcap or --format mcap, or --trajectory FILE.mcap (a ROS 2 bag)");
 }
 
+// The options of --profile-out's speed profile.
+qpath::SpeedProfileOptions profile_options(const Options& o) {
+  qpath::SpeedProfileOptions options;
+  options.accel_max_mps2 = o.accel_max_mps2;
+  options.margin = o.margin;
+  options.speed_max_mps = o.speed_max_mps;
+  options.start_speed_mps = o.start_speed_mps;
+  options.end_speed_mps = o.end_speed_mps;
+  options.jerk_max_mps3 = o.jerk_max_mps3;
+  return options;
+}
+
 int run(const Options& o) {
+  // (Ranges across flags, the jerk limit's window: refused before any input is read.)
+  if (!o.profile_out.empty()) qpath::validate_speed_profile_options(profile_options(o));
   if (!o.speed_mps && o.profile_in.empty() && !o.vmax && o.profile_out.empty()) {
     throw qpath::InputError("nothing to do: give --speed, --profile-in, --vmax or --profile-out");
   }
@@ -328,14 +344,8 @@ int run(const Options& o) {
   std::optional<qpath::SpeedProfile> computed;  // by --profile-out
   std::string motion;
   if (!o.profile_out.empty()) {
-    qpath::SpeedProfileOptions options;
-    options.accel_max_mps2 = o.accel_max_mps2;
-    options.margin = o.margin;
-    options.speed_max_mps = o.speed_max_mps;
-    options.start_speed_mps = o.start_speed_mps;
-    options.end_speed_mps = o.end_speed_mps;
-    options.jerk_max_mps3 = o.jerk_max_mps3;
-    const qpath::SpeedProfileResult result = qpath::speed_profile(path, vehicle, options);
+    const qpath::SpeedProfileResult result =
+        qpath::speed_profile(path, vehicle, profile_options(o));
     qpath::write_speed_profile_csv(result.profile, *profile_file);
     say(fmt::format(
         "speed profile (accel <= {:.3g} m/s^2{}, margin {:.3g} %): min {:.3f} m/s, time {:.3f} "

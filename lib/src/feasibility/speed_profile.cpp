@@ -303,8 +303,42 @@ int repair_plan(Planner& p, double plan_margin, double accel_max_mps2, AveragedM
 
 }  // namespace
 
+void validate_speed_profile_options(const SpeedProfileOptions& o) {
+  constexpr const char* kWhat = "speed profile";
+  require_check_inputs(kWhat, o.margin);
+  // (Written so that NaN fails every range.)
+  const auto require = [kWhat](const char* quantity, double value, double lo, double hi,
+                               const char* unit) {
+    if (!(value >= lo && value <= hi)) {
+      throw InputError(fmt::format("{}: expected {} in [{:g}, {:g}] {}, got {}", kWhat, quantity,
+                                   lo, hi, unit, value));
+    }
+  };
+  require("an acceleration limit", o.accel_max_mps2, kMinProfileAccelMps2, kMaxProfileAccelMps2,
+          "m/s^2");
+  require("a speed cap", o.speed_max_mps, kMinSpeedCapMps, kMaxSpeedMps, "m/s");
+  if (o.start_speed_mps) require("a start speed", *o.start_speed_mps, 0.0, kMaxSpeedMps, "m/s");
+  if (o.end_speed_mps) require("an end speed", *o.end_speed_mps, 0.0, kMaxSpeedMps, "m/s");
+  if (!(o.scan_step_mps > 0.0 && o.scan_step_mps <= kMaxSpeedMps)) {
+    throw InputError(fmt::format("{}: expected a scan step in (0, {:g}] m/s, got {}", kWhat,
+                                 kMaxSpeedMps, o.scan_step_mps));
+  }
+  if (!o.jerk_max_mps3) return;
+  require("a jerk limit", *o.jerk_max_mps3, kMinJerkMps3, kMaxJerkMps3, "m/s^3");
+  const double window_s = 2.0 * o.accel_max_mps2 / *o.jerk_max_mps3;
+  if (window_s > kMaxJerkWindowS) {
+    throw InputError(fmt::format(
+        "{}: a jerk limit of {:g} m/s^3 with an acceleration limit of {:g} m/s^2 averages over "
+        "2 accel/jerk = {:g} s; expected a window of at most {:g} s (a jerk limit of at least "
+        "{:g} m/s^3)",
+        kWhat, *o.jerk_max_mps3, o.accel_max_mps2, window_s, kMaxJerkWindowS,
+        2.0 * o.accel_max_mps2 / kMaxJerkWindowS));
+  }
+}
+
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
                                  const SpeedProfileOptions& options) {
+  validate_speed_profile_options(options);
   SpeedProfileOptions o = options;
   o.margin += kSlack;
   SpeedProfileResult result;

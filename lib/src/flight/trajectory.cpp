@@ -197,6 +197,10 @@ double profile_duration_s(const SpeedProfile& profile) {
 }
 
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps) {
+  if (!(speed_mps >= 0.0 && speed_mps <= kMaxSpeedMps)) {
+    throw InputError(fmt::format("trajectory: expected a speed in [0, {:g}] m/s, got {}",
+                                 kMaxSpeedMps, speed_mps));
+  }
   SpeedProfile p;
   p.l_m = {0.0, std::max(path.length_m(), 1e-9)};
   p.speed_mps = {speed_mps, speed_mps};

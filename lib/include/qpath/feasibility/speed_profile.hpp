@@ -21,20 +21,40 @@
 
 namespace qpath {
 
+//! The ranges of SpeedProfileOptions (validate_speed_profile_options; pathcheck's flags take the
+//! same): acceleration limit [m/s^2], jerk limit [m/s^3], speed cap [m/s] (up to kMaxSpeedMps).
+inline constexpr double kMinProfileAccelMps2 = 1e-6, kMaxProfileAccelMps2 = 1e3;
+inline constexpr double kMinJerkMps3 = 1e-3, kMaxJerkMps3 = 1e6;
+inline constexpr double kMinSpeedCapMps = 1e-3;
+//! Longest averaging window 2 accel_max / jerk_max of a jerk-limited profile [s]: the plan
+//! averages over laps of the path as far as the window reaches (1.2 s for the race track at
+//! 100 s; 15 s and 390 MB at 4000 s, and 2e6 s does not end), and a window of minutes already
+//! flattens any course to its slowest speed. So jerk_max >= accel_max / 50 s.
+inline constexpr double kMaxJerkWindowS = 100.0;
+
 //! Options of speed_profile.
 struct SpeedProfileOptions {
-  double accel_max_mps2 = 2.0;  //!< tangential acceleration limit |l_ddot|, > 0 [m/s^2]
-  double margin = 0.0;          //!< required relative margin on every limit, [0, 1) [-]
-  double speed_max_mps = 40.0;  //!< cap on the speed [m/s]
-  //! Speed at l = 0 (e.g. 0 to start from hover), met exactly or an InputError; unset: free
-  //! (periodic for closed paths).
+  //! Tangential acceleration limit |l_ddot|, in [kMinProfileAccelMps2, kMaxProfileAccelMps2]
+  //! [m/s^2].
+  double accel_max_mps2 = 2.0;
+  double margin = 0.0;  //!< required relative margin on every limit, [0, 1) [-]
+  //! Cap on the speed, in [kMinSpeedCapMps, kMaxSpeedMps] [m/s].
+  double speed_max_mps = 40.0;
+  //! Speed at l = 0 (e.g. 0 to start from hover), in [0, kMaxSpeedMps], met exactly or an
+  //! InputError; unset: free (periodic for closed paths).
   std::optional<double> start_speed_mps;
-  //! Speed at the end, met exactly or an InputError; unset: free (periodic for closed paths).
+  //! Speed at the end, in [0, kMaxSpeedMps], met exactly or an InputError; unset: free
+  //! (periodic for closed paths).
   std::optional<double> end_speed_mps;
-  double scan_step_mps = 0.25;  //!< step of the pointwise search before bisection [m/s]
-  //! Jerk limit |l_dddot| [m/s^3]; unset: none (the acceleration switches at once).
+  double scan_step_mps = 0.25;  //!< step of the pointwise search before bisection, > 0 [m/s]
+  //! Jerk limit |l_dddot| in [kMinJerkMps3, kMaxJerkMps3], its window 2 accel_max / jerk_max at
+  //! most kMaxJerkWindowS [m/s^3]; unset: none (the acceleration switches at once).
   std::optional<double> jerk_max_mps3;
 };
+
+//! Throws InputError (naming the option, its range and the value) unless every option is finite
+//! and within its range above; speed_profile calls it first.
+void validate_speed_profile_options(const SpeedProfileOptions& options);
 
 //! A speed schedule: speed as a function of arclength at its points; a planned motion
 //! (jerk-limited) also gives its acceleration and jerk there. An unplanned profile is flown
@@ -83,8 +103,9 @@ struct SpeedProfileResult {
 };
 
 //! Maximum speed vs arclength under the vehicle limits and an acceleration limit. Throws
-//! InputError when a given start or end speed cannot be met (beyond the limits there, or kept
-//! lower by braking for the path nearby).
+//! InputError for options out of their ranges (validate_speed_profile_options) and when a given
+//! start or end speed cannot be met (beyond the limits there, or kept lower by braking for the
+//! path nearby).
 SpeedProfileResult speed_profile(const Path& path, const Vehicle& vehicle,
                                  const SpeedProfileOptions& options = {});
 

@@ -60,7 +60,8 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
 //! [s]. Throws InputError where it stops before the end.
 double profile_duration_s(const SpeedProfile& profile);
 
-//! A profile of one constant speed over the whole path [m/s].
+//! A profile of one constant speed over the whole path [m/s]. Throws InputError unless the speed
+//! is in [0, kMaxSpeedMps] (NaN or a negative speed would be a profile that never moves).
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps);
 
 }  // namespace qpath

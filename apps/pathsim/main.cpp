@@ -21,6 +21,7 @@
 #include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 #include "qpath/sim/speed_preview.hpp"
+#include "qpath/sim/sweep.hpp"
 #include "qpath/sim/wind_spec.hpp"
 #include "qpath/vehicle.hpp"
 #include "sweep_command.hpp"
@@ -348,19 +349,18 @@ void check_sweep_flags(const CLI::App& app, const Options& o) {
     throw qpath::InputError("--compare flies two flights; in a sweep, use --sweep pch=on,off");
   }
   // An axis replaces its flag: both at once would leave one silently unused.
-  const auto swept = [&w](const char* name) { return qpath::apps::sweeps(w, name); };
-  for (const auto& [axis, flag, given] :
-       {std::tuple{"speed", "--speed, --profile-in or --speed-steps",
+  using qpath::sim::SweepKind;
+  std::vector<qpath::sim::GivenSetting> given;
+  for (const auto& [kind, flag, is_given] :
+       {std::tuple{SweepKind::speed, "--speed, --profile-in or --speed-steps",
                    o.speed_mps || !o.profile_in.empty() || o.speed_steps},
-        {"gust", "--gust", !o.gusts.empty()},
-        {"wind", "--wind", o.wind.has_value()},
-        {"pch", "--pch", app.count("--pch") > 0},
-        {"seed", "--seed", app.count("--seed") > 0}}) {
-    if (given && swept(axis)) {
-      throw qpath::InputError(
-          fmt::format("--sweep {}=... replaces {}; expected one of them", axis, flag));
-    }
+        {SweepKind::gust, "--gust", !o.gusts.empty()},
+        {SweepKind::wind, "--wind", o.wind.has_value()},
+        {SweepKind::pch, "--pch", app.count("--pch") > 0},
+        {SweepKind::seed, "--seed", app.count("--seed") > 0}}) {
+    if (is_given) given.push_back({kind, flag});
   }
+  qpath::sim::refuse_replaced_settings(qpath::sim::parse_sweep(w.axes), given);
 }
 
 // Refuses the flags this run would ignore (check_sweep_flags refuses the sweep's own).
@@ -431,9 +431,7 @@ int run(const CLI::App& app, const Options& o) {
   if (!o.sweep.axes.empty()) {
     // A turbulence axis without --turbulence flies the default turbulence at its sigmas, with
     // --seed's seed.
-    if (!config.wind.turbulence && qpath::apps::sweeps(o.sweep, "turbulence")) {
-      config.wind.turbulence.emplace().seed = o.seed;
-    }
+    config = qpath::sim::sweep_base(qpath::sim::parse_sweep(o.sweep.axes), config, o.seed);
     qpath::apps::SweepRequest request = o.sweep;
     request.output = o.output;
     request.quiet = o.quiet;

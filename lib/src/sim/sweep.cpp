@@ -308,6 +308,31 @@ SweepFlight sweep_flight(const Sweep& sweep, std::size_t index, const SimConfig&
   return flight;
 }
 
+Sweep parse_sweep(const std::vector<std::string>& axes) {
+  std::vector<SweepAxis> parsed;
+  parsed.reserve(axes.size());
+  for (const std::string& a : axes) parsed.push_back(parse_sweep_axis(a));
+  return Sweep(std::move(parsed));
+}
+
+void refuse_replaced_settings(const Sweep& sweep, const std::vector<GivenSetting>& given) {
+  for (const GivenSetting& g : given) {
+    if (!sweep.axis(g.replaced_by)) continue;
+    for (const KindName& k : kKinds) {
+      if (k.kind != g.replaced_by) continue;
+      throw InputError(
+          fmt::format("--sweep {}=... replaces {}; expected one of them", k.name, g.name));
+    }
+  }
+}
+
+SimConfig sweep_base(const Sweep& sweep, SimConfig base, std::uint64_t seed) {
+  if (!base.wind.turbulence && sweep.axis(SweepKind::turbulence)) {
+    base.wind.turbulence.emplace().seed = seed;
+  }
+  return base;
+}
+
 std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& vehicle,
                                              const SimConfig& config, const std::atomic<bool>* stop,
                                              const SampleSink& sink) {

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -86,6 +87,25 @@ struct SweepFlight {
 //! sigma (base's scale length and seed, or the defaults); gust replaces base's gusts; wind the
 //! steady wind. Throws InputError for a seed axis without turbulence.
 SweepFlight sweep_flight(const Sweep& sweep, std::size_t index, const SimConfig& base);
+
+//! The sweep of axes "NAME=VALUES" (parse_sweep_axis of each, in order). Throws InputError.
+Sweep parse_sweep(const std::vector<std::string>& axes);
+
+//! A setting given with a sweep, by the name its caller knows it by (a pathsim flag, a Python
+//! keyword), and the kind of axis that replaces it.
+struct GivenSetting {
+  SweepKind replaced_by = SweepKind::speed;
+  std::string name;
+};
+
+//! Throws InputError where an axis of the sweep replaces a setting given too: both at once would
+//! leave one of them silently unused.
+void refuse_replaced_settings(const Sweep& sweep, const std::vector<GivenSetting>& given);
+
+//! The base configuration of a sweep's flights: with a turbulence axis and no turbulence in
+//! base, the default turbulence seeded with seed (the axis sets its sigma); base otherwise. The
+//! same flight alone is then the one with that turbulence and seed.
+SimConfig sweep_base(const Sweep& sweep, SimConfig base, std::uint64_t seed);
 
 //! The flight of simulate(), stopped early (nullopt) once *stop is set (checked every 1000 plant
 //! steps); sink gets the log samples.

@@ -58,7 +58,8 @@ set_tests_properties(slurm_array_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 30
 if(TARGET qpath_python)
   set(QPATH_PYTHON_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/lib/python"
                        "QPATH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg"
-                       "QPATH_PATHCHECK=$<TARGET_FILE:pathcheck>" "QPATH_PATHC=$<TARGET_FILE:pathc>")
+                       "QPATH_PATHCHECK=$<TARGET_FILE:pathcheck>" "QPATH_PATHC=$<TARGET_FILE:pathc>"
+                       "QPATH_PATHSIM=$<TARGET_FILE:pathsim>")
   add_test(NAME python_bindings
            COMMAND ${QPATH_PYTHON} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -7,16 +7,13 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
-#include <chrono>
-#include <condition_variable>
-#include <exception>
+#include <cmath>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <tuple>
+#include <variant>
 #include <vector>
 
 #include <fmt/format.h>
@@ -29,6 +26,7 @@
 #include "qpath/flight/trajectory.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/csv/sim_log_csv.hpp"
+#include "qpath/io/csv/sweep_csv.hpp"
 #include "qpath/io/csv/trajectory_csv.hpp"
 #include "qpath/io/path_input.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
@@ -40,9 +38,12 @@
 #include "qpath/sim/sweep.hpp"
 #include "qpath/sim/wind_spec.hpp"
 #include "qpath/version.hpp"
+#include "without_gil.hpp"
 
 namespace py = pybind11;
 using namespace qpath;
+using qpath::python::run_interruptibly;
+using qpath::python::without_gil;
 
 namespace {
 
@@ -64,46 +65,6 @@ Script script_from(const std::string& text_or_file) {
     throw InputError(fmt::format("{}: a path CSV; expected a script", text_or_file));
   }
   return std::move(*input.script);
-}
-
-// Runs work(stop), which returns soon after stop is set, on a thread of its own while this one
-// waits with the GIL released and looks for Python's signals every 50 ms: Ctrl-C sets stop and,
-// once work has returned, raises its KeyboardInterrupt. (Python looks for signals in its main
-// thread only; from other threads this is a plain call.)
-template <class Work>
-void run_interruptibly(Work&& work) {
-  std::atomic<bool> stop{false};
-  bool interrupted = false;
-  std::exception_ptr failure;
-  {
-    const py::gil_scoped_release release;
-    std::mutex mutex;
-    std::condition_variable finished;
-    bool done = false;
-    std::thread worker([&] {
-      try {
-        work(stop);
-      } catch (...) {
-        failure = std::current_exception();
-      }
-      const std::lock_guard<std::mutex> lock(mutex);
-      done = true;
-      finished.notify_one();
-    });
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
-      lock.unlock();
-      {
-        const py::gil_scoped_acquire acquire;
-        if (!interrupted && PyErr_CheckSignals() != 0) interrupted = true, stop = true;
-      }
-      lock.lock();
-    }
-    lock.unlock();
-    worker.join();
-  }
-  if (interrupted) throw py::error_already_set();
-  if (failure) std::rethrow_exception(failure);
 }
 
 // A read-only numpy array of values.
@@ -209,6 +170,9 @@ py::dict sim_sample(const sim::SimSample& s) {
   return d;
 }
 
+//! The commanded speed where none is given (pathsim's --speed default) [m/s].
+constexpr double kDefaultSpeedMps = 5.0;
+
 using Vector = std::array<double, 3>;
 // A gust as Python gives it: (start_s, duration_s, (x, y, z) amplitude in N [m/s]).
 using GustTuple = std::tuple<double, double, Vector>;
@@ -256,64 +220,75 @@ sim::SimConfig sim_config(double speed_mps, bool pch, std::optional<double> dura
   return c;
 }
 
-// A sweep's flights as columns: flight, each axis's values (numbers for speed_mps, seed and
-// turbulence_mps, True/False for pch, text for vehicle, gust and wind_mps), vmax_mps, and every
-// summary figure as a numpy array, as the columns of pathsim's sweep table.
+// A sweep's flights as columns, pathsim's sweep table's: flight, speed_mps and pch (swept or
+// not), the other axes' values (seed as uint64, turbulence_mps a number, vehicle, gust and
+// wind_mps as text), vmax_mps, and every summary figure as a numpy array.
 py::dict sweep_columns(const sim::Sweep& sweep, const sim::SweepResult& result,
-                       const std::vector<double>& vmax_mps) {
+                       const sim::SimConfig& base, const std::vector<double>& vmax_mps) {
   py::dict out;
-  const py::object as_array = py::module_::import("numpy").attr("asarray");
+  const py::module_ numpy = py::module_::import("numpy");
+  const py::object as_array = numpy.attr("asarray");
   // Numbers and flags as a numpy array, texts as a list.
   const auto column_of = [&as_array](const py::list& values) -> py::object {
     if (!values.empty() && py::isinstance<py::str>(values[0])) return values;
     return as_array(values);
   };
-  std::vector<std::size_t> flights;
+  std::vector<sim::SweepFlight> flights;
+  std::vector<std::size_t> numbers;
   for (std::size_t i = 0; i < result.summaries.size(); ++i) {
-    if (result.summaries[i]) flights.push_back(result.begin + i);
+    if (!result.summaries[i]) continue;
+    flights.push_back(sim::sweep_flight(sweep, result.begin + i, base));
+    numbers.push_back(result.begin + i);
   }
-  out["flight"] = as_array(flights);
+  out["flight"] = as_array(numbers);
+  py::list speeds, pchs;
+  for (const sim::SweepFlight& f : flights) {
+    const auto* c = std::get_if<sim::ConstantSpeed>(&f.config.speed);
+    speeds.append(c ? c->speed_mps : std::nan(""));
+    pchs.append(f.config.pch);
+  }
+  out["speed_mps"] = as_array(speeds, "float64");
+  out["pch"] = as_array(pchs, "bool");
   for (std::size_t a = 0; a < sweep.axes().size(); ++a) {
     const sim::SweepAxis& axis = sweep.axes()[a];
+    if (axis.kind == sim::SweepKind::speed || axis.kind == sim::SweepKind::pch) continue;
     py::list values;
-    for (const std::size_t f : flights) {
-      const std::size_t v = sweep.values_of(f)[a];
-      switch (axis.kind) {
-        case sim::SweepKind::speed:
-        case sim::SweepKind::turbulence:
-          values.append(axis.numbers[v]);
-          break;
-        case sim::SweepKind::seed:
-          values.append(std::stoull(axis.texts[v]));
-          break;
-        case sim::SweepKind::pch:
-          values.append(axis.numbers[v] != 0.0);
-          break;
-        default:
-          values.append(axis.texts[v]);
+    for (const sim::SweepFlight& f : flights) {
+      const std::size_t v = sweep.values_of(f.index)[a];
+      if (axis.kind == sim::SweepKind::turbulence) {
+        values.append(axis.numbers[v]);
+      } else if (axis.kind == sim::SweepKind::seed) {
+        values.append(std::stoull(axis.texts[v]));
+      } else {
+        values.append(axis.texts[v]);
       }
     }
-    out[py::str(axis.column())] = column_of(values);
-  }
-  // The vehicle of a flight: its value on the vehicle axis, or the one vehicle.
-  std::optional<std::size_t> vehicle_axis;
-  for (std::size_t a = 0; a < sweep.axes().size(); ++a) {
-    if (sweep.axes()[a].kind == sim::SweepKind::vehicle) vehicle_axis = a;
+    out[py::str(axis.column())] =
+        axis.kind == sim::SweepKind::seed ? as_array(values, "uint64") : column_of(values);
   }
   std::vector<py::dict> summaries;
   std::vector<double> vmax;
-  for (const std::size_t f : flights) {
-    summaries.push_back(sim_summary(*result.summaries[f - result.begin]));
-    vmax.push_back(vmax_mps.at(vehicle_axis ? sweep.values_of(f)[*vehicle_axis] : 0));
+  for (const sim::SweepFlight& f : flights) {
+    summaries.push_back(sim_summary(*result.summaries[f.index - result.begin]));
+    vmax.push_back(vmax_mps.at(f.vehicle));
   }
   out["vmax_mps"] = as_array(vmax);
-  if (summaries.empty()) return out;
-  for (const auto& item : summaries.front()) {
-    py::list column;
-    for (const py::dict& d : summaries) column.append(d[item.first]);
-    out[item.first] = column_of(column);
+  if (!summaries.empty()) {
+    for (const auto& item : summaries.front()) {
+      if (out.contains(item.first)) continue;  // (pch: the flight's, above)
+      py::list column;
+      for (const py::dict& d : summaries) column.append(d[item.first]);
+      out[item.first] = column_of(column);
+    }
   }
-  return out;
+  // In the order of pathsim's table.
+  std::string header = sweep_csv_header(sweep);
+  header.pop_back();  // (its newline)
+  py::dict ordered;
+  for (const py::handle name : py::str(header).attr("split")(",")) {
+    if (out.contains(name)) ordered[name] = out[name];
+  }
+  return ordered;
 }
 
 }  // namespace
@@ -325,6 +300,7 @@ PYBIND11_MODULE(qpath, m) {
       "units; arrays are keyed by the CSV column names (x_m, delta_T, cross_track_m, ...).";
   m.attr("__version__") = kVersion;
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  qpath::python::stop_calls_at_exit();  // (simulate and sweep stop when the interpreter exits)
 
   py::class_<Vehicle>(m, "Vehicle", "A multirotor's parameters (qpath/vehicle.hpp, SI units).")
       .def(py::init<>(), "The paper's vehicle (hummingbird).")
@@ -387,12 +363,13 @@ PYBIND11_MODULE(qpath, m) {
   m.def(
       "compile_script",
       [](const std::string& text_or_file, std::optional<double> step_m) {
-        const py::gil_scoped_release release;  // (other Python threads run meanwhile)
-        GenerateOptions options;
-        options.step_m = step_m;
-        if (names_file(text_or_file)) return load_path_input(text_or_file, options);
-        return generate_path(solved_script(parse_script(text_or_file, "<string>"), options),
-                             options);
+        return without_gil([&] {  // (other Python threads run meanwhile)
+          GenerateOptions options;
+          options.step_m = step_m;
+          if (names_file(text_or_file)) return load_path_input(text_or_file, options);
+          return generate_path(solved_script(parse_script(text_or_file, "<string>"), options),
+                               options);
+        });
       },
       py::arg("text_or_file"), py::arg("step_m") = py::none(),
       "The path of a script (a file name, or the YAML text itself) or of a path CSV, as pathc "
@@ -406,10 +383,7 @@ PYBIND11_MODULE(qpath, m) {
         CheckOptions options;
         options.margin = margin;
         CheckReport r;
-        {
-          const py::gil_scoped_release release;
-          r = check_constant_speed(path, vehicle, speed_mps, options);
-        }
+        without_gil([&] { r = check_constant_speed(path, vehicle, speed_mps, options); });
         return check_result(r, path);
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,
@@ -445,10 +419,7 @@ PYBIND11_MODULE(qpath, m) {
         options.margin = margin;
         options.speed_max_mps = speed_max_mps;
         SpeedProfileResult r;
-        {
-          const py::gil_scoped_release release;
-          r = speed_profile(path, vehicle, options);
-        }
+        without_gil([&] { r = speed_profile(path, vehicle, options); });
         py::dict d;
         d["profile"] = std::move(r.profile);
         d["limit_speed_mps"] = read_only_array(r.limit_speed_mps);
@@ -473,10 +444,9 @@ PYBIND11_MODULE(qpath, m) {
         CheckOptions options;
         options.margin = margin;
         CheckReport r;
-        {
-          const py::gil_scoped_release release;
+        without_gil([&] {
           r = check_progression(path, vehicle, progression_along(path, profile), options);
-        }
+        });
         return check_result(r, path);
       },
       py::arg("path"), py::arg("vehicle"), py::arg("profile"), py::arg("margin") = 0.0,
@@ -499,13 +469,12 @@ PYBIND11_MODULE(qpath, m) {
         options.rate_hz = rate_hz;
         options.yaw = *mode;
         std::vector<std::array<double, kTrajectoryColumnCount>> rows;
-        {
-          const py::gil_scoped_release release;
+        without_gil([&] {
           const SpeedProfile flown = profile ? *profile : constant_speed_profile(path, *speed_mps);
           for (const TrajectorySample& s : time_parameterize(path, vehicle, flown, options)) {
             rows.push_back(trajectory_row(s));
           }
-        }
+        });
         return columns(trajectory_columns(), rows);
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = py::none(),
@@ -523,10 +492,7 @@ PYBIND11_MODULE(qpath, m) {
         DesignVelocityOptions options;
         options.margin = margin;
         DesignVelocityReport r;
-        {
-          const py::gil_scoped_release release;
-          r = design_velocity(path, vehicle, options);
-        }
+        without_gil([&] { r = design_velocity(path, vehicle, options); });
         py::dict d;
         d["v_max_mps"] = r.v_max_mps;
         py::list intervals;
@@ -548,11 +514,10 @@ PYBIND11_MODULE(qpath, m) {
         target.options.margin = margin;
         DesignResult r;
         Path fitted_path;
-        {
-          const py::gil_scoped_release release;
+        without_gil([&] {
           r = design_path(script_from(text_or_file), SolveOptions{}, target);
           fitted_path = generate_path(r.script);
-        }
+        });
         py::dict d;
         d["feasible"] = r.ok();
         d["worst_margin"] = r.check ? r.check->worst_margin : r.fit->worst_margin;
@@ -568,14 +533,20 @@ PYBIND11_MODULE(qpath, m) {
 
   m.def(
       "simulate",
-      [](const Path& path, Vehicle vehicle, double speed_mps, bool pch,
+      [](const Path& path, Vehicle vehicle, std::optional<double> speed_mps, bool pch,
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
          std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
          const std::optional<std::string>& turbulence, double log_rate_hz, bool paper_loop,
          bool preview, const std::optional<SpeedProfile>& profile) {
         validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
+        if (speed_mps && profile) {
+          throw InputError(
+              "simulate: speed_mps is a constant speed, profile a schedule of speeds; expected one "
+              "of them");
+        }
+        const double speed = speed_mps.value_or(kDefaultSpeedMps);
         sim::SimConfig config =
-            sim_config(speed_mps, pch, duration_s, laps,
+            sim_config(speed, pch, duration_s, laps,
                        wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed, turbulence),
                        log_rate_hz, paper_loop);
         if (profile) {
@@ -587,7 +558,7 @@ PYBIND11_MODULE(qpath, m) {
         }
         if (preview) {
           config.speed_limit = std::make_shared<const SpeedProfile>(
-              sim::preview_speed_limit(path, vehicle, {}, speed_mps));
+              without_gil([&] { return sim::preview_speed_limit(path, vehicle, {}, speed); }));
         }
         std::vector<SimLogRow> rows;
         std::optional<sim::SimSummary> s;
@@ -598,15 +569,16 @@ PYBIND11_MODULE(qpath, m) {
         });
         return py::make_tuple(sim_summary(*s), columns(c_names(sim_log_columns()), rows));
       },
-      py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = 5.0, py::arg("pch") = true,
+      py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = py::none(), py::arg("pch") = true,
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
       py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1,
       py::arg("turbulence") = py::none(), py::arg("log_rate_hz") = 100.0,
       py::arg("paper_loop") = false, py::arg("preview") = false, py::arg("profile") = py::none(),
       "Flies the path in closed loop (as pathsim; Ctrl-C stops it): (summary, log), the log as "
-      "numpy arrays by sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). profile: fly this "
-      "SpeedProfile (speed_profile()) instead of speed_mps (pathsim --profile-in). Wind: steady "
+      "numpy arrays by sim CSV column (t_s, x_m, cross_track_m, delta_T, ...). speed_mps: the "
+      "constant commanded speed (default 5 m/s); profile: fly this SpeedProfile (speed_profile()) "
+      "instead (pathsim --profile-in; not both: InputError). Wind: steady "
       "wind_N_mps, gusts "
       "[(start_s, duration_s, (x, y, z))] (1 - cos), turbulence of turbulence_sigma_mps, seeded, "
       "or "
@@ -616,22 +588,40 @@ PYBIND11_MODULE(qpath, m) {
 
   m.def(
       "sweep",
-      [](const Path& path, const std::vector<std::string>& axes, const Vehicle& vehicle,
-         double speed_mps, bool pch, int laps, Vector wind_N_mps, std::vector<GustTuple> gusts,
-         double turbulence_sigma_mps, std::uint64_t seed,
-         const std::optional<std::string>& turbulence, unsigned threads, bool preview) {
-        validate_vehicle(vehicle);
-        std::vector<sim::SweepAxis> parsed;
-        for (const std::string& a : axes) parsed.push_back(sim::parse_sweep_axis(a));
-        const sim::Sweep sweep(std::move(parsed));
-        std::vector<Vehicle> vehicles = {vehicle};
+      [](const Path& path, const std::vector<std::string>& axes,
+         const std::optional<Vehicle>& vehicle, std::optional<double> speed_mps,
+         std::optional<bool> pch, int laps, std::optional<Vector> wind_N_mps,
+         std::optional<std::vector<GustTuple>> gusts, double turbulence_sigma_mps,
+         std::optional<std::uint64_t> seed, const std::optional<std::string>& turbulence,
+         unsigned threads, bool preview) {
+        const sim::Sweep sweep = sim::parse_sweep(axes);
+        // An axis replaces its setting, as in pathsim: both at once would leave one unused.
+        std::vector<sim::GivenSetting> given;
+        for (const auto& [kind, name, is_given] :
+             {std::tuple{sim::SweepKind::speed, "speed_mps", speed_mps.has_value()},
+              {sim::SweepKind::pch, "pch", pch.has_value()},
+              {sim::SweepKind::wind, "wind_N_mps", wind_N_mps.has_value()},
+              {sim::SweepKind::gust, "gusts", gusts.has_value()},
+              {sim::SweepKind::seed, "seed", seed.has_value()},
+              {sim::SweepKind::vehicle, "vehicle", vehicle.has_value()}}) {
+          if (is_given) given.push_back({kind, name});
+        }
+        sim::refuse_replaced_settings(sweep, given);
+        std::vector<Vehicle> vehicles = {vehicle.value_or(Vehicle{})};
         if (const sim::SweepAxis* v = sweep.axis(sim::SweepKind::vehicle)) {
           vehicles.clear();
           for (const std::string& file : v->texts) vehicles.push_back(load_vehicle(file));
         }
-        const sim::SimConfig base = sim_config(
-            speed_mps, pch, std::nullopt, laps,
-            wind_config(wind_N_mps, gusts, turbulence_sigma_mps, seed, turbulence), 100.0);
+        for (const Vehicle& v : vehicles) validate_vehicle(v);
+        const std::uint64_t seed_or_default = seed.value_or(1);
+        const sim::SimConfig base = sim::sweep_base(
+            sweep,
+            sim_config(speed_mps.value_or(kDefaultSpeedMps), pch.value_or(true), std::nullopt, laps,
+                       wind_config(wind_N_mps.value_or(Vector{0.0, 0.0, 0.0}),
+                                   gusts.value_or(std::vector<GustTuple>{}), turbulence_sigma_mps,
+                                   seed_or_default, turbulence),
+                       100.0),
+            seed_or_default);
         std::vector<double> vmax_mps;
         sim::SweepOptions options;
         options.threads = threads;
@@ -642,18 +632,20 @@ PYBIND11_MODULE(qpath, m) {
           for (const Vehicle& v : vehicles) vmax_mps.push_back(design_velocity(path, v).v_max_mps);
           result = sim::run_sweep(path, vehicles, sweep, {}, base, options);
         });
-        return sweep_columns(sweep, result, vmax_mps);
+        return sweep_columns(sweep, result, base, vmax_mps);
       },
-      py::arg("path"), py::arg("axes"), py::arg_v("vehicle", Vehicle{}, "Vehicle()"),
-      py::arg("speed_mps") = 5.0, py::arg("pch") = true, py::arg("laps") = 1,
-      py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
-      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1,
+      py::arg("path"), py::arg("axes"), py::arg("vehicle") = py::none(),
+      py::arg("speed_mps") = py::none(), py::arg("pch") = py::none(), py::arg("laps") = 1,
+      py::arg("wind_N_mps") = py::none(), py::arg("gusts") = py::none(),
+      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = py::none(),
       py::arg("turbulence") = py::none(), py::arg("threads") = 0, py::arg("preview") = false,
       "Flies the product of the swept values (as pathsim --sweep), in parallel on `threads` "
       "threads (0: every core): axes like ['speed=6:13:0.5', 'seed=1:10', 'pch=on,off']. The "
-      "other arguments are every flight's settings (as simulate's). Returns the sweep table as "
-      "columns: flight, the axes (speed_mps, seed, pch, vehicle, turbulence_mps, gust, "
-      "wind_mps), vmax_mps and the summary's figures (max_cross_track_m, reached_end, ...); "
+      "other arguments are every flight's settings (as simulate's; vehicle default the built-in "
+      "one, speed_mps 5, pch True, seed 1); an axis replaces its setting, and giving both is an "
+      "InputError (as in pathsim). Returns the sweep table as columns, pathsim's: flight, "
+      "speed_mps (swept or not), pch, the other axes (seed as uint64, vehicle, turbulence_mps, "
+      "gust, wind_mps), vmax_mps and the summary's figures (max_cross_track_m, reached_end, ...); "
       "pandas.DataFrame(result) is the table. Each flight is simulate()'s with its values "
       "(preview: each previews, as simulate(preview=True)).");
 
@@ -682,7 +674,8 @@ PYBIND11_MODULE(qpath, m) {
            "Evaluates the current plant step and integrates to the next; False once over.")
       .def_property_readonly(
           "sample", [](const sim::Simulator& s) { return sim_sample(s.sample()); },
-          "The step evaluated last, by sim CSV column (all zeros before the first step()).")
+          "The step evaluated last, by sim CSV column (before the first step(): zeros, the "
+          "attitude the identity, qw = 1).")
       .def_property_readonly(
           "summary", [](const sim::Simulator& s) { return sim_summary(s.summary()); },
           "The flight's figures so far.")

@@ -331,3 +331,115 @@ def test_trajectory_is_pathchecks_and_keeps_its_speed(race_track, tmp_path):
                 {"speed_mps": 6.0, "rate_hz": 0.0}, {"speed_mps": 6.0, "rate_hz": float("nan")}):
         with pytest.raises(qpath.InputError):
             qpath.trajectory(race_track, vehicle, **bad)
+
+
+def test_speed_profile_options_out_of_range_are_errors(race_track):
+    # Unchecked, a jerk limit of 0 crashed the interpreter, 1e-9 did not end, a NaN margin gave
+    # 40 m/s everywhere, a start speed of -1 a profile of -1 m/s (seeded draws of bad values).
+    import random
+    rng = random.Random(2412)
+    v = qpath.Vehicle()
+    nan, inf = float("nan"), float("inf")
+    bad = {"jerk_max_mps3": [0.0, -1.0, 1e-9, nan, inf, 2e6],
+           "accel_max_mps2": [0.0, -2.0, nan, inf, 2e3],
+           "margin": [-0.5, 1.0, nan, inf],
+           "speed_max_mps": [0.0, -1.0, nan, inf, 1e9],
+           "start_speed_mps": [-1.0, nan, inf, 2e3],
+           "end_speed_mps": [-1.0, nan, -inf]}
+    words = {"jerk_max_mps3": "jerk limit", "accel_max_mps2": "acceleration limit",
+             "margin": "margin", "speed_max_mps": "speed cap", "start_speed_mps": "start speed",
+             "end_speed_mps": "end speed"}
+    for _ in range(24):
+        name = rng.choice(sorted(bad))
+        value = rng.choice(bad[name])
+        with pytest.raises(qpath.InputError, match="speed profile: .*" + words[name]):
+            qpath.speed_profile(race_track, v, **{name: value})
+    # The jerk limit's averaging window 2 a / j is at most 100 s: 0.04 m/s^3 at 2 m/s^2.
+    with pytest.raises(qpath.InputError, match="window of at most 100 s"):
+        qpath.speed_profile(race_track, v, jerk_max_mps3=0.039)
+    ok = qpath.speed_profile(race_track, v, jerk_max_mps3=0.04)
+    assert ok["min_speed_mps"] > 0.0 and ok["profile"].speed_mps.max() <= 40.0
+
+
+def test_trajectory_refuses_a_speed_that_never_moves(race_track):
+    # It said "the speed profile stops at l = 0.000 m" for NaN and -5 m/s.
+    for speed in (float("nan"), -5.0, float("inf"), 1e9):
+        with pytest.raises(qpath.InputError, match=r"trajectory: expected a speed in \[0, 1000\]"):
+            qpath.trajectory(race_track, qpath.Vehicle(), speed_mps=speed)
+
+
+def _read_table(csv_path):
+    """A sweep table as (header, rows of texts), the '#' lines dropped."""
+    lines = [line for line in csv_path.read_text().splitlines() if not line.startswith("#")]
+    return lines[0].split(","), [line.split(",") for line in lines[1:]]
+
+
+def _same_value(text, value):
+    """Whether a table's text is the Python column's value, exactly."""
+    if isinstance(value, (bool, np.bool_)):
+        return text in ("on", "1") if value else text in ("off", "0")
+    if isinstance(value, str):
+        return text == value
+    return float(text) == value  # (the table writes shortest round-trip numbers)
+
+
+def test_sweep_is_pathsims_bit_for_bit_with_a_turbulence_axis_and_a_seed(tmp_path):
+    # qpath.sweep flew every flight of a turbulence axis with seed 1 whatever seed it was given.
+    pathsim = os.environ.get("QPATH_PATHSIM")
+    if not pathsim:
+        pytest.skip("QPATH_PATHSIM (the pathsim binary) not set")
+    import subprocess
+    script = tmp_path / "short.yaml"
+    script.write_text(SHORT)
+    track = qpath.compile_script(str(script))
+    for flags, kwargs in (
+            (["--speed", "10", "--seed", "9"], {"speed_mps": 10.0, "seed": 9}),
+            (["--seed", "9223372036854775809"], {"seed": 2**63 + 1}),
+            (["--pch", "off", "--seed", "3"], {"pch": False, "seed": 3})):
+        csv = tmp_path / "sweep.csv"
+        subprocess.run([pathsim, str(script), "-q", "-o", str(csv), "--sweep",
+                        "turbulence=0:0.6:0.3", "--jobs", "2"] + flags, check=True)
+        header, rows = _read_table(csv)
+        table = qpath.sweep(track, ["turbulence=0:0.6:0.3"], threads=2, **kwargs)
+        assert list(table) == header  # speed_mps and pch too, as pathsim's columns
+        assert len(rows) == 3
+        for i, row in enumerate(rows):
+            for name, text in zip(header, row):
+                assert _same_value(text, table[name][i]), (flags, i, name, text, table[name][i])
+    # The seed matters: another seed flies other flights.
+    nine = qpath.sweep(track, ["turbulence=0.3"], speed_mps=10.0, seed=9)
+    one = qpath.sweep(track, ["turbulence=0.3"], speed_mps=10.0, seed=1)
+    assert nine["max_cross_track_m"][0] != one["max_cross_track_m"][0]
+    alone, _ = qpath.simulate(track, qpath.Vehicle(), 10.0, turbulence_sigma_mps=0.3, seed=9)
+    assert nine["max_cross_track_m"][0] == alone["max_cross_track_m"]
+
+
+def test_sweep_columns_are_pathsims_and_replaced_settings_are_errors():
+    track = qpath.compile_script(SHORT)
+    table = qpath.sweep(track, ["seed=9999999999999999999,9223372036854775808"],
+                        turbulence_sigma_mps=0.2)
+    assert list(table)[:4] == ["flight", "speed_mps", "pch", "seed"]
+    assert table["speed_mps"].tolist() == [5.0, 5.0] and table["pch"].tolist() == [True, True]
+    assert table["seed"].dtype == np.uint64  # (was float64 from 2^63 on)
+    assert table["seed"].tolist() == [9999999999999999999, 2**63]
+    # An axis replaces its setting; giving both is an error, as pathsim's exit 2.
+    for axis, kwargs in (("speed=6,7", {"speed_mps": 8.0}), ("pch=on,off", {"pch": True}),
+                         ("wind=0,1,0", {"wind_N_mps": (1.0, 0.0, 0.0)}),
+                         ("gust=none", {"gusts": []}), ("seed=1:2", {"seed": 3}),
+                         ("vehicle=" + os.path.join(SOURCE, "share", "vehicles", "racer.yaml"),
+                          {"vehicle": qpath.Vehicle()})):
+        name = next(iter(kwargs))
+        with pytest.raises(qpath.InputError, match=f"replaces {name}"):
+            qpath.sweep(track, [axis], turbulence_sigma_mps=0.2, **kwargs)
+    profile = qpath.SpeedProfile([0.0, track.length_m], [4.0, 4.0])
+    with pytest.raises(qpath.InputError, match="speed_mps.*profile"):
+        qpath.simulate(track, qpath.Vehicle(), speed_mps=12.0, profile=profile)
+    flown, _ = qpath.simulate(track, qpath.Vehicle(), profile=profile)
+    assert 3.9 < flown["max_reference_speed_mps"] <= 4.0  # the profile's, not the default 5 m/s
+
+
+def test_simulator_sample_before_the_first_step_is_its_docstring():
+    sim = qpath.Simulator(qpath.compile_script(SHORT), qpath.Vehicle())
+    sample = sim.sample
+    assert sample["qw"] == 1.0 and "qw = 1" in type(sim).sample.__doc__
+    assert all(value == 0.0 for name, value in sample.items() if name != "qw"), sample

@@ -4,6 +4,7 @@
 // single-flight logs, the envelope of a merged table, and bad flags as exit 2.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 #include <filesystem>
@@ -342,4 +343,132 @@ TEST_CASE("pathsim --sweep: bad flags are exit 2 with what was expected") {
   // A bad value fails before any flight, and the table is not written.
   expect(run_tool(pathsim + " --sweep speed=5,2000 -o " + (s / "t.csv")), "2000");
   CHECK_FALSE(fs::exists(s / "t.csv"));
+}
+
+TEST_CASE("sweep.sbatch: a stepped array flies every shard once; a list of tasks is refused") {
+  const Scratch s("stepped");
+  const std::string path = short_path(s);
+  const std::string whole = run_tool(tool("pathsim") + " " + path + kSweep + " -q").out;
+  REQUIRE(!whole.empty());
+  // --array=0-4:2 runs tasks 0, 2, 4 (3 shards); --array=1-7:3 runs 1, 4, 7. The shard was
+  // TASK_ID - MIN: shards 0, 2 and 4 of 3, the last two refused by pathsim, shard 1 never flown.
+  struct Array {
+    int min, max, step;
+  };
+  for (const Array a : {Array{0, 4, 2}, Array{1, 7, 3}}) {
+    const std::string campaign = s / fmt::format("campaign_{}_{}", a.min, a.step);
+    std::string script;
+    for (int task = a.min; task <= a.max; task += a.step) {
+      script += fmt::format(
+          "SLURM_ARRAY_TASK_ID={} SLURM_ARRAY_TASK_MIN={} SLURM_ARRAY_TASK_MAX={} "
+          "SLURM_ARRAY_TASK_STEP={} SLURM_ARRAY_TASK_COUNT=3 SLURM_CPUS_PER_TASK=1 PATHSIM={} "
+          "{} {} {}{} && ",
+          task, a.min, a.max, a.step, tool("pathsim"), src("share/cluster/sweep.sbatch"), campaign,
+          path, kSweep);
+    }
+    const auto merged =
+        run_tool(script + src("share/cluster/merge-sweep") + " " + campaign + "/shard_*.csv");
+    INFO(merged.err);
+    REQUIRE(merged.exit_code == 0);
+    CHECK(merged.out == whole);
+  }
+  // --array=1,4,9 (not evenly stepped) and a task off the step: refused, nothing flown.
+  for (const std::string vars : {"SLURM_ARRAY_TASK_ID=4 SLURM_ARRAY_TASK_MIN=1 "
+                                 "SLURM_ARRAY_TASK_MAX=9 SLURM_ARRAY_TASK_COUNT=3",
+                                 "SLURM_ARRAY_TASK_ID=3 SLURM_ARRAY_TASK_MIN=0 "
+                                 "SLURM_ARRAY_TASK_MAX=4 SLURM_ARRAY_TASK_STEP=2 "
+                                 "SLURM_ARRAY_TASK_COUNT=3"}) {
+    const auto refused =
+        run_tool(vars + " PATHSIM=" + tool("pathsim") + " " + src("share/cluster/sweep.sbatch") +
+                 " " + (s / "refused") + " " + path + kSweep);
+    INFO(vars);
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.err, Catch::Contains("expected evenly stepped tasks"));
+    CHECK_FALSE(fs::exists(s / "refused"));
+  }
+}
+
+TEST_CASE("merge-sweep: shards in a folder named NAME=VALUE, paths ./x and x of one sweep") {
+  const Scratch s("names");
+  const std::string path = short_path(s);
+  const std::string whole = run_tool(tool("pathsim") + " " + path + kSweep + " -q").out;
+  fs::create_directory(s.dir / "speed=8");
+  // From the scratch folder: the path as short.yaml and as ./short.yaml (one sweep), the shards as
+  // speed=8/s_I.csv, which awk took for assignments (and then read standard input).
+  const std::string cd = "cd " + s.dir.string() + " && ";
+  for (const auto& [shard, name] : {std::pair{0, "short.yaml"}, {1, "./short.yaml"}}) {
+    REQUIRE(run_tool(cd + tool("pathsim") + " " + name + kSweep +
+                     fmt::format(" -q --shard {}/2 -o speed=8/s_{}.csv", shard, shard))
+                .exit_code == 0);
+  }
+  const auto merged = run_tool(cd + src("share/cluster/merge-sweep") +
+                               " speed=8/s_0.csv speed=8/s_1.csv < /dev/null");
+  INFO(merged.err);
+  REQUIRE(merged.exit_code == 0);
+  CHECK(merged.out == whole);
+  // Another path is still another sweep.
+  REQUIRE(run_tool(cd + tool("pathsim") + " " + src("paths/circle.yaml") + kSweep +
+                   " -q --shard 1/2 -o speed=8/c_1.csv")
+              .exit_code == 0);
+  const auto other = run_tool(cd + src("share/cluster/merge-sweep") +
+                              " speed=8/s_0.csv speed=8/c_1.csv < /dev/null");
+  CHECK(other.exit_code == 1);
+  CHECK_THAT(other.err, Catch::Contains("a shard of another sweep"));
+}
+
+TEST_CASE(
+    "pathsim --envelope-of: NaN, negative and non-numeric values are refused at their place") {
+  const Scratch s("nonfinite");
+  const std::string path = short_path(s);
+  REQUIRE(run_tool(tool("pathsim") + " " + path + kSweep + " -q -o " + (s / "t.csv")).exit_code ==
+          0);
+  const std::vector<std::string> lines = lines_of(read_text_file(s / "t.csv"));
+  const auto fields_of = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    return fields;
+  };
+  const std::vector<std::string> header = fields_of(lines[0]);
+  const auto index_of = [&header](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  // The column (from 1) where field `name` of a line starts.
+  const auto column_of = [&](const std::string& line, const std::string& name) {
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < index_of(name); ++i) at = line.find(',', at) + 1;
+    return at + 1;
+  };
+  // Writes bad.csv: the table with field `name` of its second flight set to value; its row.
+  const auto with = [&](const std::string& name, const std::string& value) {
+    std::vector<std::string> fields = fields_of(lines[2]);
+    fields[index_of(name)] = value;
+    std::string row;
+    for (const std::string& f : fields) row += (row.empty() ? "" : ",") + f;
+    std::string text;
+    for (std::size_t i = 0; i < lines.size(); ++i) text += (i == 2 ? row : lines[i]) + "\n";
+    std::ofstream(s / "bad.csv") << text;
+    return row;
+  };
+  for (const auto& [name, value] : {std::pair{"max_cross_track_m", "nan"},
+                                    {"max_cross_track_m", "-inf"},
+                                    {"max_cross_track_m", "-0.5"},
+                                    {"speed_mps", "nan"},
+                                    {"speed_mps", "inf"},
+                                    {"vmax_mps", "-1"},
+                                    {"max_cross_track_m", "0.1x"}}) {
+    const std::string row = with(name, value);
+    const auto r = run_tool(tool("pathsim") + " --envelope-of " + (s / "bad.csv") + " --envelope " +
+                            (s / "e.csv"));
+    INFO(name << " = " << value << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(fmt::format("bad.csv:3:{}:", column_of(row, name))) &&
+                          Catch::Contains(name));
+    CHECK_FALSE(fs::exists(s / "e.csv"));
+  }
+  // A diverged flight's infinite error is an error still, and taken.
+  with("max_cross_track_m", "inf");
+  CHECK(run_tool(tool("pathsim") + " --envelope-of " + (s / "bad.csv") + " --envelope " +
+                 (s / "e.csv"))
+            .exit_code == 0);
 }

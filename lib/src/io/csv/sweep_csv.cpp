@@ -37,9 +37,12 @@ bool own_column(SweepKind kind) {
   return kind != SweepKind::speed && kind != SweepKind::pch;
 }
 
-// The fields of a CSV line (quotes as field() writes them); false for a malformed line.
-bool split_fields(const std::string& line, std::vector<std::string>& fields) {
+// The fields of a CSV line (quotes as field() writes them) and the column each starts at (from
+// 1); false for a malformed line.
+bool split_fields(const std::string& line, std::vector<std::string>& fields,
+                  std::vector<int>& starts) {
   fields.clear();
+  starts.assign(1, 1);
   std::string current;
   bool quoted = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
@@ -58,6 +61,7 @@ bool split_fields(const std::string& line, std::vector<std::string>& fields) {
     } else if (c == ',') {
       fields.push_back(current);
       current.clear();
+      starts.push_back(static_cast<int>(i) + 2);
     } else {
       current += c;
     }
@@ -168,7 +172,12 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     }
     return found->second;
   };
-  const auto number = [&](const std::string& text, int line_number, const char* key) {
+  std::vector<int> starts;
+  // The number in column key, at least 0 and finite unless infinite (a diverged flight's error
+  // may be inf; NaN, a negative error or speed is no flight's).
+  const auto number = [&](int line_number, const char* key, bool infinite) {
+    const std::size_t i = need(key, line_number);
+    const std::string& text = fields[i];
     std::size_t used = 0;
     double v = 0.0;
     try {
@@ -176,9 +185,10 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     } catch (const std::exception&) {
       used = 0;
     }
-    if (text.empty() || used != text.size()) {
-      throw InputError(SourceLocation{name, line_number, 1},
-                       fmt::format("expected a number in column {}, got '{}'", key, text));
+    if (text.empty() || used != text.size() || !(v >= 0.0) || (!infinite && !std::isfinite(v))) {
+      throw InputError(SourceLocation{name, line_number, starts[i]},
+                       fmt::format("expected a {}number >= 0 in column {}, got '{}'",
+                                   infinite ? "" : "finite ", key, text));
     }
     return v;
   };
@@ -191,7 +201,7 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
                        "flight: run the sweep or the missing shard again");
     }
     if (line[0] == '#') continue;
-    if (!split_fields(line, fields)) {
+    if (!split_fields(line, fields, starts)) {
       throw InputError(SourceLocation{name, line_number, 1}, "unterminated quote");
     }
     if (header.empty() || line == header) {
@@ -210,11 +220,10 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     const auto vehicle = column.find("vehicle");
     if (vehicle != column.end()) f.vehicle = fields[vehicle->second];
     f.pch = fields[need("pch", line_number)] == "on";
-    f.speed_mps = number(fields[need("speed_mps", line_number)], line_number, "speed_mps");
-    f.max_cross_track_m =
-        number(fields[need("max_cross_track_m", line_number)], line_number, "max_cross_track_m");
+    f.speed_mps = number(line_number, "speed_mps", false);
+    f.max_cross_track_m = number(line_number, "max_cross_track_m", true);
     f.reached_end = fields[need("reached_end", line_number)] == "1";
-    f.vmax_mps = number(fields[need("vmax_mps", line_number)], line_number, "vmax_mps");
+    f.vmax_mps = number(line_number, "vmax_mps", false);
     flights.push_back(f);
   }
   if (header.empty()) throw InputError(fmt::format("{}: an empty sweep table", name));

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # share/cluster/sweep.sbatch on a real single-node Slurm: starts a munged, slurmctld and slurmd of
 # its own (own folder, munge socket and ports, so that it touches no Slurm or munge already on the
-# machine), submits the script as an array job of three tasks, waits for it, merges the shards
-# with share/cluster/merge-sweep and compares the table with the same sweep flown at once.
+# machine), submits the script as array jobs of three tasks (0-2, and stepped: 1-5:2), waits for
+# each, merges the shards with share/cluster/merge-sweep and compares the table with the same
+# sweep flown at once.
 # Usage: check_slurm.sh BUILD_DIR SOURCE_DIR
 # Exit 0 when the tables are the same, 1 when not (or when Slurm does not come up within a
 # minute, or the job is not done within two), 77 (skipped) when Slurm is not installed or the test does not run as root (slurmd
@@ -102,22 +103,28 @@ done
 path=$src/paths/circle.yaml
 sweep=(--sweep speed=4:7:1 --sweep pch=on,off)
 "$build/apps/pathsim" "$path" "${sweep[@]}" -q -o "$dir/whole.csv"
-job=$(sbatch --parsable --array=0-2 --cpus-per-task=1 --output="$dir/task-%a.log" \
-  --export=ALL,PATHSIM="$build/apps/pathsim" \
-  "$src/share/cluster/sweep.sbatch" "$dir/campaign" "$path" "${sweep[@]}") ||
-  fail "sbatch refused the job"
-job=${job%%;*}  # (the cluster's name may follow)
-# Done when the queue no longer has it (2 minutes at most; the three tasks take seconds).
-deadline=$((SECONDS + 120))
-while :; do
+# Each array as one job of three tasks: 0-2, and a stepped one, 1-5:2 (tasks 1, 3, 5: the script
+# used to ask for shards 0, 2 and 4 of 3 there, and shard 1 was never flown).
+for array in 0-2 1-5:2; do
+  campaign=$dir/campaign_${array//[:-]/_}
+  job=$(sbatch --parsable --array="$array" --cpus-per-task=1 --output="$dir/task-%A-%a.log" \
+    --export=ALL,PATHSIM="$build/apps/pathsim" \
+    "$src/share/cluster/sweep.sbatch" "$campaign" "$path" "${sweep[@]}") ||
+    fail "sbatch refused the job (--array=$array)"
+  job=${job%%;*}  # (the cluster's name may follow)
+  # Done when the queue no longer has it (2 minutes at most; the three tasks take seconds).
+  deadline=$((SECONDS + 120))
+  while :; do
+    alive || fail "a Slurm daemon stopped"
+    [ -n "$(timeout 5 squeue -h -j "$job" 2>/dev/null)" ] || break
+    ((SECONDS < deadline)) || fail "the array job --array=$array is still queued or running after 2 minutes"
+    sleep 1
+  done
   alive || fail "a Slurm daemon stopped"
-  [ -n "$(timeout 5 squeue -h -j "$job" 2>/dev/null)" ] || break
-  ((SECONDS < deadline)) || fail "the array job is still queued or running after 2 minutes"
-  sleep 1
+  shards=("$campaign"/shard_*.csv)
+  [ ${#shards[@]} -eq 3 ] && [ -s "${shards[2]}" ] ||
+    fail "--array=$array: expected 3 shard tables, got ${shards[*]} ($(cat "$dir"/task-*.log 2>/dev/null | tail -3))"
+  "$src/share/cluster/merge-sweep" -o "$dir/merged.csv" "${shards[@]}" || fail "merge-sweep failed (--array=$array)"
+  cmp "$dir/whole.csv" "$dir/merged.csv" || fail "--array=$array: the merged shards differ from the whole sweep"
 done
-alive || fail "a Slurm daemon stopped"
-shards=("$dir"/campaign/shard_*.csv)
-[ ${#shards[@]} -eq 3 ] && [ -s "${shards[2]}" ] || fail "expected 3 shard tables, got ${shards[*]}"
-"$src/share/cluster/merge-sweep" -o "$dir/merged.csv" "${shards[@]}" || fail "merge-sweep failed"
-cmp "$dir/whole.csv" "$dir/merged.csv" || fail "the merged shards differ from the whole sweep"
-echo "check_slurm: 3 array tasks on a single-node Slurm, merged: the whole sweep's $(($(wc -l <"$dir/whole.csv") - 1)) rows"
+echo "check_slurm: arrays 0-2 and 1-5:2 of 3 tasks on a single-node Slurm, merged: the whole sweep's $(($(wc -l <"$dir/whole.csv") - 1)) rows"

@@ -227,7 +227,7 @@ void setup(CLI::App& app, Options& o) {
                  "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s]. Repeatable; the last varies "
                  "fastest");
   app.add_option("--jobs,-j", w.jobs, "Threads for a sweep (0: every core)")
-      ->check(qpath::apps::count_within(0, 4096))
+      ->check(qpath::apps::count_within(0, qpath::sim::kMaxSweepThreads))
       ->capture_default_str();
   app.add_option("--shard", w.shard,
                  "Fly only the I-th of N contiguous slices of the sweep, I from 0 (\"I/N\"): the "

@@ -431,6 +431,8 @@ def test_sweep_columns_are_pathsims_and_replaced_settings_are_errors():
         name = next(iter(kwargs))
         with pytest.raises(qpath.InputError, match=f"replaces {name}"):
             qpath.sweep(track, [axis], turbulence_sigma_mps=0.2, **kwargs)
+    with pytest.raises(qpath.InputError, match="at most 4096 threads"):
+        qpath.sweep(track, ["speed=6,7"], threads=100000)  # (was taken: a thread per flight)
     profile = qpath.SpeedProfile([0.0, track.length_m], [4.0, 4.0])
     with pytest.raises(qpath.InputError, match="speed_mps.*profile"):
         qpath.simulate(track, qpath.Vehicle(), speed_mps=12.0, profile=profile)

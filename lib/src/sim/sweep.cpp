@@ -398,6 +398,10 @@ void check_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const S
 
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
                       const Shard& shard, const SimConfig& base, const SweepOptions& options) {
+  if (options.threads > kMaxSweepThreads) {
+    throw InputError(fmt::format("a sweep flies on at most {} threads, got {}", kMaxSweepThreads,
+                                 options.threads));
+  }
   check_sweep(path, vehicles, sweep, shard, base);
   SweepResult result;
   result.begin = shard.begin(sweep.flights());

@@ -114,8 +114,11 @@ std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& ve
                                              const SampleSink& sink = {});
 
 //! How run_sweep flies.
+//! Most threads a sweep flies on (pathsim --jobs; more is an InputError) [-].
+inline constexpr unsigned kMaxSweepThreads = 4096;
+
 struct SweepOptions {
-  unsigned threads = 0;                     //!< 0: every core
+  unsigned threads = 0;                     //!< 0: every core; at most kMaxSweepThreads
   const std::atomic<bool>* stop = nullptr;  //!< set: no new flights, running ones stop
   //! Flies one flight (default: fly_unless_stopped without a log), e.g. to log it; called from
   //! several threads at once.
@@ -144,8 +147,8 @@ void check_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const S
                  const Shard& shard, const SimConfig& base);
 
 //! Flies the shard's flights of the sweep on options.threads threads. vehicles holds one vehicle
-//! per value of the vehicle axis (or one, without it). Checks the sweep first (check_sweep), so
-//! that a bad value fails before any flight; plans the previews next.
+//! per value of the vehicle axis (or one, without it). Checks the sweep first (check_sweep, and
+//! options.threads), so that a bad value fails before any flight; plans the previews next.
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
                       const Shard& shard, const SimConfig& base, const SweepOptions& options);
 

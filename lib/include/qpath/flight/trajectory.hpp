@@ -66,7 +66,8 @@ double profile_duration_s(const SpeedProfile& profile);
 //! InputError where the profile stops before the end.
 std::vector<double> profile_times_at(const SpeedProfile& profile, const std::vector<double>& l_m);
 
-//! A profile of one constant speed over the whole path [m/s].
+//! A profile of one constant speed over the whole path [m/s]. Throws InputError unless the speed
+//! is in [0, kMaxSpeedMps] (NaN or a negative speed would be a profile that never moves).
 SpeedProfile constant_speed_profile(const Path& path, double speed_mps);
 
 }  // namespace qpath

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -87,6 +88,25 @@ struct SweepFlight {
 //! steady wind. Throws InputError for a seed axis without turbulence.
 SweepFlight sweep_flight(const Sweep& sweep, std::size_t index, const SimConfig& base);
 
+//! The sweep of axes "NAME=VALUES" (parse_sweep_axis of each, in order). Throws InputError.
+Sweep parse_sweep(const std::vector<std::string>& axes);
+
+//! A setting given with a sweep, by the name its caller knows it by (a pathsim flag, a Python
+//! keyword), and the kind of axis that replaces it.
+struct GivenSetting {
+  SweepKind replaced_by = SweepKind::speed;
+  std::string name;
+};
+
+//! Throws InputError where an axis of the sweep replaces a setting given too: both at once would
+//! leave one of them silently unused.
+void refuse_replaced_settings(const Sweep& sweep, const std::vector<GivenSetting>& given);
+
+//! The base configuration of a sweep's flights: with a turbulence axis and no turbulence in
+//! base, the default turbulence seeded with seed (the axis sets its sigma); base otherwise. The
+//! same flight alone is then the one with that turbulence and seed.
+SimConfig sweep_base(const Sweep& sweep, SimConfig base, std::uint64_t seed);
+
 //! The flight of simulate(), stopped early (nullopt) once *stop is set (checked every 1000 plant
 //! steps); sink gets the log samples.
 std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& vehicle,
@@ -94,8 +114,11 @@ std::optional<SimSummary> fly_unless_stopped(const Path& path, const Vehicle& ve
                                              const SampleSink& sink = {});
 
 //! How run_sweep flies.
+//! Most threads a sweep flies on (pathsim --jobs; more is an InputError) [-].
+inline constexpr unsigned kMaxSweepThreads = 4096;
+
 struct SweepOptions {
-  unsigned threads = 0;                     //!< 0: every core
+  unsigned threads = 0;                     //!< 0: every core; at most kMaxSweepThreads
   const std::atomic<bool>* stop = nullptr;  //!< set: no new flights, running ones stop
   //! Flies one flight (default: fly_unless_stopped without a log), e.g. to log it; called from
   //! several threads at once.
@@ -124,8 +147,8 @@ void check_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const S
                  const Shard& shard, const SimConfig& base);
 
 //! Flies the shard's flights of the sweep on options.threads threads. vehicles holds one vehicle
-//! per value of the vehicle axis (or one, without it). Checks the sweep first (check_sweep), so
-//! that a bad value fails before any flight; plans the previews next.
+//! per value of the vehicle axis (or one, without it). Checks the sweep first (check_sweep, and
+//! options.threads), so that a bad value fails before any flight; plans the previews next.
 SweepResult run_sweep(const Path& path, const std::vector<Vehicle>& vehicles, const Sweep& sweep,
                       const Shard& shard, const SimConfig& base, const SweepOptions& options);
 

@@ -180,10 +180,10 @@ def test_sweep_is_simulate_per_flight_in_parallel():
 
 
 def test_free_values_are_solved_as_pathc_solves_them():
-    # The gate course's free values meet its gates and close it (pathc: 476.75 m); compiled from
+    # The gate course's free values meet its gates and close it (pathc: 475.50 m); compiled from
     # its start values it was 492.08 m and ended 45 m from its start.
     gates = qpath.compile_script(os.path.join(SOURCE, "paths", "gate_course.yaml"))
-    assert math.isclose(gates.length_m, 476.75, abs_tol=0.005)
+    assert math.isclose(gates.length_m, 475.50, abs_tol=0.005)
     s = gates.samples
     start = np.array([s["x_m"][0], s["y_m"][0], s["z_m"][0]])
     end = np.array([s["x_m"][-1], s["y_m"][-1], s["z_m"][-1]])

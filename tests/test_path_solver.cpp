@@ -412,6 +412,25 @@ TEST_CASE(
   CHECK_FALSE(qpath::solve_path(script, no_rescue).solved);
 }
 
+TEST_CASE("solved_script: the values pathc's design solves, at any step the path is sampled at") {
+  // pathcheck, pathsim and Python's compile_script solved at the path's own step, pathc at 1 cm:
+  // at --step 1 the lengths differed (380.13 against 379.96 m on an audit's script).
+  const qpath::Script script = script_file("paths/gate_course.yaml");
+  for (const double step : {0.3, 1.0}) {
+    qpath::SolveOptions solve;
+    solve.generate.step_m = step;
+    const qpath::DesignResult designed = qpath::design_path(script, solve);
+    const qpath::Script solved = qpath::solved_script(script, solve.generate);
+    INFO("step " << step);
+    for (std::size_t i = 0; i < script.commands.size(); ++i) {
+      for (const qpath::FreeRange& f : script.commands[i].free) {
+        CHECK(qpath::free_value(solved.commands[i], f.key) ==
+              qpath::free_value(designed.script.commands[i], f.key));
+      }
+    }
+  }
+}
+
 TEST_CASE("residual_component_count: the size of constraint_residuals, known without a path") {
   const std::string yaml =
       "closed: true\n"

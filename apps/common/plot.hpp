@@ -73,6 +73,15 @@ class PlotFolder {
   std::vector<std::filesystem::path> made_;
 };
 
+//! The error of a plot of csv that plot_csv could not draw: which script failed, and where its
+//! own messages are.
+inline InputError plot_failure(const std::string& csv) {
+  return InputError(
+      fmt::format("{}: plotting failed: {}/plot/qpath-plot (gnuplot) did not draw it; its own "
+                  "messages, if any, are above",
+                  csv, share_dir()));
+}
+
 //! Writes DIR/NAME_path.csv and draws it into DIR/NAME_path_*.png/.svg; returns the CSV's name.
 //! Throws InputError if the folder cannot be made or plotting fails.
 inline std::string plot_path(const Path& path, const std::string& dir, const std::string& name) {
@@ -83,10 +92,7 @@ inline std::string plot_path(const Path& path, const std::string& dir, const std
   out.commit();
   if (plot_csv("path", csv, dir + "/" + name + "_path", name) != 0) {
     std::filesystem::remove(csv);  // (a failed plot leaves nothing of it)
-    throw InputError(
-        fmt::format("{}: plotting failed: {}/plot/qpath-plot (gnuplot) did not draw it; its own "
-                    "messages, if any, are above",
-                    csv, share_dir()));
+    throw plot_failure(csv);
   }
   return csv;
 }

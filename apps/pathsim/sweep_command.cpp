@@ -165,7 +165,7 @@ void plot_envelope(const SweepRequest& request, const std::vector<sim::EnvelopeP
     const std::string title =
         vehicle.empty() ? file_stem(name) : fmt::format("{}, {}", file_stem(name), vehicle);
     if (plot_csv("envelope", stem + ".csv", stem, title) != 0) {
-      throw InputError("plotting failed (is gnuplot installed?)");
+      throw plot_failure(stem + ".csv");
     }
   }
 }

@@ -349,6 +349,24 @@ TEST_CASE("constraint_residuals: gates are passed in order, the first pass withi
   qpath::Script one = script;
   one.gates.pop_back();
   CHECK(qpath::constraint_residuals(one, path)[0].l_m == Approx(10.0).margin(1e-6));
+  // A gate with a direction where the path crosses itself: the first pass grazes it 5 mm off
+  // heading north, the second goes through it heading east, its way. The graze is not taken.
+  const qpath::Script crossing = qpath::parse_script(
+      "start: {position_m: [0, 0, -10]}\n"
+      "commands:\n"
+      "  - straight: {length_m: 30}\n"
+      "  - turn: {angle_deg: -270, radius_m: 10}\n"
+      "  - straight: {length_m: 30}\n"
+      "gates:\n"
+      "  - {position_m: [21.89062251246365, 0.005, -10], direction: [-7.794538693817188e-06, "
+      "0.9999999999696229, 0]}\n",
+      "crossing.yaml");
+  const std::vector<qpath::ConstraintResidual> c =
+      qpath::constraint_residuals(crossing, qpath::generate_path(crossing));
+  REQUIRE(c.size() == 2);
+  CHECK(c[0].l_m > 80.0);
+  CHECK(c[0].met());
+  CHECK(c[1].met());
 }
 
 TEST_CASE(

@@ -55,11 +55,17 @@ double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
   return nearest_from(path, point, path.samples[best].l_m, from_m);
 }
 
-// The gate's passage: where the path first passes within tolerance_m of it after from_m (gates
-// are passed in order: a path that passes gate 1, then gate 2, then near gate 1 again passes
-// gate 1 the first time), else where it passes nearest (passage).
-double gate_passage(const Path& path, const Eigen::Vector3d& point, double tolerance_m,
-                    double from_m) {
+// An earlier pass of a gate with a direction counts only if it heads within this of the way
+// asked (a path that crosses itself at a gate grazes it the wrong way first) [rad].
+constexpr double kEarlierPassHeading_rad = M_PI / 3.0;
+
+// The gate's passage: where the path first passes within its tolerance after from_m, heading
+// its way if it has a direction (gates are passed in order: a path that passes gate 1, then
+// gate 2, then near gate 1 again passes gate 1 the first time), else where it passes nearest
+// (passage).
+double gate_passage(const Path& path, const Gate& gate, double from_m) {
+  const Eigen::Vector3d& point = gate.position_m;
+  const double tolerance_m = gate.tolerance_m;
   const double nearest = passage(path, point, from_m);
   // An earlier pass is another one only this far before (within it, the same pass).
   const double apart_m = 10.0 * tolerance_m + 2.0 * path.step_m;
@@ -71,7 +77,10 @@ double gate_passage(const Path& path, const Eigen::Vector3d& point, double toler
     const double d = (path.samples[i].r_N - point).norm();
     if (d <= tolerance_m + path.step_m) {
       const double l = nearest_from(path, point, path.samples[i].l_m, from_m);
-      if (l < nearest - apart_m && (path.at(l).r_N - point).norm() <= tolerance_m) return l;
+      const PathSample at = path.at(l);
+      const bool heading =
+          !gate.direction || at.T().dot(*gate.direction) >= std::cos(kEarlierPassHeading_rad);
+      if (l < nearest - apart_m && (at.r_N - point).norm() <= tolerance_m && heading) return l;
     }
     // |dr/dl| = 1: the path comes no nearer than d - dl within dl.
     const double skip = (d - tolerance_m) * samples_per_m - 1.0;
@@ -137,7 +146,7 @@ std::vector<ConstraintResidual> constraint_residuals(const Script& script, const
   double from = 0.0;
   for (std::size_t i = 0; i < script.gates.size(); ++i) {
     const Gate& gate = script.gates[i];
-    const double l = gate_passage(path, gate.position_m, gate.tolerance_m, from);
+    const double l = gate_passage(path, gate, from);
     from = l;
     const PathSample s = path.at(l);
     const Eigen::Vector3d miss = s.r_N - gate.position_m;

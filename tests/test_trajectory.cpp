@@ -342,6 +342,26 @@ TEST_CASE("time_parameterize: yaw align through the thrust axis is continuous an
   }
 }
 
+TEST_CASE("time_parameterize: yaw align follows a level turn faster than the yaw rate limit",
+          "[trajectory]") {
+  // A settled circle of 1.5 m at 3 m/s turns at 2 rad/s, past pathsim's 1.5 rad/s yaw limit, far
+  // from the thrust axis: the bridge took every sample for undefined and held yaw 0 (body x up
+  // to 180 deg off the way it flies). Align follows it: body x along the velocity.
+  const qpath::Vehicle v;
+  const qpath::Path circle = qpath::test::compile(
+      "name: tight\nclosed: true\nstart: {position_m: [0, 0, -10], settled: true}\n"
+      "defaults: {radius_m: 1.5}\ncommands:\n  - turn: {angle_deg: 360}\n");
+  qpath::TrajectoryOptions o;
+  o.yaw = qpath::sim::YawMode::kAlignWithPath;
+  const auto s = qpath::time_parameterize(circle, v, qpath::constant_speed_profile(circle, 3.0), o);
+  check_attitude_continuous(s);
+  double least = 1.0;
+  for (const auto& x : s) {
+    least = std::min(least, x.v_N.normalized().dot(x.q_NB * Eigen::Vector3d::UnitX()));
+  }
+  CHECK(least > 0.8);  // (0.89: drag tilts the thrust off the turn plane; yaw 0 gave -1)
+}
+
 TEST_CASE("time_parameterize: the attitude's sign is continuous in both yaw modes",
           "[trajectory]") {
   // Eigen's quaternion from a matrix picks a sign per sample: it flipped on the race track.

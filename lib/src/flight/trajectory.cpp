@@ -296,9 +296,12 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
                                                   z_B.dot(k.T_N) * z_dots.back().dot(y_align)) /
                                                      length
                                                : 0.0);
-      // (Near the thrust axis the rate grows as 1 / |P T|: defined only within the limit.)
-      track.defined.push_back(length >= kAlignMinAcross * k.T_N.norm() &&
-                              std::abs(track.rate_radps.back()) <= yaw_rate_max);
+      // (Near the thrust axis the rate grows as 1 / |P T|: there defined only within the limit.
+      // Away from it a fast turn is the path's own, and align follows it.)
+      const double across = length / k.T_N.norm();
+      track.defined.push_back(
+          across >= kAlignMinAcross &&
+          (across >= kAlignNearAxis || std::abs(track.rate_radps.back()) <= yaw_rate_max));
     }
     out.push_back(s);
   }

@@ -32,12 +32,17 @@ double nearest_from(const Path& path, const Eigen::Vector3d& point, double l, do
   return l;
 }
 
+// The index of the first sample at or after from_m (the sample count if none).
+std::size_t first_sample_from(const Path& path, double from_m) {
+  const auto first = std::lower_bound(path.samples.begin(), path.samples.end(), from_m,
+                                      [](const PathSample& s, double l) { return s.l_m < l; });
+  return static_cast<std::size_t>(first - path.samples.begin());
+}
+
 // The arclength in [from, L] where the path passes nearest to point: the nearest sample, then
 // Newton steps on (r(l) - point) . T(l) = 0.
 double passage(const Path& path, const Eigen::Vector3d& point, double from_m) {
-  const auto first = std::lower_bound(path.samples.begin(), path.samples.end(), from_m,
-                                      [](const PathSample& s, double l) { return s.l_m < l; });
-  std::size_t best = static_cast<std::size_t>(first - path.samples.begin());
+  std::size_t best = first_sample_from(path, from_m);
   if (best == path.samples.size()) best = path.samples.size() - 1;
   double best_d2 = INFINITY;
   // |dr/dl| = 1: a sample dl further on is at most dl nearer, so the samples within
@@ -69,10 +74,8 @@ double gate_passage(const Path& path, const Gate& gate, double from_m) {
   const double nearest = passage(path, point, from_m);
   // An earlier pass is another one only this far before (within it, the same pass).
   const double apart_m = 10.0 * tolerance_m + 2.0 * path.step_m;
-  const auto first = std::lower_bound(path.samples.begin(), path.samples.end(), from_m,
-                                      [](const PathSample& s, double l) { return s.l_m < l; });
   const double samples_per_m = 1.0 / path.step_m;
-  for (auto i = static_cast<std::size_t>(first - path.samples.begin());
+  for (std::size_t i = first_sample_from(path, from_m);
        i < path.samples.size() && path.samples[i].l_m < nearest - apart_m;) {
     const double d = (path.samples[i].r_N - point).norm();
     if (d <= tolerance_m + path.step_m) {

@@ -32,20 +32,23 @@ set_tests_properties(mcap_node_check PROPERTIES FIXTURES_REQUIRED qpath_mcap_fil
 # The trajectory as a ROS 2 bag (pathcheck --trajectory FILE.mcap): check_ros2_bag.mjs decodes
 # every message type with Foxglove's ros2msg parser and CDR reader and compares it, field by
 # field, with the trajectory CSV of the same flight (constant speed with yaw aligned at an odd
-# rate, 128.8 Hz, where t = 1932 / 128.8 falls just below 15 s and lost its second before, and a
-# jerk-limited profile from hover to hover).
+# rate, 128.8 Hz, where t = 1932 / 128.8 falls just below 15 s and lost its second before, a
+# jerk-limited profile from hover to hover, and mixed_3d at 7 m/s, whose body x passes near
+# vertical, where PX4's yaw is NaN; it is infeasible there, exit 1, and written all the same).
 set(QPATH_ROS2_DIR ${CMAKE_CURRENT_BINARY_DIR}/ros2_check)
 add_test(NAME ros2_bag_write
          COMMAND sh -c "mkdir -p '${QPATH_ROS2_DIR}' && \
 for f in mcap csv; do \
 $<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/race_track.yaml -q --speed 8 --yaw align --rate 128.8 --trajectory '${QPATH_ROS2_DIR}/lap.'$f || exit 1; \
 $<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/helix.yaml -q --profile-out '${QPATH_ROS2_DIR}/hover.profile.csv' --start-speed 0 --end-speed 0 --jerk-max 4 --trajectory '${QPATH_ROS2_DIR}/hover.'$f || exit 1; \
+$<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/mixed_3d.yaml -q --speed 7 --yaw align --trajectory '${QPATH_ROS2_DIR}/nose_up.'$f; test $? -le 1 || exit 1; \
 done")
 set_tests_properties(ros2_bag_write PROPERTIES FIXTURES_SETUP qpath_ros2_files)
 if(QPATH_NODE)
   add_test(NAME ros2_bag_node_check
            COMMAND sh -c "'${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/check_ros2_bag.mjs' '${QPATH_ROS2_DIR}/lap.mcap' '${QPATH_ROS2_DIR}/lap.csv' && \
-'${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/check_ros2_bag.mjs' '${QPATH_ROS2_DIR}/hover.mcap' '${QPATH_ROS2_DIR}/hover.csv'")
+'${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/check_ros2_bag.mjs' '${QPATH_ROS2_DIR}/hover.mcap' '${QPATH_ROS2_DIR}/hover.csv' && \
+'${QPATH_NODE}' '${CMAKE_CURRENT_SOURCE_DIR}/mcap_check/check_ros2_bag.mjs' '${QPATH_ROS2_DIR}/nose_up.mcap' '${QPATH_ROS2_DIR}/nose_up.csv' --expect-nan")
 else()
   add_test(NAME ros2_bag_node_check
            COMMAND sh -c "echo 'ros2_bag_node_check: node not found; run share/setup/install-node-deps.sh' >&2; exit 1")

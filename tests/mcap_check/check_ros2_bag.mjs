@@ -21,7 +21,10 @@ try {
   process.exit(1);
 }
 
-const [bagPath, csvPath] = process.argv.slice(2);
+// (--expect-nan: the flight's body x passes near vertical, where PX4's yaw is NaN.)
+const [bagPath, csvPath, option] = process.argv.slice(2);
+const expectNan = option === "--expect-nan";
+let nanSetpoints = 0;
 const errors = [];
 const fail = (m) => { if (errors.length < 20) errors.push(m); };
 const near = (a, b, tol, what) => { if (!(Math.abs(a - b) <= tol)) fail(`${what}: ${a} vs ${b}`); };
@@ -127,11 +130,23 @@ const stampOf = (s) => s.sec + s.nanosec * 1e-9;
   f(msg.velocity, ["vx_mps", "vy_mps", "vz_mps"], "velocity");
   f(msg.acceleration, ["ax_mps2", "ay_mps2", "az_mps2"], "acceleration");
   f(msg.jerk, ["jx_mps3", "jy_mps3", "jz_mps3"], "jerk");
+  // Where body x is within 5.7 deg of vertical, PX4's yaw is undefined: NaN, "not controlled".
+  const noseUp = Math.abs(2 * (r.qx * r.qz - r.qw * r.qy));
+  if (Number.isNaN(msg.yaw) || Number.isNaN(msg.yawspeed)) {
+    if (!(Number.isNaN(msg.yaw) && Number.isNaN(msg.yawspeed)) || noseUp < 0.995 - 1e-6) {
+      fail(`setpoint ${i}: yaw ${msg.yaw}, yawspeed ${msg.yawspeed} with body x ${noseUp} up`);
+    }
+    nanSetpoints++;
+    return;
+  }
+  if (noseUp > 0.995 + 1e-6) fail(`setpoint ${i}: a yaw with body x ${noseUp} up`);
   near(msg.yaw, (r.yaw_deg * Math.PI) / 180, 1e-6, `setpoint ${i} yaw`);
 });
+if (expectNan !== (nanSetpoints > 0)) fail(`${nanSetpoints} setpoints without a yaw`);
 // The yaw rate against the yaw's own differences (unwrapped).
 const sp = (byTopic["/fmu/in/trajectory_setpoint"] ?? []).map((x) => x.msg);
 for (let i = 1; i + 1 < sp.length; i++) {
+  if ([sp[i - 1], sp[i], sp[i + 1]].some((x) => Number.isNaN(x.yaw))) continue;
   let d = sp[i + 1].yaw - sp[i - 1].yaw;
   d -= 2 * Math.PI * Math.round(d / (2 * Math.PI));
   const dt = rows[i + 1].t_s - rows[i - 1].t_s;

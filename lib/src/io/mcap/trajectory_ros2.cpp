@@ -64,6 +64,17 @@ double yaw_rate(const TrajectorySample& s) {
          std::cos(pitch);
 }
 
+// Where body x is within 5.7 deg of vertical (|x_B . e_z| above this), PX4's yaw, the heading of
+// x_B's horizontal part (its bodyzToAttitude builds x_B from z_B and yaw), is undefined and its
+// rate unbounded (1 / cos(pitch): mixed_3d at 7 m/s asked for -56.7 rad/s): the setpoint leaves
+// yaw and yawspeed NaN there, "not controlled" by PX4's TrajectorySetpoint rule.
+constexpr double kNoseVertical = 0.995;
+
+// Whether PX4's yaw of the sample's attitude is defined (body x not near vertical).
+bool px4_yaw_defined(const TrajectorySample& s) {
+  return std::abs((s.q_NB * Eigen::Vector3d::UnitX()).z()) <= kNoseVertical;
+}
+
 }  // namespace
 
 void write_trajectory_ros2_bag(const std::vector<TrajectorySample>& samples, McapOptions options,
@@ -143,8 +154,9 @@ void write_trajectory_ros2_bag(const std::vector<TrajectorySample>& samples, Mca
     floats(px4, s.v_N);
     floats(px4, s.a_N);
     floats(px4, s.j_N);
-    px4.f32(static_cast<float>(s.yaw_rad));
-    px4.f32(static_cast<float>(yaw_rate(s)));
+    const bool yaw_defined = px4_yaw_defined(s);
+    px4.f32(yaw_defined ? static_cast<float>(s.yaw_rad) : NAN);
+    px4.f32(yaw_defined ? static_cast<float>(yaw_rate(s)) : NAN);
     mcap.write_message(px4_channel, t_ns, px4.bytes());
   }
   mcap.finish();

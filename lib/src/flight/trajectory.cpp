@@ -248,7 +248,7 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
   // smallest rotation that takes z_B there, whose axis is across z_B. (z_B starts as at hover,
   // the first sample sets it; x_B along the start's direction, else north, else east.)
   Vector3d x_B = path.samples.front().T(), z_B(0.0, 0.0, 1.0);
-  std::vector<Vector3d> carried, z_axes, z_dots, tangents, tangent_rates;
+  std::vector<Vector3d> carried, z_axes, z_dots, tangents;
   HeadingTrack track;
   for (const Progress& g : progress_in_time(profile, options.rate_hz)) {
     const double l = std::clamp(g.l_m, 0.0, path.length_m());
@@ -286,16 +286,16 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
       // P = I - z z^T gives r = (T_dot . y - (z . T)(z_dot . y)) / |P T|.
       const PathSample p = path.at(l);
       tangents.push_back(k.T_N);
-      tangent_rates.push_back(g.l_dot * (p.k1 * p.N1() + p.k2 * p.N2()));
+      const Vector3d tangent_rate = g.l_dot * (p.k1 * p.N1() + p.k2 * p.N2());
       const Vector3d across_T = k.T_N - k.T_N.dot(z_B) * z_B;
       const double length = across_T.norm();
       const Vector3d y_align = length > 1e-9 ? Vector3d(z_B.cross(across_T / length)) : z_B;
       track.t_s.push_back(s.t_s);
       track.angle_rad.push_back(std::atan2(across_T.dot(z_B.cross(x_B)), across_T.dot(x_B)));
-      track.rate_radps.push_back(length > 1e-9 ? (tangent_rates.back().dot(y_align) -
-                                                  z_B.dot(k.T_N) * z_dots.back().dot(y_align)) /
-                                                     length
-                                               : 0.0);
+      track.rate_radps.push_back(
+          length > 1e-9
+              ? (tangent_rate.dot(y_align) - z_B.dot(k.T_N) * z_dots.back().dot(y_align)) / length
+              : 0.0);
       // (Near the thrust axis the rate grows as 1 / |P T|: there defined only within the limit.
       // Away from it a fast turn is the path's own, and align follows it.)
       const double across = length / k.T_N.norm();
@@ -305,7 +305,8 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
     }
     out.push_back(s);
   }
-  // Align is bridged where the tangent is near the thrust axis or turns faster than the limit.
+  // Align is bridged where the tangent is near the thrust axis (or, near it, turns faster than
+  // the limit).
   const std::vector<bool> bridged =
       align ? bridge_headings(track, yaw_rate_max) : std::vector<bool>{};
   // Pass 2: body x, the attitude (its sign kept: q . q_before >= 0) and the body rates.
@@ -313,11 +314,11 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
     TrajectorySample& s = out[i];
     const Vector3d& z = z_axes[i];
     Vector3d x = carried[i];
-    double r = 0.0;
+    // (Align's r is the track's: the bridge's, or pass 1's of P T where it is not bridged.)
+    const double r = align ? track.rate_radps[i] : 0.0;
     if (align && bridged[i]) {
       const double angle = track.angle_rad[i];
       x = std::cos(angle) * x + std::sin(angle) * z.cross(x);
-      r = track.rate_radps[i];
     } else if (align) {
       across(tangents[i], z, x);
     }
@@ -330,10 +331,6 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
     // z_dot = omega x z_B = q x_B - p y_B; x_dot . y_B = r.
     s.omega_B_radps.x() = -z_dots[i].dot(y);
     s.omega_B_radps.y() = z_dots[i].dot(x);
-    if (align && !bridged[i]) {
-      const Vector3d& T = tangents[i];
-      r = (tangent_rates[i].dot(y) - z.dot(T) * z_dots[i].dot(y)) / (T - T.dot(z) * z).norm();
-    }
     s.omega_B_radps.z() = r;
   }
   return out;

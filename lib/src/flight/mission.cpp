@@ -52,7 +52,6 @@ std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& pr
   const PathSamples& s = path.samples;
   if (s.empty()) return out;
   out.push_back({s.front().r_N, s.front().l_m, 0.0});
-  std::vector<std::size_t> at{0};  // (the samples the waypoints are)
   std::size_t i = 0;
   while (i + 1 < s.size()) {
     // Grow the leg while it holds (the chord test is monotone enough on a smooth path; each
@@ -63,7 +62,6 @@ std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& pr
       ++j;
     }
     out.push_back({s[j].r_N, s[j].l_m, 0.0});
-    at.push_back(j);
     i = j;
   }
   // A planned profile is flown with its own speed, acceleration and jerk: the trajectory's
@@ -76,7 +74,7 @@ std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& pr
   }
   for (std::size_t k = 1; k < out.size(); ++k) {
     const double time = profile.planned() ? reached[k] - reached[k - 1]
-                                          : time_between(profile, s[at[k - 1]].l_m, s[at[k]].l_m);
+                                          : time_between(profile, out[k - 1].l_m, out[k].l_m);
     const double length = (out[k].r_N - out[k - 1].r_N).norm();
     out[k].leg_speed_mps = std::isfinite(time) && time > 0.0 ? length / time : 0.0;
   }

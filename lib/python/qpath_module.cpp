@@ -178,9 +178,10 @@ using Vector = std::array<double, 3>;
 using GustTuple = std::tuple<double, double, Vector>;
 
 // The wind of the keyword arguments: steady, 1 - cos gusts, turbulence of sigma [m/s] (0: none)
-// with its seed.
+// with its seed (default 1; a seed without turbulence is refused, as pathsim --seed is: it would
+// change nothing).
 sim::WindConfig wind_config(const Vector& wind_N_mps, const std::vector<GustTuple>& gusts,
-                            double turbulence_sigma_mps, std::uint64_t seed,
+                            double turbulence_sigma_mps, std::optional<std::uint64_t> given_seed,
                             const std::optional<std::string>& turbulence) {
   sim::WindConfig w;
   w.constant_N_mps = Eigen::Vector3d(wind_N_mps[0], wind_N_mps[1], wind_N_mps[2]);
@@ -191,6 +192,11 @@ sim::WindConfig wind_config(const Vector& wind_N_mps, const std::vector<GustTupl
     throw InputError(fmt::format("turbulence_sigma_mps: expected [0, {:g}] m/s, got {}",
                                  sim::kMaxTurbulenceSigmaMps, turbulence_sigma_mps));
   }
+  if (given_seed && !turbulence && turbulence_sigma_mps == 0.0) {
+    throw InputError(
+        "seed seeds the turbulence; expected turbulence or turbulence_sigma_mps with it");
+  }
+  const std::uint64_t seed = given_seed.value_or(1);
   if (turbulence) {
     if (turbulence_sigma_mps != 0.0) {
       throw InputError("expected turbulence or turbulence_sigma_mps, not both");
@@ -535,9 +541,10 @@ PYBIND11_MODULE(qpath, m) {
       "simulate",
       [](const Path& path, Vehicle vehicle, std::optional<double> speed_mps, bool pch,
          std::optional<double> duration_s, int laps, Vector wind_N_mps,
-         std::vector<GustTuple> gusts, double turbulence_sigma_mps, std::uint64_t seed,
-         const std::optional<std::string>& turbulence, double log_rate_hz, bool paper_loop,
-         bool preview, const std::optional<SpeedProfile>& profile) {
+         std::vector<GustTuple> gusts, double turbulence_sigma_mps,
+         std::optional<std::uint64_t> seed, const std::optional<std::string>& turbulence,
+         double log_rate_hz, bool paper_loop, bool preview,
+         const std::optional<SpeedProfile>& profile) {
         validate_vehicle(vehicle);  // (a copy: Python may change its own meanwhile)
         if (speed_mps && profile) {
           throw InputError(
@@ -572,7 +579,7 @@ PYBIND11_MODULE(qpath, m) {
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps") = py::none(), py::arg("pch") = true,
       py::arg("duration_s") = py::none(), py::arg("laps") = 1,
       py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0}, py::arg("gusts") = std::vector<GustTuple>{},
-      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = 1,
+      py::arg("turbulence_sigma_mps") = 0.0, py::arg("seed") = py::none(),
       py::arg("turbulence") = py::none(), py::arg("log_rate_hz") = 100.0,
       py::arg("paper_loop") = false, py::arg("preview") = false, py::arg("profile") = py::none(),
       "Flies the path in closed loop (as pathsim; Ctrl-C stops it): (summary, log), the log as "
@@ -613,13 +620,20 @@ PYBIND11_MODULE(qpath, m) {
           for (const std::string& file : v->texts) vehicles.push_back(load_vehicle(file));
         }
         for (const Vehicle& v : vehicles) validate_vehicle(v);
+        // (A seed seeds the turbulence: the flights' own or the swept one's.)
+        const bool swept_turbulence = sweep.axis(sim::SweepKind::turbulence) != nullptr;
+        if (seed && !swept_turbulence && !turbulence && turbulence_sigma_mps == 0.0) {
+          throw InputError(
+              "seed seeds the turbulence; expected turbulence, turbulence_sigma_mps or a "
+              "turbulence axis with it");
+        }
         const std::uint64_t seed_or_default = seed.value_or(1);
         const sim::SimConfig base = sim::sweep_base(
             sweep,
             sim_config(speed_mps.value_or(kDefaultSpeedMps), pch.value_or(true), std::nullopt, laps,
                        wind_config(wind_N_mps.value_or(Vector{0.0, 0.0, 0.0}),
                                    gusts.value_or(std::vector<GustTuple>{}), turbulence_sigma_mps,
-                                   seed_or_default, turbulence),
+                                   swept_turbulence ? std::nullopt : seed, turbulence),
                        100.0),
             seed_or_default);
         std::vector<double> vmax_mps;
@@ -655,7 +669,8 @@ PYBIND11_MODULE(qpath, m) {
       .def(py::init([](const Path& path, const Vehicle& vehicle, double speed_mps, bool pch,
                        std::optional<double> duration_s, int laps, Vector wind_N_mps,
                        std::vector<GustTuple> gusts, double turbulence_sigma_mps,
-                       std::uint64_t seed, const std::optional<std::string>& turbulence) {
+                       std::optional<std::uint64_t> seed,
+                       const std::optional<std::string>& turbulence) {
              validate_vehicle(vehicle);
              return std::make_unique<sim::Simulator>(
                  path, vehicle,
@@ -667,7 +682,7 @@ PYBIND11_MODULE(qpath, m) {
            py::arg("duration_s") = py::none(), py::arg("laps") = 1,
            py::arg("wind_N_mps") = Vector{0.0, 0.0, 0.0},
            py::arg("gusts") = std::vector<GustTuple>{}, py::arg("turbulence_sigma_mps") = 0.0,
-           py::arg("seed") = 1, py::arg("turbulence") = py::none(),
+           py::arg("seed") = py::none(), py::arg("turbulence") = py::none(),
            py::keep_alive<1, 2>())  // the simulator holds on to the path
       .def("reset", &sim::Simulator::reset, "Back to the start (hover at r(0)).")
       .def("step", &sim::Simulator::step,

@@ -140,6 +140,12 @@ def test_wind_gusts_and_turbulence_reach_the_flight(race_track):
                           turbulence_sigma_mps=1.0, seed=4)
     assert np.array_equal(log_a["wind_x_mps"], log_b["wind_x_mps"]) and a == b  # seeded
     assert a["max_cross_track_m"] != c["max_cross_track_m"]
+    # A seed without turbulence would change nothing: refused, as pathsim --seed is.
+    for fly in (lambda: qpath.simulate(race_track, vehicle, 8.0, duration_s=1.0, seed=3),
+                lambda: qpath.Simulator(race_track, vehicle, 8.0, seed=3),
+                lambda: qpath.sweep(race_track, ["speed=6,9"], vehicle, seed=3)):
+        with pytest.raises(qpath.InputError, match="seed seeds the turbulence"):
+            fly()
 
 
 def test_simulator_state_is_the_plant_after_the_step(race_track):

@@ -95,11 +95,17 @@ TEST_CASE("check_heights_above_home: a takeoff below home is refused, later wayp
   w[3].r_N = {30.0, 0.0, -2.0};
   CHECK(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)) ==
         std::vector<std::size_t>{2});
-  w[0].r_N.z() = 0.0;  // from home itself
+  w[0].r_N.z() = -1.0;  // a takeoff of the acceptance radius, 1 m
   CHECK(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)).size() == 1);
   w[0].r_N.z() = 5.0;
   CHECK_THROWS_WITH(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)),
                     Catch::Contains("below home"));
+  // From home's height (or just above it) the takeoff is reached on the ground.
+  for (const double z : {0.0, -5e-10, -0.99}) {
+    w[0].r_N.z() = z;
+    CHECK_THROWS_WITH(qpath::check_heights_above_home(qpath::to_geodetic(w, origin)),
+                      Catch::Contains("less than the 1 m acceptance radius"));
+  }
 }
 
 TEST_CASE("mission_time_s: the time the mission's set speeds imply", "[mission]") {

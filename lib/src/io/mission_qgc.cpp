@@ -175,12 +175,19 @@ std::vector<std::size_t> check_heights_above_home(const std::vector<GeodeticWayp
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     if (!(waypoints[i].height_m >= -kHomeTolerance_m)) below.push_back(i);
   }
-  if (!below.empty() && below.front() == 0) {
+  const double takeoff_m = waypoints.empty() ? kMissionAcceptanceRadius_m : waypoints[0].height_m;
+  if (!(takeoff_m >= kMissionAcceptanceRadius_m - kHomeTolerance_m)) {
     throw InputError(fmt::format(
-        "the mission would take off to {:.3f} m, below home (the path starts {:.3f} m under "
-        "the origin; z > 0 in NED is down): a takeoff climbs; expected a path that starts at or "
-        "above home, or an --origin whose home is at or below the path's start",
-        waypoints.front().height_m, -waypoints.front().height_m));
+        "the mission would take off to {:.3f} m, {} (z > 0 in NED is down): a takeoff climbs, "
+        "and one to less than the {:g} m acceptance radius is reached on the ground (PX4 climbs "
+        "to MIS_TAKEOFF_ALT first and then flies the waypoints as low as written); expected a path "
+        "that starts at least {:g} m above home (start: position_m z <= -{:g}), or an --origin "
+        "whose home is that far below the path's start",
+        takeoff_m,
+        takeoff_m < -kHomeTolerance_m
+            ? fmt::format("below home (the path starts {:.3f} m under the origin)", -takeoff_m)
+            : std::string("at home's height"),
+        kMissionAcceptanceRadius_m, kMissionAcceptanceRadius_m, kMissionAcceptanceRadius_m));
   }
   return below;
 }

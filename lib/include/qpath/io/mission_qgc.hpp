@@ -55,8 +55,9 @@ std::vector<GeodeticWaypoint> to_geodetic(
 //! Acceptance radius of each waypoint [m]; a leg shorter than it is reached before it is flown.
 inline constexpr double kMissionAcceptanceRadius_m = 1.0;
 
-//! Throws InputError where the mission would take off below home (the first waypoint's height
-//! under 0, within 1 mm); returns the indices of the later waypoints below home.
+//! Throws InputError where the mission's takeoff would not climb: the first waypoint's height
+//! less than the acceptance radius above home (a takeoff reached on the ground; 1 mm short of it
+//! passes); returns the indices of the later waypoints below home (under 0, within 1 mm).
 std::vector<std::size_t> check_heights_above_home(const std::vector<GeodeticWaypoint>& waypoints);
 
 //! The time the mission's legs take at the speeds it sets (each chord, in NED, at the last speed

@@ -424,7 +424,7 @@ int run(const CLI::App& app, const Options& o) {
         "pathsim: note: the path is sampled every {:g} m; between its samples the reference and "
         "the cross-track are extrapolated from the nearest one (a path sampled every {:g} m "
         "resolves its curvature filter)\n",
-        path.step_m, qpath::kCheckStepMax_m);
+        path.step_m, qpath::kResolveStepMax_m);
   }
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed); p && !o.quiet) {
     const std::string note = qpath::profile_coverage_note(*p, path);

@@ -335,7 +335,7 @@ std::string place_text(const WorstPlace& p, const Path& path, double required) {
 }  // namespace
 
 bool sampled_coarser_than_checks(const Path& path) {
-  return path.step_m > kCheckStepMax_m * (1.0 + 1e-9);
+  return path.step_m > kResolveStepMax_m * (1.0 + 1e-9);
 }
 
 std::string coarse_sampling_note(const Path& path) {
@@ -343,7 +343,7 @@ std::string coarse_sampling_note(const Path& path) {
   return fmt::format(
       "  (checked at the path's samples only, every {:g} m: a limit can be broken between them; "
       "samples every {:g} m resolve the curvature filter)\n",
-      path.step_m, kCheckStepMax_m);
+      path.step_m, kResolveStepMax_m);
 }
 
 std::string format_check_report(const CheckReport& r, const Path& path, std::size_t max_places) {

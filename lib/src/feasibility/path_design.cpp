@@ -128,7 +128,7 @@ DesignResult design_path(const Script& script, const SolveOptions& asked,
   // Coarser samples would miss a limit broken, or a gate missed, between them.
   SolveOptions solve = asked;
   result.path_step_m = path_step_m(script, asked.generate);
-  result.design_step_m = std::min(result.path_step_m, kCheckStepMax_m);
+  result.design_step_m = std::min(result.path_step_m, kResolveStepMax_m);
   solve.generate.step_m = result.design_step_m;
   const bool free = script.has_constraints() && script.free_count() > 0;
   // Without a fit, or with nothing for the fit to move, one solve (or evaluation) is all.

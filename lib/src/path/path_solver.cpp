@@ -490,9 +490,9 @@ Script solved_script(const Script& script, const GenerateOptions& options) {
   if (!script.has_constraints() || script.free_count() == 0) return script;
   SolveOptions solve;
   solve.generate = options;
-  // As pathc's design solves: on samples no coarser than kSolveStepMax_m (the same values at
+  // As pathc's design solves: on samples no coarser than kResolveStepMax_m (the same values at
   // every step the path is then sampled at).
-  solve.generate.step_m = std::min(path_step_m(script, options), kSolveStepMax_m);
+  solve.generate.step_m = std::min(path_step_m(script, options), kResolveStepMax_m);
   SolveReport report = solve_path(script, solve);
   if (!report.solved) {
     const auto worst =

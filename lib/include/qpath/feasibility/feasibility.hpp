@@ -114,11 +114,6 @@ struct CheckOptions {
 //! checks' numbers overflow [m/s].
 inline constexpr double kMaxSpeedMps = 1000.0;
 
-//! The coarsest sample spacing at which a check or a design (fit, solve) resolves a path: the
-//! default step. Its requirements vary on the curvature filter's scale (1/omega_n), so coarser
-//! samples can miss a limit broken, or a gate missed, between them [m].
-inline constexpr double kCheckStepMax_m = 0.01;
-
 //! Throws InputError (its message starting with `what`) unless margin is in [0, 1) and
 //! speed_mps, where given, in [0, kMaxSpeedMps]: a NaN or negative speed would pass every limit.
 void require_check_inputs(const char* what, double margin,
@@ -183,10 +178,10 @@ WorstMargin worst_margin_at_speed(const std::vector<SampleGeometry>& geometry, s
 std::string format_check_report(const CheckReport& report, const Path& path,
                                 std::size_t max_places = 10);
 
-//! Whether the path's samples are further apart than kCheckStepMax_m.
+//! Whether the path's samples are further apart than kResolveStepMax_m.
 bool sampled_coarser_than_checks(const Path& path);
 
-//! A report's note where the path is sampled coarser than kCheckStepMax_m (what a check of its
+//! A report's note where the path is sampled coarser than kResolveStepMax_m (what a check of its
 //! samples cannot see), or nothing. Lines end in '\n'.
 std::string coarse_sampling_note(const Path& path);
 

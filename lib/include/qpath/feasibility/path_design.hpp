@@ -35,7 +35,7 @@ struct DesignResult {
   std::optional<DesignCheck> check;  //!< when a fit was asked for: of the path of `script`
   int rounds = 0;                    //!< fit-and-solve rounds
   double path_step_m = 0.0;  //!< the sample spacing asked for (the options', or the script's) [m]
-  //! The spacing the design ran at: path_step_m, or kCheckStepMax_m where that is coarser (the
+  //! The spacing the design ran at: path_step_m, or kResolveStepMax_m where that is coarser (the
   //! script then compiles at path_step_m to the same path, sampled further apart) [m]
   double design_step_m = 0.0;
   double fit_slack = 0.0;  //!< how far above the asked margin the fit aimed (free values) [-]
@@ -53,7 +53,7 @@ struct DesignResult {
   }
 };
 
-//! Solves and fits the script, at the path's step or kCheckStepMax_m where that is coarser.
+//! Solves and fits the script, at the path's step or kResolveStepMax_m where that is coarser.
 //! Throws InputError for an ill-posed set of constraints.
 DesignResult design_path(const Script& script, const SolveOptions& solve,
                          const std::optional<FitTarget>& fit = std::nullopt);

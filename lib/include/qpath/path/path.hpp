@@ -45,6 +45,11 @@ struct CommandSpan {
   double turn_rad = 0.0;
 };
 
+//! The coarsest sample spacing at which a check, a fit or a solve resolves a path: the default
+//! step. Requirements and gate passages vary on the curvature filter's scale (1/omega_n), so
+//! coarser samples can miss a limit broken, or a gate missed, between them [m].
+inline constexpr double kResolveStepMax_m = 0.01;
+
 //! A path sampled every step_m from l = 0 to its length; the last sample sits exactly at the end.
 struct Path {
   std::string name;

@@ -74,13 +74,9 @@ struct SolveReport {
 //! the free values, e.g. the height of a level lap, do not count).
 SolveReport solve_path(const Script& script, const SolveOptions& options = {});
 
-//! Solves run on samples no coarser than this: between coarser samples a gate can be missed
-//! (pathc's design, solved_script) [m].
-inline constexpr double kSolveStepMax_m = 0.01;
-
 //! The script whose path pathc compiles, and pathcheck and pathsim check and fly: its free
 //! values solved for its constraints (solve_path with these generate options, at no coarser a
-//! step than kSolveStepMax_m); the script
+//! step than kResolveStepMax_m); the script
 //! itself without free values (its gates or end are then only checked, by pathc). Throws
 //! InputError, naming the constraint furthest off, when the free values cannot meet them.
 Script solved_script(const Script& script, const GenerateOptions& options = {});

@@ -182,6 +182,42 @@ TEST_CASE("pathc --watch: recompiles when the script changes and stops on SIGINT
   fs::remove_all(dir);
 }
 
+TEST_CASE("pathc --watch: Ctrl-C while it plots stops the watch, not as a plotting failure") {
+  const fs::path dir = scratch_dir();
+  const fs::path script = dir / "watched.yaml";
+  const fs::path log = dir / "watch.log";
+  // A plot script that is still drawing when Ctrl-C comes (and dies of it, as gnuplot does).
+  fs::create_directories(dir / "share" / "plot");
+  write(dir / "share" / "plot" / "qpath-plot", "#!/bin/sh\necho drawing >&2\nexec sleep 30\n");
+  fs::permissions(dir / "share" / "plot" / "qpath-plot", fs::perms::owner_all);
+  write(script, "commands:\n  - straight: {length_m: 10}\n");
+  // (setsid: Ctrl-C reaches the whole process group, the plot script too.)
+  const std::string command = "QPATH_SHARE_DIR=" + (dir / "share").string() + " setsid " +
+                              tool("pathc") + " --watch " + script.string() + " --plot " +
+                              (dir / "plots").string() + " 2>" + log.string() + " & echo $!";
+  std::FILE* p = ::popen(command.c_str(), "r");
+  int pid = 0;
+  REQUIRE(std::fscanf(p, "%d", &pid) == 1);
+  ::pclose(p);
+  const auto seen = [&] {
+    std::ifstream in(log);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const auto wait_for = [&](const std::string& text) {
+    for (int i = 0; i < 200; ++i) {
+      if (seen().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  };
+  REQUIRE(wait_for("drawing"));
+  ::kill(-pid, SIGINT);
+  CHECK(wait_for("stopped watching"));
+  CHECK_THAT(seen(), Catch::Contains("the compile stopped by Ctrl-C did not finish"));
+  CHECK_THAT(seen(), !Catch::Contains("pathc: error"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("pathc --plot: plots every example, non-empty") {
   const fs::path dir = scratch_dir() / "plots";
   for (const char* name :

@@ -310,13 +310,7 @@ int run(const Options& o) {
   if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");
   if (o.watch) {
     if (o.script == "-") throw qpath::InputError("--watch needs a script file, not '-'");
-    return qpath::apps::run_watch(o.script, [&] {
-      try {
-        compile_once(o, check, false);
-      } catch (const qpath::InputError& e) {
-        qpath::apps::message("pathc: error: {}\n", e.what());
-      }
-    });
+    return qpath::apps::run_watch(o.script, [&] { compile_once(o, check, false); });
   }
   return compile_once(o, check, check.speed_mps.has_value());
 }

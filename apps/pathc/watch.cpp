@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "qpath/source_location.hpp"
+
 namespace qpath::apps {
 
 namespace {
@@ -43,7 +45,17 @@ int run_watch(const std::string& script_path, const std::function<void()>& compi
       if (now.empty()) {
         qpath::apps::message("{}: waiting for the file to exist\n", script_path);
       } else {
-        compile();
+        try {
+          compile();
+        } catch (const InputError& e) {
+          // (Ctrl-C reaches the plotting child too, which then fails: that is the stop's doing.)
+          if (stop_requested) {
+            qpath::apps::message("{}: the compile stopped by Ctrl-C did not finish ({})\n",
+                                 script_path, e.what());
+          } else {
+            qpath::apps::message("pathc: error: {}\n", e.what());
+          }
+        }
       }
       std::fflush(stderr);
     }

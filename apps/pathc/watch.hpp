@@ -7,7 +7,8 @@
 namespace qpath::apps {
 
 //! Polls script_path and calls compile() once at the start and after every change of the file
-//! (time or size), until Ctrl-C (SIGINT or SIGTERM). Returns 0 on a clean stop.
+//! (time or size), until Ctrl-C (SIGINT or SIGTERM); an InputError of compile() is printed and
+//! the watch goes on. Returns 0 on a clean stop.
 int run_watch(const std::string& script_path, const std::function<void()>& compile);
 
 }  // namespace qpath::apps

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "path_test_support.hpp"
+#include "qpath/flight/heading_bridge.hpp"
 #include "qpath/flight/mission.hpp"
 #include "qpath/flight/trajectory.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
@@ -360,6 +361,60 @@ TEST_CASE("time_parameterize: yaw align follows a level turn faster than the yaw
     least = std::min(least, x.v_N.normalized().dot(x.q_NB * Eigen::Vector3d::UnitX()));
   }
   CHECK(least > 0.8);  // (0.89: drag tilts the thrust off the turn plane; yaw 0 gave -1)
+}
+
+TEST_CASE("time_parameterize: align_error_rad is body x's angle from P T, and the note says so",
+          "[trajectory]") {
+  // A steep spiral (a 70 deg climb round a 0.8 m cylinder): at 5 m/s align's heading turns at
+  // 2.6 rad/s near the thrust axis, past the 1.5 rad/s yaw limit, for three turns; the bridge
+  // cannot follow it, and the note says how far off body x is. At 3 m/s it follows (no note).
+  const qpath::Vehicle v;
+  const qpath::Path spiral = qpath::test::compile(
+      "name: steep\nstart: {position_m: [0, 0, -5], heading_deg: 90}\n"
+      "defaults: {radius_m: 5}\ncommands:\n  - straight: {length_m: 10}\n"
+      "  - climb: {by_deg: 70}\n  - helix: {angle_deg: 1080, cylinder_radius_m: 0.8}\n"
+      "  - climb: {to_deg: 0}\n  - straight: {length_m: 10}\n");
+  qpath::TrajectoryOptions o;
+  o.yaw = qpath::sim::YawMode::kAlignWithPath;
+  o.rate_hz = 50.0;
+  for (const double speed : {3.0, 5.0}) {
+    INFO(speed << " m/s");
+    const auto s =
+        qpath::time_parameterize(spiral, v, qpath::constant_speed_profile(spiral, speed), o);
+    int bridged = 0;
+    double worst = 0.0;
+    for (const auto& x : s) {
+      const Eigen::Vector3d z = x.q_NB * Eigen::Vector3d::UnitZ(),
+                            bx = x.q_NB * Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d t = x.v_N.normalized();
+      const Eigen::Vector3d across = t - t.dot(z) * z;
+      if (across.norm() < qpath::kAlignMinAcross) {
+        CHECK((std::isnan(x.align_error_rad) || x.align_error_rad == 0.0));
+        continue;
+      }
+      // Body x turned from P T about z_B by the error (0 where align is followed).
+      const double angle =
+          std::atan2(across.normalized().cross(bx).dot(z), across.normalized().dot(bx));
+      CHECK(std::abs(std::remainder(angle - x.align_error_rad, 2 * M_PI)) < 1e-6);
+      if (x.align_error_rad != 0.0) ++bridged;
+      worst = std::max(worst, std::abs(x.align_error_rad));
+    }
+    const std::string note = qpath::format_align_note(s);
+    if (speed == 3.0) {
+      CHECK(bridged == 0);
+      CHECK(note.empty());
+    } else {
+      CHECK(bridged > 300);  // (of 761 samples: the whole spiral)
+      CHECK(worst > 3.0);    // (the nose sweeps back and forth: up to 180 deg off)
+      CHECK_THAT(note, Catch::Contains("bridged for") && Catch::Contains("too fast for the nose"));
+    }
+  }
+  // Yaw zero has no align error.
+  o.yaw = qpath::sim::YawMode::kZeroRate;
+  for (const auto& x :
+       qpath::time_parameterize(spiral, v, qpath::constant_speed_profile(spiral, 5.0), o)) {
+    CHECK(x.align_error_rad == 0.0);
+  }
 }
 
 TEST_CASE("time_parameterize: the attitude's sign is continuous in both yaw modes",

@@ -467,9 +467,10 @@ int run(const Options& o) {
         qpath::write_trajectory_ros2_bag(trajectory, qpath::apps::mcap_options(o.format),
                                          *trajectory_file);
       }
-      say(fmt::format("trajectory{}: {} samples at {:g} Hz, {:.3f} s; written to {}\n",
+      say(fmt::format("trajectory{}: {} samples at {:g} Hz, {:.3f} s; written to {}\n{}",
                       trajectory_format == "ros2" ? " (ROS 2 bag)" : "", trajectory.size(),
-                      o.rate_hz, trajectory.empty() ? 0.0 : trajectory.back().t_s, where));
+                      o.rate_hz, trajectory.empty() ? 0.0 : trajectory.back().t_s, where,
+                      qpath::format_align_note(trajectory)));
     } else {
       const std::vector<qpath::Waypoint> local = qpath::mission_waypoints(path, flown, o.mission);
       const std::vector<qpath::GeodeticWaypoint> waypoints =

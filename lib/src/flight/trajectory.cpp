@@ -193,6 +193,31 @@ bool across(const Vector3d& u, const Vector3d& z, Vector3d& out) {
 
 }  // namespace
 
+std::string format_align_note(const std::vector<TrajectorySample>& trajectory) {
+  double bridged_s = 0.0, first_s = NAN, last_s = NAN, worst_rad = 0.0;
+  bool undefined = false;
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const TrajectorySample& s = trajectory[i];
+    if (s.align_error_rad == 0.0) continue;
+    if (std::isnan(first_s)) first_s = s.t_s;
+    last_s = s.t_s;
+    if (i + 1 < trajectory.size()) bridged_s += trajectory[i + 1].t_s - s.t_s;
+    if (std::isnan(s.align_error_rad)) {
+      undefined = true;
+    } else {
+      worst_rad = std::max(worst_rad, std::abs(s.align_error_rad));
+    }
+  }
+  if (std::isnan(first_s)) return {};
+  return fmt::format(
+      "yaw align: the heading is bridged for {:.2f} s (between t = {:.2f} and {:.2f} s), where "
+      "the path's tangent nears the thrust axis{} or its heading turns faster than the {:g} "
+      "rad/s yaw rate limit: body x is up to {:.1f} deg off the path's heading there{}\n",
+      bridged_s, first_s, last_s, undefined ? " (undefined within 5.7 deg of it)" : "",
+      sim::YawConfig{}.rate_max_radps, worst_rad * 180.0 / M_PI,
+      worst_rad > M_PI / 2 ? " (the turn is too fast for the nose to follow)" : "");
+}
+
 double profile_duration_s(const SpeedProfile& profile) {
   return profile.l_m.size() < 2 ? 0.0 : times_of(profile).back();
 }
@@ -249,6 +274,7 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
   // the first sample sets it; x_B along the start's direction, else north, else east.)
   Vector3d x_B = path.samples.front().T(), z_B(0.0, 0.0, 1.0);
   std::vector<Vector3d> carried, z_axes, z_dots, tangents;
+  std::vector<double> tangent_across;  // align: |P T| / |T|
   HeadingTrack track;
   for (const Progress& g : progress_in_time(profile, options.rate_hz)) {
     const double l = std::clamp(g.l_m, 0.0, path.length_m());
@@ -299,6 +325,7 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
       // (Near the thrust axis the rate grows as 1 / |P T|: there defined only within the limit.
       // Away from it a fast turn is the path's own, and align follows it.)
       const double across = length / k.T_N.norm();
+      tangent_across.push_back(across);
       track.defined.push_back(
           across >= kAlignMinAcross &&
           (across >= kAlignNearAxis || std::abs(track.rate_radps.back()) <= yaw_rate_max));
@@ -307,6 +334,7 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
   }
   // Align is bridged where the tangent is near the thrust axis (or, near it, turns faster than
   // the limit).
+  const std::vector<double> exact_heading = track.angle_rad;  // (wrapped as measured)
   const std::vector<bool> bridged =
       align ? bridge_headings(track, yaw_rate_max) : std::vector<bool>{};
   // Pass 2: body x, the attitude (its sign kept: q . q_before >= 0) and the body rates.
@@ -319,6 +347,10 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
     if (align && bridged[i]) {
       const double angle = track.angle_rad[i];
       x = std::cos(angle) * x + std::sin(angle) * z.cross(x);
+      const double off = angle - exact_heading[i];
+      s.align_error_rad = tangent_across[i] >= kAlignMinAcross
+                              ? off - 2.0 * M_PI * std::round(off / (2.0 * M_PI))
+                              : NAN;
     } else if (align) {
       across(tangents[i], z, x);
     }

@@ -6,6 +6,7 @@
 // t = a - g + c_d v sets the body z axis (z_B = -t/|t|, a_z < 0) and delta_T = |t| / |a_z|,
 // the yaw mode sets body x, and the attitude's rate gives the body rates.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,6 +45,10 @@ struct TrajectorySample {
   double delta_T = 0.0;                                      //!< normalized thrust [-]
   double delta_T_dot_1ps = 0.0;                              //!< its rate [1/s]
   Eigen::Vector3d omega_B_radps = Eigen::Vector3d::Zero();   //!< body rates p, q, r [rad/s]
+  //! Yaw align only: body x's heading less align's own (P T's) where the heading is bridged
+  //! (heading_bridge.hpp), 0 where it follows align, NaN where align is undefined (the tangent
+  //! within kAlignMinAcross of the thrust axis) [rad]. Not written to the outputs.
+  double align_error_rad = 0.0;
 };
 
 //! The path flown with the profile from l = 0 (t = 0) to its end, sampled at options.rate_hz
@@ -55,6 +60,11 @@ struct TrajectorySample {
 std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle& vehicle,
                                                 const SpeedProfile& profile,
                                                 const TrajectoryOptions& options = {});
+
+//! A report's note where yaw align's heading is bridged (near the thrust axis, or turning faster
+//! than the yaw rate limit there): for how long, between which times, and how far body x is off
+//! align's heading at most; empty where nothing is bridged. Lines end in '\n'.
+std::string format_align_note(const std::vector<TrajectorySample>& trajectory);
 
 //! The time the profile takes from its first point to its last, as time_parameterize flies it
 //! [s]. Throws InputError where it stops before the end.

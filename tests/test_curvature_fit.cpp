@@ -551,3 +551,22 @@ TEST_CASE("fit_curvature: a closed path stays feasible after it is closed again"
     }
   }
 }
+
+TEST_CASE("fit_curvature: the closure after the fit keeps an omega_n the script gives", "[fit]") {
+  // The race track with omega_n written on its first turn: the fit holds it, and so must the
+  // closure (it changed it to 0.999836848 and wrote that into the fitted script).
+  qpath::Script script = script_file("paths/race_track.yaml");
+  auto& first = script.commands.at(1);
+  REQUIRE(std::holds_alternative<qpath::Turn>(first.kind));
+  first.overrides.omega_n_1pm = 1.0;
+  qpath::FitOptions o;
+  o.speed_mps = 8.0;
+  const qpath::FitReport r = qpath::fit_curvature(script, qpath::Vehicle{}, o);
+  CHECK(r.closure_kept);
+  CHECK(r.feasible);
+  CHECK(r.script.commands.at(1).overrides.omega_n_1pm == 1.0);
+  CHECK(r.script.commands.at(3).overrides.omega_n_1pm != 1.0);  // (left free: fitted)
+  for (const qpath::ClosureChange& change : r.closure.changes) {
+    CHECK_FALSE((change.command == 1 && change.what.find("omega_n") != std::string::npos));
+  }
+}

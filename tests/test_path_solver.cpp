@@ -707,7 +707,7 @@ TEST_CASE(
       qpath::Path path = qpath::generate_path(script, recorded);
       REQUIRE(qpath::closure_error(path).position_m > 0.05);
       const qpath::ClosureAdjustment result =
-          qpath::close_path(script, turns, options, path, checkpoints);
+          qpath::close_path(script, turns, turns, options, path, checkpoints);
       CHECK(result.closed);
       closed += result.closed;
       CHECK(qpath::closure_error(path).position_m <= qpath::closure_tolerance_m(path.length_m()));

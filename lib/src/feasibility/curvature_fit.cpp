@@ -442,11 +442,14 @@ bool is_closed(const Script& script, const Path& original) {
 void keep_closed(bool was_closed, const GenerateOptions& generate, FitReport& report, Path& path,
                  PathCheckpoints& checkpoints) {
   if (was_closed) {
-    std::vector<int> fitted;
+    // (What the script gives stays as given: an omega_n it sets is not a fitted value.)
+    std::vector<int> kmax_fitted, omega_fitted;
     for (const CommandFit& f : report.commands) {
-      if (f.kmax_fitted) fitted.push_back(f.command);
+      if (f.kmax_fitted) kmax_fitted.push_back(f.command);
+      if (f.kmax_fitted && f.omega_fitted) omega_fitted.push_back(f.command);
     }
-    report.closure = close_path(report.script, fitted, generate, path, checkpoints);
+    report.closure =
+        close_path(report.script, kmax_fitted, omega_fitted, generate, path, checkpoints);
     report.closure_kept = report.closure.closed;
   }
   const Eigen::Vector3d T = path.samples.back().T();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
@@ -68,18 +69,22 @@ double closure_tolerance_m(double length_m) {
   return std::max(1e-10, 1e-9 * length_m / 1000.0);
 }
 
-ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options, Path& path,
-                             PathCheckpoints& checkpoints) {
+ClosureAdjustment close_path(Script& script, const std::vector<int>& kmax_commands,
+                             const std::vector<int>& omega_commands, const GenerateOptions& options,
+                             Path& path, PathCheckpoints& checkpoints) {
   std::vector<Unknown> unknowns;
   for (std::size_t i = 0; i < script.commands.size(); ++i) {
     if (const auto* s = std::get_if<Straight>(&script.commands[i].kind)) {
       unknowns.push_back({static_cast<int>(i), Unknown::kLength, 1.0, s->length_m});
     }
   }
-  for (const int i : adjustable_commands) {
-    for (const auto kind : {Unknown::kKmax, Unknown::kOmega}) {
-      Unknown u{i, kind, kind == Unknown::kKmax ? 100.0 : 30.0, 0.0};
+  // (In the order of the commands, kmax before omega_n: the order the steps were taken in.)
+  for (std::size_t i = 0; i < script.commands.size(); ++i) {
+    const int c = static_cast<int>(i);
+    for (const auto& [kind, weight, listed] : {std::tuple{Unknown::kKmax, 100.0, &kmax_commands},
+                                               {Unknown::kOmega, 30.0, &omega_commands}}) {
+      if (std::find(listed->begin(), listed->end(), c) == listed->end()) continue;
+      Unknown u{c, kind, weight, 0.0};
       u.original = value_of(script, u);
       unknowns.push_back(u);
     }

@@ -42,16 +42,17 @@ ClosureAdjustment chain_closures(const ClosureAdjustment& first, const ClosureAd
 double closure_tolerance_m(double length_m);
 
 //! Closes the script's path again: Gauss-Newton on the end position, with the smallest weighted
-//! relative changes (pseudo-inverse) of every straight's length and of kmax and omega_n of the
-//! given commands (100 and 30 times costlier than a straight's length), the Jacobian by finite
+//! relative changes (pseudo-inverse) of every straight's length, of kmax of the kmax_commands
+//! and of omega_n of the omega_commands (100 and 30 times costlier than a straight's length;
+//! a value the script gives is in neither list), the Jacobian by finite
 //! differences of the generated path (each probe generated from the command it changes on).
 //! Straights stay at least 1 % of their length; kmax and omega_n only come down (the fit, which
 //! asks for this, set them to the largest that keep its margin). Begins from `path`, the script's
 //! path as generate_path(script, options) gives it with its checkpoints recorded in
 //! `checkpoints`, and leaves there the script's path as it ends and its checkpoints (the steps'
 //! paths reuse two buffers: fresh memory is slow to touch). options.checkpoints is not used.
-ClosureAdjustment close_path(Script& script, const std::vector<int>& adjustable_commands,
-                             const GenerateOptions& options, Path& path,
-                             PathCheckpoints& checkpoints);
+ClosureAdjustment close_path(Script& script, const std::vector<int>& kmax_commands,
+                             const std::vector<int>& omega_commands, const GenerateOptions& options,
+                             Path& path, PathCheckpoints& checkpoints);
 
 }  // namespace qpath

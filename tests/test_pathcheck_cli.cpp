@@ -226,7 +226,7 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
       run(kTrack + " --speed 8 --trajectory " + plan + " --origin 47.3977,8.5456,488");
   INFO(mission.err);
   CHECK(mission.code == 0);
-  CHECK_THAT(mission.err, Catch::Contains("mission: 40 waypoints"));
+  CHECK_THAT(mission.err, Catch::Contains("mission: a takeoff and 39 waypoints"));
   // (the time at the speeds it sets, which the speed step holds over legs, and the flight's)
   CHECK_THAT(
       mission.err,
@@ -237,7 +237,7 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
   const Run slow =
       run(kTrack + " --speed 0.001 --trajectory " + plan + " --origin 47.3977,8.5456,488");
   CHECK(slow.code == 0);
-  CHECK_THAT(slow.err, Catch::Contains("40 waypoints (legs <= 10 m, within 0.1 m of the path), "
+  CHECK_THAT(slow.err, Catch::Contains("39 waypoints (legs <= 10 m, within 0.1 m of the path), "
                                        "214040.831 s at its set speeds (the trajectory: "
                                        "214247.780 s)"));
   std::remove(plan.c_str());

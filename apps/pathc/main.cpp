@@ -106,10 +106,12 @@ void setup(CLI::App& app, Options& o) {
   qpath::apps::add_vehicle_option(app, o.vehicle,
                                   "with --speed, fit the path for it (in --interactive and "
                                   "--watch: check the path against it)");
-  app.add_option("--speed", o.speed_mps,
-                 "Fit every turn's curvature limit (and omega_n where the script leaves it free) "
-                 "so that the vehicle's limits hold at this speed with --margin (Ceres); in "
-                 "--interactive and --watch: check at this speed [m/s]")
+  app.add_option(
+         "--speed", o.speed_mps,
+         "Fit every turn's curvature limit (and omega_n, in [0.5, 5] 1/m, where the command "
+         "gives none of its own: a defaults: value is the start) so that the vehicle's limits hold "
+         "at this speed with --margin (Ceres); in "
+         "--interactive and --watch: check at this speed [m/s]")
       ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
   qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks");
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here")

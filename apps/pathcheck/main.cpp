@@ -506,9 +506,9 @@ int run(const Options& o) {
         qpath::write_qgc_waypoints(waypoints, *origin, o.speed_step_mps, *trajectory_file);
       }
       say(fmt::format(
-          "mission: {} waypoints (legs <= {:g} m, within {:g} m of the path), {:.3f} s at its "
-          "set speeds (the trajectory: {:.3f} s); written to {}\n",
-          waypoints.size(), o.mission.spacing_m, o.mission.chord_tolerance_m,
+          "mission: a takeoff and {} waypoints (legs <= {:g} m, within {:g} m of the path), "
+          "{:.3f} s at its set speeds (the trajectory: {:.3f} s); written to {}\n",
+          waypoints.size() - 1, o.mission.spacing_m, o.mission.chord_tolerance_m,
           qpath::mission_time_s(local, o.speed_step_mps), qpath::profile_duration_s(flown), where));
     }
   }

@@ -181,8 +181,7 @@ std::vector<std::size_t> check_heights_above_home(const std::vector<GeodeticWayp
         "the mission would take off to {:.3f} m, {} (z > 0 in NED is down): a takeoff climbs, "
         "and one to less than the {:g} m acceptance radius is reached on the ground (PX4 climbs "
         "to MIS_TAKEOFF_ALT first and then flies the waypoints as low as written); expected a path "
-        "that starts at least {:g} m above home (start: position_m z <= -{:g}), or an --origin "
-        "whose home is that far below the path's start",
+        "that starts at least {:g} m above home, the origin (start: position_m with z <= -{:g})",
         takeoff_m,
         takeoff_m < -kHomeTolerance_m
             ? fmt::format("below home (the path starts {:.3f} m under the origin)", -takeoff_m)

@@ -2,7 +2,9 @@
 # (the angle free), climbs or descends 10 deg on a straight whose length is free, levels off and
 # flies a level straight (free) through the gate. pathc solves the 17 free values so that the
 # path passes every gate in order and ends where and how it starts (13 equations: 2 per gate
-# across the path, 3 for the closing position, 1 for the heading; the climb closes by itself).
+# across the path, less gate 1's sideways one, which holds by itself as the first leg flies
+# straight north at it; 3 for the closing position, 1 for the heading; the climb closes by
+# itself).
 #
 #   pathc paths/gate_course.yaml -o course.csv                 # solve only (radii as written)
 #   pathc paths/gate_course.yaml --speed 7 -o course.csv       # fit the radii for the

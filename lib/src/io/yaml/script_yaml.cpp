@@ -114,7 +114,9 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   Command command;
   command.where = outer.where();
   if (name == "straight") {
-    const YamlFields f(body, file, "straight", {"length_m", "omega_n_1pm"});
+    // (omega_n_1pm is read for resolve_command to refuse with its reason: a straight has no
+    // curvature to filter.)
+    const YamlFields f(body, file, "straight", {"length_m"}, {"omega_n_1pm"});
     command.kind =
         Straight{number_or_free(f, "length_m", &command, is_length, "a length in (0, 1e7] m",
                                 [&] { return length_at(f, "length_m"); })};

@@ -184,13 +184,13 @@ YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name
 }
 
 YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string what,
-                       std::set<std::string> allowed)
+                       std::set<std::string> allowed, const std::set<std::string>& unlisted)
     : node_(node), file_(std::move(file)), what_(std::move(what)) {
   if (!node_.IsMap()) fail(node_, fmt::format("expected a mapping for {}", what_));
   std::set<std::string> seen;
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
-    if (allowed.count(key) == 0) {
+    if (allowed.count(key) == 0 && unlisted.count(key) == 0) {
       fail(entry.first, fmt::format("unknown key '{}' in {}; expected one of: {}", key, what_,
                                     fmt::join(allowed, ", ")));
     }

@@ -30,9 +30,11 @@ std::string yaml_double_quoted(std::string_view text);
 //! The checked view of one YAML mapping (`what` names it in messages, e.g. "the vehicle").
 class YamlFields {
  public:
-  //! Throws InputError unless node is a mapping whose keys are all in `allowed`, each once.
+  //! Throws InputError unless node is a mapping whose keys are all in `allowed` or `unlisted`,
+  //! each once; the error for an unknown key offers `allowed` (`unlisted`: keys read only for a
+  //! later check to refuse with its reason).
   YamlFields(const YAML::Node& node, std::string file, std::string what,
-             std::set<std::string> allowed);
+             std::set<std::string> allowed, const std::set<std::string>& unlisted = {});
 
   bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
   YAML::Node get(const std::string& key) const { return node_[key]; }

@@ -183,7 +183,11 @@ TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[
   CHECK_THROWS_AS(parse_speed_steps("abc"), qpath::InputError);
   const qpath::SpeedProfile p =
       qpath::parse_speed_profile_csv("x,l_m,speed_mps\n0,0,5\n0,10,9\n0,20,9\n", "p");
-  CHECK(commanded_speed(p, 0.0, 5.0) == Approx(7.0));
+  // (v^2 linear between the points, as pathcheck checks it and the trajectory flies it: half
+  // way from 5 to 9 m/s is sqrt((25 + 81) / 2), not 7.)
+  CHECK(commanded_speed(p, 0.0, 5.0) == Approx(std::sqrt(53.0)).epsilon(1e-15));
+  CHECK(commanded_speed(p, 0.0, 2.5) == Approx(std::sqrt(25.0 + 56.0 / 4)).epsilon(1e-15));
+  CHECK(commanded_speed(p, 0.0, 10.0) == 9.0);
   CHECK(commanded_speed(p, 0.0, 50.0) == 9.0);
   CHECK(commanded_speed(p, 0.0, -1.0) == 5.0);
   try {

@@ -399,7 +399,8 @@ PYBIND11_MODULE(qpath, m) {
                            "Speed as a function of arclength (pathcheck --profile-out's CSV): "
                            "l_m, speed_mps, and where planned accel_mps2, jerk_mps3.")
       .def(py::init(&profile_of), py::arg("l_m"), py::arg("speed_mps"),
-           "A profile of your own: speeds [m/s] at increasing arclengths [m], linear between.")
+           "A profile of your own: speeds [m/s] at increasing arclengths [m]; checked, timed "
+           "and flown with v^2 linear between them (constant acceleration: flown_speed_at).")
       .def_property_readonly("l_m", [](const SpeedProfile& p) { return read_only_array(p.l_m); })
       .def_property_readonly("speed_mps",
                              [](const SpeedProfile& p) { return read_only_array(p.speed_mps); })
@@ -408,7 +409,11 @@ PYBIND11_MODULE(qpath, m) {
       .def_property_readonly("jerk_mps3",
                              [](const SpeedProfile& p) { return read_only_array(p.jerk_mps3); })
       .def("speed_at", &SpeedProfile::speed_at, py::arg("l_m"),
-           "The speed at arclength l_m [m/s] (linear, clamped to the ends).")
+           "The speed column at arclength l_m [m/s] (linear, clamped to the ends): a planned "
+           "profile's command.")
+      .def("flown_speed_at", &SpeedProfile::flown_speed_at, py::arg("l_m"),
+           "The speed flown at arclength l_m [m/s]: an unplanned profile's v^2 linear between "
+           "its points (what check, trajectory and simulate use), clamped to the ends.")
       .def("__len__", [](const SpeedProfile& p) { return p.l_m.size(); });
 
   m.def(

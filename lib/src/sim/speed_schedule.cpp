@@ -63,7 +63,11 @@ SpeedCommand commanded_motion(const SpeedSchedule& schedule, double t_s, double 
             return SpeedCommand{speed};
           },
           [l_m](const SpeedProfile& p) {
-            const bool ends_at_rest = p.planned() && p.speed_mps.back() == 0.0;
+            // A planned profile commands its own columns; an unplanned one the speed it is
+            // checked and timed at (v^2 linear between its points, as pathcheck and the
+            // trajectory fly it; linear speed was up to 10 % off between sparse points).
+            if (!p.planned()) return SpeedCommand{p.flown_speed_at(l_m)};
+            const bool ends_at_rest = p.speed_mps.back() == 0.0;
             return SpeedCommand{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m), ends_at_rest};
           }},
       schedule);

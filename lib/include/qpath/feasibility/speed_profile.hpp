@@ -65,8 +65,9 @@ struct SpeedProfile {
   std::vector<double> speed_mps;   //!< >= 0 [m/s]
   std::vector<double> accel_mps2;  //!< l_ddot at l_m, or empty [m/s^2]
   std::vector<double> jerk_mps3;   //!< l_dddot at l_m, or empty [m/s^3]
-  //! Speed at l (linear interpolation, clamped to the ends) [m/s]: a speed command's (pathsim's
-  //! schedule); the motion flown between the points is flown_speed_at's.
+  //! The speed column at l (linear interpolation, clamped to the ends) [m/s]: a planned
+  //! profile's commanded speed (pathsim's schedule); an unplanned profile is flown, and
+  //! commanded, at flown_speed_at.
   double speed_at(double l_m) const;
   //! Speed of the motion flown at l: v^2 linear in l between the points (constant acceleration
   //! interval_accel_mps2), the points' own speeds at them, clamped to the ends [m/s].

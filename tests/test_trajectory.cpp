@@ -417,6 +417,38 @@ TEST_CASE("time_parameterize: align_error_rad is body x's angle from P T, and th
   }
 }
 
+TEST_CASE("planned_profile_mismatch: a plan's own rows follow its motion, thinned ones do not",
+          "[trajectory]") {
+  const qpath::Vehicle v;
+  const qpath::Path track = compile_file("paths/race_track.yaml");
+  qpath::SpeedProfileOptions o;
+  o.jerk_max_mps3 = 4.0;
+  o.start_speed_mps = 0.0;
+  const qpath::SpeedProfile plan = qpath::speed_profile(track, v, o).profile;
+  REQUIRE(plan.planned());
+  CHECK_FALSE(qpath::planned_profile_mismatch(plan));
+  CHECK(qpath::plan_mismatch_note(plan).empty());
+  // Every 500th row (5 m apart): the check interpolated the rows (FEASIBLE), the trajectory
+  // stopped at l = 210 m ("before the end"), pathsim flew 28.7 s; nothing said why.
+  qpath::SpeedProfile thinned;
+  for (std::size_t i = 0; i < plan.l_m.size(); i += 500) {
+    thinned.l_m.push_back(plan.l_m[i]);
+    thinned.speed_mps.push_back(plan.speed_mps[i]);
+    thinned.accel_mps2.push_back(plan.accel_mps2[i]);
+    thinned.jerk_mps3.push_back(plan.jerk_mps3[i]);
+  }
+  const auto m = qpath::planned_profile_mismatch(thinned);
+  REQUIRE(m);
+  CHECK(m->l_m == Approx(20.0));  // (where the plan's acceleration ramp ends, at 1.5 m/s^2)
+  CHECK(std::abs(m->reached_speed_mps - m->row_speed_mps) >
+        qpath::plan_speed_tolerance_mps(m->row_speed_mps));
+  CHECK_THAT(qpath::plan_mismatch_note(thinned), Catch::Contains("do not follow its own motion"));
+  // Without its acceleration and jerk it is an unplanned profile, flown v^2 linear.
+  thinned.accel_mps2.clear();
+  thinned.jerk_mps3.clear();
+  CHECK_FALSE(qpath::planned_profile_mismatch(thinned));
+}
+
 TEST_CASE("time_parameterize: the attitude's sign is continuous in both yaw modes",
           "[trajectory]") {
   // Eigen's quaternion from a matrix picks a sign per sample: it flipped on the race track.

@@ -309,10 +309,11 @@ int run(const Options& o) {
   qpath::Path path = stream ? qpath::Path{} : qpath::path_of(std::move(input), generate);
   // Every input is read before the first line of the report, so a rejection is one line.
   std::optional<qpath::SpeedProfile> profile_in;
-  std::string coverage_note;  // (in the report, below)
+  std::string coverage_note, plan_note;  // (in the report, below)
   if (!o.profile_in.empty()) {
     profile_in = qpath::load_speed_profile(o.profile_in);
     coverage_note = qpath::profile_coverage_note(*profile_in, path);
+    plan_note = qpath::plan_mismatch_note(*profile_in);
   }
   std::optional<qpath::CheckReport> streamed;
   if (stream) {
@@ -337,7 +338,9 @@ int run(const Options& o) {
   say(fmt::format("pathcheck: {} ({:.2f} m, {} command{}), vehicle {}\n", path.name,
                   path.length_m(), path.commands.size(), path.commands.size() == 1 ? "" : "s",
                   qpath::apps::vehicle_label(o.vehicle, vehicle)));
-  if (!coverage_note.empty()) say(fmt::format("  note: {}\n", coverage_note));
+  for (const std::string* note : {&coverage_note, &plan_note}) {
+    if (!note->empty()) say(fmt::format("  note: {}\n", *note));
+  }
   int code = qpath::apps::kOk;
 
   if (o.vmax) {

@@ -13,6 +13,7 @@
 #include "../common/progress.hpp"
 #include "../common/tool_main.hpp"
 #include "../common/unused_flags.hpp"
+#include "qpath/flight/trajectory.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/io/mcap/sim_log_mcap.hpp"
 #include "qpath/io/output_file.hpp"
@@ -427,8 +428,10 @@ int run(const CLI::App& app, const Options& o) {
         path.step_m, qpath::kResolveStepMax_m);
   }
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed); p && !o.quiet) {
-    const std::string note = qpath::profile_coverage_note(*p, path);
-    if (!note.empty()) qpath::apps::message("pathsim: note: {}\n", note);
+    for (const std::string& note :
+         {qpath::profile_coverage_note(*p, path), qpath::plan_mismatch_note(*p)}) {
+      if (!note.empty()) qpath::apps::message("pathsim: note: {}\n", note);
+    }
   }
   if (!o.sweep.axes.empty()) {
     // A turbulence axis without --turbulence flies the default turbulence at its sigmas, with

@@ -218,6 +218,44 @@ std::string format_align_note(const std::vector<TrajectorySample>& trajectory) {
       worst_rad > M_PI / 2 ? " (the turn is too fast for the nose to follow)" : "");
 }
 
+std::optional<PlanMismatch> planned_profile_mismatch(const SpeedProfile& p) {
+  if (!p.planned() || p.l_m.size() < 2) return std::nullopt;
+  std::optional<PlanMismatch> worst;
+  double worst_off = 1.0;  // (relative to the tolerance: beyond it only)
+  for (std::size_t i = 0; i + 1 < p.l_m.size(); ++i) {
+    Motion m = motion_at(p, i);
+    const double v_row = p.speed_mps[i + 1];
+    double v = NAN;
+    try {
+      v = m.speed(time_over(m, p.l_m[i + 1] - p.l_m[i], v_row, p.l_m[i]));
+    } catch (const InputError&) {
+      return PlanMismatch{i + 1, p.l_m[i + 1], NAN, v_row};  // (it stops before the row)
+    }
+    const double off = std::abs(v - v_row) / plan_speed_tolerance_mps(v_row);
+    if (off > worst_off) {
+      worst_off = off;
+      worst = PlanMismatch{i + 1, p.l_m[i + 1], v, v_row};
+    }
+  }
+  return worst;
+}
+
+std::string plan_mismatch_note(const SpeedProfile& profile) {
+  const std::optional<PlanMismatch> m = planned_profile_mismatch(profile);
+  if (!m) return {};
+  return fmt::format(
+      "the planned profile's rows do not follow its own motion: from the row before, its "
+      "speed, acceleration and jerk reach l = {:.3f} m at {}, the row says {:.4f} m/s. A check "
+      "and pathsim read the rows (interpolated between them), a trajectory or mission flies the "
+      "motion, so they differ there (a thinned or edited plan, or a jerk too high for its "
+      "rows?); expected every row of pathcheck --profile-out --jerk-max, or l_m,speed_mps alone "
+      "(flown v^2 linear)",
+      m->l_m,
+      std::isnan(m->reached_speed_mps) ? std::string("no speed (it stops before)")
+                                       : fmt::format("{:.4f} m/s", m->reached_speed_mps),
+      m->row_speed_mps);
+}
+
 double profile_duration_s(const SpeedProfile& profile) {
   return profile.l_m.size() < 2 ? 0.0 : times_of(profile).back();
 }

@@ -6,6 +6,8 @@
 // t = a - g + c_d v sets the body z axis (z_B = -t/|t|, a_z < 0) and delta_T = |t| / |a_z|,
 // the yaw mode sets body x, and the attitude's rate gives the body rates.
 
+#include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,30 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
 //! than the yaw rate limit there): for how long, between which times, and how far body x is off
 //! align's heading at most; empty where nothing is bridged. Lines end in '\n'.
 std::string format_align_note(const std::vector<TrajectorySample>& trajectory);
+
+//! A row of a planned profile against the motion from the row before (its speed, acceleration
+//! and jerk, switching to the row's jerk once), as time_parameterize flies it.
+struct PlanMismatch {
+  std::size_t row = 0;             //!< index of the row (from 0; 1 is the first after l = 0)
+  double l_m = 0.0;                //!< its arclength [m]
+  double reached_speed_mps = 0.0;  //!< the motion's speed there (NaN: it stops before) [m/s]
+  double row_speed_mps = 0.0;      //!< the row's [m/s]
+};
+
+//! How far the motion may miss a planned row's speed: 1 mm/s, or 0.1 % above 1 m/s [m/s]
+//! (pathcheck's own plans at jerk <= 100 m/s^3 keep within 5e-6 m/s).
+inline double plan_speed_tolerance_mps(double speed_mps) {
+  return 1e-3 * std::max(1.0, speed_mps);
+}
+
+//! The row of a planned profile whose speed the motion from the row before misses most, beyond
+//! plan_speed_tolerance_mps (the first where it stops short); nothing where every row follows
+//! or the profile is unplanned.
+std::optional<PlanMismatch> planned_profile_mismatch(const SpeedProfile& profile);
+
+//! What a user should know where planned_profile_mismatch finds a row (the check of the rows
+//! and the motion flown differ there), as one sentence; empty where it finds none.
+std::string plan_mismatch_note(const SpeedProfile& profile);
 
 //! The time the profile takes from its first point to its last, as time_parameterize flies it
 //! [s]. Throws InputError where it stops before the end.

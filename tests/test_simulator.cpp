@@ -22,6 +22,7 @@
 #include "qpath/io/csv/sim_log_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
+#include "qpath/path/path_summary.hpp"
 #include "qpath/sim/simulator.hpp"
 
 using namespace qpath;
@@ -172,6 +173,32 @@ TEST_CASE("Simulator: stepped by hand, reset, and over once over", "[sim]") {
     simulator.reset();  // the same flight again: the turbulence starts from its seed
     CHECK(simulator.summary().plant_steps == 0);
   }
+}
+
+TEST_CASE("Simulator: laps of a closed script whose ends do not meet are refused", "[sim]") {
+  // The race track with one straight 0.5 m longer: closed: true, its ends 0.5 m apart. Two laps
+  // flew through such a jump of the reference at the seam (at 1 m: cross-track 0.494 m, against
+  // 0.017); its CSV, read back as open, was refused. One lap flies; so do two of the true track.
+  Script script = load_script(std::string(QPATH_SOURCE_DIR) + "/paths/race_track.yaml");
+  std::get<Straight>(script.commands.front().kind).length_m += 0.5;
+  const Path open_ends = generate_path(script);
+  REQUIRE(open_ends.closed);
+  CHECK_FALSE(ends_meet(open_ends));
+  sim::SimConfig c;
+  c.laps = 2;
+  CHECK_THROWS_WITH(
+      sim::Simulator(open_ends, Vehicle{}, c),
+      Catch::Contains("needs a path whose ends meet") && Catch::Contains("0.5 m and"));
+  c.laps = 1;
+  CHECK_NOTHROW(sim::Simulator(open_ends, Vehicle{}, c));
+  const Path track = example("race_track.yaml");
+  CHECK(ends_meet(track));
+  c.laps = 2;
+  CHECK_NOTHROW(sim::Simulator(track, Vehicle{}, c));
+  // pathc's summary says so.
+  CHECK_THAT(format_summary(summarize(open_ends), "race_track"),
+             Catch::Contains("its ends do NOT meet"));
+  CHECK_THAT(format_summary(summarize(track), "race_track"), !Catch::Contains("do NOT meet"));
 }
 
 TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {

@@ -97,4 +97,18 @@ ClosureError closure_error(const PathSample& first, const PathSample& last) {
   return {(last.r_N - first.r_N).norm(), angle_between_rad(t0, t1)};
 }
 
+bool ends_meet(const ClosureError& closure, double length_m, double step_m,
+               double max_curvature_1pm) {
+  // (Fourth order: the integrator's error over L is about L (h k_max)^4.)
+  const double coarse = std::pow(step_m * max_curvature_1pm, 4);
+  return closure.position_m <= (1e-9 + coarse) * length_m + 1e-9 &&
+         closure.direction_rad <= 1e-6 + coarse * max_curvature_1pm * length_m;
+}
+
+bool ends_meet(const Path& path) {
+  double k_max = 0.0;
+  for (const PathSample& s : path.samples) k_max = std::max(k_max, s.curvature());
+  return ends_meet(closure_error(path), path.length_m(), path.step_m, k_max);
+}
+
 }  // namespace qpath

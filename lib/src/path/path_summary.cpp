@@ -16,6 +16,8 @@ PathSummary summarize(const Path& path) {
 void PathSummarizer::add(std::span<const PathSample> samples) {
   if (samples.empty()) return;
   if (samples_ == 0) first_ = samples.front();
+  if (samples_ == 0 && samples.size() >= 2) step_m_ = samples[1].l_m - samples[0].l_m;
+  if (samples_ == 1) step_m_ = samples.front().l_m - first_.l_m;
   for (const PathSample& p : samples) {
     max_curvature_1pm_ = std::max(max_curvature_1pm_, p.curvature());
     max_curvature_rate_1pm2_ = std::max(max_curvature_rate_1pm2_, std::hypot(p.dk1, p.dk2));
@@ -38,6 +40,7 @@ PathSummary PathSummarizer::summary(std::size_t commands, bool closed) const {
     s.end_heading_deg = heading_deg(T);
     s.end_climb_deg = climb_deg(T);
     s.closure = closure_error(first_, last_);
+    s.ends_meet = ends_meet(s.closure, s.length_m, step_m_, max_curvature_1pm_);
   }
   return s;
 }
@@ -95,6 +98,11 @@ std::string format_summary(const PathSummary& s, const std::string& name) {
         "  closed path: closure error {:.3g} m in position, {:.3g} deg in "
         "direction\n",
         s.closure.position_m, s.closure.direction_rad * 180.0 / M_PI);
+    if (!s.ends_meet) {
+      out +=
+          "  warning: its ends do NOT meet (a closed path's meet to 1e-9 m per m and 1e-6 rad): "
+          "pathsim refuses --laps above 1 for it, and its CSV reads as an open path\n";
+    }
   }
   return out;
 }

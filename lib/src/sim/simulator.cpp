@@ -64,6 +64,15 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   require(c.laps >= 1, fmt::format("laps must be >= 1, got {}", c.laps));
   require(c.laps == 1 || path.closed,
           fmt::format("laps = {} needs a closed path; '{}' is open", c.laps, path.name));
+  // (A script that says closed but does not close would jump at every lap's seam.)
+  if (c.laps > 1 && !ends_meet(path)) {
+    const ClosureError e = closure_error(path);
+    throw InputError(fmt::format(
+        "laps = {} needs a path whose ends meet; '{}' says closed, but its ends are {:.3g} m and "
+        "{:.3g} deg apart (a lap would jump there); expected a script that closes (its "
+        "straights or free values closing it) or laps = 1",
+        c.laps, path.name, e.position_m, e.direction_rad * 180.0 / std::numbers::pi));
+  }
   require(c.reference.omega_v_radps > 0.0, "reference model omega_v must be > 0 rad/s");
   require(c.yaw.gain_1ps >= 0.0 && c.yaw.rate_max_radps > 0.0,
           "yaw gain must be >= 0 and the yaw-rate limit > 0");

@@ -83,4 +83,12 @@ ClosureError closure_error(const Path& path);
 //! Closure error between a path's first and last samples.
 ClosureError closure_error(const PathSample& first, const PathSample& last);
 
+//! Whether ends that far apart meet as a closed path's do (a path read from CSV is closed where
+//! they do): the position to 1e-9 m per m (and 1e-9 m), the direction to 1e-6 rad, each widened
+//! by what RK4 at a coarse step may leave, (step k_max)^4 per m and per rad of turning.
+bool ends_meet(const ClosureError& closure, double length_m, double step_m,
+               double max_curvature_1pm);
+//! The same for a path's own ends, step and largest curvature.
+bool ends_meet(const Path& path);
+
 }  // namespace qpath

@@ -20,7 +20,8 @@ struct PathSummary {
   double end_heading_deg = 0.0;  //!< [deg] in (-180, 180]
   double end_climb_deg = 0.0;    //!< [deg]
   bool closed = false;
-  ClosureError closure;  //!< end pose against start pose
+  ClosureError closure;    //!< end pose against start pose
+  bool ends_meet = false;  //!< the ends meet as a closed path's do (ends_meet, path.hpp)
   //! Where the end direction settles once the curvature filter's remaining lag has been turned,
   //! with no further turning asked for (where a straight after the path would point): what the
   //! commands turn the start direction to. Unset where unknown (a path read from a file) and for
@@ -44,6 +45,7 @@ class PathSummarizer {
  private:
   std::size_t samples_ = 0;
   double max_curvature_1pm_ = 0.0, max_curvature_rate_1pm2_ = 0.0;
+  double step_m_ = 0.0;  // the first two samples' spacing
   PathSample first_, last_;
 };
 

@@ -239,14 +239,9 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
     span.l_end_m = s.l_m;
     span.kmax_1pm = std::max(span.kmax_1pm, s.curvature());
   }
-  // Closed: the ends meet to 1e-6 m per km, or to what the integrator's error at a coarse step
-  // allows (fourth order: L (h k_max)^4).
-  double k_max = 0.0;
-  for (const PathSample& s : path.samples) k_max = std::max(k_max, s.curvature());
-  const double coarse = std::pow(path.step_m * k_max, 4);
-  const ClosureError closure = closure_error(path);
-  path.closed = closure.position_m <= (1e-9 + coarse) * path.length_m() + 1e-9 &&
-                closure.direction_rad <= 1e-6 + coarse * k_max * path.length_m();
+  // Closed: the ends meet (to 1e-6 m per km, or what the integrator's error at a coarse step
+  // allows).
+  path.closed = ends_meet(path);
   return path;
 }
 

@@ -199,6 +199,8 @@ class FlightStatistics {
     max_speed_mps_ = std::max(max_speed_mps_, speed);
     // z_B . down; the tilt is its arccos, taken once at the end.
     min_z_down_ = std::min(min_z_down_, body_z_N(s.q_NB).z());
+    const double tilt_rate2 = s.omega_B.x() * s.omega_B.x() + s.omega_B.y() * s.omega_B.y();
+    max_tilt_rate2_ = std::max(max_tilt_rate2_, tilt_rate2);  // (the root taken once, at the end)
     sum_cross2_ += s.cross_track_m * s.cross_track_m;
     ++plant_steps_;
     if (!arrived) {
@@ -219,6 +221,7 @@ class FlightStatistics {
     summary.max_reference_speed_mps = max_reference_speed_mps_;
     summary.plant_steps = plant_steps_;
     summary.max_tilt_deg = std::acos(std::clamp(min_z_down_, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+    summary.max_tilt_rate_radps = std::sqrt(max_tilt_rate2_);
     summary.rms_cross_track_m =
         plant_steps_ ? std::sqrt(sum_cross2_ / static_cast<double>(plant_steps_)) : 0.0;
     summary.mean_speed_mps = n_speed_ ? sum_speed_ / static_cast<double>(n_speed_) : 0.0;
@@ -232,7 +235,7 @@ class FlightStatistics {
   }
   double final_distance_m_ = 0.0, max_cross_track_m_ = 0.0, max_along_track_m_ = 0.0;
   double max_speed_mps_ = 0.0, max_reference_speed_mps_ = 0.0;
-  double sum_cross2_ = 0.0, sum_speed_ = 0.0, min_z_down_ = 1.0;
+  double sum_cross2_ = 0.0, sum_speed_ = 0.0, min_z_down_ = 1.0, max_tilt_rate2_ = 0.0;
   std::size_t n_speed_ = 0, plant_steps_ = 0, control_steps_ = 0, saturated_steps_ = 0,
               limited_steps_ = 0;
 };
@@ -529,6 +532,7 @@ const Row kRows[] = {
      "{:.1f}"},
     {"body rates limited", "%", [](const SimSummary& s) { return 100.0 * s.rate_limited_share; },
      "{:.1f}"},
+    {"max tilt rate", "rad/s", [](const SimSummary& s) { return s.max_tilt_rate_radps; }, "{:.3f}"},
     {"max tilt", "deg", [](const SimSummary& s) { return s.max_tilt_deg; }, "{:.1f}"},
 };
 

@@ -130,7 +130,10 @@ struct SimSummary {
   double max_reference_speed_mps = 0.0;  //!< max l_dot [m/s]
   double saturated_share = 0.0;          //!< share of control steps with the thrust saturated [-]
   double rate_limited_share = 0.0;       //!< share of control steps with the body rates limited [-]
-  double max_tilt_deg = 0.0;             //!< max angle between z_B and down [deg]
+  //! max tilt rate of the vehicle, sqrt(p^2 + q^2) (the rate loop's transients included: the
+  //! commands are limited, the rates flown may pass the limit) [rad/s]
+  double max_tilt_rate_radps = 0.0;
+  double max_tilt_deg = 0.0;  //!< max angle between z_B and down [deg]
   std::size_t plant_steps = 0;
 };
 

@@ -188,6 +188,12 @@ TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[
   CHECK(commanded_speed(p, 0.0, 5.0) == Approx(std::sqrt(53.0)).epsilon(1e-15));
   CHECK(commanded_speed(p, 0.0, 2.5) == Approx(std::sqrt(25.0 + 56.0 / 4)).epsilon(1e-15));
   CHECK(commanded_speed(p, 0.0, 10.0) == 9.0);
+  // It ends at 9 m/s: the stop rule brakes it over about 2 v / omega_v = 18 m, unplanned.
+  CHECK_THAT(qpath::sim::profile_end_note(p, 1.0),
+             Catch::Contains("ends at 9.000 m/s, not at rest") && Catch::Contains("18.0 m"));
+  qpath::SpeedProfile to_rest = p;
+  to_rest.speed_mps.back() = 0.0;
+  CHECK(qpath::sim::profile_end_note(to_rest, 1.0).empty());
   CHECK(commanded_speed(p, 0.0, 50.0) == 9.0);
   CHECK(commanded_speed(p, 0.0, -1.0) == 5.0);
   try {

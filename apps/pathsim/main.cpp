@@ -429,7 +429,8 @@ int run(const CLI::App& app, const Options& o) {
   }
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed); p && !o.quiet) {
     for (const std::string& note :
-         {qpath::profile_coverage_note(*p, path), qpath::plan_mismatch_note(*p)}) {
+         {qpath::profile_coverage_note(*p, path), qpath::plan_mismatch_note(*p),
+          qpath::sim::profile_end_note(*p, config.reference.omega_v_radps)}) {
       if (!note.empty()) qpath::apps::message("pathsim: note: {}\n", note);
     }
   }

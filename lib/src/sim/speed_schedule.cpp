@@ -77,6 +77,16 @@ double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m) {
   return commanded_motion(schedule, t_s, l_m).speed_mps;
 }
 
+std::string profile_end_note(const SpeedProfile& profile, double omega_v_radps) {
+  if (profile.speed_mps.empty() || !(profile.speed_mps.back() > 0.0)) return {};
+  const double v = profile.speed_mps.back();
+  return fmt::format(
+      "the profile ends at {:.3f} m/s, not at rest: the reference brakes (eq 18 toward zero) from "
+      "about {:.1f} m before the end, a motion the profile does not plan and no check has seen "
+      "(plan the stop: pathcheck --profile-out --end-speed 0)",
+      v, 2.0 * v / omega_v_radps);
+}
+
 SpeedSteps parse_speed_steps(const std::string& text) {
   SpeedSteps out;
   if (trim(text).empty()) throw InputError("--speed-steps: expected \"t:v,t:v,...\", got nothing");

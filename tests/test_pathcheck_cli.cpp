@@ -278,6 +278,7 @@ TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
            Case{"--speed 8 --speed-max 5", "expected --profile-out FILE or --vmax"},
            Case{"--speed 8 -v", "expected --vmax"},
            Case{"--vmax --worst 3", "--worst lists the worst places of a check"},
+           Case{"--profile-out p.csv --worst 3", "--profile-out with --jerk-max"},
            Case{"--speed 8 --worst 3 -q", "--worst lists the worst places in the report"},
            Case{"--speed 8 --rate 10", "--rate shapes a sampled trajectory"},
            Case{"--speed 8 --trajectory x.plan --origin 47,8,400 --yaw align",
@@ -295,6 +296,11 @@ TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Catch::Contains(c.message));
   }
+  // A jerk-limited plan is checked: its worst places are listed where it falls short.
+  const std::string plan =
+      std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_plan_" + std::to_string(::getpid()) + ".csv";
+  CHECK(run(kTrack + " --profile-out " + plan + " --jerk-max 4 --worst 2").code == 0);
+  std::remove(plan.c_str());
   // --step is for scripts: a path CSV has its samples.
   const std::string path_csv =
       std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_track_" + std::to_string(::getpid()) + ".csv";

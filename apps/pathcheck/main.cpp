@@ -205,9 +205,10 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
                 "or --vmax");
   refuse_unless(app, o.vmax, {"--verbose"},
                 "prints the design velocity's solver report; expected --vmax");
-  refuse_unless(app, runs_check(o), {"--worst"},
-                "lists the worst places of a check; expected --speed, --profile-in, or -o with "
-                "--profile-out");
+  // (A jerk-limited plan is checked too, and its worst places listed where it falls short.)
+  refuse_unless(app, runs_check(o) || (!o.profile_out.empty() && o.jerk_max_mps3), {"--worst"},
+                "lists the worst places of a check; expected --speed, --profile-in, --profile-out "
+                "with --jerk-max, or -o with --profile-out");
   refuse_unless(app, !o.quiet, {"--worst"}, "lists the worst places in the report, which -q drops");
   const bool trajectory = !o.trajectory.empty();
   const std::string format = resolved_trajectory_format(o);

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "path_test_support.hpp"
 #include "qpath/feasibility/feasibility.hpp"
 #include "qpath/feasibility/jerk_limit.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
@@ -470,13 +471,7 @@ TEST_CASE("progression_along: a planned profile is checked with its own accelera
     }
     CHECK(differing == 0);
     // A sparse planned profile: its columns interpolated at the samples.
-    qpath::SpeedProfile sparse;
-    for (std::size_t i = 0; i < p.l_m.size(); i += 97) {
-      sparse.l_m.push_back(p.l_m[i]);
-      sparse.speed_mps.push_back(p.speed_mps[i]);
-      sparse.accel_mps2.push_back(p.accel_mps2[i]);
-      sparse.jerk_mps3.push_back(p.jerk_mps3[i]);
-    }
+    const qpath::SpeedProfile sparse = qpath::test::every_nth_point(p, 97);
     const std::vector<qpath::Progression> m2 = qpath::progression_along(path, sparse);
     for (std::size_t i = 0; i < m2.size(); i += 31) {
       const double l = path.samples[i].l_m;

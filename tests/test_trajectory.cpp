@@ -430,13 +430,7 @@ TEST_CASE("planned_profile_mismatch: a plan's own rows follow its motion, thinne
   CHECK(qpath::plan_mismatch_note(plan).empty());
   // Every 500th row (5 m apart): the check interpolated the rows (FEASIBLE), the trajectory
   // stopped at l = 210 m ("before the end"), pathsim flew 28.7 s; nothing said why.
-  qpath::SpeedProfile thinned;
-  for (std::size_t i = 0; i < plan.l_m.size(); i += 500) {
-    thinned.l_m.push_back(plan.l_m[i]);
-    thinned.speed_mps.push_back(plan.speed_mps[i]);
-    thinned.accel_mps2.push_back(plan.accel_mps2[i]);
-    thinned.jerk_mps3.push_back(plan.jerk_mps3[i]);
-  }
+  qpath::SpeedProfile thinned = qpath::test::every_nth_point(plan, 500);
   const auto m = qpath::planned_profile_mismatch(thinned);
   REQUIRE(m);
   CHECK(m->l_m == Approx(20.0));  // (where the plan's acceleration ramp ends, at 1.5 m/s^2)

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
+#include "process_scratch.hpp"
 #include "tool_runner.hpp"
 
 using namespace qpath::test;
@@ -24,10 +25,7 @@ const std::string kCircle = source_path("paths/circle.yaml");
 const std::string kHummingbird = source_path("share/vehicles/hummingbird.yaml");
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("qpath_conventions_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  return qpath::test::process_scratch("conventions") / name;
 }
 
 }  // namespace

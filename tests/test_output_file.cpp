@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "path_test_support.hpp"
+#include "process_scratch.hpp"
 #include "qpath/io/output_file.hpp"
 #include "qpath/source_location.hpp"
 #include "tool_runner.hpp"
@@ -28,8 +29,7 @@ namespace {
 
 // A fresh, empty folder for one test.
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("qpath_out_" + std::to_string(::getpid()) + "_" + name);
+  const fs::path dir = qpath::test::process_scratch("out") / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

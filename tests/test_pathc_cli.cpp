@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "path_test_support.hpp"
+#include "process_scratch.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/path/path_summary.hpp"
 #include "tool_runner.hpp"
@@ -17,10 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("qpath_pathc_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  return qpath::test::process_scratch("pathc_cli") / name;
 }
 void write(const fs::path& file, const std::string& text) {
   std::ofstream(file) << text;

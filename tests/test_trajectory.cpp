@@ -443,6 +443,38 @@ TEST_CASE("planned_profile_mismatch: a plan's own rows follow its motion, thinne
   CHECK_FALSE(qpath::planned_profile_mismatch(thinned));
 }
 
+TEST_CASE("time_parameterize: plans that end at rest arrive (seeded accelerations and jerks)",
+          "[trajectory]") {
+  // The final stop of a plan at rest: its last row's motion (a jerk of 1e-15 from rounding)
+  // stops short of the end by up to a sample, and a quadratic's cancellation put the stop at
+  // 0.049 s instead of 0.119 s; a decelerating interval whose distance rises and falls again
+  // was bracketed past its window into the cubic's far root (1e15 s). 18 of 96 plans from
+  // pathcheck had no trajectory ("stops before the end", "1.9e17 samples").
+  const qpath::Vehicle v;
+  std::mt19937 random(1224);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  int count = 0;
+  for (const char* name : {"paths/race_track.yaml", "paths/circle.yaml", "paths/flip_loop.yaml",
+                           "paths/vertical_loop.yaml", "paths/mixed_3d.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (int trial = 0; trial < 3; ++trial) {
+      qpath::SpeedProfileOptions o;
+      o.jerk_max_mps3 = trial == 0 ? 13.3 : 2.0 + 98.0 * uniform(random);
+      o.accel_max_mps2 = trial == 0 ? 0.972 : 0.5 + 5.5 * uniform(random);
+      o.end_speed_mps = 0.0;
+      if (trial != 2) o.start_speed_mps = 0.0;
+      INFO(name << ": jerk " << *o.jerk_max_mps3 << ", accel " << o.accel_max_mps2);
+      const qpath::SpeedProfile plan = qpath::speed_profile(path, v, o).profile;
+      CHECK_FALSE(qpath::planned_profile_mismatch(plan));
+      const auto s = qpath::time_parameterize(path, v, plan);
+      CHECK(s.back().l_m == Approx(path.length_m()).margin(0.01));  // (within a sample)
+      CHECK(s.back().t_s < 1e3);
+      ++count;
+    }
+  }
+  CHECK(count == 15);
+}
+
 TEST_CASE("time_parameterize: the attitude's sign is continuous in both yaw modes",
           "[trajectory]") {
   // Eigen's quaternion from a matrix picks a sign per sample: it flipped on the race track.

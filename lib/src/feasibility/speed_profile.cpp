@@ -17,6 +17,7 @@ namespace {
 // A column of the profile at l: linear between its points, clamped to the ends.
 double interpolate(const std::vector<double>& l_m, const std::vector<double>& column, double l) {
   if (l_m.empty() || column.size() != l_m.size()) return 0.0;
+  if (std::isnan(l)) return NAN;  // (no interval holds it)
   if (l <= l_m.front()) return column.front();
   if (l >= l_m.back()) return column.back();
   const auto it = std::upper_bound(l_m.begin(), l_m.end(), l);
@@ -32,6 +33,7 @@ double SpeedProfile::speed_at(double l) const {
 }
 double SpeedProfile::flown_speed_at(double l) const {
   if (l_m.empty() || speed_mps.size() != l_m.size()) return 0.0;
+  if (std::isnan(l)) return NAN;  // (no interval holds it)
   if (l <= l_m.front()) return speed_mps.front();
   if (l >= l_m.back()) return speed_mps.back();
   const auto it = std::upper_bound(l_m.begin(), l_m.end(), l);

@@ -48,6 +48,17 @@ struct Motion {
     return speed(u1) + w * (accel(u1) + w * j2 / 2.0);
   }
   double accel(double u) const { return !(u > u1) ? a + u * j : accel(u1) + (u - u1) * j2; }
+  //! The least speed over [0, T]: at the ends, the switch and where the acceleration crosses 0.
+  double least_speed(double T) const {
+    const double u_switch = std::min(u1, T);
+    double least = std::min({speed(0.0), speed(u_switch), speed(T)});
+    if (j != 0.0 && -a / j > 0.0 && -a / j < u_switch) least = std::min(least, speed(-a / j));
+    if (u1 < T && j2 != 0.0) {
+      const double u = u1 - accel(u1) / j2;
+      if (u > u1 && u < T) least = std::min(least, speed(u));
+    }
+    return least;
+  }
   double jerk(double u) const { return !(u > u1) ? j : j2; }
   // For an interval of T seconds: the switch that makes the acceleration arrive at a + da.
   void arrive_in(double T) {
@@ -69,20 +80,40 @@ Motion motion_at(const SpeedProfile& p, std::size_t i) {
   return {v0, p.interval_accel_mps2(i), 0.0, v0 + v1 > 0.0 ? 2.0 * ds / (v0 + v1) : 0.0};
 }
 
-// The time the motion takes over ds: the root of distance(u) = ds, bracketed from the mean of
-// the two speeds and bisected (from rest under a jerk: (6 ds / j)^(1/3)).
-// The time over ds at one jerk; or nothing where it does not reach ds (stops short of it).
+// When the motion at one jerk first comes to rest (speed v + a u + j u^2 / 2 down to 0), after
+// u = 0; infinity where it never does [s].
+double stop_time(const Motion& m) {
+  if (m.j == 0.0) return m.a < 0.0 ? -m.v / m.a : INFINITY;
+  // The roots of j u^2 / 2 + a u + v = 0, the smaller positive one; in the form that keeps its
+  // digits where the jerk is tiny (q / (j/2) and v / q, q = -(a + sign(a) sqrt(disc)) / 2 * 2).
+  const double disc = m.a * m.a - 2.0 * m.j * m.v;
+  if (disc < 0.0) return INFINITY;
+  const double q = -(m.a + std::copysign(std::sqrt(disc), m.a));
+  double best = INFINITY;
+  for (const double u : {q / m.j, q != 0.0 ? 2.0 * m.v / q : INFINITY}) {
+    if (u > 0.0) best = std::min(best, u);
+  }
+  return best;
+}
+
+// The time over ds at one jerk; or nothing where it does not reach ds (stops short of it). The
+// distance grows while the speed is positive, up to the stop: the root of distance(u) = ds there,
+// bracketed from the mean of the two speeds and bisected (from rest under a jerk: (6 ds /
+// j)^(1/3)). A motion that comes to rest short of ds where the next point is at rest (a plan's
+// final stop, up to a sample short of the end, or rounding a few ulps short) arrives at its stop.
 std::optional<double> one_jerk_time(const Motion& m, double ds, double v_next) {
+  const double stop = stop_time(m);
+  if (std::isfinite(stop) && !(m.distance(stop) >= ds)) {
+    if (m.constant_accel_time_s > 0.0 && m.distance(m.constant_accel_time_s) >= ds * (1.0 - 1e-9)) {
+      return m.constant_accel_time_s;
+    }
+    if (v_next == 0.0 && m.distance(stop) > 0.0) return stop;
+    return std::nullopt;
+  }
   const double mean = 0.5 * (m.v + v_next);
   double lo = 0.0, hi = mean > 0.0 ? ds / mean : 1.0;
-  for (int i = 0; i < 80 && !(m.distance(hi) >= ds); ++i) hi *= 2.0;
-  // Braking to rest over ds, the motion reaches ds exactly at its stop, and rounding may leave
-  // it a few ulps short of ds there (the race track's last 7.8 mm, to 0 m/s at 2.5 m/s^2): it
-  // arrives at its stop, the closed form's time.
-  if (!(m.distance(hi) >= ds) && m.constant_accel_time_s > 0.0 &&
-      m.distance(m.constant_accel_time_s) >= ds * (1.0 - 1e-9)) {
-    return m.constant_accel_time_s;
-  }
+  for (int i = 0; i < 80 && !(m.distance(hi) >= ds) && hi < stop; ++i) hi *= 2.0;
+  hi = std::min(hi, stop);  // (past the stop the distance falls again: a cubic's far root)
   if (!(m.distance(hi) >= ds) || !(hi > 0.0)) return std::nullopt;
   for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -108,7 +139,16 @@ double time_over(Motion& m, double ds, double v_next, double l_m) {
     };
     const double mean = 0.5 * (m.v + v_next);
     double lo = 0.0, hi = T1 ? *T1 : mean > 0.0 ? ds / mean : 1.0;
-    for (int i = 0; i < 80 && !(reach(hi) >= ds); ++i) hi *= 2.0;
+    // (A plan's interval takes about ds / mean; far beyond it the cubics' other roots lie, of
+    // motions that reverse.)
+    const double longest = mean > 0.0 ? 8.0 * ds / mean : INFINITY;
+    for (int i = 0; i < 80 && !(reach(hi) >= ds) && hi < longest; ++i) hi *= 2.0;
+    if (!(reach(hi) >= ds) && mean > 0.0) {
+      // The distance at T rises and falls again (a stop near the interval's end): doubling can
+      // step over the window where it reaches ds; a finer scan from a quarter of the mean's time
+      // finds it.
+      for (hi = 0.25 * ds / mean; !(reach(hi) >= ds) && hi < longest; hi *= 1.05) lo = hi;
+    }
     if (reach(hi) >= ds) {
       for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) {
         const double mid = 0.5 * (lo + hi);
@@ -117,7 +157,7 @@ double time_over(Motion& m, double ds, double v_next, double l_m) {
       m.arrive_in(hi);
       // (Rounding may leave a stop at the switch a few ulps below zero.)
       const double floor = -1e-9 * (1.0 + std::abs(m.v));
-      const bool forward = m.speed(m.u1) >= floor && m.speed(hi) >= floor;
+      const bool forward = m.least_speed(hi) >= floor;
       if (forward &&
           (!T1 || (hi <= 2.0 * *T1 && hi >= 0.5 * *T1 &&
                    std::abs(m.speed(hi) - v_next) < std::abs(one.speed(*T1) - v_next)))) {

@@ -2,7 +2,9 @@
 // path CSV on stdin, exit code 2 with a message on bad input.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <unistd.h>
@@ -239,7 +241,22 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   const auto behind = run_tool(tool("pathsim") + " " + src("paths/race_track.yaml") +
                                " --speed 12 --pch off --wind 0,10,0");
   CHECK(behind.exit_code == 1);
-  CHECK(behind.err.find("but the vehicle ended") != std::string::npos);  // and why
+  CHECK(behind.err.find("but the vehicle flew only") != std::string::npos);  // and why
+  // On a closed path the end is the start: a vehicle that cannot turn (body rates of 1e-6
+  // rad/s) hovered there while the reference went round, and "reached the end" (exit 0).
+  const std::string stuck = std::string(QPATH_BINARY_DIR) + "/sim_cli_stuck_vehicle.yaml";
+  {
+    std::string text = qpath::read_text_file(src("share/vehicles/hummingbird.yaml"));
+    const std::string key = "body_rate_max_radps: 3.5";
+    REQUIRE(text.find(key) != std::string::npos);
+    text.replace(text.find(key), key.size(), "body_rate_max_radps: 0.000001");
+    std::ofstream(stuck) << text;
+  }
+  const auto hovered = run_tool(tool("pathsim") + " " + circle + " --vehicle " + stuck);
+  INFO(hovered.err);
+  CHECK(hovered.exit_code == 1);
+  CHECK(hovered.err.find("the vehicle flew only 0.00 m of the 125.66 m") != std::string::npos);
+  std::remove(stuck.c_str());
   // A fixed duration flown without a stop is fine, and says how far it got.
   const auto timed = run_tool(tool("pathsim") + " " + circle + " --duration 3");
   CHECK(timed.exit_code == 0);

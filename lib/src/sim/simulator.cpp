@@ -183,6 +183,8 @@ inline ContinuousDerivative operator*(double c, const ContinuousDerivative& a) {
 // reference arrives.
 class FlightStatistics {
  public:
+  //! For a path of this length, closed or not [m].
+  FlightStatistics(double length_m, bool closed) : length_m_(length_m), closed_(closed) {}
   // A control step before the arrival: thrust saturated, rates limited, reference speed after.
   void control_step(bool saturated, bool rate_limited, double reference_speed_mps) {
     ++control_steps_;
@@ -193,6 +195,15 @@ class FlightStatistics {
   // A plant step's sample (its errors against the path filled in).
   void plant_step(const SimSample& s, bool arrived) {
     final_distance_m_ = (s.r_N - s.reference.r_N).norm();
+    // (Across a closed path's seam the nearest point's arclength wraps by a lap.)
+    if (plant_steps_ > 0) {
+      double step = s.l_closest_m - l_closest_m_;
+      if (closed_) step -= length_m_ * std::round(step / length_m_);
+      flown_m_ += step;
+    } else {
+      flown_m_ = s.l_closest_m;
+    }
+    l_closest_m_ = s.l_closest_m;
     const double speed = s.v_N.norm();
     max_cross_track_m_ = std::max(max_cross_track_m_, s.cross_track_m);
     max_along_track_m_ = std::max(max_along_track_m_, std::abs(s.along_track_m));
@@ -220,6 +231,7 @@ class FlightStatistics {
     summary.max_speed_mps = max_speed_mps_;
     summary.max_reference_speed_mps = max_reference_speed_mps_;
     summary.plant_steps = plant_steps_;
+    summary.flown_m = flown_m_;
     summary.max_tilt_deg = std::acos(std::clamp(min_z_down_, -1.0, 1.0)) * 180.0 / std::numbers::pi;
     summary.max_tilt_rate_radps = std::sqrt(max_tilt_rate2_);
     summary.rms_cross_track_m =
@@ -235,6 +247,9 @@ class FlightStatistics {
   }
   double final_distance_m_ = 0.0, max_cross_track_m_ = 0.0, max_along_track_m_ = 0.0;
   double max_speed_mps_ = 0.0, max_reference_speed_mps_ = 0.0;
+  double length_m_ = 0.0;
+  bool closed_ = false;
+  double l_closest_m_ = 0.0, flown_m_ = 0.0;
   double sum_cross2_ = 0.0, sum_speed_ = 0.0, min_z_down_ = 1.0, max_tilt_rate2_ = 0.0;
   std::size_t n_speed_ = 0, plant_steps_ = 0, control_steps_ = 0, saturated_steps_ = 0,
               limited_steps_ = 0;
@@ -259,7 +274,8 @@ struct Simulator::Loop {
         dt_control(static_cast<double>(control_every) * dt),
         last_step(config.duration_s ? std::lround(*config.duration_s * config.plant_rate_hz)
                                     : std::lround(config.max_duration_s * config.plant_rate_hz)),
-        thrust_start(x.plant.delta_T) {}
+        thrust_start(x.plant.delta_T),
+        statistics(path.length_m(), path.closed) {}
 
   static double start_heading(const Path& path) {
     const Eigen::Vector3d T0 = path.samples.front().T();
@@ -481,21 +497,28 @@ SimSummary Simulator::summary() const {
         "(pathsim --max-duration)",
         config_.max_duration_s);
   }
-  // The vehicle, not only the reference, has to be there.
+  // The vehicle, not only the reference, has to be there, and to have flown there: the end of
+  // a closed path is its start, where a vehicle that never left is too.
+  const bool flew_there = summary.flown_m >= m.reference.end_m() - config_.arrival_tolerance_m;
   summary.reached_end = m.t_arrived.has_value() && summary.stopped.empty() &&
-                        summary.final_distance_m <= config_.arrival_tolerance_m;
+                        summary.final_distance_m <= config_.arrival_tolerance_m && flew_there;
   summary.time_of_flight_s = m.t_arrived ? *m.t_arrived : summary.duration_s;
   summary.distance_m = m.reference.state().l_m;
   if (!summary.reached_end && summary.stopped.empty() && (m.t_arrived || config_.duration_s)) {
     summary.short_of_end =
-        m.t_arrived ? fmt::format(
-                          "the reference arrived at t = {:.2f} s, but the vehicle ended {:.3f} m "
-                          "from it (more than the {:.6g} m that count as arrived)",
-                          *m.t_arrived, summary.final_distance_m, config_.arrival_tolerance_m)
-                    : fmt::format(
-                          "flew the set duration of {:.6g} s (--duration); the reference was "
-                          "{:.2f} m short of the end",
-                          summary.duration_s, m.reference.end_m() - summary.distance_m);
+        !m.t_arrived ? fmt::format(
+                           "flew the set duration of {:.6g} s (--duration); the reference was "
+                           "{:.2f} m short of the end",
+                           summary.duration_s, m.reference.end_m() - summary.distance_m)
+        : !flew_there
+            ? fmt::format(
+                  "the reference arrived at t = {:.2f} s, but the vehicle flew only {:.2f} m of "
+                  "the {:.2f} m along the path (it is {:.3f} m from the end)",
+                  *m.t_arrived, summary.flown_m, m.reference.end_m(), summary.final_distance_m)
+            : fmt::format(
+                  "the reference arrived at t = {:.2f} s, but the vehicle ended {:.3f} m "
+                  "from it (more than the {:.6g} m that count as arrived)",
+                  *m.t_arrived, summary.final_distance_m, config_.arrival_tolerance_m);
   }
   return summary;
 }

@@ -110,7 +110,8 @@ using SampleSink = std::function<void(const SimSample&)>;
 struct SimSummary {
   bool pch = true;
   //! The reference reached the end of the flight and the vehicle is within the arrival
-  //! tolerance of it when the run ends, without a stop.
+  //! tolerance of it when the run ends, having flown the path there itself (its progress along
+  //! the path within the tolerance of the reference's), without a stop.
   bool reached_end = false;
   //! Why the flight stopped early: diverged (not finite, too far off the path) or the time
   //! limit; empty otherwise.
@@ -122,6 +123,9 @@ struct SimSummary {
   double time_of_flight_s = 0.0;  //!< time the reference reached the end (or the run's end)
   double duration_s = 0.0;        //!< simulated time [s]
   double distance_m = 0.0;        //!< progression of the reference [m]
+  //! The vehicle's own progress along the path: its nearest point's arclength, followed
+  //! across the laps of a closed path [m]
+  double flown_m = 0.0;
   double max_cross_track_m = 0.0;
   double rms_cross_track_m = 0.0;
   double max_along_track_m = 0.0;        //!< max |along-track error| [m]

@@ -206,6 +206,16 @@ TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {
   sim::SimConfig c;
   c.control_rate_hz = 300.0;  // does not divide 1000 Hz
   CHECK_THROWS_AS(sim::Simulator(path, Vehicle{}, c), InputError);
+  // Eq 18 stepped at the control rate: omega_v 1000 rad/s at 500 Hz overshot by a third, and
+  // ran away a little beyond (1e108 m/s, "diverged", exit 1): refused as the input it is.
+  c.control_rate_hz = 500.0;
+  c.reference.omega_v_radps = 1000.0;
+  CHECK_THROWS_WITH(sim::Simulator(path, Vehicle{}, c),
+                    Catch::Contains("too fast for the control rate"));
+  c.reference.omega_v_radps = 500.0;
+  CHECK_NOTHROW(sim::Simulator(path, Vehicle{}, c));
+  c.reference.omega_v_radps = 1.0;
+  c.control_rate_hz = 300.0;
   // A rate loop or motor lag faster than the plant step resolves: RK4 would blow up (a rate
   // loop at 1e6 rad/s "diverged at t = 0.002 s, 7.6e28 m off the path").
   c.control_rate_hz = 500.0;

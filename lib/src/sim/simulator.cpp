@@ -74,6 +74,13 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
         c.laps, path.name, e.position_m, e.direction_rad * 180.0 / std::numbers::pi));
   }
   require(c.reference.omega_v_radps > 0.0, "reference model omega_v must be > 0 rad/s");
+  // Eq 18 is integrated by one RK4 step a control step: at omega_v dt = 2 it overshot the
+  // command by a third, a little beyond it the reference ran away (1e108 m/s).
+  require(c.reference.omega_v_radps <= c.control_rate_hz,
+          fmt::format("the reference model's omega_v of {:.6g} rad/s is too fast for the control "
+                      "rate: eq 18, stepped at 1 / {:.6g} Hz, needs omega_v <= the control rate "
+                      "in 1/s (pathsim --omega-v or --control-rate)",
+                      c.reference.omega_v_radps, c.control_rate_hz));
   require(c.yaw.gain_1ps >= 0.0 && c.yaw.rate_max_radps > 0.0,
           "yaw gain must be >= 0 and the yaw-rate limit > 0");
   require(c.settle_s >= 0.0, "settle time must be >= 0 s");
@@ -403,12 +410,13 @@ bool Simulator::step() {
     }
   }
 
-  // A flight whose state is no longer a number stops here (before the projection, which would
-  // search the whole path for it).
+  // A flight whose state (or its controller's commands) is no longer a number stops here (before
+  // the projection, which would search the whole path for it).
   const PlantState& xp = m.x.plant;
   if (!(xp.r_N.allFinite() && xp.v_N.allFinite() && xp.q_NB.coeffs().allFinite() &&
         xp.omega_B.allFinite() && std::isfinite(xp.delta_T) && a_N.allFinite() &&
-        std::isfinite(sample.l_m + sample.l_dot_mps))) {
+        std::isfinite(sample.l_m + sample.l_dot_mps) && m.omega_cmd.allFinite() &&
+        std::isfinite(sample.delta_T_dot_cmd_1ps + sample.delta_T_dot_est_1ps))) {
     m.stopped = fmt::format("diverged at t = {:.3f} s: the state is not finite", t);
     m.over = true;
     return false;

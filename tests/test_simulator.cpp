@@ -215,6 +215,11 @@ TEST_CASE("Simulator: a bad config is refused at construction", "[sim]") {
   c.reference.omega_v_radps = 500.0;
   CHECK_NOTHROW(sim::Simulator(path, Vehicle{}, c));
   c.reference.omega_v_radps = 1.0;
+  // A vehicle whose motors go down to zero thrust flies (the vehicle file allows it, pathcheck
+  // checks it; pathsim refused it).
+  Vehicle idle_to_zero;
+  idle_to_zero.delta_T_min = 0.0;
+  CHECK_NOTHROW(sim::Simulator(path, idle_to_zero, c));
   c.control_rate_hz = 300.0;
   // A rate loop or motor lag faster than the plant step resolves: RK4 would blow up (a rate
   // loop at 1e6 rad/s "diverged at t = 0.002 s, 7.6e28 m off the path").

@@ -136,8 +136,10 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
             "the preview's speed limit needs a finite speed >= 0 m/s at each of its points");
   }
   require(v.a_z_mps2 < 0.0, "vehicle a_z must be < 0 (thrust along -z_B)");
-  require(v.delta_T_min > 0.0 && v.delta_T_max > v.delta_T_min,
-          "vehicle thrust limits must satisfy 0 < delta_T_min < delta_T_max");
+  require(v.delta_T_min >= 0.0 && v.delta_T_max > v.delta_T_min,
+          fmt::format("vehicle {}: thrust limits must satisfy 0 <= delta_T_min < delta_T_max, got "
+                      "{:.6g} and {:.6g}",
+                      v.name, v.delta_T_min, v.delta_T_max));
   require(v.c_d_1ps >= 0.0, "vehicle c_d must be >= 0");
   require(v.motor_time_constant_s > 0.0, "vehicle motor time constant must be > 0 s for pathsim");
   require(v.body_rate_max_radps > 0.0, "vehicle body-rate limit must be > 0");

@@ -157,6 +157,7 @@ py::dict sim_summary(const sim::SimSummary& s) {
   d["max_reference_speed_mps"] = s.max_reference_speed_mps;
   d["saturated_share"] = s.saturated_share;
   d["rate_limited_share"] = s.rate_limited_share;
+  d["flown_m"] = s.flown_m;
   d["max_tilt_rate_radps"] = s.max_tilt_rate_radps;
   d["max_tilt_deg"] = s.max_tilt_deg;
   d["plant_steps"] = s.plant_steps;

@@ -191,9 +191,15 @@ TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[
   // It ends at 9 m/s: the stop rule brakes it over about 2 v / omega_v = 18 m, unplanned.
   CHECK_THAT(qpath::sim::profile_end_note(p, 1.0),
              Catch::Contains("ends at 9.000 m/s, not at rest") && Catch::Contains("18.0 m"));
+  // Unplanned, a stop at rest is the stop rule's too; planned, it is followed.
   qpath::SpeedProfile to_rest = p;
   to_rest.speed_mps.back() = 0.0;
+  CHECK_THAT(qpath::sim::profile_end_note(to_rest, 1.0),
+             Catch::Contains("ends at rest but is not planned"));
+  to_rest.accel_mps2 = {0.0, 0.0, 0.0};
+  to_rest.jerk_mps3 = {0.0, 0.0, 0.0};
   CHECK(qpath::sim::profile_end_note(to_rest, 1.0).empty());
+  CHECK_THAT(qpath::sim::profile_end_note(p, 1.0), Catch::Contains("--jerk-max J --end-speed 0"));
   CHECK(commanded_speed(p, 0.0, 50.0) == 9.0);
   CHECK(commanded_speed(p, 0.0, -1.0) == 5.0);
   try {

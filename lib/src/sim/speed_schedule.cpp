@@ -78,13 +78,25 @@ double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m) {
 }
 
 std::string profile_end_note(const SpeedProfile& profile, double omega_v_radps) {
-  if (profile.speed_mps.empty() || !(profile.speed_mps.back() > 0.0)) return {};
+  if (profile.speed_mps.empty()) return {};
   const double v = profile.speed_mps.back();
+  // (Only a planned stop is followed: commanded_motion's ends_at_rest.)
+  if (profile.planned() && v == 0.0) return {};
+  const std::string plan_it =
+      "plan the stop: pathcheck --profile-out --jerk-max J --end-speed 0, whose plan pathsim "
+      "follows to rest";
+  if (v == 0.0) {
+    return fmt::format(
+        "the profile ends at rest but is not planned (no accel_mps2, jerk_mps3): the reference "
+        "brakes by pathsim's stop rule (eq 18 toward zero) from about 2 v / omega_v before the "
+        "end, not along the profile ({})",
+        plan_it);
+  }
   return fmt::format(
       "the profile ends at {:.3f} m/s, not at rest: the reference brakes (eq 18 toward zero) from "
       "about {:.1f} m before the end, a motion the profile does not plan and no check has seen "
-      "(plan the stop: pathcheck --profile-out --end-speed 0)",
-      v, 2.0 * v / omega_v_radps);
+      "({})",
+      v, 2.0 * v / omega_v_radps, plan_it);
 }
 
 SpeedSteps parse_speed_steps(const std::string& text) {

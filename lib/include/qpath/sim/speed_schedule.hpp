@@ -46,9 +46,10 @@ SpeedCommand commanded_motion(const SpeedSchedule& schedule, double t_s, double 
 //! l_dot_des for eq 18 at time t and (wrapped) arclength l [m/s].
 double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m);
 
-//! What a user should know when a profile does not end at rest: the reference's stop rule
-//! brakes it (eq 18 toward zero) over about 2 v / omega_v before the end, a motion the profile
-//! neither plans nor was checked for; as one sentence, empty for a profile ending at rest.
+//! What a user should know when a profile's stop is not followed: one that does not end at rest,
+//! or is not planned, is braked by the reference's stop rule (eq 18 toward zero) over about
+//! 2 v / omega_v before the end, a motion the profile neither plans nor was checked for; as one
+//! sentence, empty for a planned profile ending at rest.
 std::string profile_end_note(const SpeedProfile& profile, double omega_v_radps);
 
 //! Parses "t:v,t:v,..." (times increasing, speeds >= 0). Throws InputError naming the bad entry.

@@ -396,7 +396,8 @@ TEST_CASE("time_parameterize: align_error_rad is body x's angle from P T, and th
       const double angle =
           std::atan2(across.normalized().cross(bx).dot(z), across.normalized().dot(bx));
       CHECK(std::abs(std::remainder(angle - x.align_error_rad, 2 * M_PI)) < 1e-6);
-      if (x.align_error_rad != 0.0) ++bridged;
+      if (x.align_bridged) ++bridged;
+      if (!x.align_bridged) CHECK(x.align_error_rad == 0.0);
       worst = std::max(worst, std::abs(x.align_error_rad));
     }
     const std::string note = qpath::format_align_note(s);
@@ -407,6 +408,7 @@ TEST_CASE("time_parameterize: align_error_rad is body x's angle from P T, and th
       CHECK(bridged > 300);  // (of 761 samples: the whole spiral)
       CHECK(worst > 3.0);    // (the nose sweeps back and forth: up to 180 deg off)
       CHECK_THAT(note, Catch::Contains("bridged for") && Catch::Contains("too fast for the nose"));
+      CHECK_THAT(note, Catch::Contains("in 1 stretch ("));
     }
   }
   // Yaw zero has no align error.

@@ -234,28 +234,40 @@ bool across(const Vector3d& u, const Vector3d& z, Vector3d& out) {
 }  // namespace
 
 std::string format_align_note(const std::vector<TrajectorySample>& trajectory) {
-  double bridged_s = 0.0, first_s = NAN, last_s = NAN, worst_rad = 0.0;
+  double bridged_s = 0.0, first_s = NAN, last_s = NAN, worst_rad = NAN;
+  int stretches = 0;
   bool undefined = false;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     const TrajectorySample& s = trajectory[i];
-    if (s.align_error_rad == 0.0) continue;
+    if (!s.align_bridged) continue;
+    if (i == 0 || !trajectory[i - 1].align_bridged) ++stretches;
     if (std::isnan(first_s)) first_s = s.t_s;
     last_s = s.t_s;
     if (i + 1 < trajectory.size()) bridged_s += trajectory[i + 1].t_s - s.t_s;
     if (std::isnan(s.align_error_rad)) {
       undefined = true;
     } else {
-      worst_rad = std::max(worst_rad, std::abs(s.align_error_rad));
+      worst_rad = std::isnan(worst_rad) ? std::abs(s.align_error_rad)
+                                        : std::max(worst_rad, std::abs(s.align_error_rad));
     }
   }
-  if (std::isnan(first_s)) return {};
+  if (stretches == 0) return {};
+  const double axis_deg = std::asin(kAlignMinAcross) * 180.0 / M_PI;
+  const std::string undefined_there =
+      fmt::format("within {:.1f} deg of the thrust axis align's heading is undefined", axis_deg);
+  const std::string off =
+      std::isnan(worst_rad)
+          ? undefined_there
+          : fmt::format("body x is up to {:.1f} deg off the path's heading there{}{}",
+                        worst_rad * 180.0 / M_PI,
+                        worst_rad > M_PI / 2 ? ", the turn too fast for the nose to follow" : "",
+                        undefined ? "; " + undefined_there : "");
   return fmt::format(
-      "yaw align: the heading is bridged for {:.2f} s (between t = {:.2f} and {:.2f} s), where "
-      "the path's tangent nears the thrust axis{} or its heading turns faster than the {:g} "
-      "rad/s yaw rate limit: body x is up to {:.1f} deg off the path's heading there{}\n",
-      bridged_s, first_s, last_s, undefined ? " (undefined within 5.7 deg of it)" : "",
-      sim::YawConfig{}.rate_max_radps, worst_rad * 180.0 / M_PI,
-      worst_rad > M_PI / 2 ? " (the turn is too fast for the nose to follow)" : "");
+      "yaw align: the heading is bridged for {:.2f} s in {} stretch{} (from t = {:.2f} to {:.2f} "
+      "s), where the path's tangent nears the thrust axis or its heading turns faster than the "
+      "{:g} rad/s yaw rate limit: {}\n",
+      bridged_s, stretches, stretches == 1 ? "" : "es", first_s, last_s,
+      sim::YawConfig{}.rate_max_radps, off);
 }
 
 std::optional<PlanMismatch> planned_profile_mismatch(const SpeedProfile& p) {
@@ -425,6 +437,7 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
     if (align && bridged[i]) {
       const double angle = track.angle_rad[i];
       x = std::cos(angle) * x + std::sin(angle) * z.cross(x);
+      s.align_bridged = true;
       const double off = angle - exact_heading[i];
       s.align_error_rad = tangent_across[i] >= kAlignMinAcross
                               ? off - 2.0 * M_PI * std::round(off / (2.0 * M_PI))

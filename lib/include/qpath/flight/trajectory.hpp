@@ -47,9 +47,10 @@ struct TrajectorySample {
   double delta_T = 0.0;                                      //!< normalized thrust [-]
   double delta_T_dot_1ps = 0.0;                              //!< its rate [1/s]
   Eigen::Vector3d omega_B_radps = Eigen::Vector3d::Zero();   //!< body rates p, q, r [rad/s]
-  //! Yaw align only: body x's heading less align's own (P T's) where the heading is bridged
-  //! (heading_bridge.hpp), 0 where it follows align, NaN where align is undefined (the tangent
-  //! within kAlignMinAcross of the thrust axis) [rad]. Not written to the outputs.
+  //! Yaw align only, not written to the outputs: whether the heading is bridged here
+  //! (heading_bridge.hpp), and body x's heading less align's own (P T's) there: NaN where align
+  //! is undefined (|P T| below kAlignMinAcross), 0 where it is not bridged [rad].
+  bool align_bridged = false;
   double align_error_rad = 0.0;
 };
 

@@ -300,6 +300,13 @@ TEST_CASE("pathcheck: flags the run would ignore are refused", "[pathcheck]") {
   const std::string plan =
       std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_plan_" + std::to_string(::getpid()) + ".csv";
   CHECK(run(kTrack + " --profile-out " + plan + " --jerk-max 4 --worst 2").code == 0);
+  const std::string flip = kSource + "/paths/flip_loop.yaml --profile-out " + plan +
+                           " --start-speed 0 --accel-max 8 --jerk-max 500 --worst ";
+  const Run one = run(flip + "1"), three = run(flip + "3");
+  CHECK(one.code == 1);  // (INFEASIBLE after the rounds: 9.7 rad/s on its first straight)
+  // (The flag is heard: one place and "... and 1 more", or both of the plan's places.)
+  CHECK_THAT(one.err, Catch::Contains("... and 1 more"));
+  CHECK_THAT(three.err, !Catch::Contains("more"));
   std::remove(plan.c_str());
   // --step is for scripts: a path CSV has its samples.
   const std::string path_csv =

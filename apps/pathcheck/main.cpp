@@ -504,16 +504,18 @@ int run(const Options& o) {
             "reached before their legs are flown\n",
             short_legs, qpath::kMissionAcceptanceRadius_m);
       }
+      const std::size_t after_takeoff = waypoints.empty() ? 0 : waypoints.size() - 1;
       if (trajectory_format == "plan") {
         qpath::write_qgc_plan(waypoints, *origin, o.speed_step_mps, *trajectory_file);
       } else {
         qpath::write_qgc_waypoints(waypoints, *origin, o.speed_step_mps, *trajectory_file);
       }
       say(fmt::format(
-          "mission: a takeoff and {} waypoints (legs <= {:g} m, within {:g} m of the path), "
+          "mission: a takeoff and {} waypoint{} (legs <= {:g} m, within {:g} m of the path), "
           "{:.3f} s at its set speeds (the trajectory: {:.3f} s); written to {}\n",
-          waypoints.size() - 1, o.mission.spacing_m, o.mission.chord_tolerance_m,
-          qpath::mission_time_s(local, o.speed_step_mps), qpath::profile_duration_s(flown), where));
+          after_takeoff, after_takeoff == 1 ? "" : "s", o.mission.spacing_m,
+          o.mission.chord_tolerance_m, qpath::mission_time_s(local, o.speed_step_mps),
+          qpath::profile_duration_s(flown), where));
     }
   }
   if (profile_file) profile_file->commit();

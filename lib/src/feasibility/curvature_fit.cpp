@@ -840,7 +840,9 @@ std::string format_fit_report(const FitReport& r) {
       round = c.round;
     }
     out += fmt::format("  closed path {}: closure error {:.3g} m -> {:.3g} m{}{}\n",
-                       r.closure_kept ? "kept closed" : "NOT closed again",
+                       !r.closure_kept                        ? "NOT closed again"
+                       : r.closure.direction_after_rad > 1e-6 ? "kept closed in position"
+                                                              : "kept closed",
                        r.closure.error_before_m, r.closure.error_after_m,
                        r.closure.changes.empty() ? "" : " by changing ", fmt::join(changes, "; "));
     if (r.closure.direction_after_rad > 1e-6) {

@@ -235,7 +235,7 @@ TEST_CASE("pathsim: a flight that does not get there exits 1 and says why") {
   CHECK(blown.exit_code == 1);
   CHECK(blown.err.find("did NOT reach the end") != std::string::npos);
   CHECK(blown.err.find("diverged at t = ") != std::string::npos);
-  CHECK(blown.err.find("1000.0 m off the path") != std::string::npos);
+  CHECK(blown.err.find("1000.01 m off the path (more than 1000 m)") != std::string::npos);
   CHECK(blown.err.find("nan") == std::string::npos);
   // The reference arrives and the vehicle, beyond its thrust without hedging, is left behind.
   const auto behind = run_tool(tool("pathsim") + " " + src("paths/race_track.yaml") +

@@ -97,7 +97,7 @@ std::vector<Flight> flights() {
     c.initial_offset_N = Eigen::Vector3d(0.0, 1.0, 0.0);
     c.divergence_m = 6.0;
     out.push_back({"race track at 25 m/s without PCH, started 1 m off: diverges", "race_track.yaml",
-                   c, 0x460d00e1b0260fd, 0xeedc5940f7e7e202, 386, kColumnsOfTheSingleLoop});
+                   c, 0x460d00e1b0260fd, 0x5fc82b6cdc489fd2, 386, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c;  // today's defaults

@@ -55,12 +55,14 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
                       c.plant_rate_hz, c.log_rate_hz));
   require(std::isfinite(c.control_rate_hz) && c.control_rate_hz > 0.0 &&
               is_integer_ratio(c.plant_rate_hz, c.control_rate_hz),
-          fmt::format("control rate must divide the plant rate ({} Hz), got {} Hz", c.plant_rate_hz,
-                      c.control_rate_hz));
+          fmt::format("control rate must divide the plant rate ({} Hz), got {} Hz (pathsim "
+                      "--control-rate, --plant-rate)",
+                      c.plant_rate_hz, c.control_rate_hz));
   require(std::isfinite(c.log_rate_hz) && c.log_rate_hz > 0.0 &&
               is_integer_ratio(c.plant_rate_hz, c.log_rate_hz),
-          fmt::format("log rate must divide the plant rate ({} Hz), got {} Hz", c.plant_rate_hz,
-                      c.log_rate_hz));
+          fmt::format("log rate must divide the plant rate ({} Hz), got {} Hz (pathsim --log-rate, "
+                      "--plant-rate)",
+                      c.plant_rate_hz, c.log_rate_hz));
   require(c.laps >= 1, fmt::format("laps must be >= 1, got {}", c.laps));
   require(c.laps == 1 || path.closed,
           fmt::format("laps = {} needs a closed path; '{}' is open", c.laps, path.name));
@@ -84,9 +86,13 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
   require(c.yaw.gain_1ps >= 0.0 && c.yaw.rate_max_radps > 0.0,
           "yaw gain must be >= 0 and the yaw-rate limit > 0");
   require(c.settle_s >= 0.0, "settle time must be >= 0 s");
-  require(!c.duration_s || (std::isfinite(*c.duration_s) && *c.duration_s > 0.0 &&
-                            *c.duration_s * c.plant_rate_hz <= 1e11),
-          "duration must be > 0 s and at most 1e11 plant steps");
+  // (A duration is flown in whole plant steps: below one, nothing would be flown.)
+  require(
+      !c.duration_s || (std::isfinite(*c.duration_s) && *c.duration_s * c.plant_rate_hz >= 1.0 &&
+                        *c.duration_s * c.plant_rate_hz <= 1e11),
+      fmt::format("duration must be at least one plant step ({:.6g} s) and at most 1e11 of "
+                  "them, got {:.6g} s",
+                  1.0 / c.plant_rate_hz, c.duration_s.value_or(0.0)));
   require(std::isfinite(c.max_duration_s) && c.max_duration_s > 0.0 &&
               c.max_duration_s * c.plant_rate_hz <= 1e11,
           fmt::format("time limit must be > 0 s and at most 1e11 plant steps, got {:.6g} s",
@@ -431,7 +437,7 @@ bool Simulator::step() {
     m.statistics.diverged(proj.distance_m);
     m.stopped =
         fmt::format("diverged at t = {:.3f} s: {} off the path (more than {:.6g} m)", t,
-                    std::isfinite(proj.distance_m) ? fmt::format("{:.1f} m", proj.distance_m)
+                    std::isfinite(proj.distance_m) ? fmt::format("{:.6g} m", proj.distance_m)
                                                    : std::string("too far to measure"),
                     config.divergence_m);
     m.over = true;

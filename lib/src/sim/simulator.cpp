@@ -213,7 +213,9 @@ class FlightStatistics {
     // (Across a closed path's seam the nearest point's arclength wraps by a lap.)
     if (plant_steps_ > 0) {
       double step = s.l_closest_m - l_closest_m_;
-      if (closed_) step -= length_m_ * std::round(step / length_m_);
+      if (closed_ && std::abs(step) > 0.5 * length_m_) {
+        step -= length_m_ * std::round(step / length_m_);
+      }
       flown_m_ += step;
     } else {
       flown_m_ = s.l_closest_m;

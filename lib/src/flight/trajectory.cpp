@@ -84,8 +84,8 @@ Motion motion_at(const SpeedProfile& p, std::size_t i) {
 // u = 0; infinity where it never does [s].
 double stop_time(const Motion& m) {
   if (m.j == 0.0) return m.a < 0.0 ? -m.v / m.a : INFINITY;
-  // The roots of j u^2 / 2 + a u + v = 0, the smaller positive one; in the form that keeps its
-  // digits where the jerk is tiny (q / (j/2) and v / q, q = -(a + sign(a) sqrt(disc)) / 2 * 2).
+  // The roots of j u^2 / 2 + a u + v = 0, the smaller positive one, in the form that keeps its
+  // digits where the jerk is tiny: q / j and 2 v / q, with q = -(a + sign(a) sqrt(disc)).
   const double disc = m.a * m.a - 2.0 * m.j * m.v;
   if (disc < 0.0) return INFINITY;
   const double q = -(m.a + std::copysign(std::sqrt(disc), m.a));

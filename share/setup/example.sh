@@ -5,7 +5,7 @@
 #   2. pathcheck maximum design velocity; check at 9 m/s -> race_track_check_9mps.csv
 #   3. pathsim   fly it at 12 m/s commanded, more than the thrust allows, with and without
 #                pseudo control hedging  -> race_track_flight_pch.csv and .mcap, ..._nopch.csv
-#   4. pathcheck a jerk-limited speed profile from hover, its trajectory in time and a
+#   4. pathcheck a jerk-limited speed profile from hover to hover, its trajectory in time and a
 #                QGroundControl mission (origin: the PX4 SITL default, Zurich); pathsim flies
 #                the profile -> race_track_profile.csv, _trajectory.csv and .mcap (a ROS 2
 #                bag), race_track.plan, race_track_flight_profile.csv
@@ -52,16 +52,16 @@ run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 --
 "$bin/pathsim" -q "$out/race_track_path.csv" --vehicle "$vehicle" --speed 12 \
   -o "$out/race_track_flight_pch.mcap"
 
-say "pathcheck: a profile from hover (jerk <= 4 m/s^3), its trajectory and a QGroundControl mission"
+say "pathcheck: a profile from hover to hover (jerk <= 4 m/s^3), its trajectory and a QGroundControl mission"
 run "$bin/pathcheck" "$out/race_track_path.csv" --vehicle "$vehicle" --start-speed 0 \
-  --jerk-max 4 --profile-out "$out/race_track_profile.csv" \
+  --end-speed 0 --jerk-max 4 --profile-out "$out/race_track_profile.csv" \
   --trajectory "$out/race_track_trajectory.csv" --yaw align
 "$bin/pathcheck" -q "$out/race_track_path.csv" --vehicle "$vehicle" \
   --profile-in "$out/race_track_profile.csv" --trajectory "$out/race_track.plan" \
   --origin 47.397742,8.545594,488
 "$bin/pathcheck" -q "$out/race_track_path.csv" --vehicle "$vehicle" --yaw align \
   --profile-in "$out/race_track_profile.csv" --trajectory "$out/race_track_trajectory.mcap"
-say "pathsim: fly the profile from hover"
+say "pathsim: fly the profile from hover to hover"
 run "$bin/pathsim" "$out/race_track_path.csv" --vehicle "$vehicle" \
   --profile-in "$out/race_track_profile.csv" -o "$out/race_track_flight_profile.csv"
 
@@ -85,7 +85,7 @@ say "plots"
 "$plot" sim "$out/flip_loop_preview.csv" "$out/plots/flip_loop_flight" \
   "flip loop, 6 m/s commanded, hummingbird" "$out/flip_loop_hedged.csv" "preview" "hedging alone"
 "$plot" trajectory "$out/race_track_trajectory.csv" "$out/plots/race_track" \
-  "race track from hover, jerk <= 4 m/s^3, hummingbird"
+  "race track from hover to hover, jerk <= 4 m/s^3, hummingbird"
 
 if ls "$top"/build/lib/python/qpath*.so >/dev/null 2>&1; then
   say "python: compile, check, fly and plot from the module qpath"

@@ -31,6 +31,13 @@ void require_all_met(const qpath::SolveReport& r) {
   for (const qpath::ConstraintResidual& c : r.residuals) CHECK(c.error() <= c.tolerance);
 }
 
+// The gate course solved and fitted for the built-in vehicle (the hummingbird) at speed_mps.
+qpath::DesignResult gate_course_fitted_for(double speed_mps) {
+  qpath::FitTarget fit;
+  fit.options.speed_mps = speed_mps;
+  return qpath::design_path(script_file("paths/gate_course.yaml"), qpath::SolveOptions{}, fit);
+}
+
 }  // namespace
 
 TEST_CASE("solve_path: the free figure eight closes, and its solved script is the same path") {
@@ -74,10 +81,7 @@ TEST_CASE("solve_path: the gate course passes its five gates at different height
 
 TEST_CASE(
     "design_path: the gate course fitted for the hummingbird at 7 m/s is solved and flyable") {
-  qpath::FitTarget fit;
-  fit.options.speed_mps = 7.0;
-  const qpath::DesignResult r =
-      qpath::design_path(script_file("paths/gate_course.yaml"), qpath::SolveOptions{}, fit);
+  const qpath::DesignResult r = gate_course_fitted_for(7.0);
   INFO(qpath::format_design_report(r));
   REQUIRE(r.solve);
   require_all_met(*r.solve);
@@ -90,7 +94,7 @@ TEST_CASE(
   for (const qpath::ConstraintResidual& c : qpath::constraint_residuals(r.script, path)) {
     CHECK(c.met());
   }
-  const auto check = qpath::check_constant_speed(path, fit.vehicle, 7.0, {0.0, false});
+  const auto check = qpath::check_constant_speed(path, qpath::Vehicle{}, 7.0, {0.0, false});
   CHECK(check.feasible);
   CHECK(check.worst_margin == r.check->worst_margin);
   // The fit made the turns tighter than the script's 15 m (that is what it is for).
@@ -105,10 +109,7 @@ TEST_CASE("design_path: continuation solves the gate course where the fitted rad
   // At 6.42 m/s the fitted radii (about 3 m for 15 m) left the solve from the free values'
   // starts 15.8 m from closing ("12 independent directions for 13 equations"); from the 7 m/s
   // solution it was solved. By continuation from the script's radii it is solved itself.
-  qpath::FitTarget fit;
-  fit.options.speed_mps = 6.42;
-  const qpath::DesignResult r =
-      qpath::design_path(script_file("paths/gate_course.yaml"), qpath::SolveOptions{}, fit);
+  const qpath::DesignResult r = gate_course_fitted_for(6.42);
   INFO(qpath::format_design_report(r));
   REQUIRE(r.solve);
   require_all_met(*r.solve);

@@ -188,6 +188,9 @@ TEST_CASE("speed schedules: constant, steps in time, profile over arclength", "[
   CHECK(commanded_speed(p, 0.0, 5.0) == Approx(std::sqrt(53.0)).epsilon(1e-15));
   CHECK(commanded_speed(p, 0.0, 2.5) == Approx(std::sqrt(25.0 + 56.0 / 4)).epsilon(1e-15));
   CHECK(commanded_speed(p, 0.0, 10.0) == 9.0);
+  // No interval holds NaN: NaN out (both interpolations read past their arrays).
+  CHECK(std::isnan(commanded_speed(p, 0.0, NAN)));
+  CHECK(std::isnan(p.speed_at(NAN)));
   // It ends at 9 m/s: the stop rule brakes it over about 2 v / omega_v = 18 m, unplanned.
   CHECK_THAT(qpath::sim::profile_end_note(p, 1.0),
              Catch::Contains("ends at 9.000 m/s, not at rest") && Catch::Contains("18.0 m"));

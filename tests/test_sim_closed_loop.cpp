@@ -2,6 +2,7 @@
 // saturation, the paper's race-track result (Fig. 3, 4), gusts, laps, stopping at the end,
 // determinism. Figures are printed (WARN) so that ctest -V shows them.
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -393,4 +394,43 @@ TEST_CASE("simulate: a jerk-limited profile from hover is flown to the end, on t
   CHECK(stop.summary.time_of_flight_s == Approx(to_rest.lap_time_s).margin(0.5));
   CHECK(stop.summary.max_cross_track_m < 0.1);
   CHECK(worst < 0.05);
+}
+
+TEST_CASE("simulate: the tilt rate flown, its maximum and its time over the limit, are the log's",
+          "[sim]") {
+  // The commands are held to the body-rate limit; the rate loop's overshoot is not. The flip
+  // loop beyond its v_max (about 2.4 m/s) passes the hummingbird's 3.5 rad/s; the race track at
+  // 12 m/s stays below it. Logged at every plant step, the summary's figures are the log's.
+  const qpath::Vehicle vehicle;
+  const qpath::Path flip = load("paths/flip_loop.yaml");
+  const qpath::Path race = load("paths/race_track.yaml");
+  std::mt19937 rng(24);
+  std::uniform_real_distribution<double> speed(4.0, 10.0);
+  bool some_over = false;
+  for (const qpath::Path* path : {&flip, &flip, &flip, &race}) {
+    SimConfig config;
+    config.speed = qpath::sim::ConstantSpeed{path == &race ? 12.0 : speed(rng)};
+    config.log_rate_hz = config.plant_rate_hz;
+    const Run run = fly(*path, vehicle, config);
+    REQUIRE(run.samples.size() == run.summary.plant_steps);
+    double max_rate2 = 0.0;
+    std::size_t over = 0;
+    const double limit2 = vehicle.body_rate_max_radps * vehicle.body_rate_max_radps;
+    for (const SimSample& s : run.samples) {
+      const double rate2 = s.omega_B.x() * s.omega_B.x() + s.omega_B.y() * s.omega_B.y();
+      max_rate2 = std::max(max_rate2, rate2);
+      if (rate2 > limit2 * (1.0 + 2e-9)) ++over;
+    }
+    const std::string text = qpath::sim::format_sim_summary(run.summary, "flight");
+    INFO(path->name << " at " << std::get<qpath::sim::ConstantSpeed>(config.speed).speed_mps
+                    << " m/s: " << text);
+    CHECK(run.summary.max_tilt_rate_radps == std::sqrt(max_rate2));
+    CHECK(run.summary.tilt_rate_limit_radps == vehicle.body_rate_max_radps);
+    CHECK(run.summary.tilt_rate_over_limit_s ==
+          Approx(static_cast<double>(over) / config.plant_rate_hz).margin(1e-12));
+    CHECK((text.find("passed the vehicle's limit") != std::string::npos) == (over > 0));
+    if (path == &race) CHECK(over == 0);
+    some_over = some_over || over > 0;
+  }
+  CHECK(some_over);
 }

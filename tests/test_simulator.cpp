@@ -97,7 +97,7 @@ std::vector<Flight> flights() {
     c.initial_offset_N = Eigen::Vector3d(0.0, 1.0, 0.0);
     c.divergence_m = 6.0;
     out.push_back({"race track at 25 m/s without PCH, started 1 m off: diverges", "race_track.yaml",
-                   c, 0x460d00e1b0260fd, 0x5fc82b6cdc489fd2, 386, kColumnsOfTheSingleLoop});
+                   c, 0x460d00e1b0260fd, 0x3e3326c647c43b27, 386, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c;  // today's defaults
@@ -110,7 +110,7 @@ std::vector<Flight> flights() {
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0x248e1f13341c11b9, 0x128749c492d0826f, 1401});
+                   c, 0x248e1f13341c11b9, 0x2bd9bfee3a14dd8e, 1401});
   }
   return out;
 }

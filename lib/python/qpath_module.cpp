@@ -159,6 +159,8 @@ py::dict sim_summary(const sim::SimSummary& s) {
   d["rate_limited_share"] = s.rate_limited_share;
   d["flown_m"] = s.flown_m;
   d["max_tilt_rate_radps"] = s.max_tilt_rate_radps;
+  d["tilt_rate_limit_radps"] = s.tilt_rate_limit_radps;
+  d["tilt_rate_over_limit_s"] = s.tilt_rate_over_limit_s;
   d["max_tilt_deg"] = s.max_tilt_deg;
   d["plant_steps"] = s.plant_steps;
   return d;

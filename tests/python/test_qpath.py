@@ -114,9 +114,16 @@ def test_preview_flies_the_tight_flip_loop_on_the_path():
     # pathsim --preview: 0.03 m at 6 m/s (2.5 v_max), where hedging alone is 0.97 m off.
     loop = qpath.compile_script(os.path.join(SOURCE, "paths", "flip_loop.yaml"))
     vehicle = qpath.load_vehicle()
-    blind, _ = qpath.simulate(loop, vehicle, speed_mps=6.0)
+    blind, log = qpath.simulate(loop, vehicle, speed_mps=6.0, log_rate_hz=1000.0)
     ahead, _ = qpath.simulate(loop, vehicle, speed_mps=6.0, preview=True)
     assert blind["max_cross_track_m"] > 0.7
+    # The rate loop's overshoot carries the tilt rate flown past the limit the commands keep.
+    rate2 = log["p_radps"] ** 2 + log["q_radps"] ** 2
+    limit = blind["tilt_rate_limit_radps"]
+    assert limit == vehicle.body_rate_max_radps
+    assert blind["max_tilt_rate_radps"] == pytest.approx(np.sqrt(rate2.max()), rel=1e-12)
+    over = np.count_nonzero(rate2 > limit * limit * (1.0 + 2e-9)) / 1000.0
+    assert over > 0.0 and blind["tilt_rate_over_limit_s"] == pytest.approx(over, abs=1e-9)
     assert ahead["reached_end"]
     assert ahead["max_cross_track_m"] < 0.1
     table = qpath.sweep(loop, ["speed=6"], vehicle=vehicle, preview=True, threads=1)

@@ -198,8 +198,11 @@ inline ContinuousDerivative operator*(double c, const ContinuousDerivative& a) {
 // reference arrives.
 class FlightStatistics {
  public:
-  //! For a path of this length, closed or not [m].
-  FlightStatistics(double length_m, bool closed) : length_m_(length_m), closed_(closed) {}
+  //! For a path of this length, closed or not [m], and a vehicle of this tilt-rate limit [rad/s].
+  FlightStatistics(double length_m, bool closed, double tilt_rate_limit_radps)
+      : length_m_(length_m),
+        closed_(closed),
+        tilt_rate_limit2_(tilt_rate_limit_radps * tilt_rate_limit_radps) {}
   // A control step before the arrival: thrust saturated, rates limited, reference speed after.
   void control_step(bool saturated, bool rate_limited, double reference_speed_mps) {
     ++control_steps_;
@@ -229,6 +232,7 @@ class FlightStatistics {
     min_z_down_ = std::min(min_z_down_, body_z_N(s.q_NB).z());
     const double tilt_rate2 = s.omega_B.x() * s.omega_B.x() + s.omega_B.y() * s.omega_B.y();
     max_tilt_rate2_ = std::max(max_tilt_rate2_, tilt_rate2);  // (the root taken once, at the end)
+    if (tilt_rate2 > tilt_rate_limit2_ * kOverLimit) ++over_limit_steps_;
     sum_cross2_ += s.cross_track_m * s.cross_track_m;
     ++plant_steps_;
     if (!arrived) {
@@ -240,8 +244,8 @@ class FlightStatistics {
   void diverged(double distance_m) {
     if (std::isfinite(distance_m)) max_cross_track_m_ = std::max(max_cross_track_m_, distance_m);
   }
-  // The summary's figures (the rest of it is the simulator's).
-  void fill(SimSummary& summary) const {
+  // The summary's figures (the rest of it is the simulator's), for plant steps of dt_s [s].
+  void fill(SimSummary& summary, double dt_s) const {
     summary.final_distance_m = final_distance_m_;
     summary.max_cross_track_m = max_cross_track_m_;
     summary.max_along_track_m = max_along_track_m_;
@@ -251,6 +255,7 @@ class FlightStatistics {
     summary.flown_m = flown_m_;
     summary.max_tilt_deg = std::acos(std::clamp(min_z_down_, -1.0, 1.0)) * 180.0 / std::numbers::pi;
     summary.max_tilt_rate_radps = std::sqrt(max_tilt_rate2_);
+    summary.tilt_rate_over_limit_s = static_cast<double>(over_limit_steps_) * dt_s;
     summary.rms_cross_track_m =
         plant_steps_ ? std::sqrt(sum_cross2_ / static_cast<double>(plant_steps_)) : 0.0;
     summary.mean_speed_mps = n_speed_ ? sum_speed_ / static_cast<double>(n_speed_) : 0.0;
@@ -267,6 +272,10 @@ class FlightStatistics {
   double length_m_ = 0.0;
   bool closed_ = false;
   double l_closest_m_ = 0.0, flown_m_ = 0.0;
+  // A tilt rate counts as over the limit beyond its rounding (squared: 1e-9 relative).
+  static constexpr double kOverLimit = 1.0 + 2e-9;
+  double tilt_rate_limit2_;
+  std::size_t over_limit_steps_ = 0;
   double sum_cross2_ = 0.0, sum_speed_ = 0.0, min_z_down_ = 1.0, max_tilt_rate2_ = 0.0;
   std::size_t n_speed_ = 0, plant_steps_ = 0, control_steps_ = 0, saturated_steps_ = 0,
               limited_steps_ = 0;
@@ -292,7 +301,7 @@ struct Simulator::Loop {
         last_step(config.duration_s ? std::lround(*config.duration_s * config.plant_rate_hz)
                                     : std::lround(config.max_duration_s * config.plant_rate_hz)),
         thrust_start(x.plant.delta_T),
-        statistics(path.length_m(), path.closed) {}
+        statistics(path.length_m(), path.closed, vehicle.body_rate_max_radps) {}
 
   static double start_heading(const Path& path) {
     const Eigen::Vector3d T0 = path.samples.front().T();
@@ -506,7 +515,8 @@ SimSummary Simulator::summary() const {
   const Loop& m = *loop_;
   SimSummary summary;
   summary.pch = config_.pch;
-  m.statistics.fill(summary);
+  m.statistics.fill(summary, m.dt);
+  summary.tilt_rate_limit_radps = vehicle_.body_rate_max_radps;
   summary.duration_s = m.duration_s;
   summary.stopped = m.stopped;
   if (summary.stopped.empty() && !config_.duration_s && !m.t_arrived && m.over) {
@@ -577,6 +587,16 @@ const Row kRows[] = {
     {"max tilt", "deg", [](const SimSummary& s) { return s.max_tilt_deg; }, "{:.1f}"},
 };
 
+// Where the vehicle's tilt rate passed its limit (the rate loop's transients: the commands are
+// limited, pathcheck checks the reference's rates); empty where it did not.
+std::string over_limit_note(const SimSummary& s) {
+  if (s.tilt_rate_over_limit_s <= 0.0) return {};
+  return fmt::format(
+      "the tilt rate flown passed the vehicle's limit of {:.3f} rad/s for {:.3f} s, up to {:.3f} "
+      "rad/s (the rate loop's overshoot: the commands are limited)",
+      s.tilt_rate_limit_radps, s.tilt_rate_over_limit_s, s.max_tilt_rate_radps);
+}
+
 }  // namespace
 
 std::string format_sim_summary(const SimSummary& s, const std::string& name) {
@@ -588,6 +608,8 @@ std::string format_sim_summary(const SimSummary& s, const std::string& name) {
     out += fmt::format("  {:<20} {:>10} {}\n", row.label,
                        fmt::format(fmt::runtime(row.format), row.get(s)), row.unit);
   }
+  if (const std::string note = over_limit_note(s); !note.empty())
+    out += fmt::format("  {}\n", note);
   return out;
 }
 
@@ -602,7 +624,8 @@ std::string format_sim_comparison(const SimSummary& on, const SimSummary& off,
   out += fmt::format("  {:<20} {:>10} {:>10}\n", "reached the end", on.reached_end ? "yes" : "no",
                      off.reached_end ? "yes" : "no");
   for (const SimSummary* s : {&on, &off}) {
-    for (const std::string* why : {&s->stopped, &s->short_of_end}) {
+    const std::string note = over_limit_note(*s);
+    for (const std::string* why : {&s->stopped, &s->short_of_end, &note}) {
       if (!why->empty()) out += fmt::format("  PCH {}: {}\n", s->pch ? "on" : "off", *why);
     }
   }

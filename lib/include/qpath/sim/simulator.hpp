@@ -137,7 +137,9 @@ struct SimSummary {
   //! max tilt rate of the vehicle, sqrt(p^2 + q^2) (the rate loop's transients included: the
   //! commands are limited, the rates flown may pass the limit) [rad/s]
   double max_tilt_rate_radps = 0.0;
-  double max_tilt_deg = 0.0;  //!< max angle between z_B and down [deg]
+  double tilt_rate_limit_radps = 0.0;   //!< the vehicle's body_rate_max_radps [rad/s]
+  double tilt_rate_over_limit_s = 0.0;  //!< time the tilt rate flown was above that limit [s]
+  double max_tilt_deg = 0.0;            //!< max angle between z_B and down [deg]
   std::size_t plant_steps = 0;
 };
 

@@ -22,6 +22,9 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr std::size_t kTrialChunk = 2048;
 // A kmax fitted to the settled turn sits this much (relative) below its limit.
 constexpr double kSettledSlack = 1e-4;
+// A command fitted to its settled limit with omega_n at its ceiling keeps more than this
+// (absolute, in margin) above its aim only where the settled turn is not where it binds.
+constexpr double kSpare = 1e-3;
 // The fit aims this much (absolute, in margin) above the required margin.
 constexpr double kTargetSlack = 1e-5;
 // Rounds of passes and closure at most (see fit_curvature).
@@ -651,6 +654,17 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
                                           std::max(f.omega_n_1pm, o.omega_n_min_1pm),
                                           name + " omega_n_1pm", o.max_iterations, report.solver);
           kmax = k_fit, omega = w.value, note = k->note, done = true;
+          // The settled limit holds K over the whole sweep, which a turn whose curvature ramps
+          // in and out need not reach where it binds (a climb from level binds at its start,
+          // still on the ramp). With omega_n at its ceiling and margin to spare, kmax rises.
+          if (w.value >= o.omega_n_max_1pm && model.worst(k_fit, w.value) > aim[i] + kSpare) {
+            const std::function<double(double)> by_kmax = [&](double k) {
+              return model.worst(k, w.value);
+            };
+            const Largest up = solve_largest(by_kmax, aim[i], k_fit, ceiling, k_fit,
+                                             name + " kmax_1pm", o.max_iterations, report.solver);
+            kmax = up.value, note = up.note;
+          }
           if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
         }
       }

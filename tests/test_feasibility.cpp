@@ -679,3 +679,25 @@ TEST_CASE("speed_profile: options out of their ranges are refused, never planned
   edges.jerk_max_mps3 = qpath::kMaxJerkMps3;
   CHECK_NOTHROW(qpath::validate_speed_profile_options(edges));
 }
+
+TEST_CASE("profile_coverage_note: a profile that does not span its path says so, either way",
+          "[feasibility]") {
+  // A profile of another path: short of the end, starting late, or running past the end (an
+  // audit: the race track's 214 m profile on the 201 m figure eight said nothing).
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  const double length = path.length_m();
+  const auto note = [&](double first, double last) {
+    qpath::SpeedProfile p;
+    p.l_m = {first, 0.5 * (first + last), last};
+    p.speed_mps = {5.0, 6.0, 5.0};
+    return qpath::profile_coverage_note(p, path);
+  };
+  CHECK(note(0.0, length).empty());
+  CHECK(note(0.5 * path.step_m, length - 0.5 * path.step_m).empty());  // within a step
+  CHECK(note(0.0, length - 1.0).find("its speed at its end holds beyond it") != std::string::npos);
+  CHECK(note(2.0, length).find("its speed at its start holds") != std::string::npos);
+  CHECK(note(2.0, length - 2.0).find("its speed at either end holds") != std::string::npos);
+  CHECK(note(0.0, length + 1.0).find("beyond the path's end are not used") != std::string::npos);
+  CHECK(note(0.0, 300.0).find("to 300 m") != std::string::npos);
+  CHECK(note(2.0, length + 1.0).find("its speed at its start holds") != std::string::npos);
+}

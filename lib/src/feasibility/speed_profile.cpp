@@ -443,7 +443,13 @@ std::string profile_coverage_note(const SpeedProfile& profile, const Path& path)
   const double length = path.length_m();
   const double tolerance = std::max(path.step_m, 1e-6 * length);
   const double first = profile.l_m.front(), last = profile.l_m.back();
-  if (first <= tolerance && last >= length - tolerance) return "";
+  if (first <= tolerance && std::abs(last - length) <= tolerance) return "";
+  if (first <= tolerance && last > length) {
+    return fmt::format(
+        "the profile runs from l = {:.6g} to {:.6g} m, the path '{}' from 0 to {:.6g} m: its "
+        "speeds beyond the path's end are not used (a profile of another path?)",
+        first, last, path.name, length);
+  }
   return fmt::format(
       "the profile runs from l = {:.6g} to {:.6g} m, the path '{}' from 0 to {:.6g} m: its speed "
       "at {} holds beyond it (a profile of another path?)",

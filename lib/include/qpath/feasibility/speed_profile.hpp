@@ -82,9 +82,10 @@ struct SpeedProfile {
   double jerk_at(double l_m) const;
 };
 
-//! What a user should know when the profile leaves part of the path uncovered (it starts after
-//! l = 0 or ends before the path's end by more than a sample step), where its end speeds hold
-//! (speed_at clamps); empty when it covers the path.
+//! What a user should know when the profile's arclengths are not the path's: it leaves part of
+//! the path uncovered (it starts after l = 0 or ends before the path's end by more than a sample
+//! step), where its end speeds hold (speed_at clamps), or it runs past the path's end, which is
+//! not used; empty when it spans the path.
 std::string profile_coverage_note(const SpeedProfile& profile, const Path& path);
 
 //! The result of speed_profile: the profile and the pointwise limits it stays under.

@@ -457,6 +457,35 @@ commands:
   - turn: {angle_deg: 20, radius_m: 5, omega_n_1pm: 0.5, ramp_m: 2}
 )"),
                     Catch::Contains("test.yaml:4:5") && Catch::Contains("expected ramp_m <= 1.74"));
+  // A climb 2e-8 below its ramps' ceiling after a helix: Newton's near-singular Jacobian asked
+  // for a trial climb of 48,000 rad (925 km of path) and pathc hung (a fit's trial found it).
+  // Now its steps are bounded and the request is refused at once.
+  CHECK_THROWS_WITH(compile(R"(
+start: {position_m: [0, 0, -10]}
+defaults: {omega_n_1pm: 1, ramp_m: 5}
+commands:
+  - straight: {length_m: 30}
+  - turn: {angle_deg: 90, kmax_1pm: 0.3035855166517495, omega_n_1pm: 5}
+  - straight: {length_m: 20}
+  - climb: {by_deg: 15, kmax_1pm: 0.05235458921743233, omega_n_1pm: 5}
+  - helix: {angle_deg: -360, cylinder_radius_m: 18}
+  - climb: {to_deg: 0, kmax_1pm: 0.052359876082337768, omega_n_1pm: 5}
+  - straight: {length_m: 25}
+)"),
+                    Catch::Contains("test.yaml:10:5: cannot make the climb"));
+  // The same bound let a turn after a slow helix be made that had been refused ("off by 14.1
+  // deg"): its Newton steps of 50 to 180 areas had led it astray (an audit's random script).
+  CHECK_NOTHROW(compile(R"(
+start: {position_m: [18.2, -40.84, -11.466], heading_deg: 120.44}
+defaults: {omega_n_1pm: 1.9187830368361043, kmax_1pm: 0.18278692065398863}
+commands:
+  - helix: {cylinder_radius_m: 1.882790312542291, angle_deg: -558.9950184878531,
+            omega_n_1pm: 0.15351901756868755}
+  - turn: {angle_deg: 30.22256324858842, kmax_1pm: 0.053457639152815234,
+           axis: [-0.9112197717378312, -0.3782739274936465, -0.16305631963400355],
+           omega_n_1pm: 4.637825738635573}
+  - straight: {length_m: 39.5}
+)"));
 }
 
 TEST_CASE("generate_path: a neighbouring path's Newton hints give the same path and geometry",

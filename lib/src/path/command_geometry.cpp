@@ -1,6 +1,7 @@
 #include "qpath/path/command_geometry.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -41,11 +42,18 @@ std::pair<Vector3d, Vector3d> perpendicular_basis(const Vector3d& v) {
 // is a forward difference at the start (steps of 1e-7 * scale), or *jacobian if given, and
 // Broyden's rank-one secant update after each step, so that a step costs one residual instead
 // of N + 1; where a step with a guessed or updated Jacobian does not lower the residual, the
-// Jacobian is differenced again. Returns the solution; *norm is |residual|, and *jacobian (if
-// given) the last Jacobian.
+// Jacobian is differenced again. A step longer than `longest` in an unknown is shortened to it
+// (direction kept). Returns the solution; *norm is |residual|, and *jacobian (if given) the last
+// Jacobian.
+// No bound on a Newton step in an unknown; the bound on one whose trials are lengths of path to
+// integrate, in its scale (a turn's area, a helix's length).
+constexpr double kNone = std::numeric_limits<double>::infinity();
+constexpr double kLongestStep = 64.0;
+
 template <int N, class Residual>
 Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix<double, N, 1> x,
-                                         const Eigen::Matrix<double, N, 1>& scale, double* norm,
+                                         const Eigen::Matrix<double, N, 1>& scale,
+                                         const Eigen::Matrix<double, N, 1>& longest, double* norm,
                                          Eigen::Matrix<double, N, N>* guess = nullptr) {
   using Vector = Eigen::Matrix<double, N, 1>;
   Vector r = residual(x);
@@ -62,7 +70,9 @@ Eigen::Matrix<double, N, 1> solve_newton(const Residual& residual, Eigen::Matrix
   };
   if (!guess && r.norm() > kExact) difference();
   for (int iteration = 0; iteration < 20 && r.norm() > kExact; ++iteration) {
-    const Vector dx = jacobian.fullPivLu().solve(-r);
+    Vector dx = jacobian.fullPivLu().solve(-r);
+    const double reach = (dx.cwiseAbs().array() / longest.array()).maxCoeff();
+    if (reach > 1.0) dx /= reach;
     double t = 1.0;
     Vector next = x + dx, r_next = residual(next);
     for (int k = 0; k < 8 && !(r_next.norm() < r.norm()); ++k) {
@@ -208,7 +218,11 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
       first += start.hint->solution;
       hint.jacobian = start.hint->jacobian;
     }
+    // (A nearly singular Jacobian can ask for a trial of any area: 48,000 rad near the ramps'
+    // ceiling, 925 km of path to integrate. The solutions lie within a dozen areas of the
+    // angle; the binormal part can be large.)
     const Vector2d solved = solve_newton<2>(residual, first, Vector2d(std::abs(area) + 1e-3, 1.0),
+                                            Vector2d(kLongestStep * (std::abs(area) + 1e-3), kNone),
                                             &norm, start.hint ? &hint.jacobian : nullptr);
     hint.solution = Vector2d(solved[0] - area, solved[1]);
     resolved_hint = hint;
@@ -354,9 +368,10 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
   // axis: no entry corrections, only the exit's.
   const bool settled = start.settled_start == SettledStart::exact_end;
   if (settled) x.filter = FilterState{steady_response(steady_helix.kd, w, 0.0), {}};
-  const Vector2d entry =
-      settled ? Vector2d::Zero()
-              : solve_newton<2>(axis_residual, Vector2d::Zero(), Vector2d(1.0, 1.0), &norm);
+  const Vector2d entry = settled
+                             ? Vector2d::Zero()
+                             : solve_newton<2>(axis_residual, Vector2d::Zero(), Vector2d(1.0, 1.0),
+                                               Vector2d(kNone, kNone), &norm);
   if (!(norm < kAccepted)) {
     throw InputError(command.where,
                      fmt::format("cannot settle the helix at l = {:.3f} m on its axis (off by "
@@ -384,8 +399,9 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
     return Vector2d(std::remainder(azimuth - angle_rad, 2.0 * std::numbers::pi) * sin_beta,
                     T.dot(n) - cos_beta);
   };
-  const Vector2d exit = solve_newton<2>(exit_residual, Vector2d(nominal_length, 0.0),
-                                        Vector2d(nominal_length, 1.0), &norm);
+  const Vector2d exit =
+      solve_newton<2>(exit_residual, Vector2d(nominal_length, 0.0), Vector2d(nominal_length, 1.0),
+                      Vector2d(kLongestStep * nominal_length, kNone), &norm);
   if (!(norm < kAccepted)) {
     throw InputError(command.where,
                      fmt::format("helix of {:.6g} deg is too short to settle on its cylinder of {} "

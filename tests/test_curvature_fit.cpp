@@ -570,3 +570,44 @@ TEST_CASE("fit_curvature: the closure after the fit keeps an omega_n the script 
     CHECK_FALSE((change.command == 1 && change.what.find("omega_n") != std::string::npos));
   }
 }
+
+TEST_CASE("fit_curvature: a climb whose settled limit does not bind is fitted tight (seeded)",
+          "[fit]") {
+  // The settled limit holds K over the climb's whole sweep; a climb from level with ramps binds
+  // at its start, on the ramp, below K. With omega_n at its ceiling the fit had stopped there:
+  // an audit's climb kept 13.2 % of margin for 10 % asked, and its kmax could rise by 44 %.
+  // Now 1 % more kmax on any fitted command below its ceilings breaks the margin.
+  const qpath::Vehicle v;
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    const double by = 15.0 + 25.0 * unit(rng), ramp = 1.0 + 2.5 * unit(rng);
+    const qpath::Script script = qpath::parse_script(
+        fmt::format(R"(
+defaults: {{omega_n_1pm: 0.522, ramp_m: {}}}
+commands:
+  - straight: {{length_m: 8}}
+  - turn: {{angle_deg: {}, radius_m: 35}}
+  - climb: {{by_deg: {}}}
+  - turn: {{angle_deg: {}}}
+  - straight: {{length_m: 20}}
+)",
+                    ramp, 90.0 + 120.0 * unit(rng), by, 120.0 + 120.0 * unit(rng)),
+        "climb.yaml");
+    qpath::FitOptions o;
+    o.speed_mps = 4.5 + 1.5 * unit(rng);
+    o.margin = 0.1;
+    const qpath::FitReport r = qpath::fit_curvature(script, v, o);
+    INFO("trial " << trial << ":\n" << qpath::format_fit_report(r));
+    REQUIRE(r.feasible);
+    for (const qpath::CommandFit& f : r.commands) {
+      if (!f.kmax_fitted || f.note.find("kmax at its ceiling") != std::string::npos) continue;
+      INFO("command " << f.command);
+      qpath::Script raised = r.script;
+      raised.commands[static_cast<std::size_t>(f.command)].overrides.kmax_1pm = 1.01 * f.kmax_1pm;
+      const qpath::Path path = qpath::generate_path(raised);  // (below its ramps' ceiling)
+      CHECK(qpath::check_constant_speed(path, v, o.speed_mps, {o.margin, false}).worst_margin <
+            o.margin);
+    }
+  }
+}

@@ -697,7 +697,8 @@ TEST_CASE("profile_coverage_note: a profile that does not span its path says so,
   CHECK(note(0.0, length - 1.0).find("its speed at its end holds beyond it") != std::string::npos);
   CHECK(note(2.0, length).find("its speed at its start holds") != std::string::npos);
   CHECK(note(2.0, length - 2.0).find("its speed at either end holds") != std::string::npos);
-  CHECK(note(0.0, length + 1.0).find("beyond the path's end are not used") != std::string::npos);
+  CHECK(note(0.0, length + 0.05).empty());  // its length rounded up
+  CHECK(note(0.0, length + 3.0).find("beyond the path's end are not used") != std::string::npos);
   CHECK(note(0.0, 300.0).find("to 300 m") != std::string::npos);
-  CHECK(note(2.0, length + 1.0).find("its speed at its start holds") != std::string::npos);
+  CHECK(note(2.0, length + 3.0).find("its speed at its start holds") != std::string::npos);
 }

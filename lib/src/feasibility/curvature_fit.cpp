@@ -664,6 +664,11 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
             const Largest up = solve_largest(by_kmax, aim[i], k_fit, ceiling, k_fit,
                                              name + " kmax_1pm", o.max_iterations, report.solver);
             kmax = up.value, note = up.note;
+            // Where the margin to spare stays, the solve stopped where the turn can no longer
+            // be made (its ramps' ceiling, a little lower after an inherited transient).
+            if (note.empty() && model.worst(kmax, w.value) > aim[i] + kSpare) {
+              note = fmt::format("kmax at its ceiling {:.6g} (its ramps)", kmax);
+            }
           }
           if (!w.note.empty()) note += (note.empty() ? "" : "; ") + w.note;
         }

@@ -443,7 +443,9 @@ std::string profile_coverage_note(const SpeedProfile& profile, const Path& path)
   const double length = path.length_m();
   const double tolerance = std::max(path.step_m, 1e-6 * length);
   const double first = profile.l_m.front(), last = profile.l_m.back();
-  if (first <= tolerance && std::abs(last - length) <= tolerance) return "";
+  // (A profile that runs a little past the end, its length rounded up, covers the path.)
+  const double past = std::max(path.step_m, 0.01 * length);
+  if (first <= tolerance && last >= length - tolerance && last <= length + past) return "";
   if (first <= tolerance && last > length) {
     return fmt::format(
         "the profile runs from l = {:.6g} to {:.6g} m, the path '{}' from 0 to {:.6g} m: its "

@@ -84,8 +84,8 @@ struct SpeedProfile {
 
 //! What a user should know when the profile's arclengths are not the path's: it leaves part of
 //! the path uncovered (it starts after l = 0 or ends before the path's end by more than a sample
-//! step), where its end speeds hold (speed_at clamps), or it runs past the path's end, which is
-//! not used; empty when it spans the path.
+//! step), where its end speeds hold (speed_at clamps), or it runs past the path's end by more
+//! than 1 % of the path, which is not used; empty when it spans the path.
 std::string profile_coverage_note(const SpeedProfile& profile, const Path& path);
 
 //! The result of speed_profile: the profile and the pointwise limits it stays under.

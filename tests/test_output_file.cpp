@@ -350,6 +350,40 @@ TEST_CASE("tools: when one of several outputs fails, none is replaced") {
   CHECK(fit.exit_code == 2);
   CHECK(slurp(dir / "on.csv") == "previous\n");
   CHECK(entries(dir) == 1);
+  // An output whose write fails only at the end (a small file on a full disk, here /dev/full):
+  // the table was replaced before the envelope failed (an audit), the fitted script too.
+  const auto sweep =
+      run_tool(tool("pathsim") + " " + source_path("paths/circle.yaml") +
+               " --sweep speed=5,7 -q -o " + (dir / "on.csv").string() + " --envelope /dev/full");
+  CHECK(sweep.exit_code == 2);
+  CHECK(slurp(dir / "on.csv") == "previous\n");
+  const auto small =
+      run_tool(tool("pathc") + " " + source_path("paths/circle.yaml") +
+               " --speed 5 --step 1 --fitted " + (dir / "on.csv").string() + " -o /dev/full");
+  CHECK(small.exit_code == 2);
+  CHECK(slurp(dir / "on.csv") == "previous\n");
+  CHECK(entries(dir) == 1);
+}
+
+TEST_CASE("commit_together: a write error in any output replaces none of them") {
+  const fs::path dir = scratch("together");
+  write_text(dir / "a.csv", "old a\n");
+  {
+    OutputFile a((dir / "a.csv").string()), full("/dev/full");
+    a.write("new a\n");
+    full.write("bytes\n");  // (buffered: the error comes when they are flushed)
+    CHECK_THROWS_AS(qpath::commit_together({&a, nullptr, &full}), qpath::InputError);
+  }
+  CHECK(slurp(dir / "a.csv") == "old a\n");
+  CHECK(entries(dir) == 1);
+  {
+    OutputFile a((dir / "a.csv").string()), b((dir / "b.csv").string());
+    a.write("new a\n");
+    b.write("new b\n");
+    qpath::commit_together({&a, &b});
+  }
+  CHECK(slurp(dir / "a.csv") == "new a\n");
+  CHECK(slurp(dir / "b.csv") == "new b\n");
 }
 
 TEST_CASE("tools: a full stderr never aborts; writing --help to a full stdout is an error") {

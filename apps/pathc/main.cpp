@@ -234,9 +234,7 @@ int compile_once(const Options& o, const qpath::SessionCheck& check, bool fit_mo
   }
   // The plots before the commits: a plot that fails replaces none of the outputs.
   if (!o.plot_dir.empty()) qpath::apps::plot_path(path, o.plot_dir, name);
-  if (fitted) fitted->commit();
-  if (solved) solved->commit();
-  if (out) out->commit();
+  qpath::commit_together({qpath::opened(fitted), qpath::opened(solved), qpath::opened(out)});
   if (plot_folder) plot_folder->keep();
   if (!o.quiet) qpath::apps::message("{}", qpath::format_summary(summary, name));
   if (check.speed_mps && !fit_mode && !o.quiet) {  // (--watch's check)

@@ -518,9 +518,8 @@ int run(const Options& o) {
           qpath::profile_duration_s(flown), where));
     }
   }
-  if (profile_file) profile_file->commit();
-  if (requirements_file) requirements_file->commit();
-  if (trajectory_file) trajectory_file->commit();
+  qpath::commit_together({qpath::opened(profile_file), qpath::opened(requirements_file),
+                          qpath::opened(trajectory_file)});
   if (!o.quiet) qpath::apps::message("{}", report_text);
   return code;
 }

@@ -457,7 +457,7 @@ int run(const CLI::App& app, const Options& o) {
   std::optional<qpath::OutputFile> out, out_off;
   if (!o.output.empty()) out.emplace(o.output);
   if (!o.output_off.empty()) out_off.emplace(o.output_off);
-  const auto log = [](std::optional<qpath::OutputFile>& f) { return f ? &*f : nullptr; };
+  const auto log = [](std::optional<qpath::OutputFile>& f) { return qpath::opened(f); };
   if (!o.quiet) {
     qpath::apps::message(
         "pathsim: {} ({:.2f} m{}), vehicle {}, {}\n", name, path.length_m(),
@@ -481,8 +481,7 @@ int run(const CLI::App& app, const Options& o) {
     const auto on = fly(path, vehicle, config, log(out), o);
     config.pch = false;
     const auto off = fly(path, vehicle, config, log(out_off), o);
-    if (out) out->commit();
-    if (out_off) out_off->commit();
+    qpath::commit_together({qpath::opened(out), qpath::opened(out_off)});
     if (!o.quiet) qpath::apps::message("{}", qpath::sim::format_sim_comparison(on, off, name));
     return flown(on) && flown(off) ? qpath::apps::kOk : qpath::apps::kInfeasible;
   }

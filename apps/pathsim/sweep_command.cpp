@@ -310,13 +310,14 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
     points = sim::flight_envelope(envelope_flights(sweep, result, base, vmax_mps));
     if (envelope) write_envelope_csv(points, *envelope);
   }
-  table.commit();
-  if (envelope && result.complete()) envelope->commit();
-  if (log_folder) log_folder->keep();
-  if (plot_folder) plot_folder->keep();
+  // The plots before the commits: a plot that fails replaces none of the outputs. (An
+  // interrupted sweep's envelope is not written: its file stays as it was.)
   if (result.complete() && wants_envelope) {
     plot_envelope(request, points, path.name, vehicle_label(vehicle_file, vehicles.front()));
   }
+  commit_together({&table, result.complete() ? opened(envelope) : nullptr});
+  if (log_folder) log_folder->keep();
+  if (plot_folder) plot_folder->keep();
   if (!request.quiet) {
     std::size_t reached = 0;
     for (const auto& s : result.summaries) reached += s && s->reached_end ? 1 : 0;
@@ -349,7 +350,10 @@ int run_envelope_of(const SweepRequest& request) {
     flights = read_sweep_table(std::cin, "<stdin>");
   } else {
     std::ifstream in(request.envelope_of);
-    if (!in) throw InputError(fmt::format("{}: cannot read the sweep table", request.envelope_of));
+    if (!in || std::filesystem::is_directory(request.envelope_of)) {
+      throw InputError(fmt::format("{}: cannot read the sweep table{}", request.envelope_of,
+                                   in ? " (a folder)" : ""));
+    }
     flights = read_sweep_table(in, request.envelope_of);
   }
   const std::vector<sim::EnvelopePoint> points = sim::flight_envelope(flights);

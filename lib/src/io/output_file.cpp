@@ -232,22 +232,36 @@ void OutputFile::write(std::string_view bytes) {
   bytes_written_ += bytes.size();
 }
 
-void OutputFile::commit() {
+void OutputFile::finish() {
+  if (finished_) return;
   if (!owns_stream_) {
     if (std::fflush(stream_) != 0) throw InputError(system_error("write error", path_));
-    committed_ = true;
+    finished_ = true;
     return;
   }
-  const bool in_place = temporary_path_.empty();
-  const bool sync = !in_place && durability_ == Durability::synced;
+  const bool sync = atomic() && durability_ == Durability::synced;
   const bool flushed = std::fflush(stream_) == 0 && (!sync || ::fsync(::fileno(stream_)) == 0);
   const bool closed = std::fclose(stream_) == 0;
   stream_ = nullptr;
   if (!flushed || !closed) throw InputError(system_error("write error", path_));
-  if (!in_place && std::rename(temporary_path_.c_str(), target_path_.c_str()) != 0) {
+  finished_ = true;
+}
+
+void OutputFile::commit() {
+  finish();
+  if (atomic() && std::rename(temporary_path_.c_str(), target_path_.c_str()) != 0) {
     throw InputError(system_error("cannot replace output file", path_));
   }
   committed_ = true;
+}
+
+void commit_together(std::initializer_list<OutputFile*> outputs) {
+  for (OutputFile* out : outputs) {
+    if (out) out->finish();
+  }
+  for (OutputFile* out : outputs) {
+    if (out) out->commit();
+  }
 }
 
 void defer_interrupts(std::atomic<bool>* requested) {

@@ -22,6 +22,8 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdio>
+#include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,7 +49,10 @@ class OutputFile {
 
   //! Appends bytes. Throws InputError on a write error (e.g. a full disk).
   void write(std::string_view bytes);
-  //! Flushes, closes and renames the temporary file to the target. Throws InputError on failure.
+  //! Flushes (and fsyncs) the bytes and closes the file, without replacing the target yet.
+  //! Throws InputError on a write error. Nothing can be written after it.
+  void finish();
+  //! finish(), then renames the temporary file to the target. Throws InputError on failure.
   void commit();
   const std::string& path() const { return path_; }
   //! Whether the bytes reach the target only at commit() (a regular file, written under a
@@ -67,10 +72,19 @@ class OutputFile {
   std::FILE* stream_ = nullptr;
   bool owns_stream_ = false;
   int temporary_slot_ = -1;  // in the signal handler's list
+  bool finished_ = false;
   bool committed_ = false;
   std::size_t bytes_written_ = 0;
   Durability durability_ = Durability::synced;
 };
+
+//! Commits the outputs of one run together (null ones skipped): finishes them all, so that a
+//! write error (a full disk) replaces none of them, then renames each into place.
+void commit_together(std::initializer_list<OutputFile*> outputs);
+//! The output an optional holds, or null (for commit_together).
+inline OutputFile* opened(std::optional<OutputFile>& out) {
+  return out ? &*out : nullptr;
+}
 
 //! Throws the InputError that OutputFile(path) would (a missing folder, a read-only file or
 //! folder, a name too long, a folder), writing nothing: for a program that writes path only

@@ -160,6 +160,32 @@ std::vector<sim::EnvelopeFlight> envelope_flights(const sim::Sweep& sweep,
   return flights;
 }
 
+namespace {
+
+// A row of a sweep table is a few hundred bytes; longer ones are no table's.
+constexpr std::size_t kMaxSweepRowBytes = std::size_t{1} << 20;
+
+// std::getline that refuses a line longer than kMaxSweepRowBytes or a NUL byte (e.g. /dev/zero,
+// which has neither an end nor a newline). False at the end of the input.
+bool read_table_line(std::istream& in, std::string& line, const std::string& name,
+                     int line_number) {
+  line.clear();
+  std::streambuf& buffer = *in.rdbuf();
+  for (int c = buffer.sbumpc(); c != std::char_traits<char>::eof(); c = buffer.sbumpc()) {
+    if (c == '\n') return true;
+    if (c == '\0' || line.size() >= kMaxSweepRowBytes) {
+      throw InputError(SourceLocation{name, line_number, 1},
+                       c == '\0' ? "a NUL byte: expected a sweep table (text, pathsim --sweep -o)"
+                                 : "a line longer than 1 MiB: expected a sweep table (pathsim "
+                                   "--sweep -o)");
+    }
+    line.push_back(static_cast<char>(c));
+  }
+  return !line.empty();
+}
+
+}  // namespace
+
 std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::string& name) {
   std::string line, header;
   std::vector<std::string> fields;
@@ -194,7 +220,17 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     }
     return v;
   };
-  for (int line_number = 1; std::getline(in, line); ++line_number) {
+  // Whether column key says yes (one of the two words the table writes, else an error).
+  const auto choice = [&](int line_number, const char* key, const char* yes, const char* no) {
+    const std::size_t i = need(key, line_number);
+    if (fields[i] != yes && fields[i] != no) {
+      throw InputError(
+          SourceLocation{name, line_number, starts[i]},
+          fmt::format("expected {} or {} in column {}, got '{}'", yes, no, key, fields[i]));
+    }
+    return fields[i] == yes;
+  };
+  for (int line_number = 1; read_table_line(in, line, name, line_number); ++line_number) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (line.rfind("# incomplete", 0) == 0) {
@@ -221,10 +257,10 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     sim::EnvelopeFlight f;
     const auto vehicle = column.find("vehicle");
     if (vehicle != column.end()) f.vehicle = fields[vehicle->second];
-    f.pch = fields[need("pch", line_number)] == "on";
+    f.pch = choice(line_number, "pch", "on", "off");
     f.speed_mps = number(line_number, "speed_mps", false);
     f.max_cross_track_m = number(line_number, "max_cross_track_m", true);
-    f.reached_end = fields[need("reached_end", line_number)] == "1";
+    f.reached_end = choice(line_number, "reached_end", "1", "0");
     f.vmax_mps = number(line_number, "vmax_mps", false);
     flights.push_back(f);
   }

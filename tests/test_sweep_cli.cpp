@@ -88,6 +88,15 @@ TEST_CASE("pathsim --sweep: a row per flight, and a flight's row is the same alo
   // The same sweep on one thread: the same bytes.
   const auto one = run_tool(tool("pathsim") + " " + path + kSweep + " --jobs 1 -q");
   CHECK(one.out == read_text_file(s / "t.csv"));
+  // A vehicle on standard input is read once (it was read again for the sweep, and empty).
+  const std::string racer = src("share/vehicles/racer.yaml");
+  const auto file =
+      run_tool(tool("pathsim") + " " + path + " --sweep speed=6 -q --vehicle " + racer);
+  const auto piped = run_tool(tool("pathsim") + " " + path + " --sweep speed=6 -q --vehicle -",
+                              read_text_file(racer));
+  INFO(piped.err);
+  CHECK(piped.exit_code == 0);
+  CHECK(piped.out == file.out);
 }
 
 TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU parallel, Slurm") {

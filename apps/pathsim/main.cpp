@@ -412,9 +412,14 @@ int run(const CLI::App& app, const Options& o) {
   if (!o.output_off.empty() && !o.compare) {
     throw qpath::InputError("--output-off is only meaningful with --compare");
   }
-  qpath::apps::check_one_dash(
-      {{"PATH", o.path}, {"--vehicle", o.vehicle}, {"--profile-in", o.profile_in}},
-      "standard input");
+  std::vector<std::pair<std::string, std::string>> inputs{
+      {"PATH", o.path}, {"--vehicle", o.vehicle}, {"--profile-in", o.profile_in}};
+  for (const std::string& text : o.sweep.axes) {  // (vehicle=a.yaml,-,... names files too)
+    const qpath::sim::SweepAxis axis = qpath::sim::parse_sweep_axis(text);
+    if (axis.kind != qpath::sim::SweepKind::vehicle) continue;
+    for (const std::string& file : axis.texts) inputs.push_back({"--sweep vehicle=", file});
+  }
+  qpath::apps::check_one_dash(inputs, "standard input");
   const qpath::Path path = qpath::load_path_input(o.path);
   qpath::apps::check_one_dash({{"-o", o.output}, {"--output-off", o.output_off}},
                               "standard output");
@@ -442,7 +447,8 @@ int run(const CLI::App& app, const Options& o) {
     request.output = o.output;
     request.quiet = o.quiet;
     if (o.preview) request.preview = o.preview_config;
-    return qpath::apps::run_sweep_command(request, path, o.path, o.vehicle, config, o.format);
+    return qpath::apps::run_sweep_command(request, path, o.path, o.vehicle, vehicle, config,
+                                          o.format);
   }
   if (o.preview) {
     config.speed_limit =

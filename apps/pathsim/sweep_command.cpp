@@ -43,9 +43,10 @@ class DeferredInterrupts {
 };
 
 // The vehicles of the sweep: one per value of its vehicle axis, or the one of --vehicle.
-std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& vehicle_file) {
+std::vector<Vehicle> sweep_vehicles(const sim::Sweep& sweep, const std::string& vehicle_file,
+                                    const Vehicle& vehicle) {
   const sim::SweepAxis* axis = sweep.axis(sim::SweepKind::vehicle);
-  if (!axis) return {vehicle_or_default(vehicle_file)};
+  if (!axis) return {vehicle};  // (read once: --vehicle may be standard input)
   if (!vehicle_file.empty()) {
     throw InputError("--vehicle and --sweep vehicle=... both name the vehicle; expected one");
   }
@@ -183,13 +184,13 @@ std::string cross_track_spread(const sim::SweepResult& result) {
 }  // namespace
 
 int run_sweep_command(const SweepRequest& request, const Path& path, const std::string& path_file,
-                      const std::string& vehicle_file, const sim::SimConfig& base,
-                      const FormatOptions& format) {
+                      const std::string& vehicle_file, const Vehicle& vehicle,
+                      const sim::SimConfig& base, const FormatOptions& format) {
   std::vector<sim::SweepAxis> axes;
   for (const std::string& text : request.axes) axes.push_back(sim::parse_sweep_axis(text));
   const sim::Sweep sweep(std::move(axes));
   const sim::Shard shard = request.shard.empty() ? sim::Shard{} : sim::parse_shard(request.shard);
-  const std::vector<Vehicle> vehicles = sweep_vehicles(sweep, vehicle_file);
+  const std::vector<Vehicle> vehicles = sweep_vehicles(sweep, vehicle_file, vehicle);
   // (run_sweep checks it too, but only after the banner, the folders and the design velocities.)
   sim::check_sweep(path, vehicles, sweep, shard, base);
   if (!request.output.empty() && resolve_format({}, request.output) == Format::kMcap) {

@@ -34,12 +34,12 @@ inline bool sweeps(const SweepRequest& request, const std::string& name) {
                      [&name](const std::string& a) { return a.rfind(name + "=", 0) == 0; });
 }
 
-//! Flies the sweep of path with base's settings (the vehicle file unless the sweep has a vehicle
-//! axis); returns the exit code: 0 every flight flown, 130 interrupted (the finished flights'
-//! rows written, marked incomplete). Throws InputError for bad flags and inputs.
+//! Flies the sweep of path with base's settings (vehicle, read from vehicle_file, unless the
+//! sweep has a vehicle axis); returns the exit code: 0 every flight flown, 130 interrupted (the
+//! finished flights' rows written, marked incomplete). Throws InputError for bad flags and inputs.
 int run_sweep_command(const SweepRequest& request, const Path& path, const std::string& path_file,
-                      const std::string& vehicle_file, const sim::SimConfig& base,
-                      const FormatOptions& format);
+                      const std::string& vehicle_file, const Vehicle& vehicle,
+                      const sim::SimConfig& base, const FormatOptions& format);
 
 //! The envelope (--envelope, --plot) of the sweep table request.envelope_of; returns 0.
 int run_envelope_of(const SweepRequest& request);

@@ -2,6 +2,8 @@
 // The --format / --encoding / --compression / --chunk-size flags every tool shares: CSV or MCAP
 // output, chosen by flag or by the .mcap extension of -o, and the MCAP's message encoding.
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <map>
@@ -65,11 +67,19 @@ inline bool has_extension(const std::string& file, std::string_view extension) {
   });
 }
 
-//! The format to write to `output` ("-" is stdout).
+//! The format to write to `output` ("-" is stdout). Throws InputError for MCAP to a terminal,
+//! whose binary bytes it would garble (as gzip refuses to).
 inline Format resolve_format(const FormatOptions& o, const std::string& output) {
-  if (o.format == "csv") return Format::kCsv;
-  if (o.format == "mcap") return Format::kMcap;
-  return has_extension(output, ".mcap") ? Format::kMcap : Format::kCsv;
+  const Format format = o.format == "csv"                ? Format::kCsv
+                        : o.format == "mcap"             ? Format::kMcap
+                        : has_extension(output, ".mcap") ? Format::kMcap
+                                                         : Format::kCsv;
+  if (format == Format::kMcap && (output == "-" || is_standard_output(output)) &&
+      ::isatty(STDOUT_FILENO)) {
+    throw InputError(
+        "MCAP is binary and standard output is a terminal; expected -o FILE.mcap or a pipe");
+  }
+  return format;
 }
 
 //! The MCAP writer settings the flags ask for.

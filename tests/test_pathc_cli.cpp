@@ -40,6 +40,15 @@ TEST_CASE("pathc: compiles an example to CSV with a summary on stderr") {
   }
 }
 
+TEST_CASE("pathc: a path CSV given for a script is named as what it is") {
+  const ToolResult path = run_tool(tool("pathc") + " - --step 0.5 -q",
+                                   "commands:\n  - straight: {length_m: 2}\n");
+  REQUIRE(path.exit_code == 0);
+  const ToolResult r = run_tool(tool("pathc") + " - -o /dev/null", path.out);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("<stdin>: a path CSV (pathc's output), not a script") != std::string::npos);
+}
+
 TEST_CASE("pathc: a path that ends still turning says where it settles") {
   const ToolResult r = run_tool(tool("pathc") + " - -o /dev/null",
                                 "commands:\n  - turn: {angle_deg: 90, radius_m: 15}\n");

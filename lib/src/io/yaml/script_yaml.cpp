@@ -345,8 +345,15 @@ void reject_binary_input(const std::string& text, const std::string& name) {
 
 Script load_script(const std::string& path) {
   const std::string text = read_text_file(path);
-  reject_binary_input(text, path == "-" ? "<stdin>" : path);
-  return parse_script(text, path == "-" ? "<stdin>" : path);
+  const std::string name = path == "-" ? "<stdin>" : path;
+  reject_binary_input(text, name);
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text.compare(first, 4, "l_m,") == 0) {
+    throw InputError(fmt::format("{}: a path CSV (pathc's output), not a script; expected a "
+                                 "script (YAML): pathcheck and pathsim read path CSVs",
+                                 name));
+  }
+  return parse_script(text, name);
 }
 
 namespace {

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "flag_checks.hpp"
+#include "qpath/feasibility/feasibility.hpp"
 #include "qpath/io/output_file.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/source_location.hpp"
@@ -44,7 +45,7 @@ inline CLI::Option* add_margin_option(CLI::App& app, double& margin, const std::
       .add_option("--margin", margin,
                   "Relative margin every limit must keep, " + use +
                       " (0.1 = at most 90 % of each limit; default 0: the limits themselves)")
-      ->check(within(0.0, 0.99))
+      ->check(within(0.0, kMaxMargin))
       ->capture_default_str();
 }
 

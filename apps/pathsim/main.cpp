@@ -215,7 +215,7 @@ void setup(CLI::App& app, Options& o) {
       ->needs(preview);
   app.add_option("--preview-margin", o.preview_config.margin,
                  "Relative margin the preview keeps on every limit (0.1: at most 90 % of each)")
-      ->check(qpath::apps::within(0.0, 0.99))
+      ->check(qpath::apps::within(0.0, qpath::kMaxMargin))
       ->capture_default_str()
       ->needs(preview);
   app.add_flag("-q,--quiet", o.quiet, "No summary and no progress on stderr");
@@ -349,7 +349,9 @@ void check_sweep_flags(const CLI::App& app, const Options& o) {
     throw qpath::InputError("--envelope-of reads a table instead of flying; not with --sweep");
   }
   if (o.compare || !o.output_off.empty()) {
-    throw qpath::InputError("--compare flies two flights; in a sweep, use --sweep pch=on,off");
+    throw qpath::InputError(fmt::format(
+        "{} is for a single flight; in a sweep, use --sweep pch=on,off (and --log-dir for logs)",
+        o.compare ? "--compare" : "--output-off"));
   }
   // An axis replaces its flag: both at once would leave one silently unused.
   using qpath::sim::SweepKind;

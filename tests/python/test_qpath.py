@@ -220,7 +220,7 @@ def test_speeds_margins_and_vehicles_out_of_range_are_errors(race_track):
     for speed in (float("nan"), -5.0, 1e160):
         with pytest.raises(qpath.InputError, match="speed"):
             qpath.check(race_track, v, speed)
-    for margin in (float("nan"), -0.5, 1.0):
+    for margin in (float("nan"), -0.5, 0.995, 1.0):  # (the tools: [0, 0.99])
         with pytest.raises(qpath.InputError, match="margin"):
             qpath.check(race_track, v, 8.0, margin=margin)
         with pytest.raises(qpath.InputError, match="margin"):

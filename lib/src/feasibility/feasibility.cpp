@@ -193,8 +193,9 @@ double limit_bound(const Vehicle& v, Limit limit) {
 }
 
 void require_check_inputs(const char* what, double margin, std::optional<double> speed_mps) {
-  if (!(margin >= 0.0 && margin < 1.0)) {
-    throw InputError(fmt::format("{}: expected a margin in [0, 1), got {}", what, margin));
+  if (!(margin >= 0.0 && margin <= kMaxMargin)) {
+    throw InputError(
+        fmt::format("{}: expected a margin in [0, {:g}], got {}", what, kMaxMargin, margin));
   }
   if (speed_mps && !(*speed_mps >= 0.0 && *speed_mps <= kMaxSpeedMps)) {
     throw InputError(fmt::format("{}: expected a speed in [0, {:g}] m/s, got {}", what,

@@ -36,7 +36,7 @@ namespace qpath {
 //! Options of fit_curvature.
 struct FitOptions {
   double speed_mps = 0.0;        //!< target speed, > 0 [m/s]
-  double margin = 0.0;           //!< required relative margin on every limit, [0, 1) [-]
+  double margin = 0.0;           //!< required relative margin on every limit, [0, kMaxMargin] [-]
   double kmax_min_1pm = 1e-3;    //!< smallest curvature limit considered (radius 1 km) [1/m]
   double kmax_max_1pm = 1.0;     //!< largest curvature limit considered (radius 1 m) [1/m]
   double omega_n_min_1pm = 0.5;  //!< floor of a fitted omega_n [1/m]

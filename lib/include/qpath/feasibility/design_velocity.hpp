@@ -19,7 +19,7 @@ namespace qpath {
 
 //! Options of design_velocity.
 struct DesignVelocityOptions {
-  double margin = 0.0;          //!< required relative margin on every limit, [0, 1) [-]
+  double margin = 0.0;          //!< required relative margin on every limit, [0, kMaxMargin] [-]
   double speed_max_mps = 40.0;  //!< upper end of the speeds searched [m/s]
   //! Speed step of the bracketing scan [m/s]; infeasible (or feasible) bands narrower than this
   //! may be missed.

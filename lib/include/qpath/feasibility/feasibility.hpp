@@ -104,9 +104,12 @@ struct WorstPlace {
   double speed_mps = 0.0;  //!< speed there [m/s]
 };
 
+//! Largest required margin: 99 % of every limit kept in reserve (1 would leave nothing) [-].
+inline constexpr double kMaxMargin = 0.99;
+
 //! Options of a check.
 struct CheckOptions {
-  double margin = 0.0;       //!< required relative margin on every limit, [0, 1) [-]
+  double margin = 0.0;       //!< required relative margin on every limit, [0, kMaxMargin] [-]
   bool keep_samples = true;  //!< keep every sample's Requirement in the report
 };
 
@@ -114,7 +117,7 @@ struct CheckOptions {
 //! checks' numbers overflow [m/s].
 inline constexpr double kMaxSpeedMps = 1000.0;
 
-//! Throws InputError (its message starting with `what`) unless margin is in [0, 1) and
+//! Throws InputError (its message starting with `what`) unless margin is in [0, kMaxMargin] and
 //! speed_mps, where given, in [0, kMaxSpeedMps]: a NaN or negative speed would pass every limit.
 void require_check_inputs(const char* what, double margin,
                           std::optional<double> speed_mps = std::nullopt);

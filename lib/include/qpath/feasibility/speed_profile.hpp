@@ -37,7 +37,7 @@ struct SpeedProfileOptions {
   //! Tangential acceleration limit |l_ddot|, in [kMinProfileAccelMps2, kMaxProfileAccelMps2]
   //! [m/s^2].
   double accel_max_mps2 = 2.0;
-  double margin = 0.0;  //!< required relative margin on every limit, [0, 1) [-]
+  double margin = 0.0;  //!< required relative margin on every limit, [0, kMaxMargin] [-]
   //! Cap on the speed, in [kMinSpeedCapMps, kMaxSpeedMps] [m/s].
   double speed_max_mps = 40.0;
   //! Speed at l = 0 (e.g. 0 to start from hover), in [0, kMaxSpeedMps], met exactly or an

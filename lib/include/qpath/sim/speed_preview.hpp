@@ -21,7 +21,7 @@ namespace qpath::sim {
 struct PreviewConfig {
   double accel_max_mps2 = 2.0;  //!< tangential acceleration limit of the planned slowing [m/s^2]
   double jerk_max_mps3 = 4.0;   //!< its jerk limit [m/s^3]
-  double margin = 0.0;          //!< relative margin kept on every limit, [0, 1) [-]
+  double margin = 0.0;          //!< relative margin kept on every limit, [0, kMaxMargin] [-]
 };
 
 //! The speed limit ahead: the jerk-limited maximum-speed profile of path under vehicle's

@@ -41,8 +41,8 @@ TEST_CASE("pathc: compiles an example to CSV with a summary on stderr") {
 }
 
 TEST_CASE("pathc: a path CSV given for a script is named as what it is") {
-  const ToolResult path = run_tool(tool("pathc") + " - --step 0.5 -q",
-                                   "commands:\n  - straight: {length_m: 2}\n");
+  const ToolResult path =
+      run_tool(tool("pathc") + " - --step 0.5 -q", "commands:\n  - straight: {length_m: 2}\n");
   REQUIRE(path.exit_code == 0);
   const ToolResult r = run_tool(tool("pathc") + " - -o /dev/null", path.out);
   CHECK(r.exit_code == 2);
@@ -109,6 +109,11 @@ TEST_CASE("pathc: usage errors are exit code 2, --help teaches and exits 0") {
   CHECK(
       missing.err ==
       "pathc: error: /nonexistent.yaml: cannot open file for reading: No such file or directory\n");
+  // --watch writes its output again at every save: a stream would get one CSV after another.
+  const ToolResult watch =
+      run_tool(tool("pathc") + " -w " + source_path("paths/circle.yaml") + " -o -");
+  CHECK(watch.exit_code == 2);
+  CHECK(watch.err.find("expected -o FILE") != std::string::npos);
   const ToolResult help = run_tool(tool("pathc") + " --help");
   CHECK(help.exit_code == 0);
   CHECK(help.out.find("[m]") != std::string::npos);

@@ -72,7 +72,8 @@ void setup(CLI::App& app, Options& o) {
       app.add_option(
              "-o,--output", o.output,
              "Write the path CSV here ('-' = standard output, the default; with --watch and "
-             "--interactive only when given: after every compile, at the end of the session)."
+             "--interactive only when given, and a file: after every compile, at the end of the "
+             "session)."
              " A file is written under a temporary name and renamed when complete.")
           ->check(qpath::apps::non_empty_name());
   app.add_option("--step", o.step_m,
@@ -310,6 +311,11 @@ int run(const Options& o) {
   if (o.script.empty()) throw qpath::InputError("a script is required (or use --interactive)");
   if (o.watch) {
     if (o.script == "-") throw qpath::InputError("--watch needs a script file, not '-'");
+    if (qpath::is_standard_output(o.output)) {
+      throw qpath::InputError(
+          "--watch rewrites its output at every save, which standard output cannot take; "
+          "expected -o FILE");
+    }
     return qpath::apps::run_watch(o.script, [&] { compile_once(o, check, false); });
   }
   return compile_once(o, check, check.speed_mps.has_value());

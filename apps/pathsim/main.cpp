@@ -434,6 +434,8 @@ int run(const CLI::App& app, const Options& o) {
         "resolves its curvature filter)\n",
         path.step_m, qpath::kResolveStepMax_m);
   }
+  // A flight's settings are refused before the notes on them (a sweep's, flight by flight).
+  if (o.sweep.axes.empty()) qpath::sim::check_config(config, vehicle, path);
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed); p && !o.quiet) {
     for (const std::string& note :
          {qpath::profile_coverage_note(*p, path), qpath::plan_mismatch_note(*p),

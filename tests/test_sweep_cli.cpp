@@ -532,3 +532,30 @@ TEST_CASE(
                  (s / "e.csv"))
             .exit_code == 0);
 }
+
+TEST_CASE("pathsim --envelope-of: shard tables back to back are every shard once, or refused") {
+  // An audit: shards 0, 1 and 3 of 4 cat'ed together gave an envelope of 3 flights, exit 0.
+  const Scratch s("envelope_shards");
+  const std::string path = short_path(s);
+  const std::string sweep = tool("pathsim") + " " + path + " --sweep speed=5,7 --sweep pch=on,off";
+  std::vector<std::string> shard(4);
+  for (int i = 0; i < 4; ++i) {
+    const auto r = run_tool(sweep + fmt::format(" -q --shard {}/4", i));
+    REQUIRE(r.exit_code == 0);
+    shard[static_cast<std::size_t>(i)] = r.out;
+  }
+  const auto whole = run_tool(sweep + " -q -o /dev/null --envelope -");
+  REQUIRE(whole.exit_code == 0);
+  const auto envelope_of = [&](const std::string& table) {
+    return run_tool(tool("pathsim") + " --envelope-of - --envelope - -q", table);
+  };
+  const auto all = envelope_of(shard[0] + shard[1] + shard[2] + shard[3]);
+  CHECK(all.exit_code == 0);
+  CHECK(all.out == whole.out);
+  const auto missing = envelope_of(shard[0] + shard[1] + shard[3]);
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.err, Catch::Contains("3 of its 4 shards, 3 of 4 flights"));
+  const auto twice = envelope_of(shard[0] + shard[1] + shard[1] + shard[2] + shard[3]);
+  CHECK(twice.exit_code == 2);
+  CHECK_THAT(twice.err, Catch::Contains("shard 1/4 twice"));
+}

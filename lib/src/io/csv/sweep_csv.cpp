@@ -1,6 +1,8 @@
 #include "qpath/io/csv/sweep_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -184,6 +186,43 @@ bool read_table_line(std::istream& in, std::string& line, const std::string& nam
   return !line.empty();
 }
 
+// The shards of a table made of shard tables back to back ("# shard I/N of F flights ..."):
+// every one of the N exactly once, and as many rows as the F flights, or an error (an envelope
+// from part of a sweep, or from a shard twice, would be wrong without saying so).
+class ShardSet {
+ public:
+  void note(const std::string& line, const SourceLocation& where) {
+    std::size_t index = 0, count = 0, flights = 0;
+    if (std::sscanf(line.c_str(), "# shard %zu/%zu of %zu flights", &index, &count, &flights) !=
+            3 ||
+        index >= count) {
+      throw InputError(where, "expected '# shard I/N of F flights ...' (pathsim --shard)");
+    }
+    if (!seen_.empty() && (count != seen_.size() || flights != flights_)) {
+      throw InputError(where, fmt::format("a shard of another sweep ({} of {} flights, the "
+                                          "first shard's {} of {})",
+                                          count, flights, seen_.size(), flights_));
+    }
+    if (seen_.empty()) seen_.assign(count, false), flights_ = flights;
+    if (seen_[index]) throw InputError(where, fmt::format("shard {}/{} twice", index, count));
+    seen_[index] = true;
+  }
+  void check(std::size_t rows, const std::string& name) const {
+    if (seen_.empty()) return;
+    const auto missing = std::count(seen_.begin(), seen_.end(), false);
+    if (missing > 0 || rows != flights_) {
+      throw InputError(fmt::format(
+          "{}: {} of its {} shards, {} of {} flights; expected every shard once (merge-sweep "
+          "checks a set of shards)",
+          name, seen_.size() - static_cast<std::size_t>(missing), seen_.size(), rows, flights_));
+    }
+  }
+
+ private:
+  std::vector<bool> seen_;
+  std::size_t flights_ = 0;
+};
+
 }  // namespace
 
 std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::string& name) {
@@ -201,6 +240,7 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     return found->second;
   };
   std::vector<int> starts;
+  ShardSet shards;
   // The number in column key, at least 0 and finite unless infinite (a diverged flight's error
   // may be inf; NaN, a negative error or speed is no flight's).
   const auto number = [&](int line_number, const char* key, bool infinite) {
@@ -238,6 +278,10 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
                        "the sweep table is incomplete (an interrupted sweep); expected every "
                        "flight: run the sweep or the missing shard again");
     }
+    if (line.rfind("# shard ", 0) == 0) {
+      shards.note(line, SourceLocation{name, line_number, 1});
+      continue;
+    }
     if (line[0] == '#') continue;
     if (!split_fields(line, fields, starts)) {
       throw InputError(SourceLocation{name, line_number, 1}, "unterminated quote");
@@ -265,6 +309,7 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     flights.push_back(f);
   }
   if (header.empty()) throw InputError(fmt::format("{}: an empty sweep table", name));
+  shards.check(flights.size(), name);
   return flights;
 }
 

@@ -28,7 +28,10 @@ std::string system_error(const std::string& what, const std::string& path) {
 // the library, as a signal handler needs it: fixed slots, claimed by one thread (free -> filling)
 // and marked used once filled, so that the handler (async-signal-safe: only unlink, atomics and
 // the previous handler) reads whole paths.
-constexpr std::size_t kSlots = 64;
+// Enough for a sweep's logs on its most threads (4096, one open log each: kMaxSweepThreads) and
+// the run's other outputs; 64 left the 65th log of a 160-core sweep behind when it was killed.
+// (17 MB of address space, untouched until used.)
+constexpr std::size_t kSlots = 4096 + 64;
 enum SlotState : int { kFree, kFilling, kUsed };
 struct TemporarySlot {
   std::array<char, 4096> path{};

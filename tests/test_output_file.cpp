@@ -8,6 +8,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -122,6 +124,36 @@ TEST_CASE("OutputFile: a FIFO is written into and stays a FIFO") {
   REQUIRE(::lstat(fifo.c_str(), &st) == 0);
   CHECK(S_ISFIFO(st.st_mode));
   CHECK(entries(dir) == 1);
+}
+
+TEST_CASE("tools: a FIFO output of a run refused before it opened it gets its end") {
+  // The reader of `pathc bad.yaml -o fifo` waited for ever: the input was refused before the
+  // output was opened (a shell's '>' opens it first). Now it reads nothing and ends.
+  const fs::path dir = scratch("fifo_refused");
+  const fs::path fifo = dir / "pipe";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  for (const std::string& run :
+       {tool("pathc") + " - -o ", tool("pathcheck") + " - --speed 5 -o ",
+        tool("pathsim") + " - -o ", tool("pathc") + " - --speed 5 -o /dev/null --fitted "}) {
+    std::string received = "unread";
+    std::atomic<bool> done{false};
+    std::thread reader([&] {
+      received = slurp(fifo);
+      done = true;
+    });
+    // (The reader waits in open() before the tool runs: the tool's release finds it there.)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto r = run_tool(run + fifo.string(), "commands:\n  - straight: {length_m: -5}\n");
+    CHECK(r.exit_code == 2);
+    for (int i = 0; i < 200 && !done; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    INFO(run);
+    CHECK(done);
+    if (!done) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));  // (not to hang the test)
+    reader.join();
+    CHECK(received.empty());
+  }
 }
 
 TEST_CASE("OutputFile: a symbolic link is followed; the link stays and its file is replaced") {

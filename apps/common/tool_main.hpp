@@ -4,11 +4,18 @@
 //
 // Exit codes: 0 ok, 1 infeasible or check failed, 2 usage or input error, 3 internal error.
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
 #include <exception>
 #include <filesystem>
 #include <functional>
 #include <iostream>
 #include <new>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -38,6 +45,52 @@ inline int print_and_exit(CLI::App& app, const CLI::Error& e) {
 inline constexpr const char* kPathMemoryAdvice =
     "a coarser --step, a smaller --max-samples or a shorter path needs less";
 
+//! The tools' output flags: the files a run writes.
+inline constexpr std::array<std::string_view, 7> kOutputFlags = {
+    "--output",      "--output-off", "--fitted",  "--solved",
+    "--profile-out", "--trajectory", "--envelope"};
+
+//! After a run that failed: an output FIFO it never opened (the input was refused first) is
+//! opened and closed at once, so that a reader waiting on it gets the end of the data, as a
+//! shell's '>' would have given it, instead of waiting for ever. Without a reader, nothing.
+inline void release_output_fifos(const CLI::App& app) {
+  for (const CLI::Option* option : app.get_options()) {
+    if (std::find(kOutputFlags.begin(), kOutputFlags.end(), option->get_name()) ==
+        kOutputFlags.end()) {
+      continue;
+    }
+    for (const std::string& file : option->results()) {
+      struct stat st {};
+      if (::stat(file.c_str(), &st) != 0 || !S_ISFIFO(st.st_mode)) continue;
+      const int fd = ::open(file.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+      if (fd >= 0) ::close(fd);
+    }
+  }
+}
+
+//! Calls run(); returns its exit code, or the one of the error it throws, printed on stderr.
+inline int run_and_report(const CLI::App& app, const std::function<int()>& run,
+                          const char* memory_advice) {
+  try {
+    return run();
+  } catch (const InputError& e) {
+    qpath::apps::message("{}: error: {}\n", app.get_name(), e.what());
+    return kUsageError;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // (A file or folder name the system refuses: too long, a loop of links, no permission.)
+    qpath::apps::message("{}: error: {}: {}\n", app.get_name(), e.path1().string(),
+                         e.code().message());
+    return kUsageError;
+  } catch (const std::bad_alloc&) {
+    qpath::apps::message("{}: error: not enough memory for this run ({})\n", app.get_name(),
+                         memory_advice);
+    return kUsageError;
+  } catch (const std::exception& e) {
+    qpath::apps::message("{}: internal error: {}\n", app.get_name(), e.what());
+    return kInternalError;
+  }
+}
+
 //! Parses argv into app, then calls run(); returns the process exit code. memory_advice says
 //! what would need less memory when the run runs out of it.
 inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<int()>& run,
@@ -57,24 +110,9 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
     return kUsageError;
   }
   keep_freed_memory();
-  try {
-    return run();
-  } catch (const InputError& e) {
-    qpath::apps::message("{}: error: {}\n", app.get_name(), e.what());
-    return kUsageError;
-  } catch (const std::filesystem::filesystem_error& e) {
-    // (A file or folder name the system refuses: too long, a loop of links, no permission.)
-    qpath::apps::message("{}: error: {}: {}\n", app.get_name(), e.path1().string(),
-                         e.code().message());
-    return kUsageError;
-  } catch (const std::bad_alloc&) {
-    qpath::apps::message("{}: error: not enough memory for this run ({})\n", app.get_name(),
-                         memory_advice);
-    return kUsageError;
-  } catch (const std::exception& e) {
-    qpath::apps::message("{}: internal error: {}\n", app.get_name(), e.what());
-    return kInternalError;
-  }
+  const int code = run_and_report(app, run, memory_advice);
+  if (code == kUsageError || code == kInternalError) release_output_fifos(app);
+  return code;
 }
 
 }  // namespace qpath::apps

@@ -1,0 +1,2 @@
+commands:
+  - straight: {length_m: -5}

@@ -297,5 +297,9 @@ TEST_CASE("qpath-plot sim: top and side views of the flight, speed, thrust, cros
       std::filesystem::remove(file);
     }
   }
+  // A log given as a path is named as the wrong kind (gnuplot had failed on a variable).
+  const auto wrong = run_tool(src("share/plot/qpath-plot") + " path " + log + " " + prefix);
+  CHECK(wrong.exit_code == 2);
+  CHECK_THAT(wrong.err, Catch::Contains("expected a path CSV (pathc)"));
   std::filesystem::remove(log);
 }

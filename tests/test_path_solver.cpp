@@ -108,8 +108,10 @@ TEST_CASE(
 TEST_CASE("design_path: continuation solves the gate course where the fitted radii are far") {
   // At 6.42 m/s the fitted radii (about 3 m for 15 m) left the solve from the free values'
   // starts 15.8 m from closing ("12 independent directions for 13 equations"); from the 7 m/s
-  // solution it was solved. By continuation from the script's radii it is solved itself.
-  const qpath::DesignResult r = gate_course_fitted_for(6.42);
+  // solution it was solved. By continuation from the script's radii it was solved itself. Since
+  // the fit's climbs are tighter (2026-12-24), 6.42 m/s is solved directly in a second round,
+  // and 7 m/s needs the continuation (two solves).
+  const qpath::DesignResult r = gate_course_fitted_for(7.0);
   INFO(qpath::format_design_report(r));
   REQUIRE(r.solve);
   require_all_met(*r.solve);

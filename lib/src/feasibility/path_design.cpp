@@ -46,7 +46,7 @@ Script with_free_values_of(const Script& script, const Script& solved) {
 
 // The continuation from the script's curvature settings to the fitted ones: its first step
 // (a share of the way), and the smallest it halves a failed step to.
-constexpr double kContinuationFirstStep = 0.25, kContinuationLeastStep = 1.0 / 64.0;
+constexpr double kContinuationFirstStep = 1.0, kContinuationLeastStep = 1.0 / 64.0;
 
 // The fitted script with its fitted commands' curvature settings a share s of the way from the
 // script's own (s = 0) to the fitted ones (s = 1): the turn radius 1/kmax and omega_n linear in s.
@@ -152,8 +152,13 @@ DesignResult design_path(const Script& script, const SolveOptions& asked,
     result.fit->margin = fit->options.margin;  // as asked (the slack is reported apart)
     result.script = result.fit->script;
     if (!free) break;
+    // The direct solve without the rescue first: where it stops short, continuation is the
+    // faster way on (the rescue's damped steps from far away cost a second and more: the gate
+    // course at 7 m/s, 1.9 s against 0.6 s), and the rescue comes last.
+    SolveOptions direct = solve;
+    direct.rescue_iterations = 0;
     try {
-      result.solve = solve_path(result.script, solve);
+      result.solve = solve_path(result.script, direct);
     } catch (const InputError& e) {
       // The fitted values can make the solve ill-posed (a slow filter that leaves the end
       // unsettled makes its direction one more equation): then the design fails, not the input.
@@ -171,6 +176,8 @@ DesignResult design_path(const Script& script, const SolveOptions& asked,
         result.solve = std::move(c.solved);
         result.continuation_steps = c.steps;
         result.continuation_paths = c.paths;
+      } else if (solve.rescue_iterations > 0) {
+        result.solve = solve_path(result.script, solve);
       }
     }
     const double change = free_value_change(result.script, result.solve->script);

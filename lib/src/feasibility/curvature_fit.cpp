@@ -355,6 +355,7 @@ struct Largest {
   double value = 0.0;
   bool feasible = true;  // margin(value) >= required
   std::string note;
+  double margin = 0.0;  // margin(value), as evaluated
 };
 
 // The largest x in [lo, hi] with margin(x) >= required, for margin decreasing in x: bracket by
@@ -368,7 +369,9 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   double a = x0, b = x0, fa = margin(x0) - required, fb = fa;
   if (fa >= 0.0) {
     while (true) {
-      if (a >= hi) return {hi, true, fmt::format("{} at its ceiling {:.6g}", label(what), hi)};
+      if (a >= hi) {
+        return {hi, true, fmt::format("{} at its ceiling {:.6g}", label(what), hi), margin(hi)};
+      }
       b = std::min(hi, 2.0 * a);
       fb = margin(b) - required;
       if (fb < 0.0) break;
@@ -377,7 +380,8 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
   } else {
     while (true) {
       if (b <= lo) {
-        return {lo, false, fmt::format("no {} down to {:.6g} keeps the margin", label(what), lo)};
+        return {lo, false, fmt::format("no {} down to {:.6g} keeps the margin", label(what), lo),
+                margin(lo)};
       }
       a = std::max(lo, 0.5 * b);
       fa = margin(a) - required;
@@ -428,7 +432,7 @@ Largest solve_largest(const std::function<double(double)>& margin_of, double req
     x = inside + (x - inside) * (1.0 - 1e-9 * std::pow(4.0, k));
     fx = margin(x) - required;
   }
-  return {x, fx >= 0.0, ""};
+  return {x, fx >= 0.0, "", margin(x)};
 }
 
 // Whether the script's own path (`original`) is closed: as for a path read from CSV, when the
@@ -657,7 +661,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
           // The settled limit holds K over the whole sweep, which a turn whose curvature ramps
           // in and out need not reach where it binds (a climb from level binds at its start,
           // still on the ramp). With omega_n at its ceiling and margin to spare, kmax rises.
-          if (w.value >= o.omega_n_max_1pm && model.worst(k_fit, w.value) > aim[i] + kSpare) {
+          if (w.value >= o.omega_n_max_1pm && w.margin > aim[i] + kSpare) {
             const std::function<double(double)> by_kmax = [&](double k) {
               return model.worst(k, w.value);
             };
@@ -666,7 +670,7 @@ FitReport fit_curvature(const Script& script, const Vehicle& vehicle, const FitO
             kmax = up.value, note = up.note;
             // Where the margin to spare stays, the solve stopped where the turn can no longer
             // be made (its ramps' ceiling, a little lower after an inherited transient).
-            if (note.empty() && model.worst(kmax, w.value) > aim[i] + kSpare) {
+            if (note.empty() && up.margin > aim[i] + kSpare) {
               note = fmt::format("kmax at its ceiling {:.6g} (its ramps)", kmax);
             }
           }

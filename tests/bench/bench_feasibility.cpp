@@ -6,6 +6,7 @@
 
 #include "qpath/feasibility/curvature_fit.hpp"
 #include "qpath/feasibility/design_velocity.hpp"
+#include "qpath/feasibility/speed_profile.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
@@ -60,6 +61,19 @@ void BM_Fit_RaceTrack(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(qpath::fit_curvature(script, v, o));
 }
 BENCHMARK(BM_Fit_RaceTrack)->Unit(benchmark::kMillisecond);
+
+// A jerk-limited profile from hover to hover (pathcheck --profile-out --start-speed 0
+// --end-speed 0 --jerk-max 4): most of it the motion's average in time (jerk_limit.cpp).
+void BM_JerkLimitedProfile_RaceTrack(benchmark::State& state) {
+  const qpath::Path path = qpath::generate_path(race_track());
+  const qpath::Vehicle v = hummingbird();
+  qpath::SpeedProfileOptions o;
+  o.start_speed_mps = 0.0;
+  o.end_speed_mps = 0.0;
+  o.jerk_max_mps3 = 4.0;
+  for (auto _ : state) benchmark::DoNotOptimize(qpath::speed_profile(path, v, o));
+}
+BENCHMARK(BM_JerkLimitedProfile_RaceTrack)->Unit(benchmark::kMillisecond);
 
 void BM_Vmax_Commands(benchmark::State& state) {
   const qpath::Path path = qpath::generate_path(zigzag(static_cast<int>(state.range(0))));

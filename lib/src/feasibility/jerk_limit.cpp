@@ -39,21 +39,43 @@ class Motion {
   }
   // Right-continuous: at a switch, the acceleration after it.
   double accel(double t) const { return at(t).a; }
-  double area(double t) const {
-    const Stretch& s = at(t);
+  double area(double t) const { return area(t, index(t, 0, s_.size() - 1)); }
+  // The integral of l up to t, in stretch k (index(t, ...)).
+  double area(double t, std::size_t k) const {
+    const Stretch& s = s_[k];
     const double u = t - s.t0;
     return s.area0 + s.l0 * u + s.v0 * u * u / 2.0 + s.a * u * u * u / 6.0;
   }
+  // The index of the last stretch that starts at or before t (0 for earlier t), known to lie in
+  // [from, to]: index(t) of times t1 <= t <= t2 lies between index(t1) and index(t2).
+  std::size_t index(double t, std::size_t from, std::size_t to) const {
+    const auto it = std::upper_bound(s_.begin() + static_cast<std::ptrdiff_t>(from),
+                                     s_.begin() + static_cast<std::ptrdiff_t>(to) + 1, t,
+                                     [](double v, const Stretch& s) { return v < s.t0; });
+    return it == s_.begin() ? 0 : static_cast<std::size_t>(it - s_.begin()) - 1;
+  }
+  std::size_t last_index() const { return s_.size() - 1; }
 
  private:
-  // The last stretch that starts at or before t (the first one for earlier t).
-  const Stretch& at(double t) const {
-    const auto it = std::upper_bound(s_.begin(), s_.end(), t,
-                                     [](double v, const Stretch& s) { return v < s.t0; });
-    return it == s_.begin() ? s_.front() : *(it - 1);
-  }
+  const Stretch& at(double t) const { return s_[index(t, 0, s_.size() - 1)]; }
   std::vector<Stretch> s_;
 };
+
+// The mean of l over the window [t - h, t + h] (window_s = 2 h), with the stretches of both ends.
+// The bisection below narrows a bracket of such times; the stretches of the times inside it lie
+// between those of its ends, so each is found in a shrinking range (the same stretch, the same
+// bits as a search of all of them, in a few steps once the bracket is narrow).
+struct WindowMean {
+  double t = 0.0;
+  std::size_t back = 0, front = 0;  // the stretches of t - h and t + h
+  double mean = 0.0;
+};
+WindowMean window_mean(const Motion& m, double t, double h, double window_s,
+                       const WindowMean& lo, const WindowMean& hi) {
+  WindowMean w{t, m.index(t - h, lo.back, hi.back), m.index(t + h, lo.front, hi.front), 0.0};
+  w.mean = (m.area(t + h, w.front) - m.area(t - h, w.back)) / window_s;
+  return w;
+}
 
 // The stretches of one pass over the profile from t = 0 (v^2 linear in l between its points:
 // constant acceleration, time 2 ds / (v_i + v_i+1)).
@@ -117,10 +139,11 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
   const std::vector<Stretch> lap = stretches_of(profile);
   const Motion m = whole_motion(profile, lap, window_s, periodic);
   const double h = 0.5 * window_s;
-  const auto mean_l = [&](double t) { return (m.area(t + h) - m.area(t - h)) / window_s; };
+  // (A bracket of every stretch.)
+  const WindowMean first{0.0, 0, 0, 0.0}, last{0.0, m.last_index(), m.last_index(), 0.0};
   // Arrives at the last point after the lap and half a window (at rest: all of the window).
-  double lo = -h;
-  const double end = lap.back().t0 + h;
+  WindowMean lo = window_mean(m, -h, h, window_s, first, last);
+  const WindowMean end = window_mean(m, lap.back().t0 + h, h, window_s, first, last);
   std::vector<double> times;
   for (const double l : profile.l_m) {
     // The last time the mean is at most l (from rest, the mean waits at the start until the
@@ -128,20 +151,20 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
     // (At the last point of a profile that ends at rest the mean reaches l only at `end`, and
     // its rounding may put it a few ulps past l there: it arrives then, at rest, not before
     // with a residual speed of 1e-9 m/s.)
-    double a = lo, b = end;
-    if (mean_l(b) <= l + 1e-9 * (1.0 + std::abs(l))) {
+    WindowMean a = lo, b = end;
+    if (end.mean <= l + 1e-9 * (1.0 + std::abs(l))) {
       a = b;
     } else {
-      for (int i = 0; i < 200 && b - a > 1e-13 * (1.0 + std::abs(b)); ++i) {
-        const double mid = 0.5 * (a + b);
-        (mean_l(mid) <= l ? a : b) = mid;
+      for (int i = 0; i < 200 && b.t - a.t > 1e-13 * (1.0 + std::abs(b.t)); ++i) {
+        const WindowMean mid = window_mean(m, 0.5 * (a.t + b.t), h, window_s, a, b);
+        (mid.mean <= l ? a : b) = mid;
       }
     }
     lo = a;
-    times.push_back(a);
+    times.push_back(a.t);
     // The window's ends; arriving at `end`, its back is at the end's stretch exactly ((T + h) - h
     // may round to before it, into the braking, and take its acceleration for the jerk).
-    const double back = a == end ? lap.back().t0 : a - h, front = a + h;
+    const double back = a.t == end.t ? lap.back().t0 : a.t - h, front = a.t + h;
     out.profile.speed_mps.push_back(
         std::max(0.0, (m.position(front) - m.position(back)) / window_s));
     out.profile.accel_mps2.push_back((m.speed(front) - m.speed(back)) / window_s);

@@ -178,6 +178,21 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
   const auto folder = run_tool(merge + " -o " + (s / "folder") + shards);
   CHECK(folder.exit_code == 2);
   CHECK(fs::is_empty(s / "folder"));
+  // An output that is one of the shards (by name or through a symlink) would be replaced by the
+  // merge: refused, the shard kept. So is a symlink into a folder that does not exist (it had
+  // exited 1 without a word).
+  const std::string shard_0 = read_text_file(s / "hand_0.csv");
+  fs::create_symlink(s / "hand_0.csv", s / "to_shard.csv");
+  for (const std::string& out : {s / "hand_0.csv", s / "to_shard.csv"}) {
+    const auto over_input = run_tool(merge + " -o " + out + shards);
+    CHECK(over_input.exit_code == 2);
+    CHECK_THAT(over_input.err, Catch::Contains("is also an input"));
+    CHECK(read_text_file(s / "hand_0.csv") == shard_0);
+  }
+  fs::create_symlink(s / "no_folder/m.csv", s / "dangling.csv");
+  const auto dangling = run_tool(merge + " -o " + (s / "dangling.csv") + shards);
+  CHECK(dangling.exit_code == 2);
+  CHECK_THAT(dangling.err, Catch::Contains("whose folder does not exist"));
   std::FILE* f = std::fopen((s / "hand_3.csv").c_str(), "a");
   std::fputs("# incomplete: 3 of 4 flights\n", f);
   std::fclose(f);

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target of build-san/ (share/setup/sanitize.sh builds it) for the given
 # seconds each, from the seed corpus in tests/fuzz/corpus/ (copied, so the checkout stays as it
-# is). A crash leaves its input as build-san/fuzz/crash-* and fails; turn it into a regression
-# test. The mutations start from a fixed seed (FUZZ_SEED, default 1), so CI's short run repeats
-# itself; FUZZ_SEED=0 lets libFuzzer pick one, for longer exploring runs.
+# is), side by side, one a core. A crash leaves its input as build-san/fuzz/<target>-crash-* and
+# fails; turn it into a regression test. The mutations start from a fixed seed (FUZZ_SEED,
+# default 1), so CI's short run repeats itself; FUZZ_SEED=0 lets libFuzzer pick one, for longer
+# exploring runs.
 # Usage: [FUZZ_SEED=N] share/setup/fuzz.sh [seconds per target, default 30]
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -11,19 +12,37 @@ seconds=${1:-30}
 seed=${FUZZ_SEED:-1}
 work="$top/build-san/fuzz"
 mkdir -p "$work"
-for target in script vehicle path_csv speed_profile repl flag_values; do
-  corpus="$work/corpus_$target"
+# Targets run side by side, one a core, each into its own log (printed in order at the end).
+fuzz_one() {
+  local target=$1 corpus="$work/corpus_$1"
   mkdir -p "$corpus"
   cp -n "$top/tests/fuzz/corpus/$target/"* "$corpus/" 2>/dev/null || true
-  echo "fuzz_$target: ${seconds} s"
   (cd "$work" && "$top/build-san/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -seed="$seed" \
-      -max_len=65536 -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 "$corpus" 2>&1 |
-      grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|==|SUMMARY)" || true)
-  # (Each kind on its own: one ls of the three globs fails, and so said nothing, unless all
-  # three kinds were there.)
-  failing=$(compgen -G "$work/crash-*"; compgen -G "$work/timeout-*"; compgen -G "$work/oom-*") || true
-  if [[ -n "$failing" ]]; then
-    echo "fuzz_$target found a failing input: $failing"
-    exit 1
-  fi
+      -max_len=65536 -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 \
+      -artifact_prefix="$work/$target-" "$corpus" 2>&1 |
+      grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|==|SUMMARY)" || true) \
+      > "$work/fuzz_$target.log"
+}
+targets=(script vehicle path_csv speed_profile repl flag_values)
+for target in "${targets[@]}"; do
+  [ -x "$top/build-san/tests/fuzz/fuzz_$target" ] || {
+    echo "fuzz.sh: no build-san/tests/fuzz/fuzz_$target: build it first (share/setup/sanitize.sh)" >&2
+    exit 2
+  }
 done
+for target in "${targets[@]}"; do
+  while (($(jobs -rp | wc -l) >= $(nproc))); do wait -n || true; done
+  fuzz_one "$target" &
+done
+wait
+for target in "${targets[@]}"; do
+  echo "fuzz_$target: ${seconds} s"
+  cat "$work/fuzz_$target.log"
+done
+# (Each kind on its own: one ls of the three globs fails, and so said nothing, unless all
+# three kinds were there.)
+failing=$(compgen -G "$work/*-crash-*"; compgen -G "$work/*-timeout-*"; compgen -G "$work/*-oom-*") || true
+if [[ -n "$failing" ]]; then
+  echo "fuzzing found a failing input: $failing"
+  exit 1
+fi

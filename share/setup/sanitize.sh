@@ -24,6 +24,11 @@ skip+='|flights done and the time left'  # the sweep's progress on a pty: 60 s u
 # of commands between samples (43 s; the other fit cases run here).
 skip+='|shards merge into the whole table|a flight.s row is the same alone'
 skip+='|commands that start between samples keep the margin'
+# Three seeded cases of jerk-limited plans ending at rest (24 plans of the gate course and the
+# race track; 50, 33 and 24 s under ASan, measured 2026-12-25): the plan from hover to hover, its
+# check and its motion in time run here in the smaller seeded cases (3D paths, end speeds).
+skip+='|an end in hover under a jerk limit is met|plans that end at rest arrive'
+skip+='|an accel-only profile that ends in hover arrives'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$skip"
 "$top/share/setup/fuzz.sh" "$seconds"

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "path_test_support.hpp"
+#include "qpath/feasibility/curvature_fit.hpp"
 #include "qpath/feasibility/path_design.hpp"
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
@@ -119,6 +120,45 @@ TEST_CASE("design_path: continuation solves the gate course where the fitted rad
   CHECK(r.ok());
   const std::string report = qpath::format_design_report(r);
   CHECK_THAT(report, Catch::Contains("solved by continuation"));
+}
+
+TEST_CASE("solve_path: without finish_unmet, a search far off ends as it is, a near one is polished") {
+  // The design's first solve of a fitted script goes without the polish where its search ends
+  // far from a solution (continuation follows): the gate course fitted for the hummingbird at
+  // 7 m/s ends its search 1e7 tolerances off, and the polish and the rank at 1 cm cost 40 % of
+  // the design. Fitted for the racer, the search ends within 8-33 tolerances of the closure and
+  // the polish meets it: that one is polished either way.
+  const qpath::Script gates = script_file("paths/gate_course.yaml");
+  for (const char* vehicle : {"hummingbird", "racer"}) {
+    INFO(vehicle);
+    qpath::FitOptions fit;
+    fit.speed_mps = 7.0;
+    fit.margin = 0.005;
+    const qpath::Script fitted =
+        qpath::fit_curvature(
+            gates, qpath::load_vehicle(source_path(fmt::format("share/vehicles/{}.yaml", vehicle))),
+            fit)
+            .script;
+    qpath::SolveOptions finished;
+    finished.rescue_iterations = 0;
+    qpath::SolveOptions as_it_ends = finished;
+    as_it_ends.finish_unmet = false;
+    const qpath::SolveReport a = qpath::solve_path(fitted, finished);
+    const qpath::SolveReport b = qpath::solve_path(fitted, as_it_ends);
+    INFO(qpath::format_solve_report(a) << qpath::format_solve_report(b));
+    if (std::string(vehicle) == "hummingbird") {
+      CHECK_FALSE(a.solved);
+      CHECK_FALSE(b.solved);
+      CHECK(a.directions > 0);
+      CHECK(b.directions == 0);  // (not asked for)
+      CHECK(b.path_evaluations < a.path_evaluations);
+    } else {
+      CHECK(a.solved);
+      CHECK(b.solved);
+      CHECK(b.path_evaluations == a.path_evaluations);
+      for (std::size_t j = 0; j < a.values.size(); ++j) CHECK(b.values[j].value == a.values[j].value);
+    }
+  }
 }
 
 TEST_CASE("design_path: a fit that makes the solve ill-posed fails the design, not the input") {

@@ -23,11 +23,13 @@ struct Unknown {
   std::size_t range = 0;
 };
 
-// How far a path meets its constraints: not every one, every one (within its tolerance), or every
-// one a hundred times over (where the solver stops: a constraint no free value moves, such as the
-// direction of a lap of turns, keeps the sampling's small error, so the cost alone never gets
-// there).
-enum class Met { no, all, well };
+// How far a path meets its constraints: not every one; not every one, but each within a thousand
+// tolerances (the search's sampling can leave the closure there, and the polish at the final step
+// meets it: the gate course fitted for the racer ends its search at 8-33 tolerances, a search
+// far from a solution at 1e7); every one (within its tolerance); or every one a hundred times
+// over (where the solver stops: a constraint no free value moves, such as the direction of a lap
+// of turns, keeps the sampling's small error, so the cost alone never gets there).
+enum class Met { no, near, all, well };
 
 Met how_met(const std::vector<ConstraintResidual>& blocks) {
   const auto within = [&blocks](double share) {
@@ -35,8 +37,14 @@ Met how_met(const std::vector<ConstraintResidual>& blocks) {
       return b.error() <= share * b.tolerance;
     });
   };
-  return within(0.01) ? Met::well : within(1.0) ? Met::all : Met::no;
+  return within(0.01)     ? Met::well
+         : within(1.0)    ? Met::all
+         : within(1000.0) ? Met::near
+                          : Met::no;
 }
+
+// Not every constraint met (Met::no or Met::near).
+bool unmet(Met m) { return m == Met::no || m == Met::near; }
 
 // The constraints' residuals as one vector of a script whose free values are x.
 class PathResiduals {
@@ -455,16 +463,18 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     // Where Gauss-Newton stops short (no step along its direction decreases the residuals, far
     // from a solution), Levenberg-Marquardt's damped steps go on from there, then Gauss-Newton
     // again: slower, and only where the fast way failed.
-    if (gauss_newton.met() == Met::no && options.rescue_iterations > 0) {
+    if (unmet(gauss_newton.met()) && options.rescue_iterations > 0) {
       levenberg_marquardt(options.rescue_iterations);
       report.iterations += gauss_newton.run(search, search, x, options.gauss_newton_iterations, 0);
     }
     // The polish at the script's step and exact resolution: they move the residuals by about
     // 1e-6 m per km, which a few steps remove, with the search's Jacobian where that will do
     // (it differs by as little) and else the final path's own.
-    if (search_generate.step_m != final_step || search_generate.resolve_step_scale != 1.0) {
+    const bool finish = options.finish_unmet || gauss_newton.met() != Met::no;  // (near: polish)
+    if (finish &&
+        (search_generate.step_m != final_step || search_generate.resolve_step_scale != 1.0)) {
       report.iterations += gauss_newton.run(final, search, x, 3, 0);
-      if (gauss_newton.met() == Met::no)
+      if (unmet(gauss_newton.met()))
         report.iterations += gauss_newton.run(final, final, x, 6, 3);
     }
     report.path_evaluations = search.evaluations() + counting.evaluations();
@@ -481,7 +491,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   report.solved = std::all_of(report.residuals.begin(), report.residuals.end(),
                               [](const ConstraintResidual& r) { return r.met(); });
   report.worst = worst_constraint(report.residuals);
-  if (!report.solved && n > 0) report.directions = directions_at(final, x);
+  if (!report.solved && n > 0 && options.finish_unmet) report.directions = directions_at(final, x);
   report.path_evaluations += final.evaluations();
   return report;
 }

@@ -37,6 +37,12 @@ struct SolveOptions {
   //! Where Gauss-Newton stops with the constraints not met: Levenberg-Marquardt iterations from
   //! there, then Gauss-Newton again (0: none).
   int rescue_iterations = 50;
+  //! Where the search ends far from meeting the constraints (some more than a thousand
+  //! tolerances off): polish it at the final step all the same and report the rank of its
+  //! Jacobian there (false: return the search's end as it is, for a caller that then goes on
+  //! another way; the polish and the rank cost paths at the final step, which a search that far
+  //! from a solution does not need). A search that ends nearer is polished either way.
+  bool finish_unmet = true;
   //! Threads for the Jacobian's probes (one path per free value, independent): 0 means every
   //! core. The result does not depend on it.
   unsigned threads = 0;

@@ -117,6 +117,18 @@ TEST_CASE("parse_sweep_axis and parse_shard: bad input says what was expected") 
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=0:9999999999999999999"),
                     Contains("more than the 1000000"));
   CHECK_THROWS_WITH(sweep_of({"speed=1,2", "speed=3"}), Contains("swept twice"));
+  // A value given twice would fly the same flights twice (5 and 5.0 are one value as the table
+  // writes it); a step below the table's 12 digits would write two flights as one value.
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=5,6,5.0"),
+                    Contains("'5,6,5.0' has the value 5 twice; expected each value once"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=1:1.00000000001:1e-12"),
+                    Contains("steps below the table's 12 digits (1 twice)"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=3,4,03"), Contains("the value 3 twice"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("pch=on,off,on"), Contains("the value on twice"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("gust=none;none"),
+                    Contains("the value none twice"));
+  CHECK(qpath::sim::parse_sweep_axis("speed=1:2:0.1").size() == 11);
+  CHECK(qpath::sim::parse_sweep_axis("vehicle=a.yaml,b.yaml").size() == 2);
   // The turbulence axis is the Gauss-Markov sigma: over Dryden turbulence it is refused.
   qpath::sim::SimConfig dryden;
   dryden.wind.turbulence = qpath::sim::parse_turbulence("dryden:light", 1);

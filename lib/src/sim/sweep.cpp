@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <utility>
 
 #include <fmt/format.h>
@@ -66,6 +67,17 @@ void add_number(SweepAxis& axis, double value) {
   axis.numbers.push_back(std::stod(axis.texts.back()));
 }
 
+// A listed value given twice is refused (its flights would be flown twice, the same flights).
+void refuse_repeats(const SweepAxis& axis, const std::string& what, const std::string& values) {
+  std::set<std::string> seen;
+  for (const std::string& text : axis.texts) {
+    if (!seen.insert(text).second) {
+      throw InputError(fmt::format("{}: '{}' has the value {} twice; expected each value once",
+                                   what, values, text));
+    }
+  }
+}
+
 // "A:B:STEP" (what: the axis, for messages) as its values, or "V,V,..." as written.
 void add_numbers(SweepAxis& axis, const std::string& values, const std::string& what, double least,
                  double most) {
@@ -79,9 +91,18 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
     if (count > static_cast<double>(kMaxAxisValues)) {
       throw too_many_values(what, values, count, "a larger step or a shorter range");
     }
-    for (double i = 0.0; i < count; i += 1.0) add_number(axis, range[0] + i * range[2]);
+    for (double i = 0.0; i < count; i += 1.0) {
+      add_number(axis, range[0] + i * range[2]);
+      const std::size_t n = axis.numbers.size();
+      if (n > 1 && axis.numbers[n - 1] == axis.numbers[n - 2]) {
+        throw InputError(fmt::format(
+            "{}: '{}' steps below the table's 12 digits ({} twice); expected a larger step",
+            what, values, axis.texts.back()));
+      }
+    }
   } else {
     for (const double v : parse_number_list(values, ',', what)) add_number(axis, v);
+    refuse_repeats(axis, what, values);
   }
   for (const double v : axis.numbers) {
     if (!(v >= least && v <= most)) {
@@ -126,16 +147,19 @@ void add_seeds(SweepAxis& axis, const std::string& values) {
     axis.texts.push_back(std::to_string(parse(part)));
     axis.numbers.push_back(static_cast<double>(axis.numbers.size()));
   }
+  refuse_repeats(axis, "--sweep seed", values);
 }
 
 // The texts of a list axis (vehicle files, gusts, winds), each checked by check.
 template <class Check>
-void add_texts(SweepAxis& axis, const std::string& values, char sep, const Check& check) {
+void add_texts(SweepAxis& axis, const std::string& values, char sep, const std::string& what,
+               const Check& check) {
   for (const std::string& part : split(values, sep)) {
     check(part);
     axis.texts.push_back(part);
     axis.numbers.push_back(static_cast<double>(axis.numbers.size()));
   }
+  refuse_repeats(axis, what, values);
 }
 
 }  // namespace
@@ -175,7 +199,7 @@ SweepAxis parse_sweep_axis(const std::string& text) {
       add_seeds(axis, values);
       break;
     case SweepKind::pch:
-      add_texts(axis, values, ',', [&](const std::string& v) {
+      add_texts(axis, values, ',', what, [&](const std::string& v) {
         if (v != "on" && v != "off") {
           throw InputError(fmt::format("{}: expected on and/or off, got '{}'", what, v));
         }
@@ -183,18 +207,18 @@ SweepAxis parse_sweep_axis(const std::string& text) {
       for (std::size_t i = 0; i < axis.size(); ++i) axis.numbers[i] = axis.texts[i] == "on";
       break;
     case SweepKind::vehicle:
-      add_texts(axis, values, ',', [&](const std::string& v) {
+      add_texts(axis, values, ',', what, [&](const std::string& v) {
         if (v.empty())
           throw InputError(fmt::format("{}: an empty file name in '{}'", what, values));
       });
       break;
     case SweepKind::gust:
-      add_texts(axis, values, ';', [&](const std::string& v) {
+      add_texts(axis, values, ';', what, [&](const std::string& v) {
         if (v != "none") parse_gust(v, what);
       });
       break;
     case SweepKind::wind:
-      add_texts(axis, values, ';', [&](const std::string& v) { parse_wind_vector(v, what); });
+      add_texts(axis, values, ';', what, [&](const std::string& v) { parse_wind_vector(v, what); });
       break;
   }
   return axis;

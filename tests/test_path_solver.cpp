@@ -122,10 +122,10 @@ TEST_CASE("design_path: continuation solves the gate course where the fitted rad
   CHECK_THAT(report, Catch::Contains("solved by continuation"));
 }
 
-TEST_CASE("solve_path: without finish_unmet, a search far off ends as it is, a near one is polished") {
+TEST_CASE("solve_path: without finish_unmet, a search far off ends as it is, a near one polished") {
   // The design's first solve of a fitted script goes without the polish where its search ends
   // far from a solution (continuation follows): the gate course fitted for the hummingbird at
-  // 7 m/s ends its search 1e7 tolerances off, and the polish and the rank at 1 cm cost 40 % of
+  // 7 m/s ends its search 5.6e7 tolerances off, and the polish and the rank at 1 cm cost 40 % of
   // the design. Fitted for the racer, the search ends within 8-33 tolerances of the closure and
   // the polish meets it: that one is polished either way.
   const qpath::Script gates = script_file("paths/gate_course.yaml");
@@ -150,13 +150,17 @@ TEST_CASE("solve_path: without finish_unmet, a search far off ends as it is, a n
       CHECK_FALSE(a.solved);
       CHECK_FALSE(b.solved);
       CHECK(a.directions > 0);
-      CHECK(b.directions == 0);  // (not asked for)
+      CHECK(b.directions == -1);  // (not computed)
       CHECK(b.path_evaluations < a.path_evaluations);
+      // (A rank not computed is no diagnosis: "the free values do not move the residuals".)
+      CHECK_THAT(qpath::format_solve_report(b), !Catch::Contains("independent direction") &&
+                                                    !Catch::Contains("do not move the residuals"));
     } else {
       CHECK(a.solved);
       CHECK(b.solved);
       CHECK(b.path_evaluations == a.path_evaluations);
-      for (std::size_t j = 0; j < a.values.size(); ++j) CHECK(b.values[j].value == a.values[j].value);
+      for (std::size_t j = 0; j < a.values.size(); ++j)
+        CHECK(b.values[j].value == a.values[j].value);
     }
   }
 }

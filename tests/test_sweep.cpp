@@ -124,6 +124,8 @@ TEST_CASE("parse_sweep_axis and parse_shard: bad input says what was expected") 
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("speed=1:1.00000000001:1e-12"),
                     Contains("steps below the table's 12 digits (1 twice)"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("seed=3,4,03"), Contains("the value 3 twice"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("turbulence=0,-0"), Contains("the value 0 twice"));
+  CHECK(qpath::sim::parse_sweep_axis("turbulence=-0").texts.front() == "0");
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("pch=on,off,on"), Contains("the value on twice"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("gust=none;none"),
                     Contains("the value none twice"));

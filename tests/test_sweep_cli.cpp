@@ -192,7 +192,7 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
   fs::create_symlink(s / "no_folder/m.csv", s / "dangling.csv");
   const auto dangling = run_tool(merge + " -o " + (s / "dangling.csv") + shards);
   CHECK(dangling.exit_code == 2);
-  CHECK_THAT(dangling.err, Catch::Contains("whose folder does not exist"));
+  CHECK_THAT(dangling.err, Catch::Contains("leads into no folder"));
   std::FILE* f = std::fopen((s / "hand_3.csv").c_str(), "a");
   std::fputs("# incomplete: 3 of 4 flights\n", f);
   std::fclose(f);

@@ -220,13 +220,15 @@ void setup(CLI::App& app, Options& o) {
       ->needs(preview);
   app.add_flag("-q,--quiet", o.quiet, "No summary and no progress on stderr");
   qpath::apps::SweepRequest& w = o.sweep;
-  app.add_option("--sweep", w.axes,
-                 "Fly the product of the swept values, one flight each, in parallel; -o gets one "
-                 "row per flight (columns: qpath/io/csv/sweep_csv.hpp). NAME=VALUES: "
-                 "speed=A:B:STEP or V,V,.. [m/s]; seed=A:B or S,S,.. (the turbulence's); "
-                 "pch=on,off; vehicle=FILE,FILE,..; turbulence=A:B:STEP or SIGMA,.. [m/s]; "
-                 "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s], each value once. Repeatable; "
-                 "the last varies fastest");
+  app.add_option(
+      "--sweep", w.axes,
+      "Fly the product of the swept values, one flight each, in parallel; -o gets one "
+      "row per flight (columns: qpath/io/csv/sweep_csv.hpp). NAME=VALUES: "
+      "speed=A:B:STEP or V,V,.. [m/s]; seed=A:B or S,S,.. (the turbulence's); "
+      "pch=on,off; vehicle=FILE,FILE,..; turbulence=A:B:STEP or SIGMA,.. [m/s]; "
+      "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s], each value once (numbers by value, "
+      "the others as written). Repeatable; "
+      "the last varies fastest");
   app.add_option("--jobs,-j", w.jobs, "Threads for a sweep (0: every core)")
       ->check(qpath::apps::count_within(0, qpath::sim::kMaxSweepThreads))
       ->capture_default_str();

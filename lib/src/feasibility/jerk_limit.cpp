@@ -70,8 +70,8 @@ struct WindowMean {
   std::size_t back = 0, front = 0;  // the stretches of t - h and t + h
   double mean = 0.0;
 };
-WindowMean window_mean(const Motion& m, double t, double h, double window_s,
-                       const WindowMean& lo, const WindowMean& hi) {
+WindowMean window_mean(const Motion& m, double t, double h, double window_s, const WindowMean& lo,
+                       const WindowMean& hi) {
   WindowMean w{t, m.index(t - h, lo.back, hi.back), m.index(t + h, lo.front, hi.front), 0.0};
   w.mean = (m.area(t + h, w.front) - m.area(t - h, w.back)) / window_s;
   return w;

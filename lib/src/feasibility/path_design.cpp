@@ -157,7 +157,8 @@ DesignResult design_path(const Script& script, const SolveOptions& asked,
     // course at 7 m/s, 1.9 s against 0.6 s), and the rescue comes last.
     SolveOptions direct = solve;
     direct.rescue_iterations = 0;
-    direct.finish_unmet = solve.rescue_iterations == 0;  // (else a solve that reports follows)
+    // (Unless a solve that reports follows: the rescue's.)
+    direct.finish_unmet = solve.finish_unmet && solve.rescue_iterations == 0;
     try {
       result.solve = solve_path(result.script, direct);
     } catch (const InputError& e) {

@@ -25,10 +25,11 @@ struct Unknown {
 
 // How far a path meets its constraints: not every one; not every one, but each within a thousand
 // tolerances (the search's sampling can leave the closure there, and the polish at the final step
-// meets it: the gate course fitted for the racer ends its search at 8-33 tolerances, a search
-// far from a solution at 1e7); every one (within its tolerance); or every one a hundred times
-// over (where the solver stops: a constraint no free value moves, such as the direction of a lap
-// of turns, keeps the sampling's small error, so the cost alone never gets there).
+// meets it: the gate course fitted for the racer ends its search at 8-33 tolerances; fitted for
+// the hummingbird at 7 m/s, far from a solution, at 5.6e7); every one (within its tolerance);
+// or every one a hundred times over (where the solver stops: a constraint no free value moves,
+// such as the direction of a lap of turns, keeps the sampling's small error, so the cost alone
+// never gets there).
 enum class Met { no, near, all, well };
 
 Met how_met(const std::vector<ConstraintResidual>& blocks) {
@@ -37,14 +38,13 @@ Met how_met(const std::vector<ConstraintResidual>& blocks) {
       return b.error() <= share * b.tolerance;
     });
   };
-  return within(0.01)     ? Met::well
-         : within(1.0)    ? Met::all
-         : within(1000.0) ? Met::near
-                          : Met::no;
+  return within(0.01) ? Met::well : within(1.0) ? Met::all : within(1000.0) ? Met::near : Met::no;
 }
 
 // Not every constraint met (Met::no or Met::near).
-bool unmet(Met m) { return m == Met::no || m == Met::near; }
+bool unmet(Met m) {
+  return m == Met::no || m == Met::near;
+}
 
 // The constraints' residuals as one vector of a script whose free values are x.
 class PathResiduals {
@@ -411,6 +411,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     x.push_back(free_value(script.commands[final.command(j)], final.range(j).key));
   }
   SolveReport report;
+  bool finish = true;  // polish the search's end and, unsolved, report the Jacobian's rank
   const double final_step = path_step_m(script, options.generate);
   GenerateOptions search_generate = options.generate;
   search_generate.step_m = std::max(final_step, options.search_step_m);
@@ -470,12 +471,11 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
     // The polish at the script's step and exact resolution: they move the residuals by about
     // 1e-6 m per km, which a few steps remove, with the search's Jacobian where that will do
     // (it differs by as little) and else the final path's own.
-    const bool finish = options.finish_unmet || gauss_newton.met() != Met::no;  // (near: polish)
+    finish = options.finish_unmet || gauss_newton.met() != Met::no;  // (near: finished)
     if (finish &&
         (search_generate.step_m != final_step || search_generate.resolve_step_scale != 1.0)) {
       report.iterations += gauss_newton.run(final, search, x, 3, 0);
-      if (unmet(gauss_newton.met()))
-        report.iterations += gauss_newton.run(final, final, x, 6, 3);
+      if (unmet(gauss_newton.met())) report.iterations += gauss_newton.run(final, final, x, 6, 3);
     }
     report.path_evaluations = search.evaluations() + counting.evaluations();
   }
@@ -491,7 +491,7 @@ SolveReport solve_path(const Script& script, const SolveOptions& options) {
   report.solved = std::all_of(report.residuals.begin(), report.residuals.end(),
                               [](const ConstraintResidual& r) { return r.met(); });
   report.worst = worst_constraint(report.residuals);
-  if (!report.solved && n > 0 && options.finish_unmet) report.directions = directions_at(final, x);
+  if (!report.solved && n > 0 && finish) report.directions = directions_at(final, x);
   report.path_evaluations += final.evaluations();
   return report;
 }
@@ -539,7 +539,7 @@ std::string format_solve_report(const SolveReport& r) {
     out += fmt::format("  {} ({}), l = {:.3f} m: {}\n", c.name, c.where.str(), c.l_m, c.text());
   }
   if (!r.solved) out += fmt::format("  furthest off: {}\n", r.worst);
-  if (!r.solved && r.directions < r.equations) {
+  if (!r.solved && r.directions >= 0 && r.directions < r.equations) {
     const std::string moved = r.directions == 0
                                   ? "do not move the residuals there at all"
                                   : fmt::format(

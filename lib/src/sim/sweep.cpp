@@ -63,11 +63,13 @@ std::vector<std::string> split(const std::string& text, char sep) {
 // A number as the table writes it, and the value that text stands for (so that a flight flown
 // alone with the text as its flag is the same flight).
 void add_number(SweepAxis& axis, double value) {
-  axis.texts.push_back(fmt::format("{:.12g}", value));
+  axis.texts.push_back(fmt::format("{:.12g}", value + 0.0));  // (-0 as 0)
   axis.numbers.push_back(std::stod(axis.texts.back()));
 }
 
-// A listed value given twice is refused (its flights would be flown twice, the same flights).
+// A listed value given twice is refused (its flights would be flown twice, the same flights):
+// numbers and seeds by their value as the table writes it (5 and 5.0 are one), the other axes'
+// values (vehicle files, gusts, winds) as written.
 void refuse_repeats(const SweepAxis& axis, const std::string& what, const std::string& values) {
   std::set<std::string> seen;
   for (const std::string& text : axis.texts) {
@@ -96,8 +98,8 @@ void add_numbers(SweepAxis& axis, const std::string& values, const std::string& 
       const std::size_t n = axis.numbers.size();
       if (n > 1 && axis.numbers[n - 1] == axis.numbers[n - 2]) {
         throw InputError(fmt::format(
-            "{}: '{}' steps below the table's 12 digits ({} twice); expected a larger step",
-            what, values, axis.texts.back()));
+            "{}: '{}' steps below the table's 12 digits ({} twice); expected a larger step", what,
+            values, axis.texts.back()));
       }
     }
   } else {

@@ -41,7 +41,7 @@ struct SolveOptions {
   //! tolerances off): polish it at the final step all the same and report the rank of its
   //! Jacobian there (false: return the search's end as it is, for a caller that then goes on
   //! another way; the polish and the rank cost paths at the final step, which a search that far
-  //! from a solution does not need). A search that ends nearer is polished either way.
+  //! from a solution does not need). A search that ends nearer is finished either way.
   bool finish_unmet = true;
   //! Threads for the Jacobian's probes (one path per free value, independent): 0 means every
   //! core. The result does not depend on it.
@@ -66,8 +66,9 @@ struct SolveReport {
   bool solved = false;                        //!< every constraint is met
   //! When not solved: in how many independent directions the free values move the residuals
   //! there (the rank of their Jacobian); fewer than `equations` says the constraints ask for
-  //! more than these free values can give, wherever they are.
-  int directions = 0;
+  //! more than these free values can give, wherever they are. -1: not computed (solved, or a
+  //! search left far off with SolveOptions::finish_unmet false).
+  int directions = -1;
   std::string worst;         //!< the constraint furthest off (relative to its tolerance)
   int iterations = 0;        //!< solver iterations
   int path_evaluations = 0;  //!< paths generated

@@ -269,6 +269,48 @@ TEST_CASE("PathReferenceModel: the stop never runs the reference backwards (seed
   }
 }
 
+TEST_CASE("PathReferenceModel: a plan is followed from rest forward, its feed-forward once on it",
+          "[sim]") {
+  // A jerk-limited plan with a free start (the gate course for the racer: 16.9 m/s, braking at
+  // -0.8 m/s^2 and -38 m/s^3 at l = 0) flown from rest: its acceleration and jerk as
+  // feed-forward drove the reference backwards (l_dot down to -7.7 m/s; the flight never reached
+  // the end). Seeded planned commands at a flying start, braking or not: from rest l_dot stays
+  // >= 0 and reaches the plan's speed; from hover (a plan at rest) the plan's jerk is taken at
+  // once.
+  std::mt19937 random(20261225);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    ReferenceModelConfig config;
+    config.omega_v_radps = 0.3 + 2.7 * unit(random);
+    const qpath::sim::SpeedCommand plan{0.5 + 20.0 * unit(random), -3.0 + 6.0 * unit(random),
+                                        -60.0 + 120.0 * unit(random), false, true};
+    INFO("trial " << trial << ": w " << config.omega_v_radps << ", plan " << plan.speed_mps
+                  << " m/s, " << plan.accel_mps2 << " m/s^2, " << plan.jerk_mps3 << " m/s^3");
+    PathReferenceModel model(config, 1e9);
+    double lowest_speed = 0.0;
+    for (int k = 0; k < 20000 && !model.state().on_plan; ++k) {
+      model.step(plan, 0.0, 0.005);
+      lowest_speed = std::min(lowest_speed, model.state().l_dot_mps);
+    }
+    CHECK(lowest_speed >= 0.0);
+    REQUIRE(model.state().on_plan);
+    CHECK(model.state().l_dot_mps >= qpath::sim::kOnPlanShare * plan.speed_mps);
+    // On the plan, its acceleration and jerk are the feed-forward (eq 18's terms beside them).
+    const ReferenceState& x = model.state();
+    const double w = config.omega_v_radps;
+    CHECK(model.jerk(plan, 0.0) == Approx(plan.jerk_mps3 + w * w * (plan.speed_mps - x.l_dot_mps) +
+                                          2.0 * w * (plan.accel_mps2 - x.l_ddot_mps2)));
+  }
+  PathReferenceModel hover({1.0}, 1e9);
+  CHECK(hover.jerk({0.0, 0.0, 3.0, false}, 0.0) == 3.0);  // (a plan from hover: its jerk at once)
+  hover.step({0.0, 0.0, 3.0, false}, 0.0, 0.01);
+  CHECK(hover.state().on_plan);
+  PathReferenceModel flying({1.0}, 1e9);
+  CHECK(flying.jerk({16.9, -0.8, -38.0, false, true}, 0.0) == Approx(16.9));  // (eq 18 alone)
+  // (The preview's limit caps at once: its braking is taken from rest too.)
+  CHECK(flying.jerk({16.9, -0.8, -38.0, false, false}, 0.0) == Approx(16.9 - 1.6 - 38.0));
+}
+
 TEST_CASE("path_reference: eq 3, 5, 8 in a steady turn", "[sim]") {
   const qpath::Path path = race_track();
   const double l = 30.0 + 47.12 / 2.0;  // middle of the first turn: k1 = 1/15 settled

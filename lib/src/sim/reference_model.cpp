@@ -10,7 +10,12 @@ namespace qpath::sim {
 PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, double end_m)
     : config_(config), end_m_(end_m) {}
 
-SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& command) const {
+SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& given) const {
+  SpeedCommand command = given;
+  if (command.starts_at_speed && !state_.on_plan &&
+      state_.l_dot_mps < kOnPlanShare * command.speed_mps) {
+    command.accel_mps2 = command.jerk_mps3 = 0.0;  // (not on the plan yet: eq 18 alone)
+  }
   if (!state_.stopping || command.ends_at_rest) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).
@@ -88,6 +93,7 @@ void PathReferenceModel::step(const Eq18Input& in, double dt_s) {
     state_.l_dot_mps = 0.0;
     state_.l_ddot_mps2 = std::max(state_.l_ddot_mps2, 0.0);
   }
+  if (!state_.on_plan && state_.l_dot_mps >= kOnPlanShare * u.speed_mps) state_.on_plan = true;
   if (!state_.stopping && state_.l_dot_mps > 0.0) {
     const double stop_distance = 2.0 * state_.l_dot_mps / w + state_.l_ddot_mps2 / (w * w);
     if (end_m_ - state_.l_m <= stop_distance) state_.stopping = true;

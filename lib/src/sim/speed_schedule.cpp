@@ -48,29 +48,31 @@ std::vector<std::string_view> split(std::string_view text, char separator) {
   return parts;
 }
 
+// A planned profile commands its own columns; an unplanned one the speed it is checked and timed
+// at (v^2 linear between its points, as pathcheck and the trajectory fly it; linear speed was up
+// to 10 % off between sparse points).
+SpeedCommand profile_command(const SpeedProfile& p, double l_m) {
+  if (!p.planned()) return SpeedCommand{p.flown_speed_at(l_m)};
+  SpeedCommand c{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m)};
+  c.ends_at_rest = p.speed_mps.back() == 0.0;
+  c.starts_at_speed = p.speed_mps.front() > 0.0;
+  return c;
+}
+
 }  // namespace
 
 SpeedCommand commanded_motion(const SpeedSchedule& schedule, double t_s, double l_m) {
-  return std::visit(
-      Overloaded{
-          [](const ConstantSpeed& c) { return SpeedCommand{c.speed_mps}; },
-          [t_s](const SpeedSteps& s) {
-            double speed = 0.0;
-            for (const SpeedStep& step : s.steps) {
-              if (step.t_s > t_s) break;
-              speed = step.speed_mps;
-            }
-            return SpeedCommand{speed};
-          },
-          [l_m](const SpeedProfile& p) {
-            // A planned profile commands its own columns; an unplanned one the speed it is
-            // checked and timed at (v^2 linear between its points, as pathcheck and the
-            // trajectory fly it; linear speed was up to 10 % off between sparse points).
-            if (!p.planned()) return SpeedCommand{p.flown_speed_at(l_m)};
-            const bool ends_at_rest = p.speed_mps.back() == 0.0;
-            return SpeedCommand{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m), ends_at_rest};
-          }},
-      schedule);
+  return std::visit(Overloaded{[](const ConstantSpeed& c) { return SpeedCommand{c.speed_mps}; },
+                               [t_s](const SpeedSteps& s) {
+                                 double speed = 0.0;
+                                 for (const SpeedStep& step : s.steps) {
+                                   if (step.t_s > t_s) break;
+                                   speed = step.speed_mps;
+                                 }
+                                 return SpeedCommand{speed};
+                               },
+                               [l_m](const SpeedProfile& p) { return profile_command(p, l_m); }},
+                    schedule);
 }
 
 double commanded_speed(const SpeedSchedule& schedule, double t_s, double l_m) {

@@ -41,7 +41,14 @@ struct ReferenceState {
   double l_ddot_mps2 = 0.0;  //!< [m/s^2]
   bool stopping = false;     //!< the commanded speed is overridden by zero to stop at the end
   bool arrived = false;      //!< the reference has reached the end (within 1 cm)
+  //! The reference has reached a command's speed (within kOnPlanShare; at once from hover):
+  //! from then on a plan that starts at speed has its acceleration and jerk as feed-forward.
+  bool on_plan = false;
 };
+
+//! The share of a planned command's speed the reference reaches before the plan's acceleration
+//! and jerk are taken as feed-forward (ReferenceState::on_plan).
+inline constexpr double kOnPlanShare = 0.99;
 
 //! What eq 18 takes at a step: the command after the stop rule and the hedge within the bounds.
 struct Eq18Input {
@@ -58,6 +65,10 @@ class PathReferenceModel {
   //! A planned command (acceleration a_des and jerk j_des) is followed with them as feed-forward,
   //! l_dddot = j_des + w_v^2 (l_dot_des - l_dot) + 2 w_v (a_des - l_ddot) - p_h: on the plan it is
   //! the plan, and off it the error decays as eq 18's; from rest it starts with the plan's jerk.
+  //! A plan that starts at speed (SpeedCommand::starts_at_speed) is flown from rest by eq 18
+  //! alone until the reference reaches its speed (ReferenceState::on_plan): the plan's
+  //! acceleration there is that of its own motion, and its braking at the start drove a
+  //! reference at rest backwards.
   double jerk(const SpeedCommand& command, double p_h_mps3) const;
   //! The hedging signal eq 18 takes [m/s^3], within the config's bounds. Never backwards: p_h > 0
   //! is taken up to P + 2 w_v n, with n = l_ddot + w_v l_dot (>= 0 where eq 18 keeps l_dot >= 0)

@@ -38,6 +38,11 @@ struct SpeedCommand {
   //! The plan itself comes to rest at the end (a planned profile ending at 0 m/s): the
   //! reference model's stop rule then leaves it to the plan.
   bool ends_at_rest = false;
+  //! A plan that starts at speed (a flight's own planned profile with a free start, flown from
+  //! rest): its acceleration and jerk are feed-forward only once the reference has reached its
+  //! speed (ReferenceState::on_plan). False for a plan from hover and for the preview's limit,
+  //! whose braking caps the command at once.
+  bool starts_at_speed = false;
 };
 
 //! The command for eq 18 at time t and (wrapped) arclength l.

@@ -110,12 +110,12 @@ void setup(CLI::App& app, Options& o) {
                  "default none")
       ->check(qpath::apps::within(qpath::kMinJerkMps3, qpath::kMaxJerkMps3, "m/s^3"));
   app.add_option("--start-speed", o.start_speed_mps,
-                 "Speed at l = 0 for --profile-out (e.g. 0 from hover), met exactly (beyond the "
-                 "limits there: an error) [m/s]; default free")
+                 "Speed at l = 0 for --profile-out (e.g. 0 from hover), met (0 exactly, others to "
+                 "1e-9 relative; beyond the limits there: an error) [m/s]; default free")
       ->check(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
   app.add_option("--end-speed", o.end_speed_mps,
-                 "Speed at the end for --profile-out (e.g. 0 to end in hover), met exactly "
-                 "(beyond the limits there: an error) [m/s]; default free")
+                 "Speed at the end for --profile-out (e.g. 0 to end in hover), met (0 exactly, "
+                 "others to 1e-9 relative; beyond the limits there: an error) [m/s]; default free")
       ->check(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "

@@ -227,8 +227,7 @@ void setup(CLI::App& app, Options& o) {
       "speed=A:B:STEP or V,V,.. [m/s]; seed=A:B or S,S,.. (the turbulence's); "
       "pch=on,off; vehicle=FILE,FILE,..; turbulence=A:B:STEP or SIGMA,.. [m/s]; "
       "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s], each value once (numbers by value, "
-      "the others as written). Repeatable; "
-      "the last varies fastest");
+      "the others as written). Repeatable; the last varies fastest");
   app.add_option("--jobs,-j", w.jobs, "Threads for a sweep (0: every core)")
       ->check(qpath::apps::count_within(0, qpath::sim::kMaxSweepThreads))
       ->capture_default_str();

@@ -568,7 +568,10 @@ TEST_CASE("speed_profile: an end in hover under a jerk limit is met (seeded)", "
       // (At rest: the mean of a motion that waits at the end once all of its window is there.)
       CHECK(r.profile.speed_mps.back() == 0.0);
       CHECK(r.profile.accel_mps2.back() == 0.0);
-      CHECK(r.profile.jerk_mps3.back() == 0.0);
+      // The jerk arriving there, of the last ramp from braking (at most accel_max) up to no
+      // acceleration over the window 2 accel_max / jerk_max: in (0, jerk_max / 2].
+      CHECK(r.profile.jerk_mps3.back() > 0.0);
+      CHECK(r.profile.jerk_mps3.back() <= 0.5 * *o.jerk_max_mps3 * (1.0 + 1e-12));
       CHECK(r.profile.speed_mps[r.profile.l_m.size() - 2] > 0.0);
     }
   }

@@ -269,6 +269,28 @@ TEST_CASE("PathReferenceModel: the stop never runs the reference backwards (seed
   }
 }
 
+TEST_CASE("PathReferenceModel: at the end of a plan to rest it stays at rest", "[sim]") {
+  // A plan to rest ends with the jerk arriving at its last row (up to J / 2 = 25.6 m/s^3 at
+  // jerk 51): taken at the end, where the command is held, it pushed the vehicle on (0.91 m
+  // cross-track at the flip loop's end instead of 0.076).
+  const qpath::sim::SpeedCommand last_row{0.0, 0.0, 25.567, true};
+  PathReferenceModel start({1.0}, 2.0);
+  CHECK(start.jerk(last_row, 0.0) == 25.567);  // (away from the end it is taken)
+  PathReferenceModel model({1.0}, 2.0);
+  for (int k = 0; k < 100000 && model.state().l_m < 2.0; ++k) {
+    model.step({1.0, 0.0, 0.0, true}, 0.0, 0.01);
+  }
+  REQUIRE(model.state().l_m == 2.0);
+  CHECK(model.command_taken(last_row).jerk_mps3 == 0.0);
+  CHECK(model.jerk(last_row, 0.0) == 0.0);
+  for (int k = 0; k < 200; ++k) {
+    model.step(last_row, 0.0, 0.01);
+    REQUIRE(model.state().l_m == 2.0);
+    REQUIRE(model.state().l_dot_mps == 0.0);
+    REQUIRE(model.state().l_ddot_mps2 == 0.0);
+  }
+}
+
 TEST_CASE("PathReferenceModel: a plan is followed from rest forward, its feed-forward once on it",
           "[sim]") {
   // A jerk-limited plan with a free start (the gate course for the racer: 16.9 m/s, braking at

@@ -459,22 +459,31 @@ TEST_CASE("time_parameterize: plans that end at rest arrive (seeded acceleration
   for (const char* name : {"paths/race_track.yaml", "paths/circle.yaml", "paths/flip_loop.yaml",
                            "paths/vertical_loop.yaml", "paths/mixed_3d.yaml"}) {
     const qpath::Path path = compile_file(name);
-    for (int trial = 0; trial < 3; ++trial) {
+    for (int trial = 0; trial < 4; ++trial) {
       qpath::SpeedProfileOptions o;
-      o.jerk_max_mps3 = trial == 0 ? 13.3 : 2.0 + 98.0 * uniform(random);
-      o.accel_max_mps2 = trial == 0 ? 0.972 : 0.5 + 5.5 * uniform(random);
+      // (A jerk of 51 with 2.7 m/s^2 ramps to rest over 5 mm, within a sample: trial 3.)
+      o.jerk_max_mps3 = trial == 0 ? 13.3 : trial == 3 ? 51.134 : 2.0 + 98.0 * uniform(random);
+      o.accel_max_mps2 = trial == 0 ? 0.972 : trial == 3 ? 2.728 : 0.5 + 5.5 * uniform(random);
       o.end_speed_mps = 0.0;
       if (trial != 2) o.start_speed_mps = 0.0;
       INFO(name << ": jerk " << *o.jerk_max_mps3 << ", accel " << o.accel_max_mps2);
-      const qpath::SpeedProfile plan = qpath::speed_profile(path, v, o).profile;
+      const qpath::SpeedProfileResult r = qpath::speed_profile(path, v, o);
+      const qpath::SpeedProfile& plan = r.profile;
       CHECK_FALSE(qpath::planned_profile_mismatch(plan));
       const auto s = qpath::time_parameterize(path, v, plan);
-      CHECK(s.back().l_m == Approx(path.length_m()).margin(0.01));  // (within a sample)
-      CHECK(s.back().t_s < 1e3);
+      // It arrives at the end at rest, with no acceleration, when the plan says: a stop whose
+      // last ramp of jerk lay between the last two rows braked at full acceleration from the row
+      // before and stopped short (the flip loop at jerk 51: 1.3 mm, 16.480 s of 16.534).
+      CHECK(s.back().l_m == Approx(path.length_m()).margin(1e-9));
+      // (The rows' motion, one switch of jerk from row to row, follows the plan to 1e-5 s and
+      // 1e-3 m/s^2 where the last ramp spans rows.)
+      CHECK(s.back().t_s == Approx(r.lap_time_s).epsilon(1e-5));
+      CHECK(std::abs(s.back().l_ddot_mps2) < 0.01 * o.accel_max_mps2);
+      CHECK(s.back().l_dot_mps < 1e-6);
       ++count;
     }
   }
-  CHECK(count == 15);
+  CHECK(count == 20);
 }
 
 TEST_CASE("time_parameterize: the attitude's sign is continuous in both yaw modes",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -39,6 +40,12 @@ class Motion {
   }
   // Right-continuous: at a switch, the acceleration after it.
   double accel(double t) const { return at(t).a; }
+  // Left-continuous: at a switch, the acceleration before it.
+  double accel_before(double t) const {
+    const auto it = std::lower_bound(s_.begin(), s_.end(), t,
+                                     [](const Stretch& s, double v) { return s.t0 < v; });
+    return it == s_.begin() ? s_.front().a : std::prev(it)->a;
+  }
   double area(double t) const { return area(t, index(t, 0, s_.size() - 1)); }
   // The integral of l up to t, in stretch k (index(t, ...)).
   double area(double t, std::size_t k) const {
@@ -168,7 +175,14 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
     out.profile.speed_mps.push_back(
         std::max(0.0, (m.position(front) - m.position(back)) / window_s));
     out.profile.accel_mps2.push_back((m.speed(front) - m.speed(back)) / window_s);
-    out.profile.jerk_mps3.push_back((m.accel(front) - m.accel(back)) / window_s);
+    // The jerk leaving each point, as the motion from it to the next starts; at the last point
+    // the jerk arriving there (a stop at rest ends with a ramp of jerk up to 0 acceleration,
+    // which may lie between the last two points: the right limit, 0, would brake at full
+    // acceleration from the point before and stop short of the end).
+    const bool arriving = times.size() == profile.l_m.size();
+    out.profile.jerk_mps3.push_back(
+        arriving ? (m.accel_before(front) - m.accel_before(back)) / window_s
+                 : (m.accel(front) - m.accel(back)) / window_s);
   }
   out.duration_s = times.back() - times.front();
   return out;

@@ -122,11 +122,38 @@ std::optional<double> one_jerk_time(const Motion& m, double ds, double v_next) {
   return hi;
 }
 
+// A plan's final stop, where the one jerk of its last row stops short of the end: the stop with
+// the switch to the end row's jerk (the ramp of jerk up to no acceleration, which may lie
+// between the last two rows). The reach of such a switch rises and falls again with the time,
+// so it is not searched by distance: the time at which the motion arrives at the end's
+// acceleration at rest (its speed there falls with the time: bisected), taken where it covers
+// the interval closer than the one jerk's stop (one_stop_m) and never reverses.
+std::optional<double> stop_with_switch(Motion& m, double ds, double one_stop_m, double T1) {
+  const auto arriving_speed = [&m](double T) {
+    m.arrive_in(T);
+    return m.speed(T);
+  };
+  double lo = 0.0, hi = T1;
+  for (int i = 0; i < 80 && arriving_speed(hi) > 0.0; ++i) hi *= 2.0;
+  if (!(arriving_speed(hi) <= 0.0)) return std::nullopt;
+  for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (arriving_speed(mid) > 0.0 ? lo : hi) = mid;
+  }
+  arriving_speed(hi);
+  const double floor = -1e-9 * (1.0 + std::abs(m.v));
+  if (m.least_speed(hi) >= floor && std::abs(m.distance(hi) - ds) < std::abs(one_stop_m - ds)) {
+    return hi;
+  }
+  return std::nullopt;
+}
+
 // The time the motion takes over ds (and, for a plan whose jerk differs at the next point, its
 // switch): at one jerk, the root of distance(u) = ds, bracketed from the mean of the two speeds
 // and bisected (from rest under a jerk: (6 ds / j)^(1/3)). With a switch, the same root with
 // the switch that makes the acceleration arrive at the next point's, taken where it also
-// arrives nearer the next point's speed and never reverses (else the interval keeps one jerk).
+// arrives nearer the next point's speed and never reverses (a final stop: stop_with_switch;
+// else the interval keeps one jerk).
 double time_over(Motion& m, double ds, double v_next, double l_m) {
   Motion one = m;
   one.switches = false;
@@ -164,6 +191,9 @@ double time_over(Motion& m, double ds, double v_next, double l_m) {
         return hi;
       }
     }
+  }
+  if (m.switches && T1 && v_next == 0.0 && one.distance(*T1) < ds) {
+    if (const std::optional<double> T = stop_with_switch(m, ds, one.distance(*T1), *T1)) return *T;
   }
   if (!T1) {
     throw InputError(

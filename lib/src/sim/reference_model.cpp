@@ -16,6 +16,8 @@ SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& given) const 
       state_.l_dot_mps < kOnPlanShare * command.speed_mps) {
     command.accel_mps2 = command.jerk_mps3 = 0.0;  // (not on the plan yet: eq 18 alone)
   }
+  // (At the end of a plan to rest, at rest: its last row's jerk is the one arriving there.)
+  if (command.ends_at_rest && state_.l_m >= end_m_) return {};
   if (!state_.stopping || command.ends_at_rest) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).

@@ -14,7 +14,9 @@ namespace qpath {
 
 //! The profile's motion averaged over window_s: speed, acceleration and jerk at the same l_m.
 struct AveragedMotion {
-  SpeedProfile profile;     //!< at the input's l_m, with accel_mps2 and jerk_mps3 filled in
+  //! At the input's l_m, with accel_mps2 and jerk_mps3 filled in: the jerk leaving each point
+  //! (where it switches there, the jerk after it) and at the last the jerk arriving there.
+  SpeedProfile profile;
   double duration_s = 0.0;  //!< time from its first l_m to its last [s]
 };
 

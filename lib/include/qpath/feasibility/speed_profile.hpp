@@ -64,7 +64,8 @@ struct SpeedProfile {
   std::vector<double> l_m;         //!< increasing [m]
   std::vector<double> speed_mps;   //!< >= 0 [m/s]
   std::vector<double> accel_mps2;  //!< l_ddot at l_m, or empty [m/s^2]
-  std::vector<double> jerk_mps3;   //!< l_dddot at l_m, or empty [m/s^3]
+  //! l_dddot leaving each l_m (at the last, arriving there), or empty [m/s^3]
+  std::vector<double> jerk_mps3;
   //! The speed column at l (linear interpolation, clamped to the ends) [m/s]: a planned
   //! profile's commanded speed (pathsim's schedule); an unplanned profile is flown, and
   //! commanded, at flown_speed_at.

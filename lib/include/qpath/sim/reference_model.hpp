@@ -78,7 +78,8 @@ class PathReferenceModel {
   //! overshoot). On each edge only hedges that keep the state inside are taken.
   double applied_hedge(const SpeedCommand& command, double p_h_mps3) const;
   //! The command eq 18 takes: the given one, or while the reference stops at the end (the stop
-  //! rule) zero and then the glide onto the end.
+  //! rule) zero and then the glide onto the end; at the end of a plan to rest, zero (its last
+  //! row's jerk is the one arriving there).
   SpeedCommand command_taken(const SpeedCommand& command) const;
   //! Both, as eq 18 takes them now (command_taken, applied_hedge).
   Eq18Input taken(const SpeedCommand& command, double p_h_mps3) const;

@@ -180,9 +180,9 @@ AveragedMotion average_in_time(const SpeedProfile& profile, double window_s, boo
     // which may lie between the last two points: the right limit, 0, would brake at full
     // acceleration from the point before and stop short of the end).
     const bool arriving = times.size() == profile.l_m.size();
-    out.profile.jerk_mps3.push_back(
-        arriving ? (m.accel_before(front) - m.accel_before(back)) / window_s
-                 : (m.accel(front) - m.accel(back)) / window_s);
+    out.profile.jerk_mps3.push_back(arriving
+                                        ? (m.accel_before(front) - m.accel_before(back)) / window_s
+                                        : (m.accel(front) - m.accel(back)) / window_s);
   }
   out.duration_s = times.back() - times.front();
   return out;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <regex>
 #include <string>
 
 #include "qpath/io/csv/feasibility_csv.hpp"
@@ -109,6 +110,13 @@ TEST_CASE("pathcheck: path CSV from stdin, -o requirements, --profile", "[pathch
   INFO(back.err);
   CHECK(back.code == 0);
   CHECK_THAT(back.err, Catch::Contains("FEASIBLE"));
+  // The check names the profile, how it is flown and its time, the one --profile-out reported.
+  std::smatch out_time, in_time;
+  REQUIRE(std::regex_search(p.err, out_time, std::regex("time ([0-9.]+) s")));
+  REQUIRE(std::regex_search(back.err, in_time, std::regex("([0-9.]+) s as flown\\)")));
+  CHECK(in_time[1] == out_time[1]);
+  CHECK_THAT(back.err, Catch::Contains("check at speed profile " + prof +
+                                       " (v^2 linear between its points, 9.396 to 9.847 m/s, "));
 }
 
 TEST_CASE("pathcheck: a script checked streamed is the held path's check, byte for byte",

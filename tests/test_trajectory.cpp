@@ -192,6 +192,36 @@ TEST_CASE("time_parameterize: an accel-only profile that ends in hover arrives (
   }
 }
 
+TEST_CASE("time_parameterize: a profile that runs past the path's end ends with the path",
+          "[trajectory]") {
+  // A profile of 0 to 500 m flown on the 475.5 m gate course went on for 8.2 s at the path's
+  // end: l held at 475.503 m with l_dot 3 m/s (a vehicle told to move that does not), and the
+  // report's time was the profile's, not the flight's.
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  const double L = path.length_m();
+  std::mt19937 random(2512);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    qpath::SpeedProfile p;
+    const double speed = 1.0 + 9.0 * uniform(random), past = L * (1.0 + uniform(random));
+    p.l_m = {0.0, past};
+    p.speed_mps = {speed, speed};
+    INFO("trial " << trial << ": " << speed << " m/s to " << past << " m");
+    const double expected = L / speed;
+    CHECK(qpath::flight_time_s(p, path) == Approx(expected).epsilon(1e-12));
+    CHECK(qpath::profile_duration_s(p) == Approx(past / speed).epsilon(1e-12));
+    const auto s = qpath::time_parameterize(path, v, p, {});
+    CHECK(s.back().t_s == Approx(expected).epsilon(1e-12));
+    CHECK(s.back().l_m == L);
+    for (std::size_t k = 1; k + 1 < s.size(); ++k) REQUIRE(s[k].l_m > s[k - 1].l_m);
+    CHECK(s.size() == static_cast<std::size_t>(std::ceil(expected * 100.0 - 1e-9)) + 1);
+  }
+  // Within the path, its own time.
+  const qpath::SpeedProfile whole = qpath::constant_speed_profile(path, 7.0);
+  CHECK(qpath::flight_time_s(whole, path) == qpath::profile_duration_s(whole));
+}
+
 TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sparse profiles",
           "[trajectory]") {
   // The legs were timed with v linear in l between the profile's points while the trajectory

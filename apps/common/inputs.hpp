@@ -6,6 +6,7 @@
 //   --profile-in FILE  a speed profile to fly or check (CSV l_m,speed_mps)
 // Every input file may be '-' (standard input); only one input of a run can be.
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@
 
 #include "flag_checks.hpp"
 #include "qpath/feasibility/feasibility.hpp"
+#include "qpath/feasibility/speed_profile.hpp"
+#include "qpath/flight/trajectory.hpp"
 #include "qpath/io/output_file.hpp"
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/source_location.hpp"
@@ -57,6 +60,26 @@ inline Vehicle vehicle_or_default(const std::string& file) {
 //! How reports name the vehicle: its name, and "(built in)" when no file was given.
 inline std::string vehicle_label(const std::string& file, const Vehicle& vehicle) {
   return file.empty() ? vehicle.name + " (built in)" : vehicle.name;
+}
+
+//! How reports name a --profile-in profile: its file, whether it is planned (a jerk-limited
+//! plan's own motion) or flown v^2 linear between its points, its speeds and its time as flown
+//! over the path (flight_time_s, as --trajectory flies it; "it stops before its end" where it
+//! cannot).
+inline std::string profile_label(const std::string& file, const SpeedProfile& profile,
+                                 const Path& path) {
+  if (profile.speed_mps.empty())
+    return fmt::format("speed profile {}", file == "-" ? "<stdin>" : file);
+  const auto [lo, hi] = std::minmax_element(profile.speed_mps.begin(), profile.speed_mps.end());
+  std::string time;
+  try {
+    time = fmt::format("{:.3f} s as flown", flight_time_s(profile, path));
+  } catch (const InputError&) {
+    time = "it stops before its end";
+  }
+  return fmt::format(
+      "speed profile {} ({}, {:.3f} to {:.3f} m/s, {})", file == "-" ? "<stdin>" : file,
+      profile.planned() ? "planned" : "v^2 linear between its points", *lo, *hi, time);
 }
 
 //! Refuses a run in which more than one of files (flag, file name) is '-': standard input for

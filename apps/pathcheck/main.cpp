@@ -425,7 +425,7 @@ int run(const Options& o) {
   }
   if (!o.profile_in.empty()) {
     profile = profile_in;
-    motion = fmt::format("speed profile {}", o.profile_in == "-" ? "<stdin>" : o.profile_in);
+    motion = qpath::apps::profile_label(o.profile_in, *profile_in, path);
   }
 
   if (runs_check(o)) {
@@ -515,7 +515,7 @@ int run(const Options& o) {
           "{:.3f} s at its set speeds (the trajectory: {:.3f} s); written to {}\n",
           after_takeoff, after_takeoff == 1 ? "" : "s", o.mission.spacing_m,
           o.mission.chord_tolerance_m, qpath::mission_time_s(local, o.speed_step_mps),
-          qpath::profile_duration_s(flown), where));
+          qpath::flight_time_s(flown, path), where));
     }
   }
   qpath::commit_together({qpath::opened(profile_file), qpath::opened(requirements_file),

@@ -299,25 +299,25 @@ double flight_fraction(const qpath::sim::SimSample& s, const qpath::Path& path,
   return (s.lap + s.l_m / std::max(path.length_m(), 1e-9)) / laps;
 }
 
-// What the flight is commanded to fly, for the summary's first line.
-std::string describe_command(const Options& o, const qpath::sim::SimConfig& config) {
+// What the flight is commanded to fly, for the summary's first line (a profile's time: a lap's).
+std::string describe_command(const Options& o, const qpath::sim::SimConfig& config,
+                             const qpath::Path& path) {
   if (o.speed_steps) return fmt::format("speed steps {} [s:m/s]", *o.speed_steps);
   if (const auto* p = std::get_if<qpath::SpeedProfile>(&config.speed)) {
-    const auto [lo, hi] = std::minmax_element(p->speed_mps.begin(), p->speed_mps.end());
-    return fmt::format("speed profile {} ({:.3f} to {:.3f} m/s)",
-                       o.profile_in == "-" ? "<stdin>" : o.profile_in, *lo, *hi);
+    return qpath::apps::profile_label(o.profile_in, *p, path);
   }
   return fmt::format("constant speed {:g} m/s",
                      std::get<qpath::sim::ConstantSpeed>(config.speed).speed_mps);
 }
 
 // The command and, with --preview, the range of its speed limit.
-std::string describe_speed(const Options& o, const qpath::sim::SimConfig& config) {
-  if (!config.speed_limit) return describe_command(o, config);
+std::string describe_speed(const Options& o, const qpath::sim::SimConfig& config,
+                           const qpath::Path& path) {
+  if (!config.speed_limit) return describe_command(o, config, path);
   const std::vector<double>& v = config.speed_limit->speed_mps;
   const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
   return fmt::format("{}, previewed: at most {:.3f} to {:.3f} m/s along the path",
-                     describe_command(o, config), *lo, *hi);
+                     describe_command(o, config, path), *lo, *hi);
 }
 
 // One flight, logged into out when there is one (committed by the caller with the others).
@@ -474,7 +474,7 @@ int run(const CLI::App& app, const Options& o) {
         "pathsim: {} ({:.2f} m{}), vehicle {}, {}\n", name, path.length_m(),
         path.closed ? fmt::format(", closed, {} lap{}", config.laps, config.laps == 1 ? "" : "s")
                     : "",
-        qpath::apps::vehicle_label(o.vehicle, vehicle), describe_speed(o, config));
+        qpath::apps::vehicle_label(o.vehicle, vehicle), describe_speed(o, config, path));
   }
   const auto* profile = std::get_if<qpath::SpeedProfile>(&config.speed);
   if (!o.quiet && profile && !profile->planned() && !o.preview) {

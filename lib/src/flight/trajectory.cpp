@@ -217,12 +217,13 @@ std::vector<double> times_of(const SpeedProfile& p, std::vector<Motion>* motions
   return t;
 }
 
-// The progression through the profile at t = 0, 1/rate, ... and at its end.
-std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
+// The progression through the profile at t = 0, 1/rate, ... and at total_s (its end, or where
+// it reaches the path's end).
+std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz, double total_s) {
   const std::size_t n = p.l_m.size();
   std::vector<Motion> motions;
   const std::vector<double> t = times_of(p, &motions);
-  const double total = t.back();
+  const double total = std::min(total_s, t.back());
   if (total * rate_hz + 2.0 > kMaxSamples) {
     throw InputError(
         fmt::format("the trajectory would take {:.4g} samples ({:.6g} s at {} Hz), "
@@ -342,6 +343,13 @@ double profile_duration_s(const SpeedProfile& profile) {
   return profile.l_m.size() < 2 ? 0.0 : times_of(profile).back();
 }
 
+double flight_time_s(const SpeedProfile& profile, const Path& path) {
+  if (profile.l_m.size() < 2 || !(profile.l_m.back() > path.length_m())) {
+    return profile_duration_s(profile);
+  }
+  return profile_times_at(profile, {std::max(path.length_m(), profile.l_m.front())}).front();
+}
+
 std::vector<double> profile_times_at(const SpeedProfile& profile, const std::vector<double>& l_m) {
   std::vector<double> out;
   if (profile.l_m.size() < 2) return std::vector<double>(l_m.size(), 0.0);
@@ -396,7 +404,8 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
   std::vector<Vector3d> carried, z_axes, z_dots, tangents;
   std::vector<double> tangent_across;  // align: |P T| / |T|
   HeadingTrack track;
-  for (const Progress& g : progress_in_time(profile, options.rate_hz)) {
+  for (const Progress& g :
+       progress_in_time(profile, options.rate_hz, flight_time_s(profile, path))) {
     const double l = std::clamp(g.l_m, 0.0, path.length_m());
     const sim::TrajectoryPoint k = sim::path_reference(path, l, g.l_dot, g.l_ddot, g.l_dddot);
     TrajectorySample s;

@@ -54,8 +54,9 @@ struct TrajectorySample {
   double align_error_rad = 0.0;
 };
 
-//! The path flown with the profile from l = 0 (t = 0) to its end, sampled at options.rate_hz
-//! (and at the end). The progression runs at constant acceleration between the profile's points
+//! The path flown with the profile from its first point (t = 0) to its last, or to the path's
+//! end where the profile runs past it (flight_time_s), sampled at options.rate_hz (and at the
+//! end). The progression runs at constant acceleration between the profile's points
 //! (v^2 linear in l); a planned profile's acceleration and jerk are its own, an unplanned one's
 //! jerk is the central difference of the acceleration over a sample. Throws InputError where the
 //! profile stops before the end (zero speed between its ends), would take over 1e7 samples, or
@@ -96,6 +97,10 @@ std::string plan_mismatch_note(const SpeedProfile& profile);
 //! The time the profile takes from its first point to its last, as time_parameterize flies it
 //! [s]. Throws InputError where it stops before the end.
 double profile_duration_s(const SpeedProfile& profile);
+
+//! The time the profile takes from its first point to its last, or to the path's end where it
+//! runs past it: time_parameterize's duration [s]. Throws InputError where it stops before.
+double flight_time_s(const SpeedProfile& profile, const Path& path);
 
 //! The times at which time_parameterize's progression reaches each of the arclengths l_m
 //! (increasing, within the profile), from 0 at the profile's first point [s]: the planned

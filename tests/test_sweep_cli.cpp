@@ -168,6 +168,28 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
                               (s / "hand_2.csv") + " " + (s / "other_3.csv"));
   CHECK(other.exit_code == 1);
   CHECK_THAT(other.err, Catch::Contains("a shard of another sweep"));
+  // A shard flown with another flag (a wind) was merged as one of the sweep's: refused, by the
+  // digest of the flags on each shard's line. Another order of the other flags and another
+  // --jobs are the same sweep.
+  REQUIRE(run_tool(sweep + " --wind 1,0,0 --shard 3/4 -o " + (s / "windy_3.csv")).exit_code == 0);
+  const auto windy = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") + " " +
+                              (s / "hand_2.csv") + " " + (s / "windy_3.csv"));
+  CHECK(windy.exit_code == 1);
+  CHECK_THAT(windy.err, Catch::Contains("flown with other flags"));
+  const auto envelope_windy =
+      run_tool("cat " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") + " " + (s / "hand_2.csv") +
+               " " + (s / "windy_3.csv") + " > " + (s / "windy.csv") + " && " + tool("pathsim") +
+               " --envelope-of " + (s / "windy.csv") + " --envelope " + (s / "env.csv") + " -q");
+  CHECK(envelope_windy.exit_code == 2);
+  CHECK_THAT(envelope_windy.err, Catch::Contains("flown with other flags"));
+  REQUIRE(run_tool(tool("pathsim") + " -q -j 1 --shard 3/4 " + path + kSweep + " -o " +
+                   (s / "reordered_3.csv"))
+              .exit_code == 0);
+  const auto reordered = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") +
+                                  " " + (s / "hand_2.csv") + " " + (s / "reordered_3.csv"));
+  INFO(reordered.err);
+  CHECK(reordered.exit_code == 0);
+  CHECK(reordered.out == whole);
   // -o as pathsim's outputs: a symlink's target is written (the link stays), a folder refused.
   { std::ofstream(s / "target.csv") << "old\n"; }
   fs::create_symlink(s / "target.csv", s / "link.csv");

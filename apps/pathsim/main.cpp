@@ -452,6 +452,7 @@ int run(const CLI::App& app, const Options& o) {
     request.output = o.output;
     request.quiet = o.quiet;
     if (o.preview) request.preview = o.preview_config;
+    request.flags_digest = qpath::apps::sweep_flags_digest(app);
     return qpath::apps::run_sweep_command(request, path, o.path, o.vehicle, vehicle, config,
                                           o.format);
   }

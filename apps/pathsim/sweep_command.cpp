@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -183,6 +184,36 @@ std::string cross_track_spread(const sim::SweepResult& result) {
 
 }  // namespace
 
+std::string sweep_flags_digest(const CLI::App& app) {
+  // The flags whose values only say where or how results go, or how fast they come.
+  static const std::set<std::string> kNotTheFlights = {
+      "output", "output-off", "format", "encoding", "compression", "chunk-size",  "log-rate",
+      "quiet",  "jobs",       "shard",  "log-dir",  "envelope",    "envelope-of", "plot"};
+  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64
+  const auto add = [&hash](const std::string& text) {
+    for (const unsigned char c : text) hash = (hash ^ c) * 1099511628211ULL;
+  };
+  for (const CLI::Option* option : app.get_options()) {
+    // (The path is compared on its own, by name, samples and length.)
+    if (option->get_lnames().empty() || kNotTheFlights.count(option->get_lnames().front())) {
+      continue;
+    }
+    // A flag not given counts as its default, so that `--pch on` is the sweep without it.
+    const std::vector<std::string> values =
+        option->count() > 0 ? option->results()
+                            : std::vector<std::string>{option->get_default_str()};
+    if (values.size() == 1 && values.front().empty()) continue;  // (not given, no default)
+    add(option->get_name());
+    add("=");
+    for (const std::string& value : values) {
+      add(value);
+      add(std::string(1, '\0'));
+    }
+    add("\n");
+  }
+  return fmt::format("{:016x}", hash);
+}
+
 int run_sweep_command(const SweepRequest& request, const Path& path, const std::string& path_file,
                       const std::string& vehicle_file, const Vehicle& vehicle,
                       const sim::SimConfig& base, const FormatOptions& format) {
@@ -304,7 +335,9 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   // The logs reach the disk before the table that lists them.
   if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   write_sweep_csv(sweep, result, base, vmax_mps, table);
-  if (!request.shard.empty()) table.write(sweep_csv_shard_note(shard, sweep.flights(), path));
+  if (!request.shard.empty()) {
+    table.write(sweep_csv_shard_note(shard, sweep.flights(), path, request.flags_digest));
+  }
   // An interrupted sweep has no envelope: its file is left as it was.
   std::vector<sim::EnvelopePoint> points;
   if (result.complete() && wants_envelope) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "../common/output_format.hpp"
 #include "qpath/path/path.hpp"
 #include "qpath/sim/simulator.hpp"
@@ -26,7 +28,15 @@ struct SweepRequest {
   std::string output;             //!< -o: the sweep table ("" = standard output)
   bool quiet = false;
   std::optional<sim::PreviewConfig> preview;  //!< --preview: each flight's, as alone
+  std::string flags_digest;  //!< sweep_flags_digest of the run, for a shard's last line
 };
+
+//! A digest (16 hex digits, FNV-1a 64) of the flags that define a sweep's flights, each as given
+//! or as its default's text where not given: every flag except those that only say where or how its results go (-o, --log-dir, logs'
+//! formats, --envelope, --plot, -q), --jobs and --shard; in the order the tool declares them
+//! (the command line's order of other flags does not count, that of --sweep and --gust does).
+//! The shards of one sweep carry the same digest; merge-sweep refuses a shard with another.
+std::string sweep_flags_digest(const CLI::App& app);
 
 //! Whether the request has an axis called name ("speed", "turbulence", ...).
 inline bool sweeps(const SweepRequest& request, const std::string& name) {

@@ -122,11 +122,13 @@ std::string sweep_csv_incomplete_note(std::size_t flown, std::size_t flights) {
       flown, flights);
 }
 
-std::string sweep_csv_shard_note(const sim::Shard& shard, std::size_t flights, const Path& path) {
+std::string sweep_csv_shard_note(const sim::Shard& shard, std::size_t flights, const Path& path,
+                                 const std::string& flags_digest) {
   const std::size_t begin = shard.begin(flights), end = shard.end(flights);
-  return fmt::format("# shard {}/{} of {} flights ({}); path {}, {} samples, {:.17g} m\n",
+  return fmt::format("# shard {}/{} of {} flights ({}); {}path {}, {} samples, {:.17g} m\n",
                      shard.index, shard.count, flights,
                      begin < end ? fmt::format("{} to {}", begin, end - 1) : std::string("none"),
+                     flags_digest.empty() ? std::string() : "flags " + flags_digest + "; ",
                      path.name, path.samples.size(), path.length_m());
 }
 
@@ -198,12 +200,19 @@ class ShardSet {
         index >= count) {
       throw InputError(where, "expected '# shard I/N of F flights ...' (pathsim --shard)");
     }
+    const std::string flags = flags_of(line);
     if (!seen_.empty() && (count != seen_.size() || flights != flights_)) {
       throw InputError(where, fmt::format("a shard of another sweep ({} of {} flights, the "
                                           "first shard's {} of {})",
                                           count, flights, seen_.size(), flights_));
     }
-    if (seen_.empty()) seen_.assign(count, false), flights_ = flights;
+    if (!seen_.empty() && flags != flags_) {
+      throw InputError(
+          where, fmt::format("a shard of another sweep (flags {}, the first "
+                             "shard's {}: flown with other flags)",
+                             flags.empty() ? "none" : flags, flags_.empty() ? "none" : flags_));
+    }
+    if (seen_.empty()) seen_.assign(count, false), flights_ = flights, flags_ = flags;
     if (seen_[index]) throw InputError(where, fmt::format("shard {}/{} twice", index, count));
     seen_[index] = true;
   }
@@ -219,8 +228,16 @@ class ShardSet {
   }
 
  private:
+  // The digest of a shard line's "; flags HEX;" ("" where it has none).
+  static std::string flags_of(const std::string& line) {
+    const std::size_t at = line.find("; flags ");
+    if (at == std::string::npos) return "";
+    const std::size_t from = at + 8, to = line.find(';', from);
+    return line.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  }
   std::vector<bool> seen_;
   std::size_t flights_ = 0;
+  std::string flags_;
 };
 
 }  // namespace

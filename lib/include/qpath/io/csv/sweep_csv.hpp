@@ -45,9 +45,12 @@ std::string sweep_csv_row(const sim::Sweep& sweep, const sim::SweepFlight& fligh
 std::string sweep_csv_incomplete_note(std::size_t flown, std::size_t flights);
 
 //! The last line of a shard's table (pathsim --shard), which merge-sweep checks: the shard, the
-//! sweep's flights and the path, e.g. "# shard 2/5 of 240 flights (96 to 143); path
-//! race_track, 21426 samples, 214.24777960769381 m". (A whole sweep's table has none.)
-std::string sweep_csv_shard_note(const sim::Shard& shard, std::size_t flights, const Path& path);
+//! sweep's flights, the digest of the flags that define its flights (flags_digest, 16 hex
+//! digits; omitted where empty) and the path, e.g. "# shard 2/5 of 240 flights (96 to 143);
+//! flags 9c2a4f0e5b7d1386; path race_track, 21426 samples, 214.24777960769381 m". (A whole
+//! sweep's table has none.)
+std::string sweep_csv_shard_note(const sim::Shard& shard, std::size_t flights, const Path& path,
+                                 const std::string& flags_digest = "");
 
 //! Writes the shard's table: the header, the rows of the flights flown, and the note when some
 //! were not. vmax_mps: one per vehicle.

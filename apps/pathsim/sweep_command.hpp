@@ -32,10 +32,11 @@ struct SweepRequest {
 };
 
 //! A digest (16 hex digits, FNV-1a 64) of the flags that define a sweep's flights, each as given
-//! or as its default's text where not given: every flag except those that only say where or how its results go (-o, --log-dir, logs'
-//! formats, --envelope, --plot, -q), --jobs and --shard; in the order the tool declares them
-//! (the command line's order of other flags does not count, that of --sweep and --gust does).
-//! The shards of one sweep carry the same digest; merge-sweep refuses a shard with another.
+//! or as its default's text where not given: every flag except those that only say where or how its
+//! results go (-o, --log-dir, logs' formats, --envelope, --plot, -q), --jobs and --shard; in the
+//! order the tool declares them (the command line's order of other flags does not count, that of
+//! --sweep and --gust does). The shards of one sweep carry the same digest; merge-sweep refuses a
+//! shard with another.
 std::string sweep_flags_digest(const CLI::App& app);
 
 //! Whether the request has an axis called name ("speed", "turbulence", ...).

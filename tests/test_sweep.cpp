@@ -129,6 +129,22 @@ TEST_CASE("parse_sweep_axis and parse_shard: bad input says what was expected") 
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("pch=on,off,on"), Contains("the value on twice"));
   CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("gust=none;none"),
                     Contains("the value none twice"));
+  // Winds and gusts by their numbers, vehicle files by the file (they were compared as written,
+  // and wind=1,0,0;1.0,0,0 flew every flight twice).
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("wind=1,0,0;2,0,0;1.0,0,0"),
+                    Contains("the value 1,0,0 twice (1,0,0 and 1.0,0,0)"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("wind=0,-0,0;0,0,0"), Contains("twice"));
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("gust=1:2:3,0,0;1.0:2:3e0,0,0"),
+                    Contains("the value 1:2:3,0,0 twice"));
+  CHECK(qpath::sim::parse_sweep_axis("gust=1:2:3,0,0;1:2.5:3,0,0;none").size() == 3);
+  CHECK(qpath::sim::parse_sweep_axis("wind=1,0,0;1,0,1e-300").size() == 2);
+  const std::string share = std::string(QPATH_SOURCE_DIR) + "/share";
+  CHECK_THROWS_WITH(qpath::sim::parse_sweep_axis("vehicle=" + share + "/vehicles/racer.yaml," +
+                                                 share + "/../share/vehicles/racer.yaml"),
+                    Contains("twice"));
+  CHECK(qpath::sim::parse_sweep_axis("vehicle=" + share + "/vehicles/racer.yaml," + share +
+                                     "/vehicles/hummingbird.yaml")
+            .size() == 2);
   CHECK(qpath::sim::parse_sweep_axis("speed=1:2:0.1").size() == 11);
   CHECK(qpath::sim::parse_sweep_axis("vehicle=a.yaml,b.yaml").size() == 2);
   // The turbulence axis is the Gauss-Markov sigma: over Dryden turbulence it is refused.

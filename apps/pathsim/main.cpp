@@ -226,8 +226,8 @@ void setup(CLI::App& app, Options& o) {
       "row per flight (columns: qpath/io/csv/sweep_csv.hpp). NAME=VALUES: "
       "speed=A:B:STEP or V,V,.. [m/s]; seed=A:B or S,S,.. (the turbulence's); "
       "pch=on,off; vehicle=FILE,FILE,..; turbulence=A:B:STEP or SIGMA,.. [m/s]; "
-      "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s], each value once (numbers by value, "
-      "the others as written). Repeatable; the last varies fastest");
+      "gust=t0:d:N,E,D;...|none; wind=N,E,D;... [m/s], each value once (numbers, winds and "
+      "gusts by value, vehicles by file). Repeatable; the last varies fastest");
   app.add_option("--jobs,-j", w.jobs, "Threads for a sweep (0: every core)")
       ->check(qpath::apps::count_within(0, qpath::sim::kMaxSweepThreads))
       ->capture_default_str();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -67,16 +69,20 @@ void add_number(SweepAxis& axis, double value) {
   axis.numbers.push_back(std::stod(axis.texts.back()));
 }
 
-// A listed value given twice is refused (its flights would be flown twice, the same flights):
-// numbers and seeds by their value as the table writes it (5 and 5.0 are one), the other axes'
-// values (vehicle files, gusts, winds) as written.
-void refuse_repeats(const SweepAxis& axis, const std::string& what, const std::string& values) {
-  std::set<std::string> seen;
-  for (const std::string& text : axis.texts) {
-    if (!seen.insert(text).second) {
-      throw InputError(fmt::format("{}: '{}' has the value {} twice; expected each value once",
-                                   what, values, text));
-    }
+// A listed value given twice is refused (its flights would be flown twice, the same flights),
+// compared by keys (one per value; the texts themselves where none are given): numbers and seeds
+// by their value as the table writes it (5 and 5.0 are one), winds and gusts by their numbers
+// (1,0,0 and 1.0,0,0), vehicle files by the file they name (h.yaml and ./h.yaml), pch as written.
+void refuse_repeats(const SweepAxis& axis, const std::string& what, const std::string& values,
+                    const std::vector<std::string>& keys = {}) {
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < axis.texts.size(); ++i) {
+    const auto [first, inserted] = seen.emplace(keys.empty() ? axis.texts[i] : keys[i], i);
+    if (inserted) continue;
+    const std::string& before = axis.texts[first->second];
+    throw InputError(fmt::format(
+        "{}: '{}' has the value {} twice{}; expected each value once", what, values, before,
+        before == axis.texts[i] ? "" : fmt::format(" ({} and {})", before, axis.texts[i])));
   }
 }
 
@@ -152,16 +158,25 @@ void add_seeds(SweepAxis& axis, const std::string& values) {
   refuse_repeats(axis, "--sweep seed", values);
 }
 
-// The texts of a list axis (vehicle files, gusts, winds), each checked by check.
-template <class Check>
+// The texts of a list axis (pch, vehicle files, gusts, winds), each checked by key, which
+// returns the value it stands for as a text to compare (refuse_repeats).
+template <class Key>
 void add_texts(SweepAxis& axis, const std::string& values, char sep, const std::string& what,
-               const Check& check) {
+               const Key& key) {
+  std::vector<std::string> keys;
   for (const std::string& part : split(values, sep)) {
-    check(part);
+    keys.push_back(key(part));
     axis.texts.push_back(part);
     axis.numbers.push_back(static_cast<double>(axis.numbers.size()));
   }
-  refuse_repeats(axis, what, values);
+  refuse_repeats(axis, what, values, keys);
+}
+
+// Numbers as a key: each to its last bit, -0 as 0.
+std::string numbers_key(std::initializer_list<double> numbers) {
+  std::string key;
+  for (const double v : numbers) key += fmt::format("{:a};", v + 0.0);
+  return key;
 }
 
 }  // namespace
@@ -205,6 +220,7 @@ SweepAxis parse_sweep_axis(const std::string& text) {
         if (v != "on" && v != "off") {
           throw InputError(fmt::format("{}: expected on and/or off, got '{}'", what, v));
         }
+        return v;
       });
       for (std::size_t i = 0; i < axis.size(); ++i) axis.numbers[i] = axis.texts[i] == "on";
       break;
@@ -212,15 +228,24 @@ SweepAxis parse_sweep_axis(const std::string& text) {
       add_texts(axis, values, ',', what, [&](const std::string& v) {
         if (v.empty())
           throw InputError(fmt::format("{}: an empty file name in '{}'", what, values));
+        std::error_code error;  // (a file that is not there is found missing when it is read)
+        const std::filesystem::path file = std::filesystem::weakly_canonical(v, error);
+        return error ? v : file.string();
       });
       break;
     case SweepKind::gust:
       add_texts(axis, values, ';', what, [&](const std::string& v) {
-        if (v != "none") parse_gust(v, what);
+        if (v == "none") return v;
+        const Gust g = parse_gust(v, what);
+        const Eigen::Vector3d& a = g.amplitude_N_mps;
+        return numbers_key({g.start_s, g.duration_s, a.x(), a.y(), a.z()});
       });
       break;
     case SweepKind::wind:
-      add_texts(axis, values, ';', what, [&](const std::string& v) { parse_wind_vector(v, what); });
+      add_texts(axis, values, ';', what, [&](const std::string& v) {
+        const Eigen::Vector3d w = parse_wind_vector(v, what);
+        return numbers_key({w.x(), w.y(), w.z()});
+      });
       break;
   }
   return axis;

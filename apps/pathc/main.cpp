@@ -140,6 +140,7 @@ std::string path_output(const Options& o) {
 qpath::SessionCheck session_check(const Options& o) {
   qpath::SessionCheck check;
   check.vehicle = qpath::apps::vehicle_or_default(o.vehicle);
+  check.vehicle_label = qpath::apps::vehicle_label(o.vehicle, *check.vehicle);
   check.speed_mps = o.speed_mps;
   check.margin = o.margin;
   check.max_samples = o.max_samples;

@@ -328,7 +328,8 @@ SessionReply DesignSession::fit(const std::vector<std::string>& words) {
   if (script_.commands.empty()) return rejected("nothing to fit yet: add a command first\n");
   // The last command alone: the path before it stays as it is.
   if (last_only) options.first_command = static_cast<int>(script_.commands.size()) - 1;
-  const FitReport report = fit_curvature(script_, *check_.vehicle, options);
+  FitReport report = fit_curvature(script_, *check_.vehicle, options);
+  if (!check_.vehicle_label.empty()) report.vehicle = check_.vehicle_label;
   Script candidate = report.script;
   SessionReply reply = adopt(std::move(candidate), last_only ? "fit of the last command" : "fit");
   reply.text = format_fit_report(report) + reply.text;
@@ -580,7 +581,8 @@ std::string DesignSession::status() const {
   if (check_.vehicle && check_.speed_mps) {
     const CheckReport check =
         check_constant_speed(path(), *check_.vehicle, *check_.speed_mps, {check_.margin, false});
-    out += fmt::format("  at {} m/s on {}: {}", *check_.speed_mps, check_.vehicle->name,
+    out += fmt::format("  at {} m/s on {}: {}", *check_.speed_mps,
+                       check_.vehicle_label.empty() ? check_.vehicle->name : check_.vehicle_label,
                        check.feasible ? "feasible" : "INFEASIBLE");
     if (!check.violations.empty()) {
       const WorstPlace& w = check.violations.front();

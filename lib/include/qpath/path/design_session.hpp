@@ -35,6 +35,9 @@ struct SessionCheck {
   double margin = 0.0;              //!< relative margin the checks and 'fit' ask of every limit
   //! A change whose path would have more samples is rejected (pathc's --max-samples).
   std::size_t max_samples = GenerateOptions{}.max_samples;
+  //! How the replies name the vehicle (pathc: "hummingbird (built in)" without --vehicle);
+  //! empty: its name.
+  std::string vehicle_label = {};
 };
 
 class DesignSession {

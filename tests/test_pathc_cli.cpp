@@ -244,8 +244,8 @@ TEST_CASE(
   INFO(session.err);
   CHECK(session.exit_code == 0);
   // The session names the vehicle as the other tools do (it said "(vehicle hummingbird)").
-  CHECK_THAT(session.err, Catch::Contains("(vehicle hummingbird (built in))"));
-  CHECK_THAT(session.err, Catch::Contains("at 8 m/s on hummingbird (built in): "));
+  CHECK_THAT(session.out, Catch::Contains("(vehicle hummingbird (built in))"));
+  CHECK_THAT(session.out, Catch::Contains("at 8 m/s on hummingbird (built in): "));
   // Without --vehicle the fit is for the built-in paper's vehicle, and says so; with a margin
   // of 0.1 the fitted turns are wider than with the default 0.
   const ToolResult built_in = run_tool(tool("pathc") + " --no-output " +

@@ -192,7 +192,7 @@ TEST_CASE("time_parameterize: an accel-only profile that ends in hover arrives (
   }
 }
 
-TEST_CASE("time_parameterize: a profile that runs past the path's end ends with the path",
+TEST_CASE("time_parameterize: a profile is flown over the path, from l = 0 to its end",
           "[trajectory]") {
   // A profile of 0 to 500 m flown on the 475.5 m gate course went on for 8.2 s at the path's
   // end: l held at 475.503 m with l_dot 3 m/s (a vehicle told to move that does not), and the
@@ -220,6 +220,34 @@ TEST_CASE("time_parameterize: a profile that runs past the path's end ends with 
   // Within the path, its own time.
   const qpath::SpeedProfile whole = qpath::constant_speed_profile(path, 7.0);
   CHECK(qpath::flight_time_s(whole, path) == qpath::profile_duration_s(whole));
+  // A profile that starts after l = 0 or ends before the path's end has its end speeds held
+  // there, as a check and pathsim read it (the trajectory started at the profile's first l,
+  // 20 m into the path, at t = 0, and ended at its last); one that starts before l = 0 is flown
+  // from l = 0; a single row is a constant speed.
+  for (int trial = 0; trial < 20; ++trial) {
+    const double v0 = 1.0 + 9.0 * uniform(random), v1 = 1.0 + 9.0 * uniform(random);
+    const double a = L * (-0.5 + uniform(random)), b = L * (0.5 + 0.4 * uniform(random));
+    qpath::SpeedProfile p;
+    p.l_m = {a, b};
+    p.speed_mps = {v0, v1};
+    INFO("trial " << trial << ": " << v0 << " m/s at " << a << " m, " << v1 << " m/s at " << b);
+    const double from = std::max(a, 0.0);
+    const double v_from = p.flown_speed_at(from);
+    const double expected =
+        std::max(a, 0.0) / v0 + 2.0 * (b - from) / (v_from + v1) + (L - b) / v1;
+    CHECK(qpath::flight_time_s(p, path) == Approx(expected).epsilon(1e-9));
+    const auto s = qpath::time_parameterize(path, v, p, {});
+    CHECK(s.front().l_m == 0.0);
+    CHECK(s.front().l_dot_mps == Approx(a > 0.0 ? v0 : v_from).epsilon(1e-12));
+    CHECK(s.back().l_m == L);
+    CHECK(s.back().t_s == Approx(expected).epsilon(1e-9));
+    CHECK(s.back().l_dot_mps == Approx(v1).epsilon(1e-12));
+    for (std::size_t k = 1; k + 1 < s.size(); ++k) REQUIRE(s[k].l_m > s[k - 1].l_m);
+  }
+  qpath::SpeedProfile one;
+  one.l_m = {50.0};
+  one.speed_mps = {4.0};
+  CHECK(qpath::time_parameterize(path, v, one, {}).back().t_s == Approx(L / 4.0).epsilon(1e-12));
 }
 
 TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sparse profiles",

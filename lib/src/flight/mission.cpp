@@ -70,7 +70,7 @@ std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& pr
   if (profile.planned()) {
     std::vector<double> l;
     for (const Waypoint& w : out) l.push_back(w.l_m);
-    reached = profile_times_at(profile, l);
+    reached = profile_times_at(profile_over_path(profile, path), l);
   }
   for (std::size_t k = 1; k < out.size(); ++k) {
     const double time = profile.planned() ? reached[k] - reached[k - 1]

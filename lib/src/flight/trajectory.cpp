@@ -217,13 +217,12 @@ std::vector<double> times_of(const SpeedProfile& p, std::vector<Motion>* motions
   return t;
 }
 
-// The progression through the profile at t = 0, 1/rate, ... and at total_s (its end, or where
-// it reaches the path's end).
-std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz, double total_s) {
+// The progression through the profile at t = 0, 1/rate, ... and at its end.
+std::vector<Progress> progress_in_time(const SpeedProfile& p, double rate_hz) {
   const std::size_t n = p.l_m.size();
   std::vector<Motion> motions;
   const std::vector<double> t = times_of(p, &motions);
-  const double total = std::min(total_s, t.back());
+  const double total = t.back();
   if (total * rate_hz + 2.0 > kMaxSamples) {
     throw InputError(
         fmt::format("the trajectory would take {:.4g} samples ({:.6g} s at {} Hz), "
@@ -343,11 +342,38 @@ double profile_duration_s(const SpeedProfile& profile) {
   return profile.l_m.size() < 2 ? 0.0 : times_of(profile).back();
 }
 
-double flight_time_s(const SpeedProfile& profile, const Path& path) {
-  if (profile.l_m.size() < 2 || !(profile.l_m.back() > path.length_m())) {
-    return profile_duration_s(profile);
+SpeedProfile profile_over_path(const SpeedProfile& profile, const Path& path) {
+  const double length = path.length_m();
+  const std::vector<double>& l = profile.l_m;
+  if (l.empty() || (l.front() == 0.0 && l.back() == length)) return profile;
+  const bool planned = profile.planned();
+  SpeedProfile out;
+  // A row at l: the profile's state there as a check reads it (an unplanned one's flown speed).
+  const auto add = [&](double at) {
+    out.l_m.push_back(at);
+    out.speed_mps.push_back(planned ? profile.speed_at(at) : profile.flown_speed_at(at));
+    if (!planned) return;
+    // (Held beyond the profile's ends: no acceleration or jerk there.)
+    const bool inside = at >= l.front() && at <= l.back();
+    out.accel_mps2.push_back(inside ? profile.accel_at(at) : 0.0);
+    out.jerk_mps3.push_back(inside ? profile.jerk_at(at) : 0.0);
+  };
+  add(0.0);
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    if (!(l[i] > 0.0 && l[i] < length)) continue;
+    out.l_m.push_back(l[i]);
+    out.speed_mps.push_back(profile.speed_mps[i]);
+    if (planned) {
+      out.accel_mps2.push_back(profile.accel_mps2[i]);
+      out.jerk_mps3.push_back(profile.jerk_mps3[i]);
+    }
   }
-  return profile_times_at(profile, {std::max(path.length_m(), profile.l_m.front())}).front();
+  if (length > 0.0) add(length);
+  return out;
+}
+
+double flight_time_s(const SpeedProfile& profile, const Path& path) {
+  return profile_duration_s(profile_over_path(profile, path));
 }
 
 std::vector<double> profile_times_at(const SpeedProfile& profile, const std::vector<double>& l_m) {
@@ -390,7 +416,8 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
                                  kMinTrajectoryRateHz, kMaxTrajectoryRateHz, options.rate_hz));
   }
   std::vector<TrajectorySample> out;
-  if (path.samples.empty() || profile.l_m.size() < 2) return out;
+  const SpeedProfile flown = profile_over_path(profile, path);
+  if (path.samples.empty() || flown.l_m.size() < 2) return out;
   const Vector3d gravity(0.0, 0.0, vehicle.gravity_mps2);
   const double a_z = std::abs(vehicle.a_z_mps2);
   const bool align = options.yaw == sim::YawMode::kAlignWithPath;
@@ -404,8 +431,7 @@ std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle&
   std::vector<Vector3d> carried, z_axes, z_dots, tangents;
   std::vector<double> tangent_across;  // align: |P T| / |T|
   HeadingTrack track;
-  for (const Progress& g :
-       progress_in_time(profile, options.rate_hz, flight_time_s(profile, path))) {
+  for (const Progress& g : progress_in_time(flown, options.rate_hz)) {
     const double l = std::clamp(g.l_m, 0.0, path.length_m());
     const sim::TrajectoryPoint k = sim::path_reference(path, l, g.l_dot, g.l_ddot, g.l_dddot);
     TrajectorySample s;

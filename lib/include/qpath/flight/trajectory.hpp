@@ -54,13 +54,13 @@ struct TrajectorySample {
   double align_error_rad = 0.0;
 };
 
-//! The path flown with the profile from its first point (t = 0) to its last, or to the path's
-//! end where the profile runs past it (flight_time_s), sampled at options.rate_hz (and at the
-//! end). The progression runs at constant acceleration between the profile's points
-//! (v^2 linear in l); a planned profile's acceleration and jerk are its own, an unplanned one's
-//! jerk is the central difference of the acceleration over a sample. Throws InputError where the
-//! profile stops before the end (zero speed between its ends), would take over 1e7 samples, or
-//! the rate is outside [kMinTrajectoryRateHz, kMaxTrajectoryRateHz].
+//! The path flown with the profile from l = 0 (t = 0) to the path's end (the profile over the
+//! path, profile_over_path), sampled at options.rate_hz (and at the end). The progression runs at
+//! constant acceleration between the profile's points (v^2 linear in l); a planned profile's
+//! acceleration and jerk are its own, an unplanned one's jerk is the central difference of the
+//! acceleration over a sample. Throws InputError where the profile stops before the end (zero speed
+//! between its ends), would take over 1e7 samples, or the rate is outside [kMinTrajectoryRateHz,
+//! kMaxTrajectoryRateHz].
 std::vector<TrajectorySample> time_parameterize(const Path& path, const Vehicle& vehicle,
                                                 const SpeedProfile& profile,
                                                 const TrajectoryOptions& options = {});
@@ -98,8 +98,14 @@ std::string plan_mismatch_note(const SpeedProfile& profile);
 //! [s]. Throws InputError where it stops before the end.
 double profile_duration_s(const SpeedProfile& profile);
 
-//! The time the profile takes from its first point to its last, or to the path's end where it
-//! runs past it: time_parameterize's duration [s]. Throws InputError where it stops before.
+//! The profile as a check and pathsim read it over the whole path, from l = 0 to the path's end:
+//! its rows within the path, a row at each end of the path (its state there; beyond the
+//! profile's own ends their speed held, with no acceleration or jerk). The profile itself where
+//! it runs from 0 to the path's length.
+SpeedProfile profile_over_path(const SpeedProfile& profile, const Path& path);
+
+//! The time the profile takes over the path (profile_over_path): time_parameterize's duration
+//! [s]. Throws InputError where it stops before the end.
 double flight_time_s(const SpeedProfile& profile, const Path& path);
 
 //! The times at which time_parameterize's progression reaches each of the arclengths l_m

@@ -10,6 +10,7 @@
 
 #include "qpath/feasibility/speed_profile.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
+#include "qpath/io/yaml/vehicle_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
 #include "qpath/sim/simulator.hpp"
 
@@ -394,6 +395,43 @@ TEST_CASE("simulate: a jerk-limited profile from hover is flown to the end, on t
   CHECK(stop.summary.time_of_flight_s == Approx(to_rest.lap_time_s).margin(0.5));
   CHECK(stop.summary.max_cross_track_m < 0.1);
   CHECK(worst < 0.05);
+}
+
+TEST_CASE("simulate: aggressive plans to rest are flown to the end, without a kick at it",
+          "[sim]") {
+  // An audit's plans from pathcheck --jerk-max ... --end-speed 0: on the first three the
+  // reference came to rest a few cm short of the end, where the plan's braking feed-forward
+  // held it (did NOT reach the end, 3600 s); the last one's reference took the final ramp's
+  // jerk early (its end 0.003 -> 0.040 m cross-track).
+  struct Case {
+    const char* path;
+    const char* vehicle;
+    double accel, jerk;
+    bool from_hover;
+    double margin, cross_track_m;
+  };
+  for (const Case& c :
+       {Case{"paths/race_track.yaml", "hummingbird", 1.9412, 98.0373, true, 0.0512, 0.03},
+        Case{"paths/race_track.yaml", "hummingbird", 2.5879, 94.7329, true, 0.017, 0.04},
+        Case{"paths/gate_course.yaml", "hummingbird", 2.8404, 67.5436, false, 0.0347, 0.04},
+        Case{"paths/helix.yaml", "racer", 0.4286, 46.71, true, 0.0611, 0.01}}) {
+    const qpath::Path path = load(c.path);
+    const qpath::Vehicle vehicle = qpath::load_vehicle(std::string(QPATH_SOURCE_DIR) +
+                                                       "/share/vehicles/" + c.vehicle + ".yaml");
+    qpath::SpeedProfileOptions o;
+    o.accel_max_mps2 = c.accel;
+    o.jerk_max_mps3 = c.jerk;
+    if (c.from_hover) o.start_speed_mps = 0.0;
+    o.end_speed_mps = 0.0;
+    o.margin = c.margin;
+    SimConfig config;
+    config.speed = qpath::speed_profile(path, vehicle, o).profile;
+    INFO(c.path << " " << c.vehicle << ": accel " << c.accel << ", jerk " << c.jerk);
+    const Run run = fly(path, vehicle, config);
+    CHECK(run.summary.reached_end);
+    CHECK(run.summary.duration_s < 100.0);
+    CHECK(run.summary.max_cross_track_m < c.cross_track_m);
+  }
 }
 
 TEST_CASE("simulate: the tilt rate flown, its maximum and its time over the limit, are the log's",

@@ -291,6 +291,40 @@ TEST_CASE("PathReferenceModel: at the end of a plan to rest it stays at rest", "
   }
 }
 
+TEST_CASE("PathReferenceModel: a plan to rest that it stops short of is glided onto its end",
+          "[sim]") {
+  // Braking harder than the plan over its last centimetres, the reference came to rest 4.5 cm
+  // short of the end while the plan still said 0.33 m/s and -1.24 m/s^2: eq 18's jerk there,
+  // -2.15 m/s^3, held it at rest for good (an audit: 3600 s, did NOT reach the end).
+  std::mt19937 random(2612);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    ReferenceModelConfig config;
+    config.omega_v_radps = 0.5 + 2.5 * unit(random);
+    const double end = 5.0;
+    PathReferenceModel model(config, end);
+    // Brought to rest short of the end by a hard braking command.
+    for (int k = 0; k < 100000 && model.state().l_m < end - 1.0; ++k) {
+      model.step({2.0, 0.0, 0.0, true}, 0.0, 0.002);
+    }
+    for (int k = 0; k < 100000 && !model.state().gliding; ++k) {
+      model.step({0.5, -20.0, -50.0, true}, 0.0, 0.002);
+    }
+    INFO("trial " << trial << ": w " << config.omega_v_radps);
+    REQUIRE(model.state().gliding);
+    REQUIRE(model.state().l_m < end);
+    // The plan's braking command goes on; the glide takes the reference to the end.
+    const qpath::sim::SpeedCommand braking{0.2 + unit(random), -3.0 * unit(random),
+                                           -10.0 * unit(random), true};
+    for (int k = 0; k < 200000 && !model.state().arrived; ++k) {
+      model.step(braking, 0.0, 0.002);
+      REQUIRE(model.state().l_dot_mps >= 0.0);
+    }
+    CHECK(model.state().arrived);
+    CHECK(model.state().l_m <= end);
+  }
+}
+
 TEST_CASE("PathReferenceModel: a plan is followed from rest forward, its feed-forward once on it",
           "[sim]") {
   // A jerk-limited plan with a free start (the gate course for the racer: 16.9 m/s, braking at

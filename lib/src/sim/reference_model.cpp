@@ -18,11 +18,13 @@ SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& given) const 
   }
   // (At the end of a plan to rest, at rest: its last row's jerk is the one arriving there.)
   if (command.ends_at_rest && state_.l_m >= end_m_) return {};
+  const SpeedCommand glide{0.25 * config_.omega_v_radps * (end_m_ - state_.l_m)};
+  if (command.ends_at_rest && state_.gliding) return glide;
   if (!state_.stopping || command.ends_at_rest) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).
   if (std::abs(state_.l_dot_mps) > 0.2) return {};
-  return {0.25 * config_.omega_v_radps * (end_m_ - state_.l_m)};
+  return glide;
 }
 
 double PathReferenceModel::applied_hedge(const SpeedCommand& command, double p_h_mps3) const {
@@ -94,6 +96,7 @@ void PathReferenceModel::step(const Eq18Input& in, double dt_s) {
     state_.l_m = std::max(state_.l_m, x[0]);  // (a step that ended going back moved l back)
     state_.l_dot_mps = 0.0;
     state_.l_ddot_mps2 = std::max(state_.l_ddot_mps2, 0.0);
+    if (state_.l_m < end_m_) state_.gliding = true;
   }
   if (!state_.on_plan && state_.l_dot_mps >= kOnPlanShare * u.speed_mps) state_.on_plan = true;
   if (!state_.stopping && state_.l_dot_mps > 0.0) {

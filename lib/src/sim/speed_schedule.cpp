@@ -51,10 +51,19 @@ std::vector<std::string_view> split(std::string_view text, char separator) {
 // A planned profile commands its own columns; an unplanned one the speed it is checked and timed
 // at (v^2 linear between its points, as pathcheck and the trajectory fly it; linear speed was up
 // to 10 % off between sparse points).
+// A plan to rest is read as at rest at its last row: the jerk there is the one arriving (the
+// trajectory flies it exactly), but the reference lags the plan, and interpolated toward it over
+// the last interval it took the final ramp's kick early (a helix's end 0.003 -> 0.040 m
+// cross-track, audit): toward 0 instead, as the plan is once it has arrived.
 SpeedCommand profile_command(const SpeedProfile& p, double l_m) {
   if (!p.planned()) return SpeedCommand{p.flown_speed_at(l_m)};
   SpeedCommand c{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m)};
   c.ends_at_rest = p.speed_mps.back() == 0.0;
+  const std::size_t n = p.l_m.size();
+  if (c.ends_at_rest && n >= 2 && l_m > p.l_m[n - 2]) {
+    const double s = std::min(1.0, (l_m - p.l_m[n - 2]) / (p.l_m[n - 1] - p.l_m[n - 2]));
+    c.jerk_mps3 = (1.0 - s) * p.jerk_mps3[n - 2];
+  }
   c.starts_at_speed = p.speed_mps.front() > 0.0;
   return c;
 }

@@ -190,6 +190,27 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
   INFO(reordered.err);
   CHECK(reordered.exit_code == 0);
   CHECK(reordered.out == whole);
+  // The vehicle counts as read: from standard input, the racer for one shard and hummingbird
+  // for the others had one digest (and the table mixed their v_max).
+  const std::string stdin_sweep = tool("pathsim") + " " + path + kSweep + " -q --vehicle -";
+  const auto shard_from_stdin = [&](int i, const char* vehicle, const std::string& out) {
+    return run_tool(stdin_sweep + fmt::format(" --shard {}/4 -o ", i) + out,
+                    read_text_file(src(fmt::format("share/vehicles/{}.yaml", vehicle))))
+        .exit_code;
+  };
+  for (int i = 0; i < 4; ++i) {
+    REQUIRE(shard_from_stdin(i, i == 3 ? "racer" : "hummingbird",
+                             s / fmt::format("stdin_{}.csv", i)) == 0);
+  }
+  const auto mixed = run_tool(merge + " " + (s / "stdin_0.csv") + " " + (s / "stdin_1.csv") + " " +
+                              (s / "stdin_2.csv") + " " + (s / "stdin_3.csv"));
+  CHECK(mixed.exit_code == 1);
+  CHECK_THAT(mixed.err, Catch::Contains("flown with other flags or inputs"));
+  REQUIRE(shard_from_stdin(3, "hummingbird", s / "stdin_3b.csv") == 0);
+  const auto same_vehicle = run_tool(merge + " " + (s / "stdin_0.csv") + " " + (s / "stdin_1.csv") +
+                                     " " + (s / "stdin_2.csv") + " " + (s / "stdin_3b.csv"));
+  INFO(same_vehicle.err);
+  CHECK(same_vehicle.exit_code == 0);
   // -o as pathsim's outputs: a symlink's target is written (the link stays), a folder refused.
   { std::ofstream(s / "target.csv") << "old\n"; }
   fs::create_symlink(s / "target.csv", s / "link.csv");

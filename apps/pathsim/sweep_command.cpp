@@ -184,15 +184,47 @@ std::string cross_track_spread(const sim::SweepResult& result) {
 
 }  // namespace
 
+namespace {
+
+// A 64-bit FNV-1a digest of texts, written as 16 hex digits.
+class Digest {
+ public:
+  void add(std::string_view text) {
+    for (const unsigned char c : text) hash_ = (hash_ ^ c) * 1099511628211ULL;
+  }
+  std::string hex() const { return fmt::format("{:016x}", hash_); }
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ULL;
+};
+
+// The digest on a shard's line: the flags' (flags_digest) and the inputs as read, the vehicles
+// and a profile (one from standard input has no name that tells it apart).
+std::string shard_digest(const std::string& flags_digest, const std::vector<Vehicle>& vehicles,
+                         const sim::SimConfig& base) {
+  if (flags_digest.empty()) return "";
+  Digest d;
+  d.add(flags_digest);
+  for (const Vehicle& v : vehicles) d.add(format_vehicle(v));
+  if (const auto* p = std::get_if<SpeedProfile>(&base.speed)) {
+    for (const std::vector<double>* column :
+         {&p->l_m, &p->speed_mps, &p->accel_mps2, &p->jerk_mps3}) {
+      for (const double v : *column) d.add(fmt::format("{:a},", v));
+      d.add(";");
+    }
+  }
+  return d.hex();
+}
+
+}  // namespace
+
 std::string sweep_flags_digest(const CLI::App& app) {
   // The flags whose values only say where or how results go, or how fast they come.
   static const std::set<std::string> kNotTheFlights = {
       "output", "output-off", "format", "encoding", "compression", "chunk-size",  "log-rate",
       "quiet",  "jobs",       "shard",  "log-dir",  "envelope",    "envelope-of", "plot"};
-  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64
-  const auto add = [&hash](const std::string& text) {
-    for (const unsigned char c : text) hash = (hash ^ c) * 1099511628211ULL;
-  };
+  Digest digest;
+  const auto add = [&digest](const std::string& text) { digest.add(text); };
   for (const CLI::Option* option : app.get_options()) {
     // (The path is compared on its own, by name, samples and length.)
     if (option->get_lnames().empty() || kNotTheFlights.count(option->get_lnames().front())) {
@@ -211,7 +243,7 @@ std::string sweep_flags_digest(const CLI::App& app) {
     }
     add("\n");
   }
-  return fmt::format("{:016x}", hash);
+  return digest.hex();
 }
 
 int run_sweep_command(const SweepRequest& request, const Path& path, const std::string& path_file,
@@ -336,7 +368,8 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   if (!request.log_dir.empty()) sync_file_system(request.log_dir);
   write_sweep_csv(sweep, result, base, vmax_mps, table);
   if (!request.shard.empty()) {
-    table.write(sweep_csv_shard_note(shard, sweep.flights(), path, request.flags_digest));
+    table.write(sweep_csv_shard_note(shard, sweep.flights(), path,
+                                     shard_digest(request.flags_digest, vehicles, base)));
   }
   // An interrupted sweep has no envelope: its file is left as it was.
   std::vector<sim::EnvelopePoint> points;

@@ -207,10 +207,12 @@ class ShardSet {
                                           count, flights, seen_.size(), flights_));
     }
     if (!seen_.empty() && flags != flags_) {
-      throw InputError(
-          where, fmt::format("a shard of another sweep (flags {}, the first "
-                             "shard's {}: flown with other flags)",
-                             flags.empty() ? "none" : flags, flags_.empty() ? "none" : flags_));
+      const auto shown = [](const std::string& f) {
+        return f.empty() ? std::string("none (a table of a pathsim before the digest)") : f;
+      };
+      throw InputError(where, fmt::format("a shard of another sweep (flags {}, the first "
+                                          "shard's {}: flown with other flags or inputs)",
+                                          shown(flags), shown(flags_)));
     }
     if (seen_.empty()) seen_.assign(count, false), flights_ = flights, flags_ = flags;
     if (seen_[index]) throw InputError(where, fmt::format("shard {}/{} twice", index, count));

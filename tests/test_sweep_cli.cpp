@@ -182,7 +182,10 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
                " --envelope-of " + (s / "windy.csv") + " --envelope " + (s / "env.csv") + " -q");
   CHECK(envelope_windy.exit_code == 2);
   CHECK_THAT(envelope_windy.err, Catch::Contains("flown with other flags"));
-  REQUIRE(run_tool(tool("pathsim") + " -q -j 1 --shard 3/4 " + path + kSweep + " -o " +
+  // (And numbers by value: --turbulence 0.50 is 0.5, --hedge-gain 4.0 its default 4.)
+  REQUIRE(run_tool(tool("pathsim") + " -q -j 1 --shard 3/4 " + path +
+                   " --sweep speed=6,8,10 --sweep seed=1:3 --sweep pch=on,off --turbulence 0.50 "
+                   "--hedge-gain 4.0 -o " +
                    (s / "reordered_3.csv"))
               .exit_code == 0);
   const auto reordered = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") +

@@ -216,6 +216,31 @@ std::string shard_digest(const std::string& flags_digest, const std::vector<Vehi
   return d.hex();
 }
 
+// A flag's value as the digest takes it: made of numbers alone (separated by , : or ;), each
+// number by its value (4 and 4.0, 1,0,0 and 1.0,0,0 are one; -0 as 0; whole numbers beyond
+// 2^53, seeds, by their digits); else as written.
+std::string by_value(const std::string& text) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find_first_of(",:;", start), text.size());
+    const std::string_view piece(text.data() + start, end - start);
+    double number = 0.0;
+    const auto [ptr, error] = std::from_chars(piece.data(), piece.data() + piece.size(), number);
+    if (piece.empty() || error != std::errc() || ptr != piece.data() + piece.size()) return text;
+    if (piece.find_first_not_of("0123456789") == std::string_view::npos && number >= 0x1p53) {
+      const std::size_t digits = std::min(piece.find_first_not_of('0'), piece.size() - 1);
+      out += piece.substr(digits);
+    } else {
+      out += fmt::format("{:a}", number + 0.0);
+    }
+    if (end == text.size()) break;
+    out += text[end];
+    start = end + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string sweep_flags_digest(const CLI::App& app) {
@@ -238,7 +263,7 @@ std::string sweep_flags_digest(const CLI::App& app) {
     add(option->get_name());
     add("=");
     for (const std::string& value : values) {
-      add(value);
+      add(by_value(value));
       add(std::string(1, '\0'));
     }
     add("\n");

@@ -414,7 +414,8 @@ TEST_CASE("simulate: aggressive plans to rest are flown to the end, without a ki
        {Case{"paths/race_track.yaml", "hummingbird", 1.9412, 98.0373, true, 0.0512, 0.03},
         Case{"paths/race_track.yaml", "hummingbird", 2.5879, 94.7329, true, 0.017, 0.04},
         Case{"paths/gate_course.yaml", "hummingbird", 2.8404, 67.5436, false, 0.0347, 0.04},
-        Case{"paths/helix.yaml", "racer", 0.4286, 46.71, true, 0.0611, 0.01}}) {
+        Case{"paths/helix.yaml", "racer", 0.4286, 46.71, true, 0.0611, 0.01},
+        Case{"paths/race_track.yaml", "racer", 5.0372, 19.0519, false, 0.0004, 0.15}}) {
     const qpath::Path path = load(c.path);
     const qpath::Vehicle vehicle = qpath::load_vehicle(std::string(QPATH_SOURCE_DIR) +
                                                        "/share/vehicles/" + c.vehicle + ".yaml");
@@ -425,12 +426,15 @@ TEST_CASE("simulate: aggressive plans to rest are flown to the end, without a ki
     o.end_speed_mps = 0.0;
     o.margin = c.margin;
     SimConfig config;
-    config.speed = qpath::speed_profile(path, vehicle, o).profile;
+    const qpath::SpeedProfileResult plan = qpath::speed_profile(path, vehicle, o);
+    config.speed = plan.profile;
     INFO(c.path << " " << c.vehicle << ": accel " << c.accel << ", jerk " << c.jerk);
     const Run run = fly(path, vehicle, config);
     CHECK(run.summary.reached_end);
-    CHECK(run.summary.duration_s < 100.0);
     CHECK(run.summary.max_cross_track_m < c.cross_track_m);
+    // (Come to rest short of the end, the stop rule's glide took 7 s more: the last case's
+    // 16.3 s plan was flown in 25.2 s; from rest, a free start takes some 2.5 s more.)
+    CHECK(run.summary.time_of_flight_s < plan.lap_time_s + 3.5);
   }
 }
 

@@ -233,8 +233,7 @@ TEST_CASE("time_parameterize: a profile is flown over the path, from l = 0 to it
     INFO("trial " << trial << ": " << v0 << " m/s at " << a << " m, " << v1 << " m/s at " << b);
     const double from = std::max(a, 0.0);
     const double v_from = p.flown_speed_at(from);
-    const double expected =
-        std::max(a, 0.0) / v0 + 2.0 * (b - from) / (v_from + v1) + (L - b) / v1;
+    const double expected = std::max(a, 0.0) / v0 + 2.0 * (b - from) / (v_from + v1) + (L - b) / v1;
     CHECK(qpath::flight_time_s(p, path) == Approx(expected).epsilon(1e-9));
     const auto s = qpath::time_parameterize(path, v, p, {});
     CHECK(s.front().l_m == 0.0);
@@ -248,6 +247,36 @@ TEST_CASE("time_parameterize: a profile is flown over the path, from l = 0 to it
   one.l_m = {50.0};
   one.speed_mps = {4.0};
   CHECK(qpath::time_parameterize(path, v, one, {}).back().t_s == Approx(L / 4.0).epsilon(1e-12));
+  // Planned profiles (a review): the held stretch after a plan cut while braking (at 200 m,
+  // -3 m/s^2) kept braking and stopped short; a plan written to 10 digits (its end 7.7e-9 m
+  // short) had its rest held to the end and no trajectory; a plan to rest that ends 10 m short
+  // ran from its rest to the end at 16.5 m/s (its last jerk) where it must stop, as pathsim does.
+  qpath::SpeedProfileOptions o;
+  o.start_speed_mps = o.end_speed_mps = 0.0;
+  o.jerk_max_mps3 = 4.0;
+  const qpath::SpeedProfileResult plan = qpath::speed_profile(path, v, o);
+  qpath::SpeedProfile inner, rounded = plan.profile, shifted = plan.profile;
+  for (std::size_t i = 0; i < plan.profile.l_m.size(); ++i) {
+    const double l = plan.profile.l_m[i];
+    rounded.l_m[i] = std::stod(fmt::format("{:.10g}", l));
+    shifted.l_m[i] = l - 10.0;
+    if (l < 20.0 || l > 200.0) continue;
+    inner.l_m.push_back(l);
+    inner.speed_mps.push_back(plan.profile.speed_mps[i]);
+    inner.accel_mps2.push_back(plan.profile.accel_mps2[i]);
+    inner.jerk_mps3.push_back(plan.profile.jerk_mps3[i]);
+  }
+  REQUIRE(inner.accel_mps2.back() < -1.0);
+  const auto held = qpath::time_parameterize(path, v, inner, {});
+  CHECK(held.back().l_m == L);
+  CHECK(held.back().l_dot_mps == Approx(inner.speed_mps.back()).epsilon(1e-6));
+  CHECK(held.front().l_dot_mps == Approx(inner.speed_mps.front()).epsilon(1e-6));
+  for (std::size_t k = 1; k < held.size(); ++k) REQUIRE(held[k].l_m >= held[k - 1].l_m);
+  const auto arrives = qpath::time_parameterize(path, v, rounded, {});
+  CHECK(arrives.back().l_m == L);
+  CHECK(arrives.back().t_s == Approx(plan.lap_time_s).epsilon(1e-4));  // (rows moved 1e-9 m)
+  CHECK(arrives.back().l_dot_mps < 1e-6);
+  CHECK_THROWS_AS(qpath::time_parameterize(path, v, shifted, {}), qpath::InputError);
 }
 
 TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sparse profiles",

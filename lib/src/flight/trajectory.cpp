@@ -347,28 +347,49 @@ SpeedProfile profile_over_path(const SpeedProfile& profile, const Path& path) {
   const std::vector<double>& l = profile.l_m;
   if (l.empty() || (l.front() == 0.0 && l.back() == length)) return profile;
   const bool planned = profile.planned();
+  // Ends within this of the path's are the path's (profile_coverage_note's tolerance: a profile
+  // written to 10 digits ends 7.7e-9 m short, and one that ends at rest would not reach L).
+  const double tolerance = std::max(path.step_m, 1e-6 * length);
+  // A held stretch's rows start and end this far inside it: the rows beside it keep their own
+  // motion, the stretch none (a row's acceleration and jerk are those leaving it).
+  const double inset = 1e-9 * std::max(1.0, length);
   SpeedProfile out;
-  // A row at l: the profile's state there as a check reads it (an unplanned one's flown speed).
-  const auto add = [&](double at) {
+  const auto push = [&](double at, double speed, double accel, double jerk) {
     out.l_m.push_back(at);
-    out.speed_mps.push_back(planned ? profile.speed_at(at) : profile.flown_speed_at(at));
+    out.speed_mps.push_back(speed);
     if (!planned) return;
-    // (Held beyond the profile's ends: no acceleration or jerk there.)
-    const bool inside = at >= l.front() && at <= l.back();
-    out.accel_mps2.push_back(inside ? profile.accel_at(at) : 0.0);
-    out.jerk_mps3.push_back(inside ? profile.jerk_at(at) : 0.0);
+    out.accel_mps2.push_back(accel);
+    out.jerk_mps3.push_back(jerk);
   };
-  add(0.0);
-  for (std::size_t i = 0; i < l.size(); ++i) {
-    if (!(l[i] > 0.0 && l[i] < length)) continue;
-    out.l_m.push_back(l[i]);
-    out.speed_mps.push_back(profile.speed_mps[i]);
+  // The profile's state at a cut inside it, as a check reads it (an unplanned one's flown speed).
+  const auto cut = [&](double at) {
     if (planned) {
-      out.accel_mps2.push_back(profile.accel_mps2[i]);
-      out.jerk_mps3.push_back(profile.jerk_mps3[i]);
+      push(at, profile.speed_at(at), profile.accel_at(at), profile.jerk_at(at));
+    } else {
+      push(at, profile.flown_speed_at(at), 0.0, 0.0);
     }
+  };
+  if (l.front() > tolerance) {  // held from l = 0: its first speed, no acceleration
+    push(0.0, profile.speed_mps.front(), 0.0, 0.0);
+    if (planned) push(l.front() - inset, profile.speed_mps.front(), 0.0, 0.0);
+  } else if (l.front() < -tolerance) {
+    cut(0.0);
   }
-  if (length > 0.0) add(length);
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    // (Ends within the tolerance are moved onto the path's.)
+    const double at = std::abs(l[i]) <= tolerance            ? 0.0
+                      : std::abs(l[i] - length) <= tolerance ? length
+                                                             : l[i];
+    if (at < 0.0 || at > length || (!out.l_m.empty() && !(at > out.l_m.back()))) continue;
+    push(at, profile.speed_mps[i], planned ? profile.accel_mps2[i] : 0.0,
+         planned ? profile.jerk_mps3[i] : 0.0);
+  }
+  if (l.back() < length - tolerance) {  // held to the end: its last speed, no acceleration
+    if (planned) push(l.back() + inset, profile.speed_mps.back(), 0.0, 0.0);
+    push(length, profile.speed_mps.back(), 0.0, 0.0);
+  } else if (l.back() > length + tolerance) {
+    cut(length);
+  }
   return out;
 }
 

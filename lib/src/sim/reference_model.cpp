@@ -18,8 +18,10 @@ SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& given) const 
   }
   // (At the end of a plan to rest, at rest: its last row's jerk is the one arriving there.)
   if (command.ends_at_rest && state_.l_m >= end_m_) return {};
+  // (Come to rest short of a plan's end: its speed, by eq 18 alone; the speed falls to 0 at the
+  // end, so the reference arrives at once, where the stop rule's glide took seconds.)
+  if (command.ends_at_rest && state_.gliding) return {command.speed_mps, 0.0, 0.0, true};
   const SpeedCommand glide{0.25 * config_.omega_v_radps * (end_m_ - state_.l_m)};
-  if (command.ends_at_rest && state_.gliding) return glide;
   if (!state_.stopping || command.ends_at_rest) return command;
   // Braking: zero; once nearly at rest, glide onto the end (the braking started up to one step
   // late or early, so a few centimetres may be left).

@@ -98,10 +98,12 @@ std::string plan_mismatch_note(const SpeedProfile& profile);
 //! [s]. Throws InputError where it stops before the end.
 double profile_duration_s(const SpeedProfile& profile);
 
-//! The profile as a check and pathsim read it over the whole path, from l = 0 to the path's end:
-//! its rows within the path, a row at each end of the path (its state there; beyond the
-//! profile's own ends their speed held, with no acceleration or jerk). The profile itself where
-//! it runs from 0 to the path's length.
+//! The profile over the whole path, from l = 0 to the path's end, as it is flown: its rows
+//! within the path; where it starts after 0 or ends before the path's end, its end speed held
+//! there with no acceleration or jerk (a check reads the end rows' own acceleration and jerk
+//! there; a profile at rest at such an end stops there); where it runs past either end, a row
+//! at the path's end with its state there. Ends within a sample step (or 1e-6 of the length) of
+//! the path's are moved onto them. The profile itself where it runs from 0 to the length.
 SpeedProfile profile_over_path(const SpeedProfile& profile, const Path& path);
 
 //! The time the profile takes over the path (profile_over_path): time_parameterize's duration

@@ -46,7 +46,7 @@ struct ReferenceState {
   bool on_plan = false;
   //! Following a plan to rest, the reference came to rest short of the end (it braked harder
   //! than the plan over its last centimetres, whose braking feed-forward would then hold it
-  //! there): from then on it glides onto the end as the stop rule does.
+  //! there): from then on it follows the plan's speed by eq 18 alone, without its feed-forward.
   bool gliding = false;
 };
 
@@ -83,8 +83,8 @@ class PathReferenceModel {
   double applied_hedge(const SpeedCommand& command, double p_h_mps3) const;
   //! The command eq 18 takes: the given one, or while the reference stops at the end (the stop
   //! rule) zero and then the glide onto the end; at the end of a plan to rest, zero (its last
-  //! row's jerk is the one arriving there), and the glide where it came to rest short of it
-  //! (ReferenceState::gliding).
+  //! row's jerk is the one arriving there), and its speed alone where it came to rest short of
+  //! it (ReferenceState::gliding).
   SpeedCommand command_taken(const SpeedCommand& command) const;
   //! Both, as eq 18 takes them now (command_taken, applied_hedge).
   Eq18Input taken(const SpeedCommand& command, double p_h_mps3) const;

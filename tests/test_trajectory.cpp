@@ -277,6 +277,19 @@ TEST_CASE("time_parameterize: a profile is flown over the path, from l = 0 to it
   CHECK(arrives.back().t_s == Approx(plan.lap_time_s).epsilon(1e-4));  // (rows moved 1e-9 m)
   CHECK(arrives.back().l_dot_mps < 1e-6);
   CHECK_THROWS_AS(qpath::time_parameterize(path, v, shifted, {}), qpath::InputError);
+  // Rows finer than the path's step near an end moved within the tolerance stay (the first
+  // version moved every row within a step of the end onto it, and dropped them).
+  qpath::SpeedProfile fine;
+  for (int k = 0; k <= 100; ++k) {
+    fine.l_m.push_back(1e-3 * k + 2e-9);  // (its first row 2e-9 m after 0, within the tolerance)
+    fine.speed_mps.push_back(2.0 + 0.01 * k);
+  }
+  fine.l_m.push_back(L);
+  fine.speed_mps.push_back(3.0);
+  const qpath::SpeedProfile over = qpath::profile_over_path(fine, path);
+  CHECK(over.l_m.size() == fine.l_m.size());
+  CHECK(over.l_m.front() == 0.0);
+  CHECK(over.l_m[1] == fine.l_m[1]);
 }
 
 TEST_CASE("mission_waypoints: leg times are the trajectory's (v^2 linear), on sparse profiles",

@@ -376,10 +376,11 @@ SpeedProfile profile_over_path(const SpeedProfile& profile, const Path& path) {
     cut(0.0);
   }
   for (std::size_t i = 0; i < l.size(); ++i) {
-    // (Ends within the tolerance are moved onto the path's.)
-    const double at = std::abs(l[i]) <= tolerance            ? 0.0
-                      : std::abs(l[i] - length) <= tolerance ? length
-                                                             : l[i];
+    // (Its ends within the tolerance are moved onto the path's; rows between them stay.)
+    const bool first = i == 0, last = i + 1 == l.size();
+    const double at = first && std::abs(l[i]) <= tolerance           ? 0.0
+                      : last && std::abs(l[i] - length) <= tolerance ? length
+                                                                     : l[i];
     if (at < 0.0 || at > length || (!out.l_m.empty() && !(at > out.l_m.back()))) continue;
     push(at, profile.speed_mps[i], planned ? profile.accel_mps2[i] : 0.0,
          planned ? profile.jerk_mps3[i] : 0.0);

@@ -50,11 +50,10 @@ std::vector<std::string_view> split(std::string_view text, char separator) {
 
 // A planned profile commands its own columns; an unplanned one the speed it is checked and timed
 // at (v^2 linear between its points, as pathcheck and the trajectory fly it; linear speed was up
-// to 10 % off between sparse points).
-// A plan to rest is read as at rest at its last row: the jerk there is the one arriving (the
-// trajectory flies it exactly), but the reference lags the plan, and interpolated toward it over
-// the last interval it took the final ramp's kick early (a helix's end 0.003 -> 0.040 m
-// cross-track, audit): toward 0 instead, as the plan is once it has arrived.
+// to 10 % off between sparse points). A plan to rest is read as at rest at its last row: the
+// jerk there is the one arriving (the trajectory flies it exactly), but the reference lags the
+// plan, and interpolated toward it over the last interval it took the final ramp's kick early
+// (a helix's end 0.003 -> 0.040 m cross-track, audit): toward 0 instead, as once arrived.
 SpeedCommand profile_command(const SpeedProfile& p, double l_m) {
   if (!p.planned()) return SpeedCommand{p.flown_speed_at(l_m)};
   SpeedCommand c{p.speed_at(l_m), p.accel_at(l_m), p.jerk_at(l_m)};

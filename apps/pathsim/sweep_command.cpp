@@ -182,10 +182,6 @@ std::string cross_track_spread(const sim::SweepResult& result) {
                      sim::quantile(values, 0.5), sim::quantile(values, 0.95));
 }
 
-}  // namespace
-
-namespace {
-
 // A 64-bit FNV-1a digest of texts, written as 16 hex digits.
 class Digest {
  public:
@@ -217,8 +213,8 @@ std::string shard_digest(const std::string& flags_digest, const std::vector<Vehi
 }
 
 // A flag's value as the digest takes it: made of numbers alone (separated by , : or ;), each
-// number by its value (4 and 4.0, 1,0,0 and 1.0,0,0 are one; -0 as 0; whole numbers beyond
-// 2^53, seeds, by their digits); else as written.
+// number by its value (4 and 4.0, 1,0,0 and 1.0,0,0 are one; -0 as 0; whole numbers from 2^53
+// on, seeds, by their digits); else as written.
 std::string by_value(const std::string& text) {
   std::string out;
   std::size_t start = 0;
@@ -249,7 +245,6 @@ std::string sweep_flags_digest(const CLI::App& app) {
       "output", "output-off", "format", "encoding", "compression", "chunk-size",  "log-rate",
       "quiet",  "jobs",       "shard",  "log-dir",  "envelope",    "envelope-of", "plot"};
   Digest digest;
-  const auto add = [&digest](const std::string& text) { digest.add(text); };
   for (const CLI::Option* option : app.get_options()) {
     // (The path is compared on its own, by name, samples and length.)
     if (option->get_lnames().empty() || kNotTheFlights.count(option->get_lnames().front())) {
@@ -260,13 +255,13 @@ std::string sweep_flags_digest(const CLI::App& app) {
         option->count() > 0 ? option->results()
                             : std::vector<std::string>{option->get_default_str()};
     if (values.size() == 1 && values.front().empty()) continue;  // (not given, no default)
-    add(option->get_name());
-    add("=");
+    digest.add(option->get_name());
+    digest.add("=");
     for (const std::string& value : values) {
-      add(by_value(value));
-      add(std::string(1, '\0'));
+      digest.add(by_value(value));
+      digest.add(std::string_view("\0", 1));
     }
-    add("\n");
+    digest.add("\n");
   }
   return digest.hex();
 }

@@ -214,6 +214,21 @@ TEST_CASE("pathsim --shard: shards merge into the whole table, by hand, with GNU
                                      " " + (s / "stdin_2.csv") + " " + (s / "stdin_3b.csv"));
   INFO(same_vehicle.err);
   CHECK(same_vehicle.exit_code == 0);
+  // So does the path: the same name, samples and length turning left instead of right (review:
+  // merged, the table mixing two courses).
+  fs::create_directory(s / "left");
+  {
+    std::ofstream(s / "left/short.yaml")
+        << "name: short\ncommands:\n  - straight: {length_m: 15}\n"
+           "  - turn: {angle_deg: -90, radius_m: 8}\n  - straight: {length_m: 15}\n";
+  }
+  REQUIRE(run_tool(tool("pathsim") + " " + (s / "left/short.yaml") + kSweep +
+                   " -q --shard 3/4 -o " + (s / "left_3.csv"))
+              .exit_code == 0);
+  const auto left = run_tool(merge + " " + (s / "hand_0.csv") + " " + (s / "hand_1.csv") + " " +
+                             (s / "hand_2.csv") + " " + (s / "left_3.csv"));
+  CHECK(left.exit_code == 1);
+  CHECK_THAT(left.err, Catch::Contains("flown with other flags or inputs"));
   // -o as pathsim's outputs: a symlink's target is written (the link stays), a folder refused.
   { std::ofstream(s / "target.csv") << "old\n"; }
   fs::create_symlink(s / "target.csv", s / "link.csv");

@@ -194,13 +194,24 @@ class Digest {
   std::uint64_t hash_ = 14695981039346656037ULL;
 };
 
-// The digest on a shard's line: the flags' (flags_digest) and the inputs as read, the vehicles
-// and a profile (one from standard input has no name that tells it apart).
-std::string shard_digest(const std::string& flags_digest, const std::vector<Vehicle>& vehicles,
-                         const sim::SimConfig& base) {
+// The digest on a shard's line: the flags' (flags_digest) and the inputs as read: the path (the
+// positions and frames of up to 4097 samples along it: a path of the same name, samples and
+// length with another heading merged), the vehicles and a profile (one from standard input has
+// no name that tells it apart).
+std::string shard_digest(const std::string& flags_digest, const Path& path,
+                         const std::vector<Vehicle>& vehicles, const sim::SimConfig& base) {
   if (flags_digest.empty()) return "";
   Digest d;
   d.add(flags_digest);
+  const auto add_sample = [&d](const PathSample& p) {
+    const Eigen::Vector4d& q = p.q_NF.coeffs();
+    d.add(fmt::format("{:a},{:a},{:a},{:a},{:a},{:a},{:a};", p.r_N.x(), p.r_N.y(), p.r_N.z(), q.x(),
+                      q.y(), q.z(), q.w()));
+  };
+  // (Every stride-th sample, and the last.)
+  const std::size_t n = path.samples.size(), stride = std::max<std::size_t>(1, n / 4096);
+  for (std::size_t i = 0; i < n; i += stride) add_sample(path.samples[i]);
+  if (n > 0 && (n - 1) % stride != 0) add_sample(path.samples.back());
   for (const Vehicle& v : vehicles) d.add(format_vehicle(v));
   if (const auto* p = std::get_if<SpeedProfile>(&base.speed)) {
     for (const std::vector<double>* column :
@@ -389,7 +400,7 @@ int run_sweep_command(const SweepRequest& request, const Path& path, const std::
   write_sweep_csv(sweep, result, base, vmax_mps, table);
   if (!request.shard.empty()) {
     table.write(sweep_csv_shard_note(shard, sweep.flights(), path,
-                                     shard_digest(request.flags_digest, vehicles, base)));
+                                     shard_digest(request.flags_digest, path, vehicles, base)));
   }
   // An interrupted sweep has no envelope: its file is left as it was.
   std::vector<sim::EnvelopePoint> points;

@@ -240,6 +240,14 @@ TEST_CASE("parse_speed_profile_csv: errors name file:line:column", "[feasibility
   CHECK_THAT(error_of("l_m,speed_mps\n0,-1\n"),
              Catch::StartsWith("p.csv:2:3: expected speed_mps in [0, 1000], got -1"));
   CHECK_THAT(error_of(""), Catch::StartsWith("p.csv:1:1: empty file"));
+  // A plan's acceleration and jerk within pathcheck's ranges (a jerk of 1e308 gave a
+  // trajectory of nan, exit 1; an acceleration of 1e10 a lap flown in 0.0002 s).
+  const std::string planned = "l_m,speed_mps,accel_mps2,jerk_mps3\n0,5,";
+  CHECK(error_of(planned + "-1000,1e6\n1,5,0,0\n") == "no error");
+  CHECK_THAT(error_of(planned + "0,1e308\n1,5,0,0\n"),
+             Catch::StartsWith("p.csv:2:7: expected jerk_mps3 in [-1e+06, 1e+06] m/s^3"));
+  CHECK_THAT(error_of(planned + "-1e10,0\n1,5,0,0\n"),
+             Catch::StartsWith("p.csv:2:5: expected accel_mps2 in [-1000, 1000] m/s^2"));
 }
 
 TEST_CASE("average_in_time: seeded random profiles keep |a| and get |j| <= 2 a / tau, exactly",

@@ -263,6 +263,12 @@ int run(const Options& o) {
       {{"-o", o.output}, {"--profile-out", o.profile_out}, {"--trajectory", o.trajectory}},
       "standard output");
   const std::string trajectory_format = resolved_trajectory_format(o);
+  if (trajectory_format == "ros2" && !o.trajectory.empty()) {
+    // (A ROS 2 bag is MCAP: refused to a terminal as -o's MCAP is.)
+    qpath::apps::FormatOptions bag;
+    bag.format = "mcap";
+    qpath::apps::resolve_format(bag, o.trajectory);
+  }
   std::optional<qpath::GeodeticOrigin> origin;
   if (!o.origin.empty()) origin = qpath::parse_geodetic_origin(o.origin);
   const bool mission = trajectory_format == "plan" || trajectory_format == "waypoints";

@@ -243,7 +243,8 @@ TEST_CASE("parse_speed_profile_csv: errors name file:line:column", "[feasibility
   // A plan's acceleration and jerk within pathcheck's ranges (a jerk of 1e308 gave a
   // trajectory of nan, exit 1; an acceleration of 1e10 a lap flown in 0.0002 s).
   const std::string planned = "l_m,speed_mps,accel_mps2,jerk_mps3\n0,5,";
-  CHECK(error_of(planned + "-1000,1e6\n1,5,0,0\n") == "no error");
+  CHECK(error_of(planned + "-1000,1000000.0000001\n1,5,0,0\n") == "no error");  // (rounding)
+  CHECK_THAT(error_of(planned + "-1000.01,0\n1,5,0,0\n"), Catch::Contains("expected accel_mps2"));
   CHECK_THAT(error_of(planned + "0,1e308\n1,5,0,0\n"),
              Catch::StartsWith("p.csv:2:7: expected jerk_mps3 in [-1e+06, 1e+06] m/s^3"));
   CHECK_THAT(error_of(planned + "-1e10,0\n1,5,0,0\n"),

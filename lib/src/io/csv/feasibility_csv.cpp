@@ -143,11 +143,11 @@ SpeedProfile parse_speed_profile_csv(const std::string& text, const std::string&
           {file, line_number, column_of(fields[v_column])},
           fmt::format("expected speed_mps in [0, {:g}], got {}", kMaxSpeedMps, values[1]));
     }
-    // A plan's acceleration and jerk within the ranges pathcheck plans them in (a jerk of 1e308
-    // gave a trajectory of nan and a lap "flown" in no time).
+    // A plan's acceleration and jerk within the ranges pathcheck plans them in, to rounding (a
+    // jerk of 1e308 gave a trajectory of nan and a lap "flown" in no time).
     for (const auto& [k, most, unit] :
          {std::tuple{2, kMaxProfileAccelMps2, "m/s^2"}, std::tuple{3, kMaxJerkMps3, "m/s^3"}}) {
-      if (which[k] >= 0 && !(std::abs(values[k]) <= most)) {
+      if (which[k] >= 0 && !(std::abs(values[k]) <= most * (1.0 + 1e-9))) {
         throw InputError({file, line_number, column_of(fields[which[k]])},
                          fmt::format("expected {} in [-{:g}, {:g}] {}, got {}", names[k], most,
                                      most, unit, values[k]));

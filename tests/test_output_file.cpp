@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "path_test_support.hpp"
 #include "process_scratch.hpp"
@@ -128,13 +129,30 @@ TEST_CASE("OutputFile: a FIFO is written into and stays a FIFO") {
 
 TEST_CASE("tools: a FIFO output of a run refused before it opened it gets its end") {
   // The reader of `pathc bad.yaml -o fifo` waited for ever: the input was refused before the
-  // output was opened (a shell's '>' opens it first). Now it reads nothing and ends.
+  // output was opened (a shell's '>' opens it first). Now it reads nothing and ends; so too
+  // when a flag is refused (as CLI11 parses them, or where it stops before -o), and when
+  // merge-sweep refuses its shards.
   const fs::path dir = scratch("fifo_refused");
   const fs::path fifo = dir / "pipe";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-  for (const std::string& run :
-       {tool("pathc") + " - -o ", tool("pathcheck") + " - --speed 5 -o ",
-        tool("pathsim") + " - -o ", tool("pathc") + " - --speed 5 -o /dev/null --fitted "}) {
+  struct Run {
+    std::string command;  // "FIFO" stands for the FIFO's name
+    int exit_code;
+  };
+  const std::string no_shard = (dir / "no_such_shard.csv").string();
+  for (const Run& run : std::vector<Run>{
+           {tool("pathc") + " - -o FIFO", 2},
+           {tool("pathcheck") + " - --speed 5 -o FIFO", 2},
+           {tool("pathsim") + " - -o FIFO", 2},
+           {tool("pathc") + " - --speed 5 -o /dev/null --fitted FIFO", 2},
+           {tool("pathc") + " - --step -1 -o FIFO", 2},
+           {tool("pathc") + " - --no-such-flag -o FIFO", 2},
+           {tool("pathc") + " - --step --output=FIFO", 2},  // (CLI11 stops at --step)
+           {tool("pathsim") + " - --speed 1e9 -o FIFO", 2},
+           {tool("pathsim") + " - --speed 8 --vehicle no_such_vehicle.yaml -o FIFO", 2},
+           {tool("pathcheck") + " - --accel-max nan --profile-out FIFO", 2},
+           {tool("pathcheck") + " - --rate 0 --trajectory FIFO", 2},
+           {source_path("share/cluster/merge-sweep") + " -o FIFO " + no_shard, 1}}) {
     std::string received = "unread";
     std::atomic<bool> done{false};
     std::thread reader([&] {
@@ -143,12 +161,14 @@ TEST_CASE("tools: a FIFO output of a run refused before it opened it gets its en
     });
     // (The reader waits in open() before the tool runs: the tool's release finds it there.)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    const auto r = run_tool(run + fifo.string(), "commands:\n  - straight: {length_m: -5}\n");
-    CHECK(r.exit_code == 2);
+    std::string command = run.command;
+    command.replace(command.find("FIFO"), 4, fifo.string());
+    const auto r = run_tool(command, "commands:\n  - straight: {length_m: -5}\n");
+    CHECK(r.exit_code == run.exit_code);
     for (int i = 0; i < 200 && !done; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    INFO(run);
+    INFO(run.command);
     CHECK(done);
     if (!done) ::close(::open(fifo.c_str(), O_WRONLY | O_NONBLOCK));  // (not to hang the test)
     reader.join();

@@ -15,7 +15,9 @@
 #include <functional>
 #include <iostream>
 #include <new>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -50,21 +52,42 @@ inline constexpr std::array<std::string_view, 7> kOutputFlags = {
     "--output",      "--output-off", "--fitted",  "--solved",
     "--profile-out", "--trajectory", "--envelope"};
 
-//! After a run that failed: an output FIFO it never opened (the input was refused first) is
-//! opened and closed at once, so that a reader waiting on it gets the end of the data, as a
-//! shell's '>' would have given it, instead of waiting for ever. Without a reader, nothing.
-inline void release_output_fifos(const CLI::App& app) {
+//! The files a command line names for the output flags (--output F, --output=F, -o F, -oF),
+//! read from argv itself: also where the line did not parse, and CLI11 stopped before them.
+inline std::vector<std::string> output_files_named(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> names;  // "--output", "-o", ...
   for (const CLI::Option* option : app.get_options()) {
     if (std::find(kOutputFlags.begin(), kOutputFlags.end(), option->get_name()) ==
         kOutputFlags.end()) {
       continue;
     }
-    for (const std::string& file : option->results()) {
-      struct stat st {};
-      if (::stat(file.c_str(), &st) != 0 || !S_ISFIFO(st.st_mode)) continue;
-      const int fd = ::open(file.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
-      if (fd >= 0) ::close(fd);
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
+  }
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    for (const std::string& name : names) {
+      if (arg == name && i + 1 < argc) {
+        files.emplace_back(argv[i + 1]);
+      } else if (arg.size() > name.size() && arg.substr(0, name.size()) == name &&
+                 (name[1] != '-' || arg[name.size()] == '=')) {
+        files.emplace_back(arg.substr(name.size() + (name[1] == '-' ? 1 : 0)));
+      }
     }
+  }
+  return files;
+}
+
+//! After a run that failed: an output FIFO it never opened (a flag or the input was refused
+//! first) is opened and closed at once, so that a reader waiting on it gets the end of the data,
+//! as a shell's '>' would have given it, instead of waiting for ever. Without a reader, nothing.
+inline void release_output_fifos(const CLI::App& app, int argc, char** argv) {
+  for (const std::string& file : output_files_named(app, argc, argv)) {
+    struct stat st {};
+    if (::stat(file.c_str(), &st) != 0 || !S_ISFIFO(st.st_mode)) continue;
+    const int fd = ::open(file.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0) ::close(fd);
   }
 }
 
@@ -107,11 +130,12 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
     return print_and_exit(app, e);
   } catch (const CLI::ParseError& e) {
     qpath::apps::message("{}: error: {} (see --help)\n", app.get_name(), e.what());
+    release_output_fifos(app, argc, argv);
     return kUsageError;
   }
   keep_freed_memory();
   const int code = run_and_report(app, run, memory_advice);
-  if (code == kUsageError || code == kInternalError) release_output_fifos(app);
+  if (code == kUsageError || code == kInternalError) release_output_fifos(app, argc, argv);
   return code;
 }
 

@@ -19,14 +19,13 @@ option(QPATH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(QPATH_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 # Sanitizers for the whole tree, e.g. "address,undefined" (share/setup/sanitize.sh).
 set(QPATH_SANITIZE "" CACHE STRING "Sanitizers to build everything with (-fsanitize=...)")
+# E.g. "-O1;-g0" (sanitize.sh: the tests' own code needs neither -O3 nor line tables there).
+set(QPATH_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options added to the test programs")
 
 add_compile_options(-Wall -Wextra)
 if(QPATH_SANITIZE)
   add_compile_options(-fsanitize=${QPATH_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${QPATH_SANITIZE})
-endif()
-if(QPATH_BUILD_FUZZERS)
-  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer, in every object
 endif()
 if(QPATH_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)

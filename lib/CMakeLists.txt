@@ -49,3 +49,17 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/mission.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)
 # The Python bindings.
 include(${CMAKE_CURRENT_SOURCE_DIR}/python.cmake)
+
+if(QPATH_BUILD_FUZZERS)
+  # libFuzzer's coverage (edges and comparisons) in the parsers the fuzzers feed (tests/fuzz, whose
+  # own mains have it too). Not in the rest: path generation, the solver, the simulation, where it
+  # doubled the time of the sanitizer tests that run them (and the fuzzers still run that code,
+  # under ASan and UBSan, only without its coverage guiding them).
+  set_source_files_properties(
+    src/io/yaml/script_yaml.cpp src/io/yaml/vehicle_yaml.cpp src/io/yaml/yaml_fields.cpp
+    src/io/csv/path_csv.cpp src/io/csv/feasibility_csv.cpp src/io/mission_qgc.cpp
+    src/path/script.cpp src/path/design_session.cpp
+    src/sim/hedging.cpp src/sim/speed_schedule.cpp src/sim/sweep.cpp src/sim/wind_spec.cpp
+    src/sim/yaw.cpp
+    PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()

@@ -3,13 +3,32 @@ include(Catch)
 
 add_library(qpath_catch_main OBJECT catch_main.cpp)
 target_link_libraries(qpath_catch_main PUBLIC Catch2::Catch2)
+# (Catch2's runner, the longest compile of the tests, needs no -O3: -O1 takes half the time.)
+target_compile_options(qpath_catch_main PRIVATE -O1)
+
+# The test programs' compile definitions: where the checkout and the build are.
+set(QPATH_TEST_DEFINITIONS
+    QPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QPATH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# One precompiled header for every test program: Catch2, the standard library and the library's
+# most used headers (with Eigen and fmt) parsed once, not once a test, which was a third of a
+# test's compile time. Built with the tests' own flags and definitions, as reuse needs; the
+# tests' own #includes stay complete without it.
+add_library(qpath_test_pch OBJECT test_pch.cpp)
+target_link_libraries(qpath_test_pch PRIVATE qpath Catch2::Catch2)
+target_compile_definitions(qpath_test_pch PRIVATE ${QPATH_TEST_DEFINITIONS})
+target_compile_options(qpath_test_pch PRIVATE ${QPATH_TEST_COMPILE_OPTIONS})
+target_precompile_headers(qpath_test_pch PRIVATE
+  <catch2/catch.hpp> <algorithm> <cmath> <filesystem> <random> <string> <vector>
+  <fmt/format.h> <qpath/io/yaml/script_yaml.hpp> <qpath/path/path_generator.hpp>)
 
 # qpath_test(NAME SOURCES...): a test program linked against the library.
 function(qpath_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE qpath qpath_catch_main Catch2::Catch2)
-  target_compile_definitions(${name} PRIVATE
-    QPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QPATH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_compile_definitions(${name} PRIVATE ${QPATH_TEST_DEFINITIONS})
+  target_compile_options(${name} PRIVATE ${QPATH_TEST_COMPILE_OPTIONS})
+  target_precompile_headers(${name} REUSE_FROM qpath_test_pch)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
@@ -67,3 +86,11 @@ if(TARGET qpath_python)
            COMMAND sh -c "d=$(mktemp -d) && '${QPATH_PYTHON}' '${PROJECT_SOURCE_DIR}/share/python/fly_race_track.py' \"$d\" && test -s \"$d/race_track_python.png\"; rc=$?; rm -rf \"$d\"; exit $rc")
   set_tests_properties(python_bindings python_example PROPERTIES ENVIRONMENT "${QPATH_PYTHON_ENV}")
 endif()
+
+# The three longest tests (60, 28 and 15 s) start first, so that ctest -j does not end on one
+# of them alone (without timings of an earlier run, ctest starts tests by this cost).
+foreach(test python_bindings install_and_consume slurm_array_check)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST 1000)
+  endif()
+endforeach()

@@ -28,7 +28,8 @@ using qpath::test::read_mcap;
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return std::string(QPATH_BINARY_DIR) + "/test_mcap_writer_" + name;
+  // (Not string + "..." + name: GCC 12's -Warray-bounds takes its inlined copy for an overflow.)
+  return fmt::format("{}/test_mcap_writer_{}", QPATH_BINARY_DIR, name);
 }
 
 // Writes an MCAP file through OutputFile with body() between construction and finish(), and

@@ -5,10 +5,12 @@
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-30}
+# The tests' own code at -O1 without line tables (the library keeps -O3 -g1, the code under test):
+# 40 % less of their compile time, and ASan's reports still name every frame.
 cmake -S "$top" -B "$top/build-san" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
       -DQPATH_SANITIZE=address,undefined -DQPATH_BUILD_FUZZERS=ON -DQPATH_BUILD_BENCHMARKS=OFF \
       -DBUILD_SHARED_LIBS=OFF -DQPATH_BUILD_PYTHON=OFF \
-      -DCMAKE_CXX_FLAGS="-g1" >/dev/null
+      -DCMAKE_CXX_FLAGS="-g1" -DQPATH_TEST_COMPILE_OPTIONS="-O1;-g0" >/dev/null
 cmake --build "$top/build-san" -j"$(nproc)"
 # The Node reader of the MCAP fixtures and the single-node Slurm need nothing from the sanitizers,
 # and the install check needs the shared library of the main build: the main suite runs them. The
@@ -29,6 +31,10 @@ skip+='|commands that start between samples keep the margin'
 # check and its motion in time run here in the smaller seeded cases (3D paths, end speeds).
 skip+='|an end in hover under a jerk limit is met|plans that end at rest arrive'
 skip+='|an accel-only profile that ends in hover arrives'
+# The solver's search far off with and without finish_unmet (34 s under ASan, measured
+# 2026-12-25; the near searches and the other solves run here), and every example plotted
+# through gnuplot (16 s; the plot's failures and outputs run here).
+skip+='|without finish_unmet, a search far off|plots every example, non-empty'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir "$top/build-san" --output-on-failure -j"$(nproc)" --timeout 900 -E "$skip"
 "$top/share/setup/fuzz.sh" "$seconds"

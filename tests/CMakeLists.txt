@@ -3,7 +3,7 @@ include(Catch)
 
 add_library(qpath_catch_main OBJECT catch_main.cpp)
 target_link_libraries(qpath_catch_main PUBLIC Catch2::Catch2)
-# (Catch2's runner, the longest compile of the tests, needs no -O3: -O1 takes half the time.)
+# (Catch2's runner, the longest compile of the tests, needs no -O3: -O1 took half the time.)
 target_compile_options(qpath_catch_main PRIVATE -O1)
 
 # The test programs' compile definitions: where the checkout and the build are.
@@ -11,8 +11,8 @@ set(QPATH_TEST_DEFINITIONS
     QPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QPATH_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # One precompiled header for every test program: Catch2, the standard library and the library's
-# most used headers (with Eigen and fmt) parsed once, not once a test, which was a third of a
-# test's compile time. Built with the tests' own flags and definitions, as reuse needs; the
+# most used headers (with Eigen and fmt) parsed once, not once a test (that was a third of a
+# test's compile time with g++, less with clang's sanitizers). Built with the tests' own flags and definitions, as reuse needs; the
 # tests' own #includes stay complete without it.
 add_library(qpath_test_pch OBJECT test_pch.cpp)
 target_link_libraries(qpath_test_pch PRIVATE qpath Catch2::Catch2)

@@ -6,7 +6,7 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 seconds=${1:-30}
 # The tests' own code at -O1 without line tables (the library keeps -O3 -g1, the code under test):
-# 40 % less of their compile time, and ASan's reports still name every frame.
+# a third less of their compile time, and ASan's reports still name every function.
 cmake -S "$top" -B "$top/build-san" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
       -DQPATH_SANITIZE=address,undefined -DQPATH_BUILD_FUZZERS=ON -DQPATH_BUILD_BENCHMARKS=OFF \
       -DBUILD_SHARED_LIBS=OFF -DQPATH_BUILD_PYTHON=OFF \

@@ -147,6 +147,10 @@ TEST_CASE("conventions: --margin is 0 by default in every tool") {
   const std::string check = tool("pathcheck") + " " + kTrack + " --speed 9.3";
   CHECK(run_tool(check).err == run_tool(check + " --margin 0").err);
   CHECK(run_tool(check + " --margin 0.1").exit_code == 1);
+  // --margin -0 is 0 (it said "margin >= -0 %").
+  const ToolResult minus_zero = run_tool(check + " --margin -0");
+  CHECK(minus_zero.err == run_tool(check).err);
+  CHECK_THAT(minus_zero.err, Catch::Contains("margin >= 0 %"));
 }
 
 TEST_CASE("conventions: whole-number flags take decimal digits only, in range") {

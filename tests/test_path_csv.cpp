@@ -128,6 +128,13 @@ TEST_CASE("parse_path_csv: a CSV that is not a sampled path is refused, with the
       parse_path_csv(header + row + "0.01,1000,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
                      "p.csv"),
       Catch::StartsWith("p.csv:3:6: position jumps by 1000 m"));
+  // One beyond the doubles (it said "jumps by inf m"): named by its ends.
+  CHECK_THROWS_WITH(
+      parse_path_csv(header + "0,-1e308,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n" +
+                         "0.01,1e308,0,0,1,0,0,0,1,0,0,0,1,0,0,0,1,0,0,0,0,0,0,0\n",
+                     "p.csv"),
+      "p.csv:3:6: position jumps from (-1e+308, 0, 0) m to (1e+308, 0, 0) m over 0.01 m of "
+      "arclength; expected a continuous path sampled by arclength");
   // A command index of two billion (would allocate that many spans) or going back.
   CHECK_THROWS_WITH(
       parse_path_csv(

@@ -10,7 +10,8 @@
 
 namespace qpath::apps {
 
-//! A finite number within [lo, hi] (unit for the message, e.g. "m/s").
+//! A finite number within [lo, hi] (unit for the message, e.g. "m/s"). Given to ->transform
+//! instead of ->check, it also writes a zero of either sign as "0".
 inline CLI::Validator within(double lo, double hi, const std::string& unit = "") {
   const std::string range =
       fmt::format("[{:g}, {:g}]{}", lo, hi, unit.empty() ? std::string() : " " + unit);
@@ -28,6 +29,7 @@ inline CLI::Validator within(double lo, double hi, const std::string& unit = "")
         if (!decimal || used != text.size() || !std::isfinite(value) || value < lo || value > hi) {
           return fmt::format("expected a number in {}, got '{}'", range, text);
         }
+        if (value == 0.0) text = "0";  // (through ->transform: "-0" is stored as 0)
         return "";
       },
       "NUMBER in " + range);

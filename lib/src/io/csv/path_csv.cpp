@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <iterator>
+#include <string>
 #include <string_view>
 
 #include <fmt/compile.h>
@@ -211,10 +212,17 @@ Path parse_path_csv(const std::string& csv_text, const std::string& file_name) {
       // may be far shorter (a loop sampled coarsely comes back near where it started).
       const double chord = (s.r_N - before.r_N).norm();
       if (chord > dl * (1.0 + 1e-6) + 1e-9) {
+        // (A chord beyond the doubles, between positions near 1e308, is named by its ends.)
+        const std::string jump =
+            std::isfinite(chord)
+                ? fmt::format("by {:.6g} m", chord)
+                : fmt::format("from ({:.6g}, {:.6g}, {:.6g}) m to ({:.6g}, {:.6g}, {:.6g}) m",
+                              before.r_N.x(), before.r_N.y(), before.r_N.z(), s.r_N.x(), s.r_N.y(),
+                              s.r_N.z());
         throw InputError(csv.at(fields[index[1]]),
-                         fmt::format("position jumps by {:.6g} m over {:.6g} m of arclength; "
+                         fmt::format("position jumps {} over {:.6g} m of arclength; "
                                      "expected a continuous path sampled by arclength",
-                                     chord, dl));
+                                     jump, dl));
       }
     }
     path.samples.push_back(s);

@@ -153,6 +153,25 @@ TEST_CASE("conventions: --margin is 0 by default in every tool") {
   CHECK_THAT(minus_zero.err, Catch::Contains("margin >= 0 %"));
 }
 
+TEST_CASE("conventions: a numeric flag given as -0 is stored as 0, in every tool") {
+  // Each pair runs the same but for the sign of a zero: the reports are the same bytes.
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {tool("pathcheck") + " " + kTrack + " --speed", ""},
+      {tool("pathcheck") + " " + kTrack + " --speed 9 --profile-out - --start-speed",
+       " > /dev/null"},
+      {tool("pathsim") + " " + kCircle + " --speed 8 -o /dev/null --preview --preview-margin", ""},
+  };
+  for (const auto& [run, tail] : runs) {
+    INFO(run);
+    const ToolResult zero = run_tool(run + " 0" + tail);
+    const ToolResult minus_zero = run_tool(run + " -0" + tail);
+    CHECK(zero.exit_code != 2);
+    CHECK(minus_zero.exit_code == zero.exit_code);
+    CHECK(minus_zero.err == zero.err);
+    CHECK(minus_zero.out == zero.out);
+  }
+}
+
 TEST_CASE("conventions: whole-number flags take decimal digits only, in range") {
   const std::vector<std::string> bad = {
       tool("pathsim") + " " + kCircle + " --laps 0x10",

@@ -362,4 +362,37 @@ TEST_CASE("sweep table: exact numbers, quoted values, read back for the envelope
                     Catch::StartsWith("part.csv:2:1:") && Catch::Contains("incomplete"));
   std::istringstream wrong("t_s,x_m\n0,1\n");
   CHECK_THROWS_WITH(qpath::read_sweep_table(wrong, "log.csv"), Catch::Contains("sweep table"));
+  // Each flight's row once: one deleted between others, or repeated, is named (the two tables'
+  // lines: a header, flights 0-7, a header, flights 8-15).
+  std::vector<std::string> lines;
+  for (std::size_t at = 0; at < tables.size();) {
+    const std::size_t end = tables.find('\n', at) + 1;
+    lines.push_back(tables.substr(at, end - at));
+    at = end;
+  }
+  REQUIRE(lines.size() == 18);
+  const auto joined = [&](std::size_t skip, std::size_t twice) {
+    std::string text;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      if (i != skip) text += lines[i];
+      if (i == twice) text += lines[i];
+    }
+    return text;
+  };
+  std::istringstream deleted(joined(4, lines.size()));
+  CHECK_THROWS_WITH(qpath::read_sweep_table(deleted, "tables.csv"),
+                    Catch::StartsWith("tables.csv: no row of flight 3, though flight 4 is there"));
+  std::istringstream repeated(joined(lines.size(), 4));
+  CHECK_THROWS_WITH(qpath::read_sweep_table(repeated, "tables.csv"),
+                    Catch::StartsWith("tables.csv:6:1: flight 3 twice (its row is at line 5 too)"));
+  // A header alone is no envelope of 0 flights, and a flight of a speed profile (no constant
+  // speed) is named as such.
+  std::istringstream header_only(header);
+  CHECK_THROWS_WITH(qpath::read_sweep_table(header_only, "none.csv"),
+                    Catch::StartsWith("none.csv: a sweep table without flights"));
+  // (The row starts "5,6,off,": its speed field emptied.)
+  std::istringstream profile_flight(header + row.substr(0, 2) + row.substr(3));
+  CHECK_THROWS_WITH(qpath::read_sweep_table(profile_flight, "profile.csv"),
+                    Catch::StartsWith("profile.csv:2:3:") &&
+                        Catch::Contains("a flight without a constant speed"));
 }

@@ -634,4 +634,16 @@ TEST_CASE("pathsim --envelope-of: shard tables back to back are every shard once
   const auto twice = envelope_of(shard[0] + shard[1] + shard[1] + shard[2] + shard[3]);
   CHECK(twice.exit_code == 2);
   CHECK_THAT(twice.err, Catch::Contains("shard 1/4 twice"));
+  // A row deleted from a shard is named as a row (it was blamed on a missing shard): each
+  // shard's table is its header, its flight's row and its shard line.
+  const auto without_row = [](std::string table) {
+    const std::size_t row = table.find('\n') + 1;
+    return table.erase(row, table.find('\n', row) + 1 - row);
+  };
+  const auto gap = envelope_of(shard[0] + shard[1] + without_row(shard[2]) + shard[3]);
+  CHECK(gap.exit_code == 2);
+  CHECK_THAT(gap.err, Catch::Contains("no row of flight 2, though flight 3 is there"));
+  const auto last = envelope_of(shard[0] + shard[1] + shard[2] + without_row(shard[3]));
+  CHECK(last.exit_code == 2);
+  CHECK_THAT(last.err, Catch::Contains("every one of its 4 shards, but 3 of their 4 flights"));
 }

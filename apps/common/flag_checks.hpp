@@ -10,8 +10,9 @@
 
 namespace qpath::apps {
 
-//! A finite number within [lo, hi] (unit for the message, e.g. "m/s"). Given to ->transform
-//! instead of ->check, it also writes a zero of either sign as "0".
+//! A finite number within [lo, hi] (unit for the message, e.g. "m/s"). Give it to ->transform,
+//! not ->check (which works on a copy): then a zero of either sign is also stored as "0", and no
+//! report says "-0".
 inline CLI::Validator within(double lo, double hi, const std::string& unit = "") {
   const std::string range =
       fmt::format("[{:g}, {:g}]{}", lo, hi, unit.empty() ? std::string() : " " + unit);

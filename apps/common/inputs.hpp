@@ -48,7 +48,7 @@ inline CLI::Option* add_margin_option(CLI::App& app, double& margin, const std::
       .add_option("--margin", margin,
                   "Relative margin every limit must keep, " + use +
                       " (0.1 = at most 90 % of each limit; default 0: the limits themselves)")
-      ->transform(within(0.0, kMaxMargin))  // (--margin -0 as 0: no report says "-0 %")
+      ->transform(within(0.0, kMaxMargin))
       ->capture_default_str();
 }
 

@@ -79,7 +79,7 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--step", o.step_m,
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
-      ->check(qpath::apps::within(1e-6, 1e3, "m"));
+      ->transform(qpath::apps::within(1e-6, 1e3, "m"));
   app.add_option(
          "--max-samples", o.max_samples,
          "Refuse paths with more samples than this (about 128 bytes each in memory where the "
@@ -113,7 +113,7 @@ void setup(CLI::App& app, Options& o) {
          "gives none of its own: a defaults: value is the start) so that the vehicle's limits hold "
          "at this speed with --margin (Ceres); in "
          "--interactive and --watch: check at this speed [m/s]")
-      ->check(qpath::apps::within(1e-3, 1e3, "m/s"));
+      ->transform(qpath::apps::within(1e-3, 1e3, "m/s"));
   qpath::apps::add_margin_option(app, o.margin, "in the fit and the checks");
   app.add_option("--fitted", o.fitted, "Fit: write the fitted script (YAML) here")
       ->check(qpath::apps::non_empty_name());

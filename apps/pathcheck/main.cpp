@@ -83,7 +83,7 @@ void setup(CLI::App& app, Options& o) {
       ->required();
   qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to check against");
   auto* speed = app.add_option("--speed", o.speed_mps, "Check at this constant speed [m/s]")
-                    ->check(qpath::apps::within(0.0, 1e3, "m/s"));
+                    ->transform(qpath::apps::within(0.0, 1e3, "m/s"));
   auto* profile_in =
       app.add_option("--profile-in", o.profile_in,
                      "Check with this speed profile (CSV with columns l_m,speed_mps, e.g. from "
@@ -100,7 +100,7 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::non_empty_name());
   app.add_option("--accel-max", o.accel_max_mps2,
                  "Tangential acceleration limit of --profile-out [m/s^2]")
-      ->check(
+      ->transform(
           qpath::apps::within(qpath::kMinProfileAccelMps2, qpath::kMaxProfileAccelMps2, "m/s^2"))
       ->capture_default_str();
   app.add_option("--jerk-max", o.jerk_max_mps3,
@@ -108,15 +108,15 @@ void setup(CLI::App& app, Options& o) {
                  "and the CSV gets its planned accel_mps2 and jerk_mps3, which pathsim follows) "
                  "[m/s^3], at least --accel-max / 50 s (an averaging window of at most 100 s); "
                  "default none")
-      ->check(qpath::apps::within(qpath::kMinJerkMps3, qpath::kMaxJerkMps3, "m/s^3"));
+      ->transform(qpath::apps::within(qpath::kMinJerkMps3, qpath::kMaxJerkMps3, "m/s^3"));
   app.add_option("--start-speed", o.start_speed_mps,
                  "Speed at l = 0 for --profile-out (e.g. 0 from hover), met (0 exactly, others to "
                  "1e-9 relative; beyond the limits there: an error) [m/s]; default free")
-      ->check(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
+      ->transform(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
   app.add_option("--end-speed", o.end_speed_mps,
                  "Speed at the end for --profile-out (e.g. 0 to end in hover), met (0 exactly, "
                  "others to 1e-9 relative; beyond the limits there: an error) [m/s]; default free")
-      ->check(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
+      ->transform(qpath::apps::within(0.0, qpath::kMaxSpeedMps, "m/s"));
   app.add_option("-o,--output", o.output,
                  "Write per-sample requirements and margins (CSV, or MCAP for .mcap) of the "
                  "speed or profile checked ('-' = stdout)")
@@ -129,7 +129,8 @@ void setup(CLI::App& app, Options& o) {
                  "FILE.plan or FILE.waypoints: a QGroundControl mission of it (with --origin)")
       ->check(qpath::apps::non_empty_name());
   app.add_option("--rate", o.rate_hz, "Samples per second of --trajectory [Hz]")
-      ->check(qpath::apps::within(qpath::kMinTrajectoryRateHz, qpath::kMaxTrajectoryRateHz, "Hz"))
+      ->transform(
+          qpath::apps::within(qpath::kMinTrajectoryRateHz, qpath::kMaxTrajectoryRateHz, "Hz"))
       ->capture_default_str();
   app.add_option("--yaw", o.yaw,
                  "Yaw of --trajectory: zero (zero yaw rate, body x along the start's direction) "
@@ -152,24 +153,24 @@ void setup(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"wgs84", "px4"}))
       ->capture_default_str();
   app.add_option("--waypoint-spacing", o.mission.spacing_m, "Longest leg of a mission [m]")
-      ->check(qpath::apps::within(1e-3, 1e6, "m"))
+      ->transform(qpath::apps::within(1e-3, 1e6, "m"))
       ->capture_default_str();
   app.add_option("--chord-tolerance", o.mission.chord_tolerance_m,
                  "Largest distance of the path from a mission's legs [m]")
-      ->check(qpath::apps::within(1e-4, 1e3, "m"))
+      ->transform(qpath::apps::within(1e-4, 1e3, "m"))
       ->capture_default_str();
   app.add_option("--speed-step", o.speed_step_mps,
                  "A mission changes speed where a leg's differs by this much [m/s]")
-      ->check(qpath::apps::within(0.0, 1e3, "m/s"))
+      ->transform(qpath::apps::within(0.0, 1e3, "m/s"))
       ->capture_default_str();
   qpath::apps::add_format_options(app, o.format);
   qpath::apps::add_margin_option(app, o.margin, "in the check, --vmax and --profile-out");
   app.add_option("--speed-max", o.speed_max_mps,
                  "Largest speed searched by --vmax and --profile-out [m/s]")
-      ->check(qpath::apps::within(qpath::kMinSpeedCapMps, qpath::kMaxSpeedMps, "m/s"))
+      ->transform(qpath::apps::within(qpath::kMinSpeedCapMps, qpath::kMaxSpeedMps, "m/s"))
       ->capture_default_str();
   app.add_option("--step", o.step_m, "Sample spacing when compiling a script [m]")
-      ->check(qpath::apps::within(1e-6, 1e3, "m"));
+      ->transform(qpath::apps::within(1e-6, 1e3, "m"));
   app.add_option("--worst", o.worst, "Number of worst places to list")
       ->check(qpath::apps::count_within(0, 1000000))
       ->capture_default_str();

@@ -97,7 +97,7 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("path", o.path, "Path script (YAML) or path CSV (from pathc); '-' = stdin");
   qpath::apps::add_vehicle_option(app, o.vehicle, "the vehicle to fly");
   auto* speed = app.add_option("--speed", o.speed_mps, "Constant commanded speed [m/s] (default 5)")
-                    ->check(qpath::apps::within(0.0, 1e3, "m/s"));
+                    ->transform(qpath::apps::within(0.0, 1e3, "m/s"));
   auto* schedule =
       app.add_option("--profile-in,--schedule", o.profile_in,
                      "Fly this speed profile: speed vs arclength (CSV l_m,speed_mps, e.g. from "
@@ -135,27 +135,27 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::non_empty_name());
   qpath::apps::add_format_options(app, o.format);
   app.add_option("--log-rate", o.log_rate_hz, "Log rows per second; divides the plant rate [Hz]")
-      ->check(qpath::apps::within(1e-6, 1e6, "Hz"))
+      ->transform(qpath::apps::within(1e-6, 1e6, "Hz"))
       ->capture_default_str();
   app.add_option("--plant-rate", o.plant_rate_hz, "Plant (RK4) rate [Hz]")
-      ->check(qpath::apps::within(1.0, 1e6, "Hz"))
+      ->transform(qpath::apps::within(1.0, 1e6, "Hz"))
       ->capture_default_str();
   app.add_option("--control-rate", o.control_rate_hz,
                  "Controller rate; divides the plant rate [Hz]")
-      ->check(qpath::apps::within(1e-3, 1e6, "Hz"))
+      ->transform(qpath::apps::within(1e-3, 1e6, "Hz"))
       ->capture_default_str();
   app.add_option("--omega-v", o.omega_v_radps, "Reference model bandwidth w_v (eq 18) [rad/s]")
-      ->check(qpath::apps::within(1e-6, 1e3, "rad/s"))
+      ->transform(qpath::apps::within(1e-6, 1e3, "rad/s"))
       ->capture_default_str();
   auto* duration =
       app.add_option("--duration", o.duration_s,
                      "Fly this long [s] (default: until the end of the path or last lap + 1 s); "
                      "ok (exit 0) when flown without a stop, at the end or not")
-          ->check(qpath::apps::within(1e-6, 1e8, "s"));
+          ->transform(qpath::apps::within(1e-6, 1e8, "s"));
   app.add_option("--max-duration", o.max_duration_s,
                  "Time limit [s]: a flight still under way then stops, and pathsim exits 1 (not "
                  "with --duration, which sets the time itself)")
-      ->check(qpath::apps::within(1e-6, 1e8, "s"))
+      ->transform(qpath::apps::within(1e-6, 1e8, "s"))
       ->capture_default_str()
       ->excludes(duration);
   auto* limit_rate =
@@ -175,7 +175,7 @@ void setup(CLI::App& app, Options& o) {
       app.add_option("--hedge-gain", o.hedge_gain,
                      "K: hedging slows K times harder than the limits' deficit (1: eq 19, the "
                      "paper's; a lasting saturation's path error shrinks about as 1/K)")
-          ->check(qpath::apps::within(1e-3, 1000.0))
+          ->transform(qpath::apps::within(1e-3, 1000.0))
           ->capture_default_str();
   auto* two_sided_option = app.add_flag(
       "--two-sided-hedging", o.two_sided,
@@ -205,17 +205,17 @@ void setup(CLI::App& app, Options& o) {
                    "turn it could not fly, not in it");
   app.add_option("--preview-accel-max", o.preview_config.accel_max_mps2,
                  "Tangential acceleration limit of the preview's slowing [m/s^2]")
-      ->check(qpath::apps::within(1e-3, 1e3, "m/s^2"))
+      ->transform(qpath::apps::within(1e-3, 1e3, "m/s^2"))
       ->capture_default_str()
       ->needs(preview);
   app.add_option("--preview-jerk-max", o.preview_config.jerk_max_mps3,
                  "Jerk limit of the preview's slowing [m/s^3]")
-      ->check(qpath::apps::within(1e-3, 1e6, "m/s^3"))
+      ->transform(qpath::apps::within(1e-3, 1e6, "m/s^3"))
       ->capture_default_str()
       ->needs(preview);
   app.add_option("--preview-margin", o.preview_config.margin,
                  "Relative margin the preview keeps on every limit (0.1: at most 90 % of each)")
-      ->check(qpath::apps::within(0.0, qpath::kMaxMargin))
+      ->transform(qpath::apps::within(0.0, qpath::kMaxMargin))
       ->capture_default_str()
       ->needs(preview);
   app.add_flag("-q,--quiet", o.quiet, "No summary and no progress on stderr");

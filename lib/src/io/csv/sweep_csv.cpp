@@ -218,15 +218,23 @@ class ShardSet {
     if (seen_[index]) throw InputError(where, fmt::format("shard {}/{} twice", index, count));
     seen_[index] = true;
   }
-  void check(std::size_t rows, const std::string& name) const {
-    if (seen_.empty()) return;
+  // Every shard there (where the table has shard lines), or an error naming how many are.
+  void check_shards(std::size_t rows, const std::string& name) const {
     const auto missing = std::count(seen_.begin(), seen_.end(), false);
-    if (missing > 0 || rows != flights_) {
+    if (missing > 0) {
       throw InputError(fmt::format(
           "{}: {} of its {} shards, {} of {} flights; expected every shard once (merge-sweep "
           "checks a set of shards)",
           name, seen_.size() - static_cast<std::size_t>(missing), seen_.size(), rows, flights_));
     }
+  }
+  // As many rows as the shards' flights (a last row deleted leaves no gap in the flights).
+  void check_rows(std::size_t rows, const std::string& name) const {
+    if (seen_.empty() || rows == flights_) return;
+    throw InputError(
+        fmt::format("{}: every one of its {} shards, but {} of their {} flights; "
+                    "expected each flight's row once (a row deleted?)",
+                    name, seen_.size(), rows, flights_));
   }
 
  private:
@@ -241,6 +249,36 @@ class ShardSet {
   std::size_t flights_ = 0;
   std::string flags_;
 };
+
+// The number of a flight in column flight (a whole number), or an error at where.
+std::size_t flight_number(const std::string& text, const SourceLocation& where) {
+  if (text.empty() || text.size() > 15 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    throw InputError(where,
+                     fmt::format("expected a flight's number in column flight, got '{}'", text));
+  }
+  return std::stoull(text);
+}
+
+// Each of the flights 0 to n - 1 once, of the (flight number, line) of the table's n rows, or an
+// error naming a flight missing (a row deleted between others) or repeated.
+void check_each_flight_once(std::vector<std::pair<std::size_t, int>> rows,
+                            const std::string& name) {
+  std::sort(rows.begin(), rows.end());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].first == i) continue;
+    if (i > 0 && rows[i].first == rows[i - 1].first) {
+      throw InputError(SourceLocation{name, rows[i].second, 1},
+                       fmt::format("flight {} twice (its row is at line {} too); expected each "
+                                   "flight's row once",
+                                   rows[i].first, rows[i - 1].second));
+    }
+    throw InputError(
+        fmt::format("{}: no row of flight {}, though flight {} is there (line {}); "
+                    "expected each flight's row once (a row deleted?)",
+                    name, i, rows[i].first, rows[i].second));
+  }
+}
 
 }  // namespace
 
@@ -260,6 +298,8 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
   };
   std::vector<int> starts;
   ShardSet shards;
+  // (flight number, line) of each row that has a column flight.
+  std::vector<std::pair<std::size_t, int>> flight_rows;
   // The number in column key, at least 0 and finite unless infinite (a diverged flight's error
   // may be inf; NaN, a negative error or speed is no flight's).
   const auto number = [&](int line_number, const char* key, bool infinite) {
@@ -317,10 +357,21 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
           SourceLocation{name, line_number, 1},
           fmt::format("expected {} fields as in the header, got {}", column.size(), fields.size()));
     }
+    if (const auto flight = column.find("flight"); flight != column.end()) {
+      const SourceLocation where{name, line_number, starts[flight->second]};
+      flight_rows.emplace_back(flight_number(fields[flight->second], where), line_number);
+    }
     sim::EnvelopeFlight f;
     const auto vehicle = column.find("vehicle");
     if (vehicle != column.end()) f.vehicle = fields[vehicle->second];
     f.pch = choice(line_number, "pch", "on", "off");
+    // (A flight of a speed profile has no constant speed: its field is empty.)
+    if (const std::size_t speed = need("speed_mps", line_number); fields[speed].empty()) {
+      throw InputError(SourceLocation{name, line_number, starts[speed]},
+                       "a flight without a constant speed (column speed_mps is empty: a flight "
+                       "of a speed profile?); the envelope is over constant speeds, expected a "
+                       "sweep of --speed or --sweep speed=...");
+    }
     f.speed_mps = number(line_number, "speed_mps", false);
     f.max_cross_track_m = number(line_number, "max_cross_track_m", true);
     f.reached_end = choice(line_number, "reached_end", "1", "0");
@@ -328,7 +379,13 @@ std::vector<sim::EnvelopeFlight> read_sweep_table(std::istream& in, const std::s
     flights.push_back(f);
   }
   if (header.empty()) throw InputError(fmt::format("{}: an empty sweep table", name));
-  shards.check(flights.size(), name);
+  shards.check_shards(flights.size(), name);
+  check_each_flight_once(std::move(flight_rows), name);
+  shards.check_rows(flights.size(), name);
+  if (flights.empty()) {
+    throw InputError(fmt::format(
+        "{}: a sweep table without flights (its header only); expected a row a flight", name));
+  }
   return flights;
 }
 

@@ -153,6 +153,23 @@ TEST_CASE("conventions: --margin is 0 by default in every tool") {
   CHECK_THAT(minus_zero.err, Catch::Contains("margin >= 0 %"));
 }
 
+TEST_CASE("conventions: MCAP to a terminal is refused, naming the flag that asked for it") {
+  // (script gives the tool a terminal for its standard output.)
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {tool("pathc") + " " + kCircle + " -o - --format mcap", "expected -o FILE.mcap or a pipe"},
+      {tool("pathcheck") + " " + kTrack + " --speed 8 --trajectory - --trajectory-format ros2",
+       "expected --trajectory FILE.mcap or a pipe"},
+  };
+  for (const auto& [run, expected] : runs) {
+    INFO(run);
+    const ToolResult r = run_tool("script -qec '" + run + "' /dev/null");
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.out, Catch::Contains("MCAP is binary and standard output is a terminal") &&
+                          Catch::Contains(expected));
+    CHECK(r.out.find("MCAP0") == std::string::npos);  // (no byte of MCAP's magic written)
+  }
+}
+
 TEST_CASE("conventions: a numeric flag given as -0 is stored as 0, in every tool") {
   // Each pair runs the same but for the sign of a zero: the reports are the same bytes.
   const std::vector<std::pair<std::string, std::string>> runs = {

@@ -67,17 +67,18 @@ inline bool has_extension(const std::string& file, std::string_view extension) {
   });
 }
 
-//! The format to write to `output` ("-" is stdout). Throws InputError for MCAP to a terminal,
-//! whose binary bytes it would garble (as gzip refuses to).
-inline Format resolve_format(const FormatOptions& o, const std::string& output) {
+//! The format to write to `output` ("-" is stdout), the value of flag. Throws InputError for
+//! MCAP to a terminal, whose binary bytes it would garble (as gzip refuses to).
+inline Format resolve_format(const FormatOptions& o, const std::string& output,
+                             const std::string& flag = "-o") {
   const Format format = o.format == "csv"                ? Format::kCsv
                         : o.format == "mcap"             ? Format::kMcap
                         : has_extension(output, ".mcap") ? Format::kMcap
                                                          : Format::kCsv;
   if (format == Format::kMcap && (output == "-" || is_standard_output(output)) &&
       ::isatty(STDOUT_FILENO)) {
-    throw InputError(
-        "MCAP is binary and standard output is a terminal; expected -o FILE.mcap or a pipe");
+    throw InputError(fmt::format(
+        "MCAP is binary and standard output is a terminal; expected {} FILE.mcap or a pipe", flag));
   }
   return format;
 }

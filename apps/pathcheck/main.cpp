@@ -268,7 +268,7 @@ int run(const Options& o) {
     // (A ROS 2 bag is MCAP: refused to a terminal as -o's MCAP is.)
     qpath::apps::FormatOptions bag;
     bag.format = "mcap";
-    qpath::apps::resolve_format(bag, o.trajectory);
+    qpath::apps::resolve_format(bag, o.trajectory, "--trajectory");
   }
   std::optional<qpath::GeodeticOrigin> origin;
   if (!o.origin.empty()) origin = qpath::parse_geodetic_origin(o.origin);

@@ -15,6 +15,7 @@
 #include "qpath/feasibility/jerk_limit.hpp"
 #include "qpath/feasibility/speed_profile.hpp"
 #include "qpath/feasibility/streamed_check.hpp"
+#include "qpath/flight/trajectory.hpp"
 #include "qpath/io/csv/feasibility_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_generator.hpp"
@@ -512,6 +513,69 @@ TEST_CASE("progression_along: a planned profile is checked with its own accelera
       qpath::check_progression(path, v, qpath::progression_along(path, harder));
   CHECK(hard.samples.front().tilt_rate_radps == Approx(1.5 * tilt0).epsilon(1e-12));
   CHECK_FALSE(hard.feasible);
+}
+
+TEST_CASE("progression_along: beyond a plan's last row its speed holds, unaccelerated",
+          "[feasibility]") {
+  // A plan cut short of the path's end while braking: the trajectory holds the last speed with
+  // no acceleration or jerk beyond the cut (profile_over_path), the check took the last row's
+  // braking there (-3 m/s^2 over the race track's last 14 m with the speed held).
+  const qpath::Vehicle v;
+  const qpath::Path path = compile_file("paths/race_track.yaml");
+  std::mt19937 rng(2512);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    qpath::SpeedProfileOptions o;
+    o.end_speed_mps = 0.0;
+    o.accel_max_mps2 = 1.0 + 3.0 * unit(rng);
+    o.jerk_max_mps3 = 5.0 + 50.0 * unit(rng);
+    const qpath::SpeedProfile plan = qpath::speed_profile(path, v, o).profile;
+    REQUIRE(plan.planned());
+    // Cut at a row in the last tenth (braking for the stop) or anywhere after the first fifth.
+    const double share = trial % 2 == 0 ? 0.9 + 0.09 * unit(rng) : 0.2 + 0.7 * unit(rng);
+    const auto keep = static_cast<std::size_t>(share * static_cast<double>(plan.l_m.size()));
+    qpath::SpeedProfile cut = plan;
+    for (auto* column : {&cut.l_m, &cut.speed_mps, &cut.accel_mps2, &cut.jerk_mps3}) {
+      column->resize(keep);
+    }
+    INFO("trial " << trial << ": cut at l = " << cut.l_m.back() << " m, where accel "
+                  << cut.accel_mps2.back() << " m/s^2");
+    const std::vector<qpath::Progression> motion = qpath::progression_along(path, cut);
+    const std::vector<qpath::Progression> flown =
+        qpath::progression_along(path, qpath::profile_over_path(cut, path));
+    std::size_t beyond = 0, differing = 0, unlike_flown = 0;
+    for (std::size_t i = 0; i < motion.size(); ++i) {
+      const double l = path.samples[i].l_m;
+      const qpath::Progression& m = motion[i];
+      if (l > cut.l_m.back()) {
+        ++beyond;
+        differing +=
+            m.speed_mps != cut.speed_mps.back() || m.accel_mps2 != 0.0 || m.jerk_mps3 != 0.0;
+      } else {
+        differing += m.speed_mps != plan.speed_mps[i] || m.accel_mps2 != plan.accel_mps2[i] ||
+                     m.jerk_mps3 != plan.jerk_mps3[i];
+      }
+      unlike_flown += std::abs(m.speed_mps - flown[i].speed_mps) > 1e-12 ||
+                      std::abs(m.accel_mps2 - flown[i].accel_mps2) > 1e-9 ||
+                      std::abs(m.jerk_mps3 - flown[i].jerk_mps3) > 1e-6;
+    }
+    CHECK(beyond == path.samples.size() - keep);
+    CHECK(differing == 0);
+    CHECK(unlike_flown == 0);
+  }
+  // Ends within the rounding of a written plan keep their rows' motion: a plan from hover whose
+  // first row sits at 1e-9 m still starts with its jerk (else the reference would never leave).
+  qpath::SpeedProfileOptions o;
+  o.start_speed_mps = 0.0;
+  o.jerk_max_mps3 = 20.0;
+  qpath::SpeedProfile from_hover = qpath::speed_profile(path, v, o).profile;
+  from_hover.l_m.front() = 1e-9;
+  CHECK(from_hover.jerk_at(0.0) == from_hover.jerk_mps3.front());
+  CHECK(from_hover.jerk_mps3.front() > 0.0);
+  CHECK(from_hover.accel_at(path.length_m() + 1e-7) == from_hover.accel_mps2.back());
+  CHECK_FALSE(from_hover.beyond_ends(path.length_m() + 1e-7));
+  CHECK(from_hover.beyond_ends(path.length_m() + 1e-3));
+  CHECK(from_hover.accel_at(-1.0) == 0.0);
 }
 
 TEST_CASE("speed_profile: a jerk-limited plan's own check is feasible, or it says it is not",

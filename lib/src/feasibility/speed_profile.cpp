@@ -47,10 +47,15 @@ double SpeedProfile::interval_accel_mps2(std::size_t i) const {
   return (v1 * v1 - v0 * v0) / (2.0 * (l_m[i + 1] - l_m[i]));
 }
 double SpeedProfile::accel_at(double l) const {
-  return interpolate(l_m, accel_mps2, l);
+  return beyond_ends(l) ? 0.0 : interpolate(l_m, accel_mps2, l);
 }
 double SpeedProfile::jerk_at(double l) const {
-  return interpolate(l_m, jerk_mps3, l);
+  return beyond_ends(l) ? 0.0 : interpolate(l_m, jerk_mps3, l);
+}
+bool SpeedProfile::beyond_ends(double l) const {
+  if (l_m.empty()) return false;
+  const double tolerance = 1e-6 * std::max(1.0, l_m.back() - l_m.front());
+  return l < l_m.front() - tolerance || l > l_m.back() + tolerance;
 }
 
 namespace {

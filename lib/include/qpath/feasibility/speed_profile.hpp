@@ -78,9 +78,13 @@ struct SpeedProfile {
   double interval_accel_mps2(std::size_t i) const;
   //! Whether the profile plans acceleration and jerk (accel_mps2, jerk_mps3 given).
   bool planned() const { return !accel_mps2.empty() && accel_mps2.size() == l_m.size(); }
-  //! Planned acceleration and jerk at l (linear interpolation, clamped; 0 when not planned).
+  //! Planned acceleration and jerk at l (linear interpolation; 0 when not planned, and beyond
+  //! the ends, where the speed holds: the motion a trajectory flies there, profile_over_path).
   double accel_at(double l_m) const;
   double jerk_at(double l_m) const;
+  //! Whether l lies beyond the first or last point by more than 1e-6 of the span (at least
+  //! 1e-6 m: the rounding of a profile's ends, written to 10 digits, stays inside).
+  bool beyond_ends(double l_m) const;
 };
 
 //! What a user should know when the profile's arclengths are not the path's: it leaves part of

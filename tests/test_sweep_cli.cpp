@@ -479,6 +479,15 @@ TEST_CASE("pathsim --sweep --plot: NAME_envelope, one per vehicle named after it
                                  "short_envelope_1.svg", "short_envelope_2.csv",
                                  "short_envelope_2.png", "short_envelope_2.svg"});
   CHECK(read_text_file(s / "same/short_envelope_2.csv").find("b/v.yaml") != std::string::npos);
+  // One speed swept: drawn without gnuplot's warnings (an empty x range, twice), and its SVG
+  // has no v_max line beyond its axis (the short path's v_max is far above 5 m/s).
+  const auto single = run_tool(tool("pathsim") + " " + path + " -q -o /dev/null --sweep speed=5 " +
+                               "--plot " + (s / "single"));
+  REQUIRE(single.exit_code == 0);
+  CHECK(single.err.empty());
+  const std::string svg = read_text_file(s / "single/short_envelope.svg");
+  CHECK(svg.find("v_max") == std::string::npos);
+  CHECK(svg.find("PCH, median") != std::string::npos);
 }
 
 TEST_CASE("sweep.sbatch: a stepped array flies every shard once; a list of tasks is refused") {

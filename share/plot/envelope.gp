@@ -37,12 +37,22 @@ do for [f in "png svg"] {
   set ylabel "max cross-track error [m]"
   set logscale y
   set yrange [min(0.5, bottom) / 2 : max(1, top) * 2]
+  # One speed swept: a metre per second either side (gnuplot warned of an empty x range and
+  # drew the 0.5 m line over part of the axis). An explicit range does not hide a v_max beyond
+  # it, as the autoscaled one does: it is then left out (it was drawn into the legend).
+  show_vmax = 1
+  if (STATS_max == STATS_min) {
+    set xrange [STATS_min - 1 : STATS_max + 1]
+    show_vmax = (vmax >= STATS_min - 1 && vmax <= STATS_max + 1)
+  }
   set style fill transparent solid 0.25 noborder
-  set arrow 1 from vmax, graph 0 to vmax, graph 1 nohead dt 2 lw 2 lc rgb "black"
-  if (vmax_label_right) {
-    set label 1 sprintf("v_max %.2f m/s ", vmax) at vmax, graph 0.95 right front
-  } else {
-    set label 1 sprintf(" v_max %.2f m/s", vmax) at vmax, graph 0.95 left front
+  if (show_vmax) {
+    set arrow 1 from vmax, graph 0 to vmax, graph 1 nohead dt 2 lw 2 lc rgb "black"
+    if (vmax_label_right) {
+      set label 1 sprintf("v_max %.2f m/s ", vmax) at vmax, graph 0.95 right front
+    } else {
+      set label 1 sprintf(" v_max %.2f m/s", vmax) at vmax, graph 0.95 left front
+    }
   }
   plot csv using "speed_mps":(on("median_cross_track_m")):(on("p95_cross_track_m")) \
            with filledcurves lc rgb "#1f77b4" title "PCH: median to 95 %", \

@@ -438,6 +438,40 @@ TEST_CASE("simulate: aggressive plans to rest are flown to the end, without a ki
   }
 }
 
+TEST_CASE("simulate: a faster vehicle's plan, hedged, is flown forward to the end", "[sim]") {
+  // The racer's plans flown by the hummingbird (PCH slows the reference where its thrust
+  // saturates): behind a plan that brakes for the end, the reference took the plan's full
+  // braking from a fraction of its speed and ran backwards (down to -5.4 m/s), and hovered to
+  // the time limit: 9 of 9 plans on the race track (3600 s, did NOT reach the end).
+  const qpath::Path path = load("paths/race_track.yaml");
+  const qpath::Vehicle racer =
+      qpath::load_vehicle(std::string(QPATH_SOURCE_DIR) + "/share/vehicles/racer.yaml");
+  const qpath::Vehicle hummingbird;
+  std::mt19937 rng(2512);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    qpath::SpeedProfileOptions o;
+    o.accel_max_mps2 = 3.0 + 5.0 * unit(rng);
+    o.jerk_max_mps3 = 10.0 + 90.0 * unit(rng);
+    if (trial % 2 == 0) o.start_speed_mps = 0.0;
+    o.end_speed_mps = 0.0;
+    const qpath::SpeedProfileResult plan = qpath::speed_profile(path, racer, o);
+    SimConfig config;
+    config.speed = plan.profile;
+    config.max_duration_s = 120.0;
+    INFO("trial " << trial << ": accel " << o.accel_max_mps2 << ", jerk " << *o.jerk_max_mps3
+                  << ", the racer's plan " << plan.lap_time_s << " s");
+    const Run run = fly(path, hummingbird, config);
+    double lowest = 0.0;
+    for (const SimSample& s : run.samples) lowest = std::min(lowest, s.l_dot_mps);
+    CHECK(lowest >= 0.0);
+    CHECK(run.summary.reached_end);
+    CHECK(run.summary.stopped.empty());
+    CHECK(run.summary.time_of_flight_s < 2.0 * plan.lap_time_s);
+    CHECK(run.summary.max_cross_track_m < 1.0);
+  }
+}
+
 TEST_CASE("simulate: the tilt rate flown, its maximum and its time over the limit, are the log's",
           "[sim]") {
   // The commands are held to the body-rate limit; the rate loop's overshoot is not. The flip

@@ -351,11 +351,17 @@ TEST_CASE("PathReferenceModel: a plan is followed from rest forward, its feed-fo
     CHECK(lowest_speed >= 0.0);
     REQUIRE(model.state().on_plan);
     CHECK(model.state().l_dot_mps >= qpath::sim::kOnPlanShare * plan.speed_mps);
-    // On the plan, its acceleration and jerk are the feed-forward (eq 18's terms beside them).
+    // On the plan, its acceleration and jerk are the feed-forward (eq 18's terms beside them);
+    // braking, they are taken at the reference's own speed (r = l_dot / v_des >= 0.99 here).
     const ReferenceState& x = model.state();
     const double w = config.omega_v_radps;
-    CHECK(model.jerk(plan, 0.0) == Approx(plan.jerk_mps3 + w * w * (plan.speed_mps - x.l_dot_mps) +
-                                          2.0 * w * (plan.accel_mps2 - x.l_ddot_mps2)));
+    const qpath::sim::SpeedCommand own = qpath::sim::braking_at_own_speed(plan, x.l_dot_mps);
+    CHECK(model.jerk(plan, 0.0) == Approx(own.jerk_mps3 + w * w * (plan.speed_mps - x.l_dot_mps) +
+                                          2.0 * w * (own.accel_mps2 - x.l_ddot_mps2)));
+    const double r = x.l_dot_mps / plan.speed_mps;
+    CHECK(own.accel_mps2 ==
+          (plan.accel_mps2 < 0.0 && r < 1.0 ? plan.accel_mps2 * r : plan.accel_mps2));
+    CHECK(std::abs(own.jerk_mps3 - plan.jerk_mps3) <= 0.02 * std::abs(plan.jerk_mps3));
   }
   PathReferenceModel hover({1.0}, 1e9);
   CHECK(hover.jerk({0.0, 0.0, 3.0, false}, 0.0) == 3.0);  // (a plan from hover: its jerk at once)
@@ -363,8 +369,17 @@ TEST_CASE("PathReferenceModel: a plan is followed from rest forward, its feed-fo
   CHECK(hover.state().on_plan);
   PathReferenceModel flying({1.0}, 1e9);
   CHECK(flying.jerk({16.9, -0.8, -38.0, false, true}, 0.0) == Approx(16.9));  // (eq 18 alone)
-  // (The preview's limit caps at once: its braking is taken from rest too.)
-  CHECK(flying.jerk({16.9, -0.8, -38.0, false, false}, 0.0) == Approx(16.9 - 1.6 - 38.0));
+  // (The preview's limit caps at once; from rest, its braking at the reference's own speed is
+  // none: eq 18 alone. It took the full braking, -22.7 m/s^3, backwards.)
+  CHECK(flying.jerk({16.9, -0.8, -38.0, false, false}, 0.0) == Approx(16.9));
+  // Half the planned speed: half its braking, a quarter of its jerk.
+  const qpath::sim::SpeedCommand taken =
+      qpath::sim::braking_at_own_speed({16.9, -0.8, -38.0, false, false}, 8.45);
+  CHECK(taken.accel_mps2 == Approx(-0.4));
+  CHECK(taken.jerk_mps3 == Approx(-9.5));
+  CHECK(qpath::sim::braking_at_own_speed({16.9, 0.8, -38.0, false, false}, 8.45).accel_mps2 == 0.8);
+  CHECK(qpath::sim::braking_at_own_speed({16.9, -0.8, -38.0, false, false}, 17.0).jerk_mps3 ==
+        -38.0);
 }
 
 TEST_CASE("path_reference: eq 3, 5, 8 in a steady turn", "[sim]") {

@@ -10,12 +10,22 @@ namespace qpath::sim {
 PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, double end_m)
     : config_(config), end_m_(end_m) {}
 
+SpeedCommand braking_at_own_speed(const SpeedCommand& command, double l_dot_mps) {
+  if (!(command.accel_mps2 < 0.0) || !(l_dot_mps < command.speed_mps)) return command;
+  const double r = std::max(l_dot_mps, 0.0) / command.speed_mps;  // in [0, 1)
+  SpeedCommand out = command;
+  out.accel_mps2 = command.accel_mps2 * r;
+  out.jerk_mps3 = command.jerk_mps3 * r * r;
+  return out;
+}
+
 SpeedCommand PathReferenceModel::command_taken(const SpeedCommand& given) const {
   SpeedCommand command = given;
   if (command.starts_at_speed && !state_.on_plan &&
       state_.l_dot_mps < kOnPlanShare * command.speed_mps) {
     command.accel_mps2 = command.jerk_mps3 = 0.0;  // (not on the plan yet: eq 18 alone)
   }
+  command = braking_at_own_speed(command, state_.l_dot_mps);
   // (At the end of a plan to rest, at rest: its last row's jerk is the one arriving there.)
   if (command.ends_at_rest && state_.l_m >= end_m_) return {};
   // (Come to rest short of a plan's end: its speed, by eq 18 alone; the speed falls to 0 at the

@@ -623,3 +623,35 @@ TEST_CASE("generate_path: max_samples refuses more samples than the limit, not a
     CHECK_THROWS_AS(generate_path(script, options), InputError);
   }
 }
+
+TEST_CASE("generate_path: a helix far beyond the sample limit is refused before it is built",
+          "[path]") {
+  // A helix's length is its angle times its cylinder's radius over the sine of its direction's
+  // angle to the axis, known only where it starts: a climb of 89.9999 deg into a helix of 720
+  // deg on 5 m is 3.6e7 m (3.6e9 samples), which was integrated for minutes before the limit
+  // refused it. Seeded helices at the exact limit are still built, one sample less refused.
+  std::mt19937 rng(2512);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::string yaml = fmt::format(
+        "commands:\n  - straight: {{length_m: 2}}\n  - climb: {{by_deg: {}}}\n"
+        "  - helix: {{angle_deg: {}, cylinder_radius_m: {}}}\n",
+        -60.0 + 120.0 * unit(rng), 90.0 + 630.0 * unit(rng), 3.0 + 20.0 * unit(rng));
+    const Script script = parse_script(yaml, "helix.yaml");
+    const std::size_t samples = generate_path(script).samples.size();
+    GenerateOptions options;
+    options.max_samples = samples;
+    INFO(yaml << samples << " samples");
+    CHECK(generate_path(script, options).samples.size() == samples);
+    options.max_samples = samples - 1;
+    CHECK_THROWS_AS(generate_path(script, options), InputError);
+  }
+  const Script steep = parse_script(
+      "commands:\n  - climb: {by_deg: 89.9999}\n  - helix: {angle_deg: 720, cylinder_radius_m: "
+      "5}\n",
+      "steep.yaml");
+  CHECK_THROWS_WITH(generate_path(steep),
+                    Catch::StartsWith("steep.yaml:3:5: the helix of 720 deg on its cylinder of 5 "
+                                      "m would be 3.6e+07 m long") &&
+                        Catch::Contains("more than the 5e+05 m the sample limit leaves"));
+}

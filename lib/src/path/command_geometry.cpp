@@ -330,6 +330,17 @@ ResolvedCommand resolve_helix(const Helix& helix, const CommandSettings& s, cons
                      curvature_direction(x.q_NF.conjugate() * n, command, start.l_m);
   const Complex phasor = k0 / filter_gain(w, torsion);
   const double nominal_length = std::abs(angle_rad / rate);
+  // (Its solved length is within a few filter lengths of the nominal: half of it is a bound.)
+  if (0.5 * nominal_length > start.max_length_m) {
+    throw InputError(
+        command.where,
+        fmt::format("the helix of {:.6g} deg on its cylinder of {:.6g} m would be {:.4g} m long, "
+                    "its direction {:.4g} deg off its axis, more than the {:.4g} m the sample "
+                    "limit leaves (pathc --max-samples, --step); expected a direction farther "
+                    "from the axis, a smaller angle or a larger step_m",
+                    helix.angle_deg, helix.cylinder_radius_m, nominal_length,
+                    degrees(std::asin(std::min(1.0, sin_beta))), start.max_length_m));
+  }
   const Segment steady_helix{{0.0, 0.0, phasor, torsion}, nominal_length};
   if (start.settled_start == SettledStart::steady) {
     return {{steady_helix}, curvature, w, 0.0, steady_response(steady_helix.kd, w, 0.0),

@@ -4,6 +4,7 @@
 // geometry"). A turn turns its direction by its angle, a climb reaches its climb angle and a helix
 // settles on the cylinder and cone it asks for, whatever omega_n, ramps, kmax and neighbours.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -64,6 +65,10 @@ struct CommandStart {
   //! slightly different start): fewer iterations, and a result that differs from the cold
   //! start's in its last bits, within the Newton's tolerance. Only for searches; null: cold.
   const ResolveHint* hint = nullptr;
+  //! The longest the command may be, what the sample limit leaves of it [m]: a helix's length
+  //! is known only from the direction it starts in, and one far longer is refused before it is
+  //! integrated (a climb of 89.9999 deg into a helix of 720 deg, 3.6e7 m, took minutes).
+  double max_length_m = std::numeric_limits<double>::infinity();
 };
 
 //! The settings of one command after applying the script's defaults.

@@ -318,6 +318,20 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
       {"end beyond anything flown",
        "end: {position_m: [0, -2e7, 0]}\n" + head + "  - straight: {length_m: 1}\n",
        "bad.yaml:1:19: expected an end position within 1e7 m of the origin"},
+      // An empty value is placed at its key (yaml-cpp marks it at the next token: the next
+      // line's command, a key lines below, or past the file's end).
+      {"empty number", head + "  - straight:\n      length_m:\n  - turn: {angle_deg: 90}\n",
+       "bad.yaml:3:7: expected a number for length_m, got an empty value"},
+      {"empty command list", "commands:\n\n\n# c\nname: x\n",
+       "bad.yaml:1:1: expected a non-empty list of commands"},
+      {"empty command", head + "  - straight: {length_m: 5}\n  - turn:\n",
+       "bad.yaml:3:5: expected a mapping for turn, got an empty value"},
+      {"empty name", "name:\n" + head + "  - straight: {length_m: 5}\n",
+       "bad.yaml:1:1: expected a string for name, got an empty value"},
+      {"empty start", "start:\n" + head + "  - straight: {length_m: 5}\n",
+       "bad.yaml:1:1: expected a mapping for start, got an empty value"},
+      {"empty defaults", head + "  - straight: {length_m: 5}\ndefaults:\n",
+       "bad.yaml:3:1: expected a mapping for defaults, got an empty value"},
   };
   for (const Case& c : cases) {
     INFO(c.what << "\n" << c.yaml);

@@ -1,7 +1,10 @@
 // Vehicle files: parse, defaults, round trip and file:line:column errors.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "qpath/io/yaml/vehicle_yaml.hpp"
 
@@ -123,6 +126,11 @@ TEST_CASE("parse_vehicle: errors name file:line:column", "[vehicle]") {
     CHECK_THAT(error_of(replace(good, "  zeta: 0.7\n", "")),
                Catch::Contains("missing key zeta in poles"));
     CHECK_THAT(error_of(replace(good, "  zeta: 0.7", "  zeta: -1")), Catch::StartsWith("v.yaml:"));
+    // An empty poles: at its key (it was placed at the file's end, past its last line).
+    const std::string no_poles = good.substr(0, good.find("poles:")) + "poles:\n";
+    const int line = static_cast<int>(std::count(no_poles.begin(), no_poles.end(), '\n'));
+    CHECK(error_of(no_poles) ==
+          fmt::format("v.yaml:{}:1: expected a mapping for poles, got an empty value", line));
   }
   SECTION("invalid YAML") {
     CHECK_THAT(error_of("name: [a\n"), Catch::StartsWith("v.yaml:"));

@@ -111,6 +111,9 @@ Command parse_command(const YAML::Node& item, const std::string& file) {
   }
   const std::string name = item.begin()->first.Scalar();
   const YAML::Node body = item.begin()->second;
+  if (body.IsNull()) {
+    outer.fail(body, fmt::format("expected a mapping for {}, got an empty value", name));
+  }
   Command command;
   command.where = outer.where();
   if (name == "straight") {
@@ -271,15 +274,15 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
     }
     for (const YAML::Node& g : gates) script.gates.push_back(parse_gate(g, file_name));
   }
-  if (top.has("end")) script.end = parse_end(root["end"], file_name);
+  if (top.has("end")) script.end = parse_end(top.mapping("end"), file_name);
   if (top.has("start")) {
     script.start =
-        parse_start(YamlFields(root["start"], file_name, "start",
+        parse_start(YamlFields(top.mapping("start"), file_name, "start",
                                {"position_m", "heading_deg", "climb_deg", "direction", "settled"}));
   }
   if (top.has("defaults")) {
     script.defaults = parse_defaults(
-        YamlFields(root["defaults"], file_name, "defaults", with_settings({"step_m"})));
+        YamlFields(top.mapping("defaults"), file_name, "defaults", with_settings({"step_m"})));
   }
   const YAML::Node commands = root["commands"];
   if (!commands) top.fail(root, "missing key 'commands' (a list of path commands)");
@@ -349,9 +352,10 @@ Script load_script(const std::string& path) {
   reject_binary_input(text, name);
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && text.compare(first, 4, "l_m,") == 0) {
-    throw InputError(fmt::format("{}: a path CSV (pathc's output), not a script; expected a "
-                                 "script (YAML): pathcheck and pathsim read path CSVs",
-                                 name));
+    throw InputError(
+        fmt::format("{}: a path CSV (pathc's output), not a script; expected a "
+                    "script (YAML): pathcheck and pathsim read path CSVs",
+                    name));
   }
   return parse_script(text, name);
 }

@@ -130,7 +130,7 @@ Vehicle parse_vehicle(const std::string& yaml_text, const std::string& file_name
     const Range& r = f.range;
     if (top.has(f.key)) v.*f.member = top.number_in(f.key, r.lo, r.hi, r.open_lo, r.open_hi);
   }
-  const YamlFields poles(root["poles"], file_name, "poles", pole_keys());
+  const YamlFields poles(top.mapping("poles"), file_name, "poles", pole_keys());
   require_all(poles, pole_keys(), "poles");
   for (const PoleField& f : kPoles) {
     const Range& r = f.range;

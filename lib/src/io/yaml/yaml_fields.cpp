@@ -200,9 +200,25 @@ YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string wha
 
 SourceLocation YamlFields::location(const YAML::Node& at) const {
   const YAML::Node& node = at.IsDefined() ? at : node_;
-  const YAML::Mark mark = node.Mark();
+  YAML::Mark mark = node.Mark();
+  // An empty value's mark is the next token's, often on a later line: its key's instead.
+  if (node.IsNull() && node_.IsMap()) {
+    for (const auto& entry : node_) {
+      if (entry.second.is(node)) {
+        mark = entry.first.Mark();
+        break;
+      }
+    }
+  }
   if (mark.is_null()) return {file_, 0, 0};
   return {file_, mark.line + 1, mark.column + 1};
+}
+
+YAML::Node YamlFields::mapping(const std::string& key) const {
+  const YAML::Node value = node_[key];
+  if (value.IsNull())
+    fail(value, fmt::format("expected a mapping for {}, got an empty value", key));
+  return value;
 }
 
 void YamlFields::fail(const YAML::Node& at, const std::string& message) const {
@@ -217,7 +233,9 @@ double YamlFields::to_number(const YAML::Node& value, const std::string& key) co
   double result = 0.0;
   if (!value.IsScalar() || !YAML::convert<double>::decode(value, result)) {
     fail(value, fmt::format("expected a number for {}{}", key,
-                            value.IsScalar() ? fmt::format(", got '{}'", value.Scalar()) : ""));
+                            value.IsScalar() ? fmt::format(", got '{}'", value.Scalar())
+                            : value.IsNull() ? std::string(", got an empty value")
+                                             : std::string()));
   }
   if (!std::isfinite(result)) {
     fail(value, fmt::format("expected a finite number for {}, got '{}'", key, value.Scalar()));
@@ -285,7 +303,10 @@ void YamlFields::exclusive(const std::string& a, const std::string& b) const {
 std::string YamlFields::text(const std::string& key) const {
   const YAML::Node value = node_[key];
   if (!value) fail(node_, fmt::format("missing key '{}' in {}", key, what_));
-  if (!value.IsScalar()) fail(value, fmt::format("expected a string for {}", key));
+  if (!value.IsScalar()) {
+    fail(value, fmt::format("expected a string for {}{}", key,
+                            value.IsNull() ? ", got an empty value" : ""));
+  }
   // Texts are echoed in reports and on terminals: one short line without control characters.
   constexpr std::size_t kMaxLength = 200;
   const std::string& text = value.Scalar();

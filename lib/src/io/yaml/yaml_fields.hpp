@@ -40,8 +40,11 @@ class YamlFields {
   YAML::Node get(const std::string& key) const { return node_[key]; }
   //! Where the mapping itself is.
   SourceLocation where() const { return location(node_); }
-  //! Where a node is (the mapping's place when the node has no mark).
+  //! Where a node is (the mapping's place when the node has no mark; an empty value of the
+  //! mapping is placed at its key).
   SourceLocation location(const YAML::Node& at) const;
+  //! The value of key for a YamlFields of its own; an empty value is refused at the key.
+  YAML::Node mapping(const std::string& key) const;
 
   //! A required finite number.
   double number(const std::string& key) const;

@@ -332,6 +332,12 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:1:1: expected a mapping for start, got an empty value"},
       {"empty defaults", head + "  - straight: {length_m: 5}\ndefaults:\n",
        "bad.yaml:3:1: expected a mapping for defaults, got an empty value"},
+      // A quote left open: yaml-cpp took the text's end as its close (the name "abc "), or the
+      // lines up to a later quote as the text ("missing key 'commands'" at 1:1).
+      {"open quote at the end", head + "  - straight: {length_m: 5}\nname: \"abc\n",
+       "bad.yaml:3:7: a quoted text without its closing quote on its line"},
+      {"open quote before the commands", "name: 'abc\n" + head + "  - straight: {length_m: 5}\n",
+       "bad.yaml:1:7: a quoted text without its closing quote on its line"},
   };
   for (const Case& c : cases) {
     INFO(c.what << "\n" << c.yaml);
@@ -339,6 +345,15 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
     CHECK(message.substr(0, c.expected.size()) == c.expected);
     CHECK(message.find('\n') == std::string::npos);  // one line
   }
+}
+
+TEST_CASE("parse_script: quoted texts close on their line, with their escapes") {
+  const std::string commands = "commands:\n  - \"straight\": {'length_m': 5}\n";
+  CHECK(parse_script("name: 'it''s'\n" + commands, "q.yaml").name == "it's");
+  CHECK(parse_script("name: \"a \\\" b\"\n" + commands, "q.yaml").name == "a \" b");
+  CHECK(parse_script("name: \"a \\\\\"\n" + commands, "q.yaml").name == "a \\");
+  CHECK_THROWS_WITH(parse_script("name: \"a \\\"\n" + commands, "q.yaml"),
+                    Catch::StartsWith("q.yaml:1:7: a quoted text without its closing quote"));
 }
 
 TEST_CASE("load_script: a missing file is an input error naming the file") {

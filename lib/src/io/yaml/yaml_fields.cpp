@@ -49,11 +49,33 @@ SourceLocation deep_nesting_place(const std::string& text, const std::string& fi
   return {file, 1, 1};
 }
 
+// Whether the quoted scalar opening at text[at] (a " or a ') closes on its own line. yaml-cpp 0.7
+// takes one left open to the end of the text as closed there, and one closed lines later folds
+// the lines between (a name's open quote swallowed the 'commands' below it): no text of a script
+// or vehicle file spans lines (format_script writes a line break as \n).
+bool closes_on_its_line(const std::string& text, std::size_t at) {
+  const char quote = text[at];
+  for (std::size_t i = at + 1; i < text.size() && text[i] != '\n'; ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;  // (an escaped character, \" among them)
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;  // ('' is a quote inside single quotes)
+      } else {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 // Where each document of a YAML stream starts, and where its root node is (the parser's other
-// events are not needed).
+// events are not needed but one: a quoted scalar left open on its line, the first one's place).
 class DocumentStarts : public YAML::EventHandler {
  public:
+  explicit DocumentStarts(const std::string& text) : text_(text) {}
   std::vector<YAML::Mark> starts, roots;
+  std::optional<YAML::Mark> open_quote;
   void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
@@ -61,6 +83,11 @@ class DocumentStarts : public YAML::EventHandler {
   void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
                 const std::string&) override {
     node(mark);
+    const auto at = static_cast<std::size_t>(mark.pos);
+    if (!open_quote && mark.pos >= 0 && at < text_.size() &&
+        (text_[at] == '"' || text_[at] == '\'') && !closes_on_its_line(text_, at)) {
+      open_quote = mark;
+    }
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
                        YAML::EmitterStyle::value) override {
@@ -77,6 +104,7 @@ class DocumentStarts : public YAML::EventHandler {
   void node(const YAML::Mark& mark) {
     if (roots.size() < starts.size()) roots.push_back(mark);
   }
+  const std::string& text_;
 };
 
 }  // namespace
@@ -150,15 +178,24 @@ std::string yaml_double_quoted(std::string_view text) {
 }
 
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
+  DocumentStarts starts(yaml_text);
+  // (Also where yaml-cpp fails further on: the lines an open quote swallowed no longer parse.)
+  const auto refuse_open_quote = [&] {
+    if (const auto& at = starts.open_quote) {
+      throw InputError({file_name, at->line + 1, at->column + 1},
+                       "a quoted text without its closing quote on its line; expected \"...\" "
+                       "or '...' on one line");
+    }
+  };
   try {
     // The documents are counted first, two at most: yaml-cpp 0.7's LoadAll never returns (and
     // allocates without end) on a stream whose next token no document takes, such as ",": its
     // parser then reports one empty document after another at the same place.
     std::istringstream stream(yaml_text);
     YAML::Parser parser(stream);
-    DocumentStarts starts;
     for (int d = 0; d < 2 && parser.HandleNextDocument(starts); ++d) {
     }
+    refuse_open_quote();
     if (starts.starts.size() > 1) {
       const YAML::Mark at = starts.starts[1];
       if (at.pos == starts.starts[0].pos && at.pos >= 0 &&
@@ -178,6 +215,7 @@ YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name
                                  "file's few levels",
                                  kDepth));
   } catch (const YAML::ParserException& e) {
+    refuse_open_quote();
     throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
                      fmt::format("invalid YAML: {}{}", e.msg, expectation(e.msg)));
   }

@@ -117,12 +117,21 @@ std::array<const char*, N> c_names(const std::array<std::string_view, N>& names)
   return out;
 }
 
+// A C++ text as a Python str; bytes that are not UTF-8 (a file's own, quoted in a name or a
+// message) are replaced, where pybind11's strict conversion raised UnicodeDecodeError.
+py::str text_of(const std::string& text) {
+  PyObject* str =
+      PyUnicode_DecodeUTF8(text.data(), static_cast<Py_ssize_t>(text.size()), "replace");
+  if (str == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(str);
+}
+
 // What check() returns: feasible, worst_margin, the report and the per-sample requirements.
 py::dict check_result(const CheckReport& r, const Path& path) {
   py::dict d;
   d["feasible"] = r.feasible;
   d["worst_margin"] = r.worst_margin;
-  d["report"] = format_check_report(r, path);
+  d["report"] = text_of(format_check_report(r, path));
   std::vector<std::array<double, 5>> rows;
   for (const Requirement& q : r.samples) {
     rows.push_back({q.l_m, q.speed_mps, q.delta_T, q.tilt_rate_radps, q.thrust_rate_1ps});
@@ -144,7 +153,7 @@ py::dict sim_summary(const sim::SimSummary& s) {
   py::dict d;
   d["pch"] = s.pch;
   d["reached_end"] = s.reached_end;
-  d["stopped"] = s.stopped;
+  d["stopped"] = text_of(s.stopped);
   d["final_distance_m"] = s.final_distance_m;
   d["time_of_flight_s"] = s.time_of_flight_s;
   d["duration_s"] = s.duration_s;
@@ -309,12 +318,23 @@ PYBIND11_MODULE(qpath, m) {
       "vehicle (check, vmax, fit) and closed-loop flight (simulate, Simulator). NED frame, SI "
       "units; arrays are keyed by the CSV column names (x_m, delta_T, cross_track_m, ...).";
   m.attr("__version__") = kVersion;
-  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  // qpath.InputError, its message as text_of gives it (register_exception's PyErr_SetString
+  // raised it with no message where the message quoted bytes that are not UTF-8).
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr thrown) {
+    try {
+      if (thrown) std::rethrow_exception(thrown);
+    } catch (const InputError& e) {
+      PyErr_SetObject(input_error.ptr(), text_of(e.what()).ptr());
+    }
+  });
   qpath::python::stop_calls_at_exit();  // (simulate and sweep stop when the interpreter exits)
 
   py::class_<Vehicle>(m, "Vehicle", "A multirotor's parameters (qpath/vehicle.hpp, SI units).")
       .def(py::init<>(), "The paper's vehicle (hummingbird).")
-      .def_readwrite("name", &Vehicle::name, "free text")
+      .def_property(
+          "name", [](const Vehicle& v) { return text_of(v.name); },
+          [](Vehicle& v, const std::string& name) { v.name = name; }, "free text")
       .def_readwrite("a_z_mps2", &Vehicle::a_z_mps2,
                      "specific thrust at delta_T = 1, along z_B (< 0) [m/s^2]")
       .def_readwrite("delta_T_min", &Vehicle::delta_T_min, "minimum normalized thrust [-]")
@@ -351,7 +371,7 @@ PYBIND11_MODULE(qpath, m) {
       "A vehicle from a YAML file (share/vehicles/*.yaml); none: the built-in hummingbird.");
 
   py::class_<Path>(m, "Path", py::dynamic_attr(), "A sampled, arclength-parameterized path.")
-      .def_readonly("name", &Path::name)
+      .def_property_readonly("name", [](const Path& p) { return text_of(p.name); })
       .def_readonly("closed", &Path::closed)
       .def_readonly("step_m", &Path::step_m)
       .def_property_readonly("length_m", &Path::length_m)

@@ -51,6 +51,19 @@ def test_errors_name_the_place():
         qpath.load_vehicle("/nonexistent/vehicle.yaml")
 
 
+def test_bytes_that_are_not_utf8_keep_the_message_and_the_name(tmp_path):
+    # A message that quoted them was lost (an InputError without text), a name raised
+    # UnicodeDecodeError: the bytes are replaced.
+    bad = tmp_path / "bad.yaml"
+    bad.write_bytes(b"commands:\n  - straight: {length_m: 6\xe90}\n")
+    with pytest.raises(qpath.InputError, match=r"bad.yaml:2:26: expected a number for length_m, "
+                                               r"got '6\ufffd0'"):
+        qpath.compile_script(str(bad))
+    named = tmp_path / "named.yaml"
+    named.write_bytes(b"name: r\xe9nnbahn\ncommands:\n  - straight: {length_m: 1}\n")
+    assert qpath.compile_script(str(named)).name == "r\ufffdnnbahn"
+
+
 def test_vmax_agrees_with_the_check_on_both_sides(race_track):
     vehicle = qpath.load_vehicle()
     d = qpath.vmax(race_track, vehicle)

@@ -334,6 +334,9 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:3:1: expected a mapping for defaults, got an empty value"},
       // A quote left open: yaml-cpp took the text's end as its close (the name "abc "), or the
       // lines up to a later quote as the text ("missing key 'commands'" at 1:1).
+      {"heading beyond anything flown",
+       "start: {heading_deg: 1e300}\n" + head + "  - straight: {length_m: 1}\n",
+       "bad.yaml:1:22: expected heading_deg in [-100000, 100000], got 1e+300"},
       {"open quote at the end", head + "  - straight: {length_m: 5}\nname: \"abc\n",
        "bad.yaml:3:7: a quoted text without its closing quote on its line"},
       {"open quote before the commands", "name: 'abc\n" + head + "  - straight: {length_m: 5}\n",

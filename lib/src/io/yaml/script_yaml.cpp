@@ -194,7 +194,8 @@ StartPose parse_start(const YamlFields& f) {
     start.heading_deg = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
     start.climb_deg = std::asin(-d.z()) * 180.0 / M_PI;
   }
-  if (f.has("heading_deg")) start.heading_deg = f.number("heading_deg");
+  if (f.has("heading_deg"))
+    start.heading_deg = f.number_in("heading_deg", -kMaxAngle_deg, kMaxAngle_deg);
   if (f.has("climb_deg")) {
     start.climb_deg = f.number("climb_deg");
     if (std::abs(start.climb_deg) > 90.0) {
@@ -218,7 +219,8 @@ Gate parse_gate(const YAML::Node& node, const std::string& file) {
   gate.position_m = bounded_position(f, "a gate");
   f.exclusive("direction", "heading_deg");
   if (f.has("direction")) gate.direction = f.direction("direction").normalized();
-  if (f.has("heading_deg")) gate.direction = heading_direction(f.number("heading_deg"));
+  if (f.has("heading_deg"))
+    gate.direction = heading_direction(f.number_in("heading_deg", -kMaxAngle_deg, kMaxAngle_deg));
   if (f.has("tolerance_m")) gate.tolerance_m = f.number_in("tolerance_m", 1e-9, 1e3);
   return gate;
 }
@@ -228,7 +230,8 @@ EndPose parse_end(const YAML::Node& node, const std::string& file) {
   EndPose end;
   end.where = f.where();
   if (f.has("position_m")) end.position_m = bounded_position(f, "an end");
-  if (f.has("heading_deg")) end.heading_deg = f.number("heading_deg");
+  if (f.has("heading_deg"))
+    end.heading_deg = f.number_in("heading_deg", -kMaxAngle_deg, kMaxAngle_deg);
   if (f.has("climb_deg")) end.climb_deg = f.number_in("climb_deg", -90.0, 90.0);
   if (!end.any())
     f.fail(f.get("position_m"), "expected position_m, heading_deg or climb_deg in end");

@@ -51,6 +51,22 @@ def test_errors_name_the_place():
         qpath.load_vehicle("/nonexistent/vehicle.yaml")
 
 
+def test_step_m_is_a_scripts_within_the_tools_range(tmp_path):
+    # A path CSV's step_m was ignored, a step of 1e300 or 1e-7 taken: as pathc refuses them.
+    pathc = os.environ.get("QPATH_PATHC")
+    if pathc:
+        import subprocess
+        csv = tmp_path / "track.csv"
+        subprocess.run([pathc, RACE_TRACK, "-o", str(csv), "-q"], check=True)
+        assert len(qpath.compile_script(str(csv))) == 21426
+        with pytest.raises(qpath.InputError, match=r"track.csv is a path CSV with its own samples"):
+            qpath.compile_script(str(csv), step_m=0.1)
+    for step in (1e300, 1e-7, 0.0):
+        with pytest.raises(qpath.InputError, match=r"expected a step within \[1e-06, 1000\] m"):
+            qpath.compile_script("commands:\n  - straight: {length_m: 1}\n", step_m=step)
+    assert len(qpath.compile_script("commands:\n  - straight: {length_m: 1}\n", step_m=1e3)) == 2
+
+
 def test_bytes_that_are_not_utf8_keep_the_message_and_the_name(tmp_path):
     # A message that quoted them was lost (an InputError without text), a name raised
     # UnicodeDecodeError: the bytes are replaced.

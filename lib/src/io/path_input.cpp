@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "qpath/io/csv/path_csv.hpp"
 #include "qpath/io/yaml/script_yaml.hpp"
 #include "qpath/path/path_solver.hpp"
@@ -33,6 +35,11 @@ PathInput read_path_input(const std::string& file) {
 }
 
 Path path_of(PathInput input, const GenerateOptions& options) {
+  if (input.path && options.step_m) {
+    throw InputError(
+        fmt::format("a step spaces the samples of a script; {} is a path CSV with its own samples",
+                    input.path->name));
+  }
   if (input.path) return std::move(*input.path);
   return generate_path(solved_script(*input.script, options), options);
 }

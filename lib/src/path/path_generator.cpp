@@ -434,9 +434,10 @@ std::vector<CommandSpan> streamed(const Script& script, const GenerateOptions& o
 
 double path_step_m(const Script& script, const GenerateOptions& options) {
   const double step_m = options.step_m.value_or(script.defaults.step_m);
-  if (!(step_m > 0.0) || !std::isfinite(step_m)) {
+  // (The range of a script's step_m and of the tools' --step.)
+  if (!(step_m >= 1e-6 && step_m <= 1e3)) {
     throw InputError(script.where,
-                     fmt::format("step must be a positive length in m, not {}", step_m));
+                     fmt::format("expected a step within [1e-06, 1000] m, got {:g} m", step_m));
   }
   return step_m;
 }

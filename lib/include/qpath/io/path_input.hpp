@@ -30,7 +30,8 @@ struct PathInput {
 PathInput read_path_input(const std::string& file);
 
 //! The input's path: the CSV's, or the script's compiled with options, its free values solved
-//! (solved_script) as pathc solves them.
+//! (solved_script) as pathc solves them. Throws InputError for a CSV with options.step_m (its
+//! samples are spaced already).
 Path path_of(PathInput input, const GenerateOptions& options = {});
 
 }  // namespace qpath

@@ -601,6 +601,22 @@ commands:
   CHECK(format_summary(up, "p").find("still turning") == std::string::npos);
 }
 
+namespace {
+
+// The script of yaml is built at a sample limit of its own samples, and refused at one less.
+void check_limit_is_exact(const std::string& yaml) {
+  const Script script = parse_script(yaml, "limit.yaml");
+  const std::size_t samples = generate_path(script).samples.size();
+  GenerateOptions options;
+  options.max_samples = samples;
+  INFO(yaml << samples << " samples");
+  CHECK(generate_path(script, options).samples.size() == samples);
+  options.max_samples = samples - 1;
+  CHECK_THROWS_AS(generate_path(script, options), InputError);
+}
+
+}  // namespace
+
 TEST_CASE("generate_path: max_samples refuses more samples than the limit, not as many", "[path]") {
   // The count is exact: the grid points before the end and the end itself (a 1 m straight at
   // 1 cm has 101 samples, and a limit of 101 used to refuse it as "at least 102").
@@ -613,14 +629,7 @@ TEST_CASE("generate_path: max_samples refuses more samples than the limit, not a
         "  - turn: {{angle_deg: {}, radius_m: {}}}\n  - straight: {{length_m: {}}}\n",
         step, trial % 5 == 0 ? 1.0 : 0.5 + 20.0 * unit(rng), 10.0 + 170.0 * unit(rng),
         5.0 + 30.0 * unit(rng), trial % 7 == 0 ? 2.0 : 1.0 + 10.0 * unit(rng));
-    const Script script = parse_script(yaml, "limit.yaml");
-    const std::size_t samples = generate_path(script).samples.size();
-    GenerateOptions options;
-    options.max_samples = samples;
-    INFO(yaml << samples << " samples");
-    CHECK(generate_path(script, options).samples.size() == samples);
-    options.max_samples = samples - 1;
-    CHECK_THROWS_AS(generate_path(script, options), InputError);
+    check_limit_is_exact(yaml);
   }
 }
 
@@ -637,14 +646,7 @@ TEST_CASE("generate_path: a helix far beyond the sample limit is refused before 
         "commands:\n  - straight: {{length_m: 2}}\n  - climb: {{by_deg: {}}}\n"
         "  - helix: {{angle_deg: {}, cylinder_radius_m: {}}}\n",
         -60.0 + 120.0 * unit(rng), 90.0 + 630.0 * unit(rng), 3.0 + 20.0 * unit(rng));
-    const Script script = parse_script(yaml, "helix.yaml");
-    const std::size_t samples = generate_path(script).samples.size();
-    GenerateOptions options;
-    options.max_samples = samples;
-    INFO(yaml << samples << " samples");
-    CHECK(generate_path(script, options).samples.size() == samples);
-    options.max_samples = samples - 1;
-    CHECK_THROWS_AS(generate_path(script, options), InputError);
+    check_limit_is_exact(yaml);
   }
   const Script steep = parse_script(
       "commands:\n  - climb: {by_deg: 89.9999}\n  - helix: {angle_deg: 720, cylinder_radius_m: "

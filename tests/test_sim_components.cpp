@@ -380,6 +380,11 @@ TEST_CASE("PathReferenceModel: a plan is followed from rest forward, its feed-fo
   CHECK(qpath::sim::braking_at_own_speed({16.9, 0.8, -38.0, false, false}, 8.45).accel_mps2 == 0.8);
   CHECK(qpath::sim::braking_at_own_speed({16.9, -0.8, -38.0, false, false}, 17.0).jerk_mps3 ==
         -38.0);
+  // (A planned speed of 0 has no ratio: unchanged, where 0 / 0 gave NaN.)
+  const qpath::sim::SpeedCommand at_rest =
+      qpath::sim::braking_at_own_speed({0.0, -0.5, 3.0, true, false}, -1e-3);
+  CHECK(at_rest.accel_mps2 == -0.5);
+  CHECK(at_rest.jerk_mps3 == 3.0);
 }
 
 TEST_CASE("path_reference: eq 3, 5, 8 in a steady turn", "[sim]") {

@@ -79,7 +79,7 @@ void setup(CLI::App& app, Options& o) {
   app.add_option("--step", o.step_m,
                  "Sample spacing in arclength [m] (default: script's step_m, "
                  "else 0.01)")
-      ->transform(qpath::apps::within(1e-6, 1e3, "m"));
+      ->transform(qpath::apps::within(qpath::kMinStepM, qpath::kMaxStepM, "m"));
   app.add_option(
          "--max-samples", o.max_samples,
          "Refuse paths with more samples than this (about 128 bytes each in memory where the "

@@ -170,7 +170,7 @@ void setup(CLI::App& app, Options& o) {
       ->transform(qpath::apps::within(qpath::kMinSpeedCapMps, qpath::kMaxSpeedMps, "m/s"))
       ->capture_default_str();
   app.add_option("--step", o.step_m, "Sample spacing when compiling a script [m]")
-      ->transform(qpath::apps::within(1e-6, 1e3, "m"));
+      ->transform(qpath::apps::within(qpath::kMinStepM, qpath::kMaxStepM, "m"));
   app.add_option("--worst", o.worst, "Number of worst places to list")
       ->check(qpath::apps::count_within(0, 1000000))
       ->capture_default_str();

@@ -434,10 +434,9 @@ std::vector<CommandSpan> streamed(const Script& script, const GenerateOptions& o
 
 double path_step_m(const Script& script, const GenerateOptions& options) {
   const double step_m = options.step_m.value_or(script.defaults.step_m);
-  // (The range of a script's step_m and of the tools' --step.)
-  if (!(step_m >= 1e-6 && step_m <= 1e3)) {
-    throw InputError(script.where,
-                     fmt::format("expected a step within [1e-06, 1000] m, got {:g} m", step_m));
+  if (!(step_m >= kMinStepM && step_m <= kMaxStepM)) {
+    throw InputError(script.where, fmt::format("expected a step within [{:g}, {:g}] m, got {:g} m",
+                                               kMinStepM, kMaxStepM, step_m));
   }
   return step_m;
 }

@@ -11,7 +11,10 @@ PathReferenceModel::PathReferenceModel(const ReferenceModelConfig& config, doubl
     : config_(config), end_m_(end_m) {}
 
 SpeedCommand braking_at_own_speed(const SpeedCommand& command, double l_dot_mps) {
-  if (!(command.accel_mps2 < 0.0) || !(l_dot_mps < command.speed_mps)) return command;
+  if (!(command.accel_mps2 < 0.0) || !(command.speed_mps > 0.0) ||
+      !(l_dot_mps < command.speed_mps)) {
+    return command;
+  }
   const double r = std::max(l_dot_mps, 0.0) / command.speed_mps;  // in [0, 1)
   SpeedCommand out = command;
   out.accel_mps2 = command.accel_mps2 * r;

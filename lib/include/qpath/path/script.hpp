@@ -24,12 +24,15 @@ struct StartPose {
   bool settled = false;
 };
 
+//! The range of a path's sample step (a script's step_m, the tools' --step) [m].
+inline constexpr double kMinStepM = 1e-6, kMaxStepM = 1e3;
+
 //! Values used by every command unless the command overrides them.
 struct Defaults {
   double kmax_1pm = 0.1;     //!< maximum (held) curvature of turns [1/m]; radius_m = 1/kmax
   double omega_n_1pm = 1.0;  //!< natural "frequency" of the curvature filter, eq 11 [1/m]
   double ramp_m = 0.0;       //!< length of the clothoid ramp into and out of each turn [m]
-  double step_m = 0.01;      //!< sample spacing in arclength [m]
+  double step_m = 0.01;      //!< sample spacing in arclength [m], in [kMinStepM, kMaxStepM]
 };
 
 //! Settings a command may override; unset means "use the script's default".

@@ -58,8 +58,8 @@ inline constexpr double kOnPlanShare = 0.99;
 //! the hedging): the plan's motion braking from the reference's own speed, r = l_dot / v_des,
 //! brakes by a_des r with the jerk j_des r^2 (its acceleration and jerk along l at r times the
 //! speed). At the plan's full rate from a fraction of its speed the reference ran backwards
-//! (1.2 m/s) and never arrived (a racer's plan flown by the hummingbird). Unchanged otherwise
-//! (speeding up, or at or above the planned speed).
+//! (to -5.4 m/s) and never arrived (a racer's plan flown by the hummingbird). Unchanged
+//! otherwise (speeding up, a planned speed of 0, at or above the planned speed).
 SpeedCommand braking_at_own_speed(const SpeedCommand& command, double l_dot_mps);
 
 //! What eq 18 takes at a step: the command after the stop rule and the hedge within the bounds.

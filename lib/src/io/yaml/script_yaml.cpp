@@ -248,7 +248,7 @@ Defaults parse_defaults(const YamlFields& f, Defaults d = {}) {
     }
   }
   if (f.has("omega_n_1pm")) d.omega_n_1pm = f.number_in("omega_n_1pm", 1e-4, 1e3);
-  if (f.has("step_m")) d.step_m = f.number_in("step_m", 1e-6, 1e3);
+  if (f.has("step_m")) d.step_m = f.number_in("step_m", kMinStepM, kMaxStepM);
   if (f.has("ramp_m")) {
     d.ramp_m = f.number("ramp_m");
     if (d.ramp_m < 0.0) f.fail(f.get("ramp_m"), "expected ramp_m >= 0");

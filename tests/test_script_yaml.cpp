@@ -334,6 +334,18 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:3:1: expected a mapping for defaults, got an empty value"},
       // A quote left open: yaml-cpp took the text's end as its close (the name "abc "), or the
       // lines up to a later quote as the text ("missing key 'commands'" at 1:1).
+      // Bytes YAML does not take, named where they are (a NUL was "bad character found while
+      // scanning hex number" a line later).
+      {"a NUL", head + "  - straight: {length_m: 5}\nclosed: tr" + std::string(1, '\0') + "ue\n",
+       "bad.yaml:3:11: a control character (0x00); expected text"},
+      {"an escape character", head + "\x1b  - straight: {length_m: 5}\n",
+       "bad.yaml:2:1: a control character (0x1B); expected text"},
+      {"a tab in the indentation",
+       "defaults:\n\tradius_m: 15\n  omega_n_1pm: 1.0\n" + head + "  - straight: {length_m: 5}\n",
+       "bad.yaml:2:10: invalid YAML: illegal map value; expected spaces: its line is indented with "
+       "a tab"},
+      {"a no-break space after a colon", head + "  - straight: {length_m:\u00a05}\n",
+       "bad.yaml:2:16: unknown key 'length_m:\u00a05' in straight (it holds a no-break space"},
       {"heading beyond anything flown",
        "start: {heading_deg: 1e300}\n" + head + "  - straight: {length_m: 1}\n",
        "bad.yaml:1:22: expected heading_deg in [-100000, 100000], got 1e+300"},

@@ -1,6 +1,7 @@
 #include "io/yaml/yaml_fields.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -27,6 +28,41 @@ std::string expectation(const std::string& yaml_message) {
   };
   for (const auto& [message, expected] : kExpected) {
     if (yaml_message == message) return expected;
+  }
+  return "";
+}
+
+// The place of the first byte a YAML stream does not take (a C0 control other than tab, line
+// feed and carriage return, or DEL), as file:line:column, or none. yaml-cpp stumbled over them
+// further on: a NUL gave "bad character found while scanning hex number" a line later.
+std::optional<SourceLocation> first_control_character(const std::string& text,
+                                                      const std::string& file, char& found) {
+  int line = 1, column = 1;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if ((byte < 0x20 && c != '\t' && c != '\n' && c != '\r') || byte == 0x7f) {
+      found = c;
+      return SourceLocation{file, line, column};
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return std::nullopt;
+}
+
+// What a parse error at mark expected where its line's indentation holds a tab (yaml-cpp says
+// "illegal map value" at the colon), else "".
+std::string tab_hint(const std::string& text, const YAML::Mark& mark) {
+  if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) > text.size()) return "";
+  const std::size_t begin = text.rfind('\n', mark.pos == 0 ? 0 : mark.pos - 1);
+  const std::size_t from = begin == std::string::npos ? 0 : begin + 1;
+  for (std::size_t i = from; i < text.size() && (text[i] == ' ' || text[i] == '\t'); ++i) {
+    if (text[i] == '\t')
+      return "; expected spaces: its line is indented with a tab (YAML takes none)";
   }
   return "";
 }
@@ -178,6 +214,12 @@ std::string yaml_double_quoted(std::string_view text) {
 }
 
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
+  char control = 0;
+  if (const auto at = first_control_character(yaml_text, file_name, control)) {
+    throw InputError(*at, fmt::format("a control character (0x{:02X}); expected text (YAML takes "
+                                      "tabs and line breaks, no other control characters)",
+                                      static_cast<unsigned char>(control)));
+  }
   DocumentStarts starts(yaml_text);
   // (Also where yaml-cpp fails further on: the lines an open quote swallowed no longer parse.)
   const auto refuse_open_quote = [&] {
@@ -216,8 +258,10 @@ YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name
                                  kDepth));
   } catch (const YAML::ParserException& e) {
     refuse_open_quote();
-    throw InputError({file_name, e.mark.line + 1, e.mark.column + 1},
-                     fmt::format("invalid YAML: {}{}", e.msg, expectation(e.msg)));
+    const std::string tab = tab_hint(yaml_text, e.mark);
+    throw InputError(
+        {file_name, e.mark.line + 1, e.mark.column + 1},
+        fmt::format("invalid YAML: {}{}", e.msg, tab.empty() ? expectation(e.msg) : tab));
   }
 }
 
@@ -229,8 +273,14 @@ YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string wha
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
     if (allowed.count(key) == 0 && unlisted.count(key) == 0) {
-      fail(entry.first, fmt::format("unknown key '{}' in {}; expected one of: {}", key, what_,
-                                    fmt::join(allowed, ", ")));
+      // (A no-break space after the colon makes "key:\u00a0value" one key that looks right.)
+      const bool no_break_space = key.find("\xC2\xA0") != std::string::npos;
+      fail(entry.first,
+           fmt::format("unknown key '{}' in {}{}; expected one of: {}", key, what_,
+                       no_break_space ? " (it holds a no-break space, U+00A0: after a colon "
+                                        "YAML takes a plain space)"
+                                      : "",
+                       fmt::join(allowed, ", ")));
     }
     if (!seen.insert(key).second) fail(entry.first, fmt::format("duplicate key '{}'", key));
   }

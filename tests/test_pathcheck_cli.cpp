@@ -8,8 +8,8 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include "qpath/io/csv/feasibility_csv.hpp"
@@ -188,6 +188,36 @@ TEST_CASE("pathcheck and pathsim solve a script's free values, as pathc does", "
   CHECK_THAT(bad.err, Catch::Contains("tight: its free values cannot meet its constraints"));
   CHECK_THAT(bad.err, Catch::Contains(tight + ":2:"));  // at `closed:`
   for (const std::string& f : {csv, from_script, from_csv, streamed, tight}) std::remove(f.c_str());
+}
+
+TEST_CASE("pathcheck --profile-out: a profile that stops or never reaches the end says so, exit 1",
+          "[pathcheck]") {
+  // A margin no speed keeps (hover needs about 45 % of the thrust): exit 1 without a word why; a
+  // path of two samples from rest to rest: all speeds 0, time inf, exit 0.
+  const std::string dir = QPATH_BINARY_DIR;
+  const std::string prof = dir + "/pathcheck_cli_stops_" + std::to_string(::getpid()) + ".csv";
+  const Run margin = run(kTrack + " --profile-out " + prof + " --margin 0.9");
+  CHECK(margin.code == 1);
+  CHECK_THAT(margin.err, Catch::Contains("INFEASIBLE: the profile stops at l = 0.00 m, where no "
+                                         "speed keeps every limit with the margin of 90 %"));
+  const std::string tiny = dir + "/pathcheck_cli_tiny_" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream out(tiny);
+    out << "commands:\n  - straight: {length_m: 0.01}\n";
+  }
+  const Run two = run(tiny + " --profile-out " + prof + " --start-speed 0 --end-speed 0");
+  CHECK(two.code == 1);
+  CHECK_THAT(two.err, Catch::Contains("the profile never reaches the end: from rest to rest over "
+                                      "one sample interval it cannot move"));
+  // Three samples move (0.02 m: 1.2 s from hover to hover with the jerk limit).
+  {
+    std::ofstream out(tiny);
+    out << "commands:\n  - straight: {length_m: 0.02}\n";
+  }
+  CHECK(run(tiny + " --profile-out " + prof + " --start-speed 0 --end-speed 0 --jerk-max 4").code ==
+        0);
+  std::remove(prof.c_str());
+  std::remove(tiny.c_str());
 }
 
 TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", "[pathcheck]") {

@@ -385,8 +385,30 @@ int run(const Options& o) {
       const std::vector<double>& v = result.profile.speed_mps;
       return v.size() > 2 && *std::min_element(v.begin() + 1, v.end() - 1) <= 0.0;
     }();
-    if (stops_inside || (!(result.min_speed_mps > 0.0) && !o.start_speed_mps && !o.end_speed_mps))
+    if (stops_inside || (!(result.min_speed_mps > 0.0) && !o.start_speed_mps && !o.end_speed_mps)) {
+      // Where it first stops (past its start when that is asked to be at rest): it said nothing.
+      const std::vector<double>& v = result.profile.speed_mps;
+      const auto from = v.begin() + (o.start_speed_mps && v.size() > 2 ? 1 : 0);
+      const auto stop = std::find_if(from, v.end(), [](double s) { return !(s > 0.0); });
+      if (stop != v.end()) {
+        say(fmt::format(
+            "  INFEASIBLE: the profile stops at l = {:.2f} m, where no speed keeps every "
+            "limit{}\n",
+            result.profile.l_m[static_cast<std::size_t>(stop - v.begin())],
+            o.margin > 0.0 ? fmt::format(" with the margin of {:.3g} %", 100.0 * o.margin) : ""));
+      }
       code = qpath::apps::kInfeasible;
+    }
+    // (A path of two samples from rest to rest: both speeds 0, time inf, and it said nothing.)
+    if (!stops_inside && !std::isfinite(result.lap_time_s)) {
+      say(fmt::format("  the profile never reaches the end{}\n",
+                      result.profile.speed_mps.size() == 2
+                          ? ": from rest to rest over one sample interval it cannot move; "
+                            "expected a path of at least three samples (longer, or a smaller "
+                            "--step)"
+                          : ""));
+      code = qpath::apps::kInfeasible;
+    }
     // A jerk-limited plan that falls short of the limits is written (for inspection), never as
     // if feasible: its check says where and why, exit 1 (the check below, if it runs on this
     // profile, is the same motion's and says it too).

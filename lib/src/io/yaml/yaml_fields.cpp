@@ -32,26 +32,29 @@ std::string expectation(const std::string& yaml_message) {
   return "";
 }
 
-// The place of the first byte a YAML stream does not take (a C0 control other than tab, line
-// feed and carriage return, or DEL), as file:line:column, or none. yaml-cpp stumbled over them
-// further on: a NUL gave "bad character found while scanning hex number" a line later.
-std::optional<SourceLocation> first_control_character(const std::string& text,
-                                                      const std::string& file, char& found) {
+// The file:line:column of text[offset].
+SourceLocation location_at(const std::string& text, const std::string& file, std::size_t offset) {
   int line = 1, column = 1;
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if ((byte < 0x20 && c != '\t' && c != '\n' && c != '\r') || byte == 0x7f) {
-      found = c;
-      return SourceLocation{file, line, column};
-    }
-    if (c == '\n') {
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
       ++line;
       column = 1;
     } else {
       ++column;
     }
   }
-  return std::nullopt;
+  return {file, line, column};
+}
+
+// The offset of the first byte a YAML stream does not take (a C0 control other than tab, line
+// feed and carriage return, or DEL), or npos. yaml-cpp stumbled over them further on: a NUL gave
+// "bad character found while scanning hex number" a line later.
+std::size_t first_control_character(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if ((byte < 0x20 && byte != '\t' && byte != '\n' && byte != '\r') || byte == 0x7f) return i;
+  }
+  return std::string::npos;
 }
 
 // What a parse error at mark expected where its line's indentation holds a tab (yaml-cpp says
@@ -70,17 +73,11 @@ std::string tab_hint(const std::string& text, const YAML::Mark& mark) {
 // Where flow brackets ([ and {) first nest deeper than depth: the place to name when yaml-cpp
 // gives up on deep nesting (its own mark is then at the end of the text).
 SourceLocation deep_nesting_place(const std::string& text, const std::string& file, int depth) {
-  int line = 1, column = 1, open = 0;
-  for (const char c : text) {
-    if (c == '[' || c == '{') ++open;
-    if (c == ']' || c == '}') --open;
-    if (open > depth) return {file, line, column};
-    if (c == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
+  int open = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '[' || text[i] == '{') ++open;
+    if (text[i] == ']' || text[i] == '}') --open;
+    if (open > depth) return location_at(text, file, i);
   }
   return {file, 1, 1};
 }
@@ -214,11 +211,11 @@ std::string yaml_double_quoted(std::string_view text) {
 }
 
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name) {
-  char control = 0;
-  if (const auto at = first_control_character(yaml_text, file_name, control)) {
-    throw InputError(*at, fmt::format("a control character (0x{:02X}); expected text (YAML takes "
-                                      "tabs and line breaks, no other control characters)",
-                                      static_cast<unsigned char>(control)));
+  if (const std::size_t at = first_control_character(yaml_text); at != std::string::npos) {
+    throw InputError(location_at(yaml_text, file_name, at),
+                     fmt::format("a control character (0x{:02X}); expected text (YAML takes tabs "
+                                 "and line breaks, no other control characters)",
+                                 static_cast<unsigned char>(yaml_text[at])));
   }
   DocumentStarts starts(yaml_text);
   // (Also where yaml-cpp fails further on: the lines an open quote swallowed no longer parse.)

@@ -123,7 +123,7 @@ void setup(CLI::App& app, Options& o) {
       ->check(qpath::apps::count_within(0, 9999999999999999999ULL))
       ->capture_default_str();
   app.add_option("--laps", o.laps, "Laps of a closed path")
-      ->check(qpath::apps::count_within(1, 100000))
+      ->check(qpath::apps::count_within(1, qpath::sim::kMaxLaps))
       ->capture_default_str();
   app.add_option("--yaw", o.yaw, "Yaw mode: zero (zero yaw rate) or align (body x with path)")
       ->check(CLI::IsMember({"zero", "align"}))

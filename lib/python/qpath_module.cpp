@@ -6,8 +6,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -126,19 +128,47 @@ py::str text_of(const std::string& text) {
   return py::reinterpret_steal<py::str>(str);
 }
 
-// What check() returns: feasible, worst_margin, the report and the per-sample requirements.
+// A column of numbers as a numpy array.
+template <class T>
+py::array_t<T> array_of(const std::vector<T>& values) {
+  py::array_t<T> column(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), column.mutable_data());
+  return column;
+}
+
+// What check() returns: feasible, worst_margin, the report and the per-sample requirements:
+// pathcheck -o's columns in its order (requirements_csv_header), numbers as numpy arrays (the
+// command an integer), worst_limit's names as a list.
 py::dict check_result(const CheckReport& r, const Path& path) {
   py::dict d;
   d["feasible"] = r.feasible;
   d["worst_margin"] = r.worst_margin;
   d["report"] = text_of(format_check_report(r, path));
-  std::vector<std::array<double, 5>> rows;
-  for (const Requirement& q : r.samples) {
-    rows.push_back({q.l_m, q.speed_mps, q.delta_T, q.tilt_rate_radps, q.thrust_rate_1ps});
+  const auto numbers = [&r](double Requirement::*field) {
+    std::vector<double> values;
+    values.reserve(r.samples.size());
+    for (const Requirement& q : r.samples) values.push_back(q.*field);
+    return array_of(values);
+  };
+  py::dict samples;
+  samples["l_m"] = numbers(&Requirement::l_m);
+  std::vector<std::int64_t> commands;
+  for (const Requirement& q : r.samples) commands.push_back(q.command);
+  samples["command"] = array_of(commands);
+  samples["speed_mps"] = numbers(&Requirement::speed_mps);
+  samples["accel_mps2"] = numbers(&Requirement::accel_mps2);
+  samples["delta_T"] = numbers(&Requirement::delta_T);
+  samples["tilt_rate_radps"] = numbers(&Requirement::tilt_rate_radps);
+  samples["thrust_rate_1ps"] = numbers(&Requirement::thrust_rate_1ps);
+  for (std::size_t i = 0; i < kLimitCount; ++i) {
+    std::vector<double> margins;
+    for (const Requirement& q : r.samples) margins.push_back(q.margins[i]);
+    samples[py::str("margin_" + limit_name(kAllLimits[i]))] = array_of(margins);
   }
-  d["samples"] = columns(std::array<const char*, 5>{"l_m", "speed_mps", "delta_T",
-                                                    "tilt_rate_radps", "thrust_rate_1ps"},
-                         rows);
+  py::list worst;
+  for (const Requirement& q : r.samples) worst.append(limit_name(q.worst_limit()));
+  samples["worst_limit"] = worst;
+  d["samples"] = samples;
   return d;
 }
 
@@ -418,7 +448,7 @@ PYBIND11_MODULE(qpath, m) {
       },
       py::arg("path"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,
       "Checks the path at a constant speed (as pathcheck --speed): feasible, worst_margin, the "
-      "report text and the per-sample requirements.");
+      "report text and the per-sample requirements and margins (samples: pathcheck -o's columns).");
   py::class_<SpeedProfile>(m, "SpeedProfile",
                            "Speed as a function of arclength (pathcheck --profile-out's CSV): "
                            "l_m, speed_mps, and where planned accel_mps2, jerk_mps3.")

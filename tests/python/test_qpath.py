@@ -92,6 +92,42 @@ def test_vmax_agrees_with_the_check_on_both_sides(race_track):
     assert over["samples"]["delta_T"].max() > vehicle.delta_T_max
 
 
+def test_check_samples_are_pathcheck_outputs_columns(race_track, tmp_path):
+    vehicle = qpath.load_vehicle()
+    over = qpath.check(race_track, vehicle, 9.5)  # above v_max: some margins negative
+    samples = over["samples"]
+    n = len(race_track.samples["l_m"])
+    margins = ["margin_thrust_max", "margin_thrust_min", "margin_tilt_rate", "margin_thrust_rate"]
+    assert list(samples.keys()) == ["l_m", "command", "speed_mps", "accel_mps2", "delta_T",
+                                    "tilt_rate_radps", "thrust_rate_1ps"] + margins + [
+                                        "worst_limit"]
+    assert all(len(column) == n for column in samples.values())
+    assert samples["command"].dtype.kind == "i" and samples["command"].max() == 4
+    assert set(samples["worst_limit"]) <= {"thrust_max", "thrust_min", "tilt_rate", "thrust_rate"}
+    # Each row's worst limit is its smallest margin, and the worst margin is the smallest of all.
+    table = np.stack([samples[m] for m in margins], axis=1)
+    assert [margins[i][len("margin_"):] for i in np.argmin(table, axis=1)] == samples[
+        "worst_limit"]
+    assert table.min() == over["worst_margin"] < 0.0
+    # The same numbers as pathcheck -o, bit for bit (CSV numbers round-trip; -0 is written 0).
+    pathcheck = os.environ.get("QPATH_PATHCHECK")
+    if pathcheck:
+        import subprocess
+        csv = tmp_path / "requirements.csv"
+        done = subprocess.run([pathcheck, RACE_TRACK, "--speed", "9.5", "-o", str(csv), "-q"],
+                              stdout=subprocess.DEVNULL)
+        assert done.returncode == 1  # infeasible
+        lines = csv.read_text().splitlines()
+        assert lines[0].split(",") == list(samples.keys())
+        rows = [line.split(",") for line in lines[1:]]
+        for i, name in enumerate(samples.keys()):
+            written = [row[i] for row in rows]
+            if name == "worst_limit":
+                assert written == samples[name]
+            else:
+                assert np.array_equal(np.array(written, dtype=float), samples[name]), name
+
+
 def test_fit_keeps_the_limits_at_its_speed():
     vehicle = qpath.load_vehicle(os.path.join(SOURCE, "share", "vehicles", "hummingbird.yaml"))
     f = qpath.fit(os.path.join(SOURCE, "paths", "figure_eight.yaml"), vehicle, 8.0)
@@ -264,6 +300,11 @@ def test_speeds_margins_and_vehicles_out_of_range_are_errors(race_track):
     for sigma in (float("nan"), -1.0, 51.0):
         with pytest.raises(qpath.InputError, match="turbulence_sigma_mps"):
             qpath.simulate(race_track, v, 5.0, turbulence_sigma_mps=sigma)
+    for laps in (0, -1, 100001):  # (pathsim --laps: [1, 100000]; Python took 200000)
+        with pytest.raises(qpath.InputError, match=r"laps must be in \[1, 100000\]"):
+            qpath.simulate(race_track, v, 5.0, laps=laps, duration_s=0.01)
+        with pytest.raises(qpath.InputError, match=r"laps must be in \[1, 100000\]"):
+            qpath.sweep(race_track, ["speed=5,6"], laps=laps)
 
 
 def test_file_names_and_csv_inputs(tmp_path):

@@ -63,7 +63,8 @@ void check_config(const SimConfig& c, const Vehicle& v, const Path& path) {
           fmt::format("log rate must divide the plant rate ({} Hz), got {} Hz (pathsim --log-rate, "
                       "--plant-rate)",
                       c.plant_rate_hz, c.log_rate_hz));
-  require(c.laps >= 1, fmt::format("laps must be >= 1, got {}", c.laps));
+  require(c.laps >= 1 && c.laps <= kMaxLaps,
+          fmt::format("laps must be in [1, {}], got {}", kMaxLaps, c.laps));
   require(c.laps == 1 || path.closed,
           fmt::format("laps = {} needs a closed path; '{}' is open", c.laps, path.name));
   // (A script that says closed but does not close would jump at every lap's seam.)

@@ -31,6 +31,9 @@
 
 namespace qpath::sim {
 
+//! The most laps a flight may fly (SimConfig::laps; pathsim --laps).
+inline constexpr int kMaxLaps = 100000;
+
 //! Simulation-only settings (the vehicle's parameters come from qpath::Vehicle).
 struct SimConfig {
   double plant_rate_hz = 1000.0;   //!< RK4 step of plant, rate loop and motor [Hz]
@@ -46,7 +49,7 @@ struct SimConfig {
   ReferenceModelConfig reference;  //!< eq 18
   YawConfig yaw;                   //!< yaw mode and its gains
   WindConfig wind;                 //!< still air by default
-  int laps = 1;                    //!< laps of a closed path (open paths: 1)
+  int laps = 1;                    //!< laps of a closed path, 1 to kMaxLaps (open paths: 1)
   bool limit_thrust_rate = true;   //!< the thrust model also limits |delta_T_dot| (as pathcheck)
   //! The controller estimates the wind (bandwidth: vehicle.wind_estimator_radps) and cancels the
   //! drag with the air velocity; off: the paper's eq 16 with the ground velocity.

@@ -41,7 +41,7 @@ add_test(NAME ros2_bag_write
 for f in mcap csv; do \
 $<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/race_track.yaml -q --speed 8 --yaw align --rate 128.8 --trajectory '${QPATH_ROS2_DIR}/lap.'$f || exit 1; \
 $<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/helix.yaml -q --profile-out '${QPATH_ROS2_DIR}/hover.profile.csv' --start-speed 0 --end-speed 0 --jerk-max 4 --trajectory '${QPATH_ROS2_DIR}/hover.'$f || exit 1; \
-$<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/mixed_3d.yaml -q --speed 7 --yaw align --trajectory '${QPATH_ROS2_DIR}/nose_up.'$f; test $? -le 1 || exit 1; \
+$<TARGET_FILE:pathcheck> ${PROJECT_SOURCE_DIR}/paths/mixed_3d.yaml -q --speed 7 --yaw align --write-infeasible --trajectory '${QPATH_ROS2_DIR}/nose_up.'$f; test $? -le 1 || exit 1; \
 done")
 set_tests_properties(ros2_bag_write PROPERTIES FIXTURES_SETUP qpath_ros2_files)
 if(QPATH_NODE)

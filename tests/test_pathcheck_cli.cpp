@@ -282,6 +282,54 @@ TEST_CASE("pathcheck: --trajectory from hover with --jerk-max, and its errors", 
   for (const std::string& f : {traj, prof, again}) std::remove(f.c_str());
 }
 
+TEST_CASE("pathcheck: an INFEASIBLE run writes no trajectory or mission unless asked to",
+          "[pathcheck]") {
+  // A trajectory or mission is what a vehicle flies: an infeasible run replaced the file there
+  // with one (exit 1, "written to"), which could be uploaded as if checked.
+  const std::string base =
+      std::string(QPATH_BINARY_DIR) + "/pathcheck_cli_infeasible_" + std::to_string(::getpid());
+  const std::string traj = base + ".csv", plan = base + ".plan", bag = base + ".mcap";
+  const std::string prof = base + "_profile.csv";
+  const std::string kept = "the file from before\n";
+  const std::string origin = " --origin 47.3977,8.5456,488";
+  const auto put = [&kept](const std::string& file) { std::ofstream(file) << kept; };
+  for (const std::string& target : {traj, plan, bag}) {
+    put(target);
+    const std::string where = target == plan ? origin : "";
+    const Run over = run(kTrack + " --speed 9.5 --trajectory " + target + where);
+    INFO(over.err);
+    CHECK(over.code == 1);
+    CHECK_THAT(over.err,
+               Catch::Contains(std::string(target == plan ? "mission" : "trajectory") +
+                               ": NOT written to " + target + ": this run is INFEASIBLE"));
+    CHECK(qpath::read_text_file(target) == kept);
+    // Asked to, it is written (still exit 1).
+    const Run forced =
+        run(kTrack + " --speed 9.5 --trajectory " + target + where + " --write-infeasible");
+    CHECK(forced.code == 1);
+    CHECK_THAT(forced.err, Catch::Contains("written to " + target));
+    CHECK(qpath::read_text_file(target) != kept);
+    // A feasible run writes it, as always.
+    put(target);
+    CHECK(run(kTrack + " --speed 8 --trajectory " + target + where).code == 0);
+    CHECK(qpath::read_text_file(target) != kept);
+  }
+  // A profile without --jerk-max, flown exactly as written by a trajectory (no eq 18 smooths its
+  // switches there), is INFEASIBLE: exit 1 (0 before), the profile written, not the trajectory.
+  put(traj);
+  const Run unplanned =
+      run(kTrack + " --start-speed 0 --profile-out " + prof + " --trajectory " + traj);
+  INFO(unplanned.err);
+  CHECK(unplanned.code == 1);
+  CHECK_THAT(unplanned.err, Catch::Contains("it is INFEASIBLE: thrust_rate over by"));
+  CHECK_THAT(unplanned.err, Catch::Contains("trajectory: NOT written to " + traj));
+  CHECK(qpath::read_text_file(traj) == kept);
+  CHECK(qpath::read_text_file(prof).rfind("l_m,speed_mps\n", 0) == 0);
+  // The flag without a trajectory would do nothing: refused.
+  CHECK(run(kTrack + " --speed 9.5 --write-infeasible").code == 2);
+  for (const std::string& f : {traj, plan, bag, prof}) std::remove(f.c_str());
+}
+
 TEST_CASE("pathcheck: usage and input errors exit 2", "[pathcheck]") {
   // Numbers that are not numbers, or beyond anything that flies, never pass as FEASIBLE.
   for (const char* flags : {"--speed nan", "--speed 1e155", "--vmax --speed-max 1e308",

@@ -44,6 +44,7 @@ struct Options {
   std::optional<double> jerk_max_mps3;
   std::string output;
   std::string trajectory;
+  bool write_infeasible = false;
   double rate_hz = qpath::TrajectoryOptions{}.rate_hz;
   std::string yaw = "zero";
   std::string trajectory_format = "auto";
@@ -128,6 +129,10 @@ void setup(CLI::App& app, Options& o) {
                  "computed --profile-out ('-' = stdout); FILE.mcap: a ROS 2 bag of it; "
                  "FILE.plan or FILE.waypoints: a QGroundControl mission of it (with --origin)")
       ->check(qpath::apps::non_empty_name());
+  app.add_flag("--write-infeasible", o.write_infeasible,
+               "Write --trajectory even where this run is INFEASIBLE (exit 1 still), for "
+               "inspection, never to fly. Without it an INFEASIBLE run writes no trajectory or "
+               "mission and keeps the file already there");
   app.add_option("--rate", o.rate_hz, "Samples per second of --trajectory [Hz]")
       ->transform(
           qpath::apps::within(qpath::kMinTrajectoryRateHz, qpath::kMaxTrajectoryRateHz, "Hz"))
@@ -214,7 +219,8 @@ void refuse_unused_flags(const CLI::App& app, const Options& o) {
   const bool trajectory = !o.trajectory.empty();
   const std::string format = resolved_trajectory_format(o);
   const bool mission = trajectory && (format == "plan" || format == "waypoints");
-  refuse_unless(app, trajectory, {"--trajectory-format"}, "expected --trajectory FILE");
+  refuse_unless(app, trajectory, {"--trajectory-format", "--write-infeasible"},
+                "expected --trajectory FILE");
   refuse_unless(app, trajectory && !mission, {"--rate", "--yaw"},
                 "shapes a sampled trajectory (CSV or ROS 2 bag); expected --trajectory FILE.csv "
                 "or FILE.mcap (a mission's waypoints carry neither)");
@@ -438,6 +444,8 @@ int run(const Options& o) {
           path, vehicle, qpath::progression_along(path, result.profile), {o.margin, false});
       if (!as_flown.feasible && !as_flown.violations.empty()) {
         const qpath::WorstPlace& worst = as_flown.violations.front();
+        // A trajectory flies it exactly as written, with no eq 18 to smooth it.
+        if (!o.trajectory.empty()) code = qpath::apps::kInfeasible;
         say(fmt::format(
             "  note: without --jerk-max its acceleration switches at once; flown exactly as "
             "written (as --profile-in checks it) it is INFEASIBLE: {} over by {:.2f} % at l = "
@@ -482,6 +490,16 @@ int run(const Options& o) {
       }
     }
     if (!report.feasible) code = qpath::apps::kInfeasible;
+  }
+  // A trajectory or mission is handed to a vehicle: an INFEASIBLE run writes none (the file
+  // already there stays), unless asked to, for inspection.
+  if (trajectory_file && code == qpath::apps::kInfeasible && !o.write_infeasible) {
+    say(fmt::format(
+        "{}: NOT written to {}: this run is INFEASIBLE (above), and a vehicle "
+        "would fly it; --write-infeasible writes it anyway, for inspection\n",
+        trajectory_format == "plan" || trajectory_format == "waypoints" ? "mission" : "trajectory",
+        o.trajectory == "-" ? "<stdout>" : o.trajectory));
+    trajectory_file.reset();  // (its temporary file removed; the target untouched)
   }
   if (trajectory_file) {
     const qpath::SpeedProfile flown = o.speed_mps

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include "qpath/flight/trajectory.hpp"
@@ -53,6 +54,73 @@ TEST_CASE("mission_waypoints: legs within the chord tolerance and the spacing, e
       }
     }
   }
+}
+
+TEST_CASE("mission_waypoints: a leg runs along its path, however wide the tolerance", "[mission]") {
+  // With a tolerance as wide as the path, the race track's lap was one leg from its start back
+  // to itself: 0 m long, at a set speed of 2.6e-14 m/s.
+  for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml", "paths/mixed_3d.yaml",
+                           "paths/figure_eight.yaml"}) {
+    const qpath::Path path = compile_file(name);
+    for (const double tolerance : {1.0, 10.0, 1000.0}) {
+      qpath::MissionOptions o;
+      o.chord_tolerance_m = tolerance;
+      o.spacing_m = 1e6;
+      const auto w = qpath::mission_waypoints(path, qpath::constant_speed_profile(path, 8.0), o);
+      INFO(name << ", tolerance " << tolerance);
+      REQUIRE(w.size() >= 2);
+      CHECK(w.back().l_m == path.samples.back().l_m);
+      std::size_t leg = 1;
+      double along = 0.0;
+      for (const qpath::PathSample& s : path.samples) {
+        if (leg + 1 < w.size() && s.l_m > w[leg].l_m) {
+          ++leg;
+          along = 0.0;
+        }
+        // Each sample is at least as far along its leg's chord as the one before.
+        const Eigen::Vector3d chord = w[leg].r_N - w[leg - 1].r_N;
+        const double here = (s.r_N - w[leg - 1].r_N).dot(chord);
+        if (here < along) FAIL("l = " << s.l_m << " turns back along its leg");
+        along = here;
+      }
+      for (std::size_t i = 1; i < w.size(); ++i) {
+        INFO("leg " << i);
+        CHECK((w[i].r_N - w[i - 1].r_N).norm() > 1.0);
+        CHECK(w[i].leg_speed_mps > 0.5);
+        CHECK(w[i].leg_speed_mps <= 8.0 + 1e-9);
+      }
+    }
+  }
+}
+
+TEST_CASE("mission_waypoints: a last leg too short to fly shares the way with the one before",
+          "[mission]") {
+  // A straight just past a whole number of legs ended with a leg of centimetres (20.3 m at 10 m:
+  // 10, 20, 20.3), reached before it was flown and warned about by nothing.
+  std::mt19937 random(29);
+  for (int trial = 0; trial < 40; ++trial) {
+    const double legs = static_cast<double>(1 + trial % 5);
+    const double length = 10.0 * legs + std::uniform_real_distribution<double>(0.02, 0.98)(random);
+    const qpath::Path path = qpath::generate_path(qpath::parse_script(
+        fmt::format("name: s\ncommands:\n  - straight: {{length_m: {}}}\n", length), "s.yaml"));
+    const auto w = qpath::mission_waypoints(path, qpath::constant_speed_profile(path, 5.0));
+    INFO("length " << length);
+    REQUIRE(w.size() == static_cast<std::size_t>(legs) + 2);
+    CHECK(w.back().l_m == path.samples.back().l_m);
+    // The two last legs split the last 10 m and the rest between them, to a sample.
+    const double share = 0.5 * (length - 10.0 * (legs - 1.0));
+    CHECK(std::abs((w.back().l_m - w[w.size() - 2].l_m) - share) <= path.step_m);
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      CHECK((w[i].r_N - w[i - 1].r_N).norm() >= qpath::kMissionAcceptanceRadius_m);
+      CHECK(w[i].l_m - w[i - 1].l_m <= 10.0 + 1e-9);
+    }
+  }
+  // The examples' curves too: the figure eight at 2 cm ended with a leg of 7 cm.
+  const qpath::Path eight = compile_file("paths/figure_eight.yaml");
+  qpath::MissionOptions o;
+  o.chord_tolerance_m = 0.02;
+  const auto w = qpath::mission_waypoints(eight, qpath::constant_speed_profile(eight, 5.0), o);
+  CHECK((w.back().r_N - w[w.size() - 2].r_N).norm() > 5.0);
 }
 
 TEST_CASE("to_geodetic: WGS-84 from the ellipsoid's radii of curvature, heights above home",

@@ -539,7 +539,7 @@ int run(const Options& o) {
             below.front(), local[below.front()].l_m);
       }
       std::size_t short_legs = 0;
-      for (std::size_t i = 1; i + 1 < local.size(); ++i) {
+      for (std::size_t i = 1; i < local.size(); ++i) {
         if ((local[i].r_N - local[i - 1].r_N).norm() < qpath::kMissionAcceptanceRadius_m) {
           ++short_legs;
         }
@@ -547,8 +547,8 @@ int run(const Options& o) {
       if (short_legs > 0) {
         qpath::apps::message(
             "pathcheck: warning: {} of the mission's legs are shorter than the {:g} m acceptance "
-            "radius (the --chord-tolerance keeps them short in tight turns): their waypoints are "
-            "reached before their legs are flown\n",
+            "radius (the --chord-tolerance keeps them short in tight turns; a path shorter than "
+            "that is one): their waypoints are reached before their legs are flown\n",
             short_legs, qpath::kMissionAcceptanceRadius_m);
       }
       const std::size_t after_takeoff = waypoints.empty() ? 0 : waypoints.size() - 1;

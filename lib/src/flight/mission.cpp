@@ -18,10 +18,19 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (p - (a + s * ab)).norm();
 }
 
-// Whether every sample strictly between i and j lies within tolerance of the chord i-j.
+// Whether the straight leg i-j stands for the path between: every sample strictly between lies
+// within tolerance of it, and the path runs along it without turning back (each sample's
+// distance along the chord at least the one before's, up to j's). Without the second, a
+// tolerance as wide as the path made a closed lap one leg from its start to itself, 0 m long.
 bool chord_holds(const PathSamples& s, std::size_t i, std::size_t j, double tolerance) {
-  for (std::size_t k = i + 1; k < j; ++k) {
-    if (distance_to_segment(s[k].r_N, s[i].r_N, s[j].r_N) > tolerance) return false;
+  const Eigen::Vector3d& a = s[i].r_N;
+  const Eigen::Vector3d ab = s[j].r_N - a;
+  double along = 0.0;
+  for (std::size_t k = i + 1; k <= j; ++k) {
+    const double next = (s[k].r_N - a).dot(ab);
+    if (next < along) return false;
+    along = next;
+    if (k < j && distance_to_segment(s[k].r_N, a, s[j].r_N) > tolerance) return false;
   }
   return true;
 }
@@ -51,19 +60,30 @@ std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& pr
   std::vector<Waypoint> out;
   const PathSamples& s = path.samples;
   if (s.empty()) return out;
-  out.push_back({s.front().r_N, s.front().l_m, 0.0});
-  std::size_t i = 0;
-  while (i + 1 < s.size()) {
+  const auto holds = [&](std::size_t i, std::size_t j) {
+    return s[j].l_m - s[i].l_m <= options.spacing_m &&
+           chord_holds(s, i, j, options.chord_tolerance_m);
+  };
+  std::vector<std::size_t> stops = {0};
+  while (stops.back() + 1 < s.size()) {
     // Grow the leg while it holds (the chord test is monotone enough on a smooth path; each
     // candidate is checked in full).
+    const std::size_t i = stops.back();
     std::size_t j = i + 1;
-    while (j + 1 < s.size() && s[j + 1].l_m - s[i].l_m <= options.spacing_m &&
-           chord_holds(s, i, j + 1, options.chord_tolerance_m)) {
-      ++j;
-    }
-    out.push_back({s[j].r_N, s[j].l_m, 0.0});
-    i = j;
+    while (j + 1 < s.size() && holds(i, j + 1)) ++j;
+    stops.push_back(j);
   }
+  // A last leg too short to be flown (a 20.3 m straight at 10 m spacing: 10, 20, 20.3 m) and the
+  // leg before share their way where both hold (10, 15.15, 20.3 m).
+  const std::size_t n = stops.size();
+  if (n >= 3 && (s[stops[n - 1]].r_N - s[stops[n - 2]].r_N).norm() < kMissionAcceptanceRadius_m) {
+    const std::size_t from = stops[n - 3], to = stops[n - 1];
+    const double middle_m = 0.5 * (s[from].l_m + s[to].l_m);
+    std::size_t k = from + 1;
+    while (k + 1 < to && s[k].l_m < middle_m) ++k;
+    if (holds(from, k) && holds(k, to)) stops[n - 2] = k;
+  }
+  for (const std::size_t k : stops) out.push_back({s[k].r_N, s[k].l_m, 0.0});
   // A planned profile is flown with its own speed, acceleration and jerk: the trajectory's
   // times at the waypoints (v^2-linear times were up to 15 % off a leg's).
   std::vector<double> reached;

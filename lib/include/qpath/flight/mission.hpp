@@ -13,6 +13,9 @@
 
 namespace qpath {
 
+//! Acceptance radius of each waypoint [m]; a leg shorter than it is reached before it is flown.
+inline constexpr double kMissionAcceptanceRadius_m = 1.0;
+
 //! Options of mission_waypoints.
 struct MissionOptions {
   double spacing_m = 10.0;         //!< longest leg, > 0 [m]
@@ -30,8 +33,10 @@ struct Waypoint {
 };
 
 //! The waypoints along the path: its start, then each time the farthest sample that keeps the
-//! leg within options (every sample between within chord_tolerance_m of the leg, the leg at
-//! most spacing_m), and its end.
+//! leg within options (every sample between within chord_tolerance_m of the leg and the path
+//! running along it, the leg at most spacing_m), and its end. Where the last leg would be
+//! shorter than the acceptance radius (the end just past a full leg), the last two share their
+//! way, at the sample halfway along it, where both legs hold.
 std::vector<Waypoint> mission_waypoints(const Path& path, const SpeedProfile& profile,
                                         const MissionOptions& options = {});
 

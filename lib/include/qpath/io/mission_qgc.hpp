@@ -52,9 +52,6 @@ std::vector<GeodeticWaypoint> to_geodetic(
     const std::vector<Waypoint>& waypoints, const GeodeticOrigin& origin,
     MissionProjection projection = MissionProjection::kEllipsoid);
 
-//! Acceptance radius of each waypoint [m]; a leg shorter than it is reached before it is flown.
-inline constexpr double kMissionAcceptanceRadius_m = 1.0;
-
 //! Throws InputError where the mission's takeoff would not climb: the first waypoint's height
 //! less than the acceptance radius above home (a takeoff reached on the ground; 1 mm short of it
 //! passes); returns the indices of the later waypoints below home (under 0, within 1 mm).

@@ -214,12 +214,18 @@ TEST_CASE("to_geodetic: PX4's projection maps back onto local NED, the ellipsoid
           "[mission]") {
   std::mt19937 random(6371);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  for (int trial = 0; trial < 20; ++trial) {
-    const qpath::GeodeticOrigin origin{70.0 * uniform(random), 170.0 * uniform(random), 400.0};
+  for (int trial = 0; trial < 40; ++trial) {
+    // (half of them within 0.02 deg of the antimeridian, where PX4's longitudes passed 180)
+    const double lon = trial % 2 ? 180.0 * uniform(random)
+                                 : std::copysign(180.0, uniform(random)) - 0.02 * uniform(random);
+    const qpath::GeodeticOrigin origin{70.0 * uniform(random), std::clamp(lon, -180.0, 180.0),
+                                       400.0};
     std::vector<qpath::Waypoint> w(1);
     w[0].r_N = {3000.0 * uniform(random), 3000.0 * uniform(random), -50.0};
     const auto px4 = qpath::to_geodetic(w, origin, qpath::MissionProjection::kPx4Sphere);
     INFO("origin " << origin.lat_deg << ", " << origin.lon_deg << "; " << w[0].r_N.transpose());
+    CHECK(std::abs(px4[0].lon_deg) <= 180.0);
+    CHECK(std::abs(qpath::to_geodetic(w, origin)[0].lon_deg) <= 180.0);
     const Eigen::Vector2d back =
         px4_project(px4[0].lat_deg, px4[0].lon_deg, origin.lat_deg, origin.lon_deg);
     CHECK((back - w[0].r_N.head<2>()).norm() < 1e-6);

@@ -158,8 +158,10 @@ std::vector<GeodeticWaypoint> to_geodetic(const std::vector<Waypoint>& waypoints
       if (c > 0.0) {
         const double sin_c = std::sin(c), cos_c = std::cos(c);
         g.lat_deg = std::asin(cos_c * sin0 + x * sin_c * cos0 / c) / kDeg;
-        g.lon_deg =
-            origin.lon_deg + std::atan2(y * sin_c, c * cos0 * cos_c - x * sin0 * sin_c) / kDeg;
+        // (within [-180, 180]: east of an origin near 180 deg is near -180, as GeographicLib's)
+        g.lon_deg = std::remainder(
+            origin.lon_deg + std::atan2(y * sin_c, c * cos0 * cos_c - x * sin0 * sin_c) / kDeg,
+            360.0);
       }
       g.height_m = -w.r_N.z();
     }

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -410,4 +411,29 @@ TEST_CASE("conventions: an output's extension is read in any case") {
   std::string magic(8, '\0');
   in.read(magic.data(), 8);
   CHECK(magic == std::string("\x89MCAP0\r\n", 8));  // MCAP, not a CSV named .MCAP
+}
+
+TEST_CASE("conventions: an unknown flag is named, with the nearest of the tool's own") {
+  // CLI11 said "The following arguments were not expected: 8 --spede", its value first.
+  const std::array<std::array<std::string, 3>, 4> cases = {{
+      {"pathc", "--stpe 0.1", "unknown flag --stpe; did you mean --step?"},
+      {"pathcheck", "--spede 8", "unknown flag --spede; did you mean --speed?"},
+      {"pathcheck", "--speed 8 --trajectroy=t.csv",
+       "unknown flag --trajectroy; did you mean "
+       "--trajectory?"},
+      {"pathsim", "--lap 2", "unknown flag --lap; did you mean --laps?"},
+  }};
+  for (const auto& [program, flags, said] : cases) {
+    const ToolResult r = run_tool(tool(program) + " " + kTrack + " " + flags);
+    INFO(program << " " << flags << "\n" << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Catch::Contains(said + " (see --help)"));
+  }
+  // Nothing near: the name alone; not a flag at all: CLI11's own words.
+  const ToolResult far = run_tool(tool("pathcheck") + " " + kTrack + " --laps 2");
+  CHECK(far.exit_code == 2);
+  CHECK_THAT(far.err, Catch::Contains("error: unknown flag --laps (see --help)"));
+  const ToolResult extra = run_tool(tool("pathc") + " " + kTrack + " extra.yaml");
+  CHECK(extra.exit_code == 2);
+  CHECK_THAT(extra.err, Catch::Contains("not expected: extra.yaml"));
 }

@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 #include "memory_policy.hpp"
 #include "messages.hpp"
+#include "unknown_flags.hpp"
 
 #include "qpath/source_location.hpp"
 #include "qpath/version.hpp"
@@ -129,7 +130,13 @@ inline int tool_main(CLI::App& app, int argc, char** argv, const std::function<i
   } catch (const CLI::CallForVersion& e) {
     return print_and_exit(app, e);
   } catch (const CLI::ParseError& e) {
-    qpath::apps::message("{}: error: {} (see --help)\n", app.get_name(), e.what());
+    // (An unknown flag by its name and the nearest of the tool's own: CLI11 listed it after
+    // its value, "The following arguments were not expected: 8 --spede".)
+    const std::optional<std::string> unknown = dynamic_cast<const CLI::ExtrasError*>(&e)
+                                                   ? unknown_flag_message(app, argc, argv)
+                                                   : std::nullopt;
+    qpath::apps::message("{}: error: {} (see --help)\n", app.get_name(),
+                         unknown ? *unknown : std::string(e.what()));
     release_output_fifos(app, argc, argv);
     return kUsageError;
   }

@@ -137,9 +137,11 @@ void setup(CLI::App& app, Options& o) {
       ->transform(
           qpath::apps::within(qpath::kMinTrajectoryRateHz, qpath::kMaxTrajectoryRateHz, "Hz"))
       ->capture_default_str();
-  app.add_option("--yaw", o.yaw,
-                 "Yaw of --trajectory: zero (zero yaw rate, body x along the start's direction) "
-                 "or align (body x with the path), as pathsim's")
+  app.add_option(
+         "--yaw", o.yaw,
+         "Yaw of --trajectory: zero (body x from the start's direction, body yaw rate r = 0: "
+         "not a fixed heading, which turns where the body tilts) or align (body x with "
+         "the path), as pathsim's")
       ->check(CLI::IsMember({"zero", "align"}))
       ->capture_default_str();
   app.add_option("--trajectory-format", o.trajectory_format,

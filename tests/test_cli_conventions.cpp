@@ -210,7 +210,9 @@ TEST_CASE("conventions: whole-number flags take decimal digits only, in range") 
   }
 }
 
-TEST_CASE("conventions: an empty --wind, --turbulence or --speed-steps is an error, not 'none'") {
+TEST_CASE(
+    "conventions: an empty --wind, --turbulence, --speed-steps or --origin is an error, not "
+    "'none'") {
   for (const char* flag : {"--wind ''", "--turbulence ''", "--speed-steps ''"}) {
     INFO(flag);
     const ToolResult r =
@@ -221,6 +223,11 @@ TEST_CASE("conventions: an empty --wind, --turbulence or --speed-steps is an err
   const ToolResult storm = run_tool(tool("pathsim") + " " + kCircle + " --wind 1e300,0,0 -q");
   CHECK(storm.exit_code == 2);
   CHECK_THAT(storm.err, Catch::Contains("--wind: expected a wind of at most 150 m/s"));
+  // (--origin '' said the mission "needs --origin")
+  const ToolResult nowhere =
+      run_tool(tool("pathcheck") + " " + kCircle + " --speed 5 --trajectory x.plan --origin ''");
+  CHECK(nowhere.exit_code == 2);
+  CHECK_THAT(nowhere.err, Catch::Contains("--origin: expected LAT,LON,ALT"));
 }
 
 TEST_CASE("conventions: CSV inputs with CRLF line ends or a byte-order mark read the same") {

@@ -48,7 +48,7 @@ struct Options {
   double rate_hz = qpath::TrajectoryOptions{}.rate_hz;
   std::string yaw = "zero";
   std::string trajectory_format = "auto";
-  std::string origin;
+  std::optional<std::string> origin;  // (given empty: an error, not "none")
   std::string mission_projection = "wgs84";
   qpath::MissionOptions mission;
   double speed_step_mps = 0.5;
@@ -279,7 +279,7 @@ int run(const Options& o) {
     qpath::apps::resolve_format(bag, o.trajectory, "--trajectory");
   }
   std::optional<qpath::GeodeticOrigin> origin;
-  if (!o.origin.empty()) origin = qpath::parse_geodetic_origin(o.origin);
+  if (o.origin) origin = qpath::parse_geodetic_origin(*o.origin);
   const bool mission = trajectory_format == "plan" || trajectory_format == "waypoints";
   if (origin && (!mission || o.trajectory.empty())) {
     throw qpath::InputError(

@@ -564,7 +564,7 @@ PYBIND11_MODULE(qpath, m) {
         for (const SpeedInterval& i : r.intervals)
           intervals.append(py::make_tuple(i.lo_mps, i.hi_mps));
         d["intervals"] = intervals;
-        d["report"] = format_design_velocity(r, path);
+        d["report"] = text_of(format_design_velocity(r, path));
         return d;
       },
       py::arg("path"), py::arg("vehicle"), py::arg("margin") = 0.0,
@@ -586,9 +586,9 @@ PYBIND11_MODULE(qpath, m) {
         py::dict d;
         d["feasible"] = r.ok();
         d["worst_margin"] = r.check ? r.check->worst_margin : r.fit->worst_margin;
-        d["script"] = format_script(r.script);
+        d["script"] = text_of(format_script(r.script));
         d["path"] = std::move(fitted_path);
-        d["report"] = format_design_report(r);
+        d["report"] = text_of(format_design_report(r));
         return d;
       },
       py::arg("text_or_file"), py::arg("vehicle"), py::arg("speed_mps"), py::arg("margin") = 0.0,

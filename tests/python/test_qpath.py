@@ -78,6 +78,13 @@ def test_bytes_that_are_not_utf8_keep_the_message_and_the_name(tmp_path):
     named = tmp_path / "named.yaml"
     named.write_bytes(b"name: r\xe9nnbahn\ncommands:\n  - straight: {length_m: 1}\n")
     assert qpath.compile_script(str(named)).name == "r\ufffdnnbahn"
+    # The texts that quote the name or the file too (fit's script raised; vmax's report would
+    # for a file name that is not UTF-8).
+    path = qpath.compile_script(str(named))
+    vehicle = qpath.load_vehicle()
+    assert "named.yaml:3:5" in qpath.vmax(path, vehicle)["report"]
+    fitted = qpath.fit(str(named), vehicle, 5.0)
+    assert "r\ufffdnnbahn" in fitted["script"] and isinstance(fitted["report"], str)
 
 
 def test_vmax_agrees_with_the_check_on_both_sides(race_track):

@@ -332,6 +332,14 @@ TEST_CASE("parse_script: bad input names file:line:column and what was expected"
        "bad.yaml:1:1: expected a mapping for start, got an empty value"},
       {"empty defaults", head + "  - straight: {length_m: 5}\ndefaults:\n",
        "bad.yaml:3:1: expected a mapping for defaults, got an empty value"},
+      // An empty list entry at its '-' (it was blamed on the next entry, or a line past the end).
+      {"empty list entry", head + "  - straight: {length_m: 5}\n  -   # later\n\n  - turn: {}\n",
+       "bad.yaml:3:3: expected a command, got an empty list entry"},
+      {"empty last entry", head + "  - straight: {length_m: 5}\n  -",
+       "bad.yaml:3:3: expected a command, got an empty list entry"},
+      {"empty gate", "gates:\n  -\n" + head + "  - straight: {length_m: 5}\n",
+       "bad.yaml:2:3: expected a gate, got an empty list entry"},
+      {"a null entry", head + "  - ~\n", "bad.yaml:2:5: expected a mapping for a command"},
       // A quote left open: yaml-cpp took the text's end as its close (the name "abc "), or the
       // lines up to a later quote as the text ("missing key 'commands'" at 1:1).
       // Bytes YAML does not take, named where they are (a NUL was "bad character found while

@@ -275,6 +275,7 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
     if (!gates.IsSequence() || gates.size() == 0) {
       top.fail(gates, "expected a non-empty list of gates, e.g. '- {position_m: [40, 0, -10]}'");
     }
+    refuse_empty_entries(gates, yaml_text, file_name, "a gate");
     for (const YAML::Node& g : gates) script.gates.push_back(parse_gate(g, file_name));
   }
   if (top.has("end")) script.end = parse_end(top.mapping("end"), file_name);
@@ -292,6 +293,7 @@ Script parse_script(const std::string& yaml_text, const std::string& file_name) 
   if (!commands.IsSequence() || commands.size() == 0) {
     top.fail(commands, "expected a non-empty list of commands for 'commands'");
   }
+  refuse_empty_entries(commands, yaml_text, file_name, "a command");
   for (const YAML::Node& item : commands) script.commands.push_back(parse_command(item, file_name));
   return script;
 }

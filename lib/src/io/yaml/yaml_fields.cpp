@@ -1,8 +1,11 @@
 #include "io/yaml/yaml_fields.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -259,6 +262,52 @@ YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name
     throw InputError(
         {file_name, e.mark.line + 1, e.mark.column + 1},
         fmt::format("invalid YAML: {}{}", e.msg, tab.empty() ? expectation(e.msg) : tab));
+  }
+}
+
+namespace {
+
+// Where the '-' of an empty list entry is, given where yaml-cpp marks it (the next token, what
+// follows its value): the nearest text before that, over blank and comment lines, if it is a
+// lone '-'; nullopt otherwise.
+std::optional<std::size_t> empty_entry_dash(const std::string& text, std::size_t mark) {
+  std::size_t end = std::min(mark, text.size());
+  while (true) {
+    const std::size_t start = end == 0 ? 0 : text.rfind('\n', end - 1) + 1;  // (npos + 1 = 0)
+    std::string_view line(text.data() + start, end - start);
+    line = line.substr(0, line.find('#'));
+    const std::size_t first = line.find_first_not_of(" \r");
+    if (first != std::string_view::npos) {
+      const std::size_t last = line.find_last_not_of(" \r");
+      if (first == last && line[first] == '-') return start + first;
+      return std::nullopt;
+    }
+    if (start == 0) return std::nullopt;
+    end = start - 1;
+  }
+}
+
+// Whether text at offset is a null of its own ('~', 'null'), not what follows an empty value.
+bool explicit_null_at(const std::string& text, std::size_t offset) {
+  if (offset >= text.size()) return false;
+  for (const char* null : {"~", "null", "Null", "NULL"}) {
+    if (text.compare(offset, std::strlen(null), null) == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void refuse_empty_entries(const YAML::Node& list, const std::string& text,
+                          const std::string& file_name, const std::string& expected) {
+  for (const YAML::Node& item : list) {
+    const auto mark = static_cast<std::size_t>(std::max(item.Mark().pos, 0));
+    if (!item.IsNull() || explicit_null_at(text, mark)) continue;
+    const auto dash = empty_entry_dash(text, mark);
+    if (dash) {
+      throw InputError(location_at(text, file_name, *dash),
+                       fmt::format("expected {}, got an empty list entry", expected));
+    }
   }
 }
 

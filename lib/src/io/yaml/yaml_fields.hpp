@@ -21,6 +21,12 @@ namespace qpath {
 //! Parses YAML text; a syntax error becomes an InputError at its file:line:column.
 YAML::Node parse_yaml(const std::string& yaml_text, const std::string& file_name);
 
+//! Throws InputError at the '-' of the first entry of list (parsed from text) that has no value,
+//! "expected <expected>, got an empty list entry" (yaml-cpp places an empty entry at the next
+//! token, a later line's); nothing where every entry has one (`- ~` is placed at its '~').
+void refuse_empty_entries(const YAML::Node& list, const std::string& text,
+                          const std::string& file_name, const std::string& expected);
+
 //! text as a YAML 1.2 double-quoted scalar that reads back as the same bytes: `"` and `\` are
 //! escaped, and so is every character YAML does not take as is (the C0 controls, DEL, the C1
 //! controls U+0080..U+009F, U+2028, U+2029, U+FEFF, U+FFFE, U+FFFF: as \t, \n, \r, \xNN or

@@ -25,6 +25,15 @@ double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (p - (a + s * (b - a))).norm();
 }
 
+// The mission of path flown at a constant speed, with the given chord tolerance and spacing.
+std::vector<qpath::Waypoint> waypoints_of(const qpath::Path& path, double speed_mps,
+                                          double tolerance_m, double spacing_m) {
+  qpath::MissionOptions o;
+  o.chord_tolerance_m = tolerance_m;
+  o.spacing_m = spacing_m;
+  return qpath::mission_waypoints(path, qpath::constant_speed_profile(path, speed_mps), o);
+}
+
 }  // namespace
 
 TEST_CASE("mission_waypoints: legs within the chord tolerance and the spacing, end to end",
@@ -32,10 +41,8 @@ TEST_CASE("mission_waypoints: legs within the chord tolerance and the spacing, e
   for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml", "paths/mixed_3d.yaml"}) {
     const qpath::Path path = compile_file(name);
     for (const double tolerance : {0.02, 0.1, 0.5}) {
-      qpath::MissionOptions o;
-      o.chord_tolerance_m = tolerance;
-      o.spacing_m = 25.0;
-      const auto w = qpath::mission_waypoints(path, qpath::constant_speed_profile(path, 6.0), o);
+      const double spacing = 25.0;
+      const auto w = waypoints_of(path, 6.0, tolerance, spacing);
       INFO(name << ", tolerance " << tolerance);
       REQUIRE(w.size() > 2);
       CHECK(w.front().r_N == path.samples.front().r_N);
@@ -47,7 +54,7 @@ TEST_CASE("mission_waypoints: legs within the chord tolerance and the spacing, e
         if (off > tolerance + 1e-12) FAIL("l = " << s.l_m << " is " << off << " m off its leg");
       }
       for (std::size_t i = 1; i < w.size(); ++i) {
-        CHECK(w[i].l_m - w[i - 1].l_m <= o.spacing_m + 1e-9);
+        CHECK(w[i].l_m - w[i - 1].l_m <= spacing + 1e-9);
         // At 6 m/s along the arc, a leg's chord is flown a little slower.
         CHECK(w[i].leg_speed_mps <= 6.0 + 1e-9);
         CHECK(w[i].leg_speed_mps > 5.5);
@@ -63,10 +70,7 @@ TEST_CASE("mission_waypoints: a leg runs along its path, however wide the tolera
                            "paths/figure_eight.yaml"}) {
     const qpath::Path path = compile_file(name);
     for (const double tolerance : {1.0, 10.0, 1000.0}) {
-      qpath::MissionOptions o;
-      o.chord_tolerance_m = tolerance;
-      o.spacing_m = 1e6;
-      const auto w = qpath::mission_waypoints(path, qpath::constant_speed_profile(path, 8.0), o);
+      const auto w = waypoints_of(path, 8.0, tolerance, 1e6);
       INFO(name << ", tolerance " << tolerance);
       REQUIRE(w.size() >= 2);
       CHECK(w.back().l_m == path.samples.back().l_m);
@@ -117,9 +121,7 @@ TEST_CASE("mission_waypoints: a last leg too short to fly shares the way with th
   }
   // The examples' curves too: the figure eight at 2 cm ended with a leg of 7 cm.
   const qpath::Path eight = compile_file("paths/figure_eight.yaml");
-  qpath::MissionOptions o;
-  o.chord_tolerance_m = 0.02;
-  const auto w = qpath::mission_waypoints(eight, qpath::constant_speed_profile(eight, 5.0), o);
+  const auto w = waypoints_of(eight, 5.0, 0.02, qpath::MissionOptions{}.spacing_m);
   CHECK((w.back().r_N - w[w.size() - 2].r_N).norm() > 5.0);
 }
 

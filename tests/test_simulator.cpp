@@ -62,10 +62,10 @@ std::vector<Flight> flights() {
     c.speed = sim::ConstantSpeed{12.0};
     c.duration_s = 6.0;
     out.push_back({"race track 12 m/s, PCH", "race_track.yaml", c, 0xbd209dc89d5e2ae7,
-                   0x52cfccb62b460d15, 601, kColumnsOfTheSingleLoop});
+                   0x303f95df03d128c8, 601, kColumnsOfTheSingleLoop});
     c.pch = false;
     out.push_back({"race track 12 m/s, no PCH", "race_track.yaml", c, 0xefebfdba16a26901,
-                   0x7b0e6a4fe477f856, 601, kColumnsOfTheSingleLoop});
+                   0x545291ac03ef4f47, 601, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c = sim::paper_loop_config();
@@ -80,7 +80,7 @@ std::vector<Flight> flights() {
     c.yaw.mode = sim::YawMode::kAlignWithPath;
     c.limit_thrust_rate = true;
     out.push_back({"helix in wind, aligned yaw, thrust-rate limit", "helix.yaml", c,
-                   0x38fda3b4cedb7992, 0xf2a648ad2c5755be, 501, kColumnsOfTheSingleLoop});
+                   0x38fda3b4cedb7992, 0x60d9a0c070b378e7, 501, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c = sim::paper_loop_config();
@@ -88,7 +88,7 @@ std::vector<Flight> flights() {
     c.laps = 2;
     c.log_rate_hz = 50.0;
     out.push_back({"circle, speed steps, two laps to the end", "circle.yaml", c, 0x493957dfd2404dc8,
-                   0x37b0cdd6258620c2, 2493, kColumnsOfTheSingleLoop});
+                   0x36f96d94fb4c6a5, 2493, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c = sim::paper_loop_config();
@@ -97,7 +97,7 @@ std::vector<Flight> flights() {
     c.initial_offset_N = Eigen::Vector3d(0.0, 1.0, 0.0);
     c.divergence_m = 6.0;
     out.push_back({"race track at 25 m/s without PCH, started 1 m off: diverges", "race_track.yaml",
-                   c, 0x460d00e1b0260fd, 0x3e3326c647c43b27, 386, kColumnsOfTheSingleLoop});
+                   c, 0x460d00e1b0260fd, 0x6c54b9253b082733, 386, kColumnsOfTheSingleLoop});
   }
   {
     sim::SimConfig c;  // today's defaults
@@ -105,12 +105,12 @@ std::vector<Flight> flights() {
     c.duration_s = 14.0;
     c.wind.gusts.push_back({10.0, 3.0, Eigen::Vector3d(0.0, 5.0, 0.0)});
     out.push_back({"race track 12 m/s in a gust, defaults (estimator, one-sided)",
-                   "race_track.yaml", c, 0xb3b6c72cf04529b7, 0x4667d8cd7786d6f7, 1401});
+                   "race_track.yaml", c, 0xb3b6c72cf04529b7, 0xf20fa8fc52314f63, 1401});
     c.hedging = sim::HedgingConfig{true, true, true};
     c.wind.gusts.clear();
     c.wind.constant_N_mps = Eigen::Vector3d(3.0, 0.0, 0.0);
     out.push_back({"race track 12 m/s in wind, hedging thrust, rates and motor", "race_track.yaml",
-                   c, 0x248e1f13341c11b9, 0x2bd9bfee3a14dd8e, 1401});
+                   c, 0x248e1f13341c11b9, 0x5ae8f154d58dcb25, 1401});
   }
   return out;
 }

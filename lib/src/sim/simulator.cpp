@@ -226,6 +226,7 @@ class FlightStatistics {
     }
     l_closest_m_ = s.l_closest_m;
     const double speed = s.v_N.norm();
+    final_speed_mps_ = speed;
     max_cross_track_m_ = std::max(max_cross_track_m_, s.cross_track_m);
     max_along_track_m_ = std::max(max_along_track_m_, std::abs(s.along_track_m));
     max_speed_mps_ = std::max(max_speed_mps_, speed);
@@ -248,6 +249,7 @@ class FlightStatistics {
   // The summary's figures (the rest of it is the simulator's), for plant steps of dt_s [s].
   void fill(SimSummary& summary, double dt_s) const {
     summary.final_distance_m = final_distance_m_;
+    summary.final_speed_mps = final_speed_mps_;
     summary.max_cross_track_m = max_cross_track_m_;
     summary.max_along_track_m = max_along_track_m_;
     summary.max_speed_mps = max_speed_mps_;
@@ -268,7 +270,8 @@ class FlightStatistics {
   double share(std::size_t steps) const {
     return control_steps_ ? static_cast<double>(steps) / static_cast<double>(control_steps_) : 0.0;
   }
-  double final_distance_m_ = 0.0, max_cross_track_m_ = 0.0, max_along_track_m_ = 0.0;
+  double final_distance_m_ = 0.0, final_speed_mps_ = 0.0;
+  double max_cross_track_m_ = 0.0, max_along_track_m_ = 0.0;
   double max_speed_mps_ = 0.0, max_reference_speed_mps_ = 0.0;
   double length_m_ = 0.0;
   bool closed_ = false;
@@ -576,6 +579,10 @@ const Row kRows[] = {
     {"max along-track", "m", [](const SimSummary& s) { return s.max_along_track_m; }, "{:.3f}"},
     {"time of flight", "s", [](const SimSummary& s) { return s.time_of_flight_s; }, "{:.2f}"},
     {"distance", "m", [](const SimSummary& s) { return s.distance_m; }, "{:.2f}"},
+    // (where the vehicle is when the flight ends: settle_s after the reference arrived, or at
+    // the set duration; "reached the end" asks only that it be within the arrival tolerance)
+    {"final distance", "m", [](const SimSummary& s) { return s.final_distance_m; }, "{:.3f}"},
+    {"final speed", "m/s", [](const SimSummary& s) { return s.final_speed_mps; }, "{:.3f}"},
     {"mean speed", "m/s", [](const SimSummary& s) { return s.mean_speed_mps; }, "{:.3f}"},
     {"max speed", "m/s", [](const SimSummary& s) { return s.max_speed_mps; }, "{:.3f}"},
     {"max reference speed", "m/s", [](const SimSummary& s) { return s.max_reference_speed_mps; },

@@ -123,6 +123,7 @@ struct SimSummary {
   //! vehicle ended too far from it); empty otherwise.
   std::string short_of_end;
   double final_distance_m = 0.0;  //!< from the vehicle to the reference at the end [m]
+  double final_speed_mps = 0.0;   //!< |v| of the vehicle at the end [m/s]
   double time_of_flight_s = 0.0;  //!< time the reference reached the end (or the run's end)
   double duration_s = 0.0;        //!< simulated time [s]
   double distance_m = 0.0;        //!< progression of the reference [m]

@@ -321,6 +321,27 @@ TEST_CASE("quantile and flight_envelope: numpy's type 7, grouped by vehicle, PCH
   CHECK(points[3].vmax_mps == 9.4);
 }
 
+TEST_CASE("sweep table: why a flight that flew on did not reach the end, and its end") {
+  // The row said reached_end 0 with an empty 'stopped', where the flight's summary said why.
+  const qpath::Path path = short_path();
+  qpath::sim::SimConfig base;
+  base.duration_s = 2.0;
+  const qpath::sim::Sweep sweep = sweep_of({"speed=6,8"});
+  const qpath::sim::SweepResult result = qpath::sim::run_sweep(path, {{}}, sweep, {}, base, {});
+  for (std::size_t i = 0; i < 2; ++i) {
+    const qpath::sim::SimSummary& s = *result.summaries[i];
+    const std::string row =
+        qpath::sweep_csv_row(sweep, qpath::sim::sweep_flight(sweep, i, base), s, 9.0);
+    INFO(row);
+    REQUIRE_FALSE(s.reached_end);
+    CHECK_THAT(s.short_of_end, Catch::StartsWith("flew the set duration of 2 s"));
+    CHECK(row.find(",0,," + s.short_of_end + ",") != std::string::npos);  // (no comma: unquoted)
+    CHECK(s.final_speed_mps > 3.0);  // (still speeding up from hover)
+    CHECK(row.find(fmt::format(",{},{},", s.final_distance_m, s.final_speed_mps)) !=
+          std::string::npos);
+  }
+}
+
 TEST_CASE("sweep table: exact numbers, quoted values, read back for the envelope") {
   const qpath::Path path = short_path();
   const qpath::sim::SimConfig base = turbulent_base();
@@ -328,7 +349,9 @@ TEST_CASE("sweep table: exact numbers, quoted values, read back for the envelope
       sweep_of({"speed=6,8", "gust=none;1:1:0,2,0", "seed=1,2", "pch=on,off"});
   const qpath::sim::SweepResult result = qpath::sim::run_sweep(path, {{}}, sweep, {}, base, {});
   const std::string header = qpath::sweep_csv_header(sweep);
-  CHECK(header.rfind("flight,speed_mps,pch,gust,seed,vmax_mps,reached_end,stopped,", 0) == 0);
+  CHECK(header.rfind("flight,speed_mps,pch,gust,seed,vmax_mps,reached_end,stopped,short_of_end,",
+                     0) == 0);
+  CHECK(header.find(",final_distance_m,final_speed_mps,plant_steps\n") != std::string::npos);
   const qpath::sim::SweepFlight flight = qpath::sim::sweep_flight(sweep, 5, base);
   const std::string row = qpath::sweep_csv_row(sweep, flight, *result.summaries[5], 9.25);
   CHECK(row.rfind("5,6,off,\"1:1:0,2,0\",1,9.25,", 0) == 0);

@@ -184,6 +184,8 @@ py::dict sim_summary(const sim::SimSummary& s) {
   d["pch"] = s.pch;
   d["reached_end"] = s.reached_end;
   d["stopped"] = text_of(s.stopped);
+  d["short_of_end"] = text_of(s.short_of_end);
+  d["final_speed_mps"] = s.final_speed_mps;
   d["final_distance_m"] = s.final_distance_m;
   d["time_of_flight_s"] = s.time_of_flight_s;
   d["duration_s"] = s.duration_s;

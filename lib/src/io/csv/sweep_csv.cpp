@@ -19,10 +19,10 @@ using sim::SweepKind;
 
 // The summary's columns, after the swept values and vmax_mps.
 constexpr const char* kSummaryColumns =
-    "reached_end,stopped,max_cross_track_m,rms_cross_track_m,max_along_track_m,time_of_flight_s,"
-    "duration_s,distance_m,flown_m,mean_speed_mps,max_speed_mps,max_reference_speed_mps,"
-    "saturated_share,rate_limited_share,max_tilt_rate_radps,max_tilt_deg,final_distance_m,"
-    "plant_steps";
+    "reached_end,stopped,short_of_end,max_cross_track_m,rms_cross_track_m,max_along_track_m,"
+    "time_of_flight_s,duration_s,distance_m,flown_m,mean_speed_mps,max_speed_mps,"
+    "max_reference_speed_mps,saturated_share,rate_limited_share,max_tilt_rate_radps,max_tilt_deg,"
+    "final_distance_m,final_speed_mps,plant_steps";
 
 // A field as CSV: quoted when it holds a comma, a quote or a line break.
 std::string field(const std::string& text) {
@@ -104,12 +104,13 @@ std::string sweep_csv_row(const sim::Sweep& sweep, const sim::SweepFlight& fligh
     row += ',';
     row += field(axis.texts[values[i]]);
   }
-  row += fmt::format(",{},{},{}", unsigned_zero(vmax_mps), s.reached_end ? 1 : 0, field(s.stopped));
+  row += fmt::format(",{},{},{},{}", unsigned_zero(vmax_mps), s.reached_end ? 1 : 0,
+                     field(s.stopped), field(s.short_of_end));
   for (const double v :
        {s.max_cross_track_m, s.rms_cross_track_m, s.max_along_track_m, s.time_of_flight_s,
         s.duration_s, s.distance_m, s.flown_m, s.mean_speed_mps, s.max_speed_mps,
         s.max_reference_speed_mps, s.saturated_share, s.rate_limited_share, s.max_tilt_rate_radps,
-        s.max_tilt_deg, s.final_distance_m}) {
+        s.max_tilt_deg, s.final_distance_m, s.final_speed_mps}) {
     row += fmt::format(",{}", unsigned_zero(v));
   }
   return row + fmt::format(",{}\n", s.plant_steps);

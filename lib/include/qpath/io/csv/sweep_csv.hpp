@@ -10,10 +10,12 @@
 //   vmax_mps                   the vehicle's design velocity on the path (pathcheck --vmax)
 //   reached_end                1 when the flight reached the end (see SimSummary)
 //   stopped                    why it stopped early (empty, "diverged ...", "time limit ...")
+//   short_of_end               why it flew on but did not reach the end (empty, "flew the set
+//                              duration ...", "... the vehicle ended 6.240 m from it ...")
 //   max_cross_track_m, rms_cross_track_m, max_along_track_m, time_of_flight_s, duration_s,
 //   distance_m, flown_m, mean_speed_mps, max_speed_mps, max_reference_speed_mps,
 //   saturated_share, rate_limited_share, max_tilt_rate_radps, max_tilt_deg, final_distance_m,
-//   plant_steps                the flight's summary
+//   final_speed_mps, plant_steps   the flight's summary
 //
 // A table that misses flights (an interrupted sweep) ends with the line
 // "# incomplete: N of M flights ..."; pandas (comment='#') and gnuplot skip it. The shards' tables

@@ -160,7 +160,10 @@ commands:
 TEST_CASE("generate_path: a settled turn is the exact circle, sample for sample (seeded)") {
   // A settled start on a turn about a random axis: the filter holds k = kmax from the first
   // sample, so the frame turns about a fixed axis by l / R and the path is a circle of radius R
-  // (the generator samples it in closed form, ConstantCurvatureArc).
+  // (the generator samples it in closed form, ConstantCurvatureArc). With clothoid ramps too: a
+  // path that starts inside the turn and ends with it has neither (it began on the ramp's lagging
+  // steady state, k = -2 K / (ramp w) at its first sample, and missed its angle by 3 K / (ramp
+  // w^2): 0.86 deg for 360 deg on 20 m with 10 m ramps).
   std::mt19937 rng(20261223);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
@@ -169,12 +172,13 @@ TEST_CASE("generate_path: a settled turn is the exact circle, sample for sample 
     const double step = 0.005 + 0.5 * unit(rng);
     const Eigen::Vector3d start(100.0 * unit(rng), -50.0 * unit(rng), -30.0 * unit(rng));
     const Eigen::Vector3d axis(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+    const double ramp = trial % 2 ? 0.0 : 20.0 * unit(rng);
     const std::string script = fmt::format(
         "start: {{position_m: [{}, {}, {}], heading_deg: {}, climb_deg: {}, settled: true}}\n"
-        "defaults: {{radius_m: {}, step_m: {}}}\n"
+        "defaults: {{radius_m: {}, step_m: {}, ramp_m: {}}}\n"
         "commands:\n  - turn: {{angle_deg: {}, axis: [{}, {}, {}]}}\n",
-        start.x(), start.y(), start.z(), heading, climb, radius, step, angle, axis.x(), axis.y(),
-        axis.z());
+        start.x(), start.y(), start.z(), heading, climb, radius, step, ramp, angle, axis.x(),
+        axis.y(), axis.z());
     INFO(script);
     Path path;
     try {
@@ -279,6 +283,40 @@ commands:
   }
   CHECK(settled > 1000);  // most of the 52 m turn
   CHECK(test::heading_rad(path.samples.back()) == Approx(-60.0 * pi / 180.0).margin(1e-12));
+}
+
+TEST_CASE("generate_path: a settled start on a ramped turn begins on its hold (seeded)") {
+  // Followed by a straight: the path starts at k = K (it started on the ramp in's lagging steady
+  // state, turning the other way: k = -2 K / (ramp w)), ramps out once, and ends, once settled,
+  // at the start's heading turned by the angle.
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 24; ++trial) {
+    const double radius = 2.0 + 198.0 * unit(rng), omega = 0.3 + 4.7 * unit(rng);
+    const double angle = (trial % 2 ? 1.0 : -1.0) * (20.0 + 340.0 * unit(rng));
+    const double ramp =
+        20.0 * unit(rng) * std::min(1.0, std::abs(angle) * pi / 180.0 * radius / 40.0);
+    const std::string script = fmt::format(
+        "start: {{heading_deg: 30, settled: true}}\n"
+        "commands:\n"
+        "  - turn: {{angle_deg: {}, radius_m: {}, ramp_m: {}, omega_n_1pm: {}}}\n"
+        "  - straight: {{length_m: {}}}\n",
+        angle, radius, ramp, omega, 40.0 / omega + 10.0);
+    INFO(script);
+    Path path;
+    try {
+      path = compile(script.c_str());
+    } catch (const InputError& e) {
+      // (a turn whose held start carries more than its angle past its end: refused, said why)
+      CHECK_THAT(e.what(), Catch::Contains("carries"));
+      continue;
+    }
+    const PathSample& first = path.samples.front();
+    CHECK(std::hypot(first.k1, first.k2) == Approx(1.0 / radius).epsilon(1e-12));
+    CHECK(first.dk1 == 0.0);
+    const double turned = test::heading_rad(path.samples.back()) - 30.0 * pi / 180.0;
+    CHECK(std::remainder(turned - angle * pi / 180.0, 2.0 * pi) == Approx(0.0).margin(1e-9));
+  }
 }
 
 TEST_CASE("generate_path: a settled helix keeps its climb angle and cylinder") {

@@ -133,16 +133,34 @@ std::vector<Segment> split_segments(const std::vector<Segment>& segments, double
 // A planar turn whose desired curvature integrates to the signed area along the unit direction
 // d: held at kmax, with linear clothoid ramps of ramp_m in and out (area K (hold + ramp)). The
 // last kick_m metres carry a binormal part i c: a small rotation out of the plane at the exit.
+// Which clothoid ramps (CommandSettings::ramp_m) a turn has into and out of its hold: both,
+// but where the path starts settled inside it (no ramp in: its first sample is on the hold)
+// and the path also ends with it (no ramp out: it holds to the end, a settled circle).
+struct TurnRamps {
+  bool in = true, out = true;
+  // The ramps' share of the turn's length, in ramp lengths (each ramp turns half its hold's rate).
+  double count() const { return (in ? 1.0 : 0.0) + (out ? 1.0 : 0.0); }
+};
+
+TurnRamps ramps_of(const CommandStart& start) {
+  const bool settled = start.settled_start != SettledStart::no;
+  return {!settled, !(settled && start.ends_path)};
+}
+
+// The desired curvature of a planar turn of the given area along direction d: its ramps, the
+// hold between them (the ramps turn half as much as a hold of their length), and where kick_m >
+// 0 the last kick_m metres turned out of the plane by c.
 std::vector<Segment> planar_segments(double area, Complex d, const CommandSettings& s,
-                                     double kick_m = 0.0, double c = 0.0) {
+                                     TurnRamps ramps, double kick_m = 0.0, double c = 0.0) {
   const Complex k_hold = s.kmax_1pm * (area < 0.0 ? -d : d);
-  const double hold_m = std::max(0.0, std::abs(area) / s.kmax_1pm - s.ramp_m);
+  const double ramp_m = s.ramp_m;
+  const double hold_m = std::max(0.0, std::abs(area) / s.kmax_1pm - 0.5 * ramps.count() * ramp_m);
   std::vector<Segment> segments;
-  if (s.ramp_m > 0.0) segments.push_back({{0.0, k_hold / s.ramp_m, 0.0, 0.0}, s.ramp_m});
+  if (ramp_m > 0.0 && ramps.in) segments.push_back({{0.0, k_hold / ramp_m, 0.0, 0.0}, ramp_m});
   if (hold_m > 0.0) segments.push_back({{k_hold, 0.0, 0.0, 0.0}, hold_m});
-  if (s.ramp_m > 0.0) segments.push_back({{k_hold, -k_hold / s.ramp_m, 0.0, 0.0}, s.ramp_m});
+  if (ramp_m > 0.0 && ramps.out) segments.push_back({{k_hold, -k_hold / ramp_m, 0.0, 0.0}, ramp_m});
   if (c == 0.0 || kick_m <= 0.0) return segments;
-  const double length_m = hold_m + 2.0 * s.ramp_m;
+  const double length_m = hold_m + ramps.count() * ramp_m;
   std::vector<Segment> kicked = split_segments(segments, length_m - kick_m, true);
   for (Segment exit : split_segments(segments, length_m - kick_m, false)) {
     exit.kd.offset *= Complex(1.0, c);
@@ -153,13 +171,14 @@ std::vector<Segment> planar_segments(double area, Complex d, const CommandSettin
 }
 
 // Rejects a turn whose area does not leave room for its ramps.
-void check_ramps(double area, const CommandSettings& s, const Command& command) {
-  if (std::abs(area) / s.kmax_1pm - s.ramp_m >= -1e-9 * s.ramp_m) return;
+void check_ramps(double area, const CommandSettings& s, TurnRamps ramps, const Command& command) {
+  const double needed_m = 0.5 * ramps.count() * s.ramp_m;
+  if (std::abs(area) / s.kmax_1pm - needed_m >= -1e-9 * s.ramp_m) return;
   throw InputError(command.where,
                    fmt::format("{} of {:.6g} deg is too short for clothoid ramps of {} m at "
                                "curvature {} 1/m; expected ramp_m <= {:.6g}",
                                command_name(command.kind), degrees(std::abs(area)), s.ramp_m,
-                               s.kmax_1pm, std::abs(area) / s.kmax_1pm));
+                               s.kmax_1pm, std::abs(area) / s.kmax_1pm / (0.5 * ramps.count())));
 }
 
 // A planar turn by angle_rad about axis_N (its part perpendicular to the reference direction).
@@ -184,7 +203,8 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
   double area = angle_rad;
   double kick_m = 0.0, c = 0.0;
   std::optional<ResolveHint> resolved_hint;
-  check_ramps(area, s, command);
+  const TurnRamps ramps = ramps_of(start);
+  check_ramps(area, s, ramps, command);
   if (out_of_plane(x.filter, w, d) > kCoplanar) {
     const Vector3d target = Eigen::AngleAxisd(angle_rad, u) * T_ref;
     const auto basis = perpendicular_basis(target);
@@ -193,9 +213,9 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
     // The turn up to well before its exit is the same for every trial: integrate it once.
     const double prefix_m = std::max(0.0, 0.5 * std::abs(area) / s.kmax_1pm - kick_m);
     const FrameState before_exit = integrate_frame(
-        x, split_segments(planar_segments(area, d, s), prefix_m, true), w, start.step_scale);
+        x, split_segments(planar_segments(area, d, s, ramps), prefix_m, true), w, start.step_scale);
     const auto end_of = [&](double a, double kick) {
-      const std::vector<Segment> segments = planar_segments(a, d, s, kick_m, kick);
+      const std::vector<Segment> segments = planar_segments(a, d, s, ramps, kick_m, kick);
       const bool same_front =
           (a > 0.0) == (area > 0.0) && std::abs(a) / s.kmax_1pm - kick_m - s.ramp_m >= prefix_m;
       return same_front ? integrate_frame(before_exit, split_segments(segments, prefix_m, false), w,
@@ -243,7 +263,7 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
     // The steady state at the start carries pending area past the command's end (2 K / w for a
     // held start, -3 K / (ramp w^2) on a ramp): taken off the area, so that the command ends,
     // once settled, at its angle. Its first segment, and so that steady state, stay the same.
-    const CurvatureState steady = steady_response(planar_segments(area, d, s)[0].kd, w, 0.0);
+    const CurvatureState steady = steady_response(planar_segments(area, d, s, ramps)[0].kd, w, 0.0);
     const Complex pending = pending_area(steady, w);
     const double along = pending.real() * d.real() + pending.imag() * d.imag();
     const double compensated = area - along;
@@ -258,8 +278,8 @@ ResolvedCommand resolve_planar(double angle_rad, const Vector3d& axis_N, const C
     }
     area = compensated;
   }
-  check_ramps(area, s, command);
-  ResolvedCommand resolved{planar_segments(area, d, s, kick_m, c),
+  check_ramps(area, s, ramps, command);
+  ResolvedCommand resolved{planar_segments(area, d, s, ramps, kick_m, c),
                            s.kmax_1pm,
                            w,
                            std::abs(area),

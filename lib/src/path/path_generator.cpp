@@ -347,6 +347,7 @@ void continue_path(const Script& script, const GenerateOptions& options, std::si
                                   : script.closed || script.commands.size() == 1
                                       ? SettledStart::steady
                                       : SettledStart::exact_end;
+    command_start.ends_path = i + 1 == script.commands.size();
     command_start.step_scale = options.resolve_step_scale;
     command_start.max_length_m = (static_cast<double>(options.max_samples) - 1.0) * step_m - at.l_m;
     if (options.hints && !options.cache && i < options.hints->at_command.size() &&

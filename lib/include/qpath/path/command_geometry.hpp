@@ -58,6 +58,7 @@ struct CommandStart {
   double omega_before_1pm = 1;                    //!< the filter's frequency up to here [1/m]
   double l_m = 0.0;                               //!< arclength of the start, for messages [m]
   SettledStart settled_start = SettledStart::no;  //!< the first command of a settled script
+  bool ends_path = false;  //!< the command is the script's last: the path ends with it
   //! Steps of the frame integrations that resolve the command, relative to the exact ones
   //! (integrate_frame); > 1 only for a search that polishes at 1 afterwards.
   double step_scale = 1.0;

@@ -319,6 +319,28 @@ TEST_CASE("generate_path: a settled start on a ramped turn begins on its hold (s
   }
 }
 
+TEST_CASE("generate_path: a settled closed lap's first turn ramps out only where more follow") {
+  // The resolution cache (pathc -i, the solver, the fit) told the two apart by the start alone:
+  // a closed lap of one settled turn (no ramp out) and the same turn with a straight after it.
+  const std::string one =
+      "closed: true\nstart: {settled: true}\ncommands:\n"
+      "  - turn: {angle_deg: 180, radius_m: 20, ramp_m: 8}\n";
+  const std::string two = one + "  - straight: {length_m: 10}\n";
+  ResolveCache cache;
+  GenerateOptions cached;
+  cached.cache = &cache;
+  const Path first = generate_path(parse_script(one, "one.yaml"), cached);
+  const Path again = generate_path(parse_script(two, "two.yaml"), cached);
+  const Path cold = generate_path(parse_script(two, "two.yaml"));
+  REQUIRE(again.samples.size() == cold.samples.size());
+  for (std::size_t i = 0; i < cold.samples.size(); ++i) {
+    REQUIRE(again.samples[i].r_N == cold.samples[i].r_N);
+  }
+  // The lone turn holds K to its end; the one followed by a straight ramps out to 0 before it.
+  CHECK(std::hypot(first.samples.back().k1, first.samples.back().k2) == Approx(0.05));
+  CHECK(cold.commands[0].l_end_m == Approx(pi * 20.0 + 4.0).epsilon(1e-9));
+}
+
 TEST_CASE("generate_path: a settled helix keeps its climb angle and cylinder") {
   const Path path = compile(R"(
 start: {heading_deg: 90, climb_deg: 10, settled: true}

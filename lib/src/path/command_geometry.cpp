@@ -130,9 +130,6 @@ std::vector<Segment> split_segments(const std::vector<Segment>& segments, double
   return out;
 }
 
-// A planar turn whose desired curvature integrates to the signed area along the unit direction
-// d: held at kmax, with linear clothoid ramps of ramp_m in and out (area K (hold + ramp)). The
-// last kick_m metres carry a binormal part i c: a small rotation out of the plane at the exit.
 // Which clothoid ramps (CommandSettings::ramp_m) a turn has into and out of its hold: both,
 // but where the path starts settled inside it (no ramp in: its first sample is on the hold)
 // and the path also ends with it (no ramp out: it holds to the end, a settled circle).
@@ -142,14 +139,16 @@ struct TurnRamps {
   double count() const { return (in ? 1.0 : 0.0) + (out ? 1.0 : 0.0); }
 };
 
+// The ramps of a turn or climb that starts as start says.
 TurnRamps ramps_of(const CommandStart& start) {
   const bool settled = start.settled_start != SettledStart::no;
   return {!settled, !(settled && start.ends_path)};
 }
 
-// The desired curvature of a planar turn of the given area along direction d: its ramps, the
-// hold between them (the ramps turn half as much as a hold of their length), and where kick_m >
-// 0 the last kick_m metres turned out of the plane by c.
+// A planar turn whose desired curvature integrates to the signed area along the unit direction
+// d: held at kmax, with linear clothoid ramps of ramp_m in and out where it has them (area
+// K (hold + ramp) with both: a ramp turns half as much as a hold of its length). The last kick_m
+// metres carry a binormal part i c: a small rotation out of the plane at the exit.
 std::vector<Segment> planar_segments(double area, Complex d, const CommandSettings& s,
                                      TurnRamps ramps, double kick_m = 0.0, double c = 0.0) {
   const Complex k_hold = s.kmax_1pm * (area < 0.0 ? -d : d);
@@ -570,6 +569,8 @@ std::string input_key(const Command& command, const Defaults& defaults, const Co
   key.add(defaults.ramp_m);
   key.add(start.omega_before_1pm);
   key.add(static_cast<double>(start.settled_start));
+  // (A settled turn that ends the path has no ramp out; other commands do not depend on it.)
+  key.add(start.settled_start != SettledStart::no && start.ends_path ? 1.0 : 0.0);
   key.add(start.step_scale);
   const Eigen::Quaterniond& q = start.state.q_NF;
   for (const double v : {q.w(), q.x(), q.y(), q.z()}) key.add(v);

@@ -2,6 +2,7 @@
 // positions agree with the ellipsoid's radii of curvature, and the files have what QGC reads.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -15,8 +16,11 @@
 
 namespace {
 
-qpath::Path compile_file(const std::string& relative) {
-  return qpath::generate_path(qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/" + relative));
+qpath::Path compile_file(const std::string& relative, std::optional<double> step_m = {}) {
+  qpath::GenerateOptions options;
+  options.step_m = step_m;
+  return qpath::generate_path(qpath::load_script(std::string(QPATH_SOURCE_DIR) + "/" + relative),
+                              options);
 }
 
 double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -68,7 +72,9 @@ TEST_CASE("mission_waypoints: a leg runs along its path, however wide the tolera
   // to itself: 0 m long, at a set speed of 2.6e-14 m/s.
   for (const char* name : {"paths/race_track.yaml", "paths/helix.yaml", "paths/mixed_3d.yaml",
                            "paths/figure_eight.yaml"}) {
-    const qpath::Path path = compile_file(name);
+    // (at 10 cm: a leg grown over the whole path checks every sample of every candidate, and
+    // at 1 cm that took 175 s under the sanitizers)
+    const qpath::Path path = compile_file(name, 0.1);
     for (const double tolerance : {1.0, 10.0, 1000.0}) {
       const auto w = waypoints_of(path, 8.0, tolerance, 1e6);
       INFO(name << ", tolerance " << tolerance);

@@ -499,8 +499,7 @@ int run(const Options& o) {
     say(fmt::format(
         "{}: NOT written to {}: this run is INFEASIBLE (above), and a vehicle "
         "would fly it; --write-infeasible writes it anyway, for inspection\n",
-        trajectory_format == "plan" || trajectory_format == "waypoints" ? "mission" : "trajectory",
-        o.trajectory == "-" ? "<stdout>" : o.trajectory));
+        mission ? "mission" : "trajectory", o.trajectory == "-" ? "<stdout>" : o.trajectory));
     trajectory_file.reset();  // (its temporary file removed; the target untouched)
   }
   if (trajectory_file) {

@@ -152,14 +152,15 @@ TurnRamps ramps_of(const CommandStart& start) {
 std::vector<Segment> planar_segments(double area, Complex d, const CommandSettings& s,
                                      TurnRamps ramps, double kick_m = 0.0, double c = 0.0) {
   const Complex k_hold = s.kmax_1pm * (area < 0.0 ? -d : d);
-  const double ramp_m = s.ramp_m;
-  const double hold_m = std::max(0.0, std::abs(area) / s.kmax_1pm - 0.5 * ramps.count() * ramp_m);
+  const double hold_m = std::max(0.0, std::abs(area) / s.kmax_1pm - 0.5 * ramps.count() * s.ramp_m);
   std::vector<Segment> segments;
-  if (ramp_m > 0.0 && ramps.in) segments.push_back({{0.0, k_hold / ramp_m, 0.0, 0.0}, ramp_m});
+  if (s.ramp_m > 0.0 && ramps.in)
+    segments.push_back({{0.0, k_hold / s.ramp_m, 0.0, 0.0}, s.ramp_m});
   if (hold_m > 0.0) segments.push_back({{k_hold, 0.0, 0.0, 0.0}, hold_m});
-  if (ramp_m > 0.0 && ramps.out) segments.push_back({{k_hold, -k_hold / ramp_m, 0.0, 0.0}, ramp_m});
+  if (s.ramp_m > 0.0 && ramps.out)
+    segments.push_back({{k_hold, -k_hold / s.ramp_m, 0.0, 0.0}, s.ramp_m});
   if (c == 0.0 || kick_m <= 0.0) return segments;
-  const double length_m = hold_m + ramps.count() * ramp_m;
+  const double length_m = hold_m + ramps.count() * s.ramp_m;
   std::vector<Segment> kicked = split_segments(segments, length_m - kick_m, true);
   for (Segment exit : split_segments(segments, length_m - kick_m, false)) {
     exit.kd.offset *= Complex(1.0, c);
